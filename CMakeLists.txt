@@ -1,0 +1,37 @@
+# graspd — top-level build. One library target per layer folder:
+#   core (geometry, descriptors; PCL only inside a few .cpp files) ← physics ← server;
+#   proto is shared by server and clients. tests/ holds the GoogleTest suites and benchmarks.
+cmake_minimum_required(VERSION 3.22)
+# C is enabled as well as CXX because Debian's PCL pulls in VTK, whose targets need MPI's C target.
+project(graspd VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRASPD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GRASPD_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+# Warnings for our own code only (third-party headers are included as SYSTEM).
+set(GRASPD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+# Only the PCL modules we use; their include dirs are attached to the few PCL translation units.
+find_package(PCL 1.12 REQUIRED COMPONENTS common io features search kdtree)
+
+add_subdirectory(core)
+add_subdirectory(server)
+
+if(GRASPD_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,169 @@
+// pcl_baselines.cpp — SHOT, Spin Images and FPFH through PCL (a PCL translation unit: PCL types
+// stay in this file). Each method runs once per distinct query point, on the whole cloud as
+// search surface, with one k-d tree built up front and shared read-only by all threads.
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/shot_omp.h>
+#include <pcl/features/spin_image.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "core/common/parallel.h"
+#include "core/features/baselines.h"
+
+namespace graspd {
+namespace {
+
+using Xyz = pcl::PointCloud<pcl::PointXYZ>;
+using Normals = pcl::PointCloud<pcl::Normal>;
+using SpinHistogram = pcl::Histogram<153>;
+
+struct PclInput {
+  Xyz::Ptr points{new Xyz};
+  Normals::Ptr normals{new Normals};
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree{new pcl::search::KdTree<pcl::PointXYZ>};
+  std::vector<int> unique_points;        // distinct query points, ascending
+  std::vector<std::size_t> column_of;    // query → column in the unique-point results
+};
+
+PclInput prepare(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                 const BaselineParams& params, const char* method) {
+  const std::string prefix = std::string(method) + ": ";
+  if (!(params.radius_m > 0.0) || !std::isfinite(params.radius_m))
+    throw std::invalid_argument(prefix + "radius must be a positive number of metres");
+  if (cloud.empty()) throw std::invalid_argument(prefix + "the cloud is empty");
+  if (!cloud.has_normals())
+    throw std::invalid_argument(prefix + "the cloud has no normals (estimate them first)");
+  if (const std::size_t bad = count_invalid_normals(cloud); bad > 0)
+    throw std::invalid_argument(prefix + std::to_string(bad) +
+                                " points have NaN, infinite or non-unit normals");
+  PclInput in;
+  in.points->resize(cloud.size());
+  in.normals->resize(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    (*in.points)[i].getVector3fMap() = cloud.points.col(c);
+    (*in.normals)[i].getNormalVector3fMap() = cloud.normals.col(c);
+    (*in.normals)[i].curvature = 0.0f;
+  }
+  for (std::size_t q = 0; q < queries.size(); ++q)
+    if (queries[q].point >= cloud.size())
+      throw std::invalid_argument(prefix + "query " + std::to_string(q) + " names point " +
+                                  std::to_string(queries[q].point) + " of a cloud of " +
+                                  std::to_string(cloud.size()));
+  for (const auto& q : queries) in.unique_points.push_back(static_cast<int>(q.point));
+  std::sort(in.unique_points.begin(), in.unique_points.end());
+  in.unique_points.erase(std::unique(in.unique_points.begin(), in.unique_points.end()),
+                         in.unique_points.end());
+  for (const auto& q : queries) {
+    const auto it = std::lower_bound(in.unique_points.begin(), in.unique_points.end(),
+                                     static_cast<int>(q.point));
+    in.column_of.push_back(static_cast<std::size_t>(it - in.unique_points.begin()));
+  }
+  in.tree->setInputCloud(in.points);  // built once, shared read-only
+  return in;
+}
+
+// Copies per-point PCL results (as float arrays of `dim`) into one column per query.
+template <class GetValues>
+DescriptorSet scatter(const PclInput& in, int dim, GetValues values_of_unique) {
+  DescriptorSet out;
+  const std::size_t queries = in.column_of.size();
+  out.values.resize(dim, static_cast<Eigen::Index>(queries));
+  out.status.assign(queries, DescriptorStatus::ok);
+  for (std::size_t q = 0; q < queries; ++q) {
+    const float* v = values_of_unique(in.column_of[q]);
+    bool finite = true;
+    for (int d = 0; d < dim; ++d) finite = finite && std::isfinite(v[d]);
+    if (finite)
+      out.values.col(static_cast<Eigen::Index>(q)) = Eigen::Map<const Eigen::VectorXf>(v, dim);
+    else {
+      out.values.col(static_cast<Eigen::Index>(q)).setConstant(std::numeric_limits<float>::quiet_NaN());
+      out.status[q] = DescriptorStatus::invalid_result;
+    }
+  }
+  return out;
+}
+
+pcl::IndicesPtr indices_of(const std::vector<int>& points) {
+  return pcl::IndicesPtr(new pcl::Indices(points.begin(), points.end()));
+}
+
+}  // namespace
+
+int shot_length() { return 352; }
+int fpfh_length() { return 33; }
+int spin_image_length(const BaselineParams& params) {
+  return (params.spin_image_width + 1) * (2 * params.spin_image_width + 1);
+}
+
+DescriptorSet compute_shot(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                           const BaselineParams& params, const ComputeOptions& options) {
+  const PclInput in = prepare(cloud, queries, params, "SHOT");
+  pcl::PointCloud<pcl::SHOT352> shots;
+  if (!in.unique_points.empty()) {
+    pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> estimator;
+    estimator.setNumberOfThreads(static_cast<unsigned>(resolve_thread_count(options.threads)));
+    estimator.setInputCloud(in.points);
+    estimator.setInputNormals(in.normals);
+    estimator.setIndices(indices_of(in.unique_points));
+    estimator.setSearchMethod(in.tree);
+    estimator.setRadiusSearch(params.radius_m);
+    estimator.compute(shots);
+  }
+  return scatter(in, shot_length(), [&](std::size_t u) { return shots[u].descriptor; });
+}
+
+DescriptorSet compute_fpfh(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                           const BaselineParams& params, const ComputeOptions& options) {
+  const PclInput in = prepare(cloud, queries, params, "FPFH");
+  pcl::PointCloud<pcl::FPFHSignature33> fpfh;
+  if (!in.unique_points.empty()) {
+    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> estimator;
+    estimator.setNumberOfThreads(static_cast<unsigned>(resolve_thread_count(options.threads)));
+    estimator.setInputCloud(in.points);
+    estimator.setInputNormals(in.normals);
+    estimator.setIndices(indices_of(in.unique_points));
+    estimator.setSearchMethod(in.tree);
+    estimator.setRadiusSearch(params.radius_m);
+    estimator.compute(fpfh);
+  }
+  return scatter(in, fpfh_length(), [&](std::size_t u) { return fpfh[u].histogram; });
+}
+
+DescriptorSet compute_spin_image(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                                 const BaselineParams& params, const ComputeOptions& options) {
+  if (params.spin_image_width != 8)
+    throw std::invalid_argument("Spin Images: only image width 8 (153 values) is built in");
+  const PclInput in = prepare(cloud, queries, params, "Spin Images");
+  // PCL has no parallel spin-image estimator: split the points into one chunk per thread,
+  // each with its own estimator sharing the prebuilt tree.
+  const int threads = resolve_thread_count(options.threads);
+  const auto total = static_cast<std::int64_t>(in.unique_points.size());
+  std::vector<pcl::PointCloud<SpinHistogram>> parts(static_cast<std::size_t>(threads));
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    const std::int64_t begin = total * t / threads, end = total * (t + 1) / threads;
+    if (begin == end) continue;
+    pcl::SpinImageEstimation<pcl::PointXYZ, pcl::Normal, SpinHistogram> estimator(
+        static_cast<unsigned>(params.spin_image_width), params.spin_support_angle_cos, 0);
+    estimator.setInputCloud(in.points);
+    estimator.setInputNormals(in.normals);
+    estimator.setIndices(indices_of(std::vector<int>(in.unique_points.begin() + begin,
+                                                     in.unique_points.begin() + end)));
+    estimator.setSearchMethod(in.tree);
+    estimator.setRadiusSearch(params.radius_m);
+    estimator.compute(parts[static_cast<std::size_t>(t)]);
+  }
+  std::vector<const float*> rows;
+  for (const auto& part : parts)
+    for (const auto& h : part.points) rows.push_back(h.histogram);
+  return scatter(in, spin_image_length(params), [&](std::size_t u) { return rows[u]; });
+}
+
+}  // namespace graspd

@@ -1,0 +1,32 @@
+// cloud_io.h — reading and writing point clouds (PCD ascii/binary/binary_compressed, PLY).
+//
+// Reading drops points whose position is NaN/Inf (organised Kinect frames mark missing depth
+// that way) and records each kept point's original index in PointCloud::source_index. Normals
+// (fields normal_x/normal_y/normal_z) are read when the file has them; the PCD VIEWPOINT
+// becomes PointCloud::sensor_origin. All functions throw std::runtime_error with a message
+// naming the file on any failure; they are thread-safe for distinct files.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "core/geometry/point_cloud.h"
+
+namespace graspd {
+
+struct CloudLoadReport {
+  std::size_t points_in_file = 0;
+  std::size_t dropped_non_finite = 0;  // points whose x, y or z was NaN/Inf
+  bool file_has_normals = false;
+  std::size_t invalid_normals = 0;     // kept points whose stored normal is NaN or not unit
+};
+
+// Reads `path` by extension (.pcd or .ply). Throws on an unreadable, malformed or empty file,
+// or when no finite point remains.
+PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report = nullptr);
+
+// Writes positions (and normals when present) as binary-compressed PCD with the sensor origin
+// as VIEWPOINT. Throws on failure.
+void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud);
+
+}  // namespace graspd

@@ -1,0 +1,118 @@
+// radius_grid.cpp — building and querying the uniform cell grid.
+#include "core/search/radius_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace graspd {
+namespace {
+constexpr int kAxisBits = 21;
+constexpr std::int64_t kAxisLimit = std::int64_t{1} << kAxisBits;
+}  // namespace
+
+std::uint64_t RadiusGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
+  return (static_cast<std::uint64_t>(x) << (2 * kAxisBits)) |
+         (static_cast<std::uint64_t>(y) << kAxisBits) | static_cast<std::uint64_t>(z);
+}
+
+std::array<std::int64_t, 3> RadiusGrid::coords_of(const Eigen::Vector3f& p) const {
+  std::array<std::int64_t, 3> c{};
+  // Clamped so that far-away queries map to (absent) cells just outside the grid instead of
+  // overflowing the integer conversion.
+  constexpr float kMax = static_cast<float>(kAxisLimit + 1);
+  for (int a = 0; a < 3; ++a)
+    c[a] = static_cast<std::int64_t>(
+        std::clamp(std::floor((p[a] - origin_[a]) / cell_size_m_), -2.0f, kMax));
+  return c;
+}
+
+RadiusGrid::RadiusGrid(const Eigen::Matrix3Xf& points, float cell_size_m)
+    : cell_size_m_(cell_size_m) {
+  if (!(cell_size_m > 0.0f) || !std::isfinite(cell_size_m))
+    throw std::invalid_argument("neighbour grid: the cell size must be a positive number, got " +
+                                std::to_string(cell_size_m));
+  const auto n = static_cast<std::uint32_t>(points.cols());
+  origin_ = Eigen::Vector3f::Zero();
+  if (n > 0) {
+    // One empty cell of margin on the low side keeps every neighbour coordinate non-negative.
+    origin_ = points.rowwise().minCoeff().array() - cell_size_m;
+    const Eigen::Vector3f extent = points.rowwise().maxCoeff() - origin_;
+    for (int a = 0; a < 3; ++a)
+      if (extent[a] / cell_size_m >= static_cast<float>(kAxisLimit - 2))
+        throw std::invalid_argument(
+            "neighbour grid: radius " + std::to_string(cell_size_m) +
+            " m is too small for a cloud " + std::to_string(extent[a]) + " m across");
+  }
+  std::vector<std::uint64_t> keys(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto c = coords_of(points.col(i));
+    keys[i] = pack(c[0], c[1], c[2]);
+  }
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0u);
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  point_cell_.resize(n);
+  for (std::uint32_t k = 0; k < n;) {
+    const std::uint64_t key = keys[order_[k]];
+    std::uint32_t end = k;
+    while (end < n && keys[order_[end]] == key) point_cell_[order_[end++]] =
+        static_cast<std::uint32_t>(cells_.size());
+    cells_.push_back({key, k, end});
+    k = end;
+  }
+}
+
+std::int64_t RadiusGrid::find_cell(std::uint64_t key) const {
+  const auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
+                                   [](const Cell& c, std::uint64_t k) { return c.key < k; });
+  if (it == cells_.end() || it->key != key) return -1;
+  return it - cells_.begin();
+}
+
+void RadiusGrid::collect_block(const std::array<std::int64_t, 3>& centre,
+                               std::array<std::uint32_t, 27>& out, int& count) const {
+  count = 0;
+  for (std::int64_t dx = -1; dx <= 1; ++dx)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        const std::int64_t x = centre[0] + dx, y = centre[1] + dy, z = centre[2] + dz;
+        if (x < 0 || y < 0 || z < 0 || x >= kAxisLimit || y >= kAxisLimit || z >= kAxisLimit)
+          continue;
+        const std::int64_t found = find_cell(pack(x, y, z));
+        if (found >= 0) out[static_cast<std::size_t>(count++)] = static_cast<std::uint32_t>(found);
+      }
+}
+
+int RadiusGrid::neighbour_cells(std::uint32_t c, std::array<std::uint32_t, 27>& out) const {
+  const std::uint64_t key = cells_[c].key;
+  const std::uint64_t mask = (std::uint64_t{1} << kAxisBits) - 1;
+  const std::array<std::int64_t, 3> centre{static_cast<std::int64_t>(key >> (2 * kAxisBits)),
+                                           static_cast<std::int64_t>((key >> kAxisBits) & mask),
+                                           static_cast<std::int64_t>(key & mask)};
+  int count = 0;
+  collect_block(centre, out, count);
+  return count;
+}
+
+void RadiusGrid::radius_search(const Eigen::Matrix3Xf& points, const Eigen::Vector3f& query,
+                               float radius_m, std::vector<std::uint32_t>& out) const {
+  if (radius_m > cell_size_m_ * 1.0001f)
+    throw std::invalid_argument("neighbour grid: query radius exceeds the cell size");
+  std::array<std::uint32_t, 27> block{};
+  int count = 0;
+  collect_block(coords_of(query), block, count);
+  const float r2 = radius_m * radius_m;
+  for (int b = 0; b < count; ++b) {
+    const Cell& cell = cells_[block[static_cast<std::size_t>(b)]];
+    for (std::uint32_t k = cell.begin; k < cell.end; ++k) {
+      const std::uint32_t i = order_[k];
+      if ((points.col(i) - query).squaredNorm() < r2) out.push_back(i);
+    }
+  }
+}
+
+}  // namespace graspd

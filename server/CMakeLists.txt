@@ -1,0 +1,16 @@
+# server — the graspd binary. For now its offline subcommands (describe, normals); the daemon
+# (sockets, sessions, jobs, stores) will live beside them in this folder.
+add_library(graspd_commands
+  commands/cloud_preparation.cpp
+  commands/describe.cpp
+  commands/normals.cpp
+  commands/progress_bar.cpp
+)
+target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspd_commands PUBLIC graspd_core CLI11::CLI11)
+target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})
+
+add_executable(graspd main.cpp)
+target_link_libraries(graspd PRIVATE graspd_commands)
+target_compile_definitions(graspd PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
+target_compile_options(graspd PRIVATE ${GRASPD_WARNINGS})

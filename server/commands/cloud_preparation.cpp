@@ -1,0 +1,82 @@
+// cloud_preparation.cpp — load, smooth and give normals to a cloud for the offline commands.
+#include "commands/cloud_preparation.h"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <sstream>
+#include <stdexcept>
+
+namespace graspd::commands {
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+void add_cloud_options(CLI::App& app, CloudPreparation& prep) {
+  app.add_option("--normals", prep.normals_source,
+                 "file: use the normals stored in the cloud unchanged; estimate: PCA normals; "
+                 "auto: file when present, else estimate")
+      ->check(CLI::IsMember({"auto", "file", "estimate"}));
+  app.add_option("--normal-k", prep.normals.k_neighbours, "neighbours for PCA normals")
+      ->check(CLI::Range(3, 1000));
+  app.add_option("--normal-radius", prep.normals.radius_m,
+                 "radius (m) for PCA normals instead of k nearest");
+  static const std::map<std::string, NormalOrientation> orientations{
+      {"auto", NormalOrientation::automatic},
+      {"sensor", NormalOrientation::toward_sensor},
+      {"outward", NormalOrientation::outward}};
+  app.add_option("--normal-orientation", prep.normals.orientation,
+                 "auto (sensor when the file has a viewpoint), sensor or outward")
+      ->transform(CLI::CheckedTransformer(orientations, CLI::ignore_case));
+  app.add_option("--smooth-sigma", prep.smoothing.sigma_m,
+                 "Gaussian smoothing of positions before normals: sigma (m)")
+      ->each([&prep](const std::string&) { prep.smooth = true; });
+  app.add_option("--smooth-radius", prep.smoothing.radius_m, "smoothing radius (m)");
+}
+
+PreparedCloud prepare_cloud(const CloudPreparation& prep) {
+  PreparedCloud out;
+  auto start = std::chrono::steady_clock::now();
+  out.cloud = read_point_cloud(prep.path, &out.load);
+  out.seconds_load = seconds_since(start);
+
+  const bool has_file_normals = out.load.file_has_normals;
+  if (prep.normals_source == "file") {
+    if (!has_file_normals)
+      throw std::runtime_error("'" + prep.path +
+                               "' has no normal_x/normal_y/normal_z fields; use --normals estimate");
+    if (prep.smooth)
+      throw std::invalid_argument("--smooth-sigma moves the points, so it needs --normals estimate");
+    if (out.load.invalid_normals > 0)
+      throw std::runtime_error("'" + prep.path + "' stores " +
+                               std::to_string(out.load.invalid_normals) +
+                               " NaN or non-unit normals; use --normals estimate");
+    return out;
+  }
+  if (prep.normals_source == "auto" && has_file_normals && !prep.smooth &&
+      out.load.invalid_normals == 0)
+    return out;
+
+  start = std::chrono::steady_clock::now();
+  if (prep.smooth) out.cloud = gaussian_smooth(out.cloud, prep.smoothing, prep.threads);
+  estimate_normals(out.cloud, prep.normals, prep.threads, &out.normal_report);
+  out.normals_estimated = true;
+  out.seconds_normals = seconds_since(start);
+  return out;
+}
+
+std::string describe_preparation(const PreparedCloud& prepared) {
+  std::ostringstream s;
+  s << "cloud: " << prepared.cloud.size() << " points (" << prepared.load.points_in_file
+    << " in the file, " << prepared.load.dropped_non_finite << " NaN/Inf dropped), read in "
+    << prepared.seconds_load << " s\n";
+  if (prepared.normals_estimated)
+    s << "normals: estimated in " << prepared.seconds_normals << " s ("
+      << prepared.normal_report.degenerate << " degenerate neighbourhoods)\n";
+  else
+    s << "normals: from the file\n";
+  return s.str();
+}
+
+}  // namespace graspd::commands

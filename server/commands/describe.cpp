@@ -1,0 +1,270 @@
+// describe.cpp — `graspd describe`: descriptors (DCH or a baseline) for points of a cloud.
+//
+// Reads the cloud, gets normals, builds one query per (point, angle), computes in parallel and
+// writes CSV/JSON/NPY to --out or stdout, with a summary on stderr. --summary prints only the
+// summary (the quick-start job). Errors go to stderr with exit code 1.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+#include "commands/cloud_preparation.h"
+#include "commands/commands.h"
+#include "commands/progress_bar.h"
+#include "core/features/compute_descriptors.h"
+#include "core/io/descriptor_writer.h"
+
+namespace graspd::commands {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+struct DescribeOptions {
+  CloudPreparation cloud;
+  std::string method = "dch";
+  std::string preset = "schulz2017-grasp";
+  double radius_m = 0.0;  // 0: the preset's
+  int bands = 0;
+  double band_half_width_m = 0.0;
+  std::string band_shape;
+  std::string statistic;
+  double bin_width_deg = 0.0;
+  double angle_min_deg = NAN, angle_max_deg = NAN;
+  bool strict_range = false;
+  bool no_normalize = false;
+  int distance_bins = 0;
+  std::string frame;
+  std::vector<float> axis;
+  std::vector<float> effector_z;
+  bool lrf_weighted = false;
+  std::vector<long long> indices;
+  std::vector<double> angles_deg;
+  std::string format = "csv";
+  std::string out;
+  bool summary_only = false;
+};
+
+DescriptorParams build_params(const DescribeOptions& o) {
+  DescriptorParams params;
+  const auto method = parse_descriptor_method(o.method);
+  if (!method) throw std::invalid_argument("unknown method '" + o.method + "'");
+  params.method = *method;
+  DchParams& d = params.dch;
+  d = dch_preset(o.preset);
+  if (o.radius_m != 0.0) d.radius_m = o.radius_m;
+  if (o.bands != 0) d.band_count = o.bands;
+  if (o.band_half_width_m != 0.0) d.band_half_width_m = o.band_half_width_m;
+  if (!o.band_shape.empty())
+    d.band_shape = o.band_shape == "full" ? BandShape::full_line : BandShape::half_line;
+  if (!o.statistic.empty())
+    d.statistic = o.statistic == "mean" ? DchStatistic::mean_angle : DchStatistic::histogram;
+  if (o.bin_width_deg != 0.0) d.bin_width_rad = o.bin_width_deg * kDegToRad;
+  if (!std::isnan(o.angle_min_deg)) d.angle_min_rad = o.angle_min_deg * kDegToRad;
+  if (!std::isnan(o.angle_max_deg)) d.angle_max_rad = o.angle_max_deg * kDegToRad;
+  if (o.strict_range) d.truncate_toward_zero = false;
+  if (o.no_normalize) d.normalize_bands = false;
+  if (o.distance_bins != 0) d.distance_bins = o.distance_bins;
+  if (o.frame == "effector") d.frame.kind = FrameKind::effector;
+  if (o.frame == "lrf") d.frame.kind = FrameKind::lrf;
+  if (!o.axis.empty()) d.frame.global_axis = Eigen::Vector3f(o.axis[0], o.axis[1], o.axis[2]);
+  d.frame.lrf_distance_weighted = o.lrf_weighted;
+  if (d.frame.kind == FrameKind::effector && o.effector_z.empty())
+    throw std::invalid_argument("--frame effector needs --effector-z X,Y,Z (the gripper's Z axis)");
+  params.baseline.radius_m = o.radius_m != 0.0 ? o.radius_m : d.radius_m;
+  if (params.method == DescriptorMethod::dch) validate(d);
+  return params;
+}
+
+// The per-band average of all valid descriptors, as a small table: what the cloud looks like.
+void print_summary(std::ostream& s, const DescriptorSet& set, const DescriptorParams& params) {
+  const auto dim = set.values.rows();
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(dim);
+  std::size_t valid = 0;
+  for (Eigen::Index q = 0; q < set.values.cols(); ++q)
+    if (set.status[static_cast<std::size_t>(q)] == DescriptorStatus::ok) {
+      mean += set.values.col(q).cast<double>();
+      ++valid;
+    }
+  if (valid == 0) return;
+  mean /= static_cast<double>(valid);
+  if (params.method != DescriptorMethod::dch) {
+    s << "mean descriptor (" << dim << " values): first 8 =";
+    for (Eigen::Index d = 0; d < std::min<Eigen::Index>(8, dim); ++d) s << ' ' << mean[d];
+    s << '\n';
+    return;
+  }
+  const DchParams& d = params.dch;
+  const int per_band = static_cast<int>(dim) / d.band_count;
+  const bool histogram = d.statistic == DchStatistic::histogram;
+  s << (histogram ? "mean histogram per band (columns: bin lower edge in degrees)\n"
+                  : "mean of the per-distance-bin mean angle (empty bins count as "
+                    "their marker value)\n");
+  char line[64];
+  s << "band";
+  for (int b = 0; b < per_band; ++b) {
+    const double edge = histogram ? (d.angle_min_rad + b * d.bin_width_rad) / kDegToRad
+                                  : d.radius_m * b / d.distance_bins * 1000.0;
+    std::snprintf(line, sizeof line, histogram ? " %6.0f" : " %5.1fmm", edge);
+    s << line;
+  }
+  s << '\n';
+  for (int j = 0; j < d.band_count; ++j) {
+    std::snprintf(line, sizeof line, "%4d", j);
+    s << line;
+    for (int b = 0; b < per_band; ++b) {
+      std::snprintf(line, sizeof line, histogram ? " %6.3f" : " %7.3f", mean[j * per_band + b]);
+      s << line;
+    }
+    s << '\n';
+  }
+}
+
+int run_describe(const DescribeOptions& o) {
+  const auto format = parse_descriptor_format(o.format);
+  if (!format) throw std::invalid_argument("unknown format '" + o.format + "'");
+  const DescriptorParams params = build_params(o);
+  PreparedCloud prepared = prepare_cloud(o.cloud);
+  const PointCloud& cloud = prepared.cloud;
+  std::cerr << describe_preparation(prepared);
+
+  std::vector<float> angles_rad;
+  for (const double a : (o.angles_deg.empty() ? std::vector<double>{0.0} : o.angles_deg)) {
+    if (!std::isfinite(a)) throw std::invalid_argument("--angle-deg must be finite");
+    angles_rad.push_back(static_cast<float>(a * kDegToRad));
+  }
+  std::vector<DescriptorQuery> queries;
+  if (o.indices.empty()) {
+    queries = queries_for_all_points(cloud.size(), angles_rad);
+  } else {
+    for (const long long index : o.indices) {
+      if (index < 0 || index > std::numeric_limits<std::uint32_t>::max())
+        throw std::invalid_argument("--index " + std::to_string(index) + " is out of range");
+      const auto point = find_by_original_index(cloud, static_cast<std::uint32_t>(index));
+      if (!point)
+        throw std::invalid_argument("--index " + std::to_string(index) +
+                                    " is not a valid point of the file (it is NaN or beyond the "
+                                    "last of " + std::to_string(prepared.load.points_in_file) + ")");
+      for (const float a : angles_rad) {
+        DescriptorQuery q;
+        q.point = static_cast<std::uint32_t>(*point);
+        q.angle_rad = a;
+        queries.push_back(q);
+      }
+    }
+  }
+  if (params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector)
+    for (auto& q : queries)
+      q.effector_axis = Eigen::Vector3f(o.effector_z[0], o.effector_z[1], o.effector_z[2]);
+
+  ComputeOptions compute;
+  compute.threads = o.cloud.threads;
+  std::unique_ptr<ProgressBar> progress;
+  if (isatty(STDERR_FILENO) && queries.size() > 20000) {
+    progress = std::make_unique<ProgressBar>("describing", std::cerr);
+    compute.progress = [&](std::size_t done, std::size_t total) { progress->update(done, total); };
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const DescriptorSet set = compute_descriptors(cloud, queries, params, compute);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) progress->finish();
+
+  std::cerr << "descriptors: " << queries.size() << " × " << set.values.rows() << " ("
+            << to_string(params.method) << (params.method == DescriptorMethod::dch ? ", preset " + o.preset : std::string())
+            << ", radius " << params.baseline.radius_m << " m) in " << seconds << " s = "
+            << static_cast<long long>(static_cast<double>(queries.size()) / std::max(seconds, 1e-9))
+            << " per second\n";
+  if (const std::size_t invalid = set.invalid_count(); invalid > 0) {
+    std::cerr << "invalid: " << invalid << " of " << queries.size();
+    for (const auto s : {DescriptorStatus::degenerate_frame, DescriptorStatus::too_few_neighbours,
+                         DescriptorStatus::invalid_result})
+      if (const std::size_t c = set.count(s)) std::cerr << ", " << c << ' ' << to_string(s);
+    std::cerr << " (written as NaN / null)\n";
+  }
+  if (o.summary_only) {
+    print_summary(std::cout, set, params);
+    return 0;
+  }
+
+  std::vector<std::uint32_t> row_index(queries.size());
+  std::vector<float> row_angle(queries.size());
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    row_index[q] = cloud.original_index(queries[q].point);
+    row_angle[q] = static_cast<float>(queries[q].angle_rad / kDegToRad);
+  }
+  const DescriptorRows rows{row_index, row_angle};
+  if (o.out.empty() || o.out == "-") {
+    write_descriptors(std::cout, *format, set, rows, to_string(params.method));
+    std::cout.flush();
+  } else {
+    std::ofstream file(o.out, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
+    write_descriptors(file, *format, set, rows, to_string(params.method));
+    file.close();
+    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
+    std::cerr << "wrote " << o.out << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_describe_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<DescribeOptions>();
+  DescribeOptions& o = *options;
+  CLI::App* cmd = app.add_subcommand("describe", "compute local descriptors on a point cloud");
+  cmd->add_option("cloud", o.cloud.path, "point cloud (.pcd or .ply)")->required();
+  cmd->add_option("--method", o.method, "dch, shot, spin or fpfh")
+      ->check(CLI::IsMember({"dch", "shot", "spin", "spin_image", "fpfh"}));
+  cmd->add_option("--preset", o.preset, "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
+      ->check(CLI::IsMember(dch_preset_names()));
+  cmd->add_option("--radius", o.radius_m, "support radius in metres (overrides the preset's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bands", o.bands, "number of bands")->check(CLI::Range(1, 360));
+  cmd->add_option("--band-half-width", o.band_half_width_m, "band half-width in metres")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--band-shape", o.band_shape, "half (half-line bands) or full (full-line)")
+      ->check(CLI::IsMember({"half", "full"}));
+  cmd->add_option("--statistic", o.statistic, "histogram, or mean (mean angle per distance bin)")
+      ->check(CLI::IsMember({"histogram", "mean"}));
+  cmd->add_option("--bin-width-deg", o.bin_width_deg, "histogram bin width in degrees")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--angle-min-deg", o.angle_min_deg, "lower edge of the histogram range");
+  cmd->add_option("--angle-max-deg", o.angle_max_deg, "upper edge of the histogram range");
+  cmd->add_flag("--strict-range", o.strict_range,
+                "floor binning: angles below the range are not counted (the presets truncate)");
+  cmd->add_flag("--no-normalize", o.no_normalize, "histogram counts instead of per-band fractions");
+  cmd->add_option("--distance-bins", o.distance_bins, "distance bins for --statistic mean")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--frame", o.frame, "reference frame: global (default), effector or lrf")
+      ->check(CLI::IsMember({"global", "effector", "lrf"}));
+  cmd->add_option("--axis", o.axis, "global frame axis X,Y,Z (default 0,-1,0)")
+      ->expected(3)->delimiter(',');
+  cmd->add_option("--effector-z", o.effector_z, "effector frame: the gripper's Z axis X,Y,Z")
+      ->expected(3)->delimiter(',');
+  cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf");
+  cmd->add_option("--index", o.indices, "point index in the file (repeatable); default: all");
+  cmd->add_option("--angle-deg", o.angles_deg, "roll angle in degrees (repeatable); default 0");
+  cmd->add_option("--threads", o.cloud.threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--format", o.format, "csv, json or npy")->check(CLI::IsMember({"csv", "json", "npy"}));
+  cmd->add_option("--out", o.out, "output file (default: stdout)");
+  cmd->add_flag("--summary", o.summary_only, "print a summary table instead of the descriptors");
+  add_cloud_options(*cmd, o.cloud);
+  cmd->callback([options, &exit_code] {
+    try {
+      exit_code = run_describe(*options);
+    } catch (const std::exception& e) {
+      std::cerr << "graspd describe: error: " << e.what() << '\n';
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace graspd::commands

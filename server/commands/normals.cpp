@@ -1,0 +1,40 @@
+// normals.cpp — `graspd normals`: estimate (optionally after smoothing) and store normals, so
+// later runs can use `describe --normals file` without re-estimating them.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "commands/cloud_preparation.h"
+#include "commands/commands.h"
+
+namespace graspd::commands {
+
+void add_normals_command(CLI::App& app, int& exit_code) {
+  struct Options {
+    CloudPreparation cloud;
+    std::string out;
+  };
+  auto options = std::make_shared<Options>();
+  options->cloud.normals_source = "estimate";
+  CLI::App* cmd =
+      app.add_subcommand("normals", "estimate normals and write the cloud with them as PCD");
+  cmd->add_option("cloud", options->cloud.path, "point cloud (.pcd or .ply)")->required();
+  cmd->add_option("--out", options->out, "output .pcd (positions, normals, viewpoint)")->required();
+  cmd->add_option("--threads", options->cloud.threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  add_cloud_options(*cmd, options->cloud);
+  cmd->callback([options, &exit_code] {
+    try {
+      const PreparedCloud prepared = prepare_cloud(options->cloud);
+      std::cerr << describe_preparation(prepared);
+      write_point_cloud_pcd(options->out, prepared.cloud);
+      std::cerr << "wrote " << options->out << " (" << prepared.cloud.size() << " points)\n";
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::cerr << "graspd normals: error: " << e.what() << '\n';
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace graspd::commands

@@ -1,0 +1,20 @@
+// main.cpp — the graspd binary: offline commands now (describe, normals); the server
+// (`graspd serve`) joins them as a subcommand.
+#include <CLI/CLI.hpp>
+
+#include "commands/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspd — grasp experiments with Directed Curvature Histograms"};
+  app.set_version_flag("--version", std::string("graspd ") + GRASPD_VERSION);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  graspd::commands::add_describe_command(app, exit_code);
+  graspd::commands::add_normals_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return exit_code;
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# setup.sh — installs every Debian package graspd needs (idempotent), then configures and
+# builds the project with CMake into build/ (Release by default).
+#
+#   ./setup.sh                 install missing packages, configure, build
+#   BUILD_TYPE=Debug ./setup.sh
+#   SKIP_APT=1 ./setup.sh      build only (packages already present)
+#
+# Runs as root on a fresh Debian bookworm machine (uses sudo when not root).
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev
+  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
+  python3
+)
+
+if [ "${SKIP_APT:-0}" != 1 ]; then
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
+    echo "setup.sh: installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    $SUDO apt-get update -qq
+    $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+fi
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" >/dev/null
+cmake --build build --parallel "$(nproc)"

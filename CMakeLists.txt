@@ -30,7 +30,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common io features search kdtree)
 add_subdirectory(core)
 add_subdirectory(server)
 
-if(GRASPD_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
+if(GRASPD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)

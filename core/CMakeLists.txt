@@ -23,6 +23,7 @@ add_library(graspd_core
   features/reference_frame.cpp
   features/dch_params.cpp
   features/dch.cpp
+  features/dch_kernel.cpp
   features/compute_descriptors.cpp
   io/descriptor_writer.cpp
   $<TARGET_OBJECTS:graspd_core_pcl>
@@ -32,3 +33,6 @@ target_link_libraries(graspd_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE ${PCL_LIBRARIES})
 target_compile_options(graspd_core PRIVATE ${GRASPD_WARNINGS})
+# The descriptor loops are written for auto-vectorisation; -fno-math-errno and -fno-trapping-math let sqrt and guarded divisions vectorise
+# (no -ffast-math: NaN handling and operation order must stay exact and reproducible).
+set_source_files_properties(features/dch_kernel.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -46,45 +45,52 @@ RadiusGrid::RadiusGrid(const Eigen::Matrix3Xf& points, float cell_size_m)
             "neighbour grid: radius " + std::to_string(cell_size_m) +
             " m is too small for a cloud " + std::to_string(extent[a]) + " m across");
   }
-  std::vector<std::uint64_t> keys(n);
+  // Sorting (key, index) pairs directly is several times faster than an indirect sort by key;
+  // the index tiebreak keeps points in increasing order within a cell.
+  struct Entry {
+    std::uint64_t key;
+    std::uint32_t index;
+  };
+  std::vector<Entry> entries(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const auto c = coords_of(points.col(i));
-    keys[i] = pack(c[0], c[1], c[2]);
+    entries[i] = {pack(c[0], c[1], c[2]), i};
   }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.key != b.key ? a.key < b.key : a.index < b.index;
+  });
   order_.resize(n);
-  std::iota(order_.begin(), order_.end(), 0u);
-  std::stable_sort(order_.begin(), order_.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
   point_cell_.resize(n);
   for (std::uint32_t k = 0; k < n;) {
-    const std::uint64_t key = keys[order_[k]];
+    const std::uint64_t key = entries[k].key;
+    const auto cell = static_cast<std::uint32_t>(cells_.size());
     std::uint32_t end = k;
-    while (end < n && keys[order_[end]] == key) point_cell_[order_[end++]] =
-        static_cast<std::uint32_t>(cells_.size());
+    for (; end < n && entries[end].key == key; ++end) {
+      order_[end] = entries[end].index;
+      point_cell_[entries[end].index] = cell;
+    }
     cells_.push_back({key, k, end});
     k = end;
   }
-}
-
-std::int64_t RadiusGrid::find_cell(std::uint64_t key) const {
-  const auto it = std::lower_bound(cells_.begin(), cells_.end(), key,
-                                   [](const Cell& c, std::uint64_t k) { return c.key < k; });
-  if (it == cells_.end() || it->key != key) return -1;
-  return it - cells_.begin();
 }
 
 void RadiusGrid::collect_block(const std::array<std::int64_t, 3>& centre,
                                std::array<std::uint32_t, 27>& out, int& count) const {
   count = 0;
   for (std::int64_t dx = -1; dx <= 1; ++dx)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dz = -1; dz <= 1; ++dz) {
-        const std::int64_t x = centre[0] + dx, y = centre[1] + dy, z = centre[2] + dz;
-        if (x < 0 || y < 0 || z < 0 || x >= kAxisLimit || y >= kAxisLimit || z >= kAxisLimit)
-          continue;
-        const std::int64_t found = find_cell(pack(x, y, z));
-        if (found >= 0) out[static_cast<std::size_t>(count++)] = static_cast<std::uint32_t>(found);
-      }
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      const std::int64_t x = centre[0] + dx, y = centre[1] + dy;
+      if (x < 0 || y < 0 || x >= kAxisLimit || y >= kAxisLimit) continue;
+      // Keys are ordered x-major, then y, then z: the column z−1…z+1 is one binary search
+      // followed by a short forward scan.
+      const std::int64_t z_low = std::max<std::int64_t>(centre[2] - 1, 0);
+      const std::int64_t z_high = std::min<std::int64_t>(centre[2] + 1, kAxisLimit - 1);
+      const std::uint64_t low = pack(x, y, z_low), high = pack(x, y, z_high);
+      auto it = std::lower_bound(cells_.begin(), cells_.end(), low,
+                                 [](const Cell& c, std::uint64_t k) { return c.key < k; });
+      for (; it != cells_.end() && it->key <= high; ++it)
+        out[static_cast<std::size_t>(count++)] = static_cast<std::uint32_t>(it - cells_.begin());
+    }
 }
 
 int RadiusGrid::neighbour_cells(std::uint32_t c, std::array<std::uint32_t, 27>& out) const {

@@ -37,7 +37,7 @@ class RadiusGrid {
   [[nodiscard]] std::uint32_t cell_of_point(std::uint32_t i) const { return point_cell_[i]; }
 
   // Indices (into cells()) of the existing cells among the 27 around cell `c`, centre included,
-  // in a fixed order (dx, then dy, then dz from −1 to +1). Returns the count written.
+  // in increasing key order (dx, then dy, then dz from −1 to +1). Returns the count written.
   int neighbour_cells(std::uint32_t c, std::array<std::uint32_t, 27>& out) const;
 
   // Appends to `out` the indices of all points p with |p − query|² < radius_m², in a fixed
@@ -48,7 +48,6 @@ class RadiusGrid {
  private:
   [[nodiscard]] std::array<std::int64_t, 3> coords_of(const Eigen::Vector3f& p) const;
   [[nodiscard]] static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z);
-  [[nodiscard]] std::int64_t find_cell(std::uint64_t key) const;  // -1 when absent
   void collect_block(const std::array<std::int64_t, 3>& centre, std::array<std::uint32_t, 27>& out,
                      int& count) const;
 

@@ -1,0 +1,40 @@
+// fast_math.h — inline, branch-free float functions that compilers vectorise.
+//
+// atan2_nonneg: atan2(y, x) for y ≥ 0, result in [0, π]. Octant reduction to [0, 1], then the
+// classic tan(π/8) split and a degree-9 odd polynomial (Cephes' atanf coefficients); maximum
+// error about 2 ulp of float, checked against std::atan2 in tests. std::atan2 is 5–10× slower
+// and, being a library call, blocks vectorisation of the DCH inner loops.
+#pragma once
+
+#include <cmath>
+
+// Marks a hot loop to be compiled twice, for AVX2 and for baseline x86-64, with the choice made
+// once at load time. No FMA is enabled, so both versions perform the same IEEE operations and
+// give bit-identical results.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define GRASPD_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GRASPD_VECTOR_CLONES
+#endif
+
+namespace graspd {
+
+inline float atan2_nonneg(float y, float x) {
+  constexpr float kPi = 3.14159265358979f, kHalfPi = 1.57079632679490f;
+  constexpr float kQuarterPi = 0.785398163397448f, kTanPi8 = 0.414213562373095f;
+  // Written without bool temporaries: GCC 12 vectorises float selects, not bool ones.
+  const float ax = std::fabs(x);
+  const float num = y > ax ? ax : y;
+  const float den = y > ax ? y : ax;
+  const float t = num / (den > 0.0f ? den : 1.0f);  // t ∈ [0, 1]; y = x = 0 gives 0
+  const float r = t > kTanPi8 ? (t - 1.0f) / (t + 1.0f) : t;
+  const float z = r * r;
+  const float poly =
+      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
+       3.33329491539e-1f) * z * r + r;
+  const float octant = (t > kTanPi8 ? kQuarterPi : 0.0f) + poly;
+  const float quadrant = y > ax ? kHalfPi - octant : octant;
+  return x < 0.0f ? kPi - quadrant : quadrant;
+}
+
+}  // namespace graspd

@@ -1,0 +1,355 @@
+// dch_kernel.cpp — DCH inner loops, written as flat loops over float arrays so that the
+// compiler vectorises them (no calls, no data-dependent branches inside).
+#include "core/features/dch_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "core/common/fast_math.h"
+
+namespace graspd::dch_kernel {
+namespace {
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float kSignEpsilon = 1e-7f;  // |d_j·n_q| at or below this gives θ = 0 (or π)
+constexpr float kAboveMinusOne = -0.99999994f;  // the float just above −1
+
+void reserve(std::vector<float>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+}  // namespace
+
+void gather_block(const RadiusGrid& grid, const PointCloud& cloud, std::uint32_t cell,
+                  Block& block) {
+  std::array<std::uint32_t, 27> cells{};
+  const int count = grid.neighbour_cells(cell, cells);
+  const auto& order = grid.point_order();
+  std::size_t total = 0;
+  for (int c = 0; c < count; ++c) {
+    const auto& range = grid.cells()[cells[static_cast<std::size_t>(c)]];
+    total += range.end - range.begin;
+  }
+  for (auto* v : {&block.x, &block.y, &block.z, &block.nx, &block.ny, &block.nz})
+    reserve(*v, total);
+  std::size_t k = 0;
+  for (int c = 0; c < count; ++c) {
+    const auto& range = grid.cells()[cells[static_cast<std::size_t>(c)]];
+    for (std::uint32_t s = range.begin; s < range.end; ++s, ++k) {
+      const float* p = cloud.points.col(order[s]).data();
+      const float* n = cloud.normals.col(order[s]).data();
+      block.x[k] = p[0];
+      block.y[k] = p[1];
+      block.z[k] = p[2];
+      block.nx[k] = n[0];
+      block.ny[k] = n[1];
+      block.nz[k] = n[2];
+    }
+  }
+  block.size = total;
+}
+
+namespace {
+
+GRASPD_VECTOR_CLONES void squared_distances(std::size_t m, const float* __restrict x,
+                                            const float* __restrict y, const float* __restrict z,
+                                            float px, float py, float pz,
+                                            float* __restrict d2) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const float ex = x[k] - px, ey = y[k] - py, ez = z[k] - pz;
+    d2[k] = ex * ex + ey * ey + ez * ez;
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// AVX-512 version of the compaction below: 16 candidates per step, kept lanes packed with
+// vcompressps. Same arithmetic in the same order (no FMA), so the same neighbours and values.
+__attribute__((target("avx512f"))) std::size_t collect_avx512(const Block& block,
+                                                              const Eigen::Vector3f& p,
+                                                              float radius_sq, Neighbourhood& nb) {
+  const std::size_t m = block.size;
+  const __m512 px = _mm512_set1_ps(p.x()), py = _mm512_set1_ps(p.y()), pz = _mm512_set1_ps(p.z());
+  const __m512 r2 = _mm512_set1_ps(radius_sq);
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < m; k += 16) {
+    const std::size_t lanes = std::min<std::size_t>(16, m - k);
+    const __mmask16 valid = static_cast<__mmask16>((1u << lanes) - 1u);
+    const __m512 ex = _mm512_sub_ps(_mm512_maskz_loadu_ps(valid, block.x.data() + k), px);
+    const __m512 ey = _mm512_sub_ps(_mm512_maskz_loadu_ps(valid, block.y.data() + k), py);
+    const __m512 ez = _mm512_sub_ps(_mm512_maskz_loadu_ps(valid, block.z.data() + k), pz);
+    const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(ex, ex), _mm512_mul_ps(ey, ey)),
+                                    _mm512_mul_ps(ez, ez));
+    const __mmask16 keep = _mm512_mask_cmp_ps_mask(valid, d2, r2, _CMP_LT_OQ);
+    _mm512_storeu_ps(nb.dx.data() + count, _mm512_maskz_compress_ps(keep, ex));
+    _mm512_storeu_ps(nb.dy.data() + count, _mm512_maskz_compress_ps(keep, ey));
+    _mm512_storeu_ps(nb.dz.data() + count, _mm512_maskz_compress_ps(keep, ez));
+    _mm512_storeu_ps(nb.qnx.data() + count,
+                     _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.nx.data() + k)));
+    _mm512_storeu_ps(nb.qny.data() + count,
+                     _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.ny.data() + k)));
+    _mm512_storeu_ps(nb.qnz.data() + count,
+                     _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.nz.data() + k)));
+    count += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+  return count;
+}
+
+bool have_avx512() {
+  static const bool supported = __builtin_cpu_supports("avx512f");
+  return supported;
+}
+#endif
+
+}  // namespace
+
+void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radius_sq,
+                        Neighbourhood& nb) {
+  const std::size_t m = block.size;
+  // +16: the vector path stores whole 16-lane registers past the last kept element.
+  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) reserve(*v, m + 16);
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (have_avx512()) {
+    nb.size = collect_avx512(block, p, radius_sq, nb);
+    return;
+  }
+#endif
+  collect_neighbours_portable(block, p, radius_sq, nb);
+}
+
+void collect_neighbours_portable(const Block& block, const Eigen::Vector3f& p, float radius_sq,
+                                 Neighbourhood& nb) {
+  const std::size_t m = block.size;
+  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) reserve(*v, m + 16);
+  reserve(nb.squared_distance, m);
+  if (nb.selected.size() < m) nb.selected.resize(m);
+  squared_distances(m, block.x.data(), block.y.data(), block.z.data(), p.x(), p.y(), p.z(),
+                    nb.squared_distance.data());
+  // Branch-free compaction of the indices: the slot advances only for kept candidates.
+  std::uint32_t* selected = nb.selected.data();
+  const float* d2 = nb.squared_distance.data();
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    selected[count] = static_cast<std::uint32_t>(k);
+    count += d2[k] < radius_sq ? 1u : 0u;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t k = selected[i];
+    nb.dx[i] = block.x[k] - p.x();
+    nb.dy[i] = block.y[k] - p.y();
+    nb.dz[i] = block.z[k] - p.z();
+    nb.qnx[i] = block.nx[k];
+    nb.qny[i] = block.ny[k];
+    nb.qnz[i] = block.nz[k];
+  }
+  nb.size = count;
+}
+
+// GCC honours __restrict only on function parameters, hence the flat helper signatures.
+GRASPD_VECTOR_CLONES void project_loop(std::size_t m, const float* __restrict e1, const float* __restrict e2,
+                  const float* __restrict n, const float* __restrict dx,
+                  const float* __restrict dy, const float* __restrict dz,
+                  const float* __restrict qx, const float* __restrict qy,
+                  const float* __restrict qz, float* __restrict u, float* __restrict v,
+                  float* __restrict a, float* __restrict b, float* __restrict c,
+                  float* __restrict angle) {
+  const float e1x = e1[0], e1y = e1[1], e1z = e1[2];
+  const float e2x = e2[0], e2y = e2[1], e2z = e2[2];
+  const float nx = n[0], ny = n[1], nz = n[2];
+  for (std::size_t k = 0; k < m; ++k) {
+    u[k] = e1x * dx[k] + e1y * dy[k] + e1z * dz[k];
+    v[k] = e2x * dx[k] + e2y * dy[k] + e2z * dz[k];
+    a[k] = e1x * qx[k] + e1y * qy[k] + e1z * qz[k];
+    b[k] = e2x * qx[k] + e2y * qy[k] + e2z * qz[k];
+    const float dot = nx * qx[k] + ny * qy[k] + nz * qz[k];
+    const float cx = ny * qz[k] - nz * qy[k];
+    const float cy = nz * qx[k] - nx * qz[k];
+    const float cz = nx * qy[k] - ny * qx[k];
+    c[k] = dot;
+    angle[k] = atan2_nonneg(std::sqrt(cx * cx + cy * cy + cz * cz), dot);
+  }
+}
+
+void project_neighbours(const Eigen::Vector3f& n, const TangentFrame& base, Neighbourhood& nb) {
+  const std::size_t m = nb.size;
+  for (auto* v : {&nb.u, &nb.v, &nb.a, &nb.b, &nb.cos_angle, &nb.angle}) reserve(*v, m);
+  project_loop(m, base.e1.data(), base.e2.data(), n.data(), nb.dx.data(), nb.dy.data(),
+               nb.dz.data(), nb.qnx.data(), nb.qny.data(), nb.qnz.data(), nb.u.data(),
+               nb.v.data(), nb.a.data(), nb.b.data(), nb.cos_angle.data(), nb.angle.data());
+}
+
+namespace {
+
+// Bin of a histogram coordinate t = (θ − angle_min)/bin_width, or `discard` when not counted.
+// Truncation toward zero (the published code) admits t ∈ (−1, 0) into bin 0; floor binning
+// needs t ≥ 0. The range check happens in float, so the integer conversion never overflows.
+template <bool kTruncate>
+inline std::int32_t histogram_bin(float t, float bins, std::int32_t discard) {
+  const float lowest = kTruncate ? kAboveMinusOne : 0.0f;
+  const bool keep = (t >= lowest) & (t < bins);
+  const float safe = keep ? t : 0.0f;
+  std::int32_t index = static_cast<std::int32_t>(safe);  // toward zero
+  if constexpr (!kTruncate) index = static_cast<float>(index) > safe ? index - 1 : index;
+  return keep ? index : discard;
+}
+
+// θ depends on the band only through its sign, so each neighbour's three possible bins
+// (θ = +angle, −angle, or the flat value 0/π) are computed once per point, not once per band.
+template <bool kTruncate>
+GRASPD_VECTOR_CLONES void histogram_bins(std::size_t m, const float* __restrict angle,
+                                         const float* __restrict c, float angle_min,
+                                         float bin_width, float bins, std::int32_t discard,
+                                         std::int32_t* __restrict bin_positive,
+                                         std::int32_t* __restrict bin_negative,
+                                         std::int32_t* __restrict bin_flat) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const float magnitude = angle[k];
+    const float flat = c[k] < 0.0f ? kPi : 0.0f;
+    bin_positive[k] = histogram_bin<kTruncate>((magnitude - angle_min) / bin_width, bins, discard);
+    bin_negative[k] = histogram_bin<kTruncate>((-magnitude - angle_min) / bin_width, bins, discard);
+    bin_flat[k] = histogram_bin<kTruncate>((flat - angle_min) / bin_width, bins, discard);
+  }
+}
+
+// Histogram statistic, one band along (cj, sj): the bin of every neighbour, or `discard`.
+template <bool kHalfLine>
+GRASPD_VECTOR_CLONES void histogram_band(std::size_t m, float cj, float sj, float half_width,
+                                         std::int32_t discard, const float* __restrict u,
+                                         const float* __restrict v, const float* __restrict a,
+                                         const float* __restrict b,
+                                         const std::int32_t* __restrict bin_positive,
+                                         const std::int32_t* __restrict bin_negative,
+                                         const std::int32_t* __restrict bin_flat,
+                                         std::int32_t* __restrict bin) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const float perpendicular = cj * v[k] - sj * u[k];
+    const float forward = cj * u[k] + sj * v[k];
+    const float along = cj * a[k] + sj * b[k];
+    // Full-line bands: the outward direction is the half of the line that q lies on.
+    const float dn = (!kHalfLine && forward < 0.0f) ? -along : along;
+    const bool member = (std::fabs(perpendicular) <= half_width) & (!kHalfLine | (forward >= 0.0f));
+    const std::int32_t positive = bin_positive[k], negative = bin_negative[k], flat = bin_flat[k];
+    const std::int32_t signed_bin =
+        std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? positive : negative);
+    bin[k] = member ? signed_bin : discard;
+  }
+}
+
+// Mean-angle statistic, one band: each neighbour's signed θ and distance bin (or `discard`).
+template <bool kHalfLine>
+GRASPD_VECTOR_CLONES void mean_band(std::size_t m, float cj, float sj, float half_width,
+                                    float slice, float bins, std::int32_t discard,
+                                    const float* __restrict u, const float* __restrict v,
+                                    const float* __restrict a, const float* __restrict b,
+                                    const float* __restrict c, const float* __restrict angle,
+                                    float* __restrict theta, std::int32_t* __restrict bin) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const float perpendicular = cj * v[k] - sj * u[k];
+    const float forward = cj * u[k] + sj * v[k];
+    const float along = cj * a[k] + sj * b[k];
+    const float dn = (!kHalfLine && forward < 0.0f) ? -along : along;
+    const float magnitude = angle[k];  // loaded unconditionally so the select can vectorise
+    const float flat = c[k] < 0.0f ? kPi : 0.0f;
+    theta[k] = std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? magnitude : -magnitude);
+    const float t = std::fabs(forward) / slice;
+    const bool keep = (std::fabs(perpendicular) <= half_width) &
+                      (!kHalfLine | (forward >= 0.0f)) & (t < bins);
+    bin[k] = keep ? static_cast<std::int32_t>(keep ? t : 0.0f) : discard;
+  }
+}
+
+// counts[i] = number of k with bin[k] == i, for i in 0…slots−1. One vectorised compare-and-sum
+// pass per slot: with ~10 slots this beats scalar increments, whose store-to-load chains
+// serialise on the (very common) discard slot.
+GRASPD_VECTOR_CLONES void count_bins(std::size_t m, const std::int32_t* __restrict bin,
+                                     std::size_t slots, std::uint32_t* __restrict counts) {
+  for (std::size_t i = 0; i < slots; ++i) {
+    const auto slot = static_cast<std::int32_t>(i);
+    std::uint32_t count = 0;
+    for (std::size_t k = 0; k < m; ++k) count += bin[k] == slot ? 1u : 0u;
+    counts[i] = count;
+  }
+}
+
+}  // namespace
+
+void prepare_statistic(Neighbourhood& nb, const DchParams& params) {
+  if (params.statistic != DchStatistic::histogram) return;
+  const std::size_t m = nb.size;
+  for (auto* v : {&nb.bin_positive, &nb.bin_negative, &nb.bin_flat, &nb.bin})
+    if (v->size() < m) v->resize(m);
+  const int bins = dch_bin_count(params);
+  const auto run = params.truncate_toward_zero ? histogram_bins<true> : histogram_bins<false>;
+  run(m, nb.angle.data(), nb.cos_angle.data(), static_cast<float>(params.angle_min_rad),
+      static_cast<float>(params.bin_width_rad), static_cast<float>(bins), bins,
+      nb.bin_positive.data(), nb.bin_negative.data(), nb.bin_flat.data());
+}
+
+void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_rad, float* out) {
+  const std::size_t m = nb.size;
+  const bool half_line = params.band_shape == BandShape::half_line;
+  const bool histogram = params.statistic == DchStatistic::histogram;
+  const int per_band = histogram ? dch_bin_count(params) : params.distance_bins;
+  const auto slots = static_cast<std::size_t>(per_band) + 1;  // the last slot: not counted
+  const double delta = (half_line ? 2.0 * M_PI : M_PI) / params.band_count;
+  const auto half_width = static_cast<float>(params.band_half_width_m);
+
+  if (nb.bin.size() < m) nb.bin.resize(m);
+  reserve(nb.theta, m);
+  auto& counts = nb.bin_counts;
+  counts.resize(slots);
+  nb.bin_sums.resize(slots);
+  std::int32_t* bin = nb.bin.data();
+
+  // cos/sin of offset + j·Δ by the angle-addition formula in double from a per-thread table:
+  // one sincos per descriptor instead of one per band, same float values.
+  if (nb.band_table_count != params.band_count || nb.band_table_delta != delta) {
+    nb.band_cos.resize(static_cast<std::size_t>(params.band_count));
+    nb.band_sin.resize(static_cast<std::size_t>(params.band_count));
+    for (int j = 0; j < params.band_count; ++j) {
+      nb.band_cos[static_cast<std::size_t>(j)] = std::cos(j * delta);
+      nb.band_sin[static_cast<std::size_t>(j)] = std::sin(j * delta);
+    }
+    nb.band_table_count = params.band_count;
+    nb.band_table_delta = delta;
+  }
+  const double offset_cos = std::cos(offset_rad), offset_sin = std::sin(offset_rad);
+  for (int j = 0; j < params.band_count; ++j) {
+    const double table_cos = nb.band_cos[static_cast<std::size_t>(j)];
+    const double table_sin = nb.band_sin[static_cast<std::size_t>(j)];
+    const auto cj = static_cast<float>(offset_cos * table_cos - offset_sin * table_sin);
+    const auto sj = static_cast<float>(offset_sin * table_cos + offset_cos * table_sin);
+    float* band = out + static_cast<std::ptrdiff_t>(j) * per_band;
+    if (histogram) {
+      const auto run = half_line ? histogram_band<true> : histogram_band<false>;
+      run(m, cj, sj, half_width, per_band, nb.u.data(), nb.v.data(), nb.a.data(), nb.b.data(),
+          nb.bin_positive.data(), nb.bin_negative.data(), nb.bin_flat.data(), bin);
+      count_bins(m, bin, slots - 1, counts.data());  // the discard slot is not needed
+      std::uint32_t members = 0;
+      for (int i = 0; i < per_band; ++i) members += counts[static_cast<std::size_t>(i)];
+      for (int i = 0; i < per_band; ++i) {
+        const double count = counts[static_cast<std::size_t>(i)];
+        band[i] = static_cast<float>(params.normalize_bands && members > 0 ? count / members : count);
+      }
+    } else {
+      const auto run = half_line ? mean_band<true> : mean_band<false>;
+      run(m, cj, sj, half_width, static_cast<float>(params.radius_m / params.distance_bins),
+          static_cast<float>(per_band), per_band, nb.u.data(), nb.v.data(), nb.a.data(),
+          nb.b.data(), nb.cos_angle.data(), nb.angle.data(), nb.theta.data(), bin);
+      std::fill(counts.begin(), counts.end(), 0u);
+      std::fill(nb.bin_sums.begin(), nb.bin_sums.end(), 0.0);
+      for (std::size_t k = 0; k < m; ++k) {
+        const auto slot = static_cast<std::size_t>(bin[k]);
+        ++counts[slot];
+        nb.bin_sums[slot] += nb.theta[k];
+      }
+      for (int i = 0; i < per_band; ++i) {
+        const auto slot = static_cast<std::size_t>(i);
+        band[i] = counts[slot] > 0 ? static_cast<float>(nb.bin_sums[slot] / counts[slot])
+                                   : params.empty_bin_value;
+      }
+    }
+  }
+}
+
+}  // namespace graspd::dch_kernel

@@ -1,0 +1,158 @@
+// bench_descriptors.cpp — descriptor throughput: DCH against PCL's SHOT, Spin Images and FPFH
+// on the same cloud, same normals, same radius and thread count, in one run.
+//
+//   bench_descriptors [--cloud FILE] [--radius R] [--threads-list 1,2] [--repeats N]
+//                     [--baseline-points N] [--graspd PATH]
+//
+// Prints descriptors per second (median of --repeats runs) per method and thread count, the
+// DCH/baseline ratios, the 2-thread speed-up, and (with --graspd) the whole-process rate of
+// `graspd describe --normals file` on the same cloud. Not a test: it asserts nothing.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/features/compute_descriptors.h"
+#include "core/features/normals.h"
+#include "core/io/cloud_io.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Median descriptors/s of `repeats` runs of one method over `queries`.
+double measure(const graspd::PointCloud& cloud, const std::vector<graspd::DescriptorQuery>& queries,
+               const graspd::DescriptorParams& params, int threads, int repeats,
+               std::size_t* invalid) {
+  std::vector<double> rates;
+  for (int r = 0; r < repeats; ++r) {
+    graspd::ComputeOptions options;
+    options.threads = threads;
+    const auto start = Clock::now();
+    const auto set = graspd::compute_descriptors(cloud, queries, params, options);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    rates.push_back(static_cast<double>(queries.size()) / seconds);
+    if (invalid) *invalid = set.invalid_count();
+  }
+  return median(rates);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"DCH vs PCL baselines throughput benchmark"};
+  std::string cloud_path = GRASPD_DATA_DIR "/clouds/milk_cartoon_all_small_clorox.pcd";
+  double radius = 0.01;
+  std::vector<int> thread_counts{1, 2};
+  int repeats = 3;
+  std::size_t baseline_points = 0;
+  std::string graspd_binary;
+  app.add_option("--cloud", cloud_path, "cloud (>= 100k points)");
+  app.add_option("--radius", radius, "support radius (m)");
+  app.add_option("--threads-list", thread_counts, "thread counts")->delimiter(',');
+  app.add_option("--repeats", repeats, "runs per measurement (median reported)");
+  app.add_option("--baseline-points", baseline_points,
+                 "time the baselines on every k-th point so that about N points are used "
+                 "(0: all points; rates are per descriptor either way)");
+  app.add_option("--graspd", graspd_binary, "graspd binary for the whole-process measurement");
+  CLI11_PARSE(app, argc, argv);
+
+  graspd::CloudLoadReport report;
+  graspd::PointCloud cloud = graspd::read_point_cloud(cloud_path, &report);
+  graspd::NormalParams normal_params;  // 10 nearest neighbours, toward the sensor
+  graspd::estimate_normals(cloud, normal_params, 0);
+  std::printf("cloud %s: %zu points (%zu NaN dropped), normals from 10 nearest, radius %.3f m\n",
+              cloud_path.c_str(), cloud.size(), report.dropped_non_finite, radius);
+
+  const auto all_queries = graspd::queries_for_all_points(cloud.size());
+  std::vector<graspd::DescriptorQuery> baseline_queries = all_queries;
+  if (baseline_points > 0 && baseline_points < cloud.size()) {
+    const std::size_t stride = cloud.size() / baseline_points;
+    baseline_queries.clear();
+    for (std::size_t i = 0; i < cloud.size(); i += stride) baseline_queries.push_back(all_queries[i]);
+  }
+
+  struct Method {
+    std::string name;
+    graspd::DescriptorParams params;
+    const std::vector<graspd::DescriptorQuery>* queries;
+  };
+  std::vector<Method> methods;
+  graspd::DescriptorParams dch;
+  dch.dch = graspd::dch_preset("schulz2017-grasp");
+  dch.dch.radius_m = radius;
+  methods.push_back({"dch (schulz2017-grasp)", dch, &all_queries});
+  for (auto m : {graspd::DescriptorMethod::spin_image, graspd::DescriptorMethod::shot,
+                 graspd::DescriptorMethod::fpfh}) {
+    graspd::DescriptorParams p;
+    p.method = m;
+    p.baseline.radius_m = radius;
+    methods.push_back({std::string(graspd::to_string(m)), p, &baseline_queries});
+  }
+
+  std::map<std::pair<std::string, int>, double> rate;
+  std::printf("\n%-24s %8s %12s %16s %9s\n", "method", "threads", "descriptors", "per second",
+              "invalid");
+  for (const int threads : thread_counts)
+    for (const auto& m : methods) {
+      std::size_t invalid = 0;
+      const double r = measure(cloud, *m.queries, m.params, threads,
+                               m.params.method == graspd::DescriptorMethod::dch ? repeats : 1,
+                               &invalid);
+      rate[{m.name, threads}] = r;
+      std::printf("%-24s %8d %12zu %16.0f %9zu\n", m.name.c_str(), threads, m.queries->size(), r,
+                  invalid);
+      std::fflush(stdout);
+    }
+
+  std::printf("\nratios (DCH rate / baseline rate, same thread count)\n");
+  for (const int threads : thread_counts)
+    for (std::size_t i = 1; i < methods.size(); ++i)
+      std::printf("  %d thread(s): dch / %-6s = %6.1fx\n", threads, methods[i].name.c_str(),
+                  rate[{methods[0].name, threads}] / rate[{methods[i].name, threads}]);
+  if (thread_counts.size() >= 2) {
+    const int t0 = thread_counts.front(), t1 = thread_counts.back();
+    std::printf("\nspeed-up %d -> %d threads\n", t0, t1);
+    for (const auto& m : methods)
+      std::printf("  %-24s %5.2fx\n", m.name.c_str(), rate[{m.name, t1}] / rate[{m.name, t0}]);
+  }
+
+  if (!graspd_binary.empty()) {
+    const std::string stored = "/tmp/graspd_bench_normals.pcd";
+    graspd::write_point_cloud_pcd(stored, cloud);
+    std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f --format npy\n",
+                stored.c_str(), radius);
+    for (const int threads : thread_counts) {
+      std::vector<double> rates;
+      for (int r = 0; r < repeats; ++r) {
+        const std::string command = graspd_binary + " describe " + stored +
+                                    " --normals file --radius " + std::to_string(radius) +
+                                    " --format npy --out /tmp/graspd_bench_out.npy --threads " +
+                                    std::to_string(threads) + " 2>/dev/null";
+        const auto start = Clock::now();
+        if (std::system(command.c_str()) != 0) {
+          std::fprintf(stderr, "graspd describe failed: %s\n", command.c_str());
+          return 1;
+        }
+        rates.push_back(static_cast<double>(cloud.size()) /
+                        std::chrono::duration<double>(Clock::now() - start).count());
+      }
+      const double r = median(rates);
+      std::printf("  %d thread(s): %.0f descriptors/s (whole process, median of %d); "
+                  "vs in-process spin %.1fx, shot %.1fx\n",
+                  threads, r, repeats, r / rate[{methods[1].name, threads}],
+                  r / rate[{methods[2].name, threads}]);
+    }
+  }
+  return 0;
+}

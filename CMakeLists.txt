@@ -25,7 +25,7 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # Only the PCL modules we use; their include dirs are attached to the few PCL translation units.
-find_package(PCL 1.12 REQUIRED COMPONENTS common io features search kdtree)
+find_package(PCL 1.12 REQUIRED COMPONENTS common features search kdtree)
 
 add_subdirectory(core)
 add_subdirectory(server)

@@ -1,8 +1,8 @@
 # core — geometry and descriptors: clouds, neighbour search, normals, smoothing, DCH and the PCL
 # baselines. No sockets, no Bullet. PCL headers are visible only to the translation units of the
-# private graspd_core_pcl object library (each costs ~20 s to compile).
+# private graspd_core_pcl object library (each costs ~20 s to compile). Clouds are read by our
+# own PCD/PLY decoders: pcl_io would load VTK's ~60 shared libraries at every process start.
 add_library(graspd_core_pcl OBJECT
-  io/cloud_io.cpp
   features/pcl_baselines.cpp
 )
 target_include_directories(graspd_core_pcl PRIVATE ${PROJECT_SOURCE_DIR})
@@ -25,6 +25,9 @@ add_library(graspd_core
   features/dch.cpp
   features/dch_kernel.cpp
   features/compute_descriptors.cpp
+  io/cloud_io.cpp
+  io/pcd_format.cpp
+  io/ply_format.cpp
   io/descriptor_writer.cpp
   $<TARGET_OBJECTS:graspd_core_pcl>
 )

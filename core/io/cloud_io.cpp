@@ -1,18 +1,16 @@
-// cloud_io.cpp — PCD/PLY reading and PCD writing through PCL (one of the few PCL translation
-// units; PCL types never leave this file).
+// cloud_io.cpp — reading and writing clouds: file access, format dispatch by extension, and
+// the shared clean-up (dropping non-finite points, recording original indices).
 #include "core/io/cloud_io.h"
-
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
-#include <pcl/point_types.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+
+#include "core/io/cloud_formats.h"
 
 namespace graspd {
 namespace {
@@ -24,9 +22,16 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-bool has_field(const pcl::PCLPointCloud2& blob, const char* name) {
-  return std::any_of(blob.fields.begin(), blob.fields.end(),
-                     [&](const pcl::PCLPointField& f) { return f.name == name; });
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read point cloud '" + path + "': cannot open it");
+  std::string bytes;
+  in.seekg(0, std::ios::end);
+  bytes.resize(static_cast<std::size_t>(in.tellg()));
+  in.seekg(0);
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!in) throw std::runtime_error("cannot read point cloud '" + path + "': read error");
+  return bytes;
 }
 
 }  // namespace
@@ -35,59 +40,39 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw std::runtime_error("cannot read point cloud '" + path + "': no such file");
-  if (std::filesystem::file_size(path, ec) == 0)
-    throw std::runtime_error("cannot read point cloud '" + path + "': the file is empty");
-
-  pcl::PCLPointCloud2 blob;
-  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
   const std::string ext = lower_extension(path);
-  int status = -1;
-  if (ext == ".pcd") {
-    pcl::PCDReader reader;
-    int version = 0;
-    status = reader.read(path, blob, origin, orientation, version);
-  } else if (ext == ".ply") {
-    pcl::PLYReader reader;
-    int version = 0;
-    status = reader.read(path, blob, origin, orientation, version);
-  } else {
+  if (ext != ".pcd" && ext != ".ply")
     throw std::runtime_error("cannot read point cloud '" + path +
                              "': unknown extension (expected .pcd or .ply)");
+  const std::string bytes = read_file(path);
+  if (bytes.empty())
+    throw std::runtime_error("cannot read point cloud '" + path + "': the file is empty");
+
+  cloud_formats::DecodedColumns columns;
+  try {
+    columns = ext == ".pcd" ? cloud_formats::decode_pcd(bytes) : cloud_formats::decode_ply(bytes);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("cannot read point cloud '" + path + "': " + e.what());
   }
-  if (status < 0)
-    throw std::runtime_error("cannot read point cloud '" + path + "': not a valid " +
-                             ext.substr(1) + " file");
-  if (!has_field(blob, "x") || !has_field(blob, "y") || !has_field(blob, "z"))
-    throw std::runtime_error("point cloud '" + path + "' has no x/y/z fields");
 
-  pcl::PointCloud<pcl::PointXYZ> xyz;
-  pcl::fromPCLPointCloud2(blob, xyz);
-  const bool with_normals =
-      has_field(blob, "normal_x") && has_field(blob, "normal_y") && has_field(blob, "normal_z");
-  pcl::PointCloud<pcl::Normal> normals;
-  if (with_normals) pcl::fromPCLPointCloud2(blob, normals);
-
+  const std::size_t n = columns.points;
+  const bool with_normals = !columns.nx.empty();
   PointCloud cloud;
-  const std::size_t n = xyz.size();
   cloud.points.resize(3, static_cast<Eigen::Index>(n));
   if (with_normals) cloud.normals.resize(3, static_cast<Eigen::Index>(n));
   cloud.source_index.reserve(n);
   Eigen::Index kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = xyz[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    cloud.points.col(kept) << p.x, p.y, p.z;
-    if (with_normals) {
-      const auto& nrm = normals[i];
-      cloud.normals.col(kept) << nrm.normal_x, nrm.normal_y, nrm.normal_z;
-    }
+    const float x = columns.x[i], y = columns.y[i], z = columns.z[i];
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
+    cloud.points.col(kept) << x, y, z;
+    if (with_normals) cloud.normals.col(kept) << columns.nx[i], columns.ny[i], columns.nz[i];
     cloud.source_index.push_back(static_cast<std::uint32_t>(i));
     ++kept;
   }
   cloud.points.conservativeResize(3, kept);
   if (with_normals) cloud.normals.conservativeResize(3, kept);
-  if (ext == ".pcd") cloud.sensor_origin = origin.head<3>();
+  cloud.sensor_origin = columns.sensor_origin;
 
   if (report) {
     report->points_in_file = n;
@@ -103,29 +88,13 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report) {
 
 void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud) {
   if (cloud.empty()) throw std::runtime_error("refusing to write an empty cloud to '" + path + "'");
-  const Eigen::Vector3f origin = cloud.sensor_origin.value_or(Eigen::Vector3f::Zero());
-  int status = 0;
-  pcl::PCDWriter writer;
-  if (cloud.has_normals()) {
-    pcl::PointCloud<pcl::PointNormal> out;
-    out.resize(cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const auto c = static_cast<Eigen::Index>(i);
-      out[i].getVector3fMap() = cloud.points.col(c);
-      out[i].getNormalVector3fMap() = cloud.normals.col(c);
-      out[i].curvature = 0.0f;
-    }
-    out.sensor_origin_ = Eigen::Vector4f(origin.x(), origin.y(), origin.z(), 0.0f);
-    status = writer.writeBinaryCompressed(path, out);
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> out;
-    out.resize(cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-      out[i].getVector3fMap() = cloud.points.col(static_cast<Eigen::Index>(i));
-    out.sensor_origin_ = Eigen::Vector4f(origin.x(), origin.y(), origin.z(), 0.0f);
-    status = writer.writeBinaryCompressed(path, out);
-  }
-  if (status < 0) throw std::runtime_error("cannot write point cloud '" + path + "'");
+  const std::string bytes = cloud_formats::encode_pcd(
+      cloud.points, cloud.has_normals() ? cloud.normals : Eigen::Matrix3Xf(),
+      cloud.sensor_origin.value_or(Eigen::Vector3f::Zero()));
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw std::runtime_error("cannot write point cloud '" + path + "'");
 }
 
 }  // namespace graspd

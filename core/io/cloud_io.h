@@ -1,4 +1,5 @@
-// cloud_io.h — reading and writing point clouds (PCD ascii/binary/binary_compressed, PLY).
+// cloud_io.h — reading and writing point clouds (PCD ascii/binary/binary_compressed, PLY
+// ascii/binary).
 //
 // Reading drops points whose position is NaN/Inf (organised Kinect frames mark missing depth
 // that way) and records each kept point's original index in PointCloud::source_index. Normals
@@ -25,8 +26,8 @@ struct CloudLoadReport {
 // or when no finite point remains.
 PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report = nullptr);
 
-// Writes positions (and normals when present) as binary-compressed PCD with the sensor origin
-// as VIEWPOINT. Throws on failure.
+// Writes positions (and normals when present) as binary PCD with the sensor origin as
+// VIEWPOINT. Throws on failure.
 void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud);
 
 }  // namespace graspd

@@ -1,0 +1,32 @@
+// cloud_formats.h — decoders for the point-cloud file formats (private to core/io).
+//
+// Each decoder turns a file's bytes into float columns for the fields graspd uses; cloud_io.cpp
+// then drops invalid points and builds the PointCloud. Decoders throw std::runtime_error with a
+// message that says what is wrong with the file (the caller prefixes the path).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace graspd::cloud_formats {
+
+struct DecodedColumns {
+  std::size_t points = 0;
+  std::vector<float> x, y, z;     // always present
+  std::vector<float> nx, ny, nz;  // empty when the file has no normal_x/normal_y/normal_z
+  std::optional<Eigen::Vector3f> sensor_origin;  // PCD VIEWPOINT translation
+};
+
+// PCD v0.5–0.7: DATA ascii, binary or binary_compressed (LZF).
+DecodedColumns decode_pcd(const std::string& bytes);
+// PLY 1.0: ascii, binary_little_endian, binary_big_endian; the "vertex" element's x, y, z and
+// nx, ny, nz (or normal_x, …) properties.
+DecodedColumns decode_ply(const std::string& bytes);
+
+// Binary PCD with positions, and normals when given (empty matrix: none), and VIEWPOINT.
+std::string encode_pcd(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& normals,
+                       const Eigen::Vector3f& sensor_origin);
+
+}  // namespace graspd::cloud_formats

@@ -1,8 +1,17 @@
 # tests — GoogleTest suites (run by ctest) and benchmark programs (run by hand).
 include(GoogleTest)
 
+# The cloud-I/O test uses PCL's reader and writers as the reference for ours: the only test
+# translation unit that sees PCL headers (and the only place pcl_io is linked).
+find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+add_library(core_tests_pcl OBJECT core/test_cloud_io.cpp)
+target_include_directories(core_tests_pcl PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(core_tests_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(core_tests_pcl PRIVATE ${PCL_DEFINITIONS}
+  GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(core_tests_pcl PRIVATE Eigen3::Eigen GTest::gtest)
+
 add_executable(core_tests
-  core/test_cloud_io.cpp
   core/test_radius_grid.cpp
   core/test_normals.cpp
   core/test_dch_geometry.cpp
@@ -12,9 +21,11 @@ add_executable(core_tests
   core/test_bad_input.cpp
   core/test_fast_math.cpp
   core/test_descriptor_writer.cpp
+  $<TARGET_OBJECTS:core_tests_pcl>
 )
-target_link_libraries(core_tests PRIVATE graspd_core GTest::gtest_main)
-target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(core_tests PRIVATE graspd_core GTest::gtest_main ${PCL_IO_LIBRARIES}
+  ${PCL_COMMON_LIBRARIES})
+target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_compile_definitions(core_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(core_tests PRIVATE ${GRASPD_WARNINGS})
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

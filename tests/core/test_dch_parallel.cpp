@@ -1,1 +1,98 @@
+// Determinism: DCH output is bit-identical for 1 and 2 threads, for a query computed alone or
+// in a batch, and between the AVX-512 and the portable neighbour-collection paths.
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "core/features/dch.h"
+#include "core/features/dch_kernel.h"
+#include "core/features/normals.h"
+#include "core/io/cloud_io.h"
+
+namespace graspd {
+namespace {
+
+bool bit_identical(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+PointCloud milk_with_normals() {
+  PointCloud cloud = read_point_cloud(GRASPD_DATA_DIR "/clouds/milk.pcd");
+  estimate_normals(cloud, {}, 1);
+  return cloud;
+}
+
+class DchThreads : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DchThreads, OneAndTwoThreadsGiveBitIdenticalOutput) {
+  const PointCloud cloud = milk_with_normals();
+  DchParams params = dch_preset(GetParam());
+  params.radius_m = 0.02;
+  const auto queries = queries_for_all_points(cloud.size(), {0.0f, 0.785f, 2.0f});
+  for (const FrameKind kind : {FrameKind::global, FrameKind::lrf, FrameKind::effector}) {
+    params.frame.kind = kind;
+    auto q = queries;
+    for (auto& query : q) query.effector_axis = Eigen::Vector3f(0.2f, -1.0f, 0.1f);
+    ComputeOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const DescriptorSet a = compute_dch(cloud, q, params, one);
+    const DescriptorSet b = compute_dch(cloud, q, params, two);
+    EXPECT_EQ(a.status, b.status);
+    // NaN columns compare bitwise too: they are the same quiet NaN.
+    EXPECT_TRUE(bit_identical(a.values, b.values)) << "frame " << static_cast<int>(kind);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Presets, DchThreads,
+                         ::testing::Values("schulz2017-grasp", "schulz2017-label"));
+
+TEST(DchDeterminism, AQueryAloneEqualsTheSameQueryInABatch) {
+  const PointCloud cloud = milk_with_normals();
+  const DchParams params = dch_preset("schulz2017-grasp");
+  const auto batch = queries_for_all_points(cloud.size(), {0.0f, 1.0f});
+  const DescriptorSet all = compute_dch(cloud, batch, params);
+  for (const std::size_t q : {std::size_t{0}, std::size_t{5001}, batch.size() - 1}) {
+    const DescriptorSet alone = compute_dch(cloud, std::span(&batch[q], 1), params);
+    EXPECT_TRUE(bit_identical(alone.values, all.values.col(static_cast<Eigen::Index>(q))));
+  }
+}
+
+TEST(DchDeterminism, RepeatedRunsAreBitIdentical) {
+  const PointCloud cloud = milk_with_normals();
+  const auto queries = queries_for_all_points(cloud.size());
+  const DchParams params = dch_preset("schulz2017-grasp");
+  EXPECT_TRUE(bit_identical(compute_dch(cloud, queries, params).values,
+                            compute_dch(cloud, queries, params).values));
+}
+
+TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> coord(-0.05f, 0.05f);
+  dch_kernel::Block block;
+  const std::size_t m = 1003;  // not a multiple of 16: exercises the tail
+  for (auto* v : {&block.x, &block.y, &block.z, &block.nx, &block.ny, &block.nz}) v->resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    block.x[k] = coord(rng), block.y[k] = coord(rng), block.z[k] = coord(rng);
+    block.nx[k] = coord(rng), block.ny[k] = coord(rng), block.nz[k] = coord(rng);
+  }
+  block.size = m;
+  dch_kernel::Neighbourhood fast, portable;
+  const Eigen::Vector3f p(0.01f, -0.02f, 0.0f);
+  dch_kernel::collect_neighbours(block, p, 0.03f * 0.03f, fast);
+  dch_kernel::collect_neighbours_portable(block, p, 0.03f * 0.03f, portable);
+  ASSERT_EQ(fast.size, portable.size);
+  ASSERT_GT(fast.size, 10u);
+  for (std::size_t i = 0; i < fast.size; ++i) {
+    ASSERT_EQ(fast.dx[i], portable.dx[i]);
+    ASSERT_EQ(fast.dy[i], portable.dy[i]);
+    ASSERT_EQ(fast.dz[i], portable.dz[i]);
+    ASSERT_EQ(fast.qnx[i], portable.qnx[i]);
+    ASSERT_EQ(fast.qny[i], portable.qny[i]);
+    ASSERT_EQ(fast.qnz[i], portable.qnz[i]);
+  }
+}
+
+}  // namespace
+}  // namespace graspd

@@ -1,1 +1,80 @@
+// RadiusGrid against brute force, and its input checks.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/search/knn_index.h"
+#include "core/search/radius_grid.h"
+
+namespace graspd {
+namespace {
+
+Eigen::Matrix3Xf random_points(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-0.2f, 0.2f);
+  Eigen::Matrix3Xf p(3, n);
+  for (int i = 0; i < n; ++i) p.col(i) << u(rng), u(rng), u(rng) * 0.1f;
+  return p;
+}
+
+TEST(RadiusGrid, FindsExactlyThePointsWithinTheRadius) {
+  const Eigen::Matrix3Xf points = random_points(5000, 1);
+  const float r = 0.03f;
+  const RadiusGrid grid(points, r);
+  std::vector<std::uint32_t> found;
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector3f query = points.col(q * 7);
+    found.clear();
+    grid.radius_search(points, query, r, found);
+    std::sort(found.begin(), found.end());
+    std::vector<std::uint32_t> expected;
+    for (int i = 0; i < points.cols(); ++i)
+      if ((points.col(i) - query).squaredNorm() < r * r) expected.push_back(static_cast<std::uint32_t>(i));
+    ASSERT_EQ(found, expected) << "query " << q;
+  }
+}
+
+TEST(RadiusGrid, CellsPartitionThePointsInIncreasingOrder) {
+  const Eigen::Matrix3Xf points = random_points(3000, 2);
+  const RadiusGrid grid(points, 0.05f);
+  std::vector<int> seen(3000, 0);
+  for (std::uint32_t c = 0; c < grid.cells().size(); ++c) {
+    const auto& cell = grid.cells()[c];
+    for (std::uint32_t k = cell.begin; k < cell.end; ++k) {
+      const std::uint32_t i = grid.point_order()[k];
+      ++seen[i];
+      EXPECT_EQ(grid.cell_of_point(i), c);
+      if (k > cell.begin) {
+        EXPECT_LT(grid.point_order()[k - 1], i);
+      }
+    }
+  }
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int s) { return s == 1; }));
+}
+
+TEST(RadiusGrid, RejectsBadCellSizes) {
+  const Eigen::Matrix3Xf points = random_points(10, 3);
+  EXPECT_THROW(RadiusGrid(points, 0.0f), std::invalid_argument);
+  EXPECT_THROW(RadiusGrid(points, -1.0f), std::invalid_argument);
+  EXPECT_THROW(RadiusGrid(points, std::nanf("")), std::invalid_argument);
+  EXPECT_THROW(RadiusGrid(points, 1e-9f), std::invalid_argument);  // 4e8 cells across
+}
+
+TEST(KnnIndex, ReturnsTheKNearestSorted) {
+  const Eigen::Matrix3Xf points = random_points(2000, 4);
+  const KnnIndex index(points);
+  std::vector<std::uint32_t> idx;
+  std::vector<float> d2;
+  index.knn_search(points.col(10), 8, idx, d2);
+  ASSERT_EQ(idx.size(), 8u);
+  EXPECT_EQ(idx[0], 10u);
+  EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
+  std::vector<float> all;
+  for (int i = 0; i < points.cols(); ++i) all.push_back((points.col(i) - points.col(10)).squaredNorm());
+  std::sort(all.begin(), all.end());
+  for (int k = 0; k < 8; ++k) EXPECT_FLOAT_EQ(d2[static_cast<std::size_t>(k)], all[static_cast<std::size_t>(k)]);
+}
+
+}  // namespace
+}  // namespace graspd

@@ -10,11 +10,14 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
+# What each package is for: compilers and build tools; Eigen (all geometry); PCL (the SHOT,
+# Spin Image and FPFH baselines; its CMake config needs MPI's C target, hence libopenmpi-dev);
+# nanoflann (k-nearest neighbours for normals); CLI11 (command line); GoogleTest and
+# nlohmann-json (tests).
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git ca-certificates
-  libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev
-  libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
-  python3
+  build-essential cmake ninja-build
+  libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
+  libgtest-dev nlohmann-json3-dev
 )
 
 if [ "${SKIP_APT:-0}" != 1 ]; then

@@ -13,6 +13,7 @@ target_compile_options(graspd_core_pcl PRIVATE ${GRASPD_WARNINGS})
 set_target_properties(graspd_core_pcl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(graspd_core
+  common/huge_pages.cpp
   common/parallel.cpp
   geometry/point_cloud.cpp
   search/radius_grid.cpp

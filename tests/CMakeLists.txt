@@ -33,3 +33,12 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 if(GRASPD_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The graspd binary driven as a user drives it.
+add_executable(server_tests server/test_describe_cli.cpp)
+target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(server_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
+  GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(server_tests PRIVATE ${GRASPD_WARNINGS})
+add_dependencies(server_tests graspd)
+gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/common/huge_pages.h"
 #include "core/common/parallel.h"
 #include "core/features/dch_kernel.h"
 #include "core/search/radius_grid.h"
@@ -26,8 +27,7 @@ namespace {
 
 using namespace dch_kernel;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-void validate_inputs(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
-                     const DchParams& params) {
+void validate_cloud(const PointCloud& cloud, const DchParams& params) {
   validate(params);
   if (cloud.empty()) throw std::invalid_argument("DCH: the cloud is empty");
   if (!cloud.has_normals())
@@ -35,6 +35,10 @@ void validate_inputs(const PointCloud& cloud, std::span<const DescriptorQuery> q
   if (const std::size_t bad = count_invalid_normals(cloud); bad > 0)
     throw std::invalid_argument("DCH: " + std::to_string(bad) +
                                 " points have NaN, infinite or non-unit normals");
+}
+
+void validate_queries(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                      const DchParams& params) {
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const DescriptorQuery& query = queries[q];
     if (query.point >= cloud.size())
@@ -52,20 +56,33 @@ void validate_inputs(const PointCloud& cloud, std::span<const DescriptorQuery> q
 
 }  // namespace
 
-DescriptorSet compute_dch(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
-                          const DchParams& params, const ComputeOptions& options) {
-  validate_inputs(cloud, queries, params);
+DchEngine::DchEngine(const PointCloud& cloud, const DchParams& params)
+    : cloud_(cloud), params_((validate_cloud(cloud, params), params)),
+      grid_(std::make_unique<RadiusGrid>(cloud.points, static_cast<float>(params.radius_m))) {}
+
+DchEngine::~DchEngine() = default;
+
+int DchEngine::length() const { return dch_length(params_); }
+
+void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet& result,
+                        const ComputeOptions& options) const {
+  validate_queries(cloud_, queries, params_);
+  const PointCloud& cloud = cloud_;
+  const DchParams& params = params_;
+  const RadiusGrid& grid = *grid_;
   const int dim = dch_length(params);
-  DescriptorSet result;
   // Left uninitialised: every column is written exactly once below, by the thread that computes
   // it, so the 4·dim·n bytes are first touched in parallel rather than zero-filled serially.
-  result.values.resize(dim, static_cast<Eigen::Index>(queries.size()));
+  if (result.values.rows() != dim || result.values.cols() != static_cast<Eigen::Index>(queries.size())) {
+    result.values.resize(dim, static_cast<Eigen::Index>(queries.size()));
+    advise_huge_pages(result.values.data(),
+                      sizeof(float) * static_cast<std::size_t>(result.values.size()));
+  }
   result.status.assign(queries.size(), DescriptorStatus::ok);
-  if (queries.empty()) return result;
+  if (queries.empty()) return;
 
   const auto radius = static_cast<float>(params.radius_m);
   const float radius_sq = radius * radius;
-  const RadiusGrid grid(cloud.points, radius);
 
   // Queries grouped by the grid cell of their point (a stable counting sort, so a point's
   // queries stay in their given order): each group shares one gathered block of cells.
@@ -147,6 +164,12 @@ DescriptorSet compute_dch(const PointCloud& cloud, std::span<const DescriptorQue
     }
   }
   if (options.progress) options.progress(queries.size(), queries.size());
+}
+
+DescriptorSet compute_dch(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                          const DchParams& params, const ComputeOptions& options) {
+  DescriptorSet result;
+  DchEngine(cloud, params).compute(queries, result, options);
   return result;
 }
 

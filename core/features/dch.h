@@ -16,6 +16,7 @@
 // internally over options.threads (OpenMP); the output is bit-identical for any thread count.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -69,9 +70,35 @@ int dch_length(const DchParams& params);
 // Throws std::invalid_argument naming the offending parameter.
 void validate(const DchParams& params);
 
-// Computes one descriptor per query. Throws std::invalid_argument on bad parameters, a cloud
-// without normals or with non-finite normals, a query index out of range, a non-finite angle,
-// or a missing effector axis for FrameKind::effector.
+class RadiusGrid;
+
+// A cloud prepared for DCH: parameters validated and the neighbour grid built once, so that
+// many batches of queries (a server's requests, a CLI streaming its output in chunks) share it.
+// Keeps a reference to `cloud`, which must outlive the engine unchanged. compute() is const and
+// may be called from several threads at once.
+class DchEngine {
+ public:
+  // Throws std::invalid_argument on bad parameters, a cloud without normals or with
+  // non-finite normals.
+  DchEngine(const PointCloud& cloud, const DchParams& params);
+  ~DchEngine();
+  DchEngine(const DchEngine&) = delete;
+  DchEngine& operator=(const DchEngine&) = delete;
+
+  [[nodiscard]] int length() const;
+  // One column per query into `result` (its storage is reused when the shape already fits).
+  // Throws std::invalid_argument on a query index out of range, a non-finite angle, or a
+  // missing effector axis for FrameKind::effector.
+  void compute(std::span<const DescriptorQuery> queries, DescriptorSet& result,
+               const ComputeOptions& options = {}) const;
+
+ private:
+  const PointCloud& cloud_;
+  DchParams params_;
+  std::unique_ptr<RadiusGrid> grid_;
+};
+
+// One-shot form: DchEngine(cloud, params).compute(queries).
 DescriptorSet compute_dch(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
                           const DchParams& params, const ComputeOptions& options = {});
 

@@ -17,7 +17,7 @@ namespace {
 class BufferedWriter {
  public:
   explicit BufferedWriter(std::ostream& out) : out_(out) { buffer_.reserve(kBlock + 256); }
-  ~BufferedWriter() { flush(); }
+  ~BufferedWriter() = default;  // callers flush explicitly: a destructor must not throw
   BufferedWriter(const BufferedWriter&) = delete;
   BufferedWriter& operator=(const BufferedWriter&) = delete;
 
@@ -53,14 +53,17 @@ class BufferedWriter {
   std::string buffer_;
 };
 
-void write_csv(BufferedWriter& w, const DescriptorSet& set, const DescriptorRows& rows) {
-  const auto dim = set.values.rows();
+void write_csv_header(BufferedWriter& w, int dim) {
   w.put("index,angle_deg");
-  for (Eigen::Index d = 0; d < dim; ++d) {
+  for (int d = 0; d < dim; ++d) {
     w.put(",v");
     w.number(d);
   }
   w.put('\n');
+}
+
+void write_csv_rows(BufferedWriter& w, const DescriptorSet& set, const DescriptorRows& rows) {
+  const auto dim = set.values.rows();
   for (Eigen::Index q = 0; q < set.values.cols(); ++q) {
     w.number(rows.index[static_cast<std::size_t>(q)]);
     w.put(',');
@@ -74,21 +77,12 @@ void write_csv(BufferedWriter& w, const DescriptorSet& set, const DescriptorRows
   }
 }
 
-void write_json(BufferedWriter& w, const DescriptorSet& set, const DescriptorRows& rows,
-                std::string_view method) {
+void write_json_rows(BufferedWriter& w, const DescriptorSet& set, const DescriptorRows& rows,
+                     bool first_chunk) {
   const auto dim = set.values.rows();
-  w.put("{\"method\":\"");
-  w.put(method);
-  w.put("\",\"dim\":");
-  w.number(dim);
-  w.put(",\"count\":");
-  w.number(set.values.cols());
-  w.put(",\"invalid\":");
-  w.number(set.invalid_count());
-  w.put(",\"descriptors\":[");
   for (Eigen::Index q = 0; q < set.values.cols(); ++q) {
     const auto row = static_cast<std::size_t>(q);
-    w.put(q == 0 ? "\n{\"index\":" : ",\n{\"index\":");
+    w.put(first_chunk && q == 0 ? "\n{\"index\":" : ",\n{\"index\":");
     w.number(rows.index[row]);
     w.put(",\"angle_deg\":");
     w.number(rows.angle_deg[row]);
@@ -106,27 +100,19 @@ void write_json(BufferedWriter& w, const DescriptorSet& set, const DescriptorRow
     }
     w.put("]}");
   }
-  w.put("\n]}\n");
 }
 
-void write_npy(std::ostream& out, const DescriptorSet& set) {
+std::string npy_header(std::size_t rows, int dim) {
   std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
-                       std::to_string(set.values.cols()) + ", " +
-                       std::to_string(set.values.rows()) + "), }";
+                       std::to_string(rows) + ", " + std::to_string(dim) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' must be a multiple of 64 bytes.
   const std::size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
   header.push_back('\n');
   const auto length = static_cast<std::uint16_t>(header.size());
-  out.write("\x93NUMPY\x01\x00", 8);
-  const char length_bytes[2] = {static_cast<char>(length & 0xff), static_cast<char>(length >> 8)};
-  out.write(length_bytes, 2);
-  out.write(header.data(), static_cast<std::streamsize>(header.size()));
-  // Eigen's column-major dim × n matrix is exactly the row-major (n, dim) array.
-  static_assert(std::endian::native == std::endian::little, "npy writer assumes little endian");
-  out.write(reinterpret_cast<const char*>(set.values.data()),
-            static_cast<std::streamsize>(set.values.size() * sizeof(float)));
-  if (!out) throw std::runtime_error("writing descriptors failed (disk full or closed pipe?)");
+  const char preamble[10] = {'\x93', 'N', 'U', 'M', 'P', 'Y', '\x01', '\x00',
+                             static_cast<char>(length & 0xff), static_cast<char>(length >> 8)};
+  return std::string(preamble, 10) + header;
 }
 
 }  // namespace
@@ -138,21 +124,85 @@ std::optional<DescriptorFormat> parse_descriptor_format(std::string_view name) {
   return std::nullopt;
 }
 
+struct DescriptorStreamWriter::State {
+  std::ostream& out;
+  BufferedWriter text;
+  DescriptorFormat format;
+  int dim;
+  std::size_t total, written = 0, invalid = 0;
+  bool finished = false;
+  State(std::ostream& o, DescriptorFormat f, int d, std::size_t t)
+      : out(o), text(o), format(f), dim(d), total(t) {}
+};
+
+DescriptorStreamWriter::DescriptorStreamWriter(std::ostream& out, DescriptorFormat format,
+                                               std::string_view method, int dim,
+                                               std::size_t total_rows)
+    : state_(std::make_unique<State>(out, format, dim, total_rows)) {
+  BufferedWriter& w = state_->text;
+  switch (format) {
+    case DescriptorFormat::csv: write_csv_header(w, dim); break;
+    case DescriptorFormat::json:
+      w.put("{\"method\":\"");
+      w.put(method);
+      w.put("\",\"dim\":");
+      w.number(dim);
+      w.put(",\"count\":");
+      w.number(total_rows);
+      w.put(",\"descriptors\":[");
+      break;
+    case DescriptorFormat::npy: w.put(std::string_view(npy_header(total_rows, dim))); break;
+  }
+}
+
+DescriptorStreamWriter::~DescriptorStreamWriter() = default;
+
+void DescriptorStreamWriter::write(const DescriptorSet& chunk, const DescriptorRows& rows) {
+  State& s = *state_;
+  const auto count = static_cast<std::size_t>(chunk.values.cols());
+  if (rows.index.size() != count || rows.angle_deg.size() != count ||
+      chunk.status.size() != count || (count > 0 && chunk.values.rows() != s.dim))
+    throw std::invalid_argument("descriptor writer: row information does not match the set");
+  if (s.written + count > s.total)
+    throw std::invalid_argument("descriptor writer: more rows than the promised total");
+  switch (s.format) {
+    case DescriptorFormat::csv: write_csv_rows(s.text, chunk, rows); break;
+    case DescriptorFormat::json: write_json_rows(s.text, chunk, rows, s.written == 0); break;
+    case DescriptorFormat::npy:
+      // Eigen's column-major dim × n matrix is exactly the row-major (n, dim) array.
+      static_assert(std::endian::native == std::endian::little, "npy writer assumes little endian");
+      s.text.flush();
+      s.out.write(reinterpret_cast<const char*>(chunk.values.data()),
+                  static_cast<std::streamsize>(chunk.values.size() * sizeof(float)));
+      if (!s.out) throw std::runtime_error("writing descriptors failed (disk full or closed pipe?)");
+      break;
+  }
+  s.written += count;
+  s.invalid += chunk.invalid_count();
+}
+
+void DescriptorStreamWriter::finish() {
+  State& s = *state_;
+  if (s.finished) return;
+  if (s.written != s.total)
+    throw std::logic_error("descriptor writer: " + std::to_string(s.written) + " rows written, " +
+                           std::to_string(s.total) + " promised");
+  if (s.format == DescriptorFormat::json) {
+    s.text.put("\n],\"invalid\":");
+    s.text.number(s.invalid);
+    s.text.put("}\n");
+  }
+  s.text.flush();
+  s.out.flush();
+  s.finished = true;
+}
+
 void write_descriptors(std::ostream& out, DescriptorFormat format, const DescriptorSet& set,
                        const DescriptorRows& rows, std::string_view method) {
-  const auto count = static_cast<std::size_t>(set.values.cols());
-  if (rows.index.size() != count || rows.angle_deg.size() != count || set.status.size() != count)
-    throw std::invalid_argument("descriptor writer: row information does not match the set");
-  if (format == DescriptorFormat::npy) {
-    write_npy(out, set);
-    return;
-  }
-  BufferedWriter writer(out);
-  if (format == DescriptorFormat::csv)
-    write_csv(writer, set, rows);
-  else
-    write_json(writer, set, rows, method);
-  writer.flush();
+  DescriptorStreamWriter writer(out, format, method, static_cast<int>(set.values.rows()),
+                                static_cast<std::size_t>(set.values.cols()));
+  writer.write(set, rows);
+  writer.finish();
 }
 
 }  // namespace graspd

@@ -1,13 +1,15 @@
 // descriptor_writer.h — writing a DescriptorSet as CSV, JSON or NumPy .npy.
 //
 //   csv:  header "index,angle_deg,v0,…"; one row per query; failed rows hold "nan" values.
-//   json: {"method", "dim", "count", "invalid", "descriptors": [{"index", "angle_deg", "status",
-//          "values"}]}; failed rows have "values": null.
+//   json: {"method", "dim", "count", "descriptors": [{"index", "angle_deg", "status", "values"}],
+//          "invalid"}; failed rows have "values": null.
 //   npy:  float32 array of shape (queries, dim), C order, rows in query order; failed rows NaN.
-// Writers stream (no whole-output copy) and are thread-compatible (one stream per call).
+// DescriptorStreamWriter takes the rows in chunks, so a caller can compute and write a large
+// cloud piece by piece without holding every descriptor in memory. Not thread-safe.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <span>
@@ -25,8 +27,27 @@ struct DescriptorRows {
   std::span<const float> angle_deg;      // roll angle of the row
 };
 
-// Throws std::invalid_argument when the row info does not match the set, std::runtime_error
-// when the stream fails.
+class DescriptorStreamWriter {
+ public:
+  // `total_rows` is promised up front (the .npy header states the shape).
+  DescriptorStreamWriter(std::ostream& out, DescriptorFormat format, std::string_view method,
+                         int dim, std::size_t total_rows);
+  ~DescriptorStreamWriter();
+  DescriptorStreamWriter(const DescriptorStreamWriter&) = delete;
+  DescriptorStreamWriter& operator=(const DescriptorStreamWriter&) = delete;
+
+  // Appends the chunk's rows. Throws std::invalid_argument when the row info does not match
+  // the chunk or the rows exceed the promised total, std::runtime_error when the stream fails.
+  void write(const DescriptorSet& chunk, const DescriptorRows& rows);
+  // Closes the document; throws std::logic_error if fewer rows than promised were written.
+  void finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// One-shot form of the above.
 void write_descriptors(std::ostream& out, DescriptorFormat format, const DescriptorSet& set,
                        const DescriptorRows& rows, std::string_view method);
 

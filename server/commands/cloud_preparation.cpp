@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,26 +22,45 @@ void add_cloud_options(CLI::App& app, CloudPreparation& prep) {
   app.add_option("--normal-k", prep.normals.k_neighbours, "neighbours for PCA normals")
       ->check(CLI::Range(3, 1000));
   app.add_option("--normal-radius", prep.normals.radius_m,
-                 "radius (m) for PCA normals instead of k nearest");
-  static const std::map<std::string, NormalOrientation> orientations{
-      {"auto", NormalOrientation::automatic},
-      {"sensor", NormalOrientation::toward_sensor},
-      {"outward", NormalOrientation::outward}};
-  app.add_option("--normal-orientation", prep.normals.orientation,
-                 "auto (sensor when the file has a viewpoint), sensor or outward")
-      ->transform(CLI::CheckedTransformer(orientations, CLI::ignore_case));
+                 "radius (m) for PCA normals instead of k nearest")
+      ->check(positive_number());
+  app.add_option("--normal-orientation", prep.orientation,
+                 "auto (toward the sensor when the file has a viewpoint), sensor or outward")
+      ->check(CLI::IsMember({"auto", "sensor", "outward"}));
   app.add_option("--smooth-sigma", prep.smoothing.sigma_m,
                  "Gaussian smoothing of positions before normals: sigma (m)")
+      ->check(positive_number())
       ->each([&prep](const std::string&) { prep.smooth = true; });
-  app.add_option("--smooth-radius", prep.smoothing.radius_m, "smoothing radius (m)");
+  app.add_option("--smooth-radius", prep.smoothing.radius_m, "smoothing radius (m)")
+      ->check(positive_number());
 }
 
-PreparedCloud prepare_cloud(const CloudPreparation& prep) {
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        try {
+          std::size_t used = 0;
+          value = std::stod(text, &used);
+          if (used != text.size()) return "'" + text + "' is not a number";
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        if (!(value > 0.0) || !std::isfinite(value)) return "must be positive, got " + text;
+        return {};
+      },
+      "POSITIVE");
+}
+
+PreparedCloud load_cloud(const CloudPreparation& prep) {
   PreparedCloud out;
-  auto start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   out.cloud = read_point_cloud(prep.path, &out.load);
   out.seconds_load = seconds_since(start);
+  return out;
+}
 
+void complete_normals(const CloudPreparation& prep, PreparedCloud& out) {
   const bool has_file_normals = out.load.file_has_normals;
   if (prep.normals_source == "file") {
     if (!has_file_normals)
@@ -52,18 +72,21 @@ PreparedCloud prepare_cloud(const CloudPreparation& prep) {
       throw std::runtime_error("'" + prep.path + "' stores " +
                                std::to_string(out.load.invalid_normals) +
                                " NaN or non-unit normals; use --normals estimate");
-    return out;
+    return;
   }
   if (prep.normals_source == "auto" && has_file_normals && !prep.smooth &&
       out.load.invalid_normals == 0)
-    return out;
+    return;
 
-  start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   if (prep.smooth) out.cloud = gaussian_smooth(out.cloud, prep.smoothing, prep.threads);
-  estimate_normals(out.cloud, prep.normals, prep.threads, &out.normal_report);
+  NormalParams params = prep.normals;
+  params.orientation = prep.orientation == "sensor"    ? NormalOrientation::toward_sensor
+                       : prep.orientation == "outward" ? NormalOrientation::outward
+                                                       : NormalOrientation::automatic;
+  estimate_normals(out.cloud, params, prep.threads, &out.normal_report);
   out.normals_estimated = true;
   out.seconds_normals = seconds_since(start);
-  return out;
 }
 
 std::string describe_preparation(const PreparedCloud& prepared) {

@@ -9,15 +9,14 @@
 #include "core/geometry/point_cloud.h"
 #include "core/io/cloud_io.h"
 
-namespace CLI {
-class App;
-}
+#include <CLI/CLI.hpp>
 
 namespace graspd::commands {
 
 struct CloudPreparation {
   std::string path;
   std::string normals_source = "auto";  // auto | file | estimate
+  std::string orientation = "auto";     // auto | sensor | outward
   NormalParams normals;
   SmoothingParams smoothing;
   bool smooth = false;  // set when --smooth-sigma is given
@@ -37,8 +36,14 @@ struct PreparedCloud {
   double seconds_normals = 0.0;
 };
 
-// Throws std::runtime_error / std::invalid_argument with a user-facing message.
-PreparedCloud prepare_cloud(const CloudPreparation& prep);
+// Reads the cloud (step 1) and gives it normals (step 2: stored, or smoothed and estimated).
+// Split so that callers can check their point indices before the expensive step. Both throw
+// std::runtime_error / std::invalid_argument with a user-facing message.
+PreparedCloud load_cloud(const CloudPreparation& prep);
+void complete_normals(const CloudPreparation& prep, PreparedCloud& prepared);
+
+// A CLI11 check for options that must be positive finite numbers, with a readable message.
+CLI::Validator positive_number();
 
 // A one-paragraph human report of the load/normal steps (for stderr).
 std::string describe_preparation(const PreparedCloud& prepared);

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <span>
 #include <stdexcept>
 
 #include "commands/cloud_preparation.h"
@@ -81,18 +83,28 @@ DescriptorParams build_params(const DescribeOptions& o) {
   return params;
 }
 
-// The per-band average of all valid descriptors, as a small table: what the cloud looks like.
-void print_summary(std::ostream& s, const DescriptorSet& set, const DescriptorParams& params) {
-  const auto dim = set.values.rows();
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(dim);
+// Running totals over the written descriptors, for the closing summary.
+struct Summary {
+  Eigen::VectorXd sum;
   std::size_t valid = 0;
-  for (Eigen::Index q = 0; q < set.values.cols(); ++q)
-    if (set.status[static_cast<std::size_t>(q)] == DescriptorStatus::ok) {
-      mean += set.values.col(q).cast<double>();
+  std::size_t by_status[4] = {0, 0, 0, 0};
+  explicit Summary(int dim) : sum(Eigen::VectorXd::Zero(dim)) {}
+  void add(const DescriptorSet& set) {
+    for (Eigen::Index q = 0; q < set.values.cols(); ++q) {
+      const DescriptorStatus s = set.status[static_cast<std::size_t>(q)];
+      ++by_status[static_cast<int>(s)];
+      if (s != DescriptorStatus::ok) continue;
+      sum += set.values.col(q).cast<double>();
       ++valid;
     }
-  if (valid == 0) return;
-  mean /= static_cast<double>(valid);
+  }
+};
+
+// The per-band average of all valid descriptors, as a small table: what the cloud looks like.
+void print_summary(std::ostream& s, const Summary& summary, const DescriptorParams& params) {
+  if (summary.valid == 0) return;
+  const Eigen::VectorXd mean = summary.sum / static_cast<double>(summary.valid);
+  const auto dim = mean.size();
   if (params.method != DescriptorMethod::dch) {
     s << "mean descriptor (" << dim << " values): first 8 =";
     for (Eigen::Index d = 0; d < std::min<Eigen::Index>(8, dim); ++d) s << ' ' << mean[d];
@@ -103,8 +115,8 @@ void print_summary(std::ostream& s, const DescriptorSet& set, const DescriptorPa
   const int per_band = static_cast<int>(dim) / d.band_count;
   const bool histogram = d.statistic == DchStatistic::histogram;
   s << (histogram ? "mean histogram per band (columns: bin lower edge in degrees)\n"
-                  : "mean of the per-distance-bin mean angle (empty bins count as "
-                    "their marker value)\n");
+                  : "mean of the per-distance-bin mean angle in radians, by distance bin lower "
+                    "edge (empty bins count as their marker value)\n");
   char line[64];
   s << "band";
   for (int b = 0; b < per_band; ++b) {
@@ -125,91 +137,136 @@ void print_summary(std::ostream& s, const DescriptorSet& set, const DescriptorPa
   }
 }
 
-int run_describe(const DescribeOptions& o) {
-  const auto format = parse_descriptor_format(o.format);
-  if (!format) throw std::invalid_argument("unknown format '" + o.format + "'");
-  const DescriptorParams params = build_params(o);
-  PreparedCloud prepared = prepare_cloud(o.cloud);
-  const PointCloud& cloud = prepared.cloud;
-  std::cerr << describe_preparation(prepared);
-
+std::vector<DescriptorQuery> build_queries(const DescribeOptions& o, const PreparedCloud& prepared) {
   std::vector<float> angles_rad;
   for (const double a : (o.angles_deg.empty() ? std::vector<double>{0.0} : o.angles_deg)) {
     if (!std::isfinite(a)) throw std::invalid_argument("--angle-deg must be finite");
     angles_rad.push_back(static_cast<float>(a * kDegToRad));
   }
+  const PointCloud& cloud = prepared.cloud;
+  if (o.indices.empty()) return queries_for_all_points(cloud.size(), angles_rad);
   std::vector<DescriptorQuery> queries;
-  if (o.indices.empty()) {
-    queries = queries_for_all_points(cloud.size(), angles_rad);
-  } else {
-    for (const long long index : o.indices) {
-      if (index < 0 || index > std::numeric_limits<std::uint32_t>::max())
-        throw std::invalid_argument("--index " + std::to_string(index) + " is out of range");
-      const auto point = find_by_original_index(cloud, static_cast<std::uint32_t>(index));
-      if (!point)
-        throw std::invalid_argument("--index " + std::to_string(index) +
-                                    " is not a valid point of the file (it is NaN or beyond the "
-                                    "last of " + std::to_string(prepared.load.points_in_file) + ")");
-      for (const float a : angles_rad) {
-        DescriptorQuery q;
-        q.point = static_cast<std::uint32_t>(*point);
-        q.angle_rad = a;
-        queries.push_back(q);
-      }
+  for (const long long index : o.indices) {
+    if (index < 0 || index > std::numeric_limits<std::uint32_t>::max())
+      throw std::invalid_argument("--index " + std::to_string(index) + " is out of range");
+    const auto point = find_by_original_index(cloud, static_cast<std::uint32_t>(index));
+    if (!point)
+      throw std::invalid_argument("--index " + std::to_string(index) +
+                                  " is not a valid point of the file (the file has " +
+                                  std::to_string(prepared.load.points_in_file) +
+                                  " points; NaN ones, e.g. pixels without depth, are dropped)");
+    for (const float a : angles_rad) {
+      DescriptorQuery q;
+      q.point = static_cast<std::uint32_t>(*point);
+      q.angle_rad = a;
+      queries.push_back(q);
     }
   }
+  return queries;
+}
+
+// DCH is computed and written in chunks of this many queries, through one reused buffer: a
+// full Kinect frame's 70 MB of descriptors never exists in memory at once.
+constexpr std::size_t kChunk = 32768;
+
+int run_describe(const DescribeOptions& o) {
+  const auto format = parse_descriptor_format(o.format);
+  if (!format) throw std::invalid_argument("unknown format '" + o.format + "'");
+  const DescriptorParams params = build_params(o);
+  PreparedCloud prepared = load_cloud(o.cloud);
+  std::vector<DescriptorQuery> queries = build_queries(o, prepared);
+  // Indices were checked against the loaded cloud; now the (possibly slow) normals. Smoothing
+  // moves points but keeps their order, so the queries stay valid.
+  complete_normals(o.cloud, prepared);
+  const PointCloud& cloud = prepared.cloud;
+  std::cerr << describe_preparation(prepared);
   if (params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector)
     for (auto& q : queries)
       q.effector_axis = Eigen::Vector3f(o.effector_z[0], o.effector_z[1], o.effector_z[2]);
 
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (!o.summary_only && !o.out.empty() && o.out != "-") {
+    file.open(o.out, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
+    out = &file;
+  }
+  const int dim = descriptor_length(params);
+  std::optional<DescriptorStreamWriter> writer;
+  if (!o.summary_only) writer.emplace(*out, *format, to_string(params.method), dim, queries.size());
+
   ComputeOptions compute;
   compute.threads = o.cloud.threads;
   std::unique_ptr<ProgressBar> progress;
+  std::size_t done_before = 0;
   if (isatty(STDERR_FILENO) && queries.size() > 20000) {
     progress = std::make_unique<ProgressBar>("describing", std::cerr);
-    compute.progress = [&](std::size_t done, std::size_t total) { progress->update(done, total); };
+    compute.progress = [&](std::size_t done, std::size_t) {
+      progress->update(done_before + done, queries.size());
+    };
   }
+  Summary summary(dim);
+  double compute_seconds = 0.0;
+  std::vector<std::uint32_t> row_index;
+  std::vector<float> row_angle;
+  auto emit = [&](std::span<const DescriptorQuery> part, const DescriptorSet& set) {
+    summary.add(set);
+    if (!writer) return;
+    row_index.resize(part.size());
+    row_angle.resize(part.size());
+    for (std::size_t q = 0; q < part.size(); ++q) {
+      row_index[q] = cloud.original_index(part[q].point);
+      row_angle[q] = static_cast<float>(part[q].angle_rad / kDegToRad);
+    }
+    writer->write(set, {row_index, row_angle});
+  };
   const auto start = std::chrono::steady_clock::now();
-  const DescriptorSet set = compute_descriptors(cloud, queries, params, compute);
-  const double seconds =
+  DescriptorSet set;
+  if (params.method == DescriptorMethod::dch) {
+    const DchEngine engine(cloud, params.dch);
+    for (std::size_t first = 0; first < queries.size(); first += kChunk) {
+      const std::span<const DescriptorQuery> part(queries.data() + first,
+                                                  std::min(kChunk, queries.size() - first));
+      const auto chunk_start = std::chrono::steady_clock::now();
+      engine.compute(part, set, compute);
+      compute_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count();
+      emit(part, set);
+      done_before += part.size();
+    }
+  } else {
+    // PCL's estimators rebuild their state per call: one call for all queries.
+    set = compute_descriptors(cloud, queries, params, compute);
+    compute_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    emit(queries, set);
+  }
+  if (writer) writer->finish();
+  if (file.is_open()) {
+    file.close();
+    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
+  }
+  const double total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress) progress->finish();
 
-  std::cerr << "descriptors: " << queries.size() << " × " << set.values.rows() << " ("
-            << to_string(params.method) << (params.method == DescriptorMethod::dch ? ", preset " + o.preset : std::string())
-            << ", radius " << params.baseline.radius_m << " m) in " << seconds << " s = "
-            << static_cast<long long>(static_cast<double>(queries.size()) / std::max(seconds, 1e-9))
-            << " per second\n";
-  if (const std::size_t invalid = set.invalid_count(); invalid > 0) {
+  std::cerr << "descriptors: " << queries.size() << " × " << dim << " ("
+            << to_string(params.method)
+            << (params.method == DescriptorMethod::dch ? ", preset " + o.preset : std::string())
+            << ", radius " << params.baseline.radius_m << " m) computed in " << compute_seconds
+            << " s = "
+            << static_cast<long long>(static_cast<double>(queries.size()) / std::max(compute_seconds, 1e-9))
+            << " per second";
+  if (writer) std::cerr << "; written in " << total_seconds - compute_seconds << " s";
+  std::cerr << '\n';
+  if (const std::size_t invalid = queries.size() - summary.valid; invalid > 0) {
     std::cerr << "invalid: " << invalid << " of " << queries.size();
     for (const auto s : {DescriptorStatus::degenerate_frame, DescriptorStatus::too_few_neighbours,
                          DescriptorStatus::invalid_result})
-      if (const std::size_t c = set.count(s)) std::cerr << ", " << c << ' ' << to_string(s);
+      if (const std::size_t c = summary.by_status[static_cast<int>(s)])
+        std::cerr << ", " << c << ' ' << to_string(s);
     std::cerr << " (written as NaN / null)\n";
   }
-  if (o.summary_only) {
-    print_summary(std::cout, set, params);
-    return 0;
-  }
-
-  std::vector<std::uint32_t> row_index(queries.size());
-  std::vector<float> row_angle(queries.size());
-  for (std::size_t q = 0; q < queries.size(); ++q) {
-    row_index[q] = cloud.original_index(queries[q].point);
-    row_angle[q] = static_cast<float>(queries[q].angle_rad / kDegToRad);
-  }
-  const DescriptorRows rows{row_index, row_angle};
-  if (o.out.empty() || o.out == "-") {
-    write_descriptors(std::cout, *format, set, rows, to_string(params.method));
-    std::cout.flush();
-  } else {
-    std::ofstream file(o.out, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
-    write_descriptors(file, *format, set, rows, to_string(params.method));
-    file.close();
-    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
-    std::cerr << "wrote " << o.out << '\n';
-  }
+  if (o.summary_only) print_summary(std::cout, summary, params);
+  else if (!o.out.empty() && o.out != "-") std::cerr << "wrote " << o.out << '\n';
   return 0;
 }
 
@@ -225,16 +282,16 @@ void add_describe_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--preset", o.preset, "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
       ->check(CLI::IsMember(dch_preset_names()));
   cmd->add_option("--radius", o.radius_m, "support radius in metres (overrides the preset's)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--bands", o.bands, "number of bands")->check(CLI::Range(1, 360));
   cmd->add_option("--band-half-width", o.band_half_width_m, "band half-width in metres")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--band-shape", o.band_shape, "half (half-line bands) or full (full-line)")
       ->check(CLI::IsMember({"half", "full"}));
   cmd->add_option("--statistic", o.statistic, "histogram, or mean (mean angle per distance bin)")
       ->check(CLI::IsMember({"histogram", "mean"}));
   cmd->add_option("--bin-width-deg", o.bin_width_deg, "histogram bin width in degrees")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--angle-min-deg", o.angle_min_deg, "lower edge of the histogram range");
   cmd->add_option("--angle-max-deg", o.angle_max_deg, "upper edge of the histogram range");
   cmd->add_flag("--strict-range", o.strict_range,

@@ -25,7 +25,8 @@ void add_normals_command(CLI::App& app, int& exit_code) {
   add_cloud_options(*cmd, options->cloud);
   cmd->callback([options, &exit_code] {
     try {
-      const PreparedCloud prepared = prepare_cloud(options->cloud);
+      PreparedCloud prepared = load_cloud(options->cloud);
+      complete_normals(options->cloud, prepared);
       std::cerr << describe_preparation(prepared);
       write_point_cloud_pcd(options->out, prepared.cloud);
       std::cerr << "wrote " << options->out << " (" << prepared.cloud.size() << " points)\n";

@@ -34,9 +34,10 @@ TEST(DescriptorWriter, Csv) {
 
 TEST(DescriptorWriter, Json) {
   EXPECT_EQ(encode(DescriptorFormat::json),
-            "{\"method\":\"dch\",\"dim\":3,\"count\":2,\"invalid\":1,\"descriptors\":[\n"
+            "{\"method\":\"dch\",\"dim\":3,\"count\":2,\"descriptors\":[\n"
             "{\"index\":7,\"angle_deg\":0,\"status\":\"ok\",\"values\":[0.5,0,0.25]},\n"
-            "{\"index\":9,\"angle_deg\":45,\"status\":\"degenerate_frame\",\"values\":null}\n]}\n");
+            "{\"index\":9,\"angle_deg\":45,\"status\":\"degenerate_frame\",\"values\":null}\n],"
+            "\"invalid\":1}\n");
 }
 
 TEST(DescriptorWriter, NpyHeaderAndPayload) {

@@ -1,0 +1,138 @@
+// `graspd describe` and `graspd normals` as a user runs them: output formats, exit codes and
+// error messages of the real binary.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+CommandResult graspd(const std::string& args) {
+  const std::string err_path = testing::TempDir() + "/graspd_stderr.txt";
+  const std::string command = std::string(GRASPD_BINARY) + " " + args + " 2>" + err_path;
+  CommandResult run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return run;
+  char buffer[65536];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  run.err.assign(std::istreambuf_iterator<char>(err), {});
+  return run;
+}
+
+const std::string kMilk = GRASPD_DATA_DIR "/clouds/milk.pcd";
+const std::string kScene = GRASPD_DATA_DIR "/clouds/milk_cartoon_all_small_clorox.pcd";
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(DescribeCli, CsvRowsPerPointAndAngle) {
+  const CommandResult r = graspd("describe " + kMilk + " --index 0 --index 7 --angle-deg 0 --angle-deg 45");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = lines(r.out);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0].rfind("index,angle_deg,v0,v1,", 0), 0u);
+  EXPECT_NE(rows[0].find(",v71"), std::string::npos);
+  EXPECT_EQ(rows[1].rfind("0,0,", 0), 0u);
+  EXPECT_EQ(rows[2].rfind("0,45,", 0), 0u);
+  EXPECT_EQ(rows[3].rfind("7,0,", 0), 0u);
+  EXPECT_EQ(std::count(rows[1].begin(), rows[1].end(), ','), 73);
+  EXPECT_NE(r.err.find("13704 points"), std::string::npos) << r.err;
+}
+
+TEST(DescribeCli, JsonAndNpyOutputs) {
+  const CommandResult json = graspd("describe " + kMilk + " --preset schulz2017-label --index 3 --format json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto doc = nlohmann::json::parse(json.out);
+  EXPECT_EQ(doc["dim"], 32);
+  EXPECT_EQ(doc["descriptors"][0]["index"], 3);
+  EXPECT_EQ(doc["descriptors"][0]["values"].size(), 32u);
+
+  const std::string npy = testing::TempDir() + "/milk.npy";
+  const CommandResult r = graspd("describe " + kMilk + " --format npy --out " + npy + " --radius 0.02");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream file(npy, std::ios::binary | std::ios::ate);
+  EXPECT_EQ(static_cast<std::size_t>(file.tellg()), 128u + 13704u * 72u * 4u);
+}
+
+TEST(DescribeCli, BaselinesThroughTheSameCommand) {
+  for (const auto& [method, dim] : {std::pair{"shot", 352}, {"spin", 153}, {"fpfh", 33}}) {
+    const CommandResult r = graspd("describe " + kMilk + " --method " + method + " --index 100 --radius 0.02");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = lines(r.out);
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(std::count(rows[1].begin(), rows[1].end(), ','), dim + 1) << method;
+  }
+}
+
+TEST(DescribeCli, StoredNormalsGiveTheSameDescriptorsAsEstimatingThem) {
+  const std::string with_normals = testing::TempDir() + "/milk_normals.pcd";
+  const CommandResult n = graspd("normals " + kMilk + " --out " + with_normals);
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  const CommandResult estimated = graspd("describe " + kMilk + " --normals estimate --threads 1");
+  const CommandResult stored = graspd("describe " + with_normals + " --normals file --threads 2");
+  ASSERT_EQ(estimated.exit_code, 0);
+  ASSERT_EQ(stored.exit_code, 0) << stored.err;
+  EXPECT_EQ(estimated.out, stored.out);  // also: 1 thread == 2 threads, byte for byte
+  EXPECT_NE(stored.err.find("normals: from the file"), std::string::npos);
+}
+
+TEST(DescribeCli, SummaryPrintsTheBandTable) {
+  const CommandResult r = graspd("describe " + kMilk + " --summary --radius 0.02");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("mean histogram per band"), std::string::npos) << r.out;
+  EXPECT_EQ(lines(r.out).size(), 10u);  // title, header, 8 bands
+  EXPECT_NE(r.err.find("per second"), std::string::npos);
+}
+
+TEST(DescribeCli, ErrorsAreClearAndNonZero) {
+  CommandResult r = graspd("describe /nonexistent.pcd");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+
+  r = graspd("describe " + kMilk + " --normals file");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("has no normal_x"), std::string::npos) << r.err;
+
+  r = graspd("describe " + kScene + " --index 0");  // pixel 0 of the Kinect frame has no depth
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--index 0 is not a valid point"), std::string::npos) << r.err;
+
+  r = graspd("describe " + kMilk + " --index 999999");
+  EXPECT_EQ(r.exit_code, 1);
+
+  r = graspd("describe " + kMilk + " --frame effector");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--effector-z"), std::string::npos) << r.err;
+
+  r = graspd("describe " + kMilk + " --radius -1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("radius"), std::string::npos) << r.err;
+
+  r = graspd("describe " + kMilk + " --bands 0");
+  EXPECT_NE(r.exit_code, 0);
+
+  r = graspd("describe " + kMilk + " --method sift");
+  EXPECT_NE(r.exit_code, 0);
+
+  r = graspd("describe " + kMilk + " --out /nonexistent/dir/x.csv --index 1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -15,6 +15,7 @@ namespace {
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kSignEpsilon = 1e-7f;  // |d_j·n_q| at or below this gives θ = 0 (or π)
 constexpr float kAboveMinusOne = -0.99999994f;  // the float just above −1
+constexpr int kPresetBins = 9;  // the published 20° histogram has a specialised, fused loop
 
 void reserve(std::vector<float>& v, std::size_t n) {
   if (v.size() < n) v.resize(n);
@@ -235,6 +236,41 @@ GRASPD_VECTOR_CLONES void histogram_band(std::size_t m, float cj, float sj, floa
   }
 }
 
+// The same band for the published 9-bin histogram, accumulated in the loop: nine running sums
+// that the compiler keeps in vector registers (one compare-and-add per bin per neighbour), so
+// no per-neighbour bin index is stored and re-read. Named scalars, not an array: GCC 12 does
+// not vectorise reductions into array elements.
+template <bool kHalfLine>
+GRASPD_VECTOR_CLONES void histogram_band_counts9(
+    std::size_t m, float cj, float sj, float half_width, const float* __restrict u,
+    const float* __restrict v, const float* __restrict a, const float* __restrict b,
+    const std::int32_t* __restrict bin_positive, const std::int32_t* __restrict bin_negative,
+    const std::int32_t* __restrict bin_flat, std::uint32_t* __restrict counts) {
+  std::uint32_t c0 = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0, c5 = 0, c6 = 0, c7 = 0, c8 = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const float perpendicular = cj * v[k] - sj * u[k];
+    const float forward = cj * u[k] + sj * v[k];
+    const float along = cj * a[k] + sj * b[k];
+    const float dn = (!kHalfLine && forward < 0.0f) ? -along : along;
+    const bool member = (std::fabs(perpendicular) <= half_width) & (!kHalfLine | (forward >= 0.0f));
+    const std::int32_t positive = bin_positive[k], negative = bin_negative[k], flat = bin_flat[k];
+    const std::int32_t signed_bin =
+        std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? positive : negative);
+    const std::int32_t slot = member ? signed_bin : 9;
+    c0 += (slot == 0);
+    c1 += (slot == 1);
+    c2 += (slot == 2);
+    c3 += (slot == 3);
+    c4 += (slot == 4);
+    c5 += (slot == 5);
+    c6 += (slot == 6);
+    c7 += (slot == 7);
+    c8 += (slot == 8);
+  }
+  counts[0] = c0, counts[1] = c1, counts[2] = c2, counts[3] = c3, counts[4] = c4;
+  counts[5] = c5, counts[6] = c6, counts[7] = c7, counts[8] = c8;
+}
+
 // Mean-angle statistic, one band: each neighbour's signed θ and distance bin (or `discard`).
 template <bool kHalfLine>
 GRASPD_VECTOR_CLONES void mean_band(std::size_t m, float cj, float sj, float half_width,
@@ -320,11 +356,17 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
     const auto cj = static_cast<float>(offset_cos * table_cos - offset_sin * table_sin);
     const auto sj = static_cast<float>(offset_sin * table_cos + offset_cos * table_sin);
     float* band = out + static_cast<std::ptrdiff_t>(j) * per_band;
-    if (histogram) {
+    if (histogram && per_band == kPresetBins) {
+      const auto run = half_line ? histogram_band_counts9<true> : histogram_band_counts9<false>;
+      run(m, cj, sj, half_width, nb.u.data(), nb.v.data(), nb.a.data(), nb.b.data(),
+          nb.bin_positive.data(), nb.bin_negative.data(), nb.bin_flat.data(), counts.data());
+    } else if (histogram) {
       const auto run = half_line ? histogram_band<true> : histogram_band<false>;
       run(m, cj, sj, half_width, per_band, nb.u.data(), nb.v.data(), nb.a.data(), nb.b.data(),
           nb.bin_positive.data(), nb.bin_negative.data(), nb.bin_flat.data(), bin);
       count_bins(m, bin, slots - 1, counts.data());  // the discard slot is not needed
+    }
+    if (histogram) {
       std::uint32_t members = 0;
       for (int i = 0; i < per_band; ++i) members += counts[static_cast<std::size_t>(i)];
       for (int i = 0; i < per_band; ++i) {

@@ -96,3 +96,31 @@ TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
 
 }  // namespace
 }  // namespace graspd
+
+namespace graspd {
+namespace {
+
+TEST(DchKernel, FusedNineBinPathAgreesWithTheGenericPath) {
+  // The 9-bin preset histogram has its own fused loop. Extending the range by one bin sends
+  // the same data through the generic loop; with raw counts the first nine bins must agree.
+  const PointCloud cloud = milk_with_normals();
+  DchParams nine = dch_preset("schulz2017-grasp");
+  nine.normalize_bands = false;
+  DchParams ten = nine;
+  ten.angle_max_rad += ten.bin_width_rad;
+  ASSERT_EQ(dch_bin_count(ten), 10);
+  for (const BandShape shape : {BandShape::half_line, BandShape::full_line}) {
+    nine.band_shape = ten.band_shape = shape;
+    const auto queries = queries_for_all_points(cloud.size(), {0.0f, 0.4f});
+    const DescriptorSet a = compute_dch(cloud, queries, nine);
+    const DescriptorSet b = compute_dch(cloud, queries, ten);
+    for (Eigen::Index q = 0; q < a.values.cols(); ++q)
+      for (int band = 0; band < nine.band_count; ++band)
+        for (int bin = 0; bin < 9; ++bin)
+          ASSERT_EQ(a.values(band * 9 + bin, q), b.values(band * 10 + bin, q))
+              << "query " << q << " band " << band << " bin " << bin;
+  }
+}
+
+}  // namespace
+}  // namespace graspd

@@ -3,3 +3,11 @@ add_executable(bench_descriptors bench_descriptors.cpp)
 target_link_libraries(bench_descriptors PRIVATE graspd_core CLI11::CLI11)
 target_compile_definitions(bench_descriptors PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(bench_descriptors PRIVATE ${GRASPD_WARNINGS})
+
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree)
+add_executable(bench_search bench_search.cpp)
+target_include_directories(bench_search SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_search PRIVATE ${PCL_DEFINITIONS}
+  GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(bench_search PRIVATE graspd_core CLI11::CLI11 ${PCL_KDTREE_LIBRARIES}
+  ${PCL_COMMON_LIBRARIES})

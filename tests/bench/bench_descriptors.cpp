@@ -4,9 +4,12 @@
 //   bench_descriptors [--cloud FILE] [--radius R] [--threads-list 1,2] [--repeats N]
 //                     [--baseline-points N] [--graspd PATH]
 //
-// Prints descriptors per second (median of --repeats runs) per method and thread count, the
-// DCH/baseline ratios, the 2-thread speed-up, and (with --graspd) the whole-process rate of
-// `graspd describe --normals file` on the same cloud. Not a test: it asserts nothing.
+// Prints descriptors per second (median of --repeats runs; the slow baselines run once) per
+// method and thread count, for DCH both one-shot (compute_descriptors into one full matrix, as
+// the baselines do) and chunked (DchEngine, as `graspd describe` runs it); the DCH/baseline
+// ratios; the speed-up from the first to the last thread count; and (with --graspd) the
+// whole-process rate of `graspd describe --normals file` on the same cloud, with --format npy
+// output to a file and with --summary (no output). Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -43,6 +46,28 @@ double measure(const graspd::PointCloud& cloud, const std::vector<graspd::Descri
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     rates.push_back(static_cast<double>(queries.size()) / seconds);
     if (invalid) *invalid = set.invalid_count();
+  }
+  return median(rates);
+}
+
+// Median descriptors/s of DCH computed as `graspd describe` does it: one DchEngine (grid built
+// once, included in the time), queries in chunks of 32768 through one reused output buffer.
+double measure_dch_chunked(const graspd::PointCloud& cloud,
+                           const std::vector<graspd::DescriptorQuery>& queries,
+                           const graspd::DchParams& params, int threads, int repeats) {
+  std::vector<double> rates;
+  for (int r = 0; r < repeats; ++r) {
+    graspd::ComputeOptions options;
+    options.threads = threads;
+    const auto start = Clock::now();
+    const graspd::DchEngine engine(cloud, params);
+    graspd::DescriptorSet chunk;
+    for (std::size_t first = 0; first < queries.size(); first += 32768) {
+      const std::size_t n = std::min<std::size_t>(32768, queries.size() - first);
+      engine.compute(std::span(queries.data() + first, n), chunk, options);
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    rates.push_back(static_cast<double>(queries.size()) / seconds);
   }
   return median(rates);
 }
@@ -103,7 +128,11 @@ int main(int argc, char** argv) {
   std::map<std::pair<std::string, int>, double> rate;
   std::printf("\n%-24s %8s %12s %16s %9s\n", "method", "threads", "descriptors", "per second",
               "invalid");
-  for (const int threads : thread_counts)
+  const std::string chunked = "dch, chunked (CLI path)";
+  for (const int threads : thread_counts) {
+    rate[{chunked, threads}] = measure_dch_chunked(cloud, all_queries, dch.dch, threads, repeats);
+    std::printf("%-24s %8d %12zu %16.0f %9s\n", chunked.c_str(), threads, all_queries.size(),
+                rate[{chunked, threads}], "-");
     for (const auto& m : methods) {
       std::size_t invalid = 0;
       const double r = measure(cloud, *m.queries, m.params, threads,
@@ -114,15 +143,19 @@ int main(int argc, char** argv) {
                   invalid);
       std::fflush(stdout);
     }
+  }
 
-  std::printf("\nratios (DCH rate / baseline rate, same thread count)\n");
+  std::printf("\nratios (DCH rate / baseline rate, same thread count; one-shot | chunked)\n");
   for (const int threads : thread_counts)
     for (std::size_t i = 1; i < methods.size(); ++i)
-      std::printf("  %d thread(s): dch / %-6s = %6.1fx\n", threads, methods[i].name.c_str(),
-                  rate[{methods[0].name, threads}] / rate[{methods[i].name, threads}]);
+      std::printf("  %d thread(s): dch / %-6s = %6.1fx | %6.1fx\n", threads,
+                  methods[i].name.c_str(),
+                  rate[{methods[0].name, threads}] / rate[{methods[i].name, threads}],
+                  rate[{chunked, threads}] / rate[{methods[i].name, threads}]);
   if (thread_counts.size() >= 2) {
     const int t0 = thread_counts.front(), t1 = thread_counts.back();
     std::printf("\nspeed-up %d -> %d threads\n", t0, t1);
+    std::printf("  %-24s %5.2fx\n", chunked.c_str(), rate[{chunked, t1}] / rate[{chunked, t0}]);
     for (const auto& m : methods)
       std::printf("  %-24s %5.2fx\n", m.name.c_str(), rate[{m.name, t1}] / rate[{m.name, t0}]);
   }
@@ -130,15 +163,17 @@ int main(int argc, char** argv) {
   if (!graspd_binary.empty()) {
     const std::string stored = "/tmp/graspd_bench_normals.pcd";
     graspd::write_point_cloud_pcd(stored, cloud);
-    std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f --format npy\n",
-                stored.c_str(), radius);
+    for (const std::string output : {"--format npy --out /tmp/graspd_bench_out.npy", "--summary"})
     for (const int threads : thread_counts) {
+      if (threads == thread_counts.front())
+        std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f %s\n",
+                    stored.c_str(), radius, output.c_str());
       std::vector<double> rates;
       for (int r = 0; r < repeats; ++r) {
         const std::string command = graspd_binary + " describe " + stored +
-                                    " --normals file --radius " + std::to_string(radius) +
-                                    " --format npy --out /tmp/graspd_bench_out.npy --threads " +
-                                    std::to_string(threads) + " 2>/dev/null";
+                                    " --normals file --radius " + std::to_string(radius) + " " +
+                                    output + " --threads " + std::to_string(threads) +
+                                    " >/dev/null 2>&1";
         const auto start = Clock::now();
         if (std::system(command.c_str()) != 0) {
           std::fprintf(stderr, "graspd describe failed: %s\n", command.c_str());

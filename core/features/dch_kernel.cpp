@@ -212,7 +212,29 @@ GRASPD_VECTOR_CLONES void histogram_bins(std::size_t m, const float* __restrict 
   }
 }
 
-// Histogram statistic, one band along (cj, sj): the bin of every neighbour, or `discard`.
+// Histogram statistic: the bin of neighbour k in the band along (cj, sj), or `discard` when it
+// is not a member. θ's sign picks one of the neighbour's three precomputed bins.
+template <bool kHalfLine>
+inline std::int32_t band_slot(std::size_t k, float cj, float sj, float half_width,
+                              std::int32_t discard, const float* __restrict u,
+                              const float* __restrict v, const float* __restrict a,
+                              const float* __restrict b, const std::int32_t* __restrict bin_positive,
+                              const std::int32_t* __restrict bin_negative,
+                              const std::int32_t* __restrict bin_flat) {
+  const float perpendicular = cj * v[k] - sj * u[k];
+  const float forward = cj * u[k] + sj * v[k];
+  const float along = cj * a[k] + sj * b[k];
+  // Full-line bands: the outward direction is the half of the line that q lies on.
+  const float dn = (!kHalfLine && forward < 0.0f) ? -along : along;
+  const bool member = (std::fabs(perpendicular) <= half_width) & (!kHalfLine | (forward >= 0.0f));
+  // All three loaded unconditionally, so the selects vectorise.
+  const std::int32_t positive = bin_positive[k], negative = bin_negative[k], flat = bin_flat[k];
+  const std::int32_t signed_bin =
+      std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? positive : negative);
+  return member ? signed_bin : discard;
+}
+
+// One band, any bin count: every neighbour's bin (or `discard`), counted afterwards.
 template <bool kHalfLine>
 GRASPD_VECTOR_CLONES void histogram_band(std::size_t m, float cj, float sj, float half_width,
                                          std::int32_t discard, const float* __restrict u,
@@ -222,24 +244,15 @@ GRASPD_VECTOR_CLONES void histogram_band(std::size_t m, float cj, float sj, floa
                                          const std::int32_t* __restrict bin_negative,
                                          const std::int32_t* __restrict bin_flat,
                                          std::int32_t* __restrict bin) {
-  for (std::size_t k = 0; k < m; ++k) {
-    const float perpendicular = cj * v[k] - sj * u[k];
-    const float forward = cj * u[k] + sj * v[k];
-    const float along = cj * a[k] + sj * b[k];
-    // Full-line bands: the outward direction is the half of the line that q lies on.
-    const float dn = (!kHalfLine && forward < 0.0f) ? -along : along;
-    const bool member = (std::fabs(perpendicular) <= half_width) & (!kHalfLine | (forward >= 0.0f));
-    const std::int32_t positive = bin_positive[k], negative = bin_negative[k], flat = bin_flat[k];
-    const std::int32_t signed_bin =
-        std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? positive : negative);
-    bin[k] = member ? signed_bin : discard;
-  }
+  for (std::size_t k = 0; k < m; ++k)
+    bin[k] = band_slot<kHalfLine>(k, cj, sj, half_width, discard, u, v, a, b, bin_positive,
+                                  bin_negative, bin_flat);
 }
 
-// The same band for the published 9-bin histogram, accumulated in the loop: nine running sums
-// that the compiler keeps in vector registers (one compare-and-add per bin per neighbour), so
-// no per-neighbour bin index is stored and re-read. Named scalars, not an array: GCC 12 does
-// not vectorise reductions into array elements.
+// One band of the published 9-bin histogram, counted in the loop: nine running sums that the
+// compiler keeps in vector registers (one compare-and-add per bin per neighbour), so no bin
+// index is stored and re-read. Named scalars, not an array: GCC 12 does not vectorise
+// reductions into array elements.
 template <bool kHalfLine>
 GRASPD_VECTOR_CLONES void histogram_band_counts9(
     std::size_t m, float cj, float sj, float half_width, const float* __restrict u,
@@ -248,15 +261,8 @@ GRASPD_VECTOR_CLONES void histogram_band_counts9(
     const std::int32_t* __restrict bin_flat, std::uint32_t* __restrict counts) {
   std::uint32_t c0 = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0, c5 = 0, c6 = 0, c7 = 0, c8 = 0;
   for (std::size_t k = 0; k < m; ++k) {
-    const float perpendicular = cj * v[k] - sj * u[k];
-    const float forward = cj * u[k] + sj * v[k];
-    const float along = cj * a[k] + sj * b[k];
-    const float dn = (!kHalfLine && forward < 0.0f) ? -along : along;
-    const bool member = (std::fabs(perpendicular) <= half_width) & (!kHalfLine | (forward >= 0.0f));
-    const std::int32_t positive = bin_positive[k], negative = bin_negative[k], flat = bin_flat[k];
-    const std::int32_t signed_bin =
-        std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? positive : negative);
-    const std::int32_t slot = member ? signed_bin : 9;
+    const std::int32_t slot = band_slot<kHalfLine>(k, cj, sj, half_width, 9, u, v, a, b,
+                                                   bin_positive, bin_negative, bin_flat);
     c0 += (slot == 0);
     c1 += (slot == 1);
     c2 += (slot == 2);

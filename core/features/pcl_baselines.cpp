@@ -102,20 +102,31 @@ int spin_image_length(const BaselineParams& params) {
   return (params.spin_image_width + 1) * (2 * params.spin_image_width + 1);
 }
 
+namespace {
+
+// SHOT and FPFH: PCL's OpenMP estimators, configured identically.
+template <class Estimator, class Output>
+void run_omp_estimator(const PclInput& in, const BaselineParams& params,
+                       const ComputeOptions& options, pcl::PointCloud<Output>& out) {
+  if (in.unique_points.empty()) return;
+  Estimator estimator;
+  estimator.setNumberOfThreads(static_cast<unsigned>(resolve_thread_count(options.threads)));
+  estimator.setInputCloud(in.points);
+  estimator.setInputNormals(in.normals);
+  estimator.setIndices(indices_of(in.unique_points));
+  estimator.setSearchMethod(in.tree);
+  estimator.setRadiusSearch(params.radius_m);
+  estimator.compute(out);
+}
+
+}  // namespace
+
 DescriptorSet compute_shot(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
                            const BaselineParams& params, const ComputeOptions& options) {
   const PclInput in = prepare(cloud, queries, params, "SHOT");
   pcl::PointCloud<pcl::SHOT352> shots;
-  if (!in.unique_points.empty()) {
-    pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> estimator;
-    estimator.setNumberOfThreads(static_cast<unsigned>(resolve_thread_count(options.threads)));
-    estimator.setInputCloud(in.points);
-    estimator.setInputNormals(in.normals);
-    estimator.setIndices(indices_of(in.unique_points));
-    estimator.setSearchMethod(in.tree);
-    estimator.setRadiusSearch(params.radius_m);
-    estimator.compute(shots);
-  }
+  run_omp_estimator<pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352>>(
+      in, params, options, shots);
   return scatter(in, shot_length(), [&](std::size_t u) { return shots[u].descriptor; });
 }
 
@@ -123,16 +134,8 @@ DescriptorSet compute_fpfh(const PointCloud& cloud, std::span<const DescriptorQu
                            const BaselineParams& params, const ComputeOptions& options) {
   const PclInput in = prepare(cloud, queries, params, "FPFH");
   pcl::PointCloud<pcl::FPFHSignature33> fpfh;
-  if (!in.unique_points.empty()) {
-    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> estimator;
-    estimator.setNumberOfThreads(static_cast<unsigned>(resolve_thread_count(options.threads)));
-    estimator.setInputCloud(in.points);
-    estimator.setInputNormals(in.normals);
-    estimator.setIndices(indices_of(in.unique_points));
-    estimator.setSearchMethod(in.tree);
-    estimator.setRadiusSearch(params.radius_m);
-    estimator.compute(fpfh);
-  }
+  run_omp_estimator<pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33>>(
+      in, params, options, fpfh);
   return scatter(in, fpfh_length(), [&](std::size_t u) { return fpfh[u].histogram; });
 }
 

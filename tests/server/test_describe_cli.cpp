@@ -2,6 +2,7 @@
 // error messages of the real binary.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -17,7 +18,9 @@ struct CommandResult {
 };
 
 CommandResult graspd(const std::string& args) {
-  const std::string err_path = testing::TempDir() + "/graspd_stderr.txt";
+  // ctest runs tests in parallel processes: the stderr file must be private to this one.
+  const std::string err_path =
+      testing::TempDir() + "/graspd_stderr_" + std::to_string(getpid()) + ".txt";
   const std::string command = std::string(GRASPD_BINARY) + " " + args + " 2>" + err_path;
   CommandResult run;
   FILE* pipe = popen(command.c_str(), "r");

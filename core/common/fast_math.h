@@ -29,9 +29,10 @@ inline float atan2_nonneg(float y, float x) {
   const float t = num / (den > 0.0f ? den : 1.0f);  // t ∈ [0, 1]; y = x = 0 gives 0
   const float r = t > kTanPi8 ? (t - 1.0f) / (t + 1.0f) : t;
   const float z = r * r;
-  const float poly =
-      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
-       3.33329491539e-1f) * z * r + r;
+  const float poly = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
+                      3.33329491539e-1f) *
+                         z * r +
+                     r;
   const float octant = (t > kTanPi8 ? kQuarterPi : 0.0f) + poly;
   const float quadrant = y > ax ? kHalfPi - octant : octant;
   return x < 0.0f ? kPi - quadrant : quadrant;

@@ -16,14 +16,14 @@
 namespace graspd {
 
 struct BaselineParams {
-  double radius_m = 0.03;      // support radius (all three methods)
-  int spin_image_width = 8;    // spin image resolution: (width + 1) × (2·width + 1) = 153 bins
+  double radius_m = 0.03;    // support radius (all three methods)
+  int spin_image_width = 8;  // spin image resolution: (width + 1) × (2·width + 1) = 153 bins
   double spin_support_angle_cos = 0.0;  // 0 disables PCL's support-angle filter
 };
 
-int shot_length();   // 352
+int shot_length();                                    // 352
 int spin_image_length(const BaselineParams& params);  // (w + 1)(2w + 1)
-int fpfh_length();   // 33
+int fpfh_length();                                    // 33
 
 // Each throws std::invalid_argument on a cloud without normals, non-finite normals, a query
 // out of range or a non-positive radius.

@@ -5,10 +5,14 @@ namespace graspd {
 
 std::string_view to_string(DescriptorMethod method) {
   switch (method) {
-    case DescriptorMethod::dch: return "dch";
-    case DescriptorMethod::shot: return "shot";
-    case DescriptorMethod::spin_image: return "spin";
-    case DescriptorMethod::fpfh: return "fpfh";
+    case DescriptorMethod::dch:
+      return "dch";
+    case DescriptorMethod::shot:
+      return "shot";
+    case DescriptorMethod::spin_image:
+      return "spin";
+    case DescriptorMethod::fpfh:
+      return "fpfh";
   }
   return "unknown";
 }
@@ -23,10 +27,14 @@ std::optional<DescriptorMethod> parse_descriptor_method(std::string_view name) {
 
 int descriptor_length(const DescriptorParams& params) {
   switch (params.method) {
-    case DescriptorMethod::dch: return dch_length(params.dch);
-    case DescriptorMethod::shot: return shot_length();
-    case DescriptorMethod::spin_image: return spin_image_length(params.baseline);
-    case DescriptorMethod::fpfh: return fpfh_length();
+    case DescriptorMethod::dch:
+      return dch_length(params.dch);
+    case DescriptorMethod::shot:
+      return shot_length();
+    case DescriptorMethod::spin_image:
+      return spin_image_length(params.baseline);
+    case DescriptorMethod::fpfh:
+      return fpfh_length();
   }
   return 0;
 }
@@ -34,11 +42,14 @@ int descriptor_length(const DescriptorParams& params) {
 DescriptorSet compute_descriptors(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
                                   const DescriptorParams& params, const ComputeOptions& options) {
   switch (params.method) {
-    case DescriptorMethod::dch: return compute_dch(cloud, queries, params.dch, options);
-    case DescriptorMethod::shot: return compute_shot(cloud, queries, params.baseline, options);
+    case DescriptorMethod::dch:
+      return compute_dch(cloud, queries, params.dch, options);
+    case DescriptorMethod::shot:
+      return compute_shot(cloud, queries, params.baseline, options);
     case DescriptorMethod::spin_image:
       return compute_spin_image(cloud, queries, params.baseline, options);
-    case DescriptorMethod::fpfh: return compute_fpfh(cloud, queries, params.baseline, options);
+    case DescriptorMethod::fpfh:
+      return compute_fpfh(cloud, queries, params.baseline, options);
   }
   return {};
 }

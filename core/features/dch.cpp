@@ -57,12 +57,15 @@ void validate_queries(const PointCloud& cloud, std::span<const DescriptorQuery> 
 }  // namespace
 
 DchEngine::DchEngine(const PointCloud& cloud, const DchParams& params)
-    : cloud_(cloud), params_((validate_cloud(cloud, params), params)),
+    : cloud_(cloud),
+      params_((validate_cloud(cloud, params), params)),
       grid_(std::make_unique<RadiusGrid>(cloud.points, static_cast<float>(params.radius_m))) {}
 
 DchEngine::~DchEngine() = default;
 
-int DchEngine::length() const { return dch_length(params_); }
+int DchEngine::length() const {
+  return dch_length(params_);
+}
 
 void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet& result,
                         const ComputeOptions& options) const {
@@ -73,7 +76,8 @@ void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet&
   const int dim = dch_length(params);
   // Left uninitialised: every column is written exactly once below, by the thread that computes
   // it, so the 4·dim·n bytes are first touched in parallel rather than zero-filled serially.
-  if (result.values.rows() != dim || result.values.cols() != static_cast<Eigen::Index>(queries.size())) {
+  if (result.values.rows() != dim ||
+      result.values.cols() != static_cast<Eigen::Index>(queries.size())) {
     result.values.resize(dim, static_cast<Eigen::Index>(queries.size()));
     advise_huge_pages(result.values.data(),
                       sizeof(float) * static_cast<std::size_t>(result.values.size()));
@@ -125,8 +129,9 @@ void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet&
             break;
           case FrameKind::lrf: {
             Eigen::Vector3f axis;
-            point_status = lrf_axis(std::span(nb.dx.data(), nb.size), std::span(nb.dy.data(), nb.size),
-                                    std::span(nb.dz.data(), nb.size), radius, params.frame, axis);
+            point_status =
+                lrf_axis(std::span(nb.dx.data(), nb.size), std::span(nb.dy.data(), nb.size),
+                         std::span(nb.dz.data(), nb.size), radius, params.frame, axis);
             if (point_status == DescriptorStatus::ok) point_status = tangent_frame(n, axis, base);
             break;
           }
@@ -154,7 +159,8 @@ void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet&
               std::fill(column, column + dim, kNaN);
               continue;
             }
-            offset += std::atan2(double(effector.e1.dot(base.e2)), double(effector.e1.dot(base.e1)));
+            offset +=
+                std::atan2(double(effector.e1.dot(base.e2)), double(effector.e1.dot(base.e1)));
           }
           fill_descriptor(nb, params, offset, column);
         }

@@ -13,7 +13,7 @@
 namespace graspd::dch_kernel {
 namespace {
 constexpr float kPi = 3.14159265358979323846f;
-constexpr float kSignEpsilon = 1e-7f;  // |d_j·n_q| at or below this gives θ = 0 (or π)
+constexpr float kSignEpsilon = 1e-7f;           // |d_j·n_q| at or below this gives θ = 0 (or π)
 constexpr float kAboveMinusOne = -0.99999994f;  // the float just above −1
 constexpr int kPresetBins = 9;  // the published 20° histogram has a specialised, fused loop
 
@@ -55,8 +55,7 @@ namespace {
 
 GRASPD_VECTOR_CLONES void squared_distances(std::size_t m, const float* __restrict x,
                                             const float* __restrict y, const float* __restrict z,
-                                            float px, float py, float pz,
-                                            float* __restrict d2) {
+                                            float px, float py, float pz, float* __restrict d2) {
   for (std::size_t k = 0; k < m; ++k) {
     const float ex = x[k] - px, ey = y[k] - py, ez = z[k] - pz;
     d2[k] = ex * ex + ey * ey + ez * ez;
@@ -85,12 +84,15 @@ __attribute__((target("avx512f"))) std::size_t collect_avx512(const Block& block
     _mm512_storeu_ps(nb.dx.data() + count, _mm512_maskz_compress_ps(keep, ex));
     _mm512_storeu_ps(nb.dy.data() + count, _mm512_maskz_compress_ps(keep, ey));
     _mm512_storeu_ps(nb.dz.data() + count, _mm512_maskz_compress_ps(keep, ez));
-    _mm512_storeu_ps(nb.qnx.data() + count,
-                     _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.nx.data() + k)));
-    _mm512_storeu_ps(nb.qny.data() + count,
-                     _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.ny.data() + k)));
-    _mm512_storeu_ps(nb.qnz.data() + count,
-                     _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.nz.data() + k)));
+    _mm512_storeu_ps(
+        nb.qnx.data() + count,
+        _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.nx.data() + k)));
+    _mm512_storeu_ps(
+        nb.qny.data() + count,
+        _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.ny.data() + k)));
+    _mm512_storeu_ps(
+        nb.qnz.data() + count,
+        _mm512_maskz_compress_ps(keep, _mm512_maskz_loadu_ps(valid, block.nz.data() + k)));
     count += static_cast<std::size_t>(__builtin_popcount(keep));
   }
   return count;
@@ -147,13 +149,14 @@ void collect_neighbours_portable(const Block& block, const Eigen::Vector3f& p, f
 }
 
 // GCC honours __restrict only on function parameters, hence the flat helper signatures.
-GRASPD_VECTOR_CLONES void project_loop(std::size_t m, const float* __restrict e1, const float* __restrict e2,
-                  const float* __restrict n, const float* __restrict dx,
-                  const float* __restrict dy, const float* __restrict dz,
-                  const float* __restrict qx, const float* __restrict qy,
-                  const float* __restrict qz, float* __restrict u, float* __restrict v,
-                  float* __restrict a, float* __restrict b, float* __restrict c,
-                  float* __restrict angle) {
+GRASPD_VECTOR_CLONES void project_loop(std::size_t m, const float* __restrict e1,
+                                       const float* __restrict e2, const float* __restrict n,
+                                       const float* __restrict dx, const float* __restrict dy,
+                                       const float* __restrict dz, const float* __restrict qx,
+                                       const float* __restrict qy, const float* __restrict qz,
+                                       float* __restrict u, float* __restrict v,
+                                       float* __restrict a, float* __restrict b,
+                                       float* __restrict c, float* __restrict angle) {
   const float e1x = e1[0], e1y = e1[1], e1z = e1[2];
   const float e2x = e2[0], e2y = e2[1], e2z = e2[2];
   const float nx = n[0], ny = n[1], nz = n[2];
@@ -175,8 +178,8 @@ void project_neighbours(const Eigen::Vector3f& n, const TangentFrame& base, Neig
   const std::size_t m = nb.size;
   for (auto* v : {&nb.u, &nb.v, &nb.a, &nb.b, &nb.cos_angle, &nb.angle}) reserve(*v, m);
   project_loop(m, base.e1.data(), base.e2.data(), n.data(), nb.dx.data(), nb.dy.data(),
-               nb.dz.data(), nb.qnx.data(), nb.qny.data(), nb.qnz.data(), nb.u.data(),
-               nb.v.data(), nb.a.data(), nb.b.data(), nb.cos_angle.data(), nb.angle.data());
+               nb.dz.data(), nb.qnx.data(), nb.qny.data(), nb.qnz.data(), nb.u.data(), nb.v.data(),
+               nb.a.data(), nb.b.data(), nb.cos_angle.data(), nb.angle.data());
 }
 
 namespace {
@@ -218,7 +221,8 @@ template <bool kHalfLine>
 inline std::int32_t band_slot(std::size_t k, float cj, float sj, float half_width,
                               std::int32_t discard, const float* __restrict u,
                               const float* __restrict v, const float* __restrict a,
-                              const float* __restrict b, const std::int32_t* __restrict bin_positive,
+                              const float* __restrict b,
+                              const std::int32_t* __restrict bin_positive,
                               const std::int32_t* __restrict bin_negative,
                               const std::int32_t* __restrict bin_flat) {
   const float perpendicular = cj * v[k] - sj * u[k];
@@ -294,8 +298,8 @@ GRASPD_VECTOR_CLONES void mean_band(std::size_t m, float cj, float sj, float hal
     const float flat = c[k] < 0.0f ? kPi : 0.0f;
     theta[k] = std::fabs(dn) <= kSignEpsilon ? flat : (dn > 0.0f ? magnitude : -magnitude);
     const float t = std::fabs(forward) / slice;
-    const bool keep = (std::fabs(perpendicular) <= half_width) &
-                      (!kHalfLine | (forward >= 0.0f)) & (t < bins);
+    const bool keep =
+        (std::fabs(perpendicular) <= half_width) & (!kHalfLine | (forward >= 0.0f)) & (t < bins);
     bin[k] = keep ? static_cast<std::int32_t>(keep ? t : 0.0f) : discard;
   }
 }
@@ -377,7 +381,8 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
       for (int i = 0; i < per_band; ++i) members += counts[static_cast<std::size_t>(i)];
       for (int i = 0; i < per_band; ++i) {
         const double count = counts[static_cast<std::size_t>(i)];
-        band[i] = static_cast<float>(params.normalize_bands && members > 0 ? count / members : count);
+        band[i] =
+            static_cast<float>(params.normalize_bands && members > 0 ? count / members : count);
       }
     } else {
       const auto run = half_line ? mean_band<true> : mean_band<false>;

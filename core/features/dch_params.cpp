@@ -22,7 +22,9 @@ DchParams dch_preset(std::string_view name) {
                               ")");
 }
 
-std::vector<std::string> dch_preset_names() { return {"schulz2017-grasp", "schulz2017-label"}; }
+std::vector<std::string> dch_preset_names() {
+  return {"schulz2017-grasp", "schulz2017-label"};
+}
 
 int dch_bin_count(const DchParams& params) {
   const double bins = (params.angle_max_rad - params.angle_min_rad) / params.bin_width_rad;
@@ -56,12 +58,11 @@ void validate(const DchParams& params) {
     if (params.angle_min_rad < -M_PI - 1e-6 || params.angle_max_rad > M_PI + 1e-6)
       fail("histogram angle range must lie within [-pi, pi]");
     const int bins = dch_bin_count(params);
-    if (bins < 1 || bins > 3600) fail("histogram must have 1 to 3600 bins, got " +
-                                      std::to_string(bins));
+    if (bins < 1 || bins > 3600)
+      fail("histogram must have 1 to 3600 bins, got " + std::to_string(bins));
   } else {
     if (params.distance_bins < 1 || params.distance_bins > 1000)
-      fail("distance bins must be between 1 and 1000, got " +
-           std::to_string(params.distance_bins));
+      fail("distance bins must be between 1 and 1000, got " + std::to_string(params.distance_bins));
     if (!std::isfinite(params.empty_bin_value)) fail("the empty-bin value must be finite");
   }
   const FrameParams& frame = params.frame;

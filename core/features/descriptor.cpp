@@ -7,10 +7,14 @@ namespace graspd {
 
 std::string_view to_string(DescriptorStatus status) {
   switch (status) {
-    case DescriptorStatus::ok: return "ok";
-    case DescriptorStatus::degenerate_frame: return "degenerate_frame";
-    case DescriptorStatus::too_few_neighbours: return "too_few_neighbours";
-    case DescriptorStatus::invalid_result: return "invalid_result";
+    case DescriptorStatus::ok:
+      return "ok";
+    case DescriptorStatus::degenerate_frame:
+      return "degenerate_frame";
+    case DescriptorStatus::too_few_neighbours:
+      return "too_few_neighbours";
+    case DescriptorStatus::invalid_result:
+      return "invalid_result";
   }
   return "unknown";
 }

@@ -28,14 +28,17 @@ struct DescriptorQuery {
   // Roll of the reference direction about the point's normal, right-handed, radians.
   float angle_rad = 0.0f;
   // The gripper's Z axis (cloud frame) for FrameKind::effector; ignored by other frames.
-  Eigen::Vector3f effector_axis = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  Eigen::Vector3f effector_axis =
+      Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
 };
 
 struct DescriptorSet {
-  Eigen::MatrixXf values;                 // dim × queries, column-major: a column is a descriptor
-  std::vector<DescriptorStatus> status;   // one per query
+  Eigen::MatrixXf values;                // dim × queries, column-major: a column is a descriptor
+  std::vector<DescriptorStatus> status;  // one per query
   [[nodiscard]] std::size_t count(DescriptorStatus s) const;
-  [[nodiscard]] std::size_t invalid_count() const { return status.size() - count(DescriptorStatus::ok); }
+  [[nodiscard]] std::size_t invalid_count() const {
+    return status.size() - count(DescriptorStatus::ok);
+  }
 };
 
 struct ComputeOptions {

@@ -52,8 +52,8 @@ void estimate_normals(PointCloud& cloud, const NormalParams& params, int threads
 
   NormalOrientation orientation = params.orientation;
   if (orientation == NormalOrientation::automatic)
-    orientation = cloud.sensor_origin ? NormalOrientation::toward_sensor
-                                      : NormalOrientation::outward;
+    orientation =
+        cloud.sensor_origin ? NormalOrientation::toward_sensor : NormalOrientation::outward;
   if (orientation == NormalOrientation::toward_sensor && !cloud.sensor_origin)
     throw std::invalid_argument("normals: orientation toward the sensor needs a sensor origin");
   const Eigen::Vector3f centroid = cloud.points.rowwise().mean();
@@ -82,9 +82,9 @@ void estimate_normals(PointCloud& cloud, const NormalParams& params, int threads
       else
         knn->knn_search(p, params.k_neighbours, neighbours, squared_distances);
       // The direction the normal must face: toward the sensor, or away from the centroid.
-      Eigen::Vector3f facing =
-          orientation == NormalOrientation::toward_sensor ? Eigen::Vector3f(sensor - p)
-                                                          : Eigen::Vector3f(p - centroid);
+      Eigen::Vector3f facing = orientation == NormalOrientation::toward_sensor
+                                   ? Eigen::Vector3f(sensor - p)
+                                   : Eigen::Vector3f(p - centroid);
       if (!(facing.squaredNorm() > 0.0f)) facing = Eigen::Vector3f::UnitZ();
       facing.normalize();
       Eigen::Vector3f normal;

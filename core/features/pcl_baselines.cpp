@@ -27,8 +27,8 @@ struct PclInput {
   Xyz::Ptr points{new Xyz};
   Normals::Ptr normals{new Normals};
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree{new pcl::search::KdTree<pcl::PointXYZ>};
-  std::vector<int> unique_points;        // distinct query points, ascending
-  std::vector<std::size_t> column_of;    // query → column in the unique-point results
+  std::vector<int> unique_points;      // distinct query points, ascending
+  std::vector<std::size_t> column_of;  // query → column in the unique-point results
 };
 
 PclInput prepare(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
@@ -83,7 +83,8 @@ DescriptorSet scatter(const PclInput& in, int dim, GetValues values_of_unique) {
     if (finite)
       out.values.col(static_cast<Eigen::Index>(q)) = Eigen::Map<const Eigen::VectorXf>(v, dim);
     else {
-      out.values.col(static_cast<Eigen::Index>(q)).setConstant(std::numeric_limits<float>::quiet_NaN());
+      out.values.col(static_cast<Eigen::Index>(q))
+          .setConstant(std::numeric_limits<float>::quiet_NaN());
       out.status[q] = DescriptorStatus::invalid_result;
     }
   }
@@ -96,8 +97,12 @@ pcl::IndicesPtr indices_of(const std::vector<int>& points) {
 
 }  // namespace
 
-int shot_length() { return 352; }
-int fpfh_length() { return 33; }
+int shot_length() {
+  return 352;
+}
+int fpfh_length() {
+  return 33;
+}
 int spin_image_length(const BaselineParams& params) {
   return (params.spin_image_width + 1) * (2 * params.spin_image_width + 1);
 }
@@ -157,8 +162,8 @@ DescriptorSet compute_spin_image(const PointCloud& cloud, std::span<const Descri
         static_cast<unsigned>(params.spin_image_width), params.spin_support_angle_cos, 0);
     estimator.setInputCloud(in.points);
     estimator.setInputNormals(in.normals);
-    estimator.setIndices(indices_of(std::vector<int>(in.unique_points.begin() + begin,
-                                                     in.unique_points.begin() + end)));
+    estimator.setIndices(indices_of(
+        std::vector<int>(in.unique_points.begin() + begin, in.unique_points.begin() + end)));
     estimator.setSearchMethod(in.tree);
     estimator.setRadiusSearch(params.radius_m);
     estimator.compute(parts[static_cast<std::size_t>(t)]);

@@ -38,7 +38,8 @@ DescriptorStatus lrf_axis(std::span<const float> dx, std::span<const float> dy,
   double weight_sum = 0.0;
   auto weight_of = [&](std::size_t k) {
     if (!params.lrf_distance_weighted) return 1.0;
-    const double d = std::sqrt(double(dx[k]) * dx[k] + double(dy[k]) * dy[k] + double(dz[k]) * dz[k]);
+    const double d =
+        std::sqrt(double(dx[k]) * dx[k] + double(dy[k]) * dy[k] + double(dz[k]) * dz[k]);
     return std::max(0.0, double(radius_m) - d);
   };
   for (std::size_t k = 0; k < n; ++k) {

@@ -17,7 +17,6 @@ struct SmoothingParams {
 
 // Throws std::invalid_argument when σ or the radius is not a positive finite number or the
 // cloud is empty.
-PointCloud gaussian_smooth(const PointCloud& cloud, const SmoothingParams& params,
-                           int threads = 0);
+PointCloud gaussian_smooth(const PointCloud& cloud, const SmoothingParams& params, int threads = 0);
 
 }  // namespace graspd

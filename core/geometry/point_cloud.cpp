@@ -15,8 +15,7 @@ std::size_t count_invalid_normals(const PointCloud& cloud) {
   return invalid;
 }
 
-std::optional<std::size_t> find_by_original_index(const PointCloud& cloud,
-                                                  std::uint32_t original) {
+std::optional<std::size_t> find_by_original_index(const PointCloud& cloud, std::uint32_t original) {
   if (cloud.source_index.empty()) {
     if (original < cloud.size()) return original;
     return std::nullopt;

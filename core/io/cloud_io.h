@@ -19,7 +19,7 @@ struct CloudLoadReport {
   std::size_t points_in_file = 0;
   std::size_t dropped_non_finite = 0;  // points whose x, y or z was NaN/Inf
   bool file_has_normals = false;
-  std::size_t invalid_normals = 0;     // kept points whose stored normal is NaN or not unit
+  std::size_t invalid_normals = 0;  // kept points whose stored normal is NaN or not unit
 };
 
 // Reads `path` by extension (.pcd or .ply). Throws on an unreadable, malformed or empty file,

@@ -110,8 +110,16 @@ std::string npy_header(std::size_t rows, int dim) {
   header.append((64 - unpadded % 64) % 64, ' ');
   header.push_back('\n');
   const auto length = static_cast<std::uint16_t>(header.size());
-  const char preamble[10] = {'\x93', 'N', 'U', 'M', 'P', 'Y', '\x01', '\x00',
-                             static_cast<char>(length & 0xff), static_cast<char>(length >> 8)};
+  const char preamble[10] = {'\x93',
+                             'N',
+                             'U',
+                             'M',
+                             'P',
+                             'Y',
+                             '\x01',
+                             '\x00',
+                             static_cast<char>(length & 0xff),
+                             static_cast<char>(length >> 8)};
   return std::string(preamble, 10) + header;
 }
 
@@ -141,7 +149,9 @@ DescriptorStreamWriter::DescriptorStreamWriter(std::ostream& out, DescriptorForm
     : state_(std::make_unique<State>(out, format, dim, total_rows)) {
   BufferedWriter& w = state_->text;
   switch (format) {
-    case DescriptorFormat::csv: write_csv_header(w, dim); break;
+    case DescriptorFormat::csv:
+      write_csv_header(w, dim);
+      break;
     case DescriptorFormat::json:
       w.put("{\"method\":\"");
       w.put(method);
@@ -151,7 +161,9 @@ DescriptorStreamWriter::DescriptorStreamWriter(std::ostream& out, DescriptorForm
       w.number(total_rows);
       w.put(",\"descriptors\":[");
       break;
-    case DescriptorFormat::npy: w.put(std::string_view(npy_header(total_rows, dim))); break;
+    case DescriptorFormat::npy:
+      w.put(std::string_view(npy_header(total_rows, dim)));
+      break;
   }
 }
 
@@ -166,15 +178,20 @@ void DescriptorStreamWriter::write(const DescriptorSet& chunk, const DescriptorR
   if (s.written + count > s.total)
     throw std::invalid_argument("descriptor writer: more rows than the promised total");
   switch (s.format) {
-    case DescriptorFormat::csv: write_csv_rows(s.text, chunk, rows); break;
-    case DescriptorFormat::json: write_json_rows(s.text, chunk, rows, s.written == 0); break;
+    case DescriptorFormat::csv:
+      write_csv_rows(s.text, chunk, rows);
+      break;
+    case DescriptorFormat::json:
+      write_json_rows(s.text, chunk, rows, s.written == 0);
+      break;
     case DescriptorFormat::npy:
       // Eigen's column-major dim × n matrix is exactly the row-major (n, dim) array.
       static_assert(std::endian::native == std::endian::little, "npy writer assumes little endian");
       s.text.flush();
       s.out.write(reinterpret_cast<const char*>(chunk.values.data()),
                   static_cast<std::streamsize>(chunk.values.size() * sizeof(float)));
-      if (!s.out) throw std::runtime_error("writing descriptors failed (disk full or closed pipe?)");
+      if (!s.out)
+        throw std::runtime_error("writing descriptors failed (disk full or closed pipe?)");
       break;
   }
   s.written += count;

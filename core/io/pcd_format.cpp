@@ -19,31 +19,65 @@ namespace {
 
 struct Field {
   std::string name;
-  char type = 'F';  // F float, I signed, U unsigned
-  int size = 4;     // bytes per element
-  int count = 1;    // elements
+  char type = 'F';         // F float, I signed, U unsigned
+  int size = 4;            // bytes per element
+  int count = 1;           // elements
   std::size_t offset = 0;  // bytes from the start of a point record
 };
 
-[[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error(what);
+}
 
 float read_scalar(const char* p, char type, int size) {
   switch (type) {
     case 'F':
-      if (size == 4) { float v; std::memcpy(&v, p, 4); return v; }
-      if (size == 8) { double v; std::memcpy(&v, p, 8); return static_cast<float>(v); }
+      if (size == 4) {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      if (size == 8) {
+        double v;
+        std::memcpy(&v, p, 8);
+        return static_cast<float>(v);
+      }
       break;
     case 'I':
       if (size == 1) return static_cast<float>(static_cast<std::int8_t>(*p));
-      if (size == 2) { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-      if (size == 4) { std::int32_t v; std::memcpy(&v, p, 4); return static_cast<float>(v); }
-      if (size == 8) { std::int64_t v; std::memcpy(&v, p, 8); return static_cast<float>(v); }
+      if (size == 2) {
+        std::int16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      if (size == 4) {
+        std::int32_t v;
+        std::memcpy(&v, p, 4);
+        return static_cast<float>(v);
+      }
+      if (size == 8) {
+        std::int64_t v;
+        std::memcpy(&v, p, 8);
+        return static_cast<float>(v);
+      }
       break;
     case 'U':
       if (size == 1) return static_cast<float>(static_cast<std::uint8_t>(*p));
-      if (size == 2) { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-      if (size == 4) { std::uint32_t v; std::memcpy(&v, p, 4); return static_cast<float>(v); }
-      if (size == 8) { std::uint64_t v; std::memcpy(&v, p, 8); return static_cast<float>(v); }
+      if (size == 2) {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      if (size == 4) {
+        std::uint32_t v;
+        std::memcpy(&v, p, 4);
+        return static_cast<float>(v);
+      }
+      if (size == 8) {
+        std::uint64_t v;
+        std::memcpy(&v, p, 8);
+        return static_cast<float>(v);
+      }
       break;
   }
   fail("unsupported field type " + std::string(1, type) + std::to_string(size));
@@ -88,7 +122,8 @@ std::vector<std::string> words(const std::string& line) {
 int parse_int(const std::string& s, const char* what) {
   int v = 0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail(std::string("bad ") + what + " '" + s + "'");
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+    fail(std::string("bad ") + what + " '" + s + "'");
   return v;
 }
 
@@ -153,7 +188,8 @@ DecodedColumns decode_pcd(const std::string& bytes) {
   Wanted want;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     Field& f = fields[i];
-    if (f.size <= 0 || f.count <= 0) fail("field '" + f.name + "' has a non-positive SIZE or COUNT");
+    if (f.size <= 0 || f.count <= 0)
+      fail("field '" + f.name + "' has a non-positive SIZE or COUNT");
     f.offset = record;
     record += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
     const int idx = static_cast<int>(i);
@@ -170,9 +206,9 @@ DecodedColumns decode_pcd(const std::string& bytes) {
   for (auto* c : {&out.x, &out.y, &out.z}) c->resize(points);
   if (normals)
     for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(points);
-  const std::pair<int, std::vector<float>*> columns[] = {
-      {want.x, &out.x},   {want.y, &out.y},   {want.z, &out.z},
-      {want.nx, &out.nx}, {want.ny, &out.ny}, {want.nz, &out.nz}};
+  const std::pair<int, std::vector<float>*> columns[] = {{want.x, &out.x},   {want.y, &out.y},
+                                                         {want.z, &out.z},   {want.nx, &out.nx},
+                                                         {want.ny, &out.ny}, {want.nz, &out.nz}};
 
   if (data_kind == "ascii") {
     // Tokens per point: one per element of every field.
@@ -188,15 +224,20 @@ DecodedColumns decode_pcd(const std::string& bytes) {
     for (std::size_t i = 0; i < points; ++i) {
       for (std::size_t t = 0; t < tokens_per_point; ++t) {
         while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
-        if (p >= end) fail("ascii data ends after " + std::to_string(i) + " of " + std::to_string(points) + " points");
+        if (p >= end)
+          fail("ascii data ends after " + std::to_string(i) + " of " + std::to_string(points) +
+               " points");
         const char* token_end = p;
-        while (token_end < end && !std::isspace(static_cast<unsigned char>(*token_end))) ++token_end;
+        while (token_end < end && !std::isspace(static_cast<unsigned char>(*token_end)))
+          ++token_end;
         float v = 0.0f;
         const auto r = std::from_chars(p, token_end, v);
         if (r.ec != std::errc() || r.ptr != token_end) {
           const std::string token(p, token_end);
-          if (token == "nan" || token == "NaN" || token == "-nan") v = std::numeric_limits<float>::quiet_NaN();
-          else fail("bad number '" + token + "' in ascii data");
+          if (token == "nan" || token == "NaN" || token == "-nan")
+            v = std::numeric_limits<float>::quiet_NaN();
+          else
+            fail("bad number '" + token + "' in ascii data");
         }
         values[t] = v;
         p = token_end;
@@ -231,7 +272,8 @@ DecodedColumns decode_pcd(const std::string& bytes) {
     for (const auto& [field, column] : columns) {
       if (field < 0) continue;
       const Field& f = fields[static_cast<std::size_t>(field)];
-      const std::size_t element = static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
+      const std::size_t element =
+          static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
       const char* block = raw.data() + f.offset * points;
       for (std::size_t i = 0; i < points; ++i)
         (*column)[i] = read_scalar(block + i * element, f.type, f.size);

@@ -15,12 +15,14 @@
 namespace graspd::cloud_formats {
 namespace {
 
-[[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error(what);
+}
 
 struct Property {
   std::string name;
-  int size = 4;        // bytes (binary)
-  char kind = 'F';     // F float, I signed, U unsigned
+  int size = 4;     // bytes (binary)
+  char kind = 'F';  // F float, I signed, U unsigned
   bool is_list = false;
   int count_size = 1;  // list length type
   char count_kind = 'U';
@@ -33,11 +35,14 @@ struct Element {
 };
 
 bool scalar_type(const std::string& t, int& size, char& kind) {
-  static const struct { const char* name; int size; char kind; } types[] = {
-      {"char", 1, 'I'},  {"int8", 1, 'I'},    {"uchar", 1, 'U'},  {"uint8", 1, 'U'},
-      {"short", 2, 'I'}, {"int16", 2, 'I'},   {"ushort", 2, 'U'}, {"uint16", 2, 'U'},
-      {"int", 4, 'I'},   {"int32", 4, 'I'},   {"uint", 4, 'U'},   {"uint32", 4, 'U'},
-      {"float", 4, 'F'}, {"float32", 4, 'F'}, {"double", 8, 'F'}, {"float64", 8, 'F'}};
+  static const struct {
+    const char* name;
+    int size;
+    char kind;
+  } types[] = {{"char", 1, 'I'},  {"int8", 1, 'I'},    {"uchar", 1, 'U'},  {"uint8", 1, 'U'},
+               {"short", 2, 'I'}, {"int16", 2, 'I'},   {"ushort", 2, 'U'}, {"uint16", 2, 'U'},
+               {"int", 4, 'I'},   {"int32", 4, 'I'},   {"uint", 4, 'U'},   {"uint32", 4, 'U'},
+               {"float", 4, 'F'}, {"float32", 4, 'F'}, {"double", 8, 'F'}, {"float64", 8, 'F'}};
   for (const auto& type : types)
     if (t == type.name) {
       size = type.size;
@@ -53,16 +58,40 @@ double read_binary(const char* p, int size, char kind, bool swap) {
   if (swap) std::reverse(b, b + size);
   switch (kind) {
     case 'F':
-      if (size == 4) { float v; std::memcpy(&v, b, 4); return v; }
-      { double v; std::memcpy(&v, b, 8); return v; }
+      if (size == 4) {
+        float v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+      }
     case 'I':
       if (size == 1) return static_cast<std::int8_t>(b[0]);
-      if (size == 2) { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-      { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+      if (size == 2) {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
     default:
       if (size == 1) return b[0];
-      if (size == 2) { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-      { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+      if (size == 2) {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
   }
 }
 
@@ -114,7 +143,8 @@ DecodedColumns decode_ply(const std::string& bytes) {
   }
   const bool ascii = format == "ascii";
   const bool big = format == "binary_big_endian";
-  if (!ascii && !big && format != "binary_little_endian") fail("unknown PLY format '" + format + "'");
+  if (!ascii && !big && format != "binary_little_endian")
+    fail("unknown PLY format '" + format + "'");
   const bool swap = big == (std::endian::native == std::endian::little);
 
   DecodedColumns out;
@@ -154,9 +184,18 @@ DecodedColumns decode_ply(const std::string& bytes) {
         if (n == "x") target[i] = &out.x;
         if (n == "y") target[i] = &out.y;
         if (n == "z") target[i] = &out.z;
-        if (n == "nx" || n == "normal_x") { target[i] = &out.nx; has_n[0] = true; }
-        if (n == "ny" || n == "normal_y") { target[i] = &out.ny; has_n[1] = true; }
-        if (n == "nz" || n == "normal_z") { target[i] = &out.nz; has_n[2] = true; }
+        if (n == "nx" || n == "normal_x") {
+          target[i] = &out.nx;
+          has_n[0] = true;
+        }
+        if (n == "ny" || n == "normal_y") {
+          target[i] = &out.ny;
+          has_n[1] = true;
+        }
+        if (n == "nz" || n == "normal_z") {
+          target[i] = &out.nz;
+          has_n[2] = true;
+        }
         if (target[i] && e.properties[i].is_list) fail("vertex property '" + n + "' is a list");
       }
       if (std::count(target.begin(), target.end(), &out.x) == 0 ||

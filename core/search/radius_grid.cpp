@@ -41,9 +41,9 @@ RadiusGrid::RadiusGrid(const Eigen::Matrix3Xf& points, float cell_size_m)
     const Eigen::Vector3f extent = points.rowwise().maxCoeff() - origin_;
     for (int a = 0; a < 3; ++a)
       if (extent[a] / cell_size_m >= static_cast<float>(kAxisLimit - 2))
-        throw std::invalid_argument(
-            "neighbour grid: radius " + std::to_string(cell_size_m) +
-            " m is too small for a cloud " + std::to_string(extent[a]) + " m across");
+        throw std::invalid_argument("neighbour grid: radius " + std::to_string(cell_size_m) +
+                                    " m is too small for a cloud " + std::to_string(extent[a]) +
+                                    " m across");
   }
   // Sorting (key, index) pairs directly is several times faster than an indirect sort by key;
   // the index tiebreak keeps points in increasing order within a cell.

@@ -64,10 +64,11 @@ void complete_normals(const CloudPreparation& prep, PreparedCloud& out) {
   const bool has_file_normals = out.load.file_has_normals;
   if (prep.normals_source == "file") {
     if (!has_file_normals)
-      throw std::runtime_error("'" + prep.path +
-                               "' has no normal_x/normal_y/normal_z fields; use --normals estimate");
+      throw std::runtime_error(
+          "'" + prep.path + "' has no normal_x/normal_y/normal_z fields; use --normals estimate");
     if (prep.smooth)
-      throw std::invalid_argument("--smooth-sigma moves the points, so it needs --normals estimate");
+      throw std::invalid_argument(
+          "--smooth-sigma moves the points, so it needs --normals estimate");
     if (out.load.invalid_normals > 0)
       throw std::runtime_error("'" + prep.path + "' stores " +
                                std::to_string(out.load.invalid_normals) +

@@ -137,7 +137,8 @@ void print_summary(std::ostream& s, const Summary& summary, const DescriptorPara
   }
 }
 
-std::vector<DescriptorQuery> build_queries(const DescribeOptions& o, const PreparedCloud& prepared) {
+std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
+                                           const PreparedCloud& prepared) {
   std::vector<float> angles_rad;
   for (const double a : (o.angles_deg.empty() ? std::vector<double>{0.0} : o.angles_deg)) {
     if (!std::isfinite(a)) throw std::invalid_argument("--angle-deg must be finite");
@@ -229,14 +230,16 @@ int run_describe(const DescribeOptions& o) {
                                                   std::min(kChunk, queries.size() - first));
       const auto chunk_start = std::chrono::steady_clock::now();
       engine.compute(part, set, compute);
-      compute_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count();
+      compute_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count();
       emit(part, set);
       done_before += part.size();
     }
   } else {
     // PCL's estimators rebuild their state per call: one call for all queries.
     set = compute_descriptors(cloud, queries, params, compute);
-    compute_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    compute_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     emit(queries, set);
   }
   if (writer) writer->finish();
@@ -248,12 +251,12 @@ int run_describe(const DescribeOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress) progress->finish();
 
-  std::cerr << "descriptors: " << queries.size() << " × " << dim << " ("
-            << to_string(params.method)
+  std::cerr << "descriptors: " << queries.size() << " × " << dim << " (" << to_string(params.method)
             << (params.method == DescriptorMethod::dch ? ", preset " + o.preset : std::string())
             << ", radius " << params.baseline.radius_m << " m) computed in " << compute_seconds
             << " s = "
-            << static_cast<long long>(static_cast<double>(queries.size()) / std::max(compute_seconds, 1e-9))
+            << static_cast<long long>(static_cast<double>(queries.size()) /
+                                      std::max(compute_seconds, 1e-9))
             << " per second";
   if (writer) std::cerr << "; written in " << total_seconds - compute_seconds << " s";
   std::cerr << '\n';
@@ -265,8 +268,10 @@ int run_describe(const DescribeOptions& o) {
         std::cerr << ", " << c << ' ' << to_string(s);
     std::cerr << " (written as NaN / null)\n";
   }
-  if (o.summary_only) print_summary(std::cout, summary, params);
-  else if (!o.out.empty() && o.out != "-") std::cerr << "wrote " << o.out << '\n';
+  if (o.summary_only)
+    print_summary(std::cout, summary, params);
+  else if (!o.out.empty() && o.out != "-")
+    std::cerr << "wrote " << o.out << '\n';
   return 0;
 }
 
@@ -279,7 +284,8 @@ void add_describe_command(CLI::App& app, int& exit_code) {
   cmd->add_option("cloud", o.cloud.path, "point cloud (.pcd or .ply)")->required();
   cmd->add_option("--method", o.method, "dch, shot, spin or fpfh")
       ->check(CLI::IsMember({"dch", "shot", "spin", "spin_image", "fpfh"}));
-  cmd->add_option("--preset", o.preset, "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
+  cmd->add_option("--preset", o.preset,
+                  "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
       ->check(CLI::IsMember(dch_preset_names()));
   cmd->add_option("--radius", o.radius_m, "support radius in metres (overrides the preset's)")
       ->check(positive_number());
@@ -302,15 +308,18 @@ void add_describe_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--frame", o.frame, "reference frame: global (default), effector or lrf")
       ->check(CLI::IsMember({"global", "effector", "lrf"}));
   cmd->add_option("--axis", o.axis, "global frame axis X,Y,Z (default 0,-1,0)")
-      ->expected(3)->delimiter(',');
+      ->expected(3)
+      ->delimiter(',');
   cmd->add_option("--effector-z", o.effector_z, "effector frame: the gripper's Z axis X,Y,Z")
-      ->expected(3)->delimiter(',');
+      ->expected(3)
+      ->delimiter(',');
   cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf");
   cmd->add_option("--index", o.indices, "point index in the file (repeatable); default: all");
   cmd->add_option("--angle-deg", o.angles_deg, "roll angle in degrees (repeatable); default 0");
   cmd->add_option("--threads", o.cloud.threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--format", o.format, "csv, json or npy")->check(CLI::IsMember({"csv", "json", "npy"}));
+  cmd->add_option("--format", o.format, "csv, json or npy")
+      ->check(CLI::IsMember({"csv", "json", "npy"}));
   cmd->add_option("--out", o.out, "output file (default: stdout)");
   cmd->add_flag("--summary", o.summary_only, "print a summary table instead of the descriptors");
   add_cloud_options(*cmd, o.cloud);

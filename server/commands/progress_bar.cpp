@@ -13,8 +13,7 @@ void ProgressBar::update(std::size_t done, std::size_t total) {
   const int filled = static_cast<int>(fraction * kWidth);
   out_ << '\r' << label_ << " [" << std::string(static_cast<std::size_t>(filled), '#')
        << std::string(static_cast<std::size_t>(kWidth - filled), ' ') << "] "
-       << static_cast<int>(fraction * 100.0) << "% (" << done << '/' << total << ')'
-       << std::flush;
+       << static_cast<int>(fraction * 100.0) << "% (" << done << '/' << total << ')' << std::flush;
 }
 
 void ProgressBar::finish() {

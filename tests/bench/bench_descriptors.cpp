@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
   if (baseline_points > 0 && baseline_points < cloud.size()) {
     const std::size_t stride = cloud.size() / baseline_points;
     baseline_queries.clear();
-    for (std::size_t i = 0; i < cloud.size(); i += stride) baseline_queries.push_back(all_queries[i]);
+    for (std::size_t i = 0; i < cloud.size(); i += stride)
+      baseline_queries.push_back(all_queries[i]);
   }
 
   struct Method {
@@ -135,9 +136,9 @@ int main(int argc, char** argv) {
                 rate[{chunked, threads}], "-");
     for (const auto& m : methods) {
       std::size_t invalid = 0;
-      const double r = measure(cloud, *m.queries, m.params, threads,
-                               m.params.method == graspd::DescriptorMethod::dch ? repeats : 1,
-                               &invalid);
+      const double r =
+          measure(cloud, *m.queries, m.params, threads,
+                  m.params.method == graspd::DescriptorMethod::dch ? repeats : 1, &invalid);
       rate[{m.name, threads}] = r;
       std::printf("%-24s %8d %12zu %16.0f %9zu\n", m.name.c_str(), threads, m.queries->size(), r,
                   invalid);
@@ -164,30 +165,31 @@ int main(int argc, char** argv) {
     const std::string stored = "/tmp/graspd_bench_normals.pcd";
     graspd::write_point_cloud_pcd(stored, cloud);
     for (const std::string output : {"--format npy --out /tmp/graspd_bench_out.npy", "--summary"})
-    for (const int threads : thread_counts) {
-      if (threads == thread_counts.front())
-        std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f %s\n",
-                    stored.c_str(), radius, output.c_str());
-      std::vector<double> rates;
-      for (int r = 0; r < repeats; ++r) {
-        const std::string command = graspd_binary + " describe " + stored +
-                                    " --normals file --radius " + std::to_string(radius) + " " +
-                                    output + " --threads " + std::to_string(threads) +
-                                    " >/dev/null 2>&1";
-        const auto start = Clock::now();
-        if (std::system(command.c_str()) != 0) {
-          std::fprintf(stderr, "graspd describe failed: %s\n", command.c_str());
-          return 1;
+      for (const int threads : thread_counts) {
+        if (threads == thread_counts.front())
+          std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f %s\n",
+                      stored.c_str(), radius, output.c_str());
+        std::vector<double> rates;
+        for (int r = 0; r < repeats; ++r) {
+          const std::string command = graspd_binary + " describe " + stored +
+                                      " --normals file --radius " + std::to_string(radius) + " " +
+                                      output + " --threads " + std::to_string(threads) +
+                                      " >/dev/null 2>&1";
+          const auto start = Clock::now();
+          if (std::system(command.c_str()) != 0) {
+            std::fprintf(stderr, "graspd describe failed: %s\n", command.c_str());
+            return 1;
+          }
+          rates.push_back(static_cast<double>(cloud.size()) /
+                          std::chrono::duration<double>(Clock::now() - start).count());
         }
-        rates.push_back(static_cast<double>(cloud.size()) /
-                        std::chrono::duration<double>(Clock::now() - start).count());
+        const double r = median(rates);
+        std::printf(
+            "  %d thread(s): %.0f descriptors/s (whole process, median of %d); "
+            "vs in-process spin %.1fx, shot %.1fx\n",
+            threads, r, repeats, r / rate[{methods[1].name, threads}],
+            r / rate[{methods[2].name, threads}]);
       }
-      const double r = median(rates);
-      std::printf("  %d thread(s): %.0f descriptors/s (whole process, median of %d); "
-                  "vs in-process spin %.1fx, shot %.1fx\n",
-                  threads, r, repeats, r / rate[{methods[1].name, threads}],
-                  r / rate[{methods[2].name, threads}]);
-    }
   }
   return 0;
 }

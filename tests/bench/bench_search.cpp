@@ -51,7 +51,9 @@ struct MatrixAdaptor {
     return p(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(i));
   }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 
 }  // namespace
@@ -89,8 +91,8 @@ int main(int argc, char** argv) {
            std::vector<float> d2;
            std::size_t total = 0;
            for (std::size_t i = 0; i < n; ++i)
-             total += static_cast<std::size_t>(
-                 tree.radiusSearch(static_cast<int>(i), radius, idx, d2));
+             total +=
+                 static_cast<std::size_t>(tree.radiusSearch(static_cast<int>(i), radius, idx, d2));
            return total;
          }));
 

@@ -32,7 +32,8 @@ TEST_P(Baseline, LengthValidityAndRotationInvariance) {
   for (std::size_t q = 0; q < 6; ++q) {
     EXPECT_EQ(a.status[q], DescriptorStatus::ok) << q;
     EXPECT_TRUE(a.values.col(static_cast<Eigen::Index>(q)).allFinite());
-    EXPECT_EQ(a.values.col(static_cast<Eigen::Index>(q)), b.values.col(static_cast<Eigen::Index>(q)));
+    EXPECT_EQ(a.values.col(static_cast<Eigen::Index>(q)),
+              b.values.col(static_cast<Eigen::Index>(q)));
   }
   // The angle is ignored: rotation-invariant methods give the same column for both angles.
   EXPECT_EQ(a.values.col(0), a.values.col(1));
@@ -53,7 +54,9 @@ TEST_P(Baseline, LengthValidityAndRotationInvariance) {
 INSTANTIATE_TEST_SUITE_P(Pcl, Baseline,
                          ::testing::Values(DescriptorMethod::shot, DescriptorMethod::spin_image,
                                            DescriptorMethod::fpfh),
-                         [](const auto& test_info) { return std::string(to_string(test_info.param)); });
+                         [](const auto& test_info) {
+                           return std::string(to_string(test_info.param));
+                         });
 
 TEST(Baselines, LengthsAreThePapers) {
   DescriptorParams p;

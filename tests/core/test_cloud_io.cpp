@@ -34,7 +34,8 @@ TEST(CloudIo, ReadsTheKinectSceneAndDropsNaNPoints) {
 TEST(CloudIo, ReadsTheMilkCarton) {
   const PointCloud milk = read_point_cloud(GRASPD_DATA_DIR "/clouds/milk.pcd");
   EXPECT_EQ(milk.size(), 13704u);
-  const Eigen::Vector3f extent = milk.points.rowwise().maxCoeff() - milk.points.rowwise().minCoeff();
+  const Eigen::Vector3f extent =
+      milk.points.rowwise().maxCoeff() - milk.points.rowwise().minCoeff();
   EXPECT_NEAR(extent.x(), 0.154f, 0.002f);
   EXPECT_NEAR(extent.y(), 0.252f, 0.002f);
 }

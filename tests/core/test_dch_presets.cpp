@@ -23,8 +23,9 @@ constexpr double kDeg = M_PI / 180.0;
 
 PointCloud hand_built_cloud() {
   auto tilt = [](double deg, const Eigen::Vector3d& toward) {  // n tilted from +z toward a dir
-    return Eigen::Vector3f((std::cos(deg * kDeg) * Eigen::Vector3d::UnitZ() +
-                            std::sin(deg * kDeg) * toward).cast<float>());
+    return Eigen::Vector3f(
+        (std::cos(deg * kDeg) * Eigen::Vector3d::UnitZ() + std::sin(deg * kDeg) * toward)
+            .cast<float>());
   };
   PointCloud c;
   c.points.resize(3, 6);
@@ -61,9 +62,9 @@ TEST(DchPresets, GraspPresetMatchesTheHandComputedVector) {
   // −95° → trunc(−0.25) = 0 (the published quirk), −115° → trunc(−1.25) = −1: not counted.
   Eigen::VectorXf expected = Eigen::VectorXf::Zero(72);
   for (int band = 0; band < 8; ++band) expected[band * 9 + 4] = 1.0f;  // the target alone
-  expected[0 * 9 + 4] = 0.5f, expected[0 * 9 + 6] = 0.5f;   // band 0: target, q1
-  expected[2 * 9 + 4] = 0.5f, expected[2 * 9 + 2] = 0.5f;   // band 2: target, q2
-  expected[4 * 9 + 4] = 0.5f, expected[4 * 9 + 0] = 0.5f;   // band 4: target, q3 in bin 0
+  expected[0 * 9 + 4] = 0.5f, expected[0 * 9 + 6] = 0.5f;              // band 0: target, q1
+  expected[2 * 9 + 4] = 0.5f, expected[2 * 9 + 2] = 0.5f;              // band 2: target, q2
+  expected[4 * 9 + 4] = 0.5f, expected[4 * 9 + 0] = 0.5f;  // band 4: target, q3 in bin 0
   // band 6: q4 is a member but outside the histogram range, so the target is alone: 1.0.
   const Eigen::VectorXf got = compute(params);
   for (int i = 0; i < 72; ++i) EXPECT_FLOAT_EQ(got[i], expected[i]) << "value " << i;

@@ -30,7 +30,8 @@ TEST(RadiusGrid, FindsExactlyThePointsWithinTheRadius) {
     std::sort(found.begin(), found.end());
     std::vector<std::uint32_t> expected;
     for (int i = 0; i < points.cols(); ++i)
-      if ((points.col(i) - query).squaredNorm() < r * r) expected.push_back(static_cast<std::uint32_t>(i));
+      if ((points.col(i) - query).squaredNorm() < r * r)
+        expected.push_back(static_cast<std::uint32_t>(i));
     ASSERT_EQ(found, expected) << "query " << q;
   }
 }
@@ -71,9 +72,11 @@ TEST(KnnIndex, ReturnsTheKNearestSorted) {
   EXPECT_EQ(idx[0], 10u);
   EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
   std::vector<float> all;
-  for (int i = 0; i < points.cols(); ++i) all.push_back((points.col(i) - points.col(10)).squaredNorm());
+  for (int i = 0; i < points.cols(); ++i)
+    all.push_back((points.col(i) - points.col(10)).squaredNorm());
   std::sort(all.begin(), all.end());
-  for (int k = 0; k < 8; ++k) EXPECT_FLOAT_EQ(d2[static_cast<std::size_t>(k)], all[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 8; ++k)
+    EXPECT_FLOAT_EQ(d2[static_cast<std::size_t>(k)], all[static_cast<std::size_t>(k)]);
 }
 
 }  // namespace

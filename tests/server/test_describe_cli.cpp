@@ -45,7 +45,8 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 TEST(DescribeCli, CsvRowsPerPointAndAngle) {
-  const CommandResult r = graspd("describe " + kMilk + " --index 0 --index 7 --angle-deg 0 --angle-deg 45");
+  const CommandResult r =
+      graspd("describe " + kMilk + " --index 0 --index 7 --angle-deg 0 --angle-deg 45");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = lines(r.out);
   ASSERT_EQ(rows.size(), 5u);
@@ -59,7 +60,8 @@ TEST(DescribeCli, CsvRowsPerPointAndAngle) {
 }
 
 TEST(DescribeCli, JsonAndNpyOutputs) {
-  const CommandResult json = graspd("describe " + kMilk + " --preset schulz2017-label --index 3 --format json");
+  const CommandResult json =
+      graspd("describe " + kMilk + " --preset schulz2017-label --index 3 --format json");
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const auto doc = nlohmann::json::parse(json.out);
   EXPECT_EQ(doc["dim"], 32);
@@ -67,7 +69,8 @@ TEST(DescribeCli, JsonAndNpyOutputs) {
   EXPECT_EQ(doc["descriptors"][0]["values"].size(), 32u);
 
   const std::string npy = testing::TempDir() + "/milk.npy";
-  const CommandResult r = graspd("describe " + kMilk + " --format npy --out " + npy + " --radius 0.02");
+  const CommandResult r =
+      graspd("describe " + kMilk + " --format npy --out " + npy + " --radius 0.02");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream file(npy, std::ios::binary | std::ios::ate);
   EXPECT_EQ(static_cast<std::size_t>(file.tellg()), 128u + 13704u * 72u * 4u);
@@ -75,7 +78,8 @@ TEST(DescribeCli, JsonAndNpyOutputs) {
 
 TEST(DescribeCli, BaselinesThroughTheSameCommand) {
   for (const auto& [method, dim] : {std::pair{"shot", 352}, {"spin", 153}, {"fpfh", 33}}) {
-    const CommandResult r = graspd("describe " + kMilk + " --method " + method + " --index 100 --radius 0.02");
+    const CommandResult r =
+        graspd("describe " + kMilk + " --method " + method + " --index 100 --radius 0.02");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto rows = lines(r.out);
     ASSERT_EQ(rows.size(), 2u);

@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(PCL 1.12 REQUIRED COMPONENTS common features search kdtree)
 
 add_subdirectory(core)
+add_subdirectory(physics)
 add_subdirectory(server)
 
 if(GRASPD_BUILD_TESTS)

@@ -1,0 +1,15 @@
+# physics — objects and (next) Bullet worlds, the gripper, grasp trials, the depth sensor and
+# sweeps. Depends on core; nothing here knows about sockets.
+find_package(assimp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+
+add_library(graspd_physics
+  objects/triangle_mesh.cpp
+  objects/mesh_io.cpp
+  objects/mesh_cleaning.cpp
+  objects/primitives.cpp
+  objects/gazebo_model.cpp
+)
+target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2)
+target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})

@@ -1,0 +1,18 @@
+// mesh_io.h — loading triangle meshes from Collada (.dae), STL, OBJ and PLY files (assimp).
+//
+// Units follow Gazebo: a Collada file's <unit meter="…"> is applied, its <up_axis> is ignored
+// (Gazebo-classic ignores it too, so the stock models stand as Gazebo shows them), and STL/OBJ/
+// PLY coordinates are taken as metres. All node transforms are applied and every mesh of the
+// file is merged into one. Throws std::runtime_error naming the file on a missing, unreadable
+// or empty file, a file without triangles, or non-finite coordinates. Thread-safe.
+#pragma once
+
+#include <string>
+
+#include "objects/triangle_mesh.h"
+
+namespace graspd {
+
+TriangleMesh load_mesh(const std::string& path);
+
+}  // namespace graspd

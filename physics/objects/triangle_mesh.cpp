@@ -1,0 +1,66 @@
+// triangle_mesh.cpp — bounds, topology (components, open and non-manifold edges) and the
+// enclosed volume of a triangle mesh.
+#include "objects/triangle_mesh.h"
+
+#include <numeric>
+#include <unordered_map>
+#include <vector>
+
+namespace graspd {
+namespace {
+
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+MeshMeasurements measure(const TriangleMesh& mesh) {
+  MeshMeasurements m;
+  if (mesh.vertices.cols() == 0) return m;
+  m.bounds = {mesh.vertices.rowwise().minCoeff(), mesh.vertices.rowwise().maxCoeff()};
+  const auto n = static_cast<std::uint32_t>(mesh.vertices.cols());
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::unordered_map<std::uint64_t, int> edge_uses;
+  edge_uses.reserve(mesh.triangle_count() * 3);
+  double volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  std::vector<bool> used(n, false);
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t) {
+    const auto tri = mesh.triangles.col(t);
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
+      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+      ++edge_uses[key];
+      parent[find_root(parent, a)] = find_root(parent, b);
+      used[a] = true;
+    }
+    const Eigen::Vector3d v0 = mesh.vertices.col(tri[0]).cast<double>();
+    const Eigen::Vector3d v1 = mesh.vertices.col(tri[1]).cast<double>();
+    const Eigen::Vector3d v2 = mesh.vertices.col(tri[2]).cast<double>();
+    const double signed_volume = v0.dot(v1.cross(v2)) / 6.0;
+    volume += signed_volume;
+    moment += signed_volume * (v0 + v1 + v2) / 4.0;
+  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (used[i] && find_root(parent, i) == i) ++m.components;
+  for (const auto& [edge, uses] : edge_uses) {
+    if (uses == 1) ++m.boundary_edges;
+    if (uses > 2) ++m.non_manifold_edges;
+  }
+  m.closed = mesh.triangle_count() > 0 && m.boundary_edges == 0 && m.non_manifold_edges == 0;
+  m.volume_m3 = volume;
+  if (volume != 0.0) m.centroid = moment / volume;
+  return m;
+}
+
+TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Matrix3f& rotation,
+                         const Eigen::Vector3f& translation, float scale) {
+  TriangleMesh out = mesh;
+  out.vertices = ((scale * rotation) * mesh.vertices).colwise() + translation;
+  return out;
+}
+
+}  // namespace graspd

@@ -1,0 +1,157 @@
+// Object loading: the Gazebo models' sizes against data/objects/SOURCES.md (within 1 mm), mesh
+// cleaning on the drill's sliver and the hammer's doubled faces, primitives, SDF details and
+// bad input.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "objects/gazebo_model.h"
+#include "objects/mesh_cleaning.h"
+#include "objects/mesh_io.h"
+#include "objects/primitives.h"
+
+namespace graspd {
+namespace {
+
+const std::string kObjects = GRASPD_DATA_DIR "/objects";
+constexpr float kMillimetre = 0.001f;
+
+void expect_box(const AxisAlignedBox& box, const Eigen::Vector3f& min, const Eigen::Vector3f& max) {
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(box.min[a], min[a], kMillimetre) << "min axis " << a;
+    EXPECT_NEAR(box.max[a], max[a], kMillimetre) << "max axis " << a;
+  }
+}
+
+TEST(Objects, DrillStlAndColladaAgreeWithSources) {
+  const TriangleMesh stl = load_mesh(kObjects + "/cordless_drill/meshes/cordless_drill.stl");
+  EXPECT_EQ(stl.triangle_count(), 1126u);
+  expect_box(measure(stl).bounds, {-0.1437f, -0.1058f, 0.0921f}, {0.0377f, 0.1262f, 0.3466f});
+  // The DAE is in millimetres (<unit meter="0.001">) with a Y_UP label that Gazebo ignores.
+  const TriangleMesh dae = load_mesh(kObjects + "/cordless_drill/meshes/cordless_drill.dae");
+  EXPECT_EQ(dae.triangle_count(), 1126u);
+  expect_box(measure(dae).bounds, {-0.1437f, -0.1058f, 0.0921f}, {0.0377f, 0.1262f, 0.3466f});
+}
+
+TEST(Objects, DrillModelStandsOnItsBattery) {
+  const GazeboModel drill = read_gazebo_model(kObjects + "/cordless_drill");
+  EXPECT_EQ(drill.name, "drill");
+  EXPECT_FALSE(drill.is_static);
+  ASSERT_TRUE(drill.mass_kg.has_value());
+  EXPECT_DOUBLE_EQ(*drill.mass_kg, 1.50251902);
+  EXPECT_NEAR(drill.inertia_kgm2(0, 0), 0.01331127, 1e-9);
+  EXPECT_NEAR(drill.inertia_kgm2(1, 2), 0.00088073, 1e-9);
+  EXPECT_NEAR(drill.inertial_pose.translation.z(), 0.13254f, 1e-6f);
+  ASSERT_EQ(drill.collisions.size(), 1u);
+  EXPECT_EQ(drill.collisions[0].kind, GeometryKind::mesh);
+  EXPECT_DOUBLE_EQ(drill.collisions[0].mu, 1.0);  // no <friction>: the SDF default
+  MeshCleaningReport report;
+  const TriangleMesh cleaned = clean_mesh(collision_mesh(drill), {}, &report);
+  const MeshMeasurements m = measure(cleaned);
+  expect_box(m.bounds, {-0.1437f, -0.1058f, 0.0021f}, {0.0377f, 0.1262f, 0.2566f});
+  // The 4-triangle sliver is gone; the body is closed with the volume SOURCES.md gives.
+  EXPECT_EQ(report.dropped_components, 1u);
+  EXPECT_EQ(report.dropped_component_faces + report.degenerate_faces, 4u);
+  EXPECT_EQ(cleaned.triangle_count(), 1122u);
+  EXPECT_EQ(m.components, 1u);
+  EXPECT_TRUE(m.closed);
+  EXPECT_NEAR(m.volume_m3, 1.616e-3, 0.002e-3);
+}
+
+TEST(Objects, HammerIsInInchesLiesFlatAndLosesItsDoubledFaces) {
+  const GazeboModel hammer = read_gazebo_model(kObjects + "/hammer");
+  EXPECT_TRUE(hammer.is_static);
+  EXPECT_FALSE(hammer.mass_kg.has_value());
+  const TriangleMesh raw = collision_mesh(hammer);
+  EXPECT_EQ(raw.triangle_count(), 4550u);
+  expect_box(measure(raw).bounds, {-0.0582f, -0.2368f, -0.0168f}, {0.0753f, 0.0980f, 0.0168f});
+  MeshCleaningReport report;
+  const TriangleMesh cleaned = clean_mesh(raw, {}, &report);
+  // SOURCES.md counts 1291 doubled faces; welding at 1e-7 m finds a couple more.
+  EXPECT_GE(report.duplicate_faces, 1291u);
+  EXPECT_LE(report.duplicate_faces, 1295u);
+  EXPECT_EQ(cleaned.triangle_count(), 4550u - report.duplicate_faces - report.degenerate_faces -
+                                          report.dropped_component_faces);
+  const MeshMeasurements m = measure(cleaned);
+  EXPECT_LE(m.non_manifold_edges, 2u);
+  EXPECT_FALSE(m.closed);  // still open: 325 boundary edges in SOURCES.md
+  EXPECT_NEAR(static_cast<double>(m.boundary_edges), 325.0, 10.0);
+  expect_box(measure(cleaned).bounds, {-0.0582f, -0.2368f, -0.0168f}, {0.0753f, 0.0980f, 0.0168f});
+}
+
+TEST(Objects, HammerOverrideMakesItDynamic) {
+  GazeboModel hammer = read_gazebo_model(kObjects + "/hammer");
+  apply_overrides(hammer, {.is_static = false, .mass_kg = 0.7, .friction = 0.8});
+  EXPECT_FALSE(hammer.is_static);
+  EXPECT_DOUBLE_EQ(*hammer.mass_kg, 0.7);
+  EXPECT_DOUBLE_EQ(hammer.collisions[0].mu2, 0.8);
+  EXPECT_THROW(apply_overrides(hammer, {.is_static = {}, .mass_kg = -1.0, .friction = {}}),
+               std::invalid_argument);
+  EXPECT_THROW(apply_overrides(hammer, {.is_static = {}, .mass_kg = {}, .friction = std::nan("")}),
+               std::invalid_argument);
+}
+
+TEST(Objects, CokeCanIsARealCan) {
+  const GazeboModel can = read_gazebo_model(kObjects + "/coke_can");
+  const MeshMeasurements m = measure(clean_mesh(collision_mesh(can)));
+  expect_box(m.bounds, {-0.0341f, -0.0342f, 0.0025f}, {0.0329f, 0.0328f, 0.1264f});
+  EXPECT_DOUBLE_EQ(can.collisions[0].mu, 1.0);
+}
+
+TEST(Objects, TableIsBoxAndFourLegs) {
+  const GazeboModel table = read_gazebo_model(kObjects + "/table");
+  EXPECT_TRUE(table.is_static);
+  ASSERT_EQ(table.collisions.size(), 5u);
+  EXPECT_EQ(table.collisions[0].kind, GeometryKind::box);
+  EXPECT_DOUBLE_EQ(table.collisions[0].mu, 0.6);
+  EXPECT_EQ(table.collisions[1].kind, GeometryKind::cylinder);
+  expect_box(measure(collision_mesh(table)).bounds, {-0.75f, -0.4f, 0.0f}, {0.75f, 0.4f, 1.015f});
+}
+
+TEST(Objects, PrimitivesAreClosedWithTheRightVolume) {
+  const MeshMeasurements box = measure(box_mesh({0.1f, 0.2f, 0.3f}));
+  EXPECT_TRUE(box.closed);
+  EXPECT_NEAR(box.volume_m3, 0.006, 1e-9);
+  const MeshMeasurements cylinder = measure(cylinder_mesh(0.05f, 0.2f, 256));
+  EXPECT_TRUE(cylinder.closed);
+  EXPECT_NEAR(cylinder.volume_m3, M_PI * 0.05 * 0.05 * 0.2, 2e-6);
+  const MeshMeasurements sphere = measure(sphere_mesh(0.1f, 4));
+  EXPECT_TRUE(sphere.closed);
+  EXPECT_NEAR(sphere.volume_m3, 4.0 / 3.0 * M_PI * 1e-3, 2e-5);
+  EXPECT_THROW(box_mesh({0.1f, 0.0f, 0.1f}), std::invalid_argument);
+  EXPECT_THROW(cylinder_mesh(-1.0f, 0.1f), std::invalid_argument);
+  EXPECT_THROW(sphere_mesh(std::nanf("")), std::invalid_argument);
+}
+
+TEST(Objects, SdfPoseIsRollPitchYaw) {
+  const RigidPose p = parse_sdf_pose("1 2 3 0 0 1.5707963267948966");
+  EXPECT_TRUE(p.translation.isApprox(Eigen::Vector3f(1, 2, 3)));
+  EXPECT_TRUE((p.rotation * Eigen::Vector3f::UnitX()).isApprox(Eigen::Vector3f::UnitY(), 1e-6f));
+  EXPECT_THROW(parse_sdf_pose("1 2 3"), std::runtime_error);
+}
+
+TEST(Objects, BadMeshesAndModelsAreClearErrors) {
+  const std::string dir = testing::TempDir();
+  EXPECT_THROW(load_mesh(dir + "/missing.stl"), std::runtime_error);
+  std::ofstream(dir + "/empty.stl").close();
+  EXPECT_THROW(load_mesh(dir + "/empty.stl"), std::runtime_error);
+  std::ofstream(dir + "/garbage.obj") << "this is not a mesh\n";
+  EXPECT_THROW(load_mesh(dir + "/garbage.obj"), std::runtime_error);
+  // A mesh of only degenerate (zero-area) triangles has nothing left after cleaning.
+  std::ofstream(dir + "/flat.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+  EXPECT_THROW(clean_mesh(load_mesh(dir + "/flat.obj")), std::runtime_error);
+  std::ofstream(dir + "/bad.sdf") << "<sdf><model name='x'><link name='l'/></model></sdf>";
+  try {
+    read_gazebo_model(dir + "/bad.sdf");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no <collision>"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/missing_mesh.sdf")
+      << "<sdf><model name='x'><link name='l'><collision name='c'><geometry><mesh>"
+         "<uri>model://nothing/here.stl</uri></mesh></geometry></collision></link></model></sdf>";
+  EXPECT_THROW(read_gazebo_model(dir + "/missing_mesh.sdf"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace graspd

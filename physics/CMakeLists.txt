@@ -2,6 +2,11 @@
 # sweeps. Depends on core; nothing here knows about sockets.
 find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
+# Debian's Bullet (single precision, built without BT_THREADSAFE: one world per thread).
+find_package(Bullet REQUIRED)
+add_library(graspd_bullet INTERFACE)
+target_include_directories(graspd_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_link_libraries(graspd_bullet INTERFACE BulletDynamics BulletCollision LinearMath)
 
 add_library(graspd_physics
   objects/triangle_mesh.cpp
@@ -9,7 +14,9 @@ add_library(graspd_physics
   objects/mesh_cleaning.cpp
   objects/primitives.cpp
   objects/gazebo_model.cpp
+  objects/object_library.cpp
+  sensing/depth_camera.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2)
+target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})

@@ -25,8 +25,9 @@ DecodedColumns decode_pcd(const std::string& bytes);
 // nx, ny, nz (or normal_x, …) properties.
 DecodedColumns decode_ply(const std::string& bytes);
 
-// Binary PCD with positions, and normals when given (empty matrix: none), and VIEWPOINT.
+// Binary PCD with positions, and normals when given (empty matrix: none), and VIEWPOINT;
+// organised as width × (n / width) when width > 0, else unorganised (HEIGHT 1).
 std::string encode_pcd(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& normals,
-                       const Eigen::Vector3f& sensor_origin);
+                       const Eigen::Vector3f& sensor_origin, int width = 0);
 
 }  // namespace graspd::cloud_formats

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -86,11 +87,35 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report) {
   return cloud;
 }
 
-void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud) {
+void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud, int organised_width,
+                           int organised_height) {
   if (cloud.empty()) throw std::runtime_error("refusing to write an empty cloud to '" + path + "'");
+  const Eigen::Matrix3Xf no_normals;
+  const Eigen::Matrix3Xf* points = &cloud.points;
+  const Eigen::Matrix3Xf* normals = cloud.has_normals() ? &cloud.normals : &no_normals;
+  Eigen::Matrix3Xf grid_points, grid_normals;
+  if (organised_width > 0) {
+    const auto slots = static_cast<Eigen::Index>(organised_width) * organised_height;
+    grid_points.setConstant(3, slots, std::numeric_limits<float>::quiet_NaN());
+    if (cloud.has_normals())
+      grid_normals.setConstant(3, slots, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const auto slot = static_cast<Eigen::Index>(cloud.original_index(i));
+      if (slot >= slots)
+        throw std::runtime_error("cannot write '" + path + "' as an organised " +
+                                 std::to_string(organised_width) + "×" +
+                                 std::to_string(organised_height) + " cloud: point index " +
+                                 std::to_string(slot) + " does not fit");
+      grid_points.col(slot) = cloud.points.col(static_cast<Eigen::Index>(i));
+      if (cloud.has_normals())
+        grid_normals.col(slot) = cloud.normals.col(static_cast<Eigen::Index>(i));
+    }
+    points = &grid_points;
+    normals = cloud.has_normals() ? &grid_normals : &no_normals;
+  }
   const std::string bytes = cloud_formats::encode_pcd(
-      cloud.points, cloud.has_normals() ? cloud.normals : Eigen::Matrix3Xf(),
-      cloud.sensor_origin.value_or(Eigen::Vector3f::Zero()));
+      *points, *normals, cloud.sensor_origin.value_or(Eigen::Vector3f::Zero()),
+      organised_width > 0 ? organised_width : 0);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.close();

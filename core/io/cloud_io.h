@@ -27,7 +27,10 @@ struct CloudLoadReport {
 PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report = nullptr);
 
 // Writes positions (and normals when present) as binary PCD with the sensor origin as
-// VIEWPOINT. Throws on failure.
-void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud);
+// VIEWPOINT. With `organised_width` > 0 the file is an organised width × (size / width) image
+// like a Kinect frame: point i goes to slot source_index[i], every other slot is NaN, and
+// reading the file back restores the same source indices. Throws on failure.
+void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud,
+                           int organised_width = 0, int organised_height = 0);
 
 }  // namespace graspd

@@ -284,7 +284,7 @@ DecodedColumns decode_pcd(const std::string& bytes) {
 }
 
 std::string encode_pcd(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& normals,
-                       const Eigen::Vector3f& sensor_origin) {
+                       const Eigen::Vector3f& sensor_origin, int width) {
   const bool with_normals = normals.cols() == points.cols() && points.cols() > 0;
   const auto n = static_cast<std::size_t>(points.cols());
   std::ostringstream header;
@@ -293,9 +293,10 @@ std::string encode_pcd(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& n
          << (with_normals ? "FIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\n"
                             "TYPE F F F F F F\nCOUNT 1 1 1 1 1 1\n"
                           : "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
-         << "WIDTH " << n << "\nHEIGHT 1\nVIEWPOINT " << sensor_origin.x() << ' '
-         << sensor_origin.y() << ' ' << sensor_origin.z() << " 1 0 0 0\nPOINTS " << n
-         << "\nDATA binary\n";
+         << "WIDTH " << (width > 0 ? static_cast<std::size_t>(width) : n) << "\nHEIGHT "
+         << (width > 0 ? n / static_cast<std::size_t>(width) : 1) << "\nVIEWPOINT "
+         << sensor_origin.x() << ' ' << sensor_origin.y() << ' ' << sensor_origin.z()
+         << " 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
   std::string out = header.str();
   const std::size_t floats = with_normals ? 6 : 3;
   const std::size_t start = out.size();

@@ -129,5 +129,24 @@ TEST(CloudIo, OurPcdWriterIsReadableByPclAndByUs) {
   EXPECT_EQ(pcl_read[42].getNormalVector3fMap(), cloud.normals.col(42));
 }
 
+TEST(CloudIo, OrganisedWritesKeepPixelIndices) {
+  PointCloud cloud;
+  cloud.points = Eigen::Matrix3Xf::Random(3, 3);
+  cloud.source_index = {0, 5, 11};  // pixels of a 4 × 3 image
+  const std::string path = testing::TempDir() + "/organised.pcd";
+  write_point_cloud_pcd(path, cloud, 4, 3);
+  CloudLoadReport report;
+  const PointCloud back = read_point_cloud(path, &report);
+  EXPECT_EQ(report.points_in_file, 12u);
+  EXPECT_EQ(back.source_index, cloud.source_index);
+  EXPECT_EQ(back.points, cloud.points);
+  pcl::PointCloud<pcl::PointXYZ> pcl_read;
+  ASSERT_EQ(pcl::io::loadPCDFile(path, pcl_read), 0);
+  EXPECT_EQ(pcl_read.width, 4u);
+  EXPECT_EQ(pcl_read.height, 3u);
+  cloud.source_index = {0, 5, 12};
+  EXPECT_THROW(write_point_cloud_pcd(path, cloud, 4, 3), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace graspd

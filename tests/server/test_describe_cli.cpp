@@ -142,4 +142,23 @@ TEST(DescribeCli, ErrorsAreClearAndNonZero) {
   EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
 }
 
+TEST(CaptureCli, SensesAStockObjectForDescribe) {
+  const std::string pcd = testing::TempDir() + "/can_" + std::to_string(getpid()) + ".pcd";
+  const CommandResult capture =
+      graspd("capture --object can --noise --seed 3 --width 320 --height 240 --out " + pcd);
+  ASSERT_EQ(capture.exit_code, 0) << capture.err;
+  EXPECT_NE(capture.err.find("on the table"), std::string::npos) << capture.err;
+  const CommandResult describe = graspd("describe " + pcd + " --summary --radius 0.02");
+  ASSERT_EQ(describe.exit_code, 0) << describe.err;
+  EXPECT_NE(describe.err.find("76800 in the file"), std::string::npos) << describe.err;
+
+  const CommandResult unknown = graspd("capture --object teapot --out " + pcd);
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.err.find("drill"), std::string::npos) << unknown.err;
+  const CommandResult blind =
+      graspd("capture --object can --camera 0,0,5 --look-at 1,0,6 --out " + pcd);
+  EXPECT_EQ(blind.exit_code, 1);
+  EXPECT_NE(blind.err.find("sees nothing"), std::string::npos) << blind.err;
+}
+
 }  // namespace

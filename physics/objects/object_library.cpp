@@ -1,0 +1,58 @@
+// object_library.cpp — stock-name lookup, loading and cleaning, resting poses.
+#include "objects/object_library.h"
+
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+
+#include "objects/mesh_cleaning.h"
+#include "objects/mesh_io.h"
+
+namespace graspd {
+namespace {
+namespace fs = std::filesystem;
+
+const std::map<std::string, std::string> kStockNames{
+    {"drill", "cordless_drill"}, {"hammer", "hammer"}, {"can", "coke_can"}, {"table", "table"}};
+}  // namespace
+
+LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir) {
+  LoadedObject out;
+  fs::path path = name_or_path;
+  if (const auto it = kStockNames.find(name_or_path); it != kStockNames.end())
+    path = fs::path(objects_dir) / it->second;
+  else if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
+    path = fs::path(objects_dir) / name_or_path;
+  if (!fs::exists(path)) {
+    std::string known;
+    for (const auto& [name, folder] : kStockNames) known += (known.empty() ? "" : ", ") + name;
+    throw std::runtime_error("unknown object '" + name_or_path +
+                             "': not a file or folder, and not one of " + known);
+  }
+  const std::string ext = path.extension().string();
+  if (fs::is_directory(path) || ext == ".sdf") {
+    out.model = read_gazebo_model(path.string());
+    out.name = out.model.name;
+  } else {
+    CollisionGeometry mesh;
+    mesh.name = "mesh";
+    mesh.kind = GeometryKind::mesh;
+    mesh.mesh_path = path.string();
+    out.model.name = out.name = path.stem().string();
+    out.model.folder = path.parent_path().string();
+    out.model.collisions.push_back(mesh);
+  }
+  out.mesh = clean_mesh(collision_mesh(out.model));
+  return out;
+}
+
+RigidPose resting_pose(const TriangleMesh& mesh, const Eigen::Matrix3f& rotation, float x_m,
+                       float y_m, float support_z_m, float clearance_m) {
+  const float lowest = (rotation * mesh.vertices).row(2).minCoeff();
+  RigidPose pose;
+  pose.rotation = rotation;
+  pose.translation = Eigen::Vector3f(x_m, y_m, support_z_m + clearance_m - lowest);
+  return pose;
+}
+
+}  // namespace graspd

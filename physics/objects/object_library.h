@@ -1,0 +1,28 @@
+// object_library.h — finding objects by name or path: the stock models shipped in data/objects
+// ("drill", "hammer", "can", "table", or their folder names) or any model folder / mesh file.
+#pragma once
+
+#include <string>
+
+#include "objects/gazebo_model.h"
+#include "objects/triangle_mesh.h"
+
+namespace graspd {
+
+struct LoadedObject {
+  std::string name;
+  GazeboModel model;  // for a bare mesh file: one mesh collision, dynamic, no mass given
+  TriangleMesh mesh;  // the cleaned collision mesh in the model frame
+};
+
+// `name_or_path`: a stock name (resolved under objects_dir), a model folder, an .sdf file, or
+// a mesh file (.dae, .stl, .obj, .ply). Throws std::runtime_error with the known names when
+// nothing matches, and the loaders' errors otherwise.
+LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir);
+
+// The same object resting on a plane at height `support_z_m`: rotated by `rotation`, moved by
+// (x, y), lowest point lifted `clearance_m` above the plane.
+RigidPose resting_pose(const TriangleMesh& mesh, const Eigen::Matrix3f& rotation, float x_m,
+                       float y_m, float support_z_m, float clearance_m = 0.0f);
+
+}  // namespace graspd

@@ -1,0 +1,114 @@
+// capture.cpp — `graspd capture`: sense an object (on the Gazebo table by default) with the
+// synthetic depth camera and write the partial cloud as PCD, ready for `graspd describe`.
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include "commands/commands.h"
+#include "core/io/cloud_io.h"
+#include "objects/object_library.h"
+#include "sensing/depth_camera.h"
+
+namespace graspd::commands {
+namespace {
+
+struct CaptureOptions {
+  std::string object;
+  std::string objects_dir = GRASPD_DATA_DIR "/objects";
+  bool no_table = false;
+  std::vector<float> pose;  // x, y, clearance, roll, pitch, yaw
+  std::vector<float> camera, look_at;
+  DepthCameraParams params;
+  int threads = 0;
+  std::string out;
+};
+
+Eigen::Vector3f vec(const std::vector<float>& v) {
+  return {v[0], v[1], v[2]};
+}
+
+int run_capture(const CaptureOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const LoadedObject object = load_object(o.object, o.objects_dir);
+  std::vector<PlacedMesh> scene;
+  float support_z = 0.0f;
+  if (!o.no_table) {
+    const LoadedObject table = load_object("table", o.objects_dir);
+    support_z = table.mesh.vertices.row(2).maxCoeff();
+    scene.push_back({table.mesh, {}});
+  }
+  std::vector<float> pose = o.pose.empty() ? std::vector<float>(6, 0.0f) : o.pose;
+  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(pose[5], Eigen::Vector3f::UnitZ()) *
+                                    Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
+                                    Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitX()))
+                                       .toRotationMatrix();
+  const RigidPose placed =
+      resting_pose(object.mesh, rotation, pose[0], pose[1], support_z, pose[2]);
+  scene.push_back({object.mesh, placed});
+  CameraPose camera;
+  const Eigen::Vector3f centre =
+      transformed(object.mesh, placed.rotation, placed.translation).vertices.rowwise().mean();
+  camera.look_at = o.look_at.empty() ? centre : vec(o.look_at);
+  camera.position = o.camera.empty() ? Eigen::Vector3f(centre + Eigen::Vector3f(-0.8f, 0.0f, 0.5f))
+                                     : vec(o.camera);
+  const DepthCamera sensor(scene);
+  const PointCloud cloud = sensor.capture(camera, o.params, o.threads);
+  if (cloud.empty())
+    throw std::runtime_error("the camera sees nothing: check --camera and --look-at");
+  write_point_cloud_pcd(o.out, cloud, o.params.width,
+                        o.params.height);  // organised, NaN = no return
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << "object: " << object.name << " (" << object.mesh.triangle_count()
+            << " triangles) at (" << placed.translation.transpose() << ")"
+            << (o.no_table ? "" : " on the table") << "\ncamera: at ("
+            << camera.position.transpose() << ") looking at (" << camera.look_at.transpose()
+            << "), " << o.params.width << "×" << o.params.height
+            << (o.params.noise.enabled ? ", noise on" : ", no noise") << "\nwrote " << o.out << ": "
+            << cloud.size() << " points in " << seconds << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_capture_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<CaptureOptions>();
+  CaptureOptions& o = *options;
+  CLI::App* cmd = app.add_subcommand(
+      "capture", "sense an object with the synthetic depth camera and write the cloud as PCD");
+  cmd->add_option("--object", o.object, "drill, hammer, can, table, a model folder or a mesh file")
+      ->required();
+  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
+  cmd->add_flag("--no-table", o.no_table, "the object alone, resting on z = 0");
+  cmd->add_option("--pose", o.pose,
+                  "X,Y,CLEARANCE,ROLL,PITCH,YAW: position on the support (m), the lowest point's "
+                  "height above it (m), orientation (rad, SDF convention)")
+      ->expected(6)
+      ->delimiter(',');
+  cmd->add_option("--camera", o.camera,
+                  "camera position X,Y,Z (default: 0.8 m behind, 0.5 m above)")
+      ->expected(3)
+      ->delimiter(',');
+  cmd->add_option("--look-at", o.look_at, "point the camera aims at (default: the object's centre)")
+      ->expected(3)
+      ->delimiter(',');
+  cmd->add_option("--width", o.params.width, "image width (pixels)");
+  cmd->add_option("--height", o.params.height, "image height (pixels)");
+  cmd->add_flag("--noise", o.params.noise.enabled,
+                "Kinect-like axial noise, quantisation and grazing dropouts");
+  cmd->add_option("--seed", o.params.noise.seed, "noise seed");
+  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)");
+  cmd->add_option("--out", o.out, "output .pcd")->required();
+  cmd->callback([options, &exit_code] {
+    try {
+      exit_code = run_capture(*options);
+    } catch (const std::exception& e) {
+      std::cerr << "graspd capture: error: " << e.what() << '\n';
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace graspd::commands

@@ -6,7 +6,7 @@ find_package(tinyxml2 REQUIRED)
 find_package(Bullet REQUIRED)
 add_library(graspd_bullet INTERFACE)
 target_include_directories(graspd_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
-target_link_libraries(graspd_bullet INTERFACE BulletDynamics BulletCollision LinearMath)
+target_link_libraries(graspd_bullet INTERFACE HACD BulletDynamics BulletCollision LinearMath)
 
 add_library(graspd_physics
   objects/triangle_mesh.cpp
@@ -15,6 +15,7 @@ add_library(graspd_physics
   objects/primitives.cpp
   objects/gazebo_model.cpp
   objects/object_library.cpp
+  objects/convex_decomposition.cpp
   sensing/depth_camera.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,8 @@
 // reference_frame.cpp — tangent-plane frames and the repeatable local reference axis.
 #include "core/features/reference_frame.h"
 
+#include <Eigen/Geometry>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 

@@ -1,6 +1,8 @@
 // mesh_cleaning.cpp — weld, deduplicate, drop degenerate faces and slivers, compact.
 #include "objects/mesh_cleaning.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

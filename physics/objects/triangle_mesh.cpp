@@ -2,6 +2,8 @@
 // enclosed volume of a triangle mesh.
 #include "objects/triangle_mesh.h"
 
+#include <Eigen/Geometry>
+
 #include <numeric>
 #include <unordered_map>
 #include <vector>

@@ -5,6 +5,8 @@
 // shares a traversal stack, while the BVH traversal below it is stateless.
 #include "sensing/depth_camera.h"
 
+#include <Eigen/Geometry>
+
 #include <btBulletCollisionCommon.h>
 
 #include <cmath>

@@ -1,0 +1,194 @@
+// convex_decomposition.cpp — convexity test with Bullet's hull computer, HACD, and the cache.
+#include "objects/convex_decomposition.h"
+
+#include <HACD/hacdHACD.h>
+#include <LinearMath/btConvexHullComputer.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "objects/mesh_cleaning.h"
+
+namespace graspd {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t hash) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 0x100000001b3ull;
+  return hash;
+}
+
+std::string cache_key(const TriangleMesh& mesh, const DecompositionParams& p) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  h = fnv1a(mesh.vertices.data(), sizeof(float) * static_cast<std::size_t>(mesh.vertices.size()),
+            h);
+  h = fnv1a(mesh.triangles.data(),
+            sizeof(std::uint32_t) * static_cast<std::size_t>(mesh.triangles.size()), h);
+  const double numbers[] = {p.convex_fill_ratio,    p.concavity,
+                            double(p.min_clusters), double(p.max_vertices_per_hull),
+                            p.compacity_weight,     p.volume_weight};
+  h = fnv1a(numbers, sizeof numbers, h);
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+constexpr char kMagic[8] = {'g', 'r', 's', 'p', 'h', 'u', 'l', '1'};
+
+bool read_cache(const fs::path& file, ConvexDecomposition& out) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  char magic[8];
+  std::uint32_t count = 0;
+  std::uint8_t single = 0;
+  double volumes[2];
+  in.read(magic, 8);
+  in.read(reinterpret_cast<char*>(&single), 1);
+  in.read(reinterpret_cast<char*>(volumes), sizeof volumes);
+  in.read(reinterpret_cast<char*>(&count), 4);
+  if (!in || std::memcmp(magic, kMagic, 8) != 0 || count == 0 || count > 100000) return false;
+  ConvexDecomposition d;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint32_t points = 0;
+    in.read(reinterpret_cast<char*>(&points), 4);
+    if (!in || points == 0 || points > 1000000) return false;
+    Eigen::Matrix3Xf hull(3, points);
+    in.read(reinterpret_cast<char*>(hull.data()),
+            static_cast<std::streamsize>(sizeof(float) * 3 * points));
+    if (!in || !hull.allFinite()) return false;
+    d.hulls.push_back(std::move(hull));
+  }
+  d.single_hull = single != 0;
+  d.mesh_volume_m3 = volumes[0];
+  d.hull_volume_m3 = volumes[1];
+  d.from_cache = true;
+  out = std::move(d);
+  return true;
+}
+
+void write_cache(const fs::path& file, const ConvexDecomposition& d) {
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  std::ostringstream name;
+  name << file.string() << ".tmp." << std::this_thread::get_id();
+  const fs::path temporary = name.str();
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) return;  // a cache that cannot be written is only a missed speed-up
+    const std::uint8_t single = d.single_hull ? 1 : 0;
+    const double volumes[2] = {d.mesh_volume_m3, d.hull_volume_m3};
+    const auto count = static_cast<std::uint32_t>(d.hulls.size());
+    out.write(kMagic, 8);
+    out.write(reinterpret_cast<const char*>(&single), 1);
+    out.write(reinterpret_cast<const char*>(volumes), sizeof volumes);
+    out.write(reinterpret_cast<const char*>(&count), 4);
+    for (const auto& hull : d.hulls) {
+      const auto points = static_cast<std::uint32_t>(hull.cols());
+      out.write(reinterpret_cast<const char*>(&points), 4);
+      out.write(reinterpret_cast<const char*>(hull.data()),
+                static_cast<std::streamsize>(sizeof(float) * 3 * points));
+    }
+    if (!out) return;
+  }
+  fs::rename(temporary, file, ec);
+}
+
+ConvexDecomposition run_hacd(const TriangleMesh& mesh, const DecompositionParams& p) {
+  std::vector<HACD::Vec3<HACD::Real>> points;
+  std::vector<HACD::Vec3<long>> triangles;
+  for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i)
+    points.emplace_back(mesh.vertices(0, i), mesh.vertices(1, i), mesh.vertices(2, i));
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t)
+    triangles.emplace_back(mesh.triangles(0, t), mesh.triangles(1, t), mesh.triangles(2, t));
+  HACD::HACD hacd;
+  hacd.SetPoints(points.data());
+  hacd.SetNPoints(points.size());
+  hacd.SetTriangles(triangles.data());
+  hacd.SetNTriangles(triangles.size());
+  hacd.SetCompacityWeight(p.compacity_weight);
+  hacd.SetVolumeWeight(p.volume_weight);
+  hacd.SetNClusters(static_cast<std::size_t>(p.min_clusters));
+  hacd.SetNVerticesPerCH(static_cast<std::size_t>(p.max_vertices_per_hull));
+  hacd.SetConcavity(p.concavity);
+  // Sample points on faces too: with vertices alone, large flat faces (an L-shaped prism)
+  // hide their concavity and everything merges into one hull.
+  hacd.SetAddExtraDistPoints(true);
+  hacd.SetAddNeighboursDistPoints(false);
+  hacd.SetAddFacesPoints(true);
+  if (!hacd.Compute()) throw std::runtime_error("convex decomposition: HACD failed on the mesh");
+  ConvexDecomposition out;
+  for (std::size_t c = 0; c < hacd.GetNClusters(); ++c) {
+    const std::size_t n = hacd.GetNPointsCH(c);
+    std::vector<HACD::Vec3<HACD::Real>> hull_points(n);
+    std::vector<HACD::Vec3<long>> hull_triangles(hacd.GetNTrianglesCH(c));
+    hacd.GetCH(c, hull_points.data(), hull_triangles.data());
+    if (n < 4) continue;  // flat pieces carry no volume
+    Eigen::Matrix3Xf hull(3, static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      hull.col(static_cast<Eigen::Index>(i)) << static_cast<float>(hull_points[i].X()),
+          static_cast<float>(hull_points[i].Y()), static_cast<float>(hull_points[i].Z());
+    out.hulls.push_back(std::move(hull));
+  }
+  if (out.hulls.empty()) throw std::runtime_error("convex decomposition: HACD produced no piece");
+  return out;
+}
+
+}  // namespace
+
+double convex_hull_volume(const Eigen::Matrix3Xf& points) {
+  if (points.cols() < 4) return 0.0;
+  btConvexHullComputer hull;
+  hull.compute(points.data(), 3 * static_cast<int>(sizeof(float)), static_cast<int>(points.cols()),
+               0, 0);
+  double volume = 0.0;
+  const btVector3 origin = hull.vertices.size() > 0 ? hull.vertices[0] : btVector3(0, 0, 0);
+  for (int f = 0; f < hull.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
+    const btVector3 a = hull.vertices[first->getSourceVertex()];
+    // Fan-triangulate the face; each triangle with the origin vertex spans a tetrahedron.
+    for (const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace();
+         e->getTargetVertex() != first->getSourceVertex(); e = e->getNextEdgeOfFace()) {
+      const btVector3 b = hull.vertices[e->getSourceVertex()];
+      const btVector3 c = hull.vertices[e->getTargetVertex()];
+      volume += double((a - origin).dot((b - origin).cross(c - origin))) / 6.0;
+    }
+  }
+  return std::fabs(volume);
+}
+
+ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParams& params,
+                              const std::string& cache_dir) {
+  if (!(params.convex_fill_ratio > 0.0 && params.convex_fill_ratio <= 1.0) ||
+      !(params.concavity > 0.0) || params.min_clusters < 1 || params.max_vertices_per_hull < 4)
+    throw std::invalid_argument("convex decomposition: parameters out of range");
+  if (mesh.triangle_count() == 0) throw std::invalid_argument("convex decomposition: empty mesh");
+  fs::path file;
+  if (!cache_dir.empty()) {
+    file = fs::path(cache_dir) / (cache_key(mesh, params) + ".hulls");
+    ConvexDecomposition cached;
+    if (read_cache(file, cached)) return cached;
+  }
+  const MeshMeasurements m = measure(mesh);
+  const double hull_volume = convex_hull_volume(mesh.vertices);
+  if (!(hull_volume > 0.0))
+    throw std::invalid_argument("convex decomposition: the mesh has no volume");
+  ConvexDecomposition out;
+  if (m.closed && std::fabs(m.volume_m3) >= params.convex_fill_ratio * hull_volume) {
+    out.hulls.push_back(mesh.vertices);
+    out.single_hull = true;
+  } else {
+    out = run_hacd(mesh, params);
+  }
+  out.mesh_volume_m3 = m.closed ? std::fabs(m.volume_m3) : 0.0;
+  out.hull_volume_m3 = hull_volume;
+  if (!file.empty()) write_cache(file, out);
+  return out;
+}
+
+}  // namespace graspd

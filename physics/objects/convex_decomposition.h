@@ -1,0 +1,46 @@
+// convex_decomposition.h — the convex pieces a dynamic object's collision shape is built from
+// (DESIGN §5: Bullet's author recommends a compound of convex hulls over GImpact).
+//
+// A mesh whose volume fills its convex hull (ratio ≥ convex_fill_ratio, closed meshes only) is
+// one hull; anything else goes through HACD (Bullet extras), whose hulls are kept. HACD is slow,
+// so results are cached on disk under a key that hashes the mesh and the parameters: an object
+// is decomposed once per cache directory. Pieces are in the mesh's frame, metres. Thread-safe
+// for distinct cache files; concurrent writers of one key each write a complete file
+// atomically (rename).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "objects/triangle_mesh.h"
+
+namespace graspd {
+
+struct DecompositionParams {
+  double convex_fill_ratio = 0.97;  // volume / hull volume at or above this: one hull
+  // HACD's concavity threshold, in its internal normalised units; larger means fewer, looser
+  // pieces. 100 (Bullet's demo value) gives the Gazebo drill 10 pieces and the hammer 13.
+  double concavity = 100.0;
+  int min_clusters = 2;
+  int max_vertices_per_hull = 64;
+  double compacity_weight = 0.1;
+  double volume_weight = 0.0;
+};
+
+struct ConvexDecomposition {
+  std::vector<Eigen::Matrix3Xf> hulls;  // vertices of each convex piece
+  bool single_hull = false;             // the mesh was convex enough for one hull
+  bool from_cache = false;
+  double mesh_volume_m3 = 0.0;  // 0 for open meshes
+  double hull_volume_m3 = 0.0;  // of the whole mesh's convex hull
+};
+
+// Volume of the convex hull of `points` (3 × n, metres).
+double convex_hull_volume(const Eigen::Matrix3Xf& points);
+
+// `cache_dir` empty: no caching. Throws std::invalid_argument on bad parameters and
+// std::runtime_error when HACD produces no piece.
+ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParams& params = {},
+                              const std::string& cache_dir = "");
+
+}  // namespace graspd

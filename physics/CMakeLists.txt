@@ -17,6 +17,8 @@ add_library(graspd_physics
   objects/object_library.cpp
   objects/convex_decomposition.cpp
   sensing/depth_camera.cpp
+  simulation/bullet_world.cpp
+  simulation/grasp_attempt.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)

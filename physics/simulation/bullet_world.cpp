@@ -1,0 +1,150 @@
+// bullet_world.cpp — world set-up, object compounds with principal axes, contact queries.
+#include "simulation/bullet_world.h"
+
+#include <Eigen/Geometry>
+
+namespace graspd::bullet {
+
+btVector3 to_bt(const Eigen::Vector3f& v) {
+  return {v.x(), v.y(), v.z()};
+}
+Eigen::Vector3f from_bt(const btVector3& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+btTransform to_bt(const RigidPose& pose) {
+  const Eigen::Matrix3f& r = pose.rotation;
+  const btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1),
+                          r(2, 2));
+  return btTransform(basis, to_bt(pose.translation));
+}
+RigidPose from_bt(const btTransform& t) {
+  RigidPose pose;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) pose.rotation(i, j) = static_cast<float>(t.getBasis()[i][j]);
+  pose.translation = from_bt(t.getOrigin());
+  return pose;
+}
+
+World::World(double gravity_mps2, int solver_iterations)
+    : config_(std::make_unique<btDefaultCollisionConfiguration>()),
+      dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
+      broadphase_(std::make_unique<btDbvtBroadphase>()),
+      solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
+      world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                       solver_.get(), config_.get())) {
+  world_->setGravity(btVector3(0, 0, static_cast<btScalar>(-gravity_mps2)));
+  world_->getSolverInfo().m_numIterations = solver_iterations;
+  // Two friction directions with cached anchors: without them a squeezed object creeps
+  // downward between the fingers (the robotics examples of Bullet enable the same).
+  world_->getSolverInfo().m_solverMode |=
+      SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+}
+
+World::~World() {
+  for (auto it = constraints_.rbegin(); it != constraints_.rend(); ++it)
+    world_->removeConstraint(it->get());
+  for (auto it = bodies_.rbegin(); it != bodies_.rend(); ++it) world_->removeRigidBody(it->get());
+}
+
+btRigidBody* World::add_box(const Eigen::Vector3d& half_extents_m, double mass_kg, double friction,
+                            const btTransform& pose, ScriptedMotionState* kinematic) {
+  auto shape = std::make_unique<btBoxShape>(btVector3(static_cast<btScalar>(half_extents_m.x()),
+                                                      static_cast<btScalar>(half_extents_m.y()),
+                                                      static_cast<btScalar>(half_extents_m.z())));
+  shape->setMargin(0.001f);
+  btVector3 inertia(0, 0, 0);
+  if (mass_kg > 0.0) shape->calculateLocalInertia(static_cast<btScalar>(mass_kg), inertia);
+  btMotionState* state = kinematic;
+  if (!state) {
+    auto owned = std::make_unique<btDefaultMotionState>(pose);
+    state = owned.get();
+    states_.push_back(std::move(owned));
+  } else {
+    kinematic->pose = pose;
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass_kg), state, shape.get(),
+                                                inertia);
+  info.m_friction = static_cast<btScalar>(friction);
+  auto body = std::make_unique<btRigidBody>(info);
+  if (kinematic) {
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  }
+  body->setActivationState(DISABLE_DEACTIVATION);
+  btRigidBody* raw = body.get();
+  world_->addRigidBody(raw);
+  shapes_.push_back(std::move(shape));
+  bodies_.push_back(std::move(body));
+  return raw;
+}
+
+btRigidBody* World::add_support(double height_m, double friction) {
+  const btTransform pose(btQuaternion::getIdentity(),
+                         btVector3(0, 0, static_cast<btScalar>(height_m - 0.05)));
+  return add_box({2.0, 2.0, 0.05}, 0.0, friction, pose);
+}
+
+btRigidBody* World::add_object(const ConvexDecomposition& decomposition, double mass_kg,
+                               double friction, const RigidPose& pose, btTransform& principal) {
+  auto model_compound = std::make_unique<btCompoundShape>();
+  std::vector<btScalar> masses;
+  double total_volume = 0.0;
+  std::vector<double> volumes;
+  for (const auto& hull : decomposition.hulls) {
+    volumes.push_back(std::max(convex_hull_volume(hull), 1e-12));
+    total_volume += volumes.back();
+  }
+  std::vector<std::unique_ptr<btCollisionShape>> pieces;
+  for (std::size_t i = 0; i < decomposition.hulls.size(); ++i) {
+    // Each piece is centred on its own point centroid: the principal-axis computation takes a
+    // child's transform origin as its centre of mass.
+    const Eigen::Matrix3Xf& hull = decomposition.hulls[i];
+    const Eigen::Vector3f centre = hull.rowwise().mean();
+    auto piece = std::make_unique<btConvexHullShape>();
+    for (Eigen::Index k = 0; k < hull.cols(); ++k)
+      piece->addPoint(to_bt(Eigen::Vector3f(hull.col(k) - centre)), false);
+    piece->recalcLocalAabb();
+    piece->setMargin(0.001f);
+    model_compound->addChildShape(btTransform(btQuaternion::getIdentity(), to_bt(centre)),
+                                  piece.get());
+    masses.push_back(static_cast<btScalar>(mass_kg * volumes[i] / total_volume));
+    pieces.push_back(std::move(piece));
+  }
+  btVector3 inertia;
+  model_compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+  // Re-express every piece in the principal frame, so the body's frame is its centre of mass.
+  auto compound = std::make_unique<btCompoundShape>();
+  for (int i = 0; i < model_compound->getNumChildShapes(); ++i)
+    compound->addChildShape(principal.inverse() * model_compound->getChildTransform(i),
+                            model_compound->getChildShape(i));
+  auto state = std::make_unique<btDefaultMotionState>(to_bt(pose) * principal);
+  btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass_kg), state.get(),
+                                                compound.get(), inertia);
+  info.m_friction = static_cast<btScalar>(friction);
+  info.m_rollingFriction = 0.0f;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setActivationState(DISABLE_DEACTIVATION);
+  btRigidBody* raw = body.get();
+  world_->addRigidBody(raw);
+  for (auto& p : pieces) shapes_.push_back(std::move(p));
+  shapes_.push_back(std::move(model_compound));
+  shapes_.push_back(std::move(compound));
+  states_.push_back(std::move(state));
+  bodies_.push_back(std::move(body));
+  return raw;
+}
+
+bool World::touching(const btCollisionObject* a, const btCollisionObject* b,
+                     double tolerance_m) const {
+  const int manifolds = dispatcher_->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    const bool pair = (manifold->getBody0() == a && manifold->getBody1() == b) ||
+                      (manifold->getBody0() == b && manifold->getBody1() == a);
+    if (!pair) continue;
+    for (int c = 0; c < manifold->getNumContacts(); ++c)
+      if (manifold->getContactPoint(c).getDistance() <= tolerance_m) return true;
+  }
+  return false;
+}
+
+}  // namespace graspd::bullet

@@ -1,0 +1,70 @@
+// bullet_world.h — a small owner of one Bullet dynamics world and the shapes, bodies and
+// constraints in it (private to physics/simulation). Not thread-safe: one per thread.
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+
+#include <memory>
+#include <vector>
+
+#include "objects/convex_decomposition.h"
+#include "objects/gazebo_model.h"
+
+namespace graspd::bullet {
+
+btVector3 to_bt(const Eigen::Vector3f& v);
+Eigen::Vector3f from_bt(const btVector3& v);
+btTransform to_bt(const RigidPose& pose);
+RigidPose from_bt(const btTransform& t);
+
+// A motion state the caller moves: Bullet reads it each step for kinematic bodies and derives
+// their velocity from the change, so dynamic bodies are pushed correctly.
+struct ScriptedMotionState : btMotionState {
+  btTransform pose = btTransform::getIdentity();
+  void getWorldTransform(btTransform& t) const override { t = pose; }
+  void setWorldTransform(const btTransform&) override {}
+};
+
+class World {
+ public:
+  World(double gravity_mps2, int solver_iterations);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  btDiscreteDynamicsWorld& dynamics() { return *world_; }
+  void step(double dt) { world_->stepSimulation(static_cast<btScalar>(dt), 0); }
+
+  // A static box whose top face is at z = height (large enough to be "the table").
+  btRigidBody* add_support(double height_m, double friction);
+  // The object as a compound of its convex pieces, mass spread by piece volume; the body's
+  // frame is the principal-axis frame `principal` (model frame → body frame offset).
+  btRigidBody* add_object(const ConvexDecomposition& shape, double mass_kg, double friction,
+                          const RigidPose& pose, btTransform& principal);
+  btRigidBody* add_box(const Eigen::Vector3d& half_extents_m, double mass_kg, double friction,
+                       const btTransform& pose, ScriptedMotionState* kinematic = nullptr);
+  template <class C, class... Args>
+  C* add_constraint(Args&&... args) {
+    auto c = std::make_unique<C>(std::forward<Args>(args)...);
+    C* raw = c.get();
+    world_->addConstraint(raw, true);
+    constraints_.push_back(std::move(c));
+    return raw;
+  }
+  // True when the two bodies currently touch (a contact point within `tolerance_m`).
+  bool touching(const btCollisionObject* a, const btCollisionObject* b,
+                double tolerance_m = 0.001) const;
+
+ private:
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDbvtBroadphase> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btMotionState>> states_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
+};
+
+}  // namespace graspd::bullet

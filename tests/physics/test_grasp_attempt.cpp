@@ -1,0 +1,114 @@
+// One grasp attempt: the canonical cases (a box held and lifted, closing on air, a pre-grasp
+// inside the table, a grasp from below the support, an object wider than the opening, which
+// the same gripper takes when rolled by 90°), determinism and bad input. The stock objects'
+// cases (the upright can's orientation dependence, lifting the hammer) are not here yet: their
+// labels still change with the solver settings.
+#include <gtest/gtest.h>
+
+#include "objects/primitives.h"
+#include "simulation/grasp_attempt.h"
+
+namespace graspd {
+namespace {
+
+std::shared_ptr<const SimulatedObject> box_object(const Eigen::Vector3f& size, double mass) {
+  auto object = std::make_shared<SimulatedObject>();
+  object->name = "box";
+  object->shape = decompose(box_mesh(size));
+  object->mass_kg = mass;
+  return object;
+}
+
+GraspInput on_floor(std::shared_ptr<const SimulatedObject> object, const Eigen::Vector3f& size) {
+  GraspInput in;
+  in.object = std::move(object);
+  in.object_pose.translation = Eigen::Vector3f(0, 0, size.z() / 2 + 0.0005f);
+  in.object_pose = settle_object(*in.object, in.object_pose, 0.0);
+  return in;
+}
+
+TEST(GraspAttempt, ABoxHeldBetweenTheFingersIsLifted) {
+  const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
+  GraspInput in = on_floor(box_object(size, 0.2), size);
+  EXPECT_NEAR(in.object_pose.translation.z(), 0.025f, 0.002f);  // settled on the floor
+  in.point = Eigen::Vector3f(0, 0, 0.05f);
+  in.normal = Eigen::Vector3f::UnitZ();
+  const GraspRecord r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
+  EXPECT_GT(r.lifted_m, 0.08);
+}
+
+TEST(GraspAttempt, ClosingOnEmptyAirGraspsNothing) {
+  const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
+  GraspInput in = on_floor(box_object(size, 0.2), size);
+  in.point = Eigen::Vector3f(0.3f, 0.3f, 0.2f);
+  in.normal = Eigen::Vector3f::UnitZ();
+  const GraspRecord r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::failed);
+  EXPECT_EQ(r.reason, GraspReason::nothing_grasped);
+}
+
+TEST(GraspAttempt, APreGraspInsideTheTableIsUnfeasible) {
+  const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
+  GraspInput in = on_floor(box_object(size, 0.2), size);
+  in.point = Eigen::Vector3f(0.025f, 0.0f, 0.004f);  // low on a side face: fingers reach the floor
+  in.normal = Eigen::Vector3f::UnitX();
+  in.roll_deg = 90.0;  // fingers close vertically, one finger below the floor
+  const GraspRecord r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
+  EXPECT_EQ(r.reason, GraspReason::pre_grasp_in_collision);
+}
+
+TEST(GraspAttempt, AGraspFromBelowTheSupportIsUnfeasible) {
+  const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
+  GraspInput in = on_floor(box_object(size, 0.2), size);
+  in.point = Eigen::Vector3f(0, 0, 0.0f);
+  in.normal = -Eigen::Vector3f::UnitZ();
+  const GraspRecord r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
+  EXPECT_EQ(r.reason, GraspReason::approach_from_below);
+}
+
+TEST(GraspAttempt, AnObjectWiderThanTheOpeningIsUnfeasible) {
+  const Eigen::Vector3f size(0.05f, 0.12f, 0.05f);  // 12 cm across Y_eff at roll 0 from the top
+  GraspInput in = on_floor(box_object(size, 0.3), size);
+  in.point = Eigen::Vector3f(0, 0, 0.05f);
+  in.normal = Eigen::Vector3f::UnitZ();
+  const Eigen::Matrix3f axes = effector_axes(in.normal, 0.0);
+  ASSERT_GT(std::fabs(axes.col(1).dot(Eigen::Vector3f::UnitY())), 0.99f) << axes;
+  GraspRecord r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
+  EXPECT_EQ(r.reason, GraspReason::wider_than_opening);
+  in.roll_deg = 90.0;  // close across the 5 cm side instead
+  r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
+}
+
+TEST(GraspAttempt, SameInputsGiveIdenticalRecords) {
+  const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
+  GraspInput in = on_floor(box_object(size, 0.2), size);
+  in.point = Eigen::Vector3f(0.01f, 0, 0.05f);
+  in.normal = Eigen::Vector3f::UnitZ();
+  in.roll_deg = 30.0;
+  const GraspRecord a = run_grasp_attempt(in), b = run_grasp_attempt(in);
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.lifted_m, b.lifted_m);
+}
+
+TEST(GraspAttempt, BadInputIsRejected) {
+  const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
+  GraspInput in = on_floor(box_object(size, 0.2), size);
+  in.point = Eigen::Vector3f(0, 0, 0.05f);
+  in.normal = Eigen::Vector3f(0, 0, 2);
+  EXPECT_THROW(run_grasp_attempt(in), std::invalid_argument);
+  in.normal = Eigen::Vector3f::UnitZ();
+  PhysicsParams bad;
+  bad.time_step_s = 0.0;
+  EXPECT_THROW(run_grasp_attempt(in, bad), std::invalid_argument);
+  in.object = nullptr;
+  EXPECT_THROW(run_grasp_attempt(in), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace graspd

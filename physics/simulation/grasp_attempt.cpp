@@ -96,8 +96,11 @@ void validate_input(const GraspInput& in, const PhysicsParams& p) {
       p.solver_iterations > 1000)
     fail("time step must be in (0, 0.05] s and solver iterations in 1…1000");
   if (!(p.max_opening_m > 0.0) || !(p.finger_force_n > 0.0) || !(p.finger_mass_kg > 0.0) ||
-      !(p.finger_length_m > p.grasp_depth_m) || !(p.grasp_depth_m >= 0.0))
-    fail("gripper dimensions, mass and force must be positive, with grasp depth < finger length");
+      !(p.finger_length_m > p.grasp_depth_m) || !(p.grasp_depth_m >= p.min_grasp_depth_m) ||
+      !(p.min_grasp_depth_m >= 0.0))
+    fail(
+        "gripper dimensions, mass and force must be positive, with 0 <= minimum grasp depth "
+        "<= grasp depth < finger length");
 }
 
 // The object's extent along Y_eff within the finger slab at the final pose, by ray casts.
@@ -248,19 +251,33 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
       return finish(GraspOutcome::unfeasible, GraspReason::pre_grasp_in_collision);
 
   const double dt = p.time_step_s;
-  // Approach along X_eff at constant speed; the palm must not meet anything, nor a finger the
-  // support (fingers brushing the object are allowed).
+  // Approach along X_eff at constant speed until the fingertips are grasp_depth_m past the
+  // point or contact stops it: the palm meeting the object or anything meeting the support.
+  // Stopped before the fingertips are min_grasp_depth_m past the point, the grasp cannot be
+  // executed (fingers brushing the object on the way are allowed).
   const int approach_steps =
       std::max(1, static_cast<int>(std::ceil(travel / p.approach_speed_mps / dt)));
+  Eigen::Vector3f origin = grasp_origin;
   for (int s = 1; s <= approach_steps; ++s) {
-    gripper.move_to(pre_origin + approach * (travel * static_cast<float>(s) /
-                                             static_cast<float>(approach_steps)),
-                    axes);
+    const float done = travel * static_cast<float>(s) / static_cast<float>(approach_steps);
+    gripper.move_to(pre_origin + approach * done, axes);
     world.step(dt);
-    if (world.touching(gripper.palm, object) || world.touching(gripper.palm, support) ||
-        world.touching(gripper.fingers[0], support) || world.touching(gripper.fingers[1], support))
-      return finish(GraspOutcome::unfeasible, GraspReason::approach_blocked);
+    const bool on_support = world.touching(gripper.palm, support) ||
+                            world.touching(gripper.fingers[0], support) ||
+                            world.touching(gripper.fingers[1], support);
+    if (on_support || world.touching(gripper.palm, object)) {
+      // Back off from the table so the fingers do not drag on it while closing.
+      const float stop = done - (on_support ? static_cast<float>(p.support_backoff_m) : 0.0f);
+      if (stop - static_cast<float>(p.pre_grasp_clearance_m) <
+          static_cast<float>(p.min_grasp_depth_m))
+        return finish(GraspOutcome::unfeasible, GraspReason::approach_blocked);
+      origin = pre_origin + approach * stop;
+      gripper.move_to(origin, axes);
+      for (int b = 0; b < 12; ++b) world.step(dt);
+      break;
+    }
   }
+  record.grasp_depth_m = (origin - in.point).dot(approach) + static_cast<float>(p.finger_length_m);
 
   gripper.close();
   for (int s = 0; s < static_cast<int>(std::ceil(p.close_time_s / dt)); ++s) world.step(dt);
@@ -273,11 +290,11 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   const float start_z = object->getCenterOfMassPosition().z();
   const int lift_steps =
       std::max(1, static_cast<int>(std::ceil(p.lift_height_m / p.lift_speed_mps / dt)));
-  Eigen::Vector3f origin = grasp_origin;
+  const Eigen::Vector3f closed_origin = origin;
   for (int s = 1; s <= lift_steps + static_cast<int>(0.2 / dt); ++s) {
     const float rise = static_cast<float>(p.lift_height_m) *
                        std::min(1.0f, static_cast<float>(s) / static_cast<float>(lift_steps));
-    origin = grasp_origin + Eigen::Vector3f::UnitZ() * rise;
+    origin = closed_origin + Eigen::Vector3f::UnitZ() * rise;
     gripper.move_to(origin, axes);
     world.step(dt);
   }
@@ -289,7 +306,7 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
 
   // Shake: rotate the gripper about Z_eff through the point between the fingertips.
   const Eigen::Vector3f pivot =
-      origin + approach * static_cast<float>(p.finger_length_m - p.grasp_depth_m);
+      origin + approach * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
   const int shake_steps = static_cast<int>(std::ceil(p.shake_time_s / dt));
   for (int s = 1; s <= shake_steps; ++s) {
     const double angle =

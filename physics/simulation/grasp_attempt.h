@@ -26,9 +26,10 @@ namespace graspd {
 // Every number that can change a label; recorded with each attempt.
 struct PhysicsParams {
   double time_step_s = 1.0 / 240.0;
-  // Labels on curved objects (the can, the hammer's handle) still change with the iteration
-  // count and the time step; making them stable is open work (see the README).
-  int solver_iterations = 150;
+  // With deep grasps, labels on the can hold from 50 iterations and 1/240 s up; the hammer's
+  // off-centre handle grasp is marginal (one of 8 settings from 50 to 300 iterations and
+  // 1/240 to 1/480 s dropped it on the shake).
+  int solver_iterations = 100;
   double gravity_mps2 = 9.81;
   // Gripper (PR2-like). Fingers are boxes: length along the approach, thickness along the
   // closing direction, width along Z_eff.
@@ -44,7 +45,12 @@ struct PhysicsParams {
   // Motion script.
   double pre_grasp_clearance_m = 0.03;  // fingertips this far from the point before approach
   double approach_speed_mps = 0.1;
-  double grasp_depth_m = 0.025;  // fingertips go this far past the point along −n
+  // The approach ends with the fingertips grasp_depth_m past the point along −n, or earlier
+  // where the palm meets the object; ended before min_grasp_depth_m it is "blocked". Deep
+  // grasps matter on curved objects: fingertips short of a can's widest chord squeeze it out.
+  double grasp_depth_m = 0.045;
+  double min_grasp_depth_m = 0.005;
+  double support_backoff_m = 0.005;  // retreat after touching the support, before closing
   double close_time_s = 0.6;
   double lift_height_m = 0.1;
   double lift_speed_mps = 0.2;
@@ -94,7 +100,8 @@ struct GraspRecord {
   double roll_deg = 0.0;
   GraspOutcome outcome = GraspOutcome::failed;
   GraspReason reason = GraspReason::none;
-  double lifted_m = 0.0;  // how far the object's centre rose by the end of the lift
+  double grasp_depth_m = 0.0;  // how far past the point the fingertips got
+  double lifted_m = 0.0;       // how far the object's centre rose by the end of the lift
   PhysicsParams physics;
 };
 

@@ -1,10 +1,10 @@
 // One grasp attempt: the canonical cases (a box held and lifted, closing on air, a pre-grasp
 // inside the table, a grasp from below the support, an object wider than the opening, which
-// the same gripper takes when rolled by 90°), determinism and bad input. The stock objects'
-// cases (the upright can's orientation dependence, lifting the hammer) are not here yet: their
-// labels still change with the solver settings.
+// the same gripper takes when rolled by 90°), orientation on the upright can, the hammer made
+// dynamic, determinism and bad input.
 #include <gtest/gtest.h>
 
+#include "objects/object_library.h"
 #include "objects/primitives.h"
 #include "simulation/grasp_attempt.h"
 
@@ -108,6 +108,76 @@ TEST(GraspAttempt, BadInputIsRejected) {
   EXPECT_THROW(run_grasp_attempt(in, bad), std::invalid_argument);
   in.object = nullptr;
   EXPECT_THROW(run_grasp_attempt(in), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace graspd
+
+namespace graspd {
+namespace {
+
+const std::string kObjects = GRASPD_DATA_DIR "/objects";
+
+std::shared_ptr<const SimulatedObject> stock(const std::string& name, double mass) {
+  const LoadedObject loaded = load_object(name, kObjects);
+  auto object = std::make_shared<SimulatedObject>();
+  object->name = loaded.name;
+  object->shape = decompose(loaded.mesh);
+  object->mass_kg = mass;
+  object->friction = loaded.model.collisions[0].mu;
+  return object;
+}
+
+TEST(GraspAttempt, OnTheUprightCanOnlyRollsClosingAcrossItSucceed) {
+  GraspInput in;
+  in.object = stock("can", 0.39);
+  in.object_pose.translation = Eigen::Vector3f(0, 0, 0.0005f);
+  in.object_pose = settle_object(*in.object, in.object_pose, 0.0);
+  // The side of the can, half-way up, approached horizontally from +x.
+  in.point = in.object_pose.translation + Eigen::Vector3f(0.0335f, 0.0f, 0.064f);
+  in.normal = Eigen::Vector3f::UnitX();
+  for (const double roll : {0.0, 90.0}) {
+    in.roll_deg = roll;
+    const GraspRecord r = run_grasp_attempt(in);
+    SCOPED_TRACE("roll " + std::to_string(roll) + ": " + to_string(r.outcome) + "/" +
+                 to_string(r.reason));
+    if (roll == 0.0) {  // closes along y: across the 6.7 cm can
+      EXPECT_EQ(r.outcome, GraspOutcome::success);
+    } else {  // closes along its 12.4 cm height
+      EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
+    }
+  }
+}
+
+TEST(GraspAttempt, TheHammerMadeDynamicCanBeLifted) {
+  // The stock hammer is static and massless; the override gives it the 0.7 kg of the haptix
+  // branch's SDF. Grasp its handle from above, closing across it, near the centre of mass of
+  // its uniform-density pieces (y ≈ −0.09 m: the handle outweighs the hollow head).
+  const LoadedObject loaded = load_object("hammer", kObjects);
+  GazeboModel model = loaded.model;
+  apply_overrides(model, {.is_static = false, .mass_kg = 0.7, .friction = {}});
+  ASSERT_FALSE(model.is_static);
+  GraspInput in;
+  in.object = stock("hammer", *model.mass_kg);
+  in.object_pose = resting_pose(loaded.mesh, Eigen::Matrix3f::Identity(), 0, 0, 0.0f, 0.0005f);
+  in.object_pose = settle_object(*in.object, in.object_pose, 0.0);
+  const float y = -0.09f;
+  float x_low = 1, x_high = -1, z_top = -1;
+  const Eigen::Matrix3Xf world =
+      transformed(loaded.mesh, in.object_pose.rotation, in.object_pose.translation).vertices;
+  for (Eigen::Index i = 0; i < world.cols(); ++i)
+    if (std::fabs(world(1, i) - y) < 0.01f) {
+      x_low = std::min(x_low, world(0, i));
+      x_high = std::max(x_high, world(0, i));
+      z_top = std::max(z_top, world(2, i));
+    }
+  ASSERT_LT(x_high - x_low, 0.05f) << "the handle, not the head";
+  in.point = Eigen::Vector3f((x_low + x_high) / 2, y, z_top);
+  in.normal = Eigen::Vector3f::UnitZ();
+  in.roll_deg = 90.0;  // Y_eff along world x: across the handle
+  const GraspRecord r = run_grasp_attempt(in);
+  EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
+  EXPECT_GT(r.lifted_m, 0.08);
 }
 
 }  // namespace

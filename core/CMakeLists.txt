@@ -26,6 +26,7 @@ add_library(graspd_core
   features/dch.cpp
   features/dch_kernel.cpp
   features/compute_descriptors.cpp
+  sampling/grasp_point_sampling.cpp
   io/cloud_io.cpp
   io/pcd_format.cpp
   io/ply_format.cpp

@@ -19,6 +19,7 @@ add_library(graspd_physics
   sensing/depth_camera.cpp
   simulation/bullet_world.cpp
   simulation/grasp_attempt.cpp
+  sweeps/sweep.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)

@@ -1,0 +1,75 @@
+// sweep.h — grasp sweeps: objects × poses × grasp points × roll angles, every attempt run in
+// parallel (DESIGN §3.5–3.6, paper Section 6.1).
+//
+// Planning is serial and deterministic: each start pose is settled on the support, the scene
+// is sensed with the depth camera, normals are estimated (core), and grasp points are sampled
+// on the object's part of the cloud by clustering. Running then spreads the attempts over the
+// threads (one fresh Bullet world per attempt); records come back in plan order, identical for
+// any thread count, while on_record sees each one as it finishes. Cancellation takes effect
+// between attempts.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/features/normals.h"
+#include "core/sampling/grasp_point_sampling.h"
+#include "objects/triangle_mesh.h"
+#include "sensing/depth_camera.h"
+#include "simulation/grasp_attempt.h"
+
+namespace graspd {
+
+struct SweepObject {
+  std::shared_ptr<const SimulatedObject> object;
+  TriangleMesh mesh;  // cleaned collision mesh in the model frame (for sensing)
+  std::vector<Eigen::Matrix3f> start_orientations;  // each rests on the support before settling
+  std::vector<int> points_per_pose;                 // grasp points sampled on each pose's view
+};
+
+struct SweepConfig {
+  std::vector<SweepObject> objects;
+  std::vector<double> angles_deg{0.0, 45.0, 90.0, 135.0};
+  double support_height_m = 1.015;                   // the Gazebo table's top
+  Eigen::Vector3f camera_offset{-0.8f, 0.0f, 0.5f};  // from the object's centre (PR2 head-like)
+  DepthCameraParams camera;
+  NormalParams normals;
+  float normal_weight_m = 0.05f;  // grasp-point clustering: see GraspPointParams
+  std::uint64_t seed = 1;
+  PhysicsParams physics;
+};
+
+struct PlannedPose {
+  std::string object;
+  int pose_index = 0;
+  RigidPose settled;
+  std::size_t cloud_points = 0;  // object points seen by the camera
+  Coverage coverage;             // of those points by the grasp points
+};
+
+struct SweepPlan {
+  std::vector<PlannedPose> poses;
+  std::vector<GraspInput> attempts;       // in plan order: object, pose, point, angle
+  std::vector<std::size_t> attempt_pose;  // index into poses for each attempt
+  PhysicsParams physics;
+};
+
+// Throws std::invalid_argument on an empty configuration or mismatched pose/point lists.
+SweepPlan plan_sweep(const SweepConfig& config, int threads = 0);
+
+struct SweepCallbacks {
+  std::function<void(std::size_t attempt, const GraspRecord&)> on_record;  // serialised
+  std::function<void(std::size_t done, std::size_t total)> progress;       // serialised
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// One entry per planned attempt; empty where cancellation skipped it.
+std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int threads = 0,
+                                                  const SweepCallbacks& callbacks = {});
+
+std::vector<double> angle_set(int count);  // 4 → {0,45,90,135}, 5 → {0,36,72,108,144}
+
+}  // namespace graspd

@@ -1,0 +1,74 @@
+// Sweeps: planning senses and samples the object, attempts run in parallel, and the records are
+// identical for 1 and 2 threads and when repeated.
+#include <gtest/gtest.h>
+
+#include "objects/object_library.h"
+#include "sweeps/sweep.h"
+
+namespace graspd {
+namespace {
+
+SweepConfig can_sweep() {
+  const LoadedObject can = load_object("can", GRASPD_DATA_DIR "/objects");
+  auto object = std::make_shared<SimulatedObject>();
+  object->name = can.name;
+  object->shape = decompose(can.mesh);
+  object->mass_kg = 0.39;
+  SweepConfig config;
+  config.objects.push_back({object, can.mesh, {Eigen::Matrix3f::Identity()}, {3}});
+  config.camera.width = 320;
+  config.camera.height = 240;
+  return config;
+}
+
+bool same(const GraspRecord& a, const GraspRecord& b) {
+  return a.outcome == b.outcome && a.reason == b.reason && a.point == b.point &&
+         a.normal == b.normal && a.roll_deg == b.roll_deg && a.lifted_m == b.lifted_m &&
+         a.grasp_depth_m == b.grasp_depth_m;
+}
+
+TEST(Sweep, PlansSensesAndRunsDeterministically) {
+  const SweepConfig config = can_sweep();
+  const SweepPlan plan = plan_sweep(config, 2);
+  ASSERT_EQ(plan.poses.size(), 1u);
+  EXPECT_GT(plan.poses[0].cloud_points, 300u);
+  EXPECT_GT(plan.poses[0].coverage.max_m, 0.0f);
+  EXPECT_NEAR(plan.poses[0].settled.translation.z(), 1.015f, 0.005f);  // on the table top
+  ASSERT_EQ(plan.attempts.size(), 3u * 4u);
+  std::size_t streamed = 0;
+  SweepCallbacks callbacks;
+  callbacks.on_record = [&](std::size_t, const GraspRecord&) { ++streamed; };
+  const auto one = run_sweep(plan, 1);
+  const auto two = run_sweep(plan, 2, callbacks);
+  const auto again = run_sweep(plan_sweep(config, 1), 2);
+  EXPECT_EQ(streamed, plan.attempts.size());
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    ASSERT_TRUE(one[i] && two[i] && again[i]);
+    EXPECT_TRUE(same(*one[i], *two[i])) << "attempt " << i;
+    EXPECT_TRUE(same(*one[i], *again[i])) << "attempt " << i;
+  }
+}
+
+TEST(Sweep, CancellationStopsBetweenAttempts) {
+  const SweepPlan plan = plan_sweep(can_sweep(), 1);
+  std::atomic<bool> cancel{false};
+  SweepCallbacks callbacks;
+  callbacks.cancel = &cancel;
+  callbacks.on_record = [&](std::size_t, const GraspRecord&) { cancel = true; };
+  const auto records = run_sweep(plan, 1, callbacks);
+  EXPECT_TRUE(records[0].has_value());
+  for (std::size_t i = 1; i < records.size(); ++i) EXPECT_FALSE(records[i].has_value());
+}
+
+TEST(Sweep, BadConfigurations) {
+  EXPECT_THROW(plan_sweep(SweepConfig{}), std::invalid_argument);
+  SweepConfig mismatched = can_sweep();
+  mismatched.objects[0].points_per_pose = {3, 3};
+  EXPECT_THROW(plan_sweep(mismatched), std::invalid_argument);
+  EXPECT_THROW(angle_set(6), std::invalid_argument);
+  EXPECT_EQ(angle_set(5).size(), 5u);
+}
+
+}  // namespace
+}  // namespace graspd

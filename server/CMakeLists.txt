@@ -1,4 +1,4 @@
-# server — the graspd binary. For now its offline subcommands (describe, normals, capture); the daemon
+# server — the graspd binary. For now its offline subcommands (describe, normals, capture, sweep); the daemon
 # (sockets, sessions, jobs, stores) will live beside them in this folder.
 add_library(graspd_commands
   commands/capture.cpp
@@ -6,9 +6,11 @@ add_library(graspd_commands
   commands/describe.cpp
   commands/normals.cpp
   commands/progress_bar.cpp
+  commands/sweep.cpp
 )
 target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11)
+target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json)
 # Stock models for `graspd capture`; --objects-dir overrides it for an installed binary.
 target_compile_definitions(graspd_commands PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})

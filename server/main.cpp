@@ -1,4 +1,4 @@
-// main.cpp — the graspd binary: offline commands now (describe, normals, capture); the server
+// main.cpp — the graspd binary: offline commands now (describe, normals, capture, sweep); the server
 // (`graspd serve`) joins them as a subcommand.
 #include <CLI/CLI.hpp>
 
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   graspd::commands::add_describe_command(app, exit_code);
   graspd::commands::add_normals_command(app, exit_code);
   graspd::commands::add_capture_command(app, exit_code);
+  graspd::commands::add_sweep_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

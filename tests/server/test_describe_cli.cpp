@@ -162,3 +162,31 @@ TEST(CaptureCli, SensesAStockObjectForDescribe) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
+  const std::string out = testing::TempDir() + "/sweep_" + std::to_string(getpid()) + ".jsonl";
+  const CommandResult r =
+      graspd("sweep --object can --points 2 --angles 0,90 --threads 2 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("success"), std::string::npos) << r.out;
+  std::ifstream in(out);
+  std::vector<nlohmann::json> records;
+  for (std::string line; std::getline(in, line);) records.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(records.size(), 4u);
+  for (const auto& record : records) {
+    EXPECT_EQ(record["object"], "coke_can");
+    EXPECT_TRUE(record.contains("point") && record.contains("normal") && record.contains("roll_deg"));
+    EXPECT_TRUE(record["outcome"] == "success" || record["outcome"] == "failed" ||
+                record["outcome"] == "unfeasible");
+    EXPECT_EQ(record["physics"]["solver_iterations"], 100);
+  }
+  const CommandResult bad = graspd("sweep --object can --angles 10,abc");
+  EXPECT_EQ(bad.exit_code, 1);
+  const CommandResult none = graspd("sweep");
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("--paper"), std::string::npos) << none.err;
+}
+
+}  // namespace

@@ -1,0 +1,259 @@
+// sweep.cpp — `graspd sweep`: grasp sweeps from the command line, one JSON record per attempt
+// (JSONL) and a summary shaped like the paper's Tables 1 and 2. `--paper` runs the paper's
+// data set: the can in 2 poses, the drill in 3, the hammer in 2, each with the 4- and the
+// 5-angle set (231 attempts, the paper's counts per object and angle set).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands/commands.h"
+#include "commands/progress_bar.h"
+#include "objects/object_library.h"
+#include "sweeps/sweep.h"
+
+namespace graspd::commands {
+namespace {
+
+struct SweepOptions {
+  std::vector<std::string> objects;
+  std::string objects_dir = GRASPD_DATA_DIR "/objects";
+  std::string cache_dir;
+  std::vector<std::string> poses;  // "ROLL,PITCH,YAW" per start pose
+  int points = 5;
+  std::string angles = "4";
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool paper = false;
+  bool noise = false;
+  std::string out;
+};
+
+Eigen::Matrix3f rpy(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix()
+      .cast<float>();
+}
+
+std::vector<double> parse_angles(const std::string& text) {
+  if (text == "4" || text == "5") return angle_set(std::stoi(text));
+  std::vector<double> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    std::size_t used = 0;
+    const double v = std::stod(item, &used);
+    if (used != item.size() || !std::isfinite(v))
+      throw std::invalid_argument("bad angle '" + item + "'");
+    out.push_back(v);
+  }
+  if (out.empty()) throw std::invalid_argument("--angles needs 4, 5 or a list of degrees");
+  return out;
+}
+
+// Stock masses: the SDFs' (the can, the drill) and the haptix branch's 0.7 kg for the hammer,
+// which the stock model leaves static and massless.
+std::shared_ptr<SimulatedObject> simulated(const LoadedObject& loaded, const std::string& cache) {
+  auto object = std::make_shared<SimulatedObject>();
+  object->name = loaded.name;
+  object->shape = decompose(loaded.mesh, {}, cache);
+  object->mass_kg = loaded.model.mass_kg && *loaded.model.mass_kg > 0 ? *loaded.model.mass_kg : 0.7;
+  object->friction = loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu;
+  return object;
+}
+
+nlohmann::json to_json(const GraspRecord& r, int pose_index, const std::string& angle_set_name) {
+  auto vec = [](const Eigen::Vector3f& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json rotation = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) rotation.push_back(r.object_pose.rotation(i, j));
+  const PhysicsParams& p = r.physics;
+  return {{"object", r.object},
+          {"pose_index", pose_index},
+          {"angle_set", angle_set_name},
+          {"pose", {{"translation", vec(r.object_pose.translation)}, {"rotation", rotation}}},
+          {"point", vec(r.point)},
+          {"normal", vec(r.normal)},
+          {"roll_deg", r.roll_deg},
+          {"outcome", to_string(r.outcome)},
+          {"reason", to_string(r.reason)},
+          {"grasp_depth_m", r.grasp_depth_m},
+          {"lifted_m", r.lifted_m},
+          {"physics",
+           {{"time_step_s", p.time_step_s},
+            {"solver_iterations", p.solver_iterations},
+            {"gravity_mps2", p.gravity_mps2},
+            {"max_opening_m", p.max_opening_m},
+            {"finger_length_m", p.finger_length_m},
+            {"finger_thickness_m", p.finger_thickness_m},
+            {"finger_width_m", p.finger_width_m},
+            {"finger_mass_kg", p.finger_mass_kg},
+            {"finger_force_n", p.finger_force_n},
+            {"finger_speed_mps", p.finger_speed_mps},
+            {"finger_friction", p.finger_friction},
+            {"palm_size_m", {p.palm_size_m.x(), p.palm_size_m.y(), p.palm_size_m.z()}},
+            {"grasp_depth_m", p.grasp_depth_m},
+            {"lift_height_m", p.lift_height_m},
+            {"shake_amplitude_deg", p.shake_amplitude_deg},
+            {"shake_frequency_hz", p.shake_frequency_hz},
+            {"support_friction", p.support_friction}}}};
+}
+
+struct Job {
+  std::string angle_set_name;
+  SweepConfig config;
+};
+
+int run_sweep_command(const SweepOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  std::map<std::string, LoadedObject> loaded;
+  std::map<std::string, std::shared_ptr<SimulatedObject>> objects;
+  auto object = [&](const std::string& name) {
+    if (!objects.count(name)) {
+      loaded.emplace(name, load_object(name, o.objects_dir));
+      objects[name] = simulated(loaded.at(name), o.cache_dir);
+    }
+    return objects[name];
+  };
+  std::vector<Job> jobs;
+  if (o.paper) {
+    // Poses: can upright / on its side; drill upright / on either side; hammer flat / flipped.
+    const double half = M_PI / 2;
+    struct Entry {
+      const char* name;
+      std::vector<Eigen::Matrix3f> poses;
+      std::vector<int> four, five;
+    };
+    const std::vector<Entry> entries{
+        {"can", {rpy(0, 0, 0), rpy(half, 0, 0)}, {3, 2}, {3, 2}},
+        {"drill", {rpy(0, 0, 0), rpy(half, 0, 0), rpy(-half, 0, 0)}, {4, 4, 3}, {5, 5, 4}},
+        {"hammer", {rpy(0, 0, 0), rpy(M_PI, 0, 0)}, {4, 4}, {4, 4}}};
+    for (const int set : {4, 5}) {
+      Job job{std::to_string(set), {}};
+      job.config.angles_deg = angle_set(set);
+      for (const Entry& e : entries)
+        job.config.objects.push_back(
+            {object(e.name), loaded.at(e.name).mesh, e.poses, set == 4 ? e.four : e.five});
+      jobs.push_back(std::move(job));
+    }
+  } else {
+    if (o.objects.empty())
+      throw std::invalid_argument("give --object NAME (repeatable) or --paper");
+    Job job{o.angles, {}};
+    job.config.angles_deg = parse_angles(o.angles);
+    std::vector<Eigen::Matrix3f> poses;
+    for (const std::string& text : o.poses) {
+      std::vector<double> v;
+      std::stringstream in(text);
+      for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
+      if (v.size() != 3)
+        throw std::invalid_argument("--pose needs ROLL,PITCH,YAW in radians, got '" + text + "'");
+      poses.push_back(rpy(v[0], v[1], v[2]));
+    }
+    if (poses.empty()) poses.push_back(Eigen::Matrix3f::Identity());
+    for (const std::string& name : o.objects)
+      job.config.objects.push_back(
+          {object(name), loaded.at(name).mesh, poses, std::vector<int>(poses.size(), o.points)});
+    jobs.push_back(std::move(job));
+  }
+
+  std::ofstream file;
+  if (!o.out.empty()) {
+    file.open(o.out, std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
+  }
+  // Table 2: per object and angle set, success / failed / unfeasible.
+  std::map<std::pair<std::string, std::string>, std::array<int, 3>> table;
+  std::size_t attempts = 0;
+  for (Job& job : jobs) {
+    job.config.seed = o.seed;
+    job.config.camera.noise.enabled = o.noise;
+    job.config.camera.noise.seed = o.seed;
+    const SweepPlan plan = plan_sweep(job.config, o.threads);
+    std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
+              << " attempts on " << plan.poses.size() << " poses";
+    for (const PlannedPose& pose : plan.poses)
+      std::fprintf(stderr, "\n  %s pose %d: %zu points seen, coverage max %.3f m, p95 %.3f m",
+                   pose.object.c_str(), pose.pose_index, pose.cloud_points, pose.coverage.max_m,
+                   pose.coverage.p95_m);
+    std::cerr << '\n';
+    std::unique_ptr<ProgressBar> bar;
+    SweepCallbacks callbacks;
+    if (isatty(STDERR_FILENO)) {
+      bar = std::make_unique<ProgressBar>("attempts", std::cerr);
+      callbacks.progress = [&](std::size_t done, std::size_t total) { bar->update(done, total); };
+    }
+    callbacks.on_record = [&](std::size_t i, const GraspRecord& r) {
+      if (file.is_open())
+        file << to_json(r, plan.poses[plan.attempt_pose[i]].pose_index, job.angle_set_name).dump()
+             << '\n';
+    };
+    const auto records = run_sweep(plan, o.threads, callbacks);
+    if (bar) bar->finish();
+    for (const auto& r : records) {
+      if (!r) continue;
+      ++table[{r->object, job.angle_set_name}][static_cast<int>(r->outcome)];
+      ++attempts;
+    }
+  }
+  if (file.is_open()) {
+    file.close();
+    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%-10s %7s %8s %7s %11s %6s\n", "object", "angles", "success", "failed", "unfeasible",
+              "total");
+  std::array<int, 3> sum{0, 0, 0};
+  for (const auto& [key, counts] : table) {
+    std::printf("%-10s %7s %8d %7d %11d %6d\n", key.first.c_str(), key.second.c_str(), counts[0],
+                counts[1], counts[2], counts[0] + counts[1] + counts[2]);
+    for (int k = 0; k < 3; ++k)
+      sum[static_cast<std::size_t>(k)] += counts[static_cast<std::size_t>(k)];
+  }
+  std::printf("%-10s %7s %8d %7d %11d %6d\n", "total", "-", sum[0], sum[1], sum[2],
+              sum[0] + sum[1] + sum[2]);
+  std::cerr << attempts << " attempts in " << seconds << " s"
+            << (o.out.empty() ? "" : "; wrote " + o.out) << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SweepOptions>();
+  SweepOptions& o = *options;
+  CLI::App* cmd =
+      app.add_subcommand("sweep", "run grasp attempts: objects × poses × points × rolls");
+  cmd->add_option("--object", o.objects,
+                  "drill, hammer, can, a model folder or a mesh (repeatable)");
+  cmd->add_option("--pose", o.poses, "start orientation ROLL,PITCH,YAW in radians (repeatable)");
+  cmd->add_option("--points", o.points, "grasp points per pose")->check(CLI::Range(1, 1000));
+  cmd->add_option("--angles", o.angles, "4, 5 (the paper's sets) or a list of degrees");
+  cmd->add_option("--seed", o.seed, "seed for grasp-point sampling and sensor noise");
+  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--paper", o.paper, "the paper's data set (Tables 1 and 2)");
+  cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
+  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
+  cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  cmd->add_option("--out", o.out, "records as JSON lines");
+  cmd->callback([options, &exit_code] {
+    try {
+      exit_code = run_sweep_command(*options);
+    } catch (const std::exception& e) {
+      std::cerr << "graspd sweep: error: " << e.what() << '\n';
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace graspd::commands

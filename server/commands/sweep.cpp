@@ -151,9 +151,7 @@ int run_sweep_command(const SweepOptions& o) {
     job.config.angles_deg = parse_angles(o.angles);
     std::vector<Eigen::Matrix3f> poses;
     for (const std::string& text : o.poses) {
-      std::vector<double> v;
-      std::stringstream in(text);
-      for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
+      const std::vector<double> v = parse_numbers(text, "--pose");
       if (v.size() != 3)
         throw std::invalid_argument("--pose needs ROLL,PITCH,YAW in radians, got '" + text + "'");
       poses.push_back(rpy(v[0], v[1], v[2]));

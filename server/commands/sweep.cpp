@@ -44,17 +44,28 @@ Eigen::Matrix3f rpy(double roll, double pitch, double yaw) {
       .cast<float>();
 }
 
-std::vector<double> parse_angles(const std::string& text) {
-  if (text == "4" || text == "5") return angle_set(std::stoi(text));
+// Comma-separated finite numbers; `what` names the option in error messages.
+std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
   std::vector<double> out;
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     std::size_t used = 0;
-    const double v = std::stod(item, &used);
-    if (used != item.size() || !std::isfinite(v))
-      throw std::invalid_argument("bad angle '" + item + "'");
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v))
+      throw std::invalid_argument(what + ": '" + item + "' is not a number");
     out.push_back(v);
   }
+  return out;
+}
+
+std::vector<double> parse_angles(const std::string& text) {
+  if (text == "4" || text == "5") return angle_set(std::stoi(text));
+  std::vector<double> out = parse_numbers(text, "--angles");
   if (out.empty()) throw std::invalid_argument("--angles needs 4, 5 or a list of degrees");
   return out;
 }

@@ -19,6 +19,42 @@ std::vector<double> angle_set(int count) {
                               std::to_string(count));
 }
 
+SweepObject sweep_object(const std::string& name_or_path, const std::string& objects_dir,
+                         const std::string& cache_dir, std::vector<Eigen::Matrix3f> orientations,
+                         std::vector<int> points_per_pose) {
+  const LoadedObject loaded = load_object(name_or_path, objects_dir);
+  auto object = std::make_shared<SimulatedObject>();
+  object->name = loaded.name;
+  object->shape = decompose(loaded.mesh, {}, cache_dir);
+  object->mass_kg = loaded.model.mass_kg && *loaded.model.mass_kg > 0 ? *loaded.model.mass_kg : 0.7;
+  object->friction = loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu;
+  return {object, loaded.mesh, std::move(orientations), std::move(points_per_pose)};
+}
+
+std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::string& cache_dir) {
+  auto rpy = [](double roll) {
+    return Eigen::AngleAxisf(static_cast<float>(roll), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  };
+  const double half = M_PI / 2;
+  // Points per pose: (can, drill, hammer) = (5, 11, 8) points × 4 angles = 96 attempts and
+  // (5, 14, 8) × 5 = 135, Table 1's totals (Table 2 prints 40 for the hammer's 4-angle total,
+  // but its own counts, 20 + 10 + 2, and Table 1 give 32).
+  std::vector<PaperSweep> out;
+  for (const int set : {4, 5}) {
+    PaperSweep sweep{std::to_string(set), {}};
+    sweep.config.angles_deg = angle_set(set);
+    sweep.config.objects.push_back(
+        sweep_object("can", objects_dir, cache_dir, {rpy(0), rpy(half)}, {3, 2}));
+    sweep.config.objects.push_back(
+        sweep_object("drill", objects_dir, cache_dir, {rpy(0), rpy(half), rpy(-half)},
+                     set == 4 ? std::vector<int>{4, 4, 3} : std::vector<int>{5, 5, 4}));
+    sweep.config.objects.push_back(
+        sweep_object("hammer", objects_dir, cache_dir, {rpy(0), rpy(M_PI)}, {4, 4}));
+    out.push_back(std::move(sweep));
+  }
+  return out;
+}
+
 SweepPlan plan_sweep(const SweepConfig& config, int threads) {
   if (config.objects.empty()) throw std::invalid_argument("sweep: no objects");
   if (config.angles_deg.empty()) throw std::invalid_argument("sweep: no roll angles");

@@ -72,4 +72,21 @@ std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int thr
 
 std::vector<double> angle_set(int count);  // 4 → {0,45,90,135}, 5 → {0,36,72,108,144}
 
+// The paper's data set (Section 6.1, Tables 1 and 2): the can in 2 poses (upright, on its
+// side), the drill in 3 (upright, on either side), the hammer in 2 (flat, flipped), once with
+// the 4-angle and once with the 5-angle set; grasp points per pose chosen so that the attempt
+// counts per object and angle set are the paper's (231 in all). Masses are the SDFs', the
+// hammer's the 0.7 kg of the haptix branch (the stock hammer is static and massless).
+// `cache_dir` caches the convex decompositions ("" for none).
+struct PaperSweep {
+  std::string angle_set_name;  // "4" or "5"
+  SweepConfig config;
+};
+std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::string& cache_dir);
+
+// A stock or user object ready for sweeps: loaded, cleaned, decomposed (cached in cache_dir).
+SweepObject sweep_object(const std::string& name_or_path, const std::string& objects_dir,
+                         const std::string& cache_dir, std::vector<Eigen::Matrix3f> orientations,
+                         std::vector<int> points_per_pose);
+
 }  // namespace graspd

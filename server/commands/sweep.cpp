@@ -70,17 +70,6 @@ std::vector<double> parse_angles(const std::string& text) {
   return out;
 }
 
-// Stock masses: the SDFs' (the can, the drill) and the haptix branch's 0.7 kg for the hammer,
-// which the stock model leaves static and massless.
-std::shared_ptr<SimulatedObject> simulated(const LoadedObject& loaded, const std::string& cache) {
-  auto object = std::make_shared<SimulatedObject>();
-  object->name = loaded.name;
-  object->shape = decompose(loaded.mesh, {}, cache);
-  object->mass_kg = loaded.model.mass_kg && *loaded.model.mass_kg > 0 ? *loaded.model.mass_kg : 0.7;
-  object->friction = loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu;
-  return object;
-}
-
 nlohmann::json to_json(const GraspRecord& r, int pose_index, const std::string& angle_set_name) {
   auto vec = [](const Eigen::Vector3f& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   nlohmann::json rotation = nlohmann::json::array();
@@ -118,47 +107,15 @@ nlohmann::json to_json(const GraspRecord& r, int pose_index, const std::string& 
             {"support_friction", p.support_friction}}}};
 }
 
-struct Job {
-  std::string angle_set_name;
-  SweepConfig config;
-};
-
 int run_sweep_command(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  std::map<std::string, LoadedObject> loaded;
-  std::map<std::string, std::shared_ptr<SimulatedObject>> objects;
-  auto object = [&](const std::string& name) {
-    if (!objects.count(name)) {
-      loaded.emplace(name, load_object(name, o.objects_dir));
-      objects[name] = simulated(loaded.at(name), o.cache_dir);
-    }
-    return objects[name];
-  };
-  std::vector<Job> jobs;
+  std::vector<PaperSweep> jobs;
   if (o.paper) {
-    // Poses: can upright / on its side; drill upright / on either side; hammer flat / flipped.
-    const double half = M_PI / 2;
-    struct Entry {
-      const char* name;
-      std::vector<Eigen::Matrix3f> poses;
-      std::vector<int> four, five;
-    };
-    const std::vector<Entry> entries{
-        {"can", {rpy(0, 0, 0), rpy(half, 0, 0)}, {3, 2}, {3, 2}},
-        {"drill", {rpy(0, 0, 0), rpy(half, 0, 0), rpy(-half, 0, 0)}, {4, 4, 3}, {5, 5, 4}},
-        {"hammer", {rpy(0, 0, 0), rpy(M_PI, 0, 0)}, {4, 4}, {4, 4}}};
-    for (const int set : {4, 5}) {
-      Job job{std::to_string(set), {}};
-      job.config.angles_deg = angle_set(set);
-      for (const Entry& e : entries)
-        job.config.objects.push_back(
-            {object(e.name), loaded.at(e.name).mesh, e.poses, set == 4 ? e.four : e.five});
-      jobs.push_back(std::move(job));
-    }
+    jobs = paper_sweeps(o.objects_dir, o.cache_dir);
   } else {
     if (o.objects.empty())
       throw std::invalid_argument("give --object NAME (repeatable) or --paper");
-    Job job{o.angles, {}};
+    PaperSweep job{o.angles, {}};
     job.config.angles_deg = parse_angles(o.angles);
     std::vector<Eigen::Matrix3f> poses;
     for (const std::string& text : o.poses) {
@@ -169,8 +126,8 @@ int run_sweep_command(const SweepOptions& o) {
     }
     if (poses.empty()) poses.push_back(Eigen::Matrix3f::Identity());
     for (const std::string& name : o.objects)
-      job.config.objects.push_back(
-          {object(name), loaded.at(name).mesh, poses, std::vector<int>(poses.size(), o.points)});
+      job.config.objects.push_back(sweep_object(name, o.objects_dir, o.cache_dir, poses,
+                                                std::vector<int>(poses.size(), o.points)));
     jobs.push_back(std::move(job));
   }
 
@@ -182,7 +139,7 @@ int run_sweep_command(const SweepOptions& o) {
   // Table 2: per object and angle set, success / failed / unfeasible.
   std::map<std::pair<std::string, std::string>, std::array<int, 3>> table;
   std::size_t attempts = 0;
-  for (Job& job : jobs) {
+  for (PaperSweep& job : jobs) {
     job.config.seed = o.seed;
     job.config.camera.noise.enabled = o.noise;
     job.config.camera.noise.seed = o.seed;

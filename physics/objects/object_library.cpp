@@ -7,10 +7,13 @@
 
 #include "objects/mesh_cleaning.h"
 #include "objects/mesh_io.h"
+#include "objects/triangle_mesh.h"
 
 namespace graspd {
 namespace {
 namespace fs = std::filesystem;
+
+constexpr float kMinExtent_m = 0.002f, kMaxExtent_m = 20.0f;
 
 const std::map<std::string, std::string> kStockNames{
     {"drill", "cordless_drill"}, {"hammer", "hammer"}, {"can", "coke_can"}, {"table", "table"}};
@@ -43,6 +46,14 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     out.model.collisions.push_back(mesh);
   }
   out.mesh = clean_mesh(collision_mesh(out.model));
+  // Graspable objects are millimetres to metres across; anything else is a unit mistake.
+  const MeshMeasurements m = measure(out.mesh);
+  const float across = m.bounds.size().norm();
+  if (!(across >= kMinExtent_m && across <= kMaxExtent_m))
+    throw std::runtime_error("object '" + name_or_path + "' is " + std::to_string(across) +
+                             " m across: an absurd scale (check the file's units)");
+  if (m.bounds.size().minCoeff() <= 0.0f)
+    throw std::runtime_error("object '" + name_or_path + "' is flat: it has no volume");
   return out;
 }
 

@@ -17,7 +17,8 @@ struct LoadedObject {
 
 // `name_or_path`: a stock name (resolved under objects_dir), a model folder, an .sdf file, or
 // a mesh file (.dae, .stl, .obj, .ply). Throws std::runtime_error with the known names when
-// nothing matches, and the loaders' errors otherwise.
+// nothing matches, for an absurd scale (under 2 mm or over 20 m across: a unit mistake) or a
+// flat object, and the loaders' errors otherwise.
 LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir);
 
 // The same object resting on a plane at height `support_z_m`: rotated by `rotation`, moved by

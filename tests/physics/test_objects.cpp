@@ -8,6 +8,7 @@
 #include "objects/gazebo_model.h"
 #include "objects/mesh_cleaning.h"
 #include "objects/mesh_io.h"
+#include "objects/object_library.h"
 #include "objects/primitives.h"
 
 namespace graspd {
@@ -151,6 +152,21 @@ TEST(Objects, BadMeshesAndModelsAreClearErrors) {
       << "<sdf><model name='x'><link name='l'><collision name='c'><geometry><mesh>"
          "<uri>model://nothing/here.stl</uri></mesh></geometry></collision></link></model></sdf>";
   EXPECT_THROW(read_gazebo_model(dir + "/missing_mesh.sdf"), std::runtime_error);
+  // A 10 km cube (a mesh exported in millimetres but read as metres, ×1000 more) and a flat
+  // square: absurd scale, no volume.
+  std::ofstream(dir + "/huge.obj") << "v 0 0 0\nv 10000 0 0\nv 0 10000 0\nv 0 0 10000\n"
+                                      "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  try {
+    load_object(dir + "/huge.obj", kObjects);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("absurd scale"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/square.obj") << "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n";
+  EXPECT_THROW(load_object(dir + "/square.obj", kObjects), std::runtime_error);
+  std::ofstream(dir + "/nan.obj") << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_THROW(load_object(dir + "/nan.obj", kObjects), std::runtime_error);
+  EXPECT_THROW(load_object("teapot", kObjects), std::runtime_error);
 }
 
 }  // namespace

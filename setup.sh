@@ -12,13 +12,13 @@ cd "$(dirname "$0")"
 
 # What each package is for: compilers and build tools; Eigen (all geometry); PCL (the SHOT,
 # Spin Image and FPFH baselines; its CMake config needs MPI's C target, hence libopenmpi-dev);
-# nanoflann (k-nearest neighbours for normals); CLI11 (command line); assimp (Collada, STL,
-# OBJ, PLY meshes) and tinyxml2 (Gazebo model.sdf) for physics/; GoogleTest and nlohmann-json
-# (tests).
+# nanoflann (k-nearest neighbours for normals); CLI11 (command line); for physics/: assimp
+# (Collada, STL, OBJ, PLY meshes), tinyxml2 (Gazebo model.sdf), Bullet and its extras (HACD
+# convex decomposition); nlohmann-json (JSON records and tests); GoogleTest.
 PACKAGES=(
   build-essential cmake ninja-build
   libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
-  libassimp-dev libtinyxml2-dev
+  libassimp-dev libtinyxml2-dev libbullet-dev libbullet-extras-dev
   libgtest-dev nlohmann-json3-dev
 )
 

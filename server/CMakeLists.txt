@@ -6,6 +6,7 @@ add_library(graspd_commands
   commands/describe.cpp
   commands/normals.cpp
   commands/progress_bar.cpp
+  commands/run_guarded.cpp
   commands/sweep.cpp
 )
 target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

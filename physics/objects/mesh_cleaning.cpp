@@ -1,5 +1,6 @@
 // mesh_cleaning.cpp — weld, deduplicate, drop degenerate faces and slivers, compact.
 #include "objects/mesh_cleaning.h"
+#include "objects/union_find.h"
 
 #include <Eigen/Geometry>
 
@@ -13,15 +14,6 @@
 #include <vector>
 
 namespace graspd {
-namespace {
-
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-}  // namespace
-
 TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& params,
                         MeshCleaningReport* report) {
   if (!(params.weld_tolerance_m > 0.0f) || !(params.min_triangle_area_m2 >= 0.0) ||
@@ -67,16 +59,15 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& para
   }
 
   // 3. Components: drop those whose bounding box is below the minimum extent.
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
+  UnionFind sets(n);
   for (const auto& f : faces) {
-    parent[find_root(parent, f[0])] = find_root(parent, f[1]);
-    parent[find_root(parent, f[1])] = find_root(parent, f[2]);
+    sets.unite(f[0], f[1]);
+    sets.unite(f[1], f[2]);
   }
   std::map<std::uint32_t, AxisAlignedBox> component_box;
   std::map<std::uint32_t, std::size_t> component_faces;
   for (const auto& f : faces) {
-    const std::uint32_t root = find_root(parent, f[0]);
+    const std::uint32_t root = sets.find(f[0]);
     ++component_faces[root];
     for (const std::uint32_t v : f) {
       const Eigen::Vector3f p = mesh.vertices.col(v);
@@ -100,7 +91,7 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& para
   std::vector<std::uint32_t> kept_vertices;
   std::vector<std::array<std::uint32_t, 3>> kept_faces;
   for (const auto& f : faces) {
-    if (dropped.count(find_root(parent, f[0]))) continue;
+    if (dropped.count(sets.find(f[0]))) continue;
     std::array<std::uint32_t, 3> g{};
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t v = f[static_cast<std::size_t>(k)];

@@ -1,6 +1,7 @@
 // triangle_mesh.cpp — bounds, topology (components, open and non-manifold edges) and the
 // enclosed volume of a triangle mesh.
 #include "objects/triangle_mesh.h"
+#include "objects/union_find.h"
 
 #include <Eigen/Geometry>
 
@@ -9,22 +10,12 @@
 #include <vector>
 
 namespace graspd {
-namespace {
-
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-}  // namespace
-
 MeshMeasurements measure(const TriangleMesh& mesh) {
   MeshMeasurements m;
   if (mesh.vertices.cols() == 0) return m;
   m.bounds = {mesh.vertices.rowwise().minCoeff(), mesh.vertices.rowwise().maxCoeff()};
   const auto n = static_cast<std::uint32_t>(mesh.vertices.cols());
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
+  UnionFind sets(n);
   std::unordered_map<std::uint64_t, int> edge_uses;
   edge_uses.reserve(mesh.triangle_count() * 3);
   double volume = 0.0;
@@ -36,7 +27,7 @@ MeshMeasurements measure(const TriangleMesh& mesh) {
       const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
       const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
       ++edge_uses[key];
-      parent[find_root(parent, a)] = find_root(parent, b);
+      sets.unite(a, b);
       used[a] = true;
     }
     const Eigen::Vector3d v0 = mesh.vertices.col(tri[0]).cast<double>();
@@ -47,7 +38,7 @@ MeshMeasurements measure(const TriangleMesh& mesh) {
     moment += signed_volume * (v0 + v1 + v2) / 4.0;
   }
   for (std::uint32_t i = 0; i < n; ++i)
-    if (used[i] && find_root(parent, i) == i) ++m.components;
+    if (used[i] && sets.find(i) == i) ++m.components;
   for (const auto& [edge, uses] : edge_uses) {
     if (uses == 1) ++m.boundary_edges;
     if (uses > 2) ++m.non_manifold_edges;

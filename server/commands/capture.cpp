@@ -102,12 +102,7 @@ void add_capture_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)");
   cmd->add_option("--out", o.out, "output .pcd")->required();
   cmd->callback([options, &exit_code] {
-    try {
-      exit_code = run_capture(*options);
-    } catch (const std::exception& e) {
-      std::cerr << "graspd capture: error: " << e.what() << '\n';
-      exit_code = 1;
-    }
+    run_guarded("capture", exit_code, [&] { return run_capture(*options); });
   });
 }
 

@@ -3,11 +3,17 @@
 // (0 success, 1 runtime failure; usage errors are reported by CLI11 with code 2).
 #pragma once
 
+#include <functional>
+
 namespace CLI {
 class App;
 }
 
 namespace graspd::commands {
+
+// Runs a command's body: its return value becomes the exit code; an exception becomes
+// "graspd NAME: error: …" on stderr and exit code 1.
+void run_guarded(const char* name, int& exit_code, const std::function<int()>& body);
 
 void add_describe_command(CLI::App& app, int& exit_code);
 void add_normals_command(CLI::App& app, int& exit_code);

@@ -324,12 +324,7 @@ void add_describe_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--summary", o.summary_only, "print a summary table instead of the descriptors");
   add_cloud_options(*cmd, o.cloud);
   cmd->callback([options, &exit_code] {
-    try {
-      exit_code = run_describe(*options);
-    } catch (const std::exception& e) {
-      std::cerr << "graspd describe: error: " << e.what() << '\n';
-      exit_code = 1;
-    }
+    run_guarded("describe", exit_code, [&] { return run_describe(*options); });
   });
 }
 

@@ -24,17 +24,14 @@ void add_normals_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   add_cloud_options(*cmd, options->cloud);
   cmd->callback([options, &exit_code] {
-    try {
+    run_guarded("normals", exit_code, [&] {
       PreparedCloud prepared = load_cloud(options->cloud);
       complete_normals(options->cloud, prepared);
       std::cerr << describe_preparation(prepared);
       write_point_cloud_pcd(options->out, prepared.cloud);
       std::cerr << "wrote " << options->out << " (" << prepared.cloud.size() << " points)\n";
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::cerr << "graspd normals: error: " << e.what() << '\n';
-      exit_code = 1;
-    }
+      return 0;
+    });
   });
 }
 

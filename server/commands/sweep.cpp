@@ -213,12 +213,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
   cmd->add_option("--out", o.out, "records as JSON lines");
   cmd->callback([options, &exit_code] {
-    try {
-      exit_code = run_sweep_command(*options);
-    } catch (const std::exception& e) {
-      std::cerr << "graspd sweep: error: " << e.what() << '\n';
-      exit_code = 1;
-    }
+    run_guarded("sweep", exit_code, [&] { return run_sweep_command(*options); });
   });
 }
 

@@ -4,6 +4,7 @@
 #include <HACD/hacdHACD.h>
 #include <LinearMath/btConvexHullComputer.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -162,6 +163,32 @@ double convex_hull_volume(const Eigen::Matrix3Xf& points) {
   return std::fabs(volume);
 }
 
+Eigen::Matrix3Xf reduced_hull_vertices(const Eigen::Matrix3Xf& points, int max_vertices) {
+  btConvexHullComputer hull;
+  hull.compute(points.data(), 3 * static_cast<int>(sizeof(float)), static_cast<int>(points.cols()),
+               0, 0);
+  const int n = hull.vertices.size();
+  Eigen::Matrix3Xf vertices(3, n);
+  for (int i = 0; i < n; ++i)
+    vertices.col(i) << static_cast<float>(hull.vertices[i].x()),
+        static_cast<float>(hull.vertices[i].y()), static_cast<float>(hull.vertices[i].z());
+  if (n <= max_vertices || max_vertices < 4) return vertices;
+  std::vector<Eigen::Index> chosen;
+  Eigen::Index first = 0;
+  vertices.row(0).maxCoeff(&first);
+  chosen.push_back(first);
+  Eigen::VectorXf distance = (vertices.colwise() - vertices.col(first)).colwise().squaredNorm();
+  while (static_cast<int>(chosen.size()) < max_vertices) {
+    Eigen::Index next = 0;
+    distance.maxCoeff(&next);
+    chosen.push_back(next);
+    distance = distance.cwiseMin(
+        (vertices.colwise() - vertices.col(next)).colwise().squaredNorm().transpose());
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return vertices(Eigen::all, chosen);
+}
+
 ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParams& params,
                               const std::string& cache_dir) {
   if (!(params.convex_fill_ratio > 0.0 && params.convex_fill_ratio <= 1.0) ||
@@ -180,7 +207,7 @@ ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParam
     throw std::invalid_argument("convex decomposition: the mesh has no volume");
   ConvexDecomposition out;
   if (m.closed && std::fabs(m.volume_m3) >= params.convex_fill_ratio * hull_volume) {
-    out.hulls.push_back(mesh.vertices);
+    out.hulls.push_back(reduced_hull_vertices(mesh.vertices, params.max_single_hull_vertices));
     out.single_hull = true;
   } else {
     out = run_hacd(mesh, params);

@@ -22,7 +22,10 @@ struct DecompositionParams {
   // pieces. 100 (Bullet's demo value) gives the Gazebo drill 10 pieces and the hammer 13.
   double concavity = 100.0;
   int min_clusters = 2;
-  int max_vertices_per_hull = 64;
+  int max_vertices_per_hull = 64;     // HACD pieces
+  // A single hull keeps at most this many of its vertices (farthest-point sampling): a can's
+  // 2,562 hull vertices make every contact query slow, 128 of them deviate by under a mm.
+  int max_single_hull_vertices = 128;
   double compacity_weight = 0.1;
   double volume_weight = 0.0;
 };
@@ -37,6 +40,10 @@ struct ConvexDecomposition {
 
 // Volume of the convex hull of `points` (3 × n, metres).
 double convex_hull_volume(const Eigen::Matrix3Xf& points);
+
+// The vertices of the convex hull of `points`, reduced to at most `max_vertices` by
+// farthest-point sampling (deterministic: it starts from the vertex with the largest x).
+Eigen::Matrix3Xf reduced_hull_vertices(const Eigen::Matrix3Xf& points, int max_vertices);
 
 // `cache_dir` empty: no caching. Throws std::invalid_argument on bad parameters and
 // std::runtime_error when HACD produces no piece.

@@ -180,7 +180,7 @@ TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
     EXPECT_TRUE(record.contains("point") && record.contains("normal") && record.contains("roll_deg"));
     EXPECT_TRUE(record["outcome"] == "success" || record["outcome"] == "failed" ||
                 record["outcome"] == "unfeasible");
-    EXPECT_EQ(record["physics"]["solver_iterations"], 100);
+    EXPECT_EQ(record["physics"]["solver_iterations"], 50);
   }
   const CommandResult bad = graspd("sweep --object can --angles 10,abc");
   EXPECT_EQ(bad.exit_code, 1);

@@ -3,7 +3,10 @@
 //
 // The gripper is a free-floating PR2-like parallel jaw: a kinematic palm moved along a scripted
 // path, and two dynamic fingers on prismatic joints (Bullet slider constraints, rotation locked)
-// closed by force-limited motors. Effector frame (paper Fig. 3): X_eff = −n is the approach
+// closed by force-limited motors. Bullet's author recommends multibody joints for grippers; with
+// friction anchors enabled these maximal-coordinate joints already keep the labels stable under
+// a halved time step and doubled iterations (bench_grasps), so the simpler model stays until a
+// finger model needs more. Effector frame (paper Fig. 3): X_eff = −n is the approach
 // axis, the fingers close along Y_eff, Z_eff = X_eff × Y_eff. At roll 0, Z_eff is the world up
 // axis projected onto the plane ⟂ n (world +X when n is vertical); a roll α turns Y_eff and
 // Z_eff right-handedly about X_eff. DCH's effector frame uses the same Z_eff, so band 0 runs

@@ -124,6 +124,25 @@ TEST(Objects, PrimitivesAreClosedWithTheRightVolume) {
   EXPECT_THROW(sphere_mesh(std::nanf("")), std::invalid_argument);
 }
 
+TEST(Objects, PlyAndObjMeshesLoadInMetres) {
+  const std::string dir = testing::TempDir();
+  // The same tetrahedron, 0.1 m along each axis, in both formats.
+  std::ofstream(dir + "/tetra.ply") << "ply\nformat ascii 1.0\nelement vertex 4\n"
+                                       "property float x\nproperty float y\nproperty float z\n"
+                                       "element face 4\nproperty list uchar int vertex_indices\n"
+                                       "end_header\n0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n"
+                                       "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  std::ofstream(dir + "/tetra.obj") << "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\n"
+                                       "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  for (const char* name : {"/tetra.ply", "/tetra.obj"}) {
+    SCOPED_TRACE(name);
+    const MeshMeasurements m = measure(clean_mesh(load_mesh(dir + name)));
+    EXPECT_TRUE(m.closed);
+    EXPECT_NEAR(m.volume_m3, 0.001 / 6.0, 1e-9);  // outward winding: positive volume
+    expect_box(m.bounds, {0, 0, 0}, {0.1f, 0.1f, 0.1f});
+  }
+}
+
 TEST(Objects, SdfPoseIsRollPitchYaw) {
   const RigidPose p = parse_sdf_pose("1 2 3 0 0 1.5707963267948966");
   EXPECT_TRUE(p.translation.isApprox(Eigen::Vector3f(1, 2, 3)));
@@ -162,7 +181,8 @@ TEST(Objects, BadMeshesAndModelsAreClearErrors) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("absurd scale"), std::string::npos) << e.what();
   }
-  std::ofstream(dir + "/square.obj") << "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n";
+  std::ofstream(dir + "/square.obj")
+      << "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n";
   EXPECT_THROW(load_object(dir + "/square.obj", kObjects), std::runtime_error);
   std::ofstream(dir + "/nan.obj") << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
   EXPECT_THROW(load_object(dir + "/nan.obj", kObjects), std::runtime_error);

@@ -1,17 +1,8 @@
-# core — geometry and descriptors: clouds, neighbour search, normals, smoothing, DCH and the PCL
-# baselines. No sockets, no Bullet. PCL headers are visible only to the translation units of the
-# private graspd_core_pcl object library (each costs ~20 s to compile). Clouds are read by our
-# own PCD/PLY decoders: pcl_io would load VTK's ~60 shared libraries at every process start.
-add_library(graspd_core_pcl OBJECT
-  features/pcl_baselines.cpp
-)
-target_include_directories(graspd_core_pcl PRIVATE ${PROJECT_SOURCE_DIR})
-target_include_directories(graspd_core_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(graspd_core_pcl PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(graspd_core_pcl PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_compile_options(graspd_core_pcl PRIVATE ${GRASPD_WARNINGS})
-set_target_properties(graspd_core_pcl PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
+# core — geometry and descriptors: clouds, neighbour search, normals, smoothing, DCH, grasp-point
+# sampling and the PCL baselines. No sockets, no Bullet. PCL lives only in the graspd_pcl plug-in
+# module (features/pcl_baselines.cpp), loaded with dlopen when a baseline is first used: PCL's
+# BIND_NOW libraries would otherwise add ~60 ms to every process start. Clouds are read by our
+# own PCD/PLY decoders for the same reason (pcl_io would also load VTK).
 add_library(graspd_core
   common/huge_pages.cpp
   common/parallel.cpp
@@ -26,18 +17,30 @@ add_library(graspd_core
   features/dch.cpp
   features/dch_kernel.cpp
   features/compute_descriptors.cpp
+  features/baselines.cpp
   sampling/grasp_point_sampling.cpp
   io/cloud_io.cpp
   io/pcd_format.cpp
   io/ply_format.cpp
   io/descriptor_writer.cpp
-  $<TARGET_OBJECTS:graspd_core_pcl>
 )
 target_include_directories(graspd_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(graspd_core
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE ${PCL_LIBRARIES})
+target_link_libraries(graspd_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(graspd_core PRIVATE ${GRASPD_WARNINGS})
-# The descriptor loops are written for auto-vectorisation; -fno-math-errno and -fno-trapping-math let sqrt and guarded divisions vectorise
-# (no -ffast-math: NaN handling and operation order must stay exact and reproducible).
-set_source_files_properties(features/dch_kernel.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+# Linked into the plug-in module too, so it must be position independent.
+set_target_properties(graspd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The descriptor loops are written for auto-vectorisation; -fno-math-errno and
+# -fno-trapping-math let sqrt and guarded divisions vectorise (no -ffast-math: NaN handling and
+# operation order must stay exact and reproducible).
+set_source_files_properties(features/dch_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+
+add_library(graspd_pcl MODULE features/pcl_baselines.cpp)
+target_include_directories(graspd_pcl PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(graspd_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(graspd_pcl PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(graspd_pcl PRIVATE graspd_core ${PCL_LIBRARIES})
+target_compile_options(graspd_pcl PRIVATE ${GRASPD_WARNINGS})
+set_target_properties(graspd_pcl PROPERTIES CXX_VISIBILITY_PRESET hidden PREFIX "lib")
+set_source_files_properties(features/baselines.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GRASPD_PCL_MODULE_PATH=\"$<TARGET_FILE:graspd_pcl>\"")

@@ -17,6 +17,7 @@ target_compile_definitions(graspd_commands PRIVATE GRASPD_DATA_DIR="${PROJECT_SO
 target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(graspd main.cpp)
+add_dependencies(graspd graspd_pcl)  # loaded at run time for the baselines
 target_link_libraries(graspd PRIVATE graspd_commands)
 target_compile_definitions(graspd PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 target_compile_options(graspd PRIVATE ${GRASPD_WARNINGS})

@@ -29,6 +29,7 @@ target_link_libraries(core_tests PRIVATE graspd_core GTest::gtest_main ${PCL_IO_
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_compile_definitions(core_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(core_tests PRIVATE ${GRASPD_WARNINGS})
+add_dependencies(core_tests graspd_pcl)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
 if(GRASPD_BUILD_BENCHMARKS)

@@ -1,6 +1,9 @@
-// pcl_baselines.cpp — SHOT, Spin Images and FPFH through PCL (a PCL translation unit: PCL types
-// stay in this file). Each method runs once per distinct query point, on the whole cloud as
-// search surface, with one k-d tree built up front and shared read-only by all threads.
+// pcl_baselines.cpp — SHOT, Spin Images and FPFH through PCL: the body of the graspd_pcl
+// plug-in module (PCL types stay in this file). Loading PCL's shared libraries costs ~60 ms of
+// relocations at every process start (they are linked with BIND_NOW), so graspd loads this
+// module only when a baseline is first asked for (baselines.cpp). Each method runs once per
+// distinct query point, on the whole cloud as search surface, with one k-d tree built up front and
+// shared read-only by all threads.
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/shot_omp.h>
 #include <pcl/features/spin_image.h>
@@ -15,6 +18,7 @@
 
 #include "core/common/parallel.h"
 #include "core/features/baselines.h"
+#include "core/features/pcl_baseline_table.h"
 
 namespace graspd {
 namespace {
@@ -97,16 +101,6 @@ pcl::IndicesPtr indices_of(const std::vector<int>& points) {
 
 }  // namespace
 
-int shot_length() {
-  return 352;
-}
-int fpfh_length() {
-  return 33;
-}
-int spin_image_length(const BaselineParams& params) {
-  return (params.spin_image_width + 1) * (2 * params.spin_image_width + 1);
-}
-
 namespace {
 
 // SHOT and FPFH: PCL's OpenMP estimators, configured identically.
@@ -126,26 +120,29 @@ void run_omp_estimator(const PclInput& in, const BaselineParams& params,
 
 }  // namespace
 
-DescriptorSet compute_shot(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
-                           const BaselineParams& params, const ComputeOptions& options) {
+namespace {
+
+DescriptorSet compute_shot_pcl(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                               const BaselineParams& params, const ComputeOptions& options) {
   const PclInput in = prepare(cloud, queries, params, "SHOT");
   pcl::PointCloud<pcl::SHOT352> shots;
   run_omp_estimator<pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352>>(
       in, params, options, shots);
-  return scatter(in, shot_length(), [&](std::size_t u) { return shots[u].descriptor; });
+  return scatter(in, 352, [&](std::size_t u) { return shots[u].descriptor; });
 }
 
-DescriptorSet compute_fpfh(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
-                           const BaselineParams& params, const ComputeOptions& options) {
+DescriptorSet compute_fpfh_pcl(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
+                               const BaselineParams& params, const ComputeOptions& options) {
   const PclInput in = prepare(cloud, queries, params, "FPFH");
   pcl::PointCloud<pcl::FPFHSignature33> fpfh;
   run_omp_estimator<pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33>>(
       in, params, options, fpfh);
-  return scatter(in, fpfh_length(), [&](std::size_t u) { return fpfh[u].histogram; });
+  return scatter(in, 33, [&](std::size_t u) { return fpfh[u].histogram; });
 }
 
-DescriptorSet compute_spin_image(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
-                                 const BaselineParams& params, const ComputeOptions& options) {
+DescriptorSet compute_spin_image_pcl(const PointCloud& cloud,
+                                     std::span<const DescriptorQuery> queries,
+                                     const BaselineParams& params, const ComputeOptions& options) {
   if (params.spin_image_width != 8)
     throw std::invalid_argument("Spin Images: only image width 8 (153 values) is built in");
   const PclInput in = prepare(cloud, queries, params, "Spin Images");
@@ -171,7 +168,19 @@ DescriptorSet compute_spin_image(const PointCloud& cloud, std::span<const Descri
   std::vector<const float*> rows;
   for (const auto& part : parts)
     for (const auto& h : part.points) rows.push_back(h.histogram);
-  return scatter(in, spin_image_length(params), [&](std::size_t u) { return rows[u]; });
+  return scatter(in, (params.spin_image_width + 1) * (2 * params.spin_image_width + 1),
+                 [&](std::size_t u) { return rows[u]; });
 }
 
+}  // namespace
+
+const PclBaselineTable kTable{kPclBaselineAbi, compute_shot_pcl, compute_spin_image_pcl,
+                              compute_fpfh_pcl};
+
 }  // namespace graspd
+
+// The module's one entry point, looked up by name with dlsym.
+extern "C" __attribute__((visibility("default"))) const graspd::PclBaselineTable*
+graspd_pcl_baseline_table() {
+  return &graspd::kTable;
+}

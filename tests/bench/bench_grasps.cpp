@@ -1,13 +1,13 @@
 // bench_grasps.cpp — grasp-attempt throughput and label stability on the paper's data set.
 //
-//   bench_grasps [--cache-dir DIR] [--repeats N]
+//   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P]
 //
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; 231
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
 // included (every attempt builds its own Bullet world), and prints attempts per second and
-// the 2-thread speed-up (medians of --repeats runs); (2) reruns the whole data set with the
-// time step halved and with the solver iterations doubled and prints the fraction of attempts
-// whose outcome changes. Not a test: it asserts nothing.
+// the 2-thread speed-up (medians of --repeats timings of --passes passes each); (2) reruns the
+// whole data set with the time step halved and with the solver iterations doubled and prints the
+// fraction of attempts whose outcome changes. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -41,8 +41,11 @@ int main(int argc, char** argv) {
   CLI::App app{"grasp attempts per second and label stability"};
   std::string cache = "/tmp/graspd_hull_cache";
   int repeats = 3;
+  int passes = 8;
   app.add_option("--cache-dir", cache, "convex decomposition cache");
-  app.add_option("--repeats", repeats, "runs per timing (median reported)");
+  app.add_option("--repeats", repeats, "timings per figure (median reported)");
+  app.add_option("--passes", passes,
+                 "passes over an object's attempts per timing (short timings are mostly noise)");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<SweepPlan> plans;
@@ -58,20 +61,28 @@ int main(int argc, char** argv) {
     }
   std::printf("%-10s %9s %13s %13s %9s  %s\n", "object", "attempts", "1 thread /s", "2 threads /s",
               "speed-up", "pieces");
-  for (const auto& [name, plan] : by_object) {
+  for (auto& [name, plan] : by_object) {
+    // One sweep of `passes` copies of the object's attempts: long enough to time, and balanced
+    // across the threads as a real sweep is (no idle tail after every short pass).
+    const std::size_t single = plan.attempts.size();
+    const std::vector<GraspInput> once = plan.attempts;
+    for (int pass = 1; pass < passes; ++pass)
+      plan.attempts.insert(plan.attempts.end(), once.begin(), once.end());
+    plan.attempt_pose.assign(plan.attempts.size(), 0);
     double rate[2];
     for (int t = 1; t <= 2; ++t) {
       std::vector<double> rates;
       for (int r = 0; r < repeats; ++r) {
         const auto start = Clock::now();
-        run_sweep(plan, t);
-        rates.push_back(static_cast<double>(plan.attempts.size()) /
-                        std::chrono::duration<double>(Clock::now() - start).count());
+        for (int pass = 0; pass < passes; ++pass) run_sweep(plan, t);
+        rates.push_back(
+            static_cast<double>(plan.attempts.size() * static_cast<std::size_t>(passes)) /
+            std::chrono::duration<double>(Clock::now() - start).count());
       }
       rate[t - 1] = median(rates);
     }
-    std::printf("%-10s %9zu %13.1f %13.1f %8.2fx  %zu\n", name.c_str(), plan.attempts.size(),
-                rate[0], rate[1], rate[1] / rate[0], plan.attempts[0].object->shape.hulls.size());
+    std::printf("%-10s %9zu %13.1f %13.1f %8.2fx  %zu\n", name.c_str(), single, rate[0], rate[1],
+                rate[1] / rate[0], plan.attempts[0].object->shape.hulls.size());
     std::fflush(stdout);
   }
 

@@ -19,6 +19,7 @@ add_library(graspd_core
   features/compute_descriptors.cpp
   features/baselines.cpp
   sampling/grasp_point_sampling.cpp
+  io/binary_number.cpp
   io/cloud_io.cpp
   io/pcd_format.cpp
   io/ply_format.cpp

@@ -19,6 +19,10 @@ struct DecodedColumns {
   std::optional<Eigen::Vector3f> sensor_origin;  // PCD VIEWPOINT translation
 };
 
+// One binary number of a file: kind 'F' (float), 'I' (signed) or 'U' (unsigned), size 1, 2,
+// 4 or 8 bytes, little-endian unless `swap`. Throws std::runtime_error on other kinds/sizes.
+double read_binary_number(const char* bytes, char kind, int size, bool swap = false);
+
 // PCD v0.5–0.7: DATA ascii, binary or binary_compressed (LZF).
 DecodedColumns decode_pcd(const std::string& bytes);
 // PLY 1.0: ascii, binary_little_endian, binary_big_endian; the "vertex" element's x, y, z and

@@ -30,57 +30,7 @@ struct Field {
 }
 
 float read_scalar(const char* p, char type, int size) {
-  switch (type) {
-    case 'F':
-      if (size == 4) {
-        float v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      if (size == 8) {
-        double v;
-        std::memcpy(&v, p, 8);
-        return static_cast<float>(v);
-      }
-      break;
-    case 'I':
-      if (size == 1) return static_cast<float>(static_cast<std::int8_t>(*p));
-      if (size == 2) {
-        std::int16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-      }
-      if (size == 4) {
-        std::int32_t v;
-        std::memcpy(&v, p, 4);
-        return static_cast<float>(v);
-      }
-      if (size == 8) {
-        std::int64_t v;
-        std::memcpy(&v, p, 8);
-        return static_cast<float>(v);
-      }
-      break;
-    case 'U':
-      if (size == 1) return static_cast<float>(static_cast<std::uint8_t>(*p));
-      if (size == 2) {
-        std::uint16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-      }
-      if (size == 4) {
-        std::uint32_t v;
-        std::memcpy(&v, p, 4);
-        return static_cast<float>(v);
-      }
-      if (size == 8) {
-        std::uint64_t v;
-        std::memcpy(&v, p, 8);
-        return static_cast<float>(v);
-      }
-      break;
-  }
-  fail("unsupported field type " + std::string(1, type) + std::to_string(size));
+  return static_cast<float>(read_binary_number(p, type, size));
 }
 
 // LZF (liblzf's format, as PCL uses it): literal runs and back references.

@@ -52,49 +52,6 @@ bool scalar_type(const std::string& t, int& size, char& kind) {
   return false;
 }
 
-double read_binary(const char* p, int size, char kind, bool swap) {
-  unsigned char b[8];
-  std::memcpy(b, p, static_cast<std::size_t>(size));
-  if (swap) std::reverse(b, b + size);
-  switch (kind) {
-    case 'F':
-      if (size == 4) {
-        float v;
-        std::memcpy(&v, b, 4);
-        return v;
-      }
-      {
-        double v;
-        std::memcpy(&v, b, 8);
-        return v;
-      }
-    case 'I':
-      if (size == 1) return static_cast<std::int8_t>(b[0]);
-      if (size == 2) {
-        std::int16_t v;
-        std::memcpy(&v, b, 2);
-        return v;
-      }
-      {
-        std::int32_t v;
-        std::memcpy(&v, b, 4);
-        return v;
-      }
-    default:
-      if (size == 1) return b[0];
-      if (size == 2) {
-        std::uint16_t v;
-        std::memcpy(&v, b, 2);
-        return v;
-      }
-      {
-        std::uint32_t v;
-        std::memcpy(&v, b, 4);
-        return v;
-      }
-  }
-}
-
 }  // namespace
 
 DecodedColumns decode_ply(const std::string& bytes) {
@@ -167,7 +124,7 @@ DecodedColumns decode_ply(const std::string& bytes) {
   };
   auto next_binary = [&](int size, char kind) -> double {
     if (end - p < size) fail("binary data ends early");
-    const double v = read_binary(p, size, kind, swap);
+    const double v = read_binary_number(p, kind, size, swap);
     p += size;
     return v;
   };

@@ -1,4 +1,5 @@
-// dch.cpp — the DCH engine: neighbourhood gathering, band membership and statistics.
+// dch.cpp — the DCH engine: validation, grouping the queries by grid cell, and the parallel
+// loop over cells (the inner loops are in dch_kernel.cpp).
 //
 // Speed comes from the layout, not from approximations: queries are grouped by the grid cell
 // of their point; for each cell the 3 × 3 × 3 block of neighbouring cells is copied once into
@@ -13,7 +14,6 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +27,7 @@ namespace {
 
 using namespace dch_kernel;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
 void validate_cloud(const PointCloud& cloud, const DchParams& params) {
   validate(params);
   if (cloud.empty()) throw std::invalid_argument("DCH: the cloud is empty");

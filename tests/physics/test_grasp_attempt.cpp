@@ -4,6 +4,8 @@
 // dynamic, determinism and bad input.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include "objects/object_library.h"
 #include "objects/primitives.h"
 #include "simulation/grasp_attempt.h"
@@ -178,6 +180,32 @@ TEST(GraspAttempt, TheHammerMadeDynamicCanBeLifted) {
   const GraspRecord r = run_grasp_attempt(in);
   EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
   EXPECT_GT(r.lifted_m, 0.08);
+}
+
+}  // namespace
+}  // namespace graspd
+
+namespace graspd {
+namespace {
+
+TEST(EffectorAxes, MatchTheDchEffectorFrame) {
+  // DCH's effector frame puts band 0 along Z_eff and band 90° along n × Z_eff; the gripper's
+  // fingers close along Y_eff, which must be that band.
+  for (const Eigen::Vector3f& n : {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 0, 1),
+                                   Eigen::Vector3f(0.3f, -0.4f, 0.866f).normalized()})
+    for (const double roll : {0.0, 36.0, 90.0, 135.0}) {
+      const Eigen::Matrix3f axes = effector_axes(n, roll);
+      EXPECT_TRUE((axes.transpose() * axes).isIdentity(1e-5f));
+      EXPECT_NEAR(axes.determinant(), 1.0f, 1e-5f);  // right-handed
+      EXPECT_TRUE(axes.col(0).isApprox(-n, 1e-5f));  // approach along −n
+      EXPECT_NEAR(axes.col(2).dot(n), 0.0f, 1e-5f);  // Z_eff in the tangent plane
+      EXPECT_TRUE(axes.col(1).isApprox(n.cross(axes.col(2)), 1e-5f));
+      // The roll turns Z_eff right-handedly about the approach axis.
+      const Eigen::Matrix3f zero = effector_axes(n, 0.0);
+      const float angle =
+          std::atan2(zero.col(2).cross(axes.col(2)).dot(axes.col(0)), zero.col(2).dot(axes.col(2)));
+      EXPECT_NEAR(angle, static_cast<float>(roll * M_PI / 180.0), 1e-4f);
+    }
 }
 
 }  // namespace

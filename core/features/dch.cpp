@@ -64,10 +64,6 @@ DchEngine::DchEngine(const PointCloud& cloud, const DchParams& params)
 
 DchEngine::~DchEngine() = default;
 
-int DchEngine::length() const {
-  return dch_length(params_);
-}
-
 void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet& result,
                         const ComputeOptions& options) const {
   validate_queries(cloud_, queries, params_);

@@ -85,7 +85,6 @@ class DchEngine {
   DchEngine(const DchEngine&) = delete;
   DchEngine& operator=(const DchEngine&) = delete;
 
-  [[nodiscard]] int length() const;
   // One column per query into `result` (its storage is reused when the shape already fits).
   // Throws std::invalid_argument on a query index out of range, a non-finite angle, or a
   // missing effector axis for FrameKind::effector.

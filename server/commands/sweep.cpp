@@ -16,7 +16,6 @@
 
 #include "commands/commands.h"
 #include "commands/progress_bar.h"
-#include "objects/object_library.h"
 #include "sweeps/sweep.h"
 
 namespace graspd::commands {

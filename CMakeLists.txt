@@ -29,7 +29,9 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common features search kdtree)
 
 add_subdirectory(core)
 add_subdirectory(physics)
+add_subdirectory(proto)
 add_subdirectory(server)
+add_subdirectory(clients)
 
 if(GRASPD_BUILD_TESTS)
   enable_testing()

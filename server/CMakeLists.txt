@@ -1,5 +1,37 @@
-# server — the graspd binary. For now its offline subcommands (describe, normals, capture, sweep); the daemon
-# (sockets, sessions, jobs, stores) will live beside them in this folder.
+# server — the graspd binary: the offline subcommands (commands/) and the experiment server
+# (daemon/: sockets, sessions, dispatch, jobs, stores). Asio appears only in daemon/network.cpp.
+find_package(spdlog REQUIRED)
+find_package(SQLite3 REQUIRED)
+
+add_library(graspd_records common/grasp_record_json.cpp)
+target_include_directories(graspd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
+target_compile_options(graspd_records PRIVATE ${GRASPD_WARNINGS})
+
+add_library(graspd_daemon
+  daemon/config.cpp
+  daemon/data_paths.cpp
+  daemon/database.cpp
+  daemon/dispatcher.cpp
+  daemon/handlers_descriptors.cpp
+  daemon/handlers_jobs.cpp
+  daemon/handlers_objects.cpp
+  daemon/handlers_server.cpp
+  daemon/job_manager.cpp
+  daemon/network.cpp
+  daemon/object_registry.cpp
+  daemon/server.cpp
+  daemon/stored_object.cpp
+  daemon/sweep_job.cpp
+  daemon/task_pool.cpp
+)
+target_include_directories(graspd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspd_daemon PUBLIC graspd_core graspd_physics graspd_proto graspd_records
+  spdlog::spdlog SQLite::SQLite3 Threads::Threads)
+target_compile_definitions(graspd_daemon PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
+  ASIO_STANDALONE ASIO_NO_DEPRECATED)
+target_compile_options(graspd_daemon PRIVATE ${GRASPD_WARNINGS})
+
 add_library(graspd_commands
   commands/capture.cpp
   commands/cloud_preparation.cpp
@@ -7,12 +39,13 @@ add_library(graspd_commands
   commands/normals.cpp
   commands/progress_bar.cpp
   commands/run_guarded.cpp
+  commands/serve.cpp
   commands/sweep.cpp
 )
 target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11
-  PRIVATE nlohmann_json::nlohmann_json)
-# Stock models for `graspd capture`; --objects-dir overrides it for an installed binary.
+  PRIVATE graspd_daemon graspd_records nlohmann_json::nlohmann_json)
+# Stock models for `graspd capture` and `serve`; --objects-dir overrides it for an installed binary.
 target_compile_definitions(graspd_commands PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})
 

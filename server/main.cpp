@@ -1,5 +1,5 @@
-// main.cpp — the graspd binary: offline commands now (describe, normals, capture, sweep); the server
-// (`graspd serve`) joins them as a subcommand.
+// main.cpp — the graspd binary: the offline commands (describe, normals, capture, sweep) and the
+// experiment server (`graspd serve`).
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.h"
@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   graspd::commands::add_normals_command(app, exit_code);
   graspd::commands::add_capture_command(app, exit_code);
   graspd::commands::add_sweep_command(app, exit_code);
+  graspd::commands::add_serve_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,4 +1,4 @@
-// commands.h — the offline subcommands of the graspd binary. Each add_* registers a CLI11
+// commands.h — the subcommands of the graspd binary (the offline tools and `serve`). Each add_* registers a CLI11
 // subcommand whose callback runs the command and stores its exit code in `exit_code`
 // (0 success, 1 runtime failure; usage errors are reported by CLI11 with code 2).
 #pragma once
@@ -19,5 +19,6 @@ void add_describe_command(CLI::App& app, int& exit_code);
 void add_normals_command(CLI::App& app, int& exit_code);
 void add_capture_command(CLI::App& app, int& exit_code);
 void add_sweep_command(CLI::App& app, int& exit_code);
+void add_serve_command(CLI::App& app, int& exit_code);
 
 }  // namespace graspd::commands

@@ -1,0 +1,77 @@
+// jsonrpc.cpp — JSON-RPC 2.0 request parsing and message construction.
+#include "proto/jsonrpc.h"
+
+namespace graspd::proto {
+
+Request parse_request(const std::string& line, nlohmann::json& id_out) {
+  id_out = nullptr;
+  nlohmann::json message = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (message.is_discarded()) throw RpcError(ErrorCode::parse_error, "the line is not valid JSON");
+  if (message.is_array())
+    throw RpcError(ErrorCode::invalid_request,
+                   "batch requests are not supported: send one request per line");
+  if (!message.is_object())
+    throw RpcError(ErrorCode::invalid_request, "a request must be a JSON object");
+  Request request;
+  const auto id = message.find("id");
+  if (id != message.end()) {
+    if (!id->is_string() && !id->is_number_integer() && !id->is_null())
+      throw RpcError(ErrorCode::invalid_request, "'id' must be a string, an integer or null");
+    id_out = *id;
+    request.id = *id;
+  } else {
+    request.is_notification = true;
+  }
+  const auto version = message.find("jsonrpc");
+  if (version == message.end() || *version != "2.0")
+    throw RpcError(ErrorCode::invalid_request, "'jsonrpc' must be \"2.0\"");
+  const auto method = message.find("method");
+  if (method == message.end() || !method->is_string() ||
+      method->get_ref<const std::string&>().empty())
+    throw RpcError(ErrorCode::invalid_request, "'method' must be a non-empty string");
+  request.method = method->get<std::string>();
+  const auto params = message.find("params");
+  if (params == message.end() || params->is_null()) {
+    request.params = nlohmann::json::object();
+  } else if (params->is_object()) {
+    request.params = std::move(*params);
+  } else {
+    throw RpcError(ErrorCode::invalid_request,
+                   "'params' must be an object (graspd takes named parameters only)");
+  }
+  for (const auto& [key, value] : message.items())
+    if (key != "jsonrpc" && key != "id" && key != "method" && key != "params")
+      throw RpcError(ErrorCode::invalid_request, "unknown request member '" + key + "'");
+  return request;
+}
+
+nlohmann::json make_request(const nlohmann::json& id, const std::string& method,
+                            const nlohmann::json& params) {
+  nlohmann::json message = {{"jsonrpc", "2.0"}, {"method", method}};
+  if (!params.is_null()) message["params"] = params;
+  if (!id.is_null()) message["id"] = id;
+  return message;
+}
+
+nlohmann::json make_result(const nlohmann::json& id, nlohmann::json result) {
+  return {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
+}
+
+nlohmann::json make_error(const nlohmann::json& id, ErrorCode code, const std::string& message,
+                          const nlohmann::json& data) {
+  nlohmann::json error = {{"code", static_cast<int>(code)}, {"message", message}};
+  if (!data.is_null()) error["data"] = data;
+  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(error)}};
+}
+
+nlohmann::json make_notification(const std::string& method, nlohmann::json params) {
+  return {{"jsonrpc", "2.0"}, {"method", method}, {"params", std::move(params)}};
+}
+
+std::string to_line(const nlohmann::json& message) {
+  std::string line = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  line.push_back('\n');
+  return line;
+}
+
+}  // namespace graspd::proto

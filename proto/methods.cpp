@@ -1,0 +1,329 @@
+// methods.cpp — the method table: names, parameters with types and ranges, results, errors.
+// proto/README.md explains each method with an example; a test checks those examples.
+#include "proto/methods.h"
+
+#include "proto/jsonrpc.h"
+
+namespace graspd::proto {
+namespace {
+
+using nlohmann::json;
+using T = ParamType;
+
+ParamSpec param(std::string name, T type, std::string description, bool required = false) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.type = type;
+  p.description = std::move(description);
+  p.required = required;
+  return p;
+}
+ParamSpec ranged(ParamSpec p, std::optional<double> min, std::optional<double> max) {
+  p.minimum = min;
+  p.maximum = max;
+  return p;
+}
+ParamSpec choice(ParamSpec p, std::vector<std::string> choices, json default_value = nullptr) {
+  p.choices = std::move(choices);
+  p.default_value = std::move(default_value);
+  return p;
+}
+ParamSpec array_of(ParamSpec p, T items, std::optional<double> min_len = {},
+                   std::optional<double> max_len = {}) {
+  p.items = items;
+  p.minimum = min_len;
+  p.maximum = max_len;
+  return p;
+}
+ParamSpec with_default(ParamSpec p, json value) {
+  p.default_value = std::move(value);
+  return p;
+}
+
+json object_schema(std::initializer_list<std::pair<const char*, const char*>> fields) {
+  json properties = json::object();
+  for (const auto& [name, type] : fields) properties[name] = {{"type", type}};
+  return {{"type", "object"}, {"properties", properties}};
+}
+
+constexpr int kNotFound = static_cast<int>(ErrorCode::not_found);
+constexpr int kLimit = static_cast<int>(ErrorCode::limit_exceeded);
+constexpr int kConflict = static_cast<int>(ErrorCode::conflict);
+constexpr int kPath = static_cast<int>(ErrorCode::path_forbidden);
+constexpr int kStopping = static_cast<int>(ErrorCode::shutting_down);
+
+ParamSpec job_id() {
+  return param("job", T::string, "job id, as sweep.start returned it", true);
+}
+ParamSpec object_id(const char* what) {
+  return param("object", T::string, what, true);
+}
+
+json job_status_schema() {
+  return object_schema({{"job", "string"},
+                        {"kind", "string"},
+                        {"state", "string"},
+                        {"name", "string"},
+                        {"total", "integer"},
+                        {"done", "integer"},
+                        {"outcomes", "object"},
+                        {"created_at", "number"},
+                        {"started_at", "number"},
+                        {"finished_at", "number"},
+                        {"error", "string"}});
+}
+
+json object_summary_schema() {
+  return object_schema({{"id", "string"},
+                        {"name", "string"},
+                        {"type", "string"},
+                        {"vertices", "integer"},
+                        {"triangles", "integer"},
+                        {"hulls", "integer"},
+                        {"points", "integer"},
+                        {"has_normals", "boolean"},
+                        {"bounds_m", "object"},
+                        {"mass_kg", "number"}});
+}
+
+std::vector<MethodSpec> build() {
+  std::vector<MethodSpec> m;
+  m.push_back({"server.info",
+               "version, protocol version, cores, limits and uptime",
+               {},
+               object_schema({{"name", "string"},
+                              {"version", "string"},
+                              {"protocol_version", "string"},
+                              {"pid", "integer"},
+                              {"cores", "integer"},
+                              {"workers", "integer"},
+                              {"uptime_s", "number"},
+                              {"auth_required", "boolean"},
+                              {"limits", "object"}}),
+               {},
+               false});
+  m.push_back({"server.health",
+               "liveness and load: connections, objects, queued and running jobs",
+               {},
+               object_schema({{"status", "string"},
+                              {"connections", "integer"},
+                              {"objects", "integer"},
+                              {"jobs", "object"},
+                              {"pending_requests", "integer"}}),
+               {},
+               false});
+  m.push_back(
+      {"rpc.discover", "this API as an OpenRPC document", {}, {{"type", "object"}}, {}, false});
+  m.push_back({"session.auth",
+               "authenticate this connection with the server's access token",
+               {param("token", T::string, "the token the server was started with", true)},
+               object_schema({{"authenticated", "boolean"}}),
+               {static_cast<int>(ErrorCode::unauthorized)},
+               false});
+
+  m.push_back(
+      {"object.submit",
+       "add an object: a stock or data-directory model, an inline mesh, a primitive, or "
+       "a point cloud",
+       {choice(param("type", T::string, "what the object is made from", true),
+               {"model", "mesh", "primitive", "cloud"}),
+        param("name", T::string, "a label (default: from the source)"),
+        param("source", T::string,
+              "type model: a stock name (drill, hammer, can) or a path under the data "
+              "directory (mesh file, Gazebo model folder or model.sdf)"),
+        param("path", T::string, "type cloud: a .pcd or .ply file under the data directory"),
+        array_of(param("vertices", T::array, "type mesh: x,y,z of every vertex, metres"), T::number,
+                 9),
+        param("vertices_base64", T::string, "type mesh: vertices as base64 float32"),
+        array_of(param("triangles", T::array, "type mesh: three vertex indices per triangle"),
+                 T::integer, 3),
+        choice(param("shape", T::string, "type primitive"), {"box", "cylinder", "sphere"}),
+        array_of(param("size_m", T::array, "box: edge lengths x,y,z"), T::number, 3, 3),
+        ranged(param("radius_m", T::number, "cylinder, sphere: radius"), 0.001, 10.0),
+        ranged(param("length_m", T::number, "cylinder: length along z"), 0.001, 10.0),
+        array_of(param("points", T::array, "type cloud: x,y,z of every point, metres"), T::number,
+                 3),
+        param("points_base64", T::string, "type cloud: points as base64 float32"),
+        array_of(param("normals", T::array, "type cloud: unit normals, one per point"), T::number,
+                 3),
+        param("normals_base64", T::string, "type cloud: normals as base64 float32"),
+        with_default(ranged(param("normal_k", T::integer,
+                                  "type cloud without normals: neighbours for PCA normals"),
+                            3, 200),
+                     10),
+        ranged(param("mass_kg", T::number, "mass for grasp sweeps (default: the model's)"), 0.001,
+               100.0),
+        ranged(param("friction", T::number, "friction coefficient"), 0.0, 10.0)},
+       object_summary_schema(),
+       {kLimit, kPath, kStopping},
+       true});
+  m.push_back({"object.list",
+               "every object, oldest first",
+               {},
+               object_schema({{"objects", "array"}}),
+               {},
+               false});
+  m.push_back({"object.get",
+               "one object's summary",
+               {object_id("object id")},
+               object_summary_schema(),
+               {kNotFound},
+               false});
+  m.push_back({"object.delete",
+               "remove an object (refused while an unfinished job uses it)",
+               {object_id("object id")},
+               object_schema({{"deleted", "string"}}),
+               {kNotFound, kConflict},
+               false});
+
+  m.push_back(
+      {"cloud.capture",
+       "sense a mesh object with the simulated depth camera; optionally store the cloud",
+       {object_id("a mesh object (type model, mesh or primitive)"),
+        array_of(param("pose", T::array,
+                       "X,Y,CLEARANCE,ROLL,PITCH,YAW: position on the support (m), lowest point "
+                       "above it (m), orientation (rad)"),
+                 T::number, 6, 6),
+        array_of(param("camera", T::array, "camera position (default 0.8 m behind, 0.5 m above)"),
+                 T::number, 3, 3),
+        array_of(param("look_at", T::array, "aim point (default: the object's centre)"), T::number,
+                 3, 3),
+        with_default(ranged(param("width", T::integer, "image width, pixels"), 8, 2048), 640),
+        with_default(ranged(param("height", T::integer, "image height, pixels"), 8, 2048), 480),
+        with_default(param("noise", T::boolean, "Kinect-like depth noise"), false),
+        with_default(ranged(param("seed", T::integer, "noise seed"), 0, 9.007199254740992e15), 1),
+        with_default(param("table", T::boolean, "on the Gazebo table (else on z = 0)"), true),
+        with_default(param("store", T::boolean, "keep the cloud as a new object, with normals"),
+                     true),
+        param("name", T::string, "label of the stored cloud"),
+        choice(param("return_points", T::string, "send the points back"),
+               {"none", "json", "base64"}, "none")},
+       object_schema({{"points", "integer"},
+                      {"object", "string"},
+                      {"sensor_origin", "array"},
+                      {"points_xyz", "array"},
+                      {"points_base64", "string"}}),
+       {kNotFound, kLimit},
+       true});
+
+  m.push_back(
+      {"descriptor.compute",
+       "descriptors of a cloud object at chosen points and roll angles",
+       {object_id("a cloud object"),
+        choice(param("method", T::string, "descriptor"), {"dch", "shot", "spin", "fpfh"}, "dch"),
+        choice(param("preset", T::string, "DCH parameter preset"),
+               {"schulz2017-grasp", "schulz2017-label"}, "schulz2017-grasp"),
+        ranged(param("radius_m", T::number, "support radius (default: the preset's)"), 1e-4, 1.0),
+        ranged(param("band_count", T::integer, "DCH bands"), 1, 64),
+        ranged(param("band_half_width_m", T::number, "DCH band half width"), 1e-5, 1.0),
+        choice(param("band_shape", T::string, "DCH band shape"), {"half_line", "full_line"}),
+        choice(param("statistic", T::string, "DCH per-band statistic"),
+               {"histogram", "mean_angle"}),
+        ranged(param("bin_width_deg", T::number, "DCH histogram bin width"), 0.1, 360.0),
+        ranged(param("distance_bins", T::integer, "DCH mean_angle distance bins"), 1, 64),
+        choice(param("frame", T::string, "DCH reference frame"), {"global", "effector", "lrf"},
+               "global"),
+        array_of(param("axis", T::array, "global frame axis (default 0,-1,0)"), T::number, 3, 3),
+        array_of(param("points", T::array, "point indices (original file indices)"), T::integer, 1),
+        array_of(param("coordinates", T::array, "x,y,z per query: the nearest cloud point"),
+                 T::number, 3),
+        array_of(param("angles_deg", T::array, "roll angles; every point gets every angle"),
+                 T::number, 1, 360),
+        array_of(param("effector_axes", T::array,
+                       "frame effector: the gripper's Z axis x,y,z per point"),
+                 T::number, 3),
+        choice(param("format", T::string,
+                     "values as JSON arrays or base64 float32; auto: JSON up to 4096 numbers"),
+               {"auto", "json", "base64"}, "auto")},
+       object_schema({{"method", "string"},
+                      {"dim", "integer"},
+                      {"count", "integer"},
+                      {"shape", "array"},
+                      {"queries", "array"},
+                      {"status", "array"},
+                      {"values", "array"},
+                      {"values_base64", "string"}}),
+       {kNotFound, kLimit},
+       true});
+
+  m.push_back(
+      {"sweep.start",
+       "start a grasp sweep job; returns its id at once",
+       {array_of(param("objects", T::array,
+                       "[{object, poses: [[roll,pitch,yaw],…], points_per_pose}] (radians)"),
+                 T::object, 1, 16),
+        with_default(param("paper", T::boolean, "the paper's 231-attempt data set"), false),
+        array_of(param("angles_deg", T::array, "roll angles (default 0,45,90,135)"), T::number, 1,
+                 36),
+        with_default(ranged(param("seed", T::integer, "grasp-point sampling and noise seed"), 0,
+                            9.007199254740992e15),
+                     1),
+        with_default(param("noise", T::boolean, "sense with depth noise"), false),
+        param("physics", T::object, "overrides of the simulation parameters (see README)"),
+        param("name", T::string, "a label"),
+        param("client_key", T::string, "makes a retried submit idempotent"),
+        with_default(param("subscribe", T::boolean, "send job.progress notifications here"),
+                     false)},
+       object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
+       {kNotFound, kLimit, kConflict, kStopping},
+       false});
+  m.push_back({"job.status",
+               "a job's state and progress",
+               {job_id()},
+               job_status_schema(),
+               {kNotFound},
+               false});
+  m.push_back({"job.list",
+               "every job, oldest first",
+               {choice(param("state", T::string, "only jobs in this state"),
+                       {"queued", "running", "succeeded", "failed", "cancelled"})},
+               object_schema({{"jobs", "array"}}),
+               {},
+               false});
+  m.push_back({"job.cancel",
+               "cancel a job; attempts already running finish and are kept",
+               {job_id()},
+               job_status_schema(),
+               {kNotFound},
+               false});
+  m.push_back(
+      {"job.results",
+       "a page of a job's attempt records, in plan order",
+       {job_id(), with_default(ranged(param("offset", T::integer, "first record"), 0, {}), 0),
+        with_default(ranged(param("limit", T::integer, "records per page"), 1, 1000), 100)},
+       object_schema({{"job", "string"},
+                      {"offset", "integer"},
+                      {"records", "array"},
+                      {"next_offset", "integer"},
+                      {"total", "integer"}}),
+       {kNotFound},
+       false});
+  m.push_back({"job.subscribe",
+               "send job.progress notifications about this job to this connection",
+               {job_id()},
+               job_status_schema(),
+               {kNotFound},
+               false});
+  m.push_back({"job.unsubscribe",
+               "stop job.progress notifications",
+               {job_id()},
+               object_schema({{"job", "string"}, {"subscribed", "boolean"}}),
+               {kNotFound},
+               false});
+  return m;
+}
+
+}  // namespace
+
+const std::vector<MethodSpec>& method_specs() {
+  static const std::vector<MethodSpec> specs = build();
+  return specs;
+}
+
+const MethodSpec* find_method(std::string_view name) {
+  for (const MethodSpec& m : method_specs())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+}  // namespace graspd::proto

@@ -1,0 +1,42 @@
+// config.h — everything `graspd serve` can be told: where to listen, where to keep its data,
+// how many workers, and the limits it enforces (each reported by server.info).
+//
+// Values come from flags, then GRASPD_* environment variables, then an optional config file
+// (the first source that sets a value wins; see commands/serve.cpp). Plain data.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace graspd::server {
+
+struct Limits {
+  std::size_t max_message_bytes = 64u << 20;  // one request line
+  std::size_t max_points_per_cloud = 2'000'000;
+  std::size_t max_objects = 1000;
+  std::size_t max_connections = 256;
+  std::size_t max_queued_jobs = 64;                // queued + running
+  std::size_t max_pending_per_connection = 16;     // requests waiting for a worker
+  std::size_t max_descriptor_queries = 1'000'000;  // per descriptor.compute
+};
+
+struct ServerConfig {
+  std::string bind_address = "127.0.0.1";
+  int port = 7350;  // 0: pick a free one (logged and written to server.json)
+  bool tcp = true;
+  std::string unix_socket;  // "" → DATA_DIR/graspd.sock; "none" disables it
+  std::string data_dir;     // required: the store, the cache and client-visible files
+  std::string objects_dir;  // stock models (drill, hammer, can, table)
+  std::string token;        // required when bind_address is not loopback
+  int workers = 0;          // 0: one per core
+  std::string log_level = "info";
+  std::string log_file;  // "" → stderr only
+  Limits limits;
+};
+
+// Throws std::invalid_argument naming the offending setting.
+void validate(const ServerConfig& config);
+
+bool is_loopback_address(const std::string& address);
+
+}  // namespace graspd::server

@@ -1,0 +1,206 @@
+// database.cpp — SQLite persistence for objects, jobs and attempt records (see database.h).
+#include "daemon/database.h"
+
+#include <sqlite3.h>
+
+#include <stdexcept>
+
+namespace graspd::server {
+namespace {
+
+// A prepared statement that finalises itself; bind() takes 1-based positions.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, const std::string& text) {
+    sqlite3_bind_text(stmt_, i, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& bind(int i, std::int64_t v) {
+    sqlite3_bind_int64(stmt_, i, v);
+    return *this;
+  }
+  Statement& bind(int i, double v) {
+    sqlite3_bind_double(stmt_, i, v);
+    return *this;
+  }
+  // true while rows come; false when done.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+  }
+  void run() {
+    while (step()) {
+    }
+  }
+  std::string text(int col) const {
+    const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col));
+    return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : "";
+  }
+  std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
+  double real(int col) const { return sqlite3_column_double(stmt_, col); }
+
+ private:
+  [[noreturn]] void fail(const char* what) const {
+    throw std::runtime_error(std::string("database ") + what + ": " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+}  // namespace
+
+Database::Database(const std::string& path) {
+  if (sqlite3_open_v2(path.c_str(), &db_,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw std::runtime_error("cannot open database '" + path + "': " + message);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  // WAL with synchronous=NORMAL: a committed record survives a process crash (kill -9); only
+  // a power loss can take the last transactions.
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=NORMAL");
+  exec("PRAGMA foreign_keys=ON");
+  exec(R"(CREATE TABLE IF NOT EXISTS objects (
+            id TEXT PRIMARY KEY, seq INTEGER NOT NULL, spec TEXT NOT NULL, created_at REAL NOT NULL);
+          CREATE TABLE IF NOT EXISTS jobs (
+            id TEXT PRIMARY KEY, seq INTEGER NOT NULL, kind TEXT NOT NULL, state TEXT NOT NULL,
+            client_key TEXT, params TEXT NOT NULL, total INTEGER NOT NULL, error TEXT NOT NULL,
+            created_at REAL NOT NULL, started_at REAL NOT NULL, finished_at REAL NOT NULL);
+          CREATE UNIQUE INDEX IF NOT EXISTS jobs_client_key ON jobs(client_key)
+            WHERE client_key IS NOT NULL;
+          CREATE TABLE IF NOT EXISTS attempts (
+            job_id TEXT NOT NULL REFERENCES jobs(id), idx INTEGER NOT NULL, record TEXT NOT NULL,
+            PRIMARY KEY (job_id, idx)) WITHOUT ROWID;)");
+}
+
+Database::~Database() {
+  sqlite3_close(db_);
+}
+
+void Database::exec(const char* sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw std::runtime_error(std::string("database: ") + message);
+  }
+}
+
+std::int64_t Database::max_sequence(const std::string& table) {
+  std::lock_guard lock(mutex_);
+  const std::string sql = "SELECT COALESCE(MAX(seq), 0) FROM " + table;
+  Statement s(db_, sql.c_str());
+  return s.step() ? s.integer(0) : 0;
+}
+
+namespace {
+std::int64_t sequence_of(const std::string& id) {
+  const auto dash = id.rfind('-');
+  return dash == std::string::npos ? 0 : std::stoll(id.substr(dash + 1));
+}
+}  // namespace
+
+void Database::insert_object(const StoredObjectRow& row) {
+  std::lock_guard lock(mutex_);
+  Statement(db_, "INSERT INTO objects (id, seq, spec, created_at) VALUES (?, ?, ?, ?)")
+      .bind(1, row.id)
+      .bind(2, sequence_of(row.id))
+      .bind(3, row.spec.dump())
+      .bind(4, row.created_at)
+      .run();
+}
+
+void Database::delete_object(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement(db_, "DELETE FROM objects WHERE id = ?").bind(1, id).run();
+}
+
+std::vector<StoredObjectRow> Database::load_objects() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT id, spec, created_at FROM objects ORDER BY seq");
+  std::vector<StoredObjectRow> rows;
+  while (s.step()) rows.push_back({s.text(0), nlohmann::json::parse(s.text(1)), s.real(2)});
+  return rows;
+}
+
+void Database::insert_job(const StoredJobRow& row) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "INSERT INTO jobs (id, seq, kind, state, client_key, params, total, error, "
+              "created_at, started_at, finished_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, row.id).bind(2, sequence_of(row.id)).bind(3, row.kind).bind(4, row.state);
+  if (!row.client_key.empty()) s.bind(5, row.client_key);  // unbound stays NULL
+  s.bind(6, row.params.dump()).bind(7, row.total).bind(8, row.error);
+  s.bind(9, row.created_at).bind(10, row.started_at).bind(11, row.finished_at).run();
+}
+
+void Database::update_job(const StoredJobRow& row) {
+  std::lock_guard lock(mutex_);
+  Statement(db_,
+            "UPDATE jobs SET state = ?, total = ?, error = ?, started_at = ?, finished_at = ? "
+            "WHERE id = ?")
+      .bind(1, row.state)
+      .bind(2, row.total)
+      .bind(3, row.error)
+      .bind(4, row.started_at)
+      .bind(5, row.finished_at)
+      .bind(6, row.id)
+      .run();
+}
+
+std::vector<StoredJobRow> Database::load_jobs() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "SELECT id, kind, state, COALESCE(client_key, ''), params, total, error, created_at, "
+              "started_at, finished_at FROM jobs ORDER BY seq");
+  std::vector<StoredJobRow> rows;
+  while (s.step())
+    rows.push_back({s.text(0), s.text(1), s.text(2), s.text(3), nlohmann::json::parse(s.text(4)),
+                    s.integer(5), s.text(6), s.real(7), s.real(8), s.real(9)});
+  return rows;
+}
+
+void Database::insert_attempt(const std::string& job, std::int64_t index,
+                              const std::string& record_json) {
+  std::lock_guard lock(mutex_);
+  Statement(db_, "INSERT OR IGNORE INTO attempts (job_id, idx, record) VALUES (?, ?, ?)")
+      .bind(1, job)
+      .bind(2, index)
+      .bind(3, record_json)
+      .run();
+}
+
+std::vector<std::int64_t> Database::attempt_indices(const std::string& job) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT idx FROM attempts WHERE job_id = ? ORDER BY idx");
+  s.bind(1, job);
+  std::vector<std::int64_t> out;
+  while (s.step()) out.push_back(s.integer(0));
+  return out;
+}
+
+std::vector<std::pair<std::int64_t, std::string>> Database::attempts(const std::string& job,
+                                                                     std::int64_t offset,
+                                                                     std::int64_t limit) {
+  std::lock_guard lock(mutex_);
+  Statement s(
+      db_, "SELECT idx, record FROM attempts WHERE job_id = ? AND idx >= ? ORDER BY idx LIMIT ?");
+  s.bind(1, job).bind(2, offset).bind(3, limit);
+  std::vector<std::pair<std::int64_t, std::string>> out;
+  while (s.step()) out.emplace_back(s.integer(0), s.text(1));
+  return out;
+}
+
+}  // namespace graspd::server

@@ -1,0 +1,82 @@
+// dispatcher.cpp — see dispatcher.h.
+#include "daemon/dispatcher.h"
+
+#include <spdlog/spdlog.h>
+
+#include "proto/methods.h"
+
+namespace graspd::server {
+
+using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+
+Dispatcher::Dispatcher(Services& services) : services_(services) {
+  add_server_handlers(handlers_, services);
+  add_object_handlers(handlers_, services);
+  add_descriptor_handlers(handlers_, services);
+  add_job_handlers(handlers_, services);
+  for (const proto::MethodSpec& spec : proto::method_specs())
+    if (!handlers_.count(spec.name)) throw std::logic_error("no handler for " + spec.name);
+  for (const auto& [name, _] : handlers_)
+    if (!proto::find_method(name)) throw std::logic_error("handler without definition: " + name);
+}
+
+void Dispatcher::run(const Handler& handler, const json& id, bool notify, const json& params,
+                     ClientSession& session, const std::string& method) {
+  json response;
+  try {
+    response = proto::make_result(id, handler(params, session));
+  } catch (const RpcError& e) {
+    response = proto::make_error(id, e.code(), e.what(), e.data());
+  } catch (const std::exception& e) {
+    // A bug or an unexpected library failure: reported, logged, never fatal.
+    services_.log->error("{} failed: {}", method, e.what());
+    response = proto::make_error(id, ErrorCode::internal_error, method + " failed: " + e.what());
+  }
+  if (!notify) session.reply(proto::to_line(response));
+}
+
+void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSession>& session) {
+  json id;
+  bool notify = false;
+  try {
+    proto::Request request = proto::parse_request(line, id);
+    notify = request.is_notification;
+    const proto::MethodSpec* spec = proto::find_method(request.method);
+    if (!spec)
+      throw RpcError(ErrorCode::method_not_found,
+                     "unknown method '" + request.method + "' (rpc.discover lists them)");
+    if (!session->authenticated && request.method != "session.auth")
+      throw RpcError(ErrorCode::unauthorized,
+                     "this server needs an access token: call session.auth first");
+    proto::validate_params(*spec, request.params);
+    const Handler& handler = handlers_.at(spec->name);
+    if (!spec->runs_on_worker) {
+      run(handler, id, notify, request.params, *session, spec->name);
+      return;
+    }
+    if (services_.stopping) throw RpcError(ErrorCode::shutting_down, "the server is shutting down");
+    if (session->pending >= services_.config.limits.max_pending_per_connection)
+      throw RpcError(ErrorCode::limit_exceeded, "this connection already has " +
+                                                    std::to_string(session->pending.load()) +
+                                                    " requests in progress, its limit");
+    ++session->pending;
+    ++services_.pending_requests;
+    services_.pool.submit_interactive([this, &handler, id, notify, session,
+                                       params = std::move(request.params), method = spec->name] {
+      run(handler, id, notify, params, *session, method);
+      --session->pending;
+      --services_.pending_requests;
+    });
+  } catch (const RpcError& e) {
+    if (!notify)
+      session->reply(proto::to_line(proto::make_error(id, e.code(), e.what(), e.data())));
+  } catch (const std::exception& e) {
+    services_.log->error("request failed: {}", e.what());
+    if (!notify)
+      session->reply(proto::to_line(proto::make_error(id, ErrorCode::internal_error, e.what())));
+  }
+}
+
+}  // namespace graspd::server

@@ -1,0 +1,188 @@
+// handlers_descriptors.cpp — descriptor.compute: DCH (engines cached per cloud and parameters)
+// and the PCL baselines at chosen points and roll angles. Runs on a worker, single-threaded.
+#include <cmath>
+
+#include "core/features/compute_descriptors.h"
+#include "core/search/knn_index.h"
+#include "daemon/dispatcher.h"
+#include "proto/base64.h"
+
+namespace graspd::server {
+namespace {
+
+using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+
+constexpr double kDegToRad = 0.017453292519943295;
+constexpr std::size_t kInlineLimit = 4096;  // numbers; more go as base64 under "auto"
+
+[[noreturn]] void bad(const std::string& message) {
+  throw RpcError(ErrorCode::invalid_params, message);
+}
+
+DescriptorParams descriptor_params(const json& p) {
+  DescriptorParams params;
+  params.method = *parse_descriptor_method(p.value("method", "dch"));
+  DchParams& d = params.dch;
+  d = dch_preset(p.value("preset", "schulz2017-grasp"));
+  if (p.contains("radius_m")) d.radius_m = p["radius_m"];
+  if (p.contains("band_count")) d.band_count = p["band_count"];
+  if (p.contains("band_half_width_m")) d.band_half_width_m = p["band_half_width_m"];
+  if (p.contains("band_shape"))
+    d.band_shape = p["band_shape"] == "full_line" ? BandShape::full_line : BandShape::half_line;
+  if (p.contains("statistic"))
+    d.statistic =
+        p["statistic"] == "mean_angle" ? DchStatistic::mean_angle : DchStatistic::histogram;
+  if (p.contains("bin_width_deg")) d.bin_width_rad = p["bin_width_deg"].get<double>() * kDegToRad;
+  if (p.contains("distance_bins")) d.distance_bins = p["distance_bins"];
+  const std::string frame = p.value("frame", "global");
+  d.frame.kind = frame == "effector" ? FrameKind::effector
+                 : frame == "lrf"    ? FrameKind::lrf
+                                     : FrameKind::global;
+  if (p.contains("axis")) {
+    const json& a = p["axis"];
+    d.frame.global_axis = {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
+    if (d.frame.global_axis.norm() < 1e-6f) bad("'axis' must not be the zero vector");
+  }
+  params.baseline.radius_m = d.radius_m;
+  if (params.method == DescriptorMethod::dch) {
+    try {
+      validate(d);
+    } catch (const std::invalid_argument& e) {
+      bad(e.what());
+    }
+  }
+  return params;
+}
+
+// Cloud columns for the requested points: original file indices, or nearest to coordinates.
+std::vector<std::uint32_t> resolve_points(const PointCloud& cloud, const json& p) {
+  if (p.contains("points") == p.contains("coordinates"))
+    bad("give either 'points' (indices) or 'coordinates' (x,y,z triples)");
+  std::vector<std::uint32_t> columns;
+  if (p.contains("points")) {
+    for (const json& v : p["points"]) {
+      const std::int64_t original = v.get<std::int64_t>();
+      const auto column = original < 0 || original > UINT32_MAX
+                              ? std::nullopt
+                              : find_by_original_index(cloud, static_cast<std::uint32_t>(original));
+      if (!column)
+        bad("point " + std::to_string(original) + " is not in the cloud (" +
+            std::to_string(cloud.size()) + " valid points)");
+      columns.push_back(static_cast<std::uint32_t>(*column));
+    }
+    return columns;
+  }
+  const json& c = p["coordinates"];
+  if (c.size() % 3 != 0) bad("'coordinates' needs x,y,z triples");
+  const KnnIndex index(cloud.points);
+  std::vector<std::uint32_t> found;
+  std::vector<float> distances;
+  for (std::size_t i = 0; i < c.size(); i += 3) {
+    index.knn_search({c[i].get<float>(), c[i + 1].get<float>(), c[i + 2].get<float>()}, 1, found,
+                     distances);
+    columns.push_back(found.at(0));
+  }
+  return columns;
+}
+
+json compute(Services& s, const json& p) {
+  const auto object = s.objects.get(p["object"]);
+  if (!object->cloud)
+    bad("'" + object->id +
+        "' is a mesh; descriptors need a cloud object (cloud.capture makes one)");
+  const PointCloud& cloud = *object->cloud;
+  const DescriptorParams params = descriptor_params(p);
+  const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
+  std::vector<float> angles_rad;
+  for (const json& a : p.value("angles_deg", json::array({0.0})))
+    angles_rad.push_back(static_cast<float>(a.get<double>() * kDegToRad));
+  const std::size_t count = columns.size() * angles_rad.size();
+  if (count > s.config.limits.max_descriptor_queries)
+    throw RpcError(ErrorCode::limit_exceeded,
+                   std::to_string(count) + " queries (points × angles) exceed the limit of " +
+                       std::to_string(s.config.limits.max_descriptor_queries));
+  const bool effector =
+      params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector;
+  if (effector && (!p.contains("effector_axes") || p["effector_axes"].size() != 3 * columns.size()))
+    bad("frame effector needs 'effector_axes': the gripper's Z axis x,y,z for each point");
+  std::vector<DescriptorQuery> queries;
+  queries.reserve(count);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    for (const float angle : angles_rad) {
+      DescriptorQuery q{columns[i], angle, {}};
+      if (effector) {
+        const json& a = p["effector_axes"];
+        q.effector_axis = {a[3 * i].get<float>(), a[3 * i + 1].get<float>(),
+                           a[3 * i + 2].get<float>()};
+      }
+      queries.push_back(q);
+    }
+
+  DescriptorSet set;
+  try {
+    if (params.method == DescriptorMethod::dch) {
+      json key = p;
+      for (const char* k :
+           {"object", "points", "coordinates", "angles_deg", "effector_axes", "format"})
+        key.erase(k);
+      object->dch_engine(params.dch, key.dump())->compute(queries, set, {1, {}});
+    } else {
+      set = compute_descriptors(cloud, queries, params, {1, {}});
+    }
+  } catch (const std::invalid_argument& e) {
+    bad(e.what());
+  }
+
+  const auto dim = static_cast<std::size_t>(set.values.rows());
+  json out = {{"object", object->id},
+              {"method", p.value("method", "dch")},
+              {"dim", dim},
+              {"count", count},
+              {"shape", {count, dim}}};
+  json point_of_query = json::array(), invalid = json::array(), invalid_status = json::array();
+  std::map<std::string, std::size_t> counts;
+  for (std::size_t q = 0; q < count; ++q) {
+    const auto status = set.status[q];
+    ++counts[std::string(to_string(status))];
+    if (status != DescriptorStatus::ok) {
+      invalid.push_back(q);
+      invalid_status.push_back(std::string(to_string(status)));
+    }
+    if (p.contains("coordinates") && q % angles_rad.size() == 0)
+      point_of_query.push_back(cloud.original_index(queries[q].point));
+  }
+  out["status_counts"] = counts;
+  out["invalid"] = invalid;
+  out["invalid_status"] = invalid_status;
+  if (p.contains("coordinates")) out["points"] = point_of_query;
+  const std::string format = p.value("format", "auto");
+  const bool inline_json = format == "json" || (format == "auto" && dim * count <= kInlineLimit);
+  if (inline_json) {
+    json values = json::array();
+    for (std::size_t q = 0; q < count; ++q) {
+      json column = json::array();
+      for (std::size_t k = 0; k < dim; ++k) {
+        const float v = set.values(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(q));
+        column.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+      }
+      values.push_back(std::move(column));
+    }
+    out["values"] = std::move(values);
+  } else {
+    // Column-major dim × count is row-major count × dim: one descriptor after another.
+    out["values_base64"] = proto::encode_float32({set.values.data(), dim * count});
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_descriptor_handlers(HandlerTable& table, Services& s) {
+  table["descriptor.compute"] = [&s](const json& params, ClientSession&) {
+    return compute(s, params);
+  };
+}
+
+}  // namespace graspd::server

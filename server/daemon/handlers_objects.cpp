@@ -1,0 +1,118 @@
+// handlers_objects.cpp — object.submit / list / get / delete and cloud.capture.
+#include <spdlog/spdlog.h>
+#include <Eigen/Geometry>
+#include <mutex>
+
+#include "daemon/dispatcher.h"
+#include "objects/object_library.h"
+#include "proto/base64.h"
+#include "sensing/depth_camera.h"
+
+namespace graspd::server {
+namespace {
+
+using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+
+Eigen::Vector3f vec3(const json& v) {
+  return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
+}
+
+// The Gazebo table, loaded once for every capture.
+const TriangleMesh& table_mesh(const std::string& objects_dir) {
+  static std::once_flag once;
+  static TriangleMesh mesh;
+  std::call_once(once, [&] { mesh = load_object("table", objects_dir).mesh; });
+  return mesh;
+}
+
+json capture(Services& s, const json& params) {
+  const auto object = s.objects.get(params["object"]);
+  if (!object->is_mesh())
+    throw RpcError(ErrorCode::invalid_params,
+                   "'" + object->id + "' is a cloud; cloud.capture senses mesh objects");
+  std::vector<PlacedMesh> scene;
+  float support_z = 0.0f;
+  if (params.value("table", true)) {
+    const TriangleMesh& table = table_mesh(s.objects.context().objects_dir);
+    support_z = table.vertices.row(2).maxCoeff();
+    scene.push_back({table, {}});
+  }
+  std::vector<float> pose(6, 0.0f);
+  if (params.contains("pose"))
+    for (std::size_t i = 0; i < 6; ++i) pose[i] = params["pose"][i].get<float>();
+  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(pose[5], Eigen::Vector3f::UnitZ()) *
+                                    Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
+                                    Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitX()))
+                                       .toRotationMatrix();
+  const RigidPose placed =
+      resting_pose(*object->mesh, rotation, pose[0], pose[1], support_z, pose[2]);
+  scene.push_back({*object->mesh, placed});
+  const Eigen::Vector3f centre =
+      transformed(*object->mesh, placed.rotation, placed.translation).vertices.rowwise().mean();
+  CameraPose camera;
+  camera.look_at = params.contains("look_at") ? vec3(params["look_at"]) : centre;
+  camera.position = params.contains("camera")
+                        ? vec3(params["camera"])
+                        : Eigen::Vector3f(centre + Eigen::Vector3f(-0.8f, 0.0f, 0.5f));
+  DepthCameraParams camera_params;
+  camera_params.width = params.value("width", 640);
+  camera_params.height = params.value("height", 480);
+  camera_params.noise.enabled = params.value("noise", false);
+  camera_params.noise.seed = params.value("seed", std::uint64_t{1});
+  PointCloud cloud;
+  try {
+    cloud = DepthCamera(scene).capture(camera, camera_params, /*threads=*/1);
+  } catch (const std::invalid_argument& e) {
+    throw RpcError(ErrorCode::invalid_params, e.what());
+  }
+  json out = {{"points", cloud.size()},
+              {"sensor_origin", {camera.position.x(), camera.position.y(), camera.position.z()}},
+              {"object_pose",
+               {{"translation",
+                 {placed.translation.x(), placed.translation.y(), placed.translation.z()}}}}};
+  const std::span<const float> xyz(cloud.points.data(),
+                                   static_cast<std::size_t>(cloud.points.size()));
+  const std::string mode = params.value("return_points", "none");
+  if (mode == "json") out["points_xyz"] = std::vector<float>(xyz.begin(), xyz.end());
+  if (mode == "base64") out["points_base64"] = proto::encode_float32(xyz);
+  if (params.value("store", true)) {
+    if (cloud.size() < 3)
+      throw RpcError(ErrorCode::invalid_params,
+                     "the camera sees fewer than 3 points: check camera and look_at");
+    json spec = {{"type", "cloud"},
+                 {"name", params.value("name", object->name + "-capture")},
+                 {"points_base64", proto::encode_float32(xyz)},
+                 {"sensor_origin", out["sensor_origin"]}};
+    out["object"] = s.objects.submit(spec)->id;
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_object_handlers(HandlerTable& table, Services& s) {
+  table["object.submit"] = [&s](const json& params, ClientSession&) {
+    const auto object = s.objects.submit(params);
+    s.log->info("object {} ({}, {}) added", object->id, object->type, object->name);
+    return object->summary();
+  };
+  table["object.list"] = [&s](const json&, ClientSession&) {
+    json objects = json::array();
+    for (const auto& object : s.objects.list()) objects.push_back(object->summary());
+    return json{{"objects", objects}};
+  };
+  table["object.get"] = [&s](const json& params, ClientSession&) {
+    return s.objects.get(params["object"])->summary();
+  };
+  table["object.delete"] = [&s](const json& params, ClientSession&) {
+    const std::string id = params["object"];
+    s.objects.remove(id, [&](const std::string& object) { return s.jobs.job_using(object); });
+    s.log->info("object {} deleted", id);
+    return json{{"deleted", id}};
+  };
+  table["cloud.capture"] = [&s](const json& params, ClientSession&) { return capture(s, params); };
+}
+
+}  // namespace graspd::server

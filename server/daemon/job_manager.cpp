@@ -1,0 +1,423 @@
+// job_manager.cpp — job states, scheduling over the worker pool, persistence and resumption
+// (see job_manager.h).
+#include "daemon/job_manager.h"
+
+#include <algorithm>
+
+#include "proto/jsonrpc.h"
+
+namespace graspd::server {
+namespace {
+
+using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+using Clock = std::chrono::steady_clock;
+
+constexpr auto kProgressInterval = std::chrono::milliseconds(100);
+const char* const kOutcomes[] = {"success", "failed", "unfeasible"};
+
+double unix_time_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::int64_t sequence_of(const std::string& id) {
+  if (id.rfind("job-", 0) != 0 || id.size() > 24 || id.size() == 4) return 0;
+  std::int64_t n = 0;
+  for (std::size_t i = 4; i < id.size(); ++i) {
+    if (id[i] < '0' || id[i] > '9') return 0;
+    n = n * 10 + (id[i] - '0');
+  }
+  return n;
+}
+
+bool finished_state(const std::string& state) {
+  return state == "succeeded" || state == "failed" || state == "cancelled";
+}
+
+}  // namespace
+
+struct JobManager::Job {
+  StoredJobRow row;
+  std::unique_ptr<JobWork> work;  // null for finished jobs loaded from the database
+  std::vector<std::string> objects;
+  bool planning = false, planned = false;
+  std::size_t total = 0;
+  std::vector<bool> done_mask;
+  std::size_t done = 0, next = 0, in_flight = 0;
+  std::array<std::size_t, 3> outcomes{0, 0, 0};
+  bool cancel_requested = false;
+  std::vector<std::weak_ptr<Connection>> subscribers;
+  Clock::time_point last_notified{};
+
+  [[nodiscard]] bool finished() const { return finished_state(row.state); }
+  void count_outcome(const json& record) {
+    const std::string outcome = record.value("outcome", "");
+    for (std::size_t k = 0; k < 3; ++k)
+      if (outcome == kOutcomes[k]) ++outcomes[k];
+  }
+};
+
+JobManager::JobManager(Database& database, TaskPool& pool, JobFactory factory,
+                       std::size_t max_queued_jobs)
+    : database_(database),
+      pool_(pool),
+      factory_(std::move(factory)),
+      max_queued_jobs_(max_queued_jobs) {
+  next_sequence_ = database_.max_sequence("jobs") + 1;
+}
+
+JobManager::~JobManager() {
+  stop();
+}
+
+std::vector<std::string> JobManager::restore() {
+  std::vector<std::string> log;
+  std::lock_guard lock(mutex_);
+  for (StoredJobRow& row : database_.load_jobs()) {
+    auto job = std::make_unique<Job>();
+    job->row = std::move(row);
+    if (job->row.total >= 0) job->total = static_cast<std::size_t>(job->row.total);
+    for (const auto& [index, text] : database_.attempts(job->row.id, 0, INT64_MAX)) {
+      job->count_outcome(json::parse(text));
+      ++job->done;
+    }
+    if (!job->finished()) {
+      try {
+        job->work = factory_(job->row.kind, job->row.params);
+        job->objects = job->work->objects();
+        log.push_back("resuming " + job->row.id + " (" + job->row.state + ", " +
+                      std::to_string(job->done) + " tasks already recorded)");
+      } catch (const std::exception& e) {
+        finish(*job, "failed", std::string("cannot resume after restart: ") + e.what());
+        log.push_back(job->row.id + " failed on resume: " + job->row.error);
+      }
+    }
+    jobs_[sequence_of(job->row.id)] = std::move(job);
+  }
+  pump();
+  return log;
+}
+
+JobSubmission JobManager::submit(const std::string& kind, const json& params,
+                                 const std::string& client_key) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) throw RpcError(ErrorCode::shutting_down, "the server is shutting down");
+    if (!client_key.empty())
+      for (const auto& [_, job] : jobs_)
+        if (job->row.client_key == client_key) {
+          if (job->row.kind != kind || job->row.params != params)
+            throw RpcError(ErrorCode::conflict,
+                           "client_key '" + client_key + "' was used by " + job->row.id +
+                               " with different parameters",
+                           {{"job", job->row.id}});
+          return {job->row.id, job->row.state, false};
+        }
+    const auto [queued, running] = counts_locked();
+    if (queued + running >= max_queued_jobs_)
+      throw RpcError(ErrorCode::limit_exceeded, std::to_string(queued + running) +
+                                                    " jobs are queued or running, the limit; "
+                                                    "wait or cancel some");
+  }
+  std::unique_ptr<JobWork> work = factory_(kind, params);  // may throw invalid_params
+  std::lock_guard lock(mutex_);
+  auto job = std::make_unique<Job>();
+  job->row.id = "job-" + std::to_string(next_sequence_++);
+  job->row.kind = kind;
+  job->row.state = "queued";
+  job->row.client_key = client_key;
+  job->row.params = params;
+  job->row.created_at = unix_time_s();
+  job->objects = work->objects();
+  job->work = std::move(work);
+  database_.insert_job(job->row);
+  const JobSubmission out{job->row.id, job->row.state, true};
+  jobs_[sequence_of(job->row.id)] = std::move(job);
+  pump();
+  return out;
+}
+
+void JobManager::pump() {
+  if (stopping_ || jobs_.empty()) return;
+  const auto workers = static_cast<std::size_t>(pool_.workers());
+  bool progressed = true;
+  while (in_flight_ < workers && progressed) {
+    progressed = false;
+    // Round-robin: start after the job served last.
+    auto it = jobs_.upper_bound(round_robin_);
+    for (std::size_t visited = 0; visited < jobs_.size() && in_flight_ < workers; ++visited, ++it) {
+      if (it == jobs_.end()) it = jobs_.begin();
+      Job& job = *it->second;
+      if (job.finished() || job.cancel_requested || !job.work) continue;
+      if (!job.planned) {
+        if (job.planning) continue;
+        start_plan(job);
+      } else {
+        while (job.next < job.total && job.done_mask[job.next]) ++job.next;
+        if (job.next >= job.total) continue;
+        start_task(job, job.next++);
+      }
+      round_robin_ = it->first;
+      progressed = true;
+    }
+  }
+}
+
+void JobManager::start_plan(Job& job) {
+  job.planning = true;
+  ++job.in_flight;
+  ++in_flight_;
+  if (job.row.state == "queued") {
+    job.row.state = "running";
+    job.row.started_at = unix_time_s();
+    persist(job);
+    notify(job, true);
+  }
+  JobWork* work = job.work.get();
+  pool_.submit_batch([this, id = job.row.id, work] {
+    std::size_t total = 0;
+    std::string error;
+    try {
+      total = work->plan();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    on_planned(id, total, error);
+  });
+}
+
+void JobManager::start_task(Job& job, std::size_t index) {
+  ++job.in_flight;
+  ++in_flight_;
+  JobWork* work = job.work.get();
+  pool_.submit_batch([this, id = job.row.id, work, index] {
+    json record;
+    std::string error;
+    try {
+      record = work->run(index);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    on_task_done(id, index, record, error);
+  });
+}
+
+void JobManager::on_planned(const std::string& id, std::size_t total, const std::string& error) {
+  {
+    std::lock_guard lock(mutex_);
+    Job& job = find(id);
+    --job.in_flight;
+    --in_flight_;
+    job.planning = false;
+    if (!error.empty()) {
+      finish(job, "failed", "planning failed: " + error);
+    } else {
+      job.planned = true;
+      job.total = total;
+      job.row.total = static_cast<std::int64_t>(total);
+      job.done_mask.assign(total, false);
+      job.done = 0;
+      for (const std::int64_t index : database_.attempt_indices(id))
+        if (index >= 0 && static_cast<std::size_t>(index) < total) {
+          job.done_mask[static_cast<std::size_t>(index)] = true;
+          ++job.done;
+        }
+      persist(job);
+      if (job.cancel_requested)
+        finish(job, "cancelled", "");
+      else if (job.done == job.total)
+        finish(job, "succeeded", "");
+      else
+        notify(job, true);
+    }
+    pump();
+  }
+  flush_notifications();
+}
+
+void JobManager::on_task_done(const std::string& id, std::size_t index, const json& record,
+                              const std::string& error) {
+  // Committed before anything else: a finished attempt survives any crash after this line.
+  if (error.empty()) database_.insert_attempt(id, static_cast<std::int64_t>(index), record.dump());
+  {
+    std::lock_guard lock(mutex_);
+    Job& job = find(id);
+    --job.in_flight;
+    --in_flight_;
+    if (!error.empty()) {
+      if (!job.finished()) finish(job, "failed", "task " + std::to_string(index) + ": " + error);
+    } else if (!job.done_mask[index]) {
+      job.done_mask[index] = true;
+      ++job.done;
+      job.count_outcome(record);
+    }
+    if (!job.finished()) {
+      if (job.cancel_requested && job.in_flight == 0)
+        finish(job, "cancelled", "");
+      else if (job.done == job.total)
+        finish(job, "succeeded", "");
+      else
+        notify(job, false);
+    }
+    pump();
+  }
+  flush_notifications();
+}
+
+void JobManager::finish(Job& job, const std::string& state, const std::string& error) {
+  job.row.state = state;
+  job.row.error = error;
+  job.row.finished_at = unix_time_s();
+  persist(job);
+  notify(job, true);
+}
+
+void JobManager::persist(const Job& job) {
+  database_.update_job(job.row);
+}
+
+json JobManager::status_of(const Job& job) const {
+  json outcomes = json::object();
+  for (std::size_t k = 0; k < 3; ++k) outcomes[kOutcomes[k]] = job.outcomes[k];
+  json out = {{"job", job.row.id},
+              {"kind", job.row.kind},
+              {"name", job.row.params.value("name", "")},
+              {"state", job.row.state},
+              {"total", job.row.total >= 0 ? json(job.row.total) : json(nullptr)},
+              {"done", job.done},
+              {"outcomes", outcomes},
+              {"created_at", job.row.created_at},
+              {"started_at", job.row.started_at > 0 ? json(job.row.started_at) : json(nullptr)},
+              {"finished_at", job.row.finished_at > 0 ? json(job.row.finished_at) : json(nullptr)}};
+  if (!job.row.error.empty()) out["error"] = job.row.error;
+  if (!job.row.client_key.empty()) out["client_key"] = job.row.client_key;
+  return out;
+}
+
+void JobManager::notify(Job& job, bool force) {
+  const auto now = Clock::now();
+  if (job.subscribers.empty() || (!force && now - job.last_notified < kProgressInterval)) return;
+  job.last_notified = now;
+  const std::string line = proto::to_line(proto::make_notification("job.progress", status_of(job)));
+  std::erase_if(job.subscribers, [](const std::weak_ptr<Connection>& c) { return c.expired(); });
+  for (const auto& subscriber : job.subscribers) outbox_.emplace_back(subscriber, line);
+}
+
+void JobManager::flush_notifications() {
+  std::vector<std::pair<std::weak_ptr<Connection>, std::string>> out;
+  {
+    std::lock_guard lock(mutex_);
+    out.swap(outbox_);
+  }
+  for (auto& [connection, line] : out)
+    if (auto c = connection.lock()) c->send(std::move(line));
+}
+
+JobManager::Job& JobManager::find(const std::string& id) const {
+  const auto it = jobs_.find(sequence_of(id));
+  if (it == jobs_.end()) throw RpcError(ErrorCode::not_found, "no job '" + id + "'", {{"job", id}});
+  return *it->second;
+}
+
+json JobManager::status(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  return status_of(find(id));
+}
+
+json JobManager::cancel(const std::string& id) {
+  json out;
+  {
+    std::lock_guard lock(mutex_);
+    Job& job = find(id);
+    if (!job.finished() && !job.cancel_requested) {
+      job.cancel_requested = true;
+      if (job.in_flight == 0) finish(job, "cancelled", "");
+    }
+    out = status_of(job);
+    out["cancel_requested"] = true;
+  }
+  flush_notifications();
+  return out;
+}
+
+json JobManager::results(const std::string& id, std::int64_t offset, std::int64_t limit) const {
+  json status;
+  {
+    std::lock_guard lock(mutex_);
+    status = status_of(find(id));
+  }
+  json records = json::array();
+  std::int64_t last = offset - 1;
+  for (const auto& [index, text] : database_.attempts(id, offset, limit)) {
+    json record = json::parse(text);
+    record["attempt"] = index;
+    records.push_back(std::move(record));
+    last = index;
+  }
+  const bool more = static_cast<std::int64_t>(records.size()) == limit;
+  return {{"job", id},
+          {"state", status["state"]},
+          {"offset", offset},
+          {"count", records.size()},
+          {"total", status["total"]},
+          {"done", status["done"]},
+          {"records", std::move(records)},
+          {"next_offset", more ? json(last + 1) : json(nullptr)}};
+}
+
+json JobManager::subscribe(const std::string& id, const std::shared_ptr<Connection>& connection) {
+  std::lock_guard lock(mutex_);
+  Job& job = find(id);
+  const bool present = std::any_of(job.subscribers.begin(), job.subscribers.end(),
+                                   [&](const auto& c) { return c.lock() == connection; });
+  if (connection && !present) job.subscribers.push_back(connection);
+  return status_of(job);
+}
+
+void JobManager::unsubscribe(const std::string& id, std::uint64_t connection_id) {
+  std::lock_guard lock(mutex_);
+  Job& job = find(id);
+  std::erase_if(job.subscribers, [&](const std::weak_ptr<Connection>& c) {
+    const auto locked = c.lock();
+    return !locked || locked->id() == connection_id;
+  });
+}
+
+json JobManager::list(const std::string& state_filter) const {
+  std::lock_guard lock(mutex_);
+  json out = json::array();
+  for (const auto& [_, job] : jobs_)
+    if (state_filter.empty() || job->row.state == state_filter) out.push_back(status_of(*job));
+  return {{"jobs", out}};
+}
+
+std::string JobManager::job_using(const std::string& object) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [_, job] : jobs_)
+    if (!job->finished() &&
+        std::find(job->objects.begin(), job->objects.end(), object) != job->objects.end())
+      return job->row.id;
+  return "";
+}
+
+std::array<std::size_t, 2> JobManager::queued_and_running() const {
+  std::lock_guard lock(mutex_);
+  return counts_locked();
+}
+
+std::array<std::size_t, 2> JobManager::counts_locked() const {
+  std::size_t queued = 0, running = 0;
+  for (const auto& [_, job] : jobs_) {
+    queued += job->row.state == "queued";
+    running += job->row.state == "running";
+  }
+  return {queued, running};
+}
+
+void JobManager::stop() {
+  std::lock_guard lock(mutex_);
+  stopping_ = true;
+}
+
+}  // namespace graspd::server

@@ -1,0 +1,109 @@
+// job_manager.h — long work as jobs (DESIGN §4): queued → running → succeeded | failed |
+// cancelled, never backwards, every state and every finished task persisted.
+//
+// A job is planned once (one batch task) and then split into small tasks (one grasp attempt
+// each) fed to the worker pool's batch queue, never more at a time than there are workers, in
+// round-robin over the unfinished jobs. A task's record is committed as soon as it finishes;
+// a job found unfinished at start-up is planned again (planning is deterministic) and runs
+// only the tasks without a record, so its results equal an uninterrupted run's. Cancellation
+// takes effect between tasks. Subscribed connections get job.progress notifications (at most
+// every 100 ms per job, and on every state change).
+//
+// Thread safety: every public method may be called from any thread.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "daemon/connection.h"
+#include "daemon/database.h"
+#include "daemon/task_pool.h"
+
+namespace graspd::server {
+
+// The work of one job kind. plan() and run() are called on workers; run() concurrently for
+// distinct indices. Both may throw: the job then fails with the exception's message.
+class JobWork {
+ public:
+  virtual ~JobWork() = default;
+  virtual std::size_t plan() = 0;                     // returns the number of tasks
+  virtual nlohmann::json run(std::size_t index) = 0;  // one task's record
+  [[nodiscard]] virtual std::vector<std::string> objects() const = 0;  // ids it uses
+};
+
+// Creates the work for (kind, params); throws RpcError for params that cannot work (an unknown
+// or unsuitable object). Cheap: the expensive part is plan().
+using JobFactory =
+    std::function<std::unique_ptr<JobWork>(const std::string& kind, const nlohmann::json& params)>;
+
+struct JobSubmission {
+  std::string job;
+  std::string state;
+  bool created = true;  // false when a client key matched an earlier identical submit
+};
+
+class JobManager {
+ public:
+  JobManager(Database& database, TaskPool& pool, JobFactory factory, std::size_t max_queued_jobs);
+  ~JobManager();
+
+  // Loads every job; resumes unfinished ones. Returns log lines about what was resumed.
+  std::vector<std::string> restore();
+
+  // Throws RpcError(limit_exceeded / conflict / shutting_down / invalid_params).
+  JobSubmission submit(const std::string& kind, const nlohmann::json& params,
+                       const std::string& client_key);
+
+  // Each throws RpcError(not_found) for an unknown id.
+  nlohmann::json status(const std::string& job) const;
+  nlohmann::json cancel(const std::string& job);
+  nlohmann::json results(const std::string& job, std::int64_t offset, std::int64_t limit) const;
+  nlohmann::json subscribe(const std::string& job, const std::shared_ptr<Connection>& connection);
+  void unsubscribe(const std::string& job, std::uint64_t connection_id);
+  nlohmann::json list(const std::string& state_filter) const;
+
+  // The id of an unfinished job using `object`, or "".
+  std::string job_using(const std::string& object) const;
+  std::array<std::size_t, 2> queued_and_running() const;
+
+  // No new tasks after this; running ones finish and are recorded (TaskPool::stop waits).
+  void stop();
+
+ private:
+  struct Job;
+  void pump();  // called with mutex_ held
+  void start_plan(Job& job);
+  void start_task(Job& job, std::size_t index);
+  void on_planned(const std::string& id, std::size_t total, const std::string& error);
+  void on_task_done(const std::string& id, std::size_t index, const nlohmann::json& record,
+                    const std::string& error);
+  void finish(Job& job, const std::string& state, const std::string& error);  // mutex_ held
+  void persist(const Job& job);
+  nlohmann::json status_of(const Job& job) const;
+  void notify(Job& job, bool force);  // mutex_ held; sends outside via queue
+  void flush_notifications();
+  Job& find(const std::string& id) const;  // mutex_ held; throws not_found
+  std::array<std::size_t, 2> counts_locked() const;
+
+  Database& database_;
+  TaskPool& pool_;
+  JobFactory factory_;
+  std::size_t max_queued_jobs_;
+  mutable std::mutex mutex_;
+  std::map<std::int64_t, std::unique_ptr<Job>> jobs_;  // by id number
+  std::int64_t next_sequence_ = 1;
+  std::size_t in_flight_ = 0;
+  std::int64_t round_robin_ = 0;
+  bool stopping_ = false;
+  std::vector<std::pair<std::weak_ptr<Connection>, std::string>> outbox_;  // guarded by mutex_
+};
+
+}  // namespace graspd::server

@@ -1,0 +1,273 @@
+// network.cpp — Asio acceptors and sessions (see network.h).
+#include "daemon/network.h"
+
+#include <spdlog/spdlog.h>
+#include <sys/stat.h>
+
+#include <asio.hpp>
+#include <deque>
+#include <filesystem>
+#include <set>
+
+#include "proto/jsonrpc.h"
+
+namespace graspd::server {
+namespace {
+
+using proto::ErrorCode;
+constexpr std::size_t kMaxQueuedOutputBytes = 512u << 20;  // a client that stops reading
+
+class SessionBase : public Connection {
+ public:
+  virtual void close() = 0;
+};
+
+template <class Socket>
+class Session : public SessionBase, public std::enable_shared_from_this<Session<Socket>> {
+ public:
+  Session(Socket socket, Services& services, Dispatcher& dispatcher, std::uint64_t id, bool tcp,
+          std::function<void(std::uint64_t)> on_close)
+      : socket_(std::move(socket)),
+        services_(services),
+        dispatcher_(dispatcher),
+        buffer_(services.config.limits.max_message_bytes + 1),
+        id_(id),
+        on_close_(std::move(on_close)) {
+    client_ = std::make_shared<ClientSession>();
+    client_->id = id;
+    client_->tcp = tcp;
+    client_->authenticated = !(tcp && !services.config.token.empty());
+  }
+
+  void start() {
+    client_->connection = this->shared_from_this();
+    read();
+  }
+
+  void send(std::string line) override {
+    asio::dispatch(socket_.get_executor(), [self = this->shared_from_this(),
+                                            line = std::move(line)]() mutable {
+      if (self->closed_) return;
+      self->queued_bytes_ += line.size();
+      if (self->queued_bytes_ > kMaxQueuedOutputBytes) {
+        self->services_.log->warn("connection {}: client is not reading; closing", self->id_);
+        self->close();
+        return;
+      }
+      self->out_.push_back(std::move(line));
+      if (!self->writing_) self->write();
+    });
+  }
+
+  [[nodiscard]] std::uint64_t id() const override { return id_; }
+
+  void close() override {
+    if (closed_) return;
+    closed_ = true;
+    asio::error_code ignored;
+    socket_.shutdown(Socket::shutdown_both, ignored);
+    socket_.close(ignored);
+    on_close_(id_);
+  }
+
+ private:
+  void read() {
+    asio::async_read_until(socket_, buffer_, '\n',
+                           [self = this->shared_from_this()](asio::error_code ec, std::size_t n) {
+                             self->on_read(ec, n);
+                           });
+  }
+
+  void on_read(asio::error_code ec, std::size_t n) {
+    if (closed_) return;
+    if (ec == asio::error::not_found) {  // the buffer filled up without a newline
+      services_.log->warn("connection {}: message over {} bytes; closing", id_,
+                          services_.config.limits.max_message_bytes);
+      close_after_write_ = true;
+      send(proto::to_line(proto::make_error(
+          nullptr, ErrorCode::message_too_large,
+          "message exceeds " + std::to_string(services_.config.limits.max_message_bytes) +
+              " bytes (max_message_bytes); closing the connection")));
+      return;
+    }
+    if (ec) {
+      close();
+      return;
+    }
+    std::string line(asio::buffers_begin(buffer_.data()),
+                     asio::buffers_begin(buffer_.data()) + static_cast<std::ptrdiff_t>(n) - 1);
+    buffer_.consume(n);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") != std::string::npos) dispatcher_.handle(line, client_);
+    read();
+  }
+
+  void write() {
+    // Coalesce everything queued into one write.
+    batch_.clear();
+    while (!out_.empty()) {
+      batch_ += out_.front();
+      out_.pop_front();
+    }
+    writing_ = true;
+    asio::async_write(socket_, asio::buffer(batch_),
+                      [self = this->shared_from_this()](asio::error_code ec, std::size_t n) {
+                        self->writing_ = false;
+                        self->queued_bytes_ -= n;
+                        if (ec) {
+                          self->close();
+                          return;
+                        }
+                        if (!self->out_.empty())
+                          self->write();
+                        else if (self->close_after_write_)
+                          self->close();
+                      });
+  }
+
+  Socket socket_;
+  Services& services_;
+  Dispatcher& dispatcher_;
+  asio::streambuf buffer_;
+  std::uint64_t id_;
+  std::function<void(std::uint64_t)> on_close_;
+  std::shared_ptr<ClientSession> client_;
+  std::deque<std::string> out_;
+  std::string batch_;
+  std::size_t queued_bytes_ = 0;
+  bool writing_ = false, closed_ = false, close_after_write_ = false;
+};
+
+}  // namespace
+
+struct Network::Impl {
+  Services& services;
+  Dispatcher& dispatcher;
+  asio::io_context io{1};
+  std::optional<asio::ip::tcp::acceptor> tcp;
+  std::optional<asio::local::stream_protocol::acceptor> unix_acceptor;
+  asio::signal_set signals{io, SIGINT, SIGTERM};
+  std::map<std::uint64_t, std::weak_ptr<SessionBase>> sessions;
+  std::uint64_t next_id = 1;
+
+  Impl(Services& s, Dispatcher& d) : services(s), dispatcher(d) {}
+
+  void on_close(std::uint64_t id) {
+    if (sessions.erase(id)) {
+      --services.connections;
+      services.log->debug("connection {} closed", id);
+    }
+  }
+
+  template <class Socket>
+  void admit(Socket socket, bool is_tcp, const std::string& peer) {
+    const std::uint64_t id = next_id++;
+    if (services.connections >= services.config.limits.max_connections) {
+      services.log->warn("refusing connection from {}: {} connections open, the limit", peer,
+                         services.connections.load());
+      const std::string line = proto::to_line(proto::make_error(
+          nullptr, ErrorCode::limit_exceeded, "too many connections (max_connections); try later"));
+      asio::error_code ignored;
+      asio::write(socket, asio::buffer(line), ignored);
+      socket.close(ignored);
+      return;
+    }
+    ++services.connections;
+    auto session =
+        std::make_shared<Session<Socket>>(std::move(socket), services, dispatcher, id, is_tcp,
+                                          [this](std::uint64_t closed) { on_close(closed); });
+    sessions[id] = session;
+    services.log->debug("connection {} from {}", id, peer);
+    session->start();
+  }
+
+  void accept_tcp() {
+    tcp->async_accept([this](asio::error_code ec, asio::ip::tcp::socket socket) {
+      if (ec == asio::error::operation_aborted) return;
+      if (!ec) {
+        asio::error_code ignored;
+        socket.set_option(asio::ip::tcp::no_delay(true), ignored);
+        const auto endpoint = socket.remote_endpoint(ignored);
+        admit(std::move(socket), true,
+              endpoint.address().to_string() + ":" + std::to_string(endpoint.port()));
+      } else {
+        services.log->warn("accept failed: {}", ec.message());
+      }
+      accept_tcp();
+    });
+  }
+
+  void accept_unix() {
+    unix_acceptor->async_accept(
+        [this](asio::error_code ec, asio::local::stream_protocol::socket socket) {
+          if (ec == asio::error::operation_aborted) return;
+          if (!ec)
+            admit(std::move(socket), false, "unix socket");
+          else
+            services.log->warn("accept failed: {}", ec.message());
+          accept_unix();
+        });
+  }
+};
+
+Network::Network(Services& services, Dispatcher& dispatcher)
+    : impl_(std::make_unique<Impl>(services, dispatcher)) {
+  const ServerConfig& config = services.config;
+  try {
+    if (config.tcp) {
+      const auto address = asio::ip::make_address(
+          config.bind_address == "localhost" ? "127.0.0.1" : config.bind_address);
+      asio::ip::tcp::endpoint endpoint(address, static_cast<unsigned short>(config.port));
+      impl_->tcp.emplace(impl_->io);
+      impl_->tcp->open(endpoint.protocol());
+      impl_->tcp->set_option(asio::socket_base::reuse_address(true));
+      impl_->tcp->bind(endpoint);
+      impl_->tcp->listen(asio::socket_base::max_listen_connections);
+      services.tcp_port = impl_->tcp->local_endpoint().port();
+    }
+    if (config.unix_socket != "none") {
+      const std::string path =
+          config.unix_socket.empty()
+              ? (std::filesystem::path(config.data_dir) / "graspd.sock").string()
+              : config.unix_socket;
+      std::error_code fs_error;
+      if (std::filesystem::is_socket(path, fs_error)) std::filesystem::remove(path, fs_error);
+      impl_->unix_acceptor.emplace(impl_->io, asio::local::stream_protocol::endpoint(path));
+      chmod(path.c_str(), 0600);  // only the server's user; TCP is the way to share
+      services.unix_socket = path;
+    }
+  } catch (const std::system_error& e) {
+    throw std::runtime_error(std::string("cannot listen: ") + e.what());
+  }
+  if (impl_->tcp) impl_->accept_tcp();
+  if (impl_->unix_acceptor) impl_->accept_unix();
+}
+
+Network::~Network() = default;
+
+void Network::run_until_signal() {
+  impl_->signals.async_wait([this](asio::error_code ec, int signal) {
+    if (ec) return;
+    impl_->services.log->info("signal {}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+    asio::error_code ignored;
+    if (impl_->tcp) impl_->tcp->close(ignored);
+    if (impl_->unix_acceptor) impl_->unix_acceptor->close(ignored);
+    impl_->io.stop();
+  });
+  impl_->io.run();
+}
+
+void Network::shutdown() {
+  impl_->io.restart();
+  asio::post(impl_->io, [this] {
+    for (auto& [id, weak] : std::map(impl_->sessions))
+      if (auto session = weak.lock()) session->close();
+  });
+  impl_->io.run_for(std::chrono::seconds(2));
+  if (!impl_->services.unix_socket.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove(impl_->services.unix_socket, ignored);
+  }
+}
+
+}  // namespace graspd::server

@@ -1,0 +1,39 @@
+// network.h — the server's sockets: a TCP acceptor (loopback by default) and a Unix-socket
+// acceptor, one session per connection reading newline-delimited requests and writing
+// responses in order of completion. Runs on one network thread (Asio's io_context), which
+// never blocks: expensive requests go to the worker pool (dispatcher.h).
+//
+// A line longer than the configured maximum gets a message_too_large error and the connection
+// is closed; a connection beyond the limit gets limit_exceeded and is closed; both leave every
+// other connection untouched. SIGINT / SIGTERM make run() return after the acceptors closed.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "daemon/dispatcher.h"
+#include "daemon/services.h"
+
+namespace graspd::server {
+
+class Network {
+ public:
+  // Binds the acceptors (throws std::runtime_error when the address or socket is unusable) and
+  // records the bound port and socket path in `services`.
+  Network(Services& services, Dispatcher& dispatcher);
+  ~Network();
+  Network(const Network&) = delete;
+  Network& operator=(const Network&) = delete;
+
+  // Serves until SIGINT or SIGTERM; then stops accepting and returns (sessions are closed by
+  // shutdown()).
+  void run_until_signal();
+  // Closes every session and runs the network thread until their last writes are done.
+  void shutdown();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspd::server

@@ -1,0 +1,103 @@
+// server.cpp — start-up, serving and clean shutdown of the daemon (see server.h).
+#include "daemon/server.h"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "daemon/dispatcher.h"
+#include "daemon/network.h"
+#include "daemon/sweep_job.h"
+#include "proto/jsonrpc.h"
+
+namespace graspd::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::shared_ptr<spdlog::logger> make_logger(const ServerConfig& config) {
+  std::vector<spdlog::sink_ptr> sinks{std::make_shared<spdlog::sinks::stderr_color_sink_mt>()};
+  if (!config.log_file.empty())
+    sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(config.log_file));
+  auto log = std::make_shared<spdlog::logger>("graspd", sinks.begin(), sinks.end());
+  log->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+  log->set_level(spdlog::level::from_str(config.log_level));
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+
+// Written atomically so that clients and tests never read half a file.
+void write_server_json(const fs::path& data_dir, const Services& s) {
+  const nlohmann::json info = {
+      {"pid", static_cast<std::int64_t>(getpid())},
+      {"tcp", s.config.tcp
+                  ? nlohmann::json(s.config.bind_address + ":" + std::to_string(s.tcp_port.load()))
+                  : nlohmann::json(nullptr)},
+      {"unix", s.unix_socket.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.unix_socket)},
+      {"version", GRASPD_VERSION}};
+  const fs::path tmp = data_dir / "server.json.tmp";
+  std::ofstream(tmp) << info.dump(2) << '\n';
+  fs::rename(tmp, data_dir / "server.json");
+}
+
+}  // namespace
+
+int run_server(ServerConfig config) {
+  validate(config);
+  fs::create_directories(config.data_dir);
+  const fs::path data_dir = fs::canonical(config.data_dir);
+  config.data_dir = data_dir.string();
+  fs::create_directories(data_dir / "cache");
+  const auto log = make_logger(config);
+  const int workers = config.workers > 0
+                          ? config.workers
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  Database database((data_dir / "graspd.db").string());
+  TaskPool pool(workers);
+  ObjectBuildContext context{data_dir, config.objects_dir, (data_dir / "cache").string(),
+                             config.limits.max_points_per_cloud};
+  ObjectRegistry objects(database, context, config.limits.max_objects);
+  JobManager jobs(
+      database, pool,
+      [&objects](const std::string& kind,
+                 const nlohmann::json& params) -> std::unique_ptr<JobWork> {
+        if (kind == "sweep") return make_sweep_job(params, objects);
+        throw proto::RpcError(proto::ErrorCode::invalid_params, "unknown job kind '" + kind + "'");
+      },
+      config.limits.max_queued_jobs);
+  Services services{config, database, objects, jobs, pool, log};
+
+  for (const std::string& failure : objects.restore())
+    log->warn("object not restored: {}", failure);
+  if (objects.size() > 0) log->info("restored {} objects", objects.size());
+  for (const std::string& line : jobs.restore()) log->info("{}", line);
+
+  Dispatcher dispatcher(services);
+  Network network(services, dispatcher);
+  write_server_json(data_dir, services);
+  log->info(
+      "graspd {} serving {} with {} workers; data in {}", GRASPD_VERSION,
+      (config.tcp ? "tcp " + config.bind_address + ":" + std::to_string(services.tcp_port.load())
+                  : std::string()) +
+          (services.unix_socket.empty() ? "" : " unix " + services.unix_socket),
+      workers, config.data_dir);
+  network.run_until_signal();
+
+  services.stopping = true;
+  jobs.stop();
+  log->info("waiting for running tasks to finish");
+  pool.stop();
+  network.shutdown();
+  std::error_code ignored;
+  fs::remove(data_dir / "server.json", ignored);
+  log->info("stopped cleanly");
+  return 0;
+}
+
+}  // namespace graspd::server

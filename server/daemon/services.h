@@ -1,0 +1,42 @@
+// services.h — what request handlers work with: the configuration, the stores, the job
+// manager, the worker pool and live counters. Owned by Server (server.h); handlers get a
+// reference. The counters are atomics; everything else is thread-safe on its own.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "daemon/config.h"
+#include "daemon/database.h"
+#include "daemon/job_manager.h"
+#include "daemon/object_registry.h"
+#include "daemon/task_pool.h"
+
+namespace spdlog {
+class logger;
+}
+
+namespace graspd::server {
+
+struct Services {
+  Services(const ServerConfig& c, Database& d, ObjectRegistry& o, JobManager& j, TaskPool& p,
+           std::shared_ptr<spdlog::logger> l)
+      : config(c), database(d), objects(o), jobs(j), pool(p), log(std::move(l)) {}
+
+  const ServerConfig& config;
+  Database& database;
+  ObjectRegistry& objects;
+  JobManager& jobs;
+  TaskPool& pool;
+  std::shared_ptr<spdlog::logger> log;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  std::atomic<std::size_t> connections{0};
+  std::atomic<std::size_t> pending_requests{0};  // waiting for or running on a worker
+  std::atomic<bool> stopping{false};
+  std::atomic<int> tcp_port{0};  // the bound port (after --port 0)
+  std::string unix_socket;       // "" when disabled
+};
+
+}  // namespace graspd::server

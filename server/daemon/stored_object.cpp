@@ -1,0 +1,262 @@
+// stored_object.cpp — building objects from their specification (see stored_object.h).
+#include "daemon/stored_object.h"
+
+#include <set>
+
+#include "core/features/normals.h"
+#include "core/io/cloud_io.h"
+#include "daemon/data_paths.h"
+#include "objects/convex_decomposition.h"
+#include "objects/gazebo_model.h"
+#include "objects/mesh_cleaning.h"
+#include "objects/object_library.h"
+#include "objects/primitives.h"
+#include "proto/base64.h"
+#include "proto/jsonrpc.h"
+
+namespace graspd::server {
+namespace {
+
+using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+namespace fs = std::filesystem;
+
+constexpr std::size_t kEnginesPerCloud = 4;
+const std::set<std::string> kStockNames = {"drill", "hammer", "can", "table"};
+
+[[noreturn]] void bad(const std::string& message) {
+  throw RpcError(ErrorCode::invalid_params, message);
+}
+
+// x,y,z triples from a JSON array or a base64 float32 string (whichever is given).
+Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::size_t max_count) {
+  std::vector<float> values;
+  if (spec.contains(name)) {
+    for (const json& v : spec[name]) values.push_back(v.get<float>());
+  } else if (spec.contains(name + "_base64")) {
+    try {
+      values = proto::decode_float32(spec[name + "_base64"].get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      bad("'" + name + "_base64': " + e.what());
+    }
+  } else {
+    return {};
+  }
+  if (values.size() % 3 != 0) bad("'" + name + "' needs x,y,z triples (length divisible by 3)");
+  if (values.size() / 3 > max_count)
+    throw RpcError(ErrorCode::limit_exceeded,
+                   "'" + name + "' has " + std::to_string(values.size() / 3) +
+                       " entries; the limit is " + std::to_string(max_count));
+  for (const float v : values)
+    if (!std::isfinite(v)) bad("'" + name + "' contains a non-finite number");
+  Eigen::Matrix3Xf out(3, static_cast<Eigen::Index>(values.size() / 3));
+  std::copy(values.begin(), values.end(), out.data());
+  return out;
+}
+
+// Rejects model folders whose meshes point outside the data directory.
+void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
+                       const std::string& source) {
+  if (!fs::is_directory(path) && path.extension() != ".sdf") return;
+  const GazeboModel model = read_gazebo_model(path.string());
+  for (const CollisionGeometry& c : model.collisions) {
+    if (c.kind != GeometryKind::mesh) continue;
+    std::error_code ec;
+    const fs::path mesh = fs::canonical(c.mesh_path, ec);
+    const auto [end, _] =
+        std::mismatch(context.data_dir.begin(), context.data_dir.end(), mesh.begin(), mesh.end());
+    if (ec || end != context.data_dir.end())
+      throw RpcError(
+          ErrorCode::path_forbidden,
+          "model '" + source + "' uses a mesh outside the data directory: " + c.mesh_path);
+  }
+}
+
+void build_mesh_body(StoredObject& object, TriangleMesh mesh, std::optional<double> model_mass,
+                     double model_friction, const json& spec, const ObjectBuildContext& context) {
+  const MeshMeasurements m = measure(mesh);
+  const float across = m.bounds.size().norm();
+  if (!(across >= 0.002f && across <= 20.0f))
+    bad("the mesh is " + std::to_string(across) + " m across: an absurd scale (units are metres)");
+  if (m.bounds.size().minCoeff() <= 0.0f) bad("the mesh is flat: it has no volume");
+  auto body = std::make_shared<SimulatedObject>();
+  body->name = object.name;
+  body->shape = decompose(mesh, {}, context.cache_dir);
+  body->mass_kg = spec.value("mass_kg", model_mass && *model_mass > 0 ? *model_mass : 0.7);
+  body->friction = spec.value("friction", model_friction);
+  object.simulated = std::move(body);
+  object.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
+}
+
+void build_model(StoredObject& object, const json& spec, const ObjectBuildContext& context) {
+  if (!spec.contains("source"))
+    bad("type model needs 'source': a stock name or a data-directory path");
+  const std::string source = spec["source"];
+  std::string resolved = source;
+  if (!kStockNames.count(source)) {
+    const fs::path path = confine_to_data_dir(context.data_dir, source);
+    check_model_paths(path, context, source);
+    resolved = path.string();
+  }
+  LoadedObject loaded;
+  try {
+    loaded = load_object(resolved, context.objects_dir);
+  } catch (const std::exception& e) {
+    bad(std::string("cannot load model '") + source + "': " + e.what());
+  }
+  if (object.name.empty()) object.name = loaded.name;
+  build_mesh_body(object, std::move(loaded.mesh), loaded.model.mass_kg,
+                  loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu, spec,
+                  context);
+}
+
+void build_inline_mesh(StoredObject& object, const json& spec, const ObjectBuildContext& context) {
+  TriangleMesh mesh;
+  mesh.vertices = read_triples(spec, "vertices", context.max_points_per_cloud);
+  if (mesh.vertices.cols() < 4)
+    bad("type mesh needs 'vertices' (or 'vertices_base64'), at least 4");
+  if (!spec.contains("triangles")) bad("type mesh needs 'triangles'");
+  const json& t = spec["triangles"];
+  if (t.size() % 3 != 0) bad("'triangles' needs three indices per triangle");
+  mesh.triangles.resize(3, static_cast<Eigen::Index>(t.size() / 3));
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const std::int64_t v = t[i].get<std::int64_t>();
+    if (v < 0 || v >= mesh.vertices.cols())
+      bad("'triangles' element " + std::to_string(i) + " (" + std::to_string(v) +
+          ") is not a vertex index");
+    mesh.triangles.data()[i] = static_cast<std::uint32_t>(v);
+  }
+  if (object.name.empty()) object.name = "mesh";
+  build_mesh_body(object, clean_mesh(mesh), {}, 1.0, spec, context);
+}
+
+void build_primitive(StoredObject& object, const json& spec, const ObjectBuildContext& context) {
+  const std::string shape = spec.value("shape", "");
+  TriangleMesh mesh;
+  if (shape == "box") {
+    if (!spec.contains("size_m")) bad("a box needs 'size_m' [x, y, z]");
+    const json& s = spec["size_m"];
+    mesh = box_mesh({s[0].get<float>(), s[1].get<float>(), s[2].get<float>()});
+  } else if (shape == "cylinder") {
+    if (!spec.contains("radius_m") || !spec.contains("length_m"))
+      bad("a cylinder needs 'radius_m' and 'length_m'");
+    mesh = cylinder_mesh(spec["radius_m"].get<float>(), spec["length_m"].get<float>());
+  } else if (shape == "sphere") {
+    if (!spec.contains("radius_m")) bad("a sphere needs 'radius_m'");
+    mesh = sphere_mesh(spec["radius_m"].get<float>());
+  } else {
+    bad("type primitive needs 'shape': box, cylinder or sphere");
+  }
+  if (object.name.empty()) object.name = shape;
+  build_mesh_body(object, std::move(mesh), {}, 1.0, spec, context);
+}
+
+void build_cloud(StoredObject& object, const json& spec, const ObjectBuildContext& context) {
+  PointCloud cloud;
+  if (spec.contains("path")) {
+    const fs::path path = confine_to_data_dir(context.data_dir, spec["path"].get<std::string>());
+    try {
+      cloud = read_point_cloud(path.string());
+    } catch (const std::exception& e) {
+      bad(std::string("cannot read cloud: ") + e.what());
+    }
+    if (cloud.size() > context.max_points_per_cloud)
+      throw RpcError(ErrorCode::limit_exceeded, "the cloud has " + std::to_string(cloud.size()) +
+                                                    " points; the limit is " +
+                                                    std::to_string(context.max_points_per_cloud));
+    if (object.name.empty()) object.name = path.stem().string();
+  } else {
+    cloud.points = read_triples(spec, "points", context.max_points_per_cloud);
+    if (cloud.points.cols() == 0) bad("type cloud needs 'points', 'points_base64' or 'path'");
+    cloud.normals = read_triples(spec, "normals", context.max_points_per_cloud);
+    if (cloud.normals.cols() != 0 && cloud.normals.cols() != cloud.points.cols())
+      bad("'normals' must have one entry per point");
+    if (spec.contains("sensor_origin")) {
+      const json& o = spec["sensor_origin"];
+      cloud.sensor_origin =
+          Eigen::Vector3f(o[0].get<float>(), o[1].get<float>(), o[2].get<float>());
+    }
+    if (object.name.empty()) object.name = "cloud";
+  }
+  if (cloud.size() < 3) bad("a cloud needs at least 3 points");
+  if (cloud.has_normals() && count_invalid_normals(cloud) > 0)
+    bad("the cloud's normals include non-unit or non-finite vectors");
+  if (!cloud.has_normals()) {
+    NormalParams params;
+    params.k_neighbours = spec.value("normal_k", 10);
+    estimate_normals(cloud, params, /*threads=*/1);
+  }
+  object.cloud = std::make_shared<const PointCloud>(std::move(cloud));
+}
+
+json bounds_of(const Eigen::Matrix3Xf& points) {
+  const Eigen::Vector3f lo = points.rowwise().minCoeff(), hi = points.rowwise().maxCoeff();
+  return {{"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}};
+}
+
+}  // namespace
+
+json StoredObject::summary() const {
+  json out = {{"id", id}, {"name", name}, {"type", type}, {"created_at", created_at}};
+  if (mesh) {
+    out["vertices"] = mesh->vertex_count();
+    out["triangles"] = mesh->triangle_count();
+    out["hulls"] = simulated->shape.hulls.size();
+    out["mass_kg"] = simulated->mass_kg;
+    out["friction"] = simulated->friction;
+    out["bounds_m"] = bounds_of(mesh->vertices);
+  }
+  if (cloud) {
+    out["points"] = cloud->size();
+    out["has_normals"] = cloud->has_normals();
+    out["bounds_m"] = bounds_of(cloud->points);
+  }
+  return out;
+}
+
+std::shared_ptr<const DchEngine> StoredObject::dch_engine(const DchParams& params,
+                                                          const std::string& key) const {
+  {
+    std::lock_guard lock(engines_mutex_);
+    for (auto it = engines_.begin(); it != engines_.end(); ++it)
+      if (it->first == key) {
+        engines_.splice(engines_.begin(), engines_, it);  // most recently used first
+        return engines_.front().second;
+      }
+  }
+  // Built outside the lock: two requests may build the same engine once each, harmlessly.
+  auto engine = std::make_shared<const DchEngine>(*cloud, params);
+  std::lock_guard lock(engines_mutex_);
+  engines_.emplace_front(key, engine);
+  if (engines_.size() > kEnginesPerCloud) engines_.pop_back();
+  return engine;
+}
+
+std::shared_ptr<StoredObject> build_object(const json& spec, const ObjectBuildContext& context) {
+  auto object = std::make_shared<StoredObject>();
+  object->type = spec.at("type").get<std::string>();
+  object->name = spec.value("name", "");
+  object->spec = spec;
+  try {
+    if (object->type == "model")
+      build_model(*object, spec, context);
+    else if (object->type == "mesh")
+      build_inline_mesh(*object, spec, context);
+    else if (object->type == "primitive")
+      build_primitive(*object, spec, context);
+    else if (object->type == "cloud")
+      build_cloud(*object, spec, context);
+    else
+      bad("unknown object type '" + object->type + "'");
+  } catch (const RpcError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    bad(e.what());
+  } catch (const std::runtime_error& e) {
+    bad(e.what());
+  }
+  return object;
+}
+
+}  // namespace graspd::server

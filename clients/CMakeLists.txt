@@ -1,1 +1,14 @@
-# clients — speak only proto: the C++ RPC client library, graspctl, graspd-load; the Python client.
+# clients — speak only proto (never core or physics): the blocking C++ RPC client library,
+# graspctl (command line), graspd-load (load generator). The Python client is in python/.
+add_library(graspd_client rpc/rpc_client.cpp)
+target_include_directories(graspd_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspd_client PUBLIC graspd_proto)
+target_compile_options(graspd_client PRIVATE ${GRASPD_WARNINGS})
+
+add_executable(graspctl graspctl/main.cpp)
+target_link_libraries(graspctl PRIVATE graspd_client CLI11::CLI11)
+target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
+
+add_executable(graspd-load load/graspd_load.cpp)
+target_link_libraries(graspd-load PRIVATE graspd_client CLI11::CLI11 Threads::Threads)
+target_compile_options(graspd-load PRIVATE ${GRASPD_WARNINGS})

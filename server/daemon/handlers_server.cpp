@@ -32,7 +32,7 @@ void add_server_handlers(HandlerTable& table, Services& s) {
                 {"version", GRASPD_VERSION},
                 {"protocol_version", proto::kProtocolVersion},
                 {"pid", static_cast<std::int64_t>(getpid())},
-                {"cores", std::thread::hardware_concurrency()},
+                {"cores", s.cores},
                 {"workers", s.pool.workers()},
                 {"uptime_s", uptime},
                 {"auth_required", !s.config.token.empty()},

@@ -3,10 +3,12 @@
 // reference. The counters are atomics; everything else is thread-safe on its own.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "daemon/config.h"
 #include "daemon/database.h"
@@ -37,6 +39,8 @@ struct Services {
   std::atomic<bool> stopping{false};
   std::atomic<int> tcp_port{0};  // the bound port (after --port 0)
   std::string unix_socket;       // "" when disabled
+  // Read once: std::thread::hardware_concurrency() opens a /sys file on every call.
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
 };
 
 }  // namespace graspd::server

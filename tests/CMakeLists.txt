@@ -52,3 +52,14 @@ target_link_libraries(physics_tests PRIVATE graspd_physics GTest::gtest_main)
 target_compile_definitions(physics_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(physics_tests PRIVATE ${GRASPD_WARNINGS})
 gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
+
+# The daemon driven over its sockets: every method, hostile input, crash and restart, load.
+add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp daemon/test_hostile.cpp
+  daemon/test_resume.cpp)
+target_link_libraries(daemon_tests PRIVATE graspd_client GTest::gtest_main)
+target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
+  GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPD_LOAD_BINARY="$<TARGET_FILE:graspd-load>"
+  GRASPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(daemon_tests PRIVATE ${GRASPD_WARNINGS})
+add_dependencies(daemon_tests graspd graspctl graspd-load)
+gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -137,6 +137,8 @@ void build_primitive(StoredObject& object, const json& spec, const ObjectBuildCo
   if (shape == "box") {
     if (!spec.contains("size_m")) bad("a box needs 'size_m' [x, y, z]");
     const json& s = spec["size_m"];
+    for (const json& v : s)
+      if (!(v.get<double>() > 0.0)) bad("'size_m' entries must be positive lengths");
     mesh = box_mesh({s[0].get<float>(), s[1].get<float>(), s[2].get<float>()});
   } else if (shape == "cylinder") {
     if (!spec.contains("radius_m") || !spec.contains("length_m"))

@@ -1,0 +1,48 @@
+// server_process.h — test helper: a real `graspd serve` child process on an ephemeral port and
+// a temporary data directory, with its log captured, and clients connected to it.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include "rpc/rpc_client.h"
+
+namespace graspd::testing {
+
+// A fresh directory under the system temp dir, unique per process and tag.
+std::string make_temp_dir(const std::string& tag);
+
+class ServerProcess {
+ public:
+  // Starts `graspd serve --data-dir DIR --port 0 <args>` and waits (up to 60 s) until it has
+  // written DIR/server.json. Throws std::runtime_error when it exits or times out.
+  explicit ServerProcess(std::string data_dir, std::vector<std::string> args = {});
+  ~ServerProcess();  // SIGTERM, then SIGKILL if it has not exited after 20 s
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  [[nodiscard]] const std::string& endpoint() const { return endpoint_; }  // HOST:PORT
+  [[nodiscard]] std::string unix_endpoint() const { return "unix:" + data_dir_ + "/graspd.sock"; }
+  [[nodiscard]] const std::string& data_dir() const { return data_dir_; }
+  [[nodiscard]] pid_t pid() const { return pid_; }
+  [[nodiscard]] std::string log() const;
+
+  client::RpcClient connect(double timeout_s = 60.0) const {
+    return client::RpcClient(endpoint_, timeout_s);
+  }
+
+  void kill_hard();  // SIGKILL, waits for the process
+  int terminate();   // SIGTERM, waits; returns the exit status (or -1 if killed by a signal)
+  [[nodiscard]] bool running() const;
+
+ private:
+  std::string data_dir_, log_path_, endpoint_;
+  pid_t pid_ = -1;
+};
+
+// Runs a command line through the shell; returns (exit code, stdout).
+std::pair<int, std::string> run_command(const std::string& command);
+
+}  // namespace graspd::testing

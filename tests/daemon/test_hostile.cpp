@@ -1,0 +1,220 @@
+// test_hostile.cpp — malformed and hostile requests: each gets the right JSON-RPC error code,
+// nothing changes, and the server stays healthy for everyone else.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <limits>
+
+#include "proto/base64.h"
+#include "server_process.h"
+
+namespace graspd::testing {
+namespace {
+
+using nlohmann::json;
+
+struct Case {
+  const char* what;
+  std::string line;
+  int code;
+};
+
+std::string request(const std::string& method, const json& params) {
+  return json{{"jsonrpc", "2.0"}, {"id", 7}, {"method", method}, {"params", params}}.dump();
+}
+
+TEST(Hostile, EveryBadRequestGetsTheRightError) {
+  const std::string dir = make_temp_dir("hostile");
+  std::filesystem::create_symlink("/etc", dir + "/escape");
+  std::filesystem::create_directories(dir + "/models");
+  ServerProcess server(dir, {"--workers", "1"});
+  auto c = server.connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const std::string cloud =
+      c.call("cloud.capture", {{"object", can}, {"width", 80}, {"height", 60}})["object"];
+  c.call("sweep.start",
+         {{"objects", {{{"object", can}, {"points_per_pose", 1}}}}, {"client_key", "k1"}});
+  const json objects_before = c.call("object.list");
+  const json jobs_before = c.call("job.list");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> nan_points = {0, 0, 0, 1, 0, 0, nan, 1, 0, 0, 0, 1};
+
+  const std::vector<Case> cases = {
+      {"truncated JSON", "{", -32700},
+      {"not JSON", "hello server", -32700},
+      {"NaN literal",
+       R"({"jsonrpc":"2.0","id":1,"method":"object.submit","params":{"type":"cloud","points":[NaN,0,0]}})",
+       -32700},
+      {"empty batch", "[]", -32600},
+      {"batch", R"([{"jsonrpc":"2.0","id":1,"method":"server.info"}])", -32600},
+      {"a string", R"("server.info")", -32600},
+      {"a number", "42", -32600},
+      {"no jsonrpc member", R"({"id":1,"method":"server.info"})", -32600},
+      {"wrong version", R"({"jsonrpc":"1.0","id":1,"method":"server.info"})", -32600},
+      {"no method", R"({"jsonrpc":"2.0","id":1})", -32600},
+      {"numeric method", R"({"jsonrpc":"2.0","id":1,"method":5})", -32600},
+      {"empty method", R"({"jsonrpc":"2.0","id":1,"method":""})", -32600},
+      {"positional params", R"({"jsonrpc":"2.0","id":1,"method":"server.info","params":[1]})",
+       -32600},
+      {"string params", R"({"jsonrpc":"2.0","id":1,"method":"server.info","params":"x"})", -32600},
+      {"object id", R"({"jsonrpc":"2.0","id":{"a":1},"method":"server.info"})", -32600},
+      {"fractional id", R"({"jsonrpc":"2.0","id":1.5,"method":"server.info"})", -32600},
+      {"extra member", R"({"jsonrpc":"2.0","id":1,"method":"server.info","token":"x"})", -32600},
+      {"unknown method", request("server.reboot", json::object()), -32601},
+      {"unknown parameter", request("server.info", {{"verbose", true}}), -32602},
+      {"missing required", request("object.get", json::object()), -32602},
+      {"wrong type", request("object.get", {{"object", 5}}), -32602},
+      {"unknown object", request("object.get", {{"object", "obj-999"}}), -32002},
+      {"malformed object id", request("object.get", {{"object", "obj-1; DROP TABLE objects"}}),
+       -32002},
+      {"unknown type", request("object.submit", {{"type", "banana"}}), -32602},
+      {"dot-dot path",
+       request("object.submit", {{"type", "model"}, {"source", "../../etc/passwd"}}), -32005},
+      {"absolute path", request("object.submit", {{"type", "model"}, {"source", "/etc/passwd"}}),
+       -32005},
+      {"symlink escape", request("object.submit", {{"type", "model"}, {"source", "escape/passwd"}}),
+       -32005},
+      {"missing file", request("object.submit", {{"type", "cloud"}, {"path", "nothing.pcd"}}),
+       -32005},
+      {"a folder without a model",
+       request("object.submit", {{"type", "model"}, {"source", "models"}}), -32602},
+      {"triangle index out of range",
+       request("object.submit", {{"type", "mesh"},
+                                 {"vertices", {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}},
+                                 {"triangles", {0, 1, 9}}}),
+       -32602},
+      {"NaN in base64 points",
+       request("object.submit",
+               {{"type", "cloud"}, {"points_base64", proto::encode_float32(nan_points)}}),
+       -32602},
+      {"bad base64", request("object.submit", {{"type", "cloud"}, {"points_base64", "@@@@"}}),
+       -32602},
+      {"points not triples",
+       request("object.submit", {{"type", "cloud"}, {"points", {0, 1, 2, 3}}}), -32602},
+      {"negative box",
+       request("object.submit",
+               {{"type", "primitive"}, {"shape", "box"}, {"size_m", {0.1, -0.1, 0.1}}}),
+       -32602},
+      {"zero radius",
+       request("object.submit", {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0}}),
+       -32602},
+      {"absurd mass",
+       request("object.submit",
+               {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.05}, {"mass_kg", 1e9}}),
+       -32602},
+      {"descriptor of a mesh", request("descriptor.compute", {{"object", can}, {"points", {0}}}),
+       -32602},
+      {"descriptor radius too large",
+       request("descriptor.compute", {{"object", cloud}, {"points", {0}}, {"radius_m", 5}}),
+       -32602},
+      {"points and coordinates",
+       request("descriptor.compute",
+               {{"object", cloud}, {"points", {0}}, {"coordinates", {0, 0, 0}}}),
+       -32602},
+      {"point out of range",
+       request("descriptor.compute", {{"object", cloud}, {"points", {99999999}}}), -32602},
+      {"negative point", request("descriptor.compute", {{"object", cloud}, {"points", {-1}}}),
+       -32602},
+      {"unknown method name",
+       request("descriptor.compute", {{"object", cloud}, {"points", {0}}, {"method", "sift"}}),
+       -32602},
+      {"effector frame without axes",
+       request("descriptor.compute", {{"object", cloud}, {"points", {0}}, {"frame", "effector"}}),
+       -32602},
+      {"capture of a cloud", request("cloud.capture", {{"object", cloud}}), -32602},
+      {"huge image", request("cloud.capture", {{"object", can}, {"width", 1000000}}), -32602},
+      {"sweep without objects", request("sweep.start", json::object()), -32602},
+      {"sweep of a missing object",
+       request("sweep.start", {{"objects", {{{"object", "obj-404"}}}}}), -32002},
+      {"sweep of a cloud", request("sweep.start", {{"objects", {{{"object", cloud}}}}}), -32602},
+      {"unknown physics parameter",
+       request("sweep.start", {{"objects", {{{"object", can}}}}, {"physics", {{"warp", 9}}}}),
+       -32602},
+      {"time step out of range",
+       request("sweep.start",
+               {{"objects", {{{"object", can}}}}, {"physics", {{"time_step_s", 10}}}}),
+       -32602},
+      {"bad pose", request("sweep.start", {{"objects", {{{"object", can}, {"poses", {{1, 2}}}}}}}),
+       -32602},
+      {"client key reused",
+       request("sweep.start",
+               {{"objects", {{{"object", can}, {"points_per_pose", 2}}}}, {"client_key", "k1"}}),
+       -32004},
+      {"unknown job", request("job.status", {{"job", "job-404"}}), -32002},
+      {"job id garbage", request("job.cancel", {{"job", "../../job-1"}}), -32002},
+      {"zero page", request("job.results", {{"job", "job-1"}, {"limit", 0}}), -32602},
+      {"negative offset", request("job.results", {{"job", "job-1"}, {"offset", -5}}), -32602},
+      {"bad state filter", request("job.list", {{"state", "exploded"}}), -32602},
+  };
+  ASSERT_GE(cases.size(), 30u);
+  for (const Case& k : cases) {
+    c.send_line(k.line);
+    const json response = json::parse(c.read_line());
+    ASSERT_TRUE(response.contains("error")) << k.what << ": " << response.dump();
+    EXPECT_EQ(response["error"]["code"], k.code) << k.what << ": " << response.dump();
+    EXPECT_FALSE(response["error"]["message"].get<std::string>().empty()) << k.what;
+  }
+  // Nothing changed, and the same connection still works.
+  EXPECT_EQ(c.call("object.list"), objects_before);
+  EXPECT_EQ(c.call("job.list")["jobs"].size(), jobs_before["jobs"].size());
+  EXPECT_EQ(c.call("server.health")["status"], "ok");
+  EXPECT_TRUE(server.running());
+}
+
+TEST(Hostile, OversizedLineClosesOnlyThatConnection) {
+  ServerProcess server(make_temp_dir("oversize"), {"--max-message-bytes", "4096"});
+  auto bystander = server.connect();
+  auto c = server.connect(10.0);
+  c.send_line(request("server.info", {{"padding", std::string(10000, 'x')}}));
+  const json response = json::parse(c.read_line());
+  EXPECT_EQ(response["error"]["code"], -32007);
+  EXPECT_THROW(c.read_line(), client::ConnectionError);  // closed by the server
+  EXPECT_EQ(bystander.call("server.health")["status"], "ok");
+  EXPECT_EQ(server.connect().call("server.health")["status"], "ok");
+}
+
+TEST(Hostile, ConnectionLimit) {
+  ServerProcess server(make_temp_dir("connlimit"), {"--max-connections", "2"});
+  auto a = server.connect();
+  auto b = server.connect();
+  a.call("server.health");
+  b.call("server.health");
+  auto refused = server.connect(10.0);
+  try {
+    refused.call("server.health");
+    ADD_FAILURE() << "a third connection was served";
+  } catch (const client::RpcCallError& e) {
+    EXPECT_EQ(e.code(), -32003);
+  }
+  EXPECT_EQ(a.call("server.health")["connections"], 2);
+}
+
+TEST(Hostile, TokenIsRequiredWhenConfigured) {
+  ServerProcess server(make_temp_dir("token"), {"--token", "correct-horse-battery-staple"});
+  auto c = server.connect();
+  try {
+    c.call("server.info");
+    ADD_FAILURE() << "served without the token";
+  } catch (const client::RpcCallError& e) {
+    EXPECT_EQ(e.code(), -32001);
+  }
+  try {
+    c.call("session.auth", {{"token", "guess"}});
+    ADD_FAILURE() << "accepted a wrong token";
+  } catch (const client::RpcCallError& e) {
+    EXPECT_EQ(e.code(), -32001);
+  }
+  EXPECT_EQ(c.call("session.auth", {{"token", "correct-horse-battery-staple"}})["authenticated"],
+            true);
+  EXPECT_EQ(c.call("server.info")["auth_required"], true);
+}
+
+TEST(Hostile, NonLoopbackBindNeedsAToken) {
+  const auto [rc, out] = run_command(std::string(GRASPD_BINARY) + " serve --data-dir " +
+                                     make_temp_dir("bind") + " --bind 0.0.0.0 --port 0 2>&1");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("needs --token"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace graspd::testing

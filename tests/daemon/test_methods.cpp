@@ -1,0 +1,268 @@
+// test_methods.cpp — every method of graspd driven through the C++ client and through graspctl
+// against a live server on an ephemeral port.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "proto/base64.h"
+#include "proto/methods.h"
+#include "server_process.h"
+
+namespace graspd::testing {
+namespace {
+
+using nlohmann::json;
+
+json wait_finished(client::RpcClient& c, const std::string& job) {
+  for (int i = 0; i < 6000; ++i) {
+    json s = c.call("job.status", {{"job", job}});
+    const std::string state = s["state"];
+    if (state == "succeeded" || state == "failed" || state == "cancelled") return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("job did not finish");
+}
+
+// A 21 × 21 grid on z = 0 with upward normals: DCH of a plane is known exactly (every band's
+// mass in the bin that holds θ = 0).
+json grid_cloud() {
+  std::vector<float> points, normals;
+  for (int i = 0; i < 21; ++i)
+    for (int j = 0; j < 21; ++j) {
+      points.insert(points.end(),
+                    {0.002f * static_cast<float>(i), 0.002f * static_cast<float>(j), 0.0f});
+      normals.insert(normals.end(), {0.0f, 0.0f, 1.0f});
+    }
+  return {{"type", "cloud"},
+          {"name", "plane"},
+          {"points_base64", proto::encode_float32(points)},
+          {"normals_base64", proto::encode_float32(normals)}};
+}
+
+class Methods : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server = new ServerProcess(make_temp_dir("methods"), {"--workers", "2"});
+  }
+  static void TearDownTestSuite() {
+    delete server;
+    server = nullptr;
+  }
+  static ServerProcess* server;
+};
+ServerProcess* Methods::server = nullptr;
+
+TEST_F(Methods, ServerInfoHealthDiscover) {
+  auto c = server->connect();
+  const json info = c.call("server.info");
+  EXPECT_EQ(info["name"], "graspd");
+  EXPECT_EQ(info["protocol_version"], "1.0");
+  EXPECT_GE(info["workers"].get<int>(), 1);
+  EXPECT_EQ(info["limits"]["max_connections"], 256);
+  EXPECT_EQ(info["auth_required"], false);
+  const json health = c.call("server.health");
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_GE(health["connections"].get<int>(), 1);
+  const json doc = c.call("rpc.discover");
+  EXPECT_EQ(doc["openrpc"], "1.2.6");
+  ASSERT_EQ(doc["methods"].size(), proto::method_specs().size());
+  for (std::size_t i = 0; i < doc["methods"].size(); ++i)
+    EXPECT_EQ(doc["methods"][i]["name"], proto::method_specs()[i].name);
+  EXPECT_EQ(c.call("session.auth", {{"token", "anything"}})["authenticated"],
+            true);  // no token set
+}
+
+TEST_F(Methods, ObjectsCaptureDescriptors) {
+  auto c = server->connect();
+  const json can = c.call("object.submit", {{"type", "model"}, {"source", "can"}});
+  EXPECT_EQ(can["type"], "model");
+  EXPECT_EQ(can["hulls"], 1);
+  EXPECT_NEAR(can["mass_kg"].get<double>(), 0.39, 1e-9);
+  const json box = c.call(
+      "object.submit",
+      {{"type", "primitive"}, {"shape", "box"}, {"size_m", {0.05, 0.06, 0.1}}, {"mass_kg", 0.2}});
+  EXPECT_NEAR(box["bounds_m"]["max"][1].get<double>(), 0.03, 1e-6);
+  const json tetra =
+      c.call("object.submit", {{"type", "mesh"},
+                               {"vertices", {0, 0, 0, 0.05, 0, 0, 0, 0.05, 0, 0, 0, 0.05}},
+                               {"triangles", {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}}});
+  EXPECT_EQ(tetra["triangles"], 4);
+  const json plane = c.call("object.submit", grid_cloud());
+  EXPECT_EQ(plane["points"], 441);
+  EXPECT_EQ(plane["has_normals"], true);
+
+  EXPECT_EQ(c.call("object.get", {{"object", box["id"]}})["name"], "box");
+  const json list = c.call("object.list")["objects"];
+  ASSERT_GE(list.size(), 4u);
+
+  // DCH at the grid's centre point (index 220), two roll angles, the label preset.
+  const json d = c.call("descriptor.compute", {{"object", plane["id"]},
+                                               {"preset", "schulz2017-label"},
+                                               {"radius_m", 0.01},
+                                               {"points", {220}},
+                                               {"angles_deg", {0, 90}}});
+  EXPECT_EQ(d["dim"], 32);
+  EXPECT_EQ(d["count"], 2);
+  EXPECT_EQ(d["status_counts"]["ok"], 2);
+  // Base64 answers carry the same numbers.
+  const json b = c.call("descriptor.compute", {{"object", plane["id"]},
+                                               {"preset", "schulz2017-label"},
+                                               {"radius_m", 0.01},
+                                               {"points", {220}},
+                                               {"angles_deg", {0, 90}},
+                                               {"format", "base64"}});
+  const std::vector<float> values = proto::decode_float32(b["values_base64"].get<std::string>());
+  ASSERT_EQ(values.size(), 64u);
+  for (std::size_t k = 0; k < 64; ++k)
+    EXPECT_EQ(values[k], d["values"][k / 32][k % 32].get<float>());
+  // Coordinates resolve to the nearest point.
+  const json near = c.call(
+      "descriptor.compute",
+      {{"object", plane["id"]}, {"coordinates", {0.0201, 0.0199, 0.001}}, {"radius_m", 0.01}});
+  EXPECT_EQ(near["points"][0], 220);
+  // A PCL baseline through the same method.
+  const json fpfh =
+      c.call("descriptor.compute",
+             {{"object", plane["id"]}, {"method", "fpfh"}, {"radius_m", 0.01}, {"points", {220}}});
+  EXPECT_EQ(fpfh["dim"], 33);
+
+  // Capture the can and describe the captured cloud.
+  const json cap =
+      c.call("cloud.capture",
+             {{"object", can["id"]}, {"width", 160}, {"height", 120}, {"return_points", "base64"}});
+  ASSERT_GT(cap["points"].get<int>(), 100);
+  EXPECT_EQ(proto::decode_float32(cap["points_base64"].get<std::string>()).size(),
+            3 * cap["points"].get<std::size_t>());
+  const json captured = c.call("object.get", {{"object", cap["object"]}});
+  EXPECT_EQ(captured["type"], "cloud");
+  const json dch = c.call("descriptor.compute", {{"object", cap["object"]}, {"points", {0, 1, 2}}});
+  EXPECT_EQ(dch["dim"], 72);
+
+  EXPECT_EQ(c.call("object.delete", {{"object", tetra["id"]}})["deleted"], tetra["id"]);
+  EXPECT_THROW(c.call("object.get", {{"object", tetra["id"]}}), client::RpcCallError);
+}
+
+TEST_F(Methods, SweepJobLifecycle) {
+  auto c = server->connect();
+  const json can = c.call("object.submit", {{"type", "model"}, {"source", "can"}});
+  const json params = {{"objects", {{{"object", can["id"]}, {"points_per_pose", 3}}}},
+                       {"angles_deg", {0, 90}},
+                       {"client_key", "lifecycle-1"},
+                       {"subscribe", true}};
+  std::vector<json> notifications;
+  c.set_notification_handler([&](const json& n) { notifications.push_back(n); });
+  const json started = c.call("sweep.start", params);
+  EXPECT_EQ(started["created"], true);
+  // The same key and parameters: the same job, not a second one.
+  const json again = c.call("sweep.start", params);
+  EXPECT_EQ(again["job"], started["job"]);
+  EXPECT_EQ(again["created"], false);
+  // An object used by an unfinished job cannot be deleted (if the job is still running).
+  const json status = wait_finished(c, started["job"]);
+  EXPECT_EQ(status["state"], "succeeded");
+  EXPECT_EQ(status["total"], 6);
+  EXPECT_EQ(status["done"], 6);
+  const json& o = status["outcomes"];
+  EXPECT_EQ(o["success"].get<int>() + o["failed"].get<int>() + o["unfeasible"].get<int>(), 6);
+  // Paged results cover every attempt in plan order.
+  const json page1 = c.call("job.results", {{"job", started["job"]}, {"limit", 4}});
+  ASSERT_EQ(page1["records"].size(), 4u);
+  const json page2 = c.call(
+      "job.results", {{"job", started["job"]}, {"offset", page1["next_offset"]}, {"limit", 4}});
+  ASSERT_EQ(page2["records"].size(), 2u);
+  EXPECT_TRUE(page2["next_offset"].is_null());
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(page1["records"][i]["attempt"], i);
+  EXPECT_EQ(page2["records"][0]["roll_deg"], 0.0);
+  EXPECT_EQ(page2["records"][1]["roll_deg"], 90.0);
+  // The notifications arrived while we waited, the last one final.
+  while (c.wait_notification(0.2)) {
+  }
+  ASSERT_FALSE(notifications.empty());
+  EXPECT_EQ(notifications.back()["method"], "job.progress");
+  EXPECT_EQ(notifications.back()["params"]["state"], "succeeded");
+  // list, subscribe/unsubscribe, cancel of a finished job (no change).
+  EXPECT_GE(c.call("job.list", {{"state", "succeeded"}})["jobs"].size(), 1u);
+  EXPECT_EQ(c.call("job.subscribe", {{"job", started["job"]}})["state"], "succeeded");
+  EXPECT_EQ(c.call("job.unsubscribe", {{"job", started["job"]}})["subscribed"], false);
+  EXPECT_EQ(c.call("job.cancel", {{"job", started["job"]}})["state"], "succeeded");
+}
+
+TEST_F(Methods, CancelStopsBetweenAttempts) {
+  auto c = server->connect();
+  const json can = c.call("object.submit", {{"type", "model"}, {"source", "can"}});
+  const json started =
+      c.call("sweep.start", {{"objects", {{{"object", can["id"]}, {"points_per_pose", 60}}}}});
+  // While it runs, its object cannot be deleted.
+  try {
+    c.call("object.delete", {{"object", can["id"]}});
+    ADD_FAILURE() << "deleting an object in use succeeded";
+  } catch (const client::RpcCallError& e) {
+    EXPECT_EQ(e.code(), -32004);
+  }
+  c.call("job.cancel", {{"job", started["job"]}});
+  const json status = wait_finished(c, started["job"]);
+  EXPECT_EQ(status["state"], "cancelled");
+  EXPECT_LT(status["done"].get<int>(), 240);
+  const json results = c.call("job.results", {{"job", started["job"]}, {"limit", 1000}});
+  EXPECT_EQ(results["records"].size(), status["done"].get<std::size_t>());
+  EXPECT_EQ(c.call("object.delete", {{"object", can["id"]}})["deleted"], can["id"]);  // now allowed
+}
+
+TEST_F(Methods, UnixSocketServesTheSameApi) {
+  client::RpcClient c(server->unix_endpoint(), 30.0);
+  EXPECT_EQ(c.call("server.health")["status"], "ok");
+}
+
+TEST_F(Methods, Graspctl) {
+  const std::string ctl = std::string(GRASPCTL_BINARY) + " --data-dir " + server->data_dir() + " ";
+  auto [rc, out] = run_command(ctl + "info");
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("graspd 0.1.0"), std::string::npos) << out;
+  std::tie(rc, out) = run_command(ctl + "--json health");
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(json::parse(out)["status"], "ok");
+  std::tie(rc, out) = run_command(ctl + "discover");
+  EXPECT_NE(out.find("descriptor.compute"), std::string::npos);
+  std::tie(rc, out) = run_command(ctl + "--json object submit --model can");
+  ASSERT_EQ(rc, 0) << out;
+  const std::string id = json::parse(out)["id"];
+  std::tie(rc, out) = run_command(ctl + "object submit --cylinder 0.03,0.1 --name tube");
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("tube"), std::string::npos);
+  std::tie(rc, out) = run_command(ctl + "object list");
+  EXPECT_NE(out.find("coke_can"), std::string::npos);
+  std::tie(rc, out) = run_command(ctl + "--json capture " + id);
+  ASSERT_EQ(rc, 0) << out;
+  const std::string cloud = json::parse(out)["object"];
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angles 0,90");
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
+  std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id + " --points 2 --follow");
+  ASSERT_EQ(rc, 0) << out;
+  const json job = json::parse(out);
+  EXPECT_EQ(job["state"], "succeeded");
+  const std::string job_id = job["job"];
+  std::tie(rc, out) = run_command(ctl + "job status " + job_id);
+  EXPECT_NE(out.find("succeeded"), std::string::npos);
+  std::tie(rc, out) = run_command(ctl + "job list");
+  EXPECT_NE(out.find(job_id), std::string::npos);
+  std::tie(rc, out) = run_command(ctl + "job results " + job_id);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 8);
+  std::tie(rc, out) = run_command(ctl + "call job.status '{\"job\":\"" + job_id + "\"}'");
+  EXPECT_EQ(json::parse(out)["done"], 8);
+  std::tie(rc, out) = run_command(ctl + "job cancel " + job_id);
+  EXPECT_EQ(rc, 0);
+  std::tie(rc, out) = run_command(ctl + "object delete " + id + " 2>&1");
+  EXPECT_EQ(rc, 0) << out;
+  // Exit codes: a server error is 1, a usage error 2, no server 3.
+  EXPECT_EQ(run_command(ctl + "object get obj-999 2>/dev/null").first, 1);
+  EXPECT_EQ(run_command(ctl + "object frobnicate 2>/dev/null").first, 2);
+  EXPECT_EQ(
+      run_command(std::string(GRASPCTL_BINARY) + " --connect 127.0.0.1:1 info 2>/dev/null").first,
+      3);
+}
+
+}  // namespace
+}  // namespace graspd::testing

@@ -1,0 +1,134 @@
+// test_resume.cpp — persistence: kill -9 in the middle of a sweep, restart, and the job
+// finishes with records identical to an uninterrupted run's; objects and finished jobs survive
+// restarts; SIGTERM stops cleanly; concurrent clients see no errors.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <regex>
+#include <thread>
+
+#include "server_process.h"
+
+namespace graspd::testing {
+namespace {
+
+using nlohmann::json;
+
+json sweep_params(const std::string& object) {
+  return {
+      {"objects",
+       {{{"object", object}, {"poses", {{0, 0, 0}, {1.5707963, 0, 0}}}, {"points_per_pose", 10}}}},
+      {"seed", 3}};
+}
+
+json wait_finished(client::RpcClient& c, const std::string& job) {
+  for (int i = 0; i < 12000; ++i) {
+    json s = c.call("job.status", {{"job", job}});
+    if (s["state"] == "succeeded" || s["state"] == "failed" || s["state"] == "cancelled") return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  throw std::runtime_error("job did not finish");
+}
+
+json all_records(client::RpcClient& c, const std::string& job) {
+  json records = json::array();
+  for (json offset = 0; !offset.is_null();) {
+    const json page = c.call("job.results", {{"job", job}, {"offset", offset}, {"limit", 1000}});
+    for (const json& r : page["records"]) records.push_back(r);
+    offset = page["next_offset"];
+  }
+  return records;
+}
+
+TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
+  // The reference: uninterrupted, two workers.
+  json reference;
+  {
+    ServerProcess server(make_temp_dir("reference"), {"--workers", "2"});
+    auto c = server.connect();
+    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+    const std::string job = c.call("sweep.start", sweep_params(can))["job"];
+    ASSERT_EQ(wait_finished(c, job)["state"], "succeeded");
+    reference = all_records(c, job);
+  }
+  ASSERT_EQ(reference.size(), 80u);
+
+  // The same sweep on one worker, killed part-way.
+  const std::string dir = make_temp_dir("crash");
+  std::size_t done_at_kill = 0;
+  {
+    ServerProcess server(dir, {"--workers", "1"});
+    auto c = server.connect();
+    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+    ASSERT_EQ(c.call("sweep.start", sweep_params(can))["job"], "job-1");
+    for (int i = 0; i < 20000 && done_at_kill < 8; ++i) {
+      done_at_kill = c.call("job.status", {{"job", "job-1"}})["done"];
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    server.kill_hard();
+  }
+  ASSERT_GE(done_at_kill, 8u);
+  ASSERT_LT(done_at_kill, 80u) << "the sweep finished before the kill: the test proves nothing";
+
+  ServerProcess restarted(dir, {"--workers", "2"});
+  auto c = restarted.connect();
+  // The object came back under its id, the job resumed where it stopped.
+  EXPECT_EQ(c.call("object.get", {{"object", "obj-1"}})["name"], "coke_can");
+  const json status = wait_finished(c, "job-1");
+  EXPECT_EQ(status["state"], "succeeded");
+  EXPECT_EQ(status["done"], 80);
+  EXPECT_EQ(all_records(c, "job-1"), reference);
+  std::smatch m;
+  const std::string log = restarted.log();
+  ASSERT_TRUE(std::regex_search(
+      log, m, std::regex("resuming job-1 \\(running, ([0-9]+) tasks already recorded")))
+      << log;
+  EXPECT_GE(std::stoul(m[1]), done_at_kill);  // finished attempts were kept, not redone
+}
+
+TEST(Resume, SigtermStopsCleanlyAndEverythingSurvives) {
+  const std::string dir = make_temp_dir("sigterm");
+  json before;
+  {
+    ServerProcess server(dir);
+    auto c = server.connect();
+    const std::string box =
+        c.call("object.submit",
+               {{"type", "primitive"}, {"shape", "box"}, {"size_m", {0.05, 0.05, 0.1}}})["id"];
+    const std::string job =
+        c.call("sweep.start", {{"objects", {{{"object", box}, {"points_per_pose", 2}}}}})["job"];
+    wait_finished(c, job);
+    before = all_records(c, job);
+    EXPECT_EQ(server.terminate(), 0);
+    EXPECT_NE(server.log().find("stopped cleanly"), std::string::npos);
+  }
+  ServerProcess again(dir);
+  auto c = again.connect();
+  EXPECT_EQ(c.call("object.list")["objects"].size(), 1u);
+  EXPECT_EQ(c.call("job.status", {{"job", "job-1"}})["state"], "succeeded");
+  EXPECT_EQ(all_records(c, "job-1"), before);
+  // New ids continue after the old ones.
+  EXPECT_EQ(c.call("object.submit",
+                   {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}})["id"],
+            "obj-2");
+}
+
+TEST(Load, ThirtyTwoConcurrentClientsWithoutErrors) {
+  ServerProcess server(make_temp_dir("load"));
+  auto c = server.connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  c.call("sweep.start",
+         {{"objects", {{{"object", can}, {"points_per_pose", 30}}}}});  // keeps the workers busy
+  const auto [rc, out] = run_command(
+      std::string(GRASPD_LOAD_BINARY) + " --connect " + server.endpoint() +
+      " -c 32 -d 3 --mix server.info=5,server.health=2,job.status=2,object.list=1 --json");
+  ASSERT_EQ(rc, 0) << out;
+  const json summary = json::parse(out);
+  EXPECT_EQ(summary["errors"], 0);
+  EXPECT_GT(summary["requests"].get<int>(), 1000);
+  EXPECT_EQ(summary["connections"], 32);
+  EXPECT_EQ(c.call("server.health")["status"], "ok");
+}
+
+}  // namespace
+}  // namespace graspd::testing

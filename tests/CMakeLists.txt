@@ -63,3 +63,19 @@ target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:gra
 target_compile_options(daemon_tests PRIVATE ${GRASPD_WARNINGS})
 add_dependencies(daemon_tests graspd graspctl graspd-load)
 gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+add_executable(proto_tests proto/test_proto.cpp)
+target_link_libraries(proto_tests PRIVATE graspd_proto GTest::gtest_main)
+target_compile_options(proto_tests PRIVATE ${GRASPD_WARNINGS})
+gtest_discover_tests(proto_tests DISCOVERY_TIMEOUT 60)
+
+# The Python client against a live server. Debian's interpreter first (setup.sh installs it
+# with NumPy), so that the NumPy path is exercised; any python3 otherwise.
+find_program(GRASPD_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRASPD_PYTHON)
+  find_program(GRASPD_PYTHON python3 REQUIRED)
+endif()
+add_test(NAME python_client
+  COMMAND ${GRASPD_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
+set_tests_properties(python_client PROPERTIES TIMEOUT 600
+  ENVIRONMENT "GRASPD_BINARY=$<TARGET_FILE:graspd>")

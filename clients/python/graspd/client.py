@@ -1,0 +1,261 @@
+"""The graspd JSON-RPC client: one connection, blocking calls, job helpers."""
+
+import array
+import base64
+import json
+import os
+import socket
+import sys
+import time
+
+try:  # optional: bulk arrays become numpy arrays when numpy is installed
+    import numpy as _np
+except ImportError:  # pragma: no cover - depends on the machine
+    _np = None
+
+FINISHED = ("succeeded", "failed", "cancelled")
+
+
+class RpcError(Exception):
+    """The server answered with a JSON-RPC error (code, message, data)."""
+
+    def __init__(self, code, message, data=None):
+        super().__init__(f"{code}: {message}")
+        self.code = code
+        self.message = message
+        self.data = data
+
+
+class ConnectionLost(Exception):
+    """The connection could not be opened, or broke, or timed out."""
+
+
+def encode_float32(values):
+    """Little-endian float32 base64 of a flat sequence (or a numpy array of any shape)."""
+    if _np is not None and isinstance(values, _np.ndarray):
+        return base64.b64encode(_np.ascontiguousarray(values, dtype="<f4").tobytes()).decode("ascii")
+    packed = array.array("f", (float(v) for v in values))
+    if sys.byteorder != "little":
+        packed.byteswap()
+    return base64.b64encode(packed.tobytes()).decode("ascii")
+
+
+def decode_float32(text, shape=None, use_numpy=True):
+    """The floats of a base64 float32 string: a numpy array (reshaped) or a list of rows."""
+    raw = base64.b64decode(text, validate=True)
+    if use_numpy and _np is not None:
+        values = _np.frombuffer(raw, dtype="<f4").copy()
+        return values.reshape(shape) if shape else values
+    packed = array.array("f")
+    packed.frombytes(raw)
+    if sys.byteorder != "little":
+        packed.byteswap()
+    values = packed.tolist()
+    if shape and len(shape) == 2:
+        rows, cols = shape
+        return [values[r * cols:(r + 1) * cols] for r in range(rows)]
+    return values
+
+
+def _flatten(points):
+    """[[x, y, z], …], a flat list or a numpy array → flat list of floats."""
+    if _np is not None and isinstance(points, _np.ndarray):
+        return points.reshape(-1)
+    flat = []
+    for p in points:
+        if isinstance(p, (list, tuple)):
+            flat.extend(p)
+        else:
+            flat.append(p)
+    return flat
+
+
+class Client:
+    """One connection to graspd. Not thread-safe: use one Client per thread.
+
+    endpoint: "HOST:PORT", "tcp://HOST:PORT" or "unix:PATH"; or data_dir, to read the
+    server's DATA_DIR/server.json; default $GRASPD_CONNECT or 127.0.0.1:7350.
+    """
+
+    def __init__(self, endpoint=None, data_dir=None, token=None, timeout=120.0, use_numpy=True):
+        if endpoint is None and data_dir is not None:
+            endpoint = self.endpoint_from_data_dir(data_dir)
+        endpoint = endpoint or os.environ.get("GRASPD_CONNECT", "127.0.0.1:7350")
+        self.use_numpy = use_numpy and _np is not None
+        self._next_id = 1
+        self._buffer = b""
+        self.notifications = []  # job.progress etc. that arrived while waiting for a response
+        try:
+            if endpoint.startswith("unix:"):
+                self._sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+                self._sock.settimeout(timeout)
+                self._sock.connect(endpoint[5:])
+            else:
+                host, _, port = endpoint.replace("tcp://", "").rpartition(":")
+                self._sock = socket.create_connection((host.strip("[]"), int(port)), timeout=timeout)
+                self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        except (OSError, ValueError) as e:
+            raise ConnectionLost(f"cannot connect to {endpoint}: {e}") from e
+        token = token or os.environ.get("GRASPD_TOKEN")
+        if token:
+            self.call("session.auth", token=token)
+
+    @staticmethod
+    def endpoint_from_data_dir(data_dir):
+        with open(os.path.join(data_dir, "server.json"), encoding="utf-8") as f:
+            info = json.load(f)
+        return info["tcp"] if info.get("tcp") else "unix:" + info["unix"]
+
+    # --- plumbing -----------------------------------------------------------------------
+    def close(self):
+        self._sock.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _read_message(self, timeout=None):
+        if timeout is not None:
+            self._sock.settimeout(timeout)
+        while b"\n" not in self._buffer:
+            try:
+                chunk = self._sock.recv(1 << 20)
+            except socket.timeout:
+                return None
+            except OSError as e:
+                raise ConnectionLost(str(e)) from e
+            if not chunk:
+                raise ConnectionLost("the server closed the connection")
+            self._buffer += chunk
+        line, _, self._buffer = self._buffer.partition(b"\n")
+        return json.loads(line)
+
+    def call(self, method, **params):
+        """Sends one request and returns its result; raises RpcError or ConnectionLost."""
+        request_id = self._next_id
+        self._next_id += 1
+        message = {"jsonrpc": "2.0", "id": request_id, "method": method, "params": params}
+        try:
+            self._sock.sendall((json.dumps(message) + "\n").encode("utf-8"))
+        except OSError as e:
+            raise ConnectionLost(str(e)) from e
+        while True:
+            response = self._read_message()
+            if response is None:
+                raise ConnectionLost(f"no answer to {method}")
+            if "id" not in response:
+                self.notifications.append(response)
+                continue
+            if response["id"] not in (request_id, None):
+                continue
+            if "error" in response:
+                e = response["error"]
+                raise RpcError(e.get("code"), e.get("message"), e.get("data"))
+            return response["result"]
+
+    def next_notification(self, timeout):
+        """A queued or newly arriving notification, or None after `timeout` seconds."""
+        if self.notifications:
+            return self.notifications.pop(0)
+        try:
+            return self._read_message(timeout)
+        finally:
+            self._sock.settimeout(None)
+
+    # --- server ---------------------------------------------------------------------------
+    def info(self):
+        return self.call("server.info")
+
+    def health(self):
+        return self.call("server.health")
+
+    def discover(self):
+        return self.call("rpc.discover")
+
+    # --- objects --------------------------------------------------------------------------
+    def submit_object(self, **spec):
+        """object.submit: type="model" (source=…), "mesh", "primitive" or "cloud"."""
+        return self.call("object.submit", **spec)
+
+    def submit_cloud(self, points, normals=None, name=None, **extra):
+        """A point cloud from [[x, y, z], …] or an n × 3 numpy array (sent as base64)."""
+        spec = {"type": "cloud", "points_base64": encode_float32(_flatten(points)), **extra}
+        if normals is not None:
+            spec["normals_base64"] = encode_float32(_flatten(normals))
+        if name:
+            spec["name"] = name
+        return self.call("object.submit", **spec)
+
+    def objects(self):
+        return self.call("object.list")["objects"]
+
+    def get_object(self, object_id):
+        return self.call("object.get", object=object_id)
+
+    def delete_object(self, object_id):
+        return self.call("object.delete", object=object_id)
+
+    def capture(self, object_id, **options):
+        """cloud.capture; with return_points="base64" the result gains "xyz" (n × 3)."""
+        result = self.call("cloud.capture", object=object_id, **options)
+        if "points_base64" in result:
+            result["xyz"] = decode_float32(result["points_base64"], (result["points"], 3), self.use_numpy)
+        return result
+
+    def descriptors(self, object_id, points=None, coordinates=None, **options):
+        """descriptor.compute; returns (matrix count × dim, full result). Invalid rows are NaN."""
+        params = dict(options, object=object_id)
+        if points is not None:
+            params["points"] = [int(p) for p in points]
+        if coordinates is not None:
+            params["coordinates"] = [float(v) for v in _flatten(coordinates)]
+        params.setdefault("format", "base64")
+        result = self.call("descriptor.compute", **params)
+        if "values_base64" in result:
+            matrix = decode_float32(result["values_base64"], tuple(result["shape"]), self.use_numpy)
+        else:
+            rows = [[float("nan") if v is None else v for v in row] for row in result["values"]]
+            matrix = _np.array(rows, dtype="f4") if self.use_numpy else rows
+        return matrix, result
+
+    # --- jobs -----------------------------------------------------------------------------
+    def start_sweep(self, **params):
+        """sweep.start; returns the job id (a retry with the same client_key returns the same)."""
+        return self.call("sweep.start", **params)["job"]
+
+    def job_status(self, job):
+        return self.call("job.status", job=job)
+
+    def jobs(self, state=None):
+        return self.call("job.list", **({"state": state} if state else {}))["jobs"]
+
+    def cancel(self, job):
+        return self.call("job.cancel", job=job)
+
+    def results(self, job, page_size=1000):
+        """Every attempt record of the job, in plan order (a generator over pages)."""
+        offset = 0
+        while offset is not None:
+            page = self.call("job.results", job=job, offset=offset, limit=page_size)
+            yield from page["records"]
+            offset = page["next_offset"]
+
+    def wait(self, job, on_progress=None, timeout=None):
+        """Follows the job (job.progress notifications, status polls as a fallback) until it
+        ends; returns its final status. Raises TimeoutError after `timeout` seconds."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        status = self.call("job.subscribe", job=job)
+        while status["state"] not in FINISHED:
+            if deadline is not None and time.monotonic() > deadline:
+                raise TimeoutError(f"{job} still {status['state']} after {timeout} s")
+            note = self.next_notification(1.0)
+            if note and note.get("method") == "job.progress" and note["params"]["job"] == job:
+                status = note["params"]
+            elif note is None:
+                status = self.job_status(job)
+            if on_progress:
+                on_progress(status)
+        self.call("job.unsubscribe", job=job)
+        return status

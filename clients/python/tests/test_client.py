@@ -1,0 +1,147 @@
+"""The Python client against a live graspd server (started here on an ephemeral port)."""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+import graspd  # noqa: E402
+from graspd import Client, RpcError  # noqa: E402
+
+BINARY = os.environ.get("GRASPD_BINARY", os.path.join(HERE, "../../../build/server/graspd"))
+
+
+class LiveServer:
+    def __init__(self, *args):
+        self.dir = tempfile.mkdtemp(prefix="graspd-py-")
+        self.log = open(os.path.join(self.dir, "server.log"), "w")
+        self.proc = subprocess.Popen([BINARY, "serve", "--data-dir", self.dir, "--port", "0", *args],
+                                     stdout=self.log, stderr=subprocess.STDOUT)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                with open(os.path.join(self.dir, "server.json"), encoding="utf-8") as f:
+                    if json.load(f)["pid"] == self.proc.pid:
+                        return
+            except (OSError, ValueError):
+                pass
+            if self.proc.poll() is not None:
+                raise RuntimeError("graspd serve exited")
+            time.sleep(0.01)
+        raise RuntimeError("graspd serve did not start")
+
+    def stop(self):
+        self.proc.terminate()
+        self.proc.wait(30)
+        self.log.close()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+class ClientTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.server = LiveServer()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.stop()
+
+    def client(self, **kw):
+        return Client(data_dir=self.server.dir, **kw)
+
+    def test_server_methods(self):
+        with self.client() as c:
+            self.assertEqual(c.info()["name"], "graspd")
+            self.assertEqual(c.health()["status"], "ok")
+            names = [m["name"] for m in c.discover()["methods"]]
+            self.assertIn("sweep.start", names)
+
+    def test_unix_socket(self):
+        with Client("unix:" + os.path.join(self.server.dir, "graspd.sock")) as c:
+            self.assertEqual(c.health()["status"], "ok")
+
+    def test_errors_are_raised_with_codes(self):
+        with self.client() as c:
+            with self.assertRaises(RpcError) as e:
+                c.get_object("obj-999")
+            self.assertEqual(e.exception.code, -32002)
+            with self.assertRaises(RpcError) as e:
+                c.call("object.get", object=5)
+            self.assertEqual(e.exception.code, -32602)
+            self.assertEqual(c.health()["status"], "ok")  # the connection still works
+
+    def grid(self):
+        return [[0.002 * i, 0.002 * j, 0.0] for i in range(21) for j in range(21)]
+
+    def check_descriptors(self, use_numpy):
+        with self.client(use_numpy=use_numpy) as c:
+            cloud = c.submit_cloud(self.grid(), normals=[[0, 0, 1]] * 441, name="plane")
+            self.assertEqual(cloud["points"], 441)
+            matrix, result = c.descriptors(cloud["id"], points=[220], angles_deg=[0, 90],
+                                           preset="schulz2017-label", radius_m=0.01)
+            self.assertEqual(result["shape"], [2, 32])
+            self.assertEqual(len(matrix), 2)
+            self.assertEqual(len(matrix[0]), 32)
+            inline, _ = c.descriptors(cloud["id"], points=[220], angles_deg=[0, 90],
+                                      preset="schulz2017-label", radius_m=0.01, format="json")
+            for r in range(2):
+                for k in range(32):
+                    self.assertEqual(float(matrix[r][k]), float(inline[r][k]))
+            # A flat plane: every band's θ is 0.
+            self.assertTrue(all(not math.isnan(float(v)) for v in matrix[0]))
+            c.delete_object(cloud["id"])
+
+    def test_descriptors_without_numpy(self):
+        self.check_descriptors(use_numpy=False)
+
+    @unittest.skipIf(graspd.client._np is None, "NumPy is not installed")
+    def test_descriptors_with_numpy(self):
+        self.check_descriptors(use_numpy=True)
+
+    def test_capture_sweep_results(self):
+        with self.client() as c:
+            can = c.submit_object(type="model", source="can")
+            cap = c.capture(can["id"], width=120, height=90, return_points="base64")
+            self.assertEqual(len(cap["xyz"]), cap["points"])
+            self.assertIn(cap["object"], [o["id"] for o in c.objects()])
+            job = c.start_sweep(objects=[{"object": can["id"], "points_per_pose": 2}], client_key="py-1")
+            self.assertEqual(c.start_sweep(objects=[{"object": can["id"], "points_per_pose": 2}],
+                                           client_key="py-1"), job)
+            seen = []
+            status = c.wait(job, on_progress=seen.append, timeout=120)
+            self.assertEqual(status["state"], "succeeded")
+            records = list(c.results(job, page_size=3))
+            self.assertEqual([r["attempt"] for r in records], list(range(8)))
+            self.assertEqual(sum(status["outcomes"].values()), 8)
+            self.assertIn(job, [j["job"] for j in c.jobs("succeeded")])
+            self.assertEqual(c.cancel(job)["state"], "succeeded")
+
+    def test_examples_run(self):
+        out_dir = tempfile.mkdtemp(prefix="graspd-py-examples-")
+        try:
+            examples = os.path.join(HERE, "..", "examples")
+            csv_path = os.path.join(out_dir, "attempts.csv")
+            run = subprocess.run([sys.executable, os.path.join(examples, "batch_sweep.py"), "--data-dir",
+                                  self.server.dir, "--seeds", "1", "2", "--points", "2", "--out", csv_path],
+                                 capture_output=True, text=True, timeout=300)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            with open(csv_path, encoding="utf-8") as f:
+                self.assertEqual(len(f.readlines()), 1 + 2 * 16)  # header + 2 seeds × 2 poses × 2 points × 4 rolls
+            run = subprocess.run([sys.executable, os.path.join(examples, "grasp_descriptors.py"), "--data-dir",
+                                  self.server.dir, "--points", "2", "--out", os.path.join(out_dir, "can")],
+                                 capture_output=True, text=True, timeout=300)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            self.assertIn("wrote", run.stdout)
+        finally:
+            shutil.rmtree(out_dir, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    unittest.main()

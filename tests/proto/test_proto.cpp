@@ -1,0 +1,129 @@
+// test_proto.cpp — the wire protocol on its own: base64 float32, request parsing, parameter
+// validation against the method table, and the OpenRPC document generated from it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "proto/base64.h"
+#include "proto/jsonrpc.h"
+#include "proto/methods.h"
+
+namespace graspd::proto {
+namespace {
+
+using nlohmann::json;
+
+TEST(Base64, KnownVectorsAndRoundTrip) {
+  auto bytes = [](const std::string& s) {
+    return std::vector<std::uint8_t>(s.begin(), s.end());
+  };
+  EXPECT_EQ(base64_encode(bytes("")), "");
+  EXPECT_EQ(base64_encode(bytes("f")), "Zg==");
+  EXPECT_EQ(base64_encode(bytes("fo")), "Zm8=");
+  EXPECT_EQ(base64_encode(bytes("foo")), "Zm9v");
+  EXPECT_EQ(base64_encode(bytes("foobar")), "Zm9vYmFy");
+  EXPECT_EQ(base64_decode("Zm9vYg=="), bytes("foob"));
+  // 1.0f is 0x3F800000, little-endian 00 00 80 3F.
+  EXPECT_EQ(encode_float32(std::vector<float>{1.0f}), "AACAPw==");
+  const std::vector<float> values = {0.0f, -1.5f, 3.25e-7f, 1e30f, std::nanf("")};
+  const std::vector<float> back = decode_float32(encode_float32(values));
+  ASSERT_EQ(back.size(), values.size());
+  for (std::size_t i = 0; i + 1 < values.size(); ++i) EXPECT_EQ(back[i], values[i]);
+  EXPECT_TRUE(std::isnan(back.back()));
+}
+
+TEST(Base64, RejectsMalformedText) {
+  EXPECT_THROW(base64_decode("abc"), std::invalid_argument);   // length
+  EXPECT_THROW(base64_decode("ab!d"), std::invalid_argument);  // alphabet
+  EXPECT_THROW(base64_decode("a=bc"), std::invalid_argument);  // padding inside
+  EXPECT_THROW(decode_float32("Zm8="), std::invalid_argument);  // 2 bytes: not a float
+}
+
+int parse_error_code(const std::string& line) {
+  json id;
+  try {
+    parse_request(line, id);
+  } catch (const RpcError& e) {
+    return static_cast<int>(e.code());
+  }
+  return 0;
+}
+
+TEST(JsonRpc, ParsesRequestsAndNotifications) {
+  json id;
+  const Request r = parse_request(R"({"jsonrpc":"2.0","id":"a","method":"job.status","params":{"job":"job-1"}})", id);
+  EXPECT_EQ(r.method, "job.status");
+  EXPECT_EQ(r.id, "a");
+  EXPECT_FALSE(r.is_notification);
+  EXPECT_EQ(r.params["job"], "job-1");
+  const Request n = parse_request(R"({"jsonrpc":"2.0","method":"server.health"})", id);
+  EXPECT_TRUE(n.is_notification);
+  EXPECT_TRUE(n.params.is_object());
+  EXPECT_EQ(parse_error_code("{"), -32700);
+  EXPECT_EQ(parse_error_code("[]"), -32600);
+  EXPECT_EQ(parse_error_code(R"({"jsonrpc":"2.0","id":true,"method":"x"})"), -32600);
+  EXPECT_EQ(parse_error_code(R"({"jsonrpc":"2.0","id":1,"method":"x","params":[]})"), -32600);
+  // The id is recovered for the error response whenever it could be read.
+  EXPECT_EQ(parse_error_code(R"({"jsonrpc":"2.0","id":9,"method":3})"), -32600);
+  try {
+    parse_request(R"({"jsonrpc":"2.0","id":9,"method":3})", id);
+  } catch (const RpcError&) {
+  }
+  EXPECT_EQ(id, 9);
+}
+
+TEST(JsonRpc, LinesAreCompactAndTerminated) {
+  const std::string line = to_line(make_error(3, ErrorCode::not_found, "no job 'x'"));
+  EXPECT_EQ(line, R"({"error":{"code":-32002,"message":"no job 'x'"},"id":3,"jsonrpc":"2.0"})"
+                  "\n");
+  // Invalid UTF-8 from a client is replaced, never thrown.
+  EXPECT_NO_THROW(to_line(make_result(1, std::string("\xff\xfe"))));
+}
+
+int validation_error(const std::string& method, const json& params) {
+  try {
+    validate_params(*find_method(method), params);
+  } catch (const RpcError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::invalid_params);
+    return 1;
+  }
+  return 0;
+}
+
+TEST(Schema, ValidatesTypesRangesChoicesAndNames) {
+  EXPECT_EQ(validation_error("job.results", {{"job", "job-1"}, {"limit", 10}}), 0);
+  EXPECT_EQ(validation_error("job.results", {{"limit", 10}}), 1);                   // required
+  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limit", 0}}), 1);      // minimum
+  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limit", 1.5}}), 1);    // integer
+  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limti", 5}}), 1);      // unknown name
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"method", "sift"}}), 1);  // choice
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"points", {1, "2"}}}), 1);  // items
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0}}}), 1);    // length
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0, 0}}}), 0);
+}
+
+TEST(Schema, OpenRpcDocumentDescribesEveryMethod) {
+  const json doc = openrpc_document(method_specs(), "0.1.0");
+  EXPECT_EQ(doc["openrpc"], "1.2.6");
+  ASSERT_EQ(doc["methods"].size(), method_specs().size());
+  json results;
+  for (const json& m : doc["methods"])
+    if (m["name"] == "job.results") results = m;
+  ASSERT_TRUE(results.is_object());
+  EXPECT_EQ(results["params"][2]["name"], "limit");
+  EXPECT_EQ(results["params"][2]["schema"]["maximum"], 1000);
+  EXPECT_EQ(results["params"][2]["schema"]["default"], 100);
+  for (const json& m : doc["methods"])
+    for (const json& e : m["errors"]) {
+      const std::string ref = e["$ref"];
+      const std::string code = ref.substr(ref.rfind('/') + 1);
+      EXPECT_TRUE(doc["components"]["errors"].contains(code)) << ref;
+    }
+  // Names are unique.
+  std::set<std::string> names;
+  for (const MethodSpec& m : method_specs()) EXPECT_TRUE(names.insert(m.name).second) << m.name;
+}
+
+}  // namespace
+}  // namespace graspd::proto

@@ -40,12 +40,13 @@ std::string format_number(double v) {
   throw RpcError(ErrorCode::invalid_params, "'" + name + "' " + what, {{"param", name}});
 }
 
+// `what` is "" for the value itself or e.g. "length " for an array's length.
 void check_range(const ParamSpec& spec, double value, const std::string& what) {
   if (spec.minimum && value < *spec.minimum)
-    reject(spec.name, what + " must be at least " + format_number(*spec.minimum) + " (got " +
+    reject(spec.name, what + "must be at least " + format_number(*spec.minimum) + " (got " +
                           format_number(value) + ")");
   if (spec.maximum && value > *spec.maximum)
-    reject(spec.name, what + " must be at most " + format_number(*spec.maximum) + " (got " +
+    reject(spec.name, what + "must be at most " + format_number(*spec.maximum) + " (got " +
                           format_number(value) + ")");
 }
 
@@ -109,7 +110,7 @@ void validate_params(const MethodSpec& method, const nlohmann::json& params) {
       reject(key, "must be one of " + allowed + " (got '" + value.get<std::string>() + "')");
     }
     if (value.is_array()) {
-      check_range(*spec, static_cast<double>(value.size()), "length");
+      check_range(*spec, static_cast<double>(value.size()), "length ");
       for (std::size_t i = 0; i < value.size(); ++i)
         if (!has_type(value[i], spec->items))
           reject(key, "element " + std::to_string(i) + " must be " +

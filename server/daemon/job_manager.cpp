@@ -335,7 +335,7 @@ json JobManager::cancel(const std::string& id) {
       if (job.in_flight == 0) finish(job, "cancelled", "");
     }
     out = status_of(job);
-    out["cancel_requested"] = true;
+    out["cancel_requested"] = job.cancel_requested;  // false: it had ended already
   }
   flush_notifications();
   return out;

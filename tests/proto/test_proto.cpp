@@ -15,9 +15,7 @@ namespace {
 using nlohmann::json;
 
 TEST(Base64, KnownVectorsAndRoundTrip) {
-  auto bytes = [](const std::string& s) {
-    return std::vector<std::uint8_t>(s.begin(), s.end());
-  };
+  auto bytes = [](const std::string& s) { return std::vector<std::uint8_t>(s.begin(), s.end()); };
   EXPECT_EQ(base64_encode(bytes("")), "");
   EXPECT_EQ(base64_encode(bytes("f")), "Zg==");
   EXPECT_EQ(base64_encode(bytes("fo")), "Zm8=");
@@ -34,9 +32,9 @@ TEST(Base64, KnownVectorsAndRoundTrip) {
 }
 
 TEST(Base64, RejectsMalformedText) {
-  EXPECT_THROW(base64_decode("abc"), std::invalid_argument);   // length
-  EXPECT_THROW(base64_decode("ab!d"), std::invalid_argument);  // alphabet
-  EXPECT_THROW(base64_decode("a=bc"), std::invalid_argument);  // padding inside
+  EXPECT_THROW(base64_decode("abc"), std::invalid_argument);    // length
+  EXPECT_THROW(base64_decode("ab!d"), std::invalid_argument);   // alphabet
+  EXPECT_THROW(base64_decode("a=bc"), std::invalid_argument);   // padding inside
   EXPECT_THROW(decode_float32("Zm8="), std::invalid_argument);  // 2 bytes: not a float
 }
 
@@ -52,7 +50,8 @@ int parse_error_code(const std::string& line) {
 
 TEST(JsonRpc, ParsesRequestsAndNotifications) {
   json id;
-  const Request r = parse_request(R"({"jsonrpc":"2.0","id":"a","method":"job.status","params":{"job":"job-1"}})", id);
+  const Request r = parse_request(
+      R"({"jsonrpc":"2.0","id":"a","method":"job.status","params":{"job":"job-1"}})", id);
   EXPECT_EQ(r.method, "job.status");
   EXPECT_EQ(r.id, "a");
   EXPECT_FALSE(r.is_notification);
@@ -93,13 +92,16 @@ int validation_error(const std::string& method, const json& params) {
 
 TEST(Schema, ValidatesTypesRangesChoicesAndNames) {
   EXPECT_EQ(validation_error("job.results", {{"job", "job-1"}, {"limit", 10}}), 0);
-  EXPECT_EQ(validation_error("job.results", {{"limit", 10}}), 1);                   // required
-  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limit", 0}}), 1);      // minimum
-  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limit", 1.5}}), 1);    // integer
-  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limti", 5}}), 1);      // unknown name
-  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"method", "sift"}}), 1);  // choice
-  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"points", {1, "2"}}}), 1);  // items
-  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0}}}), 1);    // length
+  EXPECT_EQ(validation_error("job.results", {{"limit", 10}}), 1);                 // required
+  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limit", 0}}), 1);    // minimum
+  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limit", 1.5}}), 1);  // integer
+  EXPECT_EQ(validation_error("job.results", {{"job", "j"}, {"limti", 5}}), 1);    // unknown name
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"method", "sift"}}),
+            1);  // choice
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"points", {1, "2"}}}),
+            1);  // items
+  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0}}}),
+            1);  // length
   EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0, 0}}}), 0);
 }
 

@@ -1,0 +1,128 @@
+// test_protocol_doc.cpp — proto/README.md cannot drift: every documented method and parameter
+// is in the method table and vice versa, and every example request, sent in order to a live
+// server, gets the documented answer (every member shown, with that value).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "proto/methods.h"
+#include "server_process.h"
+
+namespace graspd::testing {
+namespace {
+
+using nlohmann::json;
+
+const std::set<std::string> kVolatile = {"created_at", "started_at", "finished_at",
+                                         "uptime_s",   "pid",        "endpoints"};
+const char* const kToken = "correct-horse-battery-staple";
+
+std::string read_doc() {
+  std::ifstream in(std::string(GRASPD_SOURCE_DIR) + "/proto/README.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Every member of `expected` is in `actual` with the same value (arrays: same length, element by
+// element). Returns "" or where they differ.
+std::string difference(const json& expected, const json& actual, const std::string& path) {
+  if (expected.is_object()) {
+    if (!actual.is_object()) return path + ": expected an object, got " + actual.dump();
+    for (const auto& [key, value] : expected.items()) {
+      if (!actual.contains(key)) return path + "." + key + ": missing";
+      if (kVolatile.count(key)) continue;
+      if (auto m = difference(value, actual[key], path + "." + key); !m.empty()) return m;
+    }
+    return "";
+  }
+  if (expected.is_array()) {
+    if (!actual.is_array() || actual.size() != expected.size())
+      return path + ": expected " + std::to_string(expected.size()) + " elements, got " +
+             actual.dump().substr(0, 200);
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      if (auto m = difference(expected[i], actual[i], path + "[" + std::to_string(i) + "]");
+          !m.empty())
+        return m;
+    return "";
+  }
+  if (expected.is_number() && actual.is_number())
+    return expected.get<double>() == actual.get<double>()
+               ? ""
+               : path + ": " + expected.dump() + " ≠ " + actual.dump();
+  return expected == actual ? "" : path + ": " + expected.dump() + " ≠ " + actual.dump();
+}
+
+std::string section_of(const std::string& doc, const std::string& method) {
+  const auto start = doc.find("### " + method + "\n");
+  if (start == std::string::npos) return "";
+  const auto end = doc.find("\n#", start + 4);
+  return doc.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+TEST(ProtocolDoc, EveryMethodAndParameterIsDocumented) {
+  const std::string doc = read_doc();
+  ASSERT_FALSE(doc.empty());
+  for (const proto::MethodSpec& m : proto::method_specs()) {
+    const std::string section = section_of(doc, m.name);
+    ASSERT_FALSE(section.empty()) << m.name << " has no section";
+    EXPECT_NE(section.find("\"method\":\"" + m.name + "\""), std::string::npos)
+        << m.name << " has no example";
+    for (const proto::ParamSpec& p : m.params)
+      EXPECT_NE(section.find("| `" + p.name + "` |"), std::string::npos) << m.name << "." << p.name;
+  }
+  // No section for a method that does not exist.
+  for (std::size_t at = doc.find("\n### "); at != std::string::npos;
+       at = doc.find("\n### ", at + 1)) {
+    const std::string name = doc.substr(at + 5, doc.find('\n', at + 5) - at - 5);
+    EXPECT_NE(proto::find_method(name), nullptr) << "documented but not served: " << name;
+  }
+}
+
+TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
+  const std::string doc = read_doc();
+  std::vector<std::pair<std::string, std::string>> examples;
+  std::istringstream lines(doc);
+  std::string pending;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("→ ", 0) == 0) pending = line.substr(std::string("→ ").size());
+    if (line.rfind("← ", 0) == 0)
+      examples.emplace_back(pending, line.substr(std::string("← ").size()));
+  }
+  ASSERT_GE(examples.size(), proto::method_specs().size());
+
+  ServerProcess server(make_temp_dir("doc"), {"--token", kToken});
+  auto c = server.connect();
+  std::optional<client::RpcClient> watcher;  // opened late: it would show in server.health
+  for (const auto& [request, response] : examples) {
+    const json expected = json::parse(response);
+    const json sent = json::parse(request, nullptr, false);
+    // Job examples describe a finished job: wait for the sweep to end first.
+    if (!sent.is_discarded() && sent.value("method", "").rfind("job.", 0) == 0) {
+      if (!watcher) {
+        watcher.emplace(server.endpoint(), 60.0);
+        watcher->call("session.auth", {{"token", kToken}});
+      }
+      for (int i = 0; i < 3000; ++i) {
+        const json s = watcher->call("job.status", {{"job", "job-1"}});
+        if (s["state"] != "queued" && s["state"] != "running") break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    c.send_line(request);
+    json actual;
+    do {
+      actual = json::parse(c.read_line());
+    } while (!actual.contains("id"));  // skip notifications
+    EXPECT_EQ(difference(expected, actual, "answer"), "")
+        << "request: " << request << "\nanswer:  " << actual.dump();
+  }
+}
+
+}  // namespace
+}  // namespace graspd::testing

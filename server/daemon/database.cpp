@@ -1,6 +1,8 @@
 // database.cpp — SQLite persistence for objects, jobs and attempt records (see database.h).
 #include "daemon/database.h"
 
+#include "daemon/ids.h"
+
 #include <sqlite3.h>
 
 #include <stdexcept>
@@ -105,18 +107,11 @@ std::int64_t Database::max_sequence(const std::string& table) {
   return s.step() ? s.integer(0) : 0;
 }
 
-namespace {
-std::int64_t sequence_of(const std::string& id) {
-  const auto dash = id.rfind('-');
-  return dash == std::string::npos ? 0 : std::stoll(id.substr(dash + 1));
-}
-}  // namespace
-
 void Database::insert_object(const StoredObjectRow& row) {
   std::lock_guard lock(mutex_);
   Statement(db_, "INSERT INTO objects (id, seq, spec, created_at) VALUES (?, ?, ?, ?)")
       .bind(1, row.id)
-      .bind(2, sequence_of(row.id))
+      .bind(2, id_number(row.id, "obj-"))
       .bind(3, row.spec.dump())
       .bind(4, row.created_at)
       .run();
@@ -140,7 +135,7 @@ void Database::insert_job(const StoredJobRow& row) {
   Statement s(db_,
               "INSERT INTO jobs (id, seq, kind, state, client_key, params, total, error, "
               "created_at, started_at, finished_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  s.bind(1, row.id).bind(2, sequence_of(row.id)).bind(3, row.kind).bind(4, row.state);
+  s.bind(1, row.id).bind(2, id_number(row.id, "job-")).bind(3, row.kind).bind(4, row.state);
   if (!row.client_key.empty()) s.bind(5, row.client_key);  // unbound stays NULL
   s.bind(6, row.params.dump()).bind(7, row.total).bind(8, row.error);
   s.bind(9, row.created_at).bind(10, row.started_at).bind(11, row.finished_at).run();

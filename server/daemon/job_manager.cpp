@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "daemon/ids.h"
 #include "proto/jsonrpc.h"
 
 namespace graspd::server {
@@ -16,20 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr auto kProgressInterval = std::chrono::milliseconds(100);
 const char* const kOutcomes[] = {"success", "failed", "unfeasible"};
-
-double unix_time_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-std::int64_t sequence_of(const std::string& id) {
-  if (id.rfind("job-", 0) != 0 || id.size() > 24 || id.size() == 4) return 0;
-  std::int64_t n = 0;
-  for (std::size_t i = 4; i < id.size(); ++i) {
-    if (id[i] < '0' || id[i] > '9') return 0;
-    n = n * 10 + (id[i] - '0');
-  }
-  return n;
-}
 
 bool finished_state(const std::string& state) {
   return state == "succeeded" || state == "failed" || state == "cancelled";
@@ -93,7 +80,7 @@ std::vector<std::string> JobManager::restore() {
         log.push_back(job->row.id + " failed on resume: " + job->row.error);
       }
     }
-    jobs_[sequence_of(job->row.id)] = std::move(job);
+    jobs_[id_number(job->row.id, "job-")] = std::move(job);
   }
   pump();
   return log;
@@ -133,7 +120,7 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
   job->work = std::move(work);
   database_.insert_job(job->row);
   const JobSubmission out{job->row.id, job->row.state, true};
-  jobs_[sequence_of(job->row.id)] = std::move(job);
+  jobs_[id_number(job->row.id, "job-")] = std::move(job);
   pump();
   return out;
 }
@@ -172,6 +159,7 @@ void JobManager::start_plan(Job& job) {
     job.row.state = "running";
     job.row.started_at = unix_time_s();
     persist(job);
+    if (event_log_) event_log_(job.row.id + " running");
     notify(job, true);
   }
   JobWork* work = job.work.get();
@@ -270,6 +258,10 @@ void JobManager::finish(Job& job, const std::string& state, const std::string& e
   job.row.error = error;
   job.row.finished_at = unix_time_s();
   persist(job);
+  if (event_log_)
+    event_log_(job.row.id + " " + state + " after " + std::to_string(job.done) + " of " +
+               (job.planned ? std::to_string(job.total) : std::string("?")) + " tasks" +
+               (error.empty() ? "" : ": " + error));
   notify(job, true);
 }
 
@@ -315,7 +307,7 @@ void JobManager::flush_notifications() {
 }
 
 JobManager::Job& JobManager::find(const std::string& id) const {
-  const auto it = jobs_.find(sequence_of(id));
+  const auto it = jobs_.find(id_number(id, "job-"));
   if (it == jobs_.end()) throw RpcError(ErrorCode::not_found, "no job '" + id + "'", {{"job", id}});
   return *it->second;
 }

@@ -74,6 +74,9 @@ class JobManager {
   std::string job_using(const std::string& object) const;
   std::array<std::size_t, 2> queued_and_running() const;
 
+  // Called (under the manager's lock: keep it quick) with a line per state change, for the log.
+  void set_event_log(std::function<void(const std::string&)> log) { event_log_ = std::move(log); }
+
   // No new tasks after this; running ones finish and are recorded (TaskPool::stop waits).
   void stop();
 
@@ -104,6 +107,7 @@ class JobManager {
   std::int64_t round_robin_ = 0;
   bool stopping_ = false;
   std::vector<std::pair<std::weak_ptr<Connection>, std::string>> outbox_;  // guarded by mutex_
+  std::function<void(const std::string&)> event_log_;
 };
 
 }  // namespace graspd::server

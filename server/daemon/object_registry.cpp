@@ -1,32 +1,12 @@
 // object_registry.cpp — see object_registry.h.
 #include "daemon/object_registry.h"
 
-#include <chrono>
-
+#include "daemon/ids.h"
 #include "proto/jsonrpc.h"
 
 namespace graspd::server {
-namespace {
-
 using proto::ErrorCode;
 using proto::RpcError;
-
-double unix_time_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-// "obj-12" → 12; 0 for anything else.
-std::int64_t sequence_of(const std::string& id) {
-  if (id.rfind("obj-", 0) != 0 || id.size() > 24) return 0;
-  std::int64_t n = 0;
-  for (std::size_t i = 4; i < id.size(); ++i) {
-    if (id[i] < '0' || id[i] > '9') return 0;
-    n = n * 10 + (id[i] - '0');
-  }
-  return n;
-}
-
-}  // namespace
 
 ObjectRegistry::ObjectRegistry(Database& database, ObjectBuildContext context,
                                std::size_t max_objects)
@@ -42,7 +22,7 @@ std::vector<std::string> ObjectRegistry::restore() {
       object->id = row.id;
       object->created_at = row.created_at;
       std::lock_guard lock(mutex_);
-      objects_[sequence_of(row.id)] = std::move(object);
+      objects_[id_number(row.id, "obj-")] = std::move(object);
     } catch (const std::exception& e) {
       failed.push_back(row.id + ": " + e.what());
     }
@@ -72,7 +52,7 @@ std::shared_ptr<const StoredObject> ObjectRegistry::submit(const nlohmann::json&
 
 std::shared_ptr<const StoredObject> ObjectRegistry::get(const std::string& id) const {
   std::lock_guard lock(mutex_);
-  const auto it = objects_.find(sequence_of(id));
+  const auto it = objects_.find(id_number(id, "obj-"));
   if (it == objects_.end())
     throw RpcError(ErrorCode::not_found, "no object '" + id + "'", {{"object", id}});
   return it->second;
@@ -93,7 +73,7 @@ std::size_t ObjectRegistry::size() const {
 void ObjectRegistry::remove(const std::string& id,
                             const std::function<std::string(const std::string&)>& in_use) {
   std::lock_guard lock(mutex_);
-  const auto it = objects_.find(sequence_of(id));
+  const auto it = objects_.find(id_number(id, "obj-"));
   if (it == objects_.end())
     throw RpcError(ErrorCode::not_found, "no object '" + id + "'", {{"object", id}});
   if (const std::string job = in_use(id); !job.empty())

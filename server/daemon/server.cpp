@@ -73,6 +73,7 @@ int run_server(ServerConfig config) {
       config.limits.max_queued_jobs);
   Services services{config, database, objects, jobs, pool, log};
 
+  jobs.set_event_log([log](const std::string& line) { log->info("{}", line); });
   for (const std::string& failure : objects.restore())
     log->warn("object not restored: {}", failure);
   if (objects.size() > 0) log->info("restored {} objects", objects.size());

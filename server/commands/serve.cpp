@@ -34,6 +34,8 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       ->envname("GRASPD_OBJECTS_DIR");
   cmd->add_option("--workers", c.workers, "worker threads (0: one per core)")
       ->envname("GRASPD_WORKERS");
+  cmd->add_option("--worker-nice", c.worker_nice, "nice increment of the worker threads (0…19)")
+      ->capture_default_str();
   cmd->add_option("--log-level", c.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->envname("GRASPD_LOG_LEVEL");

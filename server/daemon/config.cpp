@@ -18,6 +18,8 @@ void validate(const ServerConfig& config) {
     throw std::invalid_argument("binding " + config.bind_address +
                                 " (not loopback) needs --token (at least 16 characters), which "
                                 "clients then send with session.auth");
+  if (config.worker_nice < 0 || config.worker_nice > 19)
+    throw std::invalid_argument("--worker-nice must be in 0…19");
   if (config.workers < 0) throw std::invalid_argument("--workers must be 0 (all cores) or more");
   const Limits& l = config.limits;
   if (l.max_message_bytes < 1024) throw std::invalid_argument("--max-message-bytes must be ≥ 1024");

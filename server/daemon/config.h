@@ -29,6 +29,7 @@ struct ServerConfig {
   std::string objects_dir;  // stock models (drill, hammer, can, table)
   std::string token;        // required when bind_address is not loopback
   int workers = 0;          // 0: one per core
+  int worker_nice = 19;     // added to the workers' nice value: the network thread goes first
   std::string log_level = "info";
   std::string log_file;  // "" → stderr only
   Limits limits;

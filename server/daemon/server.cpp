@@ -59,7 +59,7 @@ int run_server(ServerConfig config) {
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   Database database((data_dir / "graspd.db").string());
-  TaskPool pool(workers);
+  TaskPool pool(workers, config.worker_nice);
   ObjectBuildContext context{data_dir, config.objects_dir, (data_dir / "cache").string(),
                              config.limits.max_points_per_cloud};
   ObjectRegistry objects(database, context, config.limits.max_objects);

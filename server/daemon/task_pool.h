@@ -22,7 +22,7 @@ namespace graspd::server {
 class TaskPool {
  public:
   // `workers` ≥ 1; `nice_increment` is added to each worker's nice value (Linux, per thread).
-  TaskPool(int workers, int nice_increment = 5);
+  TaskPool(int workers, int nice_increment = 19);
   ~TaskPool();  // drains nothing: call stop() first to finish queued tasks or drop them
   TaskPool(const TaskPool&) = delete;
   TaskPool& operator=(const TaskPool&) = delete;

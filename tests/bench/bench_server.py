@@ -35,9 +35,9 @@ def free_port():
         return s.getsockname()[1]
 
 
-def start_graspd(binary, data_dir):
+def start_graspd(binary, data_dir, extra):
     log = open(os.path.join(data_dir, "server.log"), "w")
-    proc = subprocess.Popen([binary, "serve", "--data-dir", data_dir, "--port", "0", "--log-level", "warn"],
+    proc = subprocess.Popen([binary, "serve", "--data-dir", data_dir, "--port", "0", "--log-level", "warn", *extra],
                             stdout=log, stderr=subprocess.STDOUT)
     for _ in range(6000):
         try:
@@ -82,6 +82,7 @@ def main():
     parser.add_argument("--connections", type=int, default=32)
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--server-arg", action="append", default=[], help="extra graspd serve flag (repeatable)")
     args = parser.parse_args()
     graspd = os.path.join(args.build, "server/graspd")
     load = os.path.join(args.build, "clients/graspd-load")
@@ -93,7 +94,7 @@ def main():
     redis_port = free_port()
     redis = subprocess.Popen(["redis-server", "--port", str(redis_port), "--save", "", "--appendonly", "no"],
                              stdout=subprocess.DEVNULL)
-    server, endpoint = start_graspd(graspd, data_dir)
+    server, endpoint = start_graspd(graspd, data_dir, args.server_arg)
     try:
         time.sleep(0.5)
         c = args.connections

@@ -1,11 +1,57 @@
 // serve.cpp — `graspd serve`: the daemon's flags (each also settable by a GRASPD_* environment
 // variable or a --config file; flags win, then the environment, then the file).
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <fstream>
 
 #include "commands/commands.h"
 #include "daemon/server.h"
 
 namespace graspd::commands {
+namespace {
+
+// Settings from a file of `name = value` lines (names as the long flags without "--", '_' or
+// '-'; '#' starts a comment; [sections] are ignored). A setting already given by a flag or the
+// environment is kept. CLI11 cannot read config files for a subcommand, hence this.
+void apply_config_file(CLI::App& cmd, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read config file '" + path + "'");
+  auto trim = [](std::string t) {
+    const auto a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+  };
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    line = trim(line.substr(0, line.find('#')));
+    if (line.empty() || line.front() == '[') continue;
+    const auto eq = line.find('=');
+    const std::string where = path + ":" + std::to_string(number);
+    if (eq == std::string::npos) throw std::runtime_error(where + ": expected name = value");
+    std::string name = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    std::replace(name.begin(), name.end(), '_', '-');
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
+        value.back() == value.front())
+      value = value.substr(1, value.size() - 2);
+    CLI::Option* option = nullptr;
+    try {
+      option = cmd.get_option("--" + name);
+    } catch (const CLI::OptionNotFound&) {
+      throw std::runtime_error(where + ": unknown setting '" + name + "'");
+    }
+    if (name == "config" || name == "data-dir")
+      throw std::runtime_error(where + ": '" + name + "' must be given as a flag");
+    if (option->count() > 0) continue;  // a flag or the environment set it
+    option->add_result(value);
+    try {
+      option->run_callback();
+    } catch (const CLI::ParseError& e) {
+      throw std::runtime_error(where + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
 
 void add_serve_command(CLI::App& app, int& exit_code) {
   auto config = std::make_shared<server::ServerConfig>();
@@ -13,7 +59,10 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   c.objects_dir = GRASPD_DATA_DIR "/objects";
   CLI::App* cmd = app.add_subcommand(
       "serve", "run the experiment server (JSON-RPC over TCP and a Unix socket)");
-  cmd->set_config("--config", "", "read settings from a TOML or INI file (keys as the long flags)");
+  auto config_file = std::make_shared<std::string>();
+  cmd->add_option("--config", *config_file,
+                  "settings file: `name = value` lines, names as the long flags")
+      ->envname("GRASPD_CONFIG");
   cmd->add_option("--data-dir", c.data_dir, "store, cache and client-visible files")
       ->envname("GRASPD_DATA_DIR")
       ->required();
@@ -56,8 +105,11 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-descriptor-queries", l.max_descriptor_queries,
                   "queries per descriptor.compute")
       ->capture_default_str();
-  cmd->callback([config, &exit_code] {
-    run_guarded("serve", exit_code, [&] { return server::run_server(*config); });
+  cmd->callback([config, config_file, cmd, &exit_code] {
+    run_guarded("serve", exit_code, [&] {
+      if (!config_file->empty()) apply_config_file(*cmd, *config_file);
+      return server::run_server(*config);
+    });
   });
 }
 

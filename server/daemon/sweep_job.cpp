@@ -79,14 +79,32 @@ Eigen::Matrix3f rpy(const json& pose, const std::string& what) {
       .cast<float>();
 }
 
+// Applies seed, noise and physics overrides to every part.
+void configure(std::vector<PaperSweep>& parts, const json& params) {
+  for (PaperSweep& part : parts) {
+    SweepConfig& config = part.config;
+    config.seed = params.value("seed", std::uint64_t{1});
+    config.camera.noise.enabled = params.value("noise", false);
+    config.camera.noise.seed = config.seed;
+    if (params.contains("physics")) apply_physics(params["physics"], config.physics);
+  }
+}
+
 class SweepJob : public JobWork {
  public:
+  json params;
+  std::string objects_dir, cache_dir;
+  bool paper = false;  // the parts are loaded when planning: loading the stock objects is slow
   std::vector<PaperSweep> parts;
   std::vector<std::shared_ptr<const StoredObject>> held;  // keeps meshes and bodies alive
   std::vector<SweepPlan> plans;
   std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
 
   std::size_t plan() override {
+    if (paper) {
+      parts = paper_sweeps(objects_dir, cache_dir);
+      configure(parts, params);
+    }
     plans.clear();
     index.clear();
     for (std::size_t part = 0; part < parts.size(); ++part) {
@@ -156,7 +174,8 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
         poses.push_back(Eigen::Matrix3f::Identity());
       }
       const json points = entry.value("points_per_pose", json(5));
-      if (!points.is_number_integer() || points.get<int>() < 1 || points.get<int>() > 1000)
+      if (!points.is_number_integer() || points.get<std::int64_t>() < 1 ||
+          points.get<std::int64_t>() > 1000)
         bad(where + ".points_per_pose must be an integer in 1…1000");
       SweepObject sweep_object{object->simulated, *object->mesh, poses,
                                std::vector<int>(poses.size(), points.get<int>())};
@@ -165,13 +184,7 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
     }
     job->parts.push_back(std::move(part));
   }
-  for (PaperSweep& part : job->parts) {
-    SweepConfig& config = part.config;
-    config.seed = params.value("seed", std::uint64_t{1});
-    config.camera.noise.enabled = params.value("noise", false);
-    config.camera.noise.seed = config.seed;
-    if (params.contains("physics")) apply_physics(params["physics"], config.physics);
-  }
+  configure(job->parts, params);
   return job;
 }
 

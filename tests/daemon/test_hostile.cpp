@@ -209,6 +209,14 @@ TEST(Hostile, TokenIsRequiredWhenConfigured) {
   EXPECT_EQ(c.call("server.info")["auth_required"], true);
 }
 
+TEST(Hostile, GraspctlSendsTheToken) {
+  ServerProcess server(make_temp_dir("ctl-token"), {"--token", "correct-horse-battery-staple"});
+  const std::string ctl = std::string(GRASPCTL_BINARY) + " --connect " + server.endpoint() + " ";
+  EXPECT_EQ(run_command(ctl + "health 2>/dev/null").first, 1);  // -32001
+  EXPECT_EQ(run_command(ctl + "--token correct-horse-battery-staple health").first, 0);
+  EXPECT_EQ(run_command("GRASPD_TOKEN=correct-horse-battery-staple " + ctl + "health").first, 0);
+}
+
 TEST(Hostile, NonLoopbackBindNeedsAToken) {
   const auto [rc, out] = run_command(std::string(GRASPD_BINARY) + " serve --data-dir " +
                                      make_temp_dir("bind") + " --bind 0.0.0.0 --port 0 2>&1");

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "proto/base64.h"
@@ -208,6 +209,42 @@ TEST_F(Methods, CancelStopsBetweenAttempts) {
   const json results = c.call("job.results", {{"job", started["job"]}, {"limit", 1000}});
   EXPECT_EQ(results["records"].size(), status["done"].get<std::size_t>());
   EXPECT_EQ(c.call("object.delete", {{"object", can["id"]}})["deleted"], can["id"]);  // now allowed
+}
+
+TEST_F(Methods, AJobOutlivesItsConnection) {
+  std::string job;
+  {
+    auto c = server->connect();
+    const json can = c.call("object.submit", {{"type", "model"}, {"source", "can"}});
+    job = c.call("sweep.start", {{"objects", {{{"object", can["id"]}, {"points_per_pose", 4}}}},
+                                 {"subscribe", true}})["job"];
+  }  // the submitting connection closes here
+  auto other = server->connect();
+  const json status = wait_finished(other, job);
+  EXPECT_EQ(status["state"], "succeeded");
+  EXPECT_EQ(status["done"], 16);
+}
+
+TEST_F(Methods, PaperDataSetIs231Attempts) {
+  auto c = server->connect();
+  const std::string job = c.call("sweep.start", {{"paper", true}})["job"];
+  const json status = wait_finished(c, job);
+  ASSERT_EQ(status["state"], "succeeded") << status.dump();
+  EXPECT_EQ(status["total"], 231);
+  std::map<std::string, int> per_set;
+  for (json offset = 0; !offset.is_null();) {
+    const json page = c.call("job.results", {{"job", job}, {"offset", offset}, {"limit", 1000}});
+    for (const json& r : page["records"])
+      ++per_set[r["object"].get<std::string>() + "/" + r["angle_set"].get<std::string>()];
+    offset = page["next_offset"];
+  }
+  // Table 1 of the paper: can 20 + 25, drill 44 + 70, hammer 32 + 40.
+  EXPECT_EQ(per_set["coke_can/4"], 20);
+  EXPECT_EQ(per_set["coke_can/5"], 25);
+  EXPECT_EQ(per_set["drill/4"], 44);
+  EXPECT_EQ(per_set["drill/5"], 70);
+  EXPECT_EQ(per_set["hammer/4"], 32);
+  EXPECT_EQ(per_set["hammer/5"], 40);
 }
 
 TEST_F(Methods, UnixSocketServesTheSameApi) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <regex>
 #include <thread>
 
@@ -111,6 +113,30 @@ TEST(Resume, SigtermStopsCleanlyAndEverythingSurvives) {
   EXPECT_EQ(c.call("object.submit",
                    {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}})["id"],
             "obj-2");
+}
+
+TEST(Config, FileAndEnvironmentSetTheLimits) {
+  const std::string dir = make_temp_dir("config");
+  {
+    std::ofstream file(dir + ".ini");
+    file << "# graspd settings\n[serve]\nmax_objects = 1\nmax-queued-jobs = 3\n";
+  }
+  // Flags beat the environment, which beats the file.
+  setenv("GRASPD_WORKERS", "1", 1);
+  ServerProcess server(dir, {"--config", dir + ".ini", "--max-queued-jobs", "5"});
+  unsetenv("GRASPD_WORKERS");
+  auto c = server.connect();
+  const json info = c.call("server.info");
+  EXPECT_EQ(info["workers"], 1);
+  EXPECT_EQ(info["limits"]["max_objects"], 1);
+  EXPECT_EQ(info["limits"]["max_queued_jobs"], 5);
+  c.call("object.submit", {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}});
+  try {
+    c.call("object.submit", {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}});
+    ADD_FAILURE() << "the object limit was not enforced";
+  } catch (const client::RpcCallError& e) {
+    EXPECT_EQ(e.code(), -32003);
+  }
 }
 
 TEST(Load, ThirtyTwoConcurrentClientsWithoutErrors) {

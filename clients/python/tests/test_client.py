@@ -44,6 +44,21 @@ class LiveServer:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+class TokenTest(unittest.TestCase):
+    def test_token_is_sent(self):
+        server = LiveServer("--token", "correct-horse-battery-staple")
+        try:
+            endpoint = Client.endpoint_from_data_dir(server.dir)
+            with Client(endpoint, token="correct-horse-battery-staple") as c:
+                self.assertTrue(c.info()["auth_required"])
+            with Client(endpoint) as c:
+                with self.assertRaises(RpcError) as e:
+                    c.info()
+                self.assertEqual(e.exception.code, -32001)
+        finally:
+            server.stop()
+
+
 class ClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):

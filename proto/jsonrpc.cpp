@@ -1,6 +1,9 @@
 // jsonrpc.cpp — JSON-RPC 2.0 request parsing and message construction.
 #include "proto/jsonrpc.h"
 
+#include <atomic>
+#include <vector>
+
 namespace graspd::proto {
 
 Request parse_request(const std::string& line, nlohmann::json& id_out) {
@@ -69,7 +72,42 @@ nlohmann::json make_notification(const std::string& method, nlohmann::json param
 }
 
 std::string to_line(const nlohmann::json& message) {
-  std::string line = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  // Large base64 members of a result (descriptor matrices, clouds) are spliced in after
+  // dumping the rest: nlohmann's escaping runs byte by byte and would cost more than computing
+  // the descriptors, and base64 needs no escaping.
+  constexpr std::size_t kSpliceBytes = 1 << 16;
+  const auto result = message.find("result");
+  std::vector<std::pair<std::string, const std::string*>> spliced;
+  if (result != message.end() && result->is_object())
+    for (const auto& [key, value] : result->items())
+      if (value.is_string() && key.size() > 7 && key.compare(key.size() - 7, 7, "_base64") == 0 &&
+          value.get_ref<const std::string&>().size() >= kSpliceBytes)
+        spliced.emplace_back(key, &value.get_ref<const std::string&>());
+  if (spliced.empty()) {
+    std::string line = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    line.push_back('\n');
+    return line;
+  }
+  nlohmann::json copy = message;
+  static std::atomic<std::uint64_t> counter{0};
+  const std::string tag = "splice" + std::to_string(++counter) + "-";  // unique per call
+  for (std::size_t i = 0; i < spliced.size(); ++i)
+    copy["result"][spliced[i].first] = "\x01" + tag + std::to_string(i);
+  std::string text = copy.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string line;
+  std::size_t total = text.size() + 1;
+  for (const auto& [key, value] : spliced) total += value->size();
+  line.reserve(total);
+  std::size_t from = 0;
+  for (std::size_t i = 0; i < spliced.size(); ++i) {
+    // The placeholder's control character was escaped by dump().
+    const std::string marker = "\\u0001" + tag + std::to_string(i);
+    const std::size_t at = text.find(marker, from);
+    line.append(text, from, at - from);
+    line += *spliced[i].second;
+    from = at + marker.size();
+  }
+  line.append(text, from, std::string::npos);
   line.push_back('\n');
   return line;
 }

@@ -225,6 +225,7 @@ std::vector<MethodSpec> build() {
                "global"),
         array_of(param("axis", T::array, "global frame axis (default 0,-1,0)"), T::number, 3, 3),
         array_of(param("points", T::array, "point indices (original file indices)"), T::integer, 1),
+        param("all_points", T::boolean, "every point of the cloud, in order"),
         array_of(param("coordinates", T::array, "x,y,z per query: the nearest cloud point"),
                  T::number, 3),
         array_of(param("angles_deg", T::array, "roll angles; every point gets every angle"),

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -143,6 +144,36 @@ TEST_F(Methods, ObjectsCaptureDescriptors) {
 
   EXPECT_EQ(c.call("object.delete", {{"object", tetra["id"]}})["deleted"], tetra["id"]);
   EXPECT_THROW(c.call("object.get", {{"object", tetra["id"]}}), client::RpcCallError);
+}
+
+TEST_F(Methods, LargeDescriptorRequestsSplitAcrossWorkersGiveIdenticalValues) {
+  auto c = server->connect();
+  const json can = c.call("object.submit", {{"type", "model"}, {"source", "can"}});
+  const std::string cloud =
+      c.call("cloud.capture", {{"object", can["id"]}, {"width", 320}, {"height", 240}})["object"];
+  const std::size_t n = std::min<std::size_t>(
+      c.call("object.get", {{"object", cloud}})["points"].get<std::size_t>(), 12000);
+  ASSERT_GT(n, 4096u);  // large enough to be split into chunks
+  json all = json::array();
+  for (std::size_t i = 0; i < n; ++i) all.push_back(i);
+  const json whole =
+      c.call("descriptor.compute", {{"object", cloud}, {"points", all}, {"format", "base64"}});
+  const std::vector<float> together =
+      proto::decode_float32(whole["values_base64"].get<std::string>());
+  ASSERT_EQ(together.size(), 72 * n);
+  // The same points in small requests, each computed in one piece.
+  for (std::size_t first = 0; first < n; first += 1000) {
+    json some = json::array();
+    for (std::size_t i = first; i < std::min(n, first + 1000); ++i) some.push_back(i);
+    const json part =
+        c.call("descriptor.compute", {{"object", cloud}, {"points", some}, {"format", "base64"}});
+    const std::vector<float> values =
+        proto::decode_float32(part["values_base64"].get<std::string>());
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const float a = values[k], b = together[72 * first + k];
+      ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << "query " << first + k / 72;
+    }
+  }
 }
 
 TEST_F(Methods, SweepJobLifecycle) {

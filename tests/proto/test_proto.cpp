@@ -129,3 +129,23 @@ TEST(Schema, OpenRpcDocumentDescribesEveryMethod) {
 
 }  // namespace
 }  // namespace graspd::proto
+
+namespace graspd::proto {
+namespace {
+
+TEST(JsonRpc, LargeBase64MembersAreSplicedVerbatim) {
+  std::vector<float> values(40000);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i) * 0.5f;
+  const json result = {{"a_base64", encode_float32(values)},
+                       {"b_base64", encode_float32({values.data(), 20000})},
+                       {"name", "\x01splice1-0"},
+                       {"small_base64", "AACAPw=="}};
+  const std::string line = to_line(make_result(5, result));
+  ASSERT_EQ(line.back(), '\n');
+  const json back = json::parse(line);
+  EXPECT_EQ(back, make_result(5, result));  // the same message as a plain dump would give
+  EXPECT_EQ(line, make_result(5, result).dump() + "\n");
+}
+
+}  // namespace
+}  // namespace graspd::proto

@@ -83,7 +83,7 @@ class Client:
         endpoint = endpoint or os.environ.get("GRASPD_CONNECT", "127.0.0.1:7350")
         self.use_numpy = use_numpy and _np is not None
         self._next_id = 1
-        self._buffer = b""
+        self._buffer = bytearray()
         self.notifications = []  # job.progress etc. that arrived while waiting for a response
         try:
             if endpoint.startswith("unix:"):
@@ -119,17 +119,23 @@ class Client:
     def _read_message(self, timeout=None):
         if timeout is not None:
             self._sock.settimeout(timeout)
-        while b"\n" not in self._buffer:
+        # Only new bytes are searched for the newline: a 100 MB answer arrives in ~100 chunks.
+        end = self._buffer.find(b"\n")
+        while end < 0:
             try:
-                chunk = self._sock.recv(1 << 20)
+                chunk = self._sock.recv(1 << 22)
             except socket.timeout:
                 return None
             except OSError as e:
                 raise ConnectionLost(str(e)) from e
             if not chunk:
                 raise ConnectionLost("the server closed the connection")
+            at = chunk.find(b"\n")
+            if at >= 0:
+                end = len(self._buffer) + at
             self._buffer += chunk
-        line, _, self._buffer = self._buffer.partition(b"\n")
+        line = bytes(self._buffer[:end])
+        del self._buffer[:end + 1]
         return json.loads(line)
 
     def call(self, method, **params):
@@ -205,9 +211,12 @@ class Client:
         return result
 
     def descriptors(self, object_id, points=None, coordinates=None, **options):
-        """descriptor.compute; returns (matrix count × dim, full result). Invalid rows are NaN."""
+        """descriptor.compute; returns (matrix count × dim, full result). Invalid rows are NaN.
+        points="all" (or all_points=True) describes every point of the cloud."""
         params = dict(options, object=object_id)
-        if points is not None:
+        if isinstance(points, str) and points == "all":
+            params["all_points"] = True
+        elif points is not None:
             params["points"] = [int(p) for p in points]
         if coordinates is not None:
             params["coordinates"] = [float(v) for v in _flatten(coordinates)]

@@ -12,6 +12,9 @@ class Connection {
   virtual ~Connection() = default;
   // Queues one complete line ('\n'-terminated). Thread-safe; a no-op once the connection closed.
   virtual void send(std::string line) = 0;
+  // Closes the connection once everything queued so far (and the reply being prepared on the
+  // network thread) has been written; no further requests are read. Network thread only.
+  virtual void close_after_reply() = 0;
   [[nodiscard]] virtual std::uint64_t id() const = 0;
 };
 

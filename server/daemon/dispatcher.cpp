@@ -38,10 +38,13 @@ void Dispatcher::run(const Handler& handler, const json& id, bool notify, const 
     response = proto::make_error(id, ErrorCode::internal_error, method + " failed: " + e.what());
   }
   if (!notify) session.reply(proto::to_line(response));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Operators see slow requests; every request at debug level.
-  if (seconds >= 1.0) services_.log->info("connection {}: {} took {:.2f} s", session.id, method, seconds);
-  else services_.log->debug("connection {}: {} in {:.3f} ms", session.id, method, seconds * 1e3);
+  if (seconds >= 1.0)
+    services_.log->info("connection {}: {} took {:.2f} s", session.id, method, seconds);
+  else
+    services_.log->debug("connection {}: {} in {:.3f} ms", session.id, method, seconds * 1e3);
 }
 
 void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSession>& session) {

@@ -27,6 +27,7 @@ struct ClientSession {
   std::uint64_t id = 0;  // the connection's number, for logs
   std::atomic<bool> authenticated{true};
   std::atomic<std::size_t> pending{0};  // requests of this connection on the worker pool
+  int failed_auth = 0;                  // session.auth runs on the network thread only
   bool tcp = false;
 
   void reply(std::string line) const {

@@ -65,7 +65,15 @@ void add_server_handlers(HandlerTable& table, Services& s) {
   table["session.auth"] = [&s](const json& params, ClientSession& session) {
     if (!s.config.token.empty() &&
         !same_token(params["token"].get<std::string>(), s.config.token)) {
+      // Guessing is slowed down: a few tries per connection, then it is closed.
+      constexpr int kTries = 3;
       s.log->warn("connection {}: wrong access token", session.id);
+      if (++session.failed_auth >= kTries) {
+        if (const auto c = session.connection.lock()) c->close_after_reply();
+        throw proto::RpcError(proto::ErrorCode::unauthorized,
+                              "wrong access token; closing the connection after " +
+                                  std::to_string(kTries) + " failed attempts");
+      }
       throw proto::RpcError(proto::ErrorCode::unauthorized, "wrong access token");
     }
     session.authenticated = true;

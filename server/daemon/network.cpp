@@ -61,6 +61,8 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
 
   [[nodiscard]] std::uint64_t id() const override { return id_; }
 
+  void close_after_reply() override { close_after_write_ = true; }
+
   void close() override {
     if (closed_) return;
     closed_ = true;
@@ -99,6 +101,10 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
     buffer_.consume(n);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") != std::string::npos) dispatcher_.handle(line, client_);
+    if (close_after_write_) {
+      if (!writing_ && out_.empty()) close();
+      return;
+    }
     read();
   }
 
@@ -232,8 +238,11 @@ Network::Network(Services& services, Dispatcher& dispatcher)
               : config.unix_socket;
       std::error_code fs_error;
       if (std::filesystem::is_socket(path, fs_error)) std::filesystem::remove(path, fs_error);
+      // Created with mode 0600 (only the server's user; TCP with a token is the way to share).
+      // The umask is process-wide: no other thread creates files during start-up.
+      const mode_t previous = umask(0177);
       impl_->unix_acceptor.emplace(impl_->io, asio::local::stream_protocol::endpoint(path));
-      chmod(path.c_str(), 0600);  // only the server's user; TCP is the way to share
+      umask(previous);
       services.unix_socket = path;
     }
   } catch (const std::system_error& e) {

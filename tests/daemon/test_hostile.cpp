@@ -207,6 +207,38 @@ TEST(Hostile, TokenIsRequiredWhenConfigured) {
   EXPECT_EQ(c.call("session.auth", {{"token", "correct-horse-battery-staple"}})["authenticated"],
             true);
   EXPECT_EQ(c.call("server.info")["auth_required"], true);
+  // Guessing: the third wrong token closes the connection.
+  auto guesser = server.connect(10.0);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_THROW(guesser.call("session.auth", {{"token", "guess"}}), client::RpcCallError);
+  EXPECT_THROW(guesser.call("server.health"), client::ConnectionError);
+  EXPECT_EQ(c.call("server.health")["status"], "ok");
+}
+
+TEST(Hostile, RequestsInProgressPerConnectionAreLimited) {
+  ServerProcess server(make_temp_dir("pending"), {"--max-pending", "2", "--workers", "1"});
+  auto c = server.connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  // Eight captures pipelined without waiting: at most two may be in progress at once.
+  for (int i = 0; i < 8; ++i)
+    c.send_line(json{{"jsonrpc", "2.0"},
+                     {"id", i},
+                     {"method", "cloud.capture"},
+                     {"params", {{"object", can}, {"store", false}}}}
+                    .dump());
+  int refused = 0, served = 0;
+  for (int i = 0; i < 8; ++i) {
+    const json r = json::parse(c.read_line());
+    if (r.contains("error")) {
+      EXPECT_EQ(r["error"]["code"], -32003);
+      ++refused;
+    } else {
+      ++served;
+    }
+  }
+  EXPECT_GE(refused, 1);
+  EXPECT_GE(served, 2);
+  EXPECT_EQ(c.call("server.health")["pending_requests"], 0);
 }
 
 TEST(Hostile, GraspctlSendsTheToken) {

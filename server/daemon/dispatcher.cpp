@@ -24,8 +24,8 @@ Dispatcher::Dispatcher(Services& services) : services_(services) {
     if (!proto::find_method(name)) throw std::logic_error("handler without definition: " + name);
 }
 
-void Dispatcher::run(const Handler& handler, const json& id, bool notify, const json& params,
-                     ClientSession& session, const std::string& method) {
+std::string Dispatcher::run(const Handler& handler, const json& id, bool notify, const json& params,
+                            ClientSession& session, const std::string& method) {
   json response;
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -37,7 +37,7 @@ void Dispatcher::run(const Handler& handler, const json& id, bool notify, const 
     services_.log->error("{} failed: {}", method, e.what());
     response = proto::make_error(id, ErrorCode::internal_error, method + " failed: " + e.what());
   }
-  if (!notify) session.reply(proto::to_line(response));
+  std::string line = notify ? std::string() : proto::to_line(response);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Operators see slow requests; every request at debug level.
@@ -45,6 +45,7 @@ void Dispatcher::run(const Handler& handler, const json& id, bool notify, const 
     services_.log->info("connection {}: {} took {:.2f} s", session.id, method, seconds);
   else
     services_.log->debug("connection {}: {} in {:.3f} ms", session.id, method, seconds * 1e3);
+  return line;
 }
 
 void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSession>& session) {
@@ -63,7 +64,9 @@ void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSes
     proto::validate_params(*spec, request.params);
     const Handler& handler = handlers_.at(spec->name);
     if (!spec->runs_on_worker) {
-      run(handler, id, notify, request.params, *session, spec->name);
+      if (std::string reply = run(handler, id, notify, request.params, *session, spec->name);
+          !reply.empty())
+        session->reply(std::move(reply));
       return;
     }
     if (services_.stopping) throw RpcError(ErrorCode::shutting_down, "the server is shutting down");
@@ -75,9 +78,11 @@ void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSes
     ++services_.pending_requests;
     services_.pool.submit_interactive([this, &handler, id, notify, session,
                                        params = std::move(request.params), method = spec->name] {
-      run(handler, id, notify, params, *session, method);
+      std::string reply = run(handler, id, notify, params, *session, method);
+      // Counted down before the answer leaves: a client that reads it sees the request done.
       --session->pending;
       --services_.pending_requests;
+      if (!reply.empty()) session->reply(std::move(reply));
     });
   } catch (const RpcError& e) {
     if (!notify)

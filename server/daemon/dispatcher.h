@@ -51,8 +51,9 @@ class Dispatcher {
   void handle(const std::string& line, const std::shared_ptr<ClientSession>& session);
 
  private:
-  void run(const Handler& handler, const nlohmann::json& id, bool notify,
-           const nlohmann::json& params, ClientSession& session, const std::string& method);
+  // The answer line ("" for a notification).
+  std::string run(const Handler& handler, const nlohmann::json& id, bool notify,
+                  const nlohmann::json& params, ClientSession& session, const std::string& method);
   Services& services_;
   HandlerTable handlers_;
 };

@@ -233,6 +233,8 @@ std::vector<MethodSpec> build() {
         array_of(param("effector_axes", T::array,
                        "frame effector: the gripper's Z axis x,y,z per point"),
                  T::number, 3),
+        param("output", T::string,
+              "write the descriptors to this data-directory file instead (.npy, .csv or .json)"),
         choice(param("format", T::string,
                      "values as JSON arrays or base64 float32; auto: JSON up to 4096 numbers"),
                {"auto", "json", "base64"}, "auto")},

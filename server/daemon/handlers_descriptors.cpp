@@ -3,11 +3,15 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <numeric>
 
 #include "core/features/compute_descriptors.h"
+#include "core/io/descriptor_writer.h"
 #include "core/search/knn_index.h"
+#include "daemon/data_paths.h"
 #include "daemon/dispatcher.h"
 #include "proto/base64.h"
 
@@ -229,6 +233,30 @@ json compute(Services& s, const json& p) {
   out["invalid"] = invalid;
   out["invalid_status"] = invalid_status;
   if (p.contains("coordinates")) out["points"] = point_of_query;
+  if (p.contains("output")) {
+    const std::string output = p["output"];
+    const std::filesystem::path path = confine_new_file(s.config.data_dir, output);
+    const std::string ext = path.extension().string();
+    const auto file_format = parse_descriptor_format(ext.empty() ? "" : ext.substr(1));
+    if (!file_format) bad("'output' must end in .npy, .csv or .json");
+    std::vector<std::uint32_t> indices;
+    std::vector<float> angles;
+    for (const DescriptorQuery& q : queries) {
+      indices.push_back(cloud.original_index(q.point));
+      angles.push_back(static_cast<float>(q.angle_rad / kDegToRad));
+    }
+    // Written next to the target and renamed: a reader never sees half a file.
+    const std::filesystem::path tmp = path.string() + ".part";
+    {
+      std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
+      if (!file) throw std::runtime_error("cannot write " + output);
+      write_descriptors(file, *file_format, set, {indices, angles}, p.value("method", "dch"));
+      if (!file.flush()) throw std::runtime_error("writing " + output + " failed");
+    }
+    std::filesystem::rename(tmp, path);
+    out["output"] = output;
+    return out;
+  }
   const std::string format = p.value("format", "auto");
   const bool inline_json = format == "json" || (format == "auto" && dim * count <= kInlineLimit);
   if (inline_json) {

@@ -6,6 +6,8 @@
 2. job.status latency while a grasp sweep keeps every worker busy: graspd-load with job.status
    only, at 1 and at --connections connections; the sweep's attempt rate is measured over the
    same window, next to its rate with no load, to show the sweep really saturated the cores.
+3. DCH of a whole Kinect frame (241,407 points) through the server into a Python array, next to
+   `graspd describe` writing the same descriptors to .npy (for information; no bar).
 
 The bars of issue 4: status p99 under 10 ms during the sweep, and server.info throughput at least
 half of redis-benchmark's PING at the same concurrency. Exit code 1 when a bar is missed.
@@ -140,6 +142,37 @@ def main():
             client.cancel(job)
         worst = max(p99s.values())
         print(f"  worst p99 = {worst:.3f} ms (bar: < 10 ms)")
+
+        # 3. A whole Kinect frame's DCH through the server, against `graspd describe`.
+        cloud_file = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                  "../../data/clouds/milk_cartoon_all_small_clorox.pcd")
+        shutil.copy(cloud_file, data_dir)
+        out_npy = os.path.join(data_dir, "dch.npy")
+        with Client(endpoint) as client:
+            cloud = client.submit_object(type="cloud", path=os.path.basename(cloud_file))
+            served, to_file, offline = [], [], []
+            for _ in range(args.rounds):
+                t0 = time.monotonic()
+                client.call("descriptor.compute", object=cloud["id"], all_points=True, radius_m=0.01,
+                            output="served.npy")
+                with open(os.path.join(data_dir, "served.npy"), "rb") as f:
+                    f.read()
+                to_file.append(time.monotonic() - t0)
+                t0 = time.monotonic()
+                matrix, result = client.descriptors(cloud["id"], points="all", radius_m=0.01)
+                served.append(time.monotonic() - t0)
+                t0 = time.monotonic()
+                subprocess.run([graspd, "describe", cloud_file, "--radius", "0.01", "--format", "npy",
+                                "--out", out_npy], check=True, capture_output=True)
+                offline.append(time.monotonic() - t0)
+        n = cloud["points"]
+        print(f"\nDCH of all {n} points of the Kinect frame (r = 0.01 m), medians of {args.rounds}:")
+        print(f"  descriptor.compute through the server (to a {len(matrix)} × {result['dim']} array in Python): "
+              f"{statistics.median(served):.2f} s = {n / statistics.median(served):.0f} descriptors/s")
+        print(f"  descriptor.compute with output=served.npy (the file read back): "
+              f"{statistics.median(to_file):.2f} s = {n / statistics.median(to_file):.0f} descriptors/s")
+        print(f"  graspd describe --format npy (whole process, normals included): "
+              f"{statistics.median(offline):.2f} s = {n / statistics.median(offline):.0f} descriptors/s")
         ok = ratio >= 0.5 and worst < 10.0 and state == "running"
         print("\nbars met" if ok else "\nbars NOT met")
         return 0 if ok else 1

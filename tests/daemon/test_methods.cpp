@@ -124,6 +124,18 @@ TEST_F(Methods, ObjectsCaptureDescriptors) {
       "descriptor.compute",
       {{"object", plane["id"]}, {"coordinates", {0.0201, 0.0199, 0.001}}, {"radius_m", 0.01}});
   EXPECT_EQ(near["points"][0], 220);
+  // Large results can go to a file in the data directory instead of the line.
+  std::filesystem::create_directories(server->data_dir() + "/results");
+  const json written = c.call("descriptor.compute", {{"object", plane["id"]},
+                                                     {"all_points", true},
+                                                     {"radius_m", 0.01},
+                                                     {"output", "results/plane.npy"}});
+  EXPECT_EQ(written["output"], "results/plane.npy");
+  EXPECT_FALSE(written.contains("values"));
+  // 441 × 72 float32 after the .npy header.
+  const auto size = std::filesystem::file_size(server->data_dir() + "/results/plane.npy");
+  EXPECT_GT(size, 441u * 72u * 4u);
+  EXPECT_LT(size, 441u * 72u * 4u + 256u);
   // A PCL baseline through the same method.
   const json fpfh =
       c.call("descriptor.compute",

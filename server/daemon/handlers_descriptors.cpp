@@ -152,9 +152,12 @@ std::vector<std::uint32_t> resolve_points(const PointCloud& cloud, const json& p
   std::vector<std::uint32_t> found;
   std::vector<float> distances;
   for (std::size_t i = 0; i < c.size(); i += 3) {
-    index.knn_search({c[i].get<float>(), c[i + 1].get<float>(), c[i + 2].get<float>()}, 1, found,
-                     distances);
-    columns.push_back(found.at(0));
+    const Eigen::Vector3f at(c[i].get<float>(), c[i + 1].get<float>(), c[i + 2].get<float>());
+    if (!at.allFinite())
+      bad("'coordinates' entry " + std::to_string(i / 3) + " is not a finite position in metres");
+    index.knn_search(at, 1, found, distances);
+    if (found.empty()) bad("no cloud point near 'coordinates' entry " + std::to_string(i / 3));
+    columns.push_back(found[0]);
   }
   return columns;
 }
@@ -168,8 +171,10 @@ json compute(Services& s, const json& p) {
   const DescriptorParams params = descriptor_params(p);
   const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
   std::vector<float> angles_rad;
-  for (const json& a : p.value("angles_deg", json::array({0.0})))
+  for (const json& a : p.value("angles_deg", json::array({0.0}))) {
+    if (std::abs(a.get<double>()) > 360.0) bad("'angles_deg' entries must be in -360…360");
     angles_rad.push_back(static_cast<float>(a.get<double>() * kDegToRad));
+  }
   const std::size_t count = columns.size() * angles_rad.size();
   if (count > s.config.limits.max_descriptor_queries)
     throw RpcError(ErrorCode::limit_exceeded,

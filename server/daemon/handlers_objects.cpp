@@ -15,8 +15,14 @@ using nlohmann::json;
 using proto::ErrorCode;
 using proto::RpcError;
 
-Eigen::Vector3f vec3(const json& v) {
-  return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
+// A finite position from three JSON numbers (doubles too large for float are refused).
+Eigen::Vector3f position(const json& params, const char* name) {
+  const json& v = params[name];
+  const Eigen::Vector3f p(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+  if (!p.allFinite() || p.norm() > 1e4f)
+    throw RpcError(ErrorCode::invalid_params,
+                   std::string("'") + name + "' must be a position within 10 km");
+  return p;
 }
 
 // The Gazebo table, loaded once for every capture.
@@ -41,7 +47,12 @@ json capture(Services& s, const json& params) {
   }
   std::vector<float> pose(6, 0.0f);
   if (params.contains("pose"))
-    for (std::size_t i = 0; i < 6; ++i) pose[i] = params["pose"][i].get<float>();
+    for (std::size_t i = 0; i < 6; ++i) {
+      pose[i] = params["pose"][i].get<float>();
+      if (!std::isfinite(pose[i]) || std::abs(pose[i]) > 1e4f)
+        throw RpcError(ErrorCode::invalid_params,
+                       "'pose' entries must be finite, within 10 km / 1e4 rad");
+    }
   const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(pose[5], Eigen::Vector3f::UnitZ()) *
                                     Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
                                     Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitX()))
@@ -52,9 +63,9 @@ json capture(Services& s, const json& params) {
   const Eigen::Vector3f centre =
       transformed(*object->mesh, placed.rotation, placed.translation).vertices.rowwise().mean();
   CameraPose camera;
-  camera.look_at = params.contains("look_at") ? vec3(params["look_at"]) : centre;
+  camera.look_at = params.contains("look_at") ? position(params, "look_at") : centre;
   camera.position = params.contains("camera")
-                        ? vec3(params["camera"])
+                        ? position(params, "camera")
                         : Eigen::Vector3f(centre + Eigen::Vector3f(-0.8f, 0.0f, 0.5f));
   DepthCameraParams camera_params;
   camera_params.width = params.value("width", 640);

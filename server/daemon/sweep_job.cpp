@@ -2,6 +2,7 @@
 #include "daemon/sweep_job.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "common/grasp_record_json.h"
 #include "proto/jsonrpc.h"
@@ -147,7 +148,10 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
     part.angle_set_name = "custom";
     if (params.contains("angles_deg")) {
       part.config.angles_deg.clear();
-      for (const json& a : params["angles_deg"]) part.config.angles_deg.push_back(a.get<double>());
+      for (const json& a : params["angles_deg"]) {
+        if (std::abs(a.get<double>()) > 360.0) bad("'angles_deg' entries must be in -360…360");
+        part.config.angles_deg.push_back(a.get<double>());
+      }
     } else {
       part.angle_set_name = "4";
     }

@@ -53,8 +53,8 @@ def start_graspd(binary, data_dir, extra):
     raise RuntimeError("graspd did not start")
 
 
-def run_load(load, endpoint, connections, seconds, mix, job=None):
-    cmd = [load, "--connect", endpoint, "-c", str(connections), "-d", str(seconds), "--mix", mix, "--json"]
+def run_load(load, endpoint, connections, seconds, mix, job=None, extra=()):
+    cmd = [load, "--connect", endpoint, "-c", str(connections), "-d", str(seconds), "--mix", mix, "--json", *extra]
     if job:
         cmd += ["--job", job]
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
@@ -136,6 +136,12 @@ def main():
                 print(f"  {conns:3d} connections: {s['per_second']:8.0f} status/s  p50 {m['p50_ms']:.3f} ms  "
                       f"p95 {m['p95_ms']:.3f} ms  p99 {m['p99_ms']:.3f} ms  max {m['max_ms']:.3f} ms; "
                       f"sweep meanwhile {rate:.0f} attempts/s")
+            # A small descriptor request (8 points) needs a worker: it waits for one attempt at most.
+            patch = client.capture(can["id"], width=160, height=120)["object"]
+            s = run_load(load, endpoint, 1, args.seconds, "descriptor.compute", None, ["--cloud", patch])
+            m = s["methods"]["descriptor.compute"]
+            print(f"    1 connection, descriptor.compute at 8 points: {s['per_second']:6.0f}/s  p50 {m['p50_ms']:.2f} ms  "
+                  f"p95 {m['p95_ms']:.2f} ms  p99 {m['p99_ms']:.2f} ms  max {m['max_ms']:.2f} ms")
             state = client.job_status(job)["state"]
             if state != "running":
                 print(f"  warning: the sweep was {state} by the end: the latency was not measured under load")

@@ -296,14 +296,29 @@ int main(int argc, char** argv) {
   sweep->add_option("--points", points_per_pose, "grasp points per pose");
   sweep->add_flag("--paper", paper, "the paper's 231-attempt data set");
   sweep->add_option("--seed", seed, "sampling seed");
+  std::vector<std::string> poses;
+  std::string angles;
+  sweep->add_option("--pose", poses, "start orientation ROLL,PITCH,YAW in radians (repeatable)");
+  sweep->add_option("--angles", angles, "roll angles in degrees A,B,… (default 0,45,90,135)");
   sweep->add_option("--key", key, "client key: retrying with it does not start a second job");
   sweep->add_flag("--follow", follow_job, "show progress until the job ends");
   sweep->callback([&] {
     action = [&] {
       json p = {{"seed", seed}};
       if (paper) p["paper"] = true;
-      for (const std::string& x : sweep_objects)
-        p["objects"].push_back({{"object", x}, {"points_per_pose", points_per_pose}});
+      json pose_list = json::array();
+      for (const std::string& text : poses) {
+        const auto v = numbers(text);
+        if (v.size() != 3)
+          throw CLI::ValidationError("--pose needs ROLL,PITCH,YAW, got '" + text + "'");
+        pose_list.push_back(v);
+      }
+      for (const std::string& x : sweep_objects) {
+        json entry = {{"object", x}, {"points_per_pose", points_per_pose}};
+        if (!pose_list.empty()) entry["poses"] = pose_list;
+        p["objects"].push_back(entry);
+      }
+      if (!angles.empty()) p["angles_deg"] = numbers(angles);
       if (!key.empty()) p["client_key"] = key;
       auto client = open(o);
       const json started = client->call("sweep.start", p);

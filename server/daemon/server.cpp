@@ -1,10 +1,15 @@
 // server.cpp — start-up, serving and clean shutdown of the daemon (see server.h).
 #include "daemon/server.h"
 
+#include <fcntl.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -45,6 +50,36 @@ void write_server_json(const fs::path& data_dir, const Services& s) {
   fs::rename(tmp, data_dir / "server.json");
 }
 
+// One server per data directory: a second one would resume the same jobs and take over the
+// socket. The lock (flock) is released by the kernel when the process ends, even by kill -9.
+class DataDirLock {
+ public:
+  explicit DataDirLock(const fs::path& data_dir) {
+    const std::string path = (data_dir / "graspd.lock").string();
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (fd_ < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char pid[32] = {};
+      const ssize_t n = pread(fd_, pid, sizeof(pid) - 1, 0);
+      close(fd_);
+      throw std::runtime_error("the data directory " + data_dir.string() +
+                               " is in use by another graspd" +
+                               (n > 0 ? std::string(" (pid ") + pid + ")" : std::string()));
+    }
+    // The pid is only a hint for the message above; the lock holds either way.
+    const std::string text = std::to_string(getpid());
+    const bool written = ftruncate(fd_, 0) == 0 && pwrite(fd_, text.data(), text.size(), 0) ==
+                                                       static_cast<ssize_t>(text.size());
+    (void)written;
+  }
+  ~DataDirLock() { close(fd_); }
+  DataDirLock(const DataDirLock&) = delete;
+  DataDirLock& operator=(const DataDirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace
 
 int run_server(ServerConfig config) {
@@ -53,6 +88,7 @@ int run_server(ServerConfig config) {
   const fs::path data_dir = fs::canonical(config.data_dir);
   config.data_dir = data_dir.string();
   fs::create_directories(data_dir / "cache");
+  const DataDirLock lock(data_dir);
   const auto log = make_logger(config);
   const int workers = config.workers > 0
                           ? config.workers

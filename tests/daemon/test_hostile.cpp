@@ -280,6 +280,17 @@ TEST(Hostile, GraspctlSendsTheToken) {
   EXPECT_EQ(run_command("GRASPD_TOKEN=correct-horse-battery-staple " + ctl + "health").first, 0);
 }
 
+TEST(Hostile, OneServerPerDataDirectory) {
+  ServerProcess first(make_temp_dir("twice"));
+  const auto [rc, out] = run_command(std::string(GRASPD_BINARY) + " serve --data-dir " +
+                                     first.data_dir() + " --port 0 2>&1");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("in use by another graspd (pid " + std::to_string(first.pid()) + ")"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(first.connect().call("server.health")["status"], "ok");
+}
+
 TEST(Hostile, NonLoopbackBindNeedsAToken) {
   const auto [rc, out] = run_command(std::string(GRASPD_BINARY) + " serve --data-dir " +
                                      make_temp_dir("bind") + " --bind 0.0.0.0 --port 0 2>&1");

@@ -319,7 +319,7 @@ TEST_F(Methods, Graspctl) {
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angles 0,90");
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
-  std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id + " --points 2 --follow");
+  std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id + " --points 2 --pose 0,0,0 --angles 0,90 --follow");
   ASSERT_EQ(rc, 0) << out;
   const json job = json::parse(out);
   EXPECT_EQ(job["state"], "succeeded");
@@ -329,9 +329,9 @@ TEST_F(Methods, Graspctl) {
   std::tie(rc, out) = run_command(ctl + "job list");
   EXPECT_NE(out.find(job_id), std::string::npos);
   std::tie(rc, out) = run_command(ctl + "job results " + job_id);
-  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 8);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
   std::tie(rc, out) = run_command(ctl + "call job.status '{\"job\":\"" + job_id + "\"}'");
-  EXPECT_EQ(json::parse(out)["done"], 8);
+  EXPECT_EQ(json::parse(out)["done"], 4);
   std::tie(rc, out) = run_command(ctl + "job cancel " + job_id);
   EXPECT_EQ(rc, 0);
   std::tie(rc, out) = run_command(ctl + "object delete " + id + " 2>&1");

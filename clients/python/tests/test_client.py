@@ -132,6 +132,7 @@ class ClientTest(unittest.TestCase):
             seen = []
             status = c.wait(job, on_progress=seen.append, timeout=120)
             self.assertEqual(status["state"], "succeeded")
+            self.assertEqual(c.job_status(job)["done"], 8)
             records = list(c.results(job, page_size=3))
             self.assertEqual([r["attempt"] for r in records], list(range(8)))
             self.assertEqual(sum(status["outcomes"].values()), 8)

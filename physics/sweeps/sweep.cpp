@@ -55,82 +55,108 @@ std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::
   return out;
 }
 
-SweepPlan plan_sweep(const SweepConfig& config, int threads) {
+std::vector<PoseSlot> pose_slots(const SweepConfig& config) {
   if (config.objects.empty()) throw std::invalid_argument("sweep: no objects");
   if (config.angles_deg.empty()) throw std::invalid_argument("sweep: no roll angles");
   for (const double a : config.angles_deg)
     if (!std::isfinite(a)) throw std::invalid_argument("sweep: non-finite roll angle");
-  SweepPlan plan;
-  plan.physics = config.physics;
-  // The support as the attempts model it (World::add_support): a 4 m slab with its top at the
-  // support height.
-  PlacedMesh support{box_mesh({4.0f, 4.0f, 0.1f}), {}};
-  support.pose.translation =
-      Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(config.support_height_m) - 0.05f);
-  for (const SweepObject& entry : config.objects) {
+  std::vector<PoseSlot> slots;
+  for (std::size_t o = 0; o < config.objects.size(); ++o) {
+    const SweepObject& entry = config.objects[o];
     if (!entry.object) throw std::invalid_argument("sweep: an object is missing");
     if (entry.start_orientations.size() != entry.points_per_pose.size() ||
         entry.start_orientations.empty())
       throw std::invalid_argument("sweep: '" + entry.object->name +
                                   "' needs one grasp-point count per start pose");
-    for (std::size_t pose = 0; pose < entry.start_orientations.size(); ++pose) {
-      PlannedPose planned;
-      planned.object = entry.object->name;
-      planned.pose_index = static_cast<int>(pose);
-      const RigidPose start = resting_pose(entry.mesh, entry.start_orientations[pose], 0.0f, 0.0f,
-                                           static_cast<float>(config.support_height_m), 0.001f);
-      planned.settled =
-          settle_object(*entry.object, start, config.support_height_m, config.physics);
+    for (std::size_t pose = 0; pose < entry.start_orientations.size(); ++pose)
+      slots.push_back({o, pose});
+  }
+  return slots;
+}
 
-      // Sense the settled object and keep the points that lie on it (above the support).
-      const TriangleMesh placed =
-          transformed(entry.mesh, planned.settled.rotation, planned.settled.translation);
-      const Eigen::Vector3f centre = placed.vertices.rowwise().mean();
-      CameraPose camera;
-      camera.look_at = centre;
-      camera.position = centre + config.camera_offset;
-      const DepthCamera sensor({support, {entry.mesh, planned.settled}});
-      PointCloud view = sensor.capture(camera, config.camera, threads);
-      const Eigen::Vector3f low = placed.vertices.rowwise().minCoeff().array() - 0.01f;
-      const Eigen::Vector3f high = placed.vertices.rowwise().maxCoeff().array() + 0.01f;
-      std::vector<Eigen::Index> keep;
-      for (Eigen::Index i = 0; i < view.points.cols(); ++i) {
-        const Eigen::Vector3f q = view.points.col(i);
-        if (q.z() > config.support_height_m + 0.003 && (q.array() >= low.array()).all() &&
-            (q.array() <= high.array()).all())
-          keep.push_back(i);
-      }
-      if (keep.size() < 10)
-        throw std::runtime_error("sweep: the camera sees almost nothing of '" + entry.object->name +
-                                 "' in pose " + std::to_string(pose));
-      PointCloud on_object;
-      on_object.points = view.points(Eigen::all, keep);
-      on_object.sensor_origin = view.sensor_origin;
-      estimate_normals(on_object, config.normals, threads);
-      GraspPointParams sampling;
-      sampling.count = entry.points_per_pose[pose];
-      sampling.normal_weight_m = config.normal_weight_m;
-      sampling.seed = config.seed * 1000003u + plan.poses.size();
-      const std::vector<std::uint32_t> points = sample_grasp_points(on_object, sampling);
-      planned.cloud_points = on_object.size();
-      planned.coverage = grasp_point_coverage(on_object, points);
-      const std::size_t pose_slot = plan.poses.size();
-      plan.poses.push_back(planned);
-      for (const std::uint32_t p : points)
-        for (const double roll : config.angles_deg) {
-          GraspInput in;
-          in.object = entry.object;
-          in.object_pose = planned.settled;
-          in.support_height_m = config.support_height_m;
-          in.point = on_object.points.col(p);
-          in.normal = on_object.normals.col(p);
-          in.roll_deg = roll;
-          plan.attempts.push_back(in);
-          plan.attempt_pose.push_back(pose_slot);
-        }
+PosePlan plan_pose(const SweepConfig& config, const std::vector<PoseSlot>& slots, std::size_t slot,
+                   int threads) {
+  const SweepObject& entry = config.objects.at(slots.at(slot).object);
+  const std::size_t pose = slots[slot].pose;
+  // The support as the attempts model it (World::add_support): a 4 m slab with its top at the
+  // support height.
+  PlacedMesh support{box_mesh({4.0f, 4.0f, 0.1f}), {}};
+  support.pose.translation =
+      Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(config.support_height_m) - 0.05f);
+  PosePlan out;
+  PlannedPose& planned = out.pose;
+  planned.object = entry.object->name;
+  planned.pose_index = static_cast<int>(pose);
+  const RigidPose start = resting_pose(entry.mesh, entry.start_orientations[pose], 0.0f, 0.0f,
+                                       static_cast<float>(config.support_height_m), 0.001f);
+  planned.settled = settle_object(*entry.object, start, config.support_height_m, config.physics);
+
+  // Sense the settled object and keep the points that lie on it (above the support).
+  const TriangleMesh placed =
+      transformed(entry.mesh, planned.settled.rotation, planned.settled.translation);
+  const Eigen::Vector3f centre = placed.vertices.rowwise().mean();
+  CameraPose camera;
+  camera.look_at = centre;
+  camera.position = centre + config.camera_offset;
+  const DepthCamera sensor({support, {entry.mesh, planned.settled}});
+  PointCloud view = sensor.capture(camera, config.camera, threads);
+  const Eigen::Vector3f low = placed.vertices.rowwise().minCoeff().array() - 0.01f;
+  const Eigen::Vector3f high = placed.vertices.rowwise().maxCoeff().array() + 0.01f;
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < view.points.cols(); ++i) {
+    const Eigen::Vector3f q = view.points.col(i);
+    if (q.z() > config.support_height_m + 0.003 && (q.array() >= low.array()).all() &&
+        (q.array() <= high.array()).all())
+      keep.push_back(i);
+  }
+  if (keep.size() < 10)
+    throw std::runtime_error("sweep: the camera sees almost nothing of '" + entry.object->name +
+                             "' in pose " + std::to_string(pose));
+  PointCloud on_object;
+  on_object.points = view.points(Eigen::all, keep);
+  on_object.sensor_origin = view.sensor_origin;
+  estimate_normals(on_object, config.normals, threads);
+  GraspPointParams sampling;
+  sampling.count = entry.points_per_pose[pose];
+  sampling.normal_weight_m = config.normal_weight_m;
+  sampling.seed = config.seed * 1000003u + slot;  // the slot, so that poses plan independently
+  const std::vector<std::uint32_t> points = sample_grasp_points(on_object, sampling);
+  planned.cloud_points = on_object.size();
+  planned.coverage = grasp_point_coverage(on_object, points);
+  for (const std::uint32_t p : points)
+    for (const double roll : config.angles_deg) {
+      GraspInput in;
+      in.object = entry.object;
+      in.object_pose = planned.settled;
+      in.support_height_m = config.support_height_m;
+      in.point = on_object.points.col(p);
+      in.normal = on_object.normals.col(p);
+      in.roll_deg = roll;
+      out.attempts.push_back(in);
+    }
+  return out;
+}
+
+SweepPlan assemble_plan(const SweepConfig& config, std::vector<PosePlan> poses) {
+  SweepPlan plan;
+  plan.physics = config.physics;
+  for (PosePlan& pose : poses) {
+    const std::size_t slot = plan.poses.size();
+    plan.poses.push_back(pose.pose);
+    for (GraspInput& attempt : pose.attempts) {
+      plan.attempts.push_back(std::move(attempt));
+      plan.attempt_pose.push_back(slot);
     }
   }
   return plan;
+}
+
+SweepPlan plan_sweep(const SweepConfig& config, int threads) {
+  const std::vector<PoseSlot> slots = pose_slots(config);
+  std::vector<PosePlan> poses;
+  for (std::size_t slot = 0; slot < slots.size(); ++slot)
+    poses.push_back(plan_pose(config, slots, slot, threads));
+  return assemble_plan(config, std::move(poses));
 }
 
 std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int threads,

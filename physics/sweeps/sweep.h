@@ -60,6 +60,23 @@ struct SweepPlan {
 // Throws std::invalid_argument on an empty configuration or mismatched pose/point lists.
 SweepPlan plan_sweep(const SweepConfig& config, int threads = 0);
 
+// plan_sweep in pieces, for callers that spread planning over their own workers: the poses of a
+// configuration in plan order, each planned on its own (its sampling seed depends on its slot
+// only), then assembled. assemble_plan(config, {plan_pose(config, slots, i) for every i}) equals
+// plan_sweep(config) exactly.
+struct PoseSlot {
+  std::size_t object = 0;  // index into config.objects
+  std::size_t pose = 0;    // index into its start orientations
+};
+struct PosePlan {
+  PlannedPose pose;
+  std::vector<GraspInput> attempts;  // point × roll, in plan order
+};
+std::vector<PoseSlot> pose_slots(const SweepConfig& config);  // validates like plan_sweep
+PosePlan plan_pose(const SweepConfig& config, const std::vector<PoseSlot>& slots, std::size_t slot,
+                   int threads = 0);
+SweepPlan assemble_plan(const SweepConfig& config, std::vector<PosePlan> poses);
+
 struct SweepCallbacks {
   std::function<void(std::size_t attempt, const GraspRecord&)> on_record;  // serialised
   std::function<void(std::size_t done, std::size_t total)> progress;       // serialised

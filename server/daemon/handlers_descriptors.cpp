@@ -1,11 +1,8 @@
 // handlers_descriptors.cpp — descriptor.compute: DCH (engines cached per cloud and parameters)
 // and the PCL baselines at chosen points and roll angles. Runs on a worker, single-threaded.
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <numeric>
 
 #include "core/features/compute_descriptors.h"
@@ -27,60 +24,27 @@ constexpr std::size_t kInlineLimit = 4096;  // numbers; more go as base64 under 
 
 constexpr std::size_t kChunkQueries = 2048;  // DCH requests are split into chunks of this size
 
-// DCH for many queries on every worker: the calling worker and helpers queued on the pool's
-// interactive queue take chunks from a shared counter. The caller also works through the
-// chunks, so the request finishes even when no helper ever runs; a helper that starts late
-// finds no chunk left and returns without touching the request. Queries are independent, so
-// the result is bit-identical to one call.
+// DCH for many queries on every worker, in chunks (TaskPool::run_shared). Queries are
+// independent, so the result is bit-identical to one call.
 void compute_dch_parallel(Services& s, const DchEngine& engine, int dim,
                           const std::vector<DescriptorQuery>& queries, DescriptorSet& set) {
-  struct Shared {
-    const DchEngine* engine;
-    const std::vector<DescriptorQuery>* queries;
-    DescriptorSet* set;
-    std::size_t chunks;
-    std::atomic<std::size_t> next{0};
-    std::size_t finished = 0;
-    std::exception_ptr error;
-    std::mutex mutex;
-    std::condition_variable done;
-  };
-  auto shared = std::make_shared<Shared>();
-  shared->engine = &engine;
-  shared->queries = &queries;
-  shared->set = &set;
-  shared->chunks = (queries.size() + kChunkQueries - 1) / kChunkQueries;
-  auto work = [shared] {
-    for (std::size_t c; (c = shared->next++) < shared->chunks;) {
-      DescriptorSet part;
-      std::exception_ptr error;
-      const std::size_t first = c * kChunkQueries;
-      const std::size_t n = std::min(kChunkQueries, shared->queries->size() - first);
-      try {
-        shared->engine->compute(std::span(shared->queries->data() + first, n), part, {1, {}});
-      } catch (...) {
-        error = std::current_exception();
-      }
-      std::lock_guard lock(shared->mutex);
-      if (error && !shared->error) shared->error = error;
-      if (!error) {
-        shared->set->values.middleCols(static_cast<Eigen::Index>(first),
-                                       static_cast<Eigen::Index>(n)) = part.values;
-        std::copy(part.status.begin(), part.status.end(),
-                  shared->set->status.begin() + static_cast<std::ptrdiff_t>(first));
-      }
-      if (++shared->finished == shared->chunks) shared->done.notify_all();
-    }
-  };
   set.values.resize(dim, static_cast<Eigen::Index>(queries.size()));
   set.status.assign(queries.size(), DescriptorStatus::ok);
-  for (int helper = 1;
-       helper < s.pool.workers() && static_cast<std::size_t>(helper) < shared->chunks; ++helper)
-    s.pool.submit_interactive(work);
-  work();
-  std::unique_lock lock(shared->mutex);
-  shared->done.wait(lock, [&] { return shared->finished == shared->chunks; });
-  if (shared->error) std::rethrow_exception(shared->error);
+  const std::size_t chunks = (queries.size() + kChunkQueries - 1) / kChunkQueries;
+  s.pool.run_shared(
+      chunks,
+      [&](std::size_t c) {
+        const std::size_t first = c * kChunkQueries;
+        const std::size_t n = std::min(kChunkQueries, queries.size() - first);
+        DescriptorSet part;
+        engine.compute(std::span(queries.data() + first, n), part, {1, {}});
+        // Chunks write disjoint columns.
+        set.values.middleCols(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(n)) =
+            part.values;
+        std::copy(part.status.begin(), part.status.end(),
+                  set.status.begin() + static_cast<std::ptrdiff_t>(first));
+      },
+      /*interactive=*/true);
 }
 
 [[noreturn]] void bad(const std::string& message) {

@@ -101,9 +101,9 @@ int run_server(ServerConfig config) {
   ObjectRegistry objects(database, context, config.limits.max_objects);
   JobManager jobs(
       database, pool,
-      [&objects](const std::string& kind,
-                 const nlohmann::json& params) -> std::unique_ptr<JobWork> {
-        if (kind == "sweep") return make_sweep_job(params, objects);
+      [&objects, &pool](const std::string& kind,
+                        const nlohmann::json& params) -> std::unique_ptr<JobWork> {
+        if (kind == "sweep") return make_sweep_job(params, objects, pool);
         throw proto::RpcError(proto::ErrorCode::invalid_params, "unknown job kind '" + kind + "'");
       },
       config.limits.max_queued_jobs);

@@ -94,6 +94,7 @@ void configure(std::vector<PaperSweep>& parts, const json& params) {
 class SweepJob : public JobWork {
  public:
   json params;
+  TaskPool* pool = nullptr;
   std::string objects_dir, cache_dir;
   bool paper = false;  // the parts are loaded when planning: loading the stock objects is slow
   std::vector<PaperSweep> parts;
@@ -106,10 +107,32 @@ class SweepJob : public JobWork {
       parts = paper_sweeps(objects_dir, cache_dir);
       configure(parts, params);
     }
+    // Every pose of every part is one piece of planning; they run on all workers.
+    std::vector<std::vector<PoseSlot>> slots;
+    std::vector<std::pair<std::size_t, std::size_t>> pieces;  // (part, slot)
+    for (std::size_t part = 0; part < parts.size(); ++part) {
+      slots.push_back(pose_slots(parts[part].config));
+      for (std::size_t slot = 0; slot < slots.back().size(); ++slot)
+        pieces.emplace_back(part, slot);
+    }
+    std::vector<PosePlan> planned(pieces.size());
+    pool->run_shared(
+        pieces.size(),
+        [&](std::size_t i) {
+          const auto [part, slot] = pieces[i];
+          planned[i] = plan_pose(parts[part].config, slots[part], slot, /*threads=*/1);
+        },
+        /*interactive=*/false);
     plans.clear();
     index.clear();
+    std::size_t next = 0;
     for (std::size_t part = 0; part < parts.size(); ++part) {
-      plans.push_back(plan_sweep(parts[part].config, /*threads=*/1));
+      std::vector<PosePlan> poses(
+          std::make_move_iterator(planned.begin() + static_cast<std::ptrdiff_t>(next)),
+          std::make_move_iterator(planned.begin() +
+                                  static_cast<std::ptrdiff_t>(next + slots[part].size())));
+      next += slots[part].size();
+      plans.push_back(assemble_plan(parts[part].config, std::move(poses)));
       for (std::size_t a = 0; a < plans.back().attempts.size(); ++a) index.emplace_back(part, a);
     }
     return index.size();
@@ -132,8 +155,10 @@ class SweepJob : public JobWork {
 
 }  // namespace
 
-std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry& registry) {
+std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry& registry,
+                                        TaskPool& pool) {
   auto job = std::make_unique<SweepJob>();
+  job->pool = &pool;
   const bool paper = params.value("paper", false);
   if (paper == params.contains("objects")) bad("give either 'objects' or 'paper': true");
   if (paper) {

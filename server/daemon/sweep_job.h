@@ -17,7 +17,8 @@
 namespace graspd::server {
 
 // Throws RpcError(invalid_params / not_found) for parameters that cannot run.
-std::unique_ptr<JobWork> make_sweep_job(const nlohmann::json& params,
-                                        const ObjectRegistry& objects);
+// Planning spreads the poses over `pool`'s workers (the plan is the same for any number).
+std::unique_ptr<JobWork> make_sweep_job(const nlohmann::json& params, const ObjectRegistry& objects,
+                                        TaskPool& pool);
 
 }  // namespace graspd::server

@@ -1,6 +1,10 @@
 // task_pool.cpp — see task_pool.h.
 #include "daemon/task_pool.h"
 
+#include <atomic>
+#include <exception>
+#include <memory>
+
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -32,6 +36,41 @@ void TaskPool::submit_batch(std::function<void()> task) {
     batch_.push_back(std::move(task));
   }
   wake_.notify_one();
+}
+
+void TaskPool::run_shared(std::size_t count, const std::function<void(std::size_t)>& work,
+                          bool interactive) {
+  struct Shared {
+    const std::function<void(std::size_t)>* work;
+    std::size_t count;
+    std::atomic<std::size_t> next{0};
+    std::size_t finished = 0;
+    std::exception_ptr error;
+    std::mutex mutex;
+    std::condition_variable done;
+  };
+  auto shared = std::make_shared<Shared>();
+  shared->work = &work;
+  shared->count = count;
+  auto take = [shared] {
+    for (std::size_t i; (i = shared->next++) < shared->count;) {
+      std::exception_ptr error;
+      try {
+        (*shared->work)(i);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard lock(shared->mutex);
+      if (error && !shared->error) shared->error = error;
+      if (++shared->finished == shared->count) shared->done.notify_all();
+    }
+  };
+  for (std::size_t helper = 1; helper < threads_.size() && helper < count; ++helper)
+    interactive ? submit_interactive(take) : submit_batch(take);
+  take();
+  std::unique_lock lock(shared->mutex);
+  shared->done.wait(lock, [&] { return shared->finished == shared->count; });
+  if (shared->error) std::rethrow_exception(shared->error);
 }
 
 std::size_t TaskPool::queued_interactive() const {

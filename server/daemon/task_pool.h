@@ -30,6 +30,14 @@ class TaskPool {
   void submit_interactive(std::function<void()> task);
   void submit_batch(std::function<void()> task);
 
+  // Runs work(0 … count−1) on the calling worker and on helpers queued to this pool (at most
+  // one per other worker, on the interactive or the batch queue), and returns when every index
+  // is done, rethrowing the first exception. The caller takes indices too, so this finishes
+  // even if no helper ever runs; a helper that starts late finds nothing left and returns
+  // without touching `work`. Each index runs exactly once.
+  void run_shared(std::size_t count, const std::function<void(std::size_t)>& work,
+                  bool interactive);
+
   // Waits for running tasks; queued tasks are dropped (their owners see stop via their own
   // state). Idempotent.
   void stop();

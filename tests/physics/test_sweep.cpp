@@ -2,6 +2,8 @@
 // identical for 1 and 2 threads and when repeated.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "objects/object_library.h"
 #include "sweeps/sweep.h"
 
@@ -47,6 +49,29 @@ TEST(Sweep, PlansSensesAndRunsDeterministically) {
     ASSERT_TRUE(one[i] && two[i] && again[i]);
     EXPECT_TRUE(same(*one[i], *two[i])) << "attempt " << i;
     EXPECT_TRUE(same(*one[i], *again[i])) << "attempt " << i;
+  }
+}
+
+TEST(Sweep, PosesPlannedOutOfOrderAssembleToTheSamePlan) {
+  SweepConfig config = can_sweep();
+  config.objects[0].start_orientations.push_back(
+      Eigen::AngleAxisf(1.5707963f, Eigen::Vector3f::UnitX()).toRotationMatrix());
+  config.objects[0].points_per_pose.push_back(2);
+  const SweepPlan whole = plan_sweep(config, 1);
+  const std::vector<PoseSlot> slots = pose_slots(config);
+  ASSERT_EQ(slots.size(), 2u);
+  std::vector<PosePlan> pieces(2);
+  pieces[1] = plan_pose(config, slots, 1, 1);  // the second pose first, as a worker may
+  pieces[0] = plan_pose(config, slots, 0, 2);
+  const SweepPlan assembled = assemble_plan(config, std::move(pieces));
+  ASSERT_EQ(assembled.attempts.size(), whole.attempts.size());
+  EXPECT_EQ(assembled.attempt_pose, whole.attempt_pose);
+  for (std::size_t i = 0; i < whole.attempts.size(); ++i) {
+    EXPECT_EQ(assembled.attempts[i].point, whole.attempts[i].point) << i;
+    EXPECT_EQ(assembled.attempts[i].normal, whole.attempts[i].normal) << i;
+    EXPECT_EQ(assembled.attempts[i].roll_deg, whole.attempts[i].roll_deg) << i;
+    EXPECT_EQ(assembled.attempts[i].object_pose.translation,
+              whole.attempts[i].object_pose.translation);
   }
 }
 

@@ -17,6 +17,7 @@ add_library(graspd_physics
   objects/object_library.cpp
   objects/convex_decomposition.cpp
   sensing/depth_camera.cpp
+  sensing/resting_capture.cpp
   simulation/bullet_world.cpp
   simulation/grasp_attempt.cpp
   sweeps/sweep.cpp

@@ -46,15 +46,19 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     out.model.collisions.push_back(mesh);
   }
   out.mesh = clean_mesh(collision_mesh(out.model));
-  // Graspable objects are millimetres to metres across; anything else is a unit mistake.
-  const MeshMeasurements m = measure(out.mesh);
-  const float across = m.bounds.size().norm();
-  if (!(across >= kMinExtent_m && across <= kMaxExtent_m))
-    throw std::runtime_error("object '" + name_or_path + "' is " + std::to_string(across) +
-                             " m across: an absurd scale (check the file's units)");
-  if (m.bounds.size().minCoeff() <= 0.0f)
-    throw std::runtime_error("object '" + name_or_path + "' is flat: it has no volume");
+  check_graspable_size(out.mesh, name_or_path);
   return out;
+}
+
+void check_graspable_size(const TriangleMesh& mesh, const std::string& what) {
+  // Graspable objects are millimetres to metres across; anything else is a unit mistake.
+  const AxisAlignedBox bounds = measure(mesh).bounds;
+  const float across = bounds.size().norm();
+  if (!(across >= kMinExtent_m && across <= kMaxExtent_m))
+    throw std::runtime_error("object '" + what + "' is " + std::to_string(across) +
+                             " m across: an absurd scale (check the file's units)");
+  if (bounds.size().minCoeff() <= 0.0f)
+    throw std::runtime_error("object '" + what + "' is flat: it has no volume");
 }
 
 RigidPose resting_pose(const TriangleMesh& mesh, const Eigen::Matrix3f& rotation, float x_m,

@@ -21,6 +21,10 @@ struct LoadedObject {
 // flat object, and the loaders' errors otherwise.
 LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir);
 
+// Throws std::runtime_error when `mesh` (metres) is under 2 mm or over 20 m across, a unit
+// mistake, or flat; `what` names the object in the message. load_object applies it.
+void check_graspable_size(const TriangleMesh& mesh, const std::string& what);
+
 // The same object resting on a plane at height `support_z_m`: rotated by `rotation`, moved by
 // (x, y), lowest point lifted `clearance_m` above the plane.
 RigidPose resting_pose(const TriangleMesh& mesh, const Eigen::Matrix3f& rotation, float x_m,

@@ -23,12 +23,21 @@ SweepObject sweep_object(const std::string& name_or_path, const std::string& obj
                          const std::string& cache_dir, std::vector<Eigen::Matrix3f> orientations,
                          std::vector<int> points_per_pose) {
   const LoadedObject loaded = load_object(name_or_path, objects_dir);
+  return {simulated_object(loaded.name, loaded.mesh, loaded.model.mass_kg,
+                           loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu,
+                           cache_dir),
+          loaded.mesh, std::move(orientations), std::move(points_per_pose)};
+}
+
+std::shared_ptr<SimulatedObject> simulated_object(const std::string& name, const TriangleMesh& mesh,
+                                                  std::optional<double> mass_kg, double friction,
+                                                  const std::string& cache_dir) {
   auto object = std::make_shared<SimulatedObject>();
-  object->name = loaded.name;
-  object->shape = decompose(loaded.mesh, {}, cache_dir);
-  object->mass_kg = loaded.model.mass_kg && *loaded.model.mass_kg > 0 ? *loaded.model.mass_kg : 0.7;
-  object->friction = loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu;
-  return {object, loaded.mesh, std::move(orientations), std::move(points_per_pose)};
+  object->name = name;
+  object->shape = decompose(mesh, {}, cache_dir);
+  object->mass_kg = mass_kg && *mass_kg > 0 ? *mass_kg : 0.7;
+  object->friction = friction;
+  return object;
 }
 
 std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::string& cache_dir) {

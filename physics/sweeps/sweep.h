@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "core/sampling/grasp_point_sampling.h"
 #include "objects/triangle_mesh.h"
 #include "sensing/depth_camera.h"
+#include "sensing/resting_capture.h"
 #include "simulation/grasp_attempt.h"
 
 namespace graspd {
@@ -33,8 +35,8 @@ struct SweepObject {
 struct SweepConfig {
   std::vector<SweepObject> objects;
   std::vector<double> angles_deg{0.0, 45.0, 90.0, 135.0};
-  double support_height_m = 1.015;                   // the Gazebo table's top
-  Eigen::Vector3f camera_offset{-0.8f, 0.0f, 0.5f};  // from the object's centre (PR2 head-like)
+  double support_height_m = 1.015;                       // the Gazebo table's top
+  Eigen::Vector3f camera_offset = kDefaultCameraOffset;  // from the object's centre
   DepthCameraParams camera;
   NormalParams normals;
   float normal_weight_m = 0.05f;  // grasp-point clustering: see GraspPointParams
@@ -100,6 +102,12 @@ struct PaperSweep {
   SweepConfig config;
 };
 std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::string& cache_dir);
+
+// The body a sweep simulates: `mesh` (cleaned, model frame) decomposed, cached in cache_dir
+// ("" for none), with `mass_kg` (0.7 kg when absent or not positive) and `friction`.
+std::shared_ptr<SimulatedObject> simulated_object(const std::string& name, const TriangleMesh& mesh,
+                                                  std::optional<double> mass_kg, double friction,
+                                                  const std::string& cache_dir);
 
 // A stock or user object ready for sweeps: loaded, cleaned, decomposed (cached in cache_dir).
 SweepObject sweep_object(const std::string& name_or_path, const std::string& objects_dir,

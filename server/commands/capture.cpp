@@ -1,15 +1,15 @@
 // capture.cpp — `graspd capture`: sense an object (on the Gazebo table by default) with the
 // synthetic depth camera and write the partial cloud as PCD, ready for `graspd describe`.
 #include <CLI/CLI.hpp>
-#include <Eigen/Geometry>
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands/commands.h"
 #include "core/io/cloud_io.h"
 #include "objects/object_library.h"
-#include "sensing/depth_camera.h"
+#include "sensing/resting_capture.h"
 
 namespace graspd::commands {
 namespace {
@@ -32,29 +32,16 @@ Eigen::Vector3f vec(const std::vector<float>& v) {
 int run_capture(const CaptureOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const LoadedObject object = load_object(o.object, o.objects_dir);
-  std::vector<PlacedMesh> scene;
-  float support_z = 0.0f;
-  if (!o.no_table) {
-    const LoadedObject table = load_object("table", o.objects_dir);
-    support_z = table.mesh.vertices.row(2).maxCoeff();
-    scene.push_back({table.mesh, {}});
-  }
-  std::vector<float> pose = o.pose.empty() ? std::vector<float>(6, 0.0f) : o.pose;
-  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(pose[5], Eigen::Vector3f::UnitZ()) *
-                                    Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
-                                    Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitX()))
-                                       .toRotationMatrix();
-  const RigidPose placed =
-      resting_pose(object.mesh, rotation, pose[0], pose[1], support_z, pose[2]);
-  scene.push_back({object.mesh, placed});
-  CameraPose camera;
-  const Eigen::Vector3f centre =
-      transformed(object.mesh, placed.rotation, placed.translation).vertices.rowwise().mean();
-  camera.look_at = o.look_at.empty() ? centre : vec(o.look_at);
-  camera.position = o.camera.empty() ? Eigen::Vector3f(centre + Eigen::Vector3f(-0.8f, 0.0f, 0.5f))
-                                     : vec(o.camera);
-  const DepthCamera sensor(scene);
-  const PointCloud cloud = sensor.capture(camera, o.params, o.threads);
+  std::optional<LoadedObject> table;
+  if (!o.no_table) table = load_object("table", o.objects_dir);
+  const std::vector<float> p = o.pose.empty() ? std::vector<float>(6, 0.0f) : o.pose;
+  const RestingCapture captured = capture_resting_object(
+      object.mesh, table ? &table->mesh : nullptr, {p[0], p[1], p[2], p[3], p[4], p[5]},
+      o.camera.empty() ? std::nullopt : std::optional(vec(o.camera)),
+      o.look_at.empty() ? std::nullopt : std::optional(vec(o.look_at)), o.params, o.threads);
+  const PointCloud& cloud = captured.cloud;
+  const RigidPose& placed = captured.object_pose;
+  const CameraPose& camera = captured.camera;
   if (cloud.empty())
     throw std::runtime_error("the camera sees nothing: check --camera and --look-at");
   write_point_cloud_pcd(o.out, cloud, o.params.width,

@@ -28,7 +28,6 @@ struct ClientSession {
   std::atomic<bool> authenticated{true};
   std::atomic<std::size_t> pending{0};  // requests of this connection on the worker pool
   int failed_auth = 0;                  // session.auth runs on the network thread only
-  bool tcp = false;
 
   void reply(std::string line) const {
     if (const auto c = connection.lock()) c->send(std::move(line));

@@ -1,12 +1,11 @@
 // handlers_objects.cpp — object.submit / list / get / delete and cloud.capture.
 #include <spdlog/spdlog.h>
-#include <Eigen/Geometry>
 #include <mutex>
 
 #include "daemon/dispatcher.h"
 #include "objects/object_library.h"
 #include "proto/base64.h"
-#include "sensing/depth_camera.h"
+#include "sensing/resting_capture.h"
 
 namespace graspd::server {
 namespace {
@@ -38,13 +37,8 @@ json capture(Services& s, const json& params) {
   if (!object->is_mesh())
     throw RpcError(ErrorCode::invalid_params,
                    "'" + object->id + "' is a cloud; cloud.capture senses mesh objects");
-  std::vector<PlacedMesh> scene;
-  float support_z = 0.0f;
-  if (params.value("table", true)) {
-    const TriangleMesh& table = table_mesh(s.objects.context().objects_dir);
-    support_z = table.vertices.row(2).maxCoeff();
-    scene.push_back({table, {}});
-  }
+  const TriangleMesh* table =
+      params.value("table", true) ? &table_mesh(s.objects.context().objects_dir) : nullptr;
   std::vector<float> pose(6, 0.0f);
   if (params.contains("pose"))
     for (std::size_t i = 0; i < 6; ++i) {
@@ -53,31 +47,25 @@ json capture(Services& s, const json& params) {
         throw RpcError(ErrorCode::invalid_params,
                        "'pose' entries must be finite, within 10 km / 1e4 rad");
     }
-  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(pose[5], Eigen::Vector3f::UnitZ()) *
-                                    Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
-                                    Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitX()))
-                                       .toRotationMatrix();
-  const RigidPose placed =
-      resting_pose(*object->mesh, rotation, pose[0], pose[1], support_z, pose[2]);
-  scene.push_back({*object->mesh, placed});
-  const Eigen::Vector3f centre =
-      transformed(*object->mesh, placed.rotation, placed.translation).vertices.rowwise().mean();
-  CameraPose camera;
-  camera.look_at = params.contains("look_at") ? position(params, "look_at") : centre;
-  camera.position = params.contains("camera")
-                        ? position(params, "camera")
-                        : Eigen::Vector3f(centre + Eigen::Vector3f(-0.8f, 0.0f, 0.5f));
+  std::optional<Eigen::Vector3f> camera_position, look_at;
+  if (params.contains("camera")) camera_position = position(params, "camera");
+  if (params.contains("look_at")) look_at = position(params, "look_at");
   DepthCameraParams camera_params;
   camera_params.width = params.value("width", 640);
   camera_params.height = params.value("height", 480);
   camera_params.noise.enabled = params.value("noise", false);
   camera_params.noise.seed = params.value("seed", std::uint64_t{1});
-  PointCloud cloud;
+  RestingCapture captured;
   try {
-    cloud = DepthCamera(scene).capture(camera, camera_params, /*threads=*/1);
+    captured = capture_resting_object(*object->mesh, table,
+                                      {pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]},
+                                      camera_position, look_at, camera_params, /*threads=*/1);
   } catch (const std::invalid_argument& e) {
     throw RpcError(ErrorCode::invalid_params, e.what());
   }
+  const PointCloud& cloud = captured.cloud;
+  const CameraPose& camera = captured.camera;
+  const RigidPose& placed = captured.object_pose;
   json out = {{"points", cloud.size()},
               {"sensor_origin", {camera.position.x(), camera.position.y(), camera.position.z()}},
               {"object_pose",

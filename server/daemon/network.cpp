@@ -35,7 +35,6 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
         on_close_(std::move(on_close)) {
     client_ = std::make_shared<ClientSession>();
     client_->id = id;
-    client_->tcp = tcp;
     client_->authenticated = !(tcp && !services.config.token.empty());
   }
 

@@ -107,7 +107,7 @@ int run_server(ServerConfig config) {
         throw proto::RpcError(proto::ErrorCode::invalid_params, "unknown job kind '" + kind + "'");
       },
       config.limits.max_queued_jobs);
-  Services services{config, database, objects, jobs, pool, log};
+  Services services{config, objects, jobs, pool, log};
 
   jobs.set_event_log([log](const std::string& line) { log->info("{}", line); });
   for (const std::string& failure : objects.restore())

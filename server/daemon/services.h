@@ -1,4 +1,4 @@
-// services.h — what request handlers work with: the configuration, the stores, the job
+// services.h — what request handlers work with: the configuration, the object store, the job
 // manager, the worker pool and live counters. Owned by Server (server.h); handlers get a
 // reference. The counters are atomics; everything else is thread-safe on its own.
 #pragma once
@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "daemon/config.h"
-#include "daemon/database.h"
 #include "daemon/job_manager.h"
 #include "daemon/object_registry.h"
 #include "daemon/task_pool.h"
@@ -23,12 +22,11 @@ class logger;
 namespace graspd::server {
 
 struct Services {
-  Services(const ServerConfig& c, Database& d, ObjectRegistry& o, JobManager& j, TaskPool& p,
+  Services(const ServerConfig& c, ObjectRegistry& o, JobManager& j, TaskPool& p,
            std::shared_ptr<spdlog::logger> l)
-      : config(c), database(d), objects(o), jobs(j), pool(p), log(std::move(l)) {}
+      : config(c), objects(o), jobs(j), pool(p), log(std::move(l)) {}
 
   const ServerConfig& config;
-  Database& database;
   ObjectRegistry& objects;
   JobManager& jobs;
   TaskPool& pool;

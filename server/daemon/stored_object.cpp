@@ -6,13 +6,13 @@
 #include "core/features/normals.h"
 #include "core/io/cloud_io.h"
 #include "daemon/data_paths.h"
-#include "objects/convex_decomposition.h"
 #include "objects/gazebo_model.h"
 #include "objects/mesh_cleaning.h"
 #include "objects/object_library.h"
 #include "objects/primitives.h"
 #include "proto/base64.h"
 #include "proto/jsonrpc.h"
+#include "sweeps/sweep.h"
 
 namespace graspd::server {
 namespace {
@@ -73,19 +73,13 @@ void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
   }
 }
 
+// The submitted mass and friction override the model's.
 void build_mesh_body(StoredObject& object, TriangleMesh mesh, std::optional<double> model_mass,
                      double model_friction, const json& spec, const ObjectBuildContext& context) {
-  const MeshMeasurements m = measure(mesh);
-  const float across = m.bounds.size().norm();
-  if (!(across >= 0.002f && across <= 20.0f))
-    bad("the mesh is " + std::to_string(across) + " m across: an absurd scale (units are metres)");
-  if (m.bounds.size().minCoeff() <= 0.0f) bad("the mesh is flat: it has no volume");
-  auto body = std::make_shared<SimulatedObject>();
-  body->name = object.name;
-  body->shape = decompose(mesh, {}, context.cache_dir);
-  body->mass_kg = spec.value("mass_kg", model_mass && *model_mass > 0 ? *model_mass : 0.7);
-  body->friction = spec.value("friction", model_friction);
-  object.simulated = std::move(body);
+  const std::optional<double> mass =
+      spec.contains("mass_kg") ? std::optional<double>(spec["mass_kg"].get<double>()) : model_mass;
+  object.simulated = simulated_object(object.name, mesh, mass,
+                                      spec.value("friction", model_friction), context.cache_dir);
   object.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
 }
 
@@ -128,7 +122,9 @@ void build_inline_mesh(StoredObject& object, const json& spec, const ObjectBuild
     mesh.triangles.data()[i] = static_cast<std::uint32_t>(v);
   }
   if (object.name.empty()) object.name = "mesh";
-  build_mesh_body(object, clean_mesh(mesh), {}, 1.0, spec, context);
+  mesh = clean_mesh(mesh);
+  check_graspable_size(mesh, object.name);  // load_object checks models
+  build_mesh_body(object, std::move(mesh), {}, 1.0, spec, context);
 }
 
 void build_primitive(StoredObject& object, const json& spec, const ObjectBuildContext& context) {
@@ -151,6 +147,7 @@ void build_primitive(StoredObject& object, const json& spec, const ObjectBuildCo
     bad("type primitive needs 'shape': box, cylinder or sphere");
   }
   if (object.name.empty()) object.name = shape;
+  check_graspable_size(mesh, object.name);
   build_mesh_body(object, std::move(mesh), {}, 1.0, spec, context);
 }
 
@@ -207,12 +204,12 @@ json StoredObject::summary() const {
     out["hulls"] = simulated->shape.hulls.size();
     out["mass_kg"] = simulated->mass_kg;
     out["friction"] = simulated->friction;
-    out["bounds_m"] = bounds_of(mesh->vertices);
+    out["bounds_m"] = bounds_m;
   }
   if (cloud) {
     out["points"] = cloud->size();
     out["has_normals"] = cloud->has_normals();
-    out["bounds_m"] = bounds_of(cloud->points);
+    out["bounds_m"] = bounds_m;
   }
   return out;
 }
@@ -258,6 +255,8 @@ std::shared_ptr<StoredObject> build_object(const json& spec, const ObjectBuildCo
   } catch (const std::runtime_error& e) {
     bad(e.what());
   }
+  // Summaries are listed often and objects never change: the bounds are computed once.
+  object->bounds_m = bounds_of(object->mesh ? object->mesh->vertices : object->cloud->points);
   return object;
 }
 

@@ -37,6 +37,7 @@ class StoredObject {
   std::shared_ptr<const TriangleMesh> mesh;          // mesh objects; model frame, metres
   std::shared_ptr<const SimulatedObject> simulated;  // mesh objects
   std::shared_ptr<const PointCloud> cloud;           // cloud objects; always has normals
+  nlohmann::json bounds_m;  // {min, max} of the mesh or cloud, computed once when built
 
   [[nodiscard]] bool is_mesh() const { return mesh != nullptr; }
   [[nodiscard]] nlohmann::json summary() const;

@@ -73,11 +73,6 @@ void TaskPool::run_shared(std::size_t count, const std::function<void(std::size_
   if (shared->error) std::rethrow_exception(shared->error);
 }
 
-std::size_t TaskPool::queued_interactive() const {
-  std::lock_guard lock(mutex_);
-  return interactive_.size();
-}
-
 void TaskPool::stop() {
   {
     std::lock_guard lock(mutex_);

@@ -43,12 +43,11 @@ class TaskPool {
   void stop();
 
   [[nodiscard]] int workers() const { return static_cast<int>(threads_.size()); }
-  [[nodiscard]] std::size_t queued_interactive() const;
 
  private:
   void run(int nice_increment);
 
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::function<void()>> interactive_, batch_;
   bool stopping_ = false;

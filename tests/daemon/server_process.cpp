@@ -105,6 +105,26 @@ bool ServerProcess::running() const {
   return pid_ > 0 && waitpid(pid_, &status, WNOHANG) == 0;
 }
 
+nlohmann::json wait_for_job(client::RpcClient& c, const std::string& job) {
+  for (int i = 0; i < 12000; ++i) {
+    nlohmann::json s = c.call("job.status", {{"job", job}});
+    if (s["state"] == "succeeded" || s["state"] == "failed" || s["state"] == "cancelled") return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  throw std::runtime_error("job " + job + " did not finish within 120 s");
+}
+
+nlohmann::json job_records(client::RpcClient& c, const std::string& job) {
+  nlohmann::json records = nlohmann::json::array();
+  for (nlohmann::json offset = 0; !offset.is_null();) {
+    const nlohmann::json page =
+        c.call("job.results", {{"job", job}, {"offset", offset}, {"limit", 1000}});
+    for (const nlohmann::json& r : page["records"]) records.push_back(r);
+    offset = page["next_offset"];
+  }
+  return records;
+}
+
 std::pair<int, std::string> run_command(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return {-1, ""};

@@ -42,6 +42,12 @@ class ServerProcess {
   pid_t pid_ = -1;
 };
 
+// Polls job.status until the job has ended (at most 120 s); returns its final status.
+nlohmann::json wait_for_job(client::RpcClient& c, const std::string& job);
+
+// Every attempt record of a job, read page by page with job.results.
+nlohmann::json job_records(client::RpcClient& c, const std::string& job);
+
 // Runs a command line through the shell; returns (exit code, stdout).
 std::pair<int, std::string> run_command(const std::string& command);
 

@@ -17,16 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-json wait_finished(client::RpcClient& c, const std::string& job) {
-  for (int i = 0; i < 6000; ++i) {
-    json s = c.call("job.status", {{"job", job}});
-    const std::string state = s["state"];
-    if (state == "succeeded" || state == "failed" || state == "cancelled") return s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  throw std::runtime_error("job did not finish");
-}
-
 // A 21 × 21 grid on z = 0 with upward normals: DCH of a plane is known exactly (every band's
 // mass in the bin that holds θ = 0).
 json grid_cloud() {
@@ -204,7 +194,7 @@ TEST_F(Methods, SweepJobLifecycle) {
   EXPECT_EQ(again["job"], started["job"]);
   EXPECT_EQ(again["created"], false);
   // An object used by an unfinished job cannot be deleted (if the job is still running).
-  const json status = wait_finished(c, started["job"]);
+  const json status = wait_for_job(c, started["job"]);
   EXPECT_EQ(status["state"], "succeeded");
   EXPECT_EQ(status["total"], 6);
   EXPECT_EQ(status["done"], 6);
@@ -246,7 +236,7 @@ TEST_F(Methods, CancelStopsBetweenAttempts) {
     EXPECT_EQ(e.code(), -32004);
   }
   c.call("job.cancel", {{"job", started["job"]}});
-  const json status = wait_finished(c, started["job"]);
+  const json status = wait_for_job(c, started["job"]);
   EXPECT_EQ(status["state"], "cancelled");
   EXPECT_LT(status["done"].get<int>(), 240);
   const json results = c.call("job.results", {{"job", started["job"]}, {"limit", 1000}});
@@ -263,7 +253,7 @@ TEST_F(Methods, AJobOutlivesItsConnection) {
                                  {"subscribe", true}})["job"];
   }  // the submitting connection closes here
   auto other = server->connect();
-  const json status = wait_finished(other, job);
+  const json status = wait_for_job(other, job);
   EXPECT_EQ(status["state"], "succeeded");
   EXPECT_EQ(status["done"], 16);
 }
@@ -271,16 +261,12 @@ TEST_F(Methods, AJobOutlivesItsConnection) {
 TEST_F(Methods, PaperDataSetIs231Attempts) {
   auto c = server->connect();
   const std::string job = c.call("sweep.start", {{"paper", true}})["job"];
-  const json status = wait_finished(c, job);
+  const json status = wait_for_job(c, job);
   ASSERT_EQ(status["state"], "succeeded") << status.dump();
   EXPECT_EQ(status["total"], 231);
   std::map<std::string, int> per_set;
-  for (json offset = 0; !offset.is_null();) {
-    const json page = c.call("job.results", {{"job", job}, {"offset", offset}, {"limit", 1000}});
-    for (const json& r : page["records"])
-      ++per_set[r["object"].get<std::string>() + "/" + r["angle_set"].get<std::string>()];
-    offset = page["next_offset"];
-  }
+  for (const json& r : job_records(c, job))
+    ++per_set[r["object"].get<std::string>() + "/" + r["angle_set"].get<std::string>()];
   // Table 1 of the paper: can 20 + 25, drill 44 + 70, hammer 32 + 40.
   EXPECT_EQ(per_set["coke_can/4"], 20);
   EXPECT_EQ(per_set["coke_can/5"], 25);
@@ -319,7 +305,8 @@ TEST_F(Methods, Graspctl) {
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angles 0,90");
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
-  std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id + " --points 2 --pose 0,0,0 --angles 0,90 --follow");
+  std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id +
+                                  " --points 2 --pose 0,0,0 --angles 0,90 --follow");
   ASSERT_EQ(rc, 0) << out;
   const json job = json::parse(out);
   EXPECT_EQ(job["state"], "succeeded");

@@ -23,25 +23,6 @@ json sweep_params(const std::string& object) {
       {"seed", 3}};
 }
 
-json wait_finished(client::RpcClient& c, const std::string& job) {
-  for (int i = 0; i < 12000; ++i) {
-    json s = c.call("job.status", {{"job", job}});
-    if (s["state"] == "succeeded" || s["state"] == "failed" || s["state"] == "cancelled") return s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  throw std::runtime_error("job did not finish");
-}
-
-json all_records(client::RpcClient& c, const std::string& job) {
-  json records = json::array();
-  for (json offset = 0; !offset.is_null();) {
-    const json page = c.call("job.results", {{"job", job}, {"offset", offset}, {"limit", 1000}});
-    for (const json& r : page["records"]) records.push_back(r);
-    offset = page["next_offset"];
-  }
-  return records;
-}
-
 TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
   // The reference: uninterrupted, two workers.
   json reference;
@@ -50,8 +31,8 @@ TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
     auto c = server.connect();
     const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
     const std::string job = c.call("sweep.start", sweep_params(can))["job"];
-    ASSERT_EQ(wait_finished(c, job)["state"], "succeeded");
-    reference = all_records(c, job);
+    ASSERT_EQ(wait_for_job(c, job)["state"], "succeeded");
+    reference = job_records(c, job);
   }
   ASSERT_EQ(reference.size(), 80u);
 
@@ -76,10 +57,10 @@ TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
   auto c = restarted.connect();
   // The object came back under its id, the job resumed where it stopped.
   EXPECT_EQ(c.call("object.get", {{"object", "obj-1"}})["name"], "coke_can");
-  const json status = wait_finished(c, "job-1");
+  const json status = wait_for_job(c, "job-1");
   EXPECT_EQ(status["state"], "succeeded");
   EXPECT_EQ(status["done"], 80);
-  EXPECT_EQ(all_records(c, "job-1"), reference);
+  EXPECT_EQ(job_records(c, "job-1"), reference);
   std::smatch m;
   const std::string log = restarted.log();
   ASSERT_TRUE(std::regex_search(
@@ -99,8 +80,8 @@ TEST(Resume, SigtermStopsCleanlyAndEverythingSurvives) {
                {{"type", "primitive"}, {"shape", "box"}, {"size_m", {0.05, 0.05, 0.1}}})["id"];
     const std::string job =
         c.call("sweep.start", {{"objects", {{{"object", box}, {"points_per_pose", 2}}}}})["job"];
-    wait_finished(c, job);
-    before = all_records(c, job);
+    wait_for_job(c, job);
+    before = job_records(c, job);
     EXPECT_EQ(server.terminate(), 0);
     EXPECT_NE(server.log().find("stopped cleanly"), std::string::npos);
   }
@@ -108,7 +89,7 @@ TEST(Resume, SigtermStopsCleanlyAndEverythingSurvives) {
   auto c = again.connect();
   EXPECT_EQ(c.call("object.list")["objects"].size(), 1u);
   EXPECT_EQ(c.call("job.status", {{"job", "job-1"}})["state"], "succeeded");
-  EXPECT_EQ(all_records(c, "job-1"), before);
+  EXPECT_EQ(job_records(c, "job-1"), before);
   // New ids continue after the old ones.
   EXPECT_EQ(c.call("object.submit",
                    {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}})["id"],

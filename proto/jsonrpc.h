@@ -27,6 +27,7 @@ enum class ErrorCode : int {
   path_forbidden = -32005,  // a file path outside the data directory, or missing
   shutting_down = -32006,   // the server is stopping and takes no new work
   message_too_large = -32007,
+  storage_error = -32008,  // the data directory cannot be written: disk full, read-only, I/O
   request_cancelled = -32800,
 };
 

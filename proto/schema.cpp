@@ -156,6 +156,8 @@ nlohmann::json openrpc_document(const std::vector<MethodSpec>& methods,
       {ErrorCode::path_forbidden, "path forbidden: outside the data directory, or missing"},
       {ErrorCode::shutting_down, "shutting down: the server takes no new work"},
       {ErrorCode::message_too_large, "message too large: the line exceeds the maximum size"},
+      {ErrorCode::storage_error,
+       "storage error: the data directory cannot be written (disk full, read-only)"},
       {ErrorCode::request_cancelled, "request cancelled before it ran"},
   };
   for (const auto& [code, message] : codes)

@@ -20,6 +20,7 @@ add_library(graspd_daemon
   daemon/job_manager.cpp
   daemon/network.cpp
   daemon/object_registry.cpp
+  daemon/output_file.cpp
   daemon/server.cpp
   daemon/stored_object.cpp
   daemon/sweep_job.cpp

@@ -30,24 +30,4 @@ fs::path confine_to_data_dir(const fs::path& data_dir, const std::string& client
   return resolved;
 }
 
-fs::path confine_new_file(const fs::path& data_dir, const std::string& client_path) {
-  const fs::path relative(client_path);
-  const fs::path name = relative.filename();
-  if (client_path.empty() || name.empty() || name == "." || name == "..")
-    throw RpcError(ErrorCode::path_forbidden, "path '" + client_path + "': not a file name",
-                   {{"path", client_path}});
-  const fs::path parent = relative.has_parent_path()
-                              ? confine_to_data_dir(data_dir, relative.parent_path().string())
-                              : data_dir;
-  if (relative.is_absolute())
-    throw RpcError(ErrorCode::path_forbidden,
-                   "path '" + client_path + "': must be relative to the data directory",
-                   {{"path", client_path}});
-  const fs::path target = parent / name;
-  if (fs::is_symlink(target))
-    throw RpcError(ErrorCode::path_forbidden, "path '" + client_path + "': is a symlink",
-                   {{"path", client_path}});
-  return target;
-}
-
 }  // namespace graspd::server

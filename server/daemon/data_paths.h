@@ -15,10 +15,4 @@ namespace graspd::server {
 std::filesystem::path confine_to_data_dir(const std::filesystem::path& data_dir,
                                           const std::string& client_path);
 
-// A file the server may create or replace for a client: its folder must exist inside the data
-// directory (same rules as above), its name must not be "." or "..", and it must not be an
-// existing symlink. Throws RpcError(path_forbidden).
-std::filesystem::path confine_new_file(const std::filesystem::path& data_dir,
-                                       const std::string& client_path);
-
 }  // namespace graspd::server

@@ -8,8 +8,8 @@
 #include "core/features/compute_descriptors.h"
 #include "core/io/descriptor_writer.h"
 #include "core/search/knn_index.h"
-#include "daemon/data_paths.h"
 #include "daemon/dispatcher.h"
+#include "daemon/output_file.h"
 #include "proto/base64.h"
 
 namespace graspd::server {
@@ -140,6 +140,16 @@ json compute(Services& s, const json& p) {
     angles_rad.push_back(static_cast<float>(a.get<double>() * kDegToRad));
   }
   const std::size_t count = columns.size() * angles_rad.size();
+  // The output name is checked before any work: a refused name costs nothing.
+  std::optional<OutputTarget> output_target;
+  std::optional<DescriptorFormat> output_format;
+  if (p.contains("output")) {
+    output_target = check_output_path(s.config.data_dir, p["output"].get<std::string>());
+    const std::string& name = output_target->name;
+    const std::size_t dot = name.rfind('.');
+    output_format = parse_descriptor_format(dot == std::string::npos ? "" : name.substr(dot + 1));
+    if (!output_format) bad("'output' must end in .npy, .csv or .json");
+  }
   if (count > s.config.limits.max_descriptor_queries)
     throw RpcError(ErrorCode::limit_exceeded,
                    std::to_string(count) + " queries (points × angles) exceed the limit of " +
@@ -202,28 +212,17 @@ json compute(Services& s, const json& p) {
   out["invalid"] = invalid;
   out["invalid_status"] = invalid_status;
   if (p.contains("coordinates")) out["points"] = point_of_query;
-  if (p.contains("output")) {
-    const std::string output = p["output"];
-    const std::filesystem::path path = confine_new_file(s.config.data_dir, output);
-    const std::string ext = path.extension().string();
-    const auto file_format = parse_descriptor_format(ext.empty() ? "" : ext.substr(1));
-    if (!file_format) bad("'output' must end in .npy, .csv or .json");
+  if (output_target) {
     std::vector<std::uint32_t> indices;
     std::vector<float> angles;
     for (const DescriptorQuery& q : queries) {
       indices.push_back(cloud.original_index(q.point));
       angles.push_back(static_cast<float>(q.angle_rad / kDegToRad));
     }
-    // Written next to the target and renamed: a reader never sees half a file.
-    const std::filesystem::path tmp = path.string() + ".part";
-    {
-      std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
-      if (!file) throw std::runtime_error("cannot write " + output);
-      write_descriptors(file, *file_format, set, {indices, angles}, p.value("method", "dch"));
-      if (!file.flush()) throw std::runtime_error("writing " + output + " failed");
-    }
-    std::filesystem::rename(tmp, path);
-    out["output"] = output;
+    write_output_file(*output_target, [&](std::ostream& file) {
+      write_descriptors(file, *output_format, set, {indices, angles}, p.value("method", "dch"));
+    });
+    out["output"] = output_target->client_path;
     return out;
   }
   const std::string format = p.value("format", "auto");

@@ -26,6 +26,7 @@ std::string request(const std::string& method, const json& params) {
 TEST(Hostile, EveryBadRequestGetsTheRightError) {
   const std::string dir = make_temp_dir("hostile");
   std::filesystem::create_symlink("/etc", dir + "/escape");
+  std::filesystem::create_symlink("/etc/passwd", dir + "/escape.npy");
   std::filesystem::create_directories(dir + "/models");
   ServerProcess server(dir, {"--workers", "1"});
   auto c = server.connect();
@@ -132,7 +133,8 @@ TEST(Hostile, EveryBadRequestGetsTheRightError) {
        request("descriptor.compute", {{"object", cloud}, {"points", {0}}, {"output", "x.txt"}}),
        -32602},
       {"output over a symlink",
-       request("descriptor.compute", {{"object", cloud}, {"points", {0}}, {"output", "escape"}}),
+       request("descriptor.compute",
+               {{"object", cloud}, {"points", {0}}, {"output", "escape.npy"}}),
        -32005},
       {"infinite coordinates",
        request("descriptor.compute", {{"object", cloud}, {"coordinates", {1e300, 0, 0}}}), -32602},

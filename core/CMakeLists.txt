@@ -19,6 +19,9 @@ add_library(graspd_core
   features/compute_descriptors.cpp
   features/baselines.cpp
   sampling/grasp_point_sampling.cpp
+  sampling/kmeans.cpp
+  sampling/dbscan.cpp
+  sampling/label_grasp_points.cpp
   io/binary_number.cpp
   io/cloud_io.cpp
   io/pcd_format.cpp

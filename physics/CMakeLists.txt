@@ -20,7 +20,11 @@ add_library(graspd_physics
   sensing/resting_capture.cpp
   simulation/bullet_world.cpp
   simulation/grasp_attempt.cpp
+  simulation/gripper.cpp
+  simulation/physics_params.cpp
   sweeps/sweep.cpp
+  sweeps/paper_objects.cpp
+  sweeps/paper_sweeps.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)

@@ -6,6 +6,7 @@ find_package(SQLite3 REQUIRED)
 add_library(graspd_records common/grasp_record_json.cpp)
 target_include_directories(graspd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
+target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 target_compile_options(graspd_records PRIVATE ${GRASPD_WARNINGS})
 
 add_library(graspd_daemon
@@ -38,6 +39,7 @@ add_library(graspd_commands
   commands/cloud_preparation.cpp
   commands/describe.cpp
   commands/normals.cpp
+  commands/physics_flags.cpp
   commands/progress_bar.cpp
   commands/run_guarded.cpp
   commands/serve.cpp

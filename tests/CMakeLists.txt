@@ -21,7 +21,7 @@ add_executable(core_tests
   core/test_bad_input.cpp
   core/test_fast_math.cpp
   core/test_descriptor_writer.cpp
-  core/test_grasp_point_sampling.cpp
+  core/test_grasp_point_sampling.cpp core/test_label_grasp_points.cpp
   $<TARGET_OBJECTS:core_tests_pcl>
 )
 target_link_libraries(core_tests PRIVATE graspd_core GTest::gtest_main ${PCL_IO_LIBRARIES}
@@ -47,6 +47,7 @@ gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(physics_tests physics/test_objects.cpp physics/test_depth_camera.cpp
   physics/test_convex_decomposition.cpp physics/test_grasp_attempt.cpp
+  physics/test_grasp_outcomes.cpp physics/test_physics_params.cpp physics/test_paper_objects.cpp
   physics/test_sweep.cpp)
 target_link_libraries(physics_tests PRIVATE graspd_physics GTest::gtest_main)
 target_compile_definitions(physics_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,5 +1,6 @@
 // grasp_point_sampling.h — choosing grasp points on a sensed surface by unsupervised
-// clustering (paper Section 6.1, DESIGN §3.5), and measuring how well they cover it.
+// clustering (paper Section 6.1), and measuring how well they cover it. This file holds the
+// simple sampler; label_grasp_points.h holds the authors' (label classes, then DBSCAN).
 //
 // Points are clustered by k-means on (position, normal_weight_m · normal), so that surfaces
 // facing different ways fall in different clusters even where they meet; the grasp point of
@@ -22,6 +23,15 @@ struct GraspPointParams {
   std::uint64_t seed = 1;
 };
 
+// A grasp point: where the gripper aims and the surface normal it approaches against.
+struct GraspPoint {
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();  // cloud frame, metres
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();   // unit, outward (toward the sensor)
+  std::uint32_t nearest = 0;  // the cloud point nearest `position` (itself for k-means points)
+  int label_class = -1;       // the label class it was clustered in; -1 without classes
+  std::uint32_t members = 1;  // cloud points its cluster holds
+};
+
 struct Coverage {
   float max_m = 0.0f;  // distance from the worst-covered surface point to its grasp point
   float mean_m = 0.0f;
@@ -34,7 +44,12 @@ struct Coverage {
 std::vector<std::uint32_t> sample_grasp_points(const PointCloud& cloud,
                                                const GraspPointParams& params = {});
 
+// The cloud points `indices` as grasp points (their own positions and normals).
+std::vector<GraspPoint> grasp_points_at(const PointCloud& cloud,
+                                        const std::vector<std::uint32_t>& indices);
+
 // Distances from every cloud point to its nearest grasp point.
+Coverage grasp_point_coverage(const PointCloud& cloud, const std::vector<GraspPoint>& points);
 Coverage grasp_point_coverage(const PointCloud& cloud, const std::vector<std::uint32_t>& points);
 
 }  // namespace graspd

@@ -117,12 +117,16 @@ RigidPose parse_sdf_pose(const std::string& text) {
       throw std::runtime_error("<pose> needs 6 finite numbers, got '" + text + "'");
   RigidPose pose;
   pose.translation = Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
-  pose.rotation = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
-                   Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
-                   Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
-                      .toRotationMatrix()
-                      .cast<float>();
+  pose.rotation = rpy_rotation(v[3], v[4], v[5]);
   return pose;
+}
+
+Eigen::Matrix3f rpy_rotation(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix()
+      .cast<float>();
 }
 
 GazeboModel read_gazebo_model(const std::string& path) {

@@ -63,4 +63,8 @@ TriangleMesh collision_mesh(const GazeboModel& model);
 
 RigidPose parse_sdf_pose(const std::string& text);  // throws std::runtime_error
 
+// SDF's roll-pitch-yaw (radians): R = Rz(yaw) · Ry(pitch) · Rx(roll). The one place graspd
+// composes them.
+Eigen::Matrix3f rpy_rotation(double roll, double pitch, double yaw);
+
 }  // namespace graspd

@@ -147,4 +147,24 @@ bool World::touching(const btCollisionObject* a, const btCollisionObject* b,
   return false;
 }
 
+Eigen::Vector3f World::contact_normal(const btCollisionObject* a, const btCollisionObject* b,
+                                      double tolerance_m) const {
+  btVector3 sum(0, 0, 0);
+  const int manifolds = dispatcher_->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    // Bullet's normal points from body 1 toward body 0 (normalWorldOnB is on B = body 1).
+    float sign = 0.0f;
+    if (manifold->getBody0() == a && manifold->getBody1() == b) sign = 1.0f;
+    if (manifold->getBody0() == b && manifold->getBody1() == a) sign = -1.0f;
+    if (sign == 0.0f) continue;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& point = manifold->getContactPoint(c);
+      if (point.getDistance() <= tolerance_m) sum += sign * point.m_normalWorldOnB;
+    }
+  }
+  const Eigen::Vector3f normal = from_bt(sum);
+  return normal.norm() > 1e-6f ? Eigen::Vector3f(normal.normalized()) : Eigen::Vector3f::Zero();
+}
+
 }  // namespace graspd::bullet

@@ -54,6 +54,11 @@ class World {
   // True when the two bodies currently touch (a contact point within `tolerance_m`).
   bool touching(const btCollisionObject* a, const btCollisionObject* b,
                 double tolerance_m = 0.001) const;
+  // The mean contact normal between the two bodies (world frame, pointing from b toward a)
+  // over contact points within `tolerance_m`; zero when they do not touch.
+  [[nodiscard]] Eigen::Vector3f contact_normal(const btCollisionObject* a,
+                                               const btCollisionObject* b,
+                                               double tolerance_m = 0.001) const;
 
  private:
   std::unique_ptr<btDefaultCollisionConfiguration> config_;

@@ -1,86 +1,23 @@
-// grasp_attempt.cpp — the scripted grasp: gripper construction, the feasibility checks, and the
-// approach / close / lift / shake / hold phases with their outcome.
+// grasp_attempt.cpp — the scripted grasp: placement checks, then the approach / close / lift /
+// reorient / hold (/ shake) phases with their outcome.
 #include "simulation/grasp_attempt.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "simulation/bullet_world.h"
+#include "simulation/gripper.h"
 
 namespace graspd {
 namespace {
 
 using bullet::from_bt;
+using bullet::Gripper;
 using bullet::to_bt;
 
-constexpr double kDeg = M_PI / 180.0;
-
-btTransform frame(const Eigen::Matrix3f& axes, const Eigen::Vector3f& origin) {
-  RigidPose p;
-  p.rotation = axes;
-  p.translation = origin;
-  return to_bt(p);
-}
-
-// The palm (kinematic) and two fingers (dynamic, on motorised sliders along ±Y_eff).
-struct Gripper {
-  const PhysicsParams& params;
-  bullet::ScriptedMotionState palm_state;
-  btRigidBody* palm = nullptr;
-  btRigidBody* fingers[2] = {nullptr, nullptr};
-  btSliderConstraint* sliders[2] = {nullptr, nullptr};
-
-  explicit Gripper(const PhysicsParams& p) : params(p) {}
-
-  // Palm pose for the gripper origin G (palm front face centre) and effector axes E.
-  btTransform palm_pose(const Eigen::Vector3f& origin, const Eigen::Matrix3f& axes) const {
-    return frame(axes, origin - axes.col(0) * static_cast<float>(params.palm_size_m.x() / 2));
-  }
-
-  void build(bullet::World& world, const Eigen::Vector3f& origin, const Eigen::Matrix3f& axes) {
-    const PhysicsParams& p = params;
-    palm = world.add_box(p.palm_size_m / 2, 0.0, p.finger_friction, palm_pose(origin, axes),
-                         &palm_state);
-    const double half_gap = p.max_opening_m / 2, t = p.finger_thickness_m;
-    for (int side = 0; side < 2; ++side) {
-      const float sign = side == 0 ? 1.0f : -1.0f;
-      const Eigen::Vector3f centre = origin +
-                                     axes.col(0) * static_cast<float>(p.finger_length_m / 2) +
-                                     axes.col(1) * sign * static_cast<float>(half_gap + t / 2);
-      fingers[side] = world.add_box({p.finger_length_m / 2, t / 2, p.finger_width_m / 2},
-                                    p.finger_mass_kg, p.finger_friction, frame(axes, centre));
-      // Slider frames: X along the finger's outward direction (palm-local ±Y).
-      const btMatrix3x3 outward = side == 0 ? btMatrix3x3(0, -1, 0, 1, 0, 0, 0, 0, 1)
-                                            : btMatrix3x3(0, 1, 0, -1, 0, 0, 0, 0, 1);
-      const btTransform in_palm(
-          outward,
-          btVector3(static_cast<btScalar>(p.palm_size_m.x() / 2 + p.finger_length_m / 2), 0, 0));
-      const btTransform in_finger(outward, btVector3(0, 0, 0));
-      btSliderConstraint* slider =
-          world.add_constraint<btSliderConstraint>(*palm, *fingers[side], in_palm, in_finger, true);
-      slider->setLowerLinLimit(static_cast<btScalar>(t / 2));
-      slider->setUpperLinLimit(static_cast<btScalar>(half_gap + t / 2));
-      slider->setLowerAngLimit(0);
-      slider->setUpperAngLimit(0);
-      slider->setPoweredLinMotor(true);
-      slider->setMaxLinMotorForce(static_cast<btScalar>(p.finger_force_n));
-      slider->setTargetLinMotorVelocity(static_cast<btScalar>(p.finger_speed_mps));  // held open
-      sliders[side] = slider;
-    }
-  }
-
-  void move_to(const Eigen::Vector3f& origin, const Eigen::Matrix3f& axes) {
-    palm_state.pose = palm_pose(origin, axes);
-  }
-  void close() {
-    for (auto* s : sliders)
-      s->setTargetLinMotorVelocity(static_cast<btScalar>(-params.finger_speed_mps));
-  }
-  [[nodiscard]] double gap_m() const {
-    return sliders[0]->getLinearPos() + sliders[1]->getLinearPos() - params.finger_thickness_m;
-  }
-};
+constexpr double kDegToRad = M_PI / 180.0;
 
 void validate_input(const GraspInput& in, const PhysicsParams& p) {
   auto fail = [](const std::string& what) {
@@ -92,15 +29,15 @@ void validate_input(const GraspInput& in, const PhysicsParams& p) {
       !std::isfinite(in.support_height_m))
     fail("non-finite grasp point, normal, roll or support height");
   if (std::fabs(in.normal.norm() - 1.0f) > 1e-3f) fail("the normal must be a unit vector");
-  if (!(p.time_step_s > 0.0 && p.time_step_s <= 0.05) || p.solver_iterations < 1 ||
-      p.solver_iterations > 1000)
-    fail("time step must be in (0, 0.05] s and solver iterations in 1…1000");
-  if (!(p.max_opening_m > 0.0) || !(p.finger_force_n > 0.0) || !(p.finger_mass_kg > 0.0) ||
-      !(p.finger_length_m > p.grasp_depth_m) || !(p.grasp_depth_m >= p.min_grasp_depth_m) ||
-      !(p.min_grasp_depth_m >= 0.0))
-    fail(
-        "gripper dimensions, mass and force must be positive, with 0 <= minimum grasp depth "
-        "<= grasp depth < finger length");
+  try {
+    validate(p);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+}
+
+int steps_for(double seconds, double dt) {
+  return static_cast<int>(std::ceil(seconds / dt));
 }
 
 // The object's extent along Y_eff within the finger slab at the final pose, by ray casts.
@@ -135,6 +72,16 @@ double width_between_fingers(const btRigidBody& object, const Eigen::Vector3f& o
   return widest;
 }
 
+// The rotation that turns the approach axis to world +Z: about approach × Z, or, for a
+// gripper pointing straight down, about world Y (toward the robot, which stands on −X).
+Eigen::AngleAxisf upward_turn(const Eigen::Vector3f& approach) {
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  const float angle = std::acos(std::clamp(approach.dot(up), -1.0f, 1.0f));
+  Eigen::Vector3f axis = approach.cross(up);
+  if (axis.norm() < 1e-4f) axis = Eigen::Vector3f::UnitY();
+  return {angle, axis.normalized()};
+}
+
 }  // namespace
 
 const char* to_string(GraspOutcome outcome) {
@@ -157,16 +104,30 @@ const char* to_string(GraspReason reason) {
       return "nothing_grasped";
     case GraspReason::slipped_on_lift:
       return "slipped_on_lift";
+    case GraspReason::dropped_on_reorient:
+      return "dropped_on_reorient";
     case GraspReason::dropped_on_shake:
       return "dropped_on_shake";
     case GraspReason::pre_grasp_in_collision:
       return "pre_grasp_in_collision";
-    case GraspReason::approach_blocked:
-      return "approach_blocked";
     case GraspReason::approach_from_below:
       return "approach_from_below";
-    case GraspReason::wider_than_opening:
-      return "wider_than_opening";
+    case GraspReason::out_of_reach:
+      return "out_of_reach";
+  }
+  return "unknown";
+}
+
+const char* to_string(ApproachStop stop) {
+  switch (stop) {
+    case ApproachStop::full_depth:
+      return "full_depth";
+    case ApproachStop::palm_contact:
+      return "palm_contact";
+    case ApproachStop::finger_blocked:
+      return "finger_blocked";
+    case ApproachStop::support_contact:
+      return "support_contact";
   }
   return "unknown";
 }
@@ -177,7 +138,7 @@ Eigen::Matrix3f effector_axes(const Eigen::Vector3f& normal, double roll_deg) {
   if (up.norm() < 1e-3f) up = Eigen::Vector3f::UnitX() - x.dot(Eigen::Vector3f::UnitX()) * x;
   const Eigen::Vector3f z0 = up.normalized();
   const Eigen::Vector3f y0 = z0.cross(x);  // right-handed: X × Y = Z
-  const Eigen::AngleAxisf roll(static_cast<float>(roll_deg * kDeg), x);
+  const Eigen::AngleAxisf roll(static_cast<float>(roll_deg * kDegToRad), x);
   Eigen::Matrix3f axes;
   axes.col(0) = x;
   axes.col(1) = roll * y0;
@@ -192,12 +153,13 @@ RigidPose settle_object(const SimulatedObject& object, const RigidPose& pose,
   btTransform principal;
   btRigidBody* body =
       world.add_object(object.shape, object.mass_kg, object.friction, pose, principal);
-  const int steps = static_cast<int>(std::ceil(params.settle_time_s / params.time_step_s));
+  const int steps = steps_for(params.settle_time_s, params.time_step_s);
+  const int still_steps = std::max(1, steps_for(0.1, params.time_step_s));
   int still = 0;
-  for (int s = 0; s < steps && still < 24; ++s) {
+  for (int s = 0; s < steps && still < still_steps; ++s) {
     world.step(params.time_step_s);
-    const bool at_rest =
-        body->getLinearVelocity().length() < 0.005 && body->getAngularVelocity().length() < 0.05;
+    const bool at_rest = body->getLinearVelocity().length() < params.settle_speed_mps &&
+                         body->getAngularVelocity().length() < params.settle_spin_radps;
     still = at_rest ? still + 1 : 0;
   }
   return bullet::from_bt(body->getWorldTransform() * principal.inverse());
@@ -211,6 +173,8 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   record.point = in.point;
   record.normal = in.normal;
   record.roll_deg = in.roll_deg;
+  record.grasp_point = in.grasp_point;
+  record.cloud_index = in.cloud_index;
   record.physics = p;
   auto finish = [&](GraspOutcome outcome, GraspReason reason) {
     record.outcome = outcome;
@@ -227,99 +191,146 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   const float travel = static_cast<float>(p.pre_grasp_clearance_m + p.grasp_depth_m);
   const Eigen::Vector3f pre_origin = grasp_origin - approach * travel;
 
-  // Below the support: the palm would start under the table top.
-  const Eigen::Vector3f pre_palm =
-      pre_origin - approach * static_cast<float>(p.palm_size_m.x() / 2);
+  // Placement: below the support, out of reach.
+  const Eigen::Vector3f pre_palm = pre_origin - approach * static_cast<float>(p.palm_depth_m / 2);
   if (pre_palm.z() < in.support_height_m ||
       (pre_origin + approach * finger).z() < in.support_height_m)
     return finish(GraspOutcome::unfeasible, GraspReason::approach_from_below);
+  if (p.reach_check) {
+    const Eigen::Vector3f shoulder =
+        in.object_pose.translation + Eigen::Vector3f(static_cast<float>(p.shoulder_x_m),
+                                                     static_cast<float>(p.shoulder_y_m), 0.0f);
+    const Eigen::Vector3f shoulder_at(
+        shoulder.x(), shoulder.y(), static_cast<float>(in.support_height_m + p.shoulder_height_m));
+    const Eigen::Vector3f wrist =
+        pre_origin + approach * (finger - static_cast<float>(p.wrist_offset_m));
+    if ((wrist - shoulder_at).norm() > p.reach_m)
+      return finish(GraspOutcome::unfeasible, GraspReason::out_of_reach);
+  }
 
   bullet::World world(p.gravity_mps2, p.solver_iterations);
   btRigidBody* support = world.add_support(in.support_height_m, p.support_friction);
   btTransform principal;
   btRigidBody* object = world.add_object(in.object->shape, in.object->mass_kg, in.object->friction,
                                          in.object_pose, principal);
-  if (width_between_fingers(*object, grasp_origin, axes, p) > p.max_opening_m)
-    return finish(GraspOutcome::unfeasible, GraspReason::wider_than_opening);
+  record.object_width_m = width_between_fingers(*object, grasp_origin, axes, p);
 
-  Gripper gripper(p);
-  gripper.build(world, pre_origin, axes);
+  Gripper gripper(world, p, pre_origin, axes);
   world.dynamics().performDiscreteCollisionDetection();
-  const btRigidBody* parts[3] = {gripper.palm, gripper.fingers[0], gripper.fingers[1]};
-  for (const btRigidBody* part : parts)
-    if (world.touching(part, object, 0.0) || world.touching(part, support, 0.0))
-      return finish(GraspOutcome::unfeasible, GraspReason::pre_grasp_in_collision);
+  if (gripper.touches(object, 0.0) || gripper.touches(support, 0.0))
+    return finish(GraspOutcome::unfeasible, GraspReason::pre_grasp_in_collision);
 
   const double dt = p.time_step_s;
   // Approach along X_eff at constant speed until the fingertips are grasp_depth_m past the
-  // point or contact stops it: the palm meeting the object or anything meeting the support.
-  // Stopped before the fingertips are min_grasp_depth_m past the point, the grasp cannot be
-  // executed (fingers brushing the object on the way are allowed).
-  const int approach_steps =
-      std::max(1, static_cast<int>(std::ceil(travel / p.approach_speed_mps / dt)));
+  // point, or contact stops it: the palm meeting the object, a fingertip meeting it head-on,
+  // or anything meeting the support. The fingers close wherever it stopped.
+  const int approach_steps = std::max(1, steps_for(travel / p.approach_speed_mps, dt));
   Eigen::Vector3f origin = grasp_origin;
   for (int s = 1; s <= approach_steps; ++s) {
     const float done = travel * static_cast<float>(s) / static_cast<float>(approach_steps);
     gripper.move_to(pre_origin + approach * done, axes);
     world.step(dt);
-    const bool on_support = world.touching(gripper.palm, support) ||
-                            world.touching(gripper.fingers[0], support) ||
-                            world.touching(gripper.fingers[1], support);
-    if (on_support || world.touching(gripper.palm, object)) {
-      // Back off from the table so the fingers do not drag on it while closing.
-      const float stop = done - (on_support ? static_cast<float>(p.support_backoff_m) : 0.0f);
-      if (stop - static_cast<float>(p.pre_grasp_clearance_m) <
-          static_cast<float>(p.min_grasp_depth_m))
-        return finish(GraspOutcome::unfeasible, GraspReason::approach_blocked);
-      origin = pre_origin + approach * stop;
-      gripper.move_to(origin, axes);
-      for (int b = 0; b < 12; ++b) world.step(dt);
-      break;
-    }
+    const bool on_support = gripper.touches(support);
+    ApproachStop stop = ApproachStop::full_depth;
+    if (on_support)
+      stop = ApproachStop::support_contact;
+    else if (world.touching(gripper.palm(), object))
+      stop = ApproachStop::palm_contact;
+    else if (gripper.finger_blocked(object, approach, p.finger_blocked_cos))
+      stop = ApproachStop::finger_blocked;
+    if (stop == ApproachStop::full_depth) continue;
+    record.approach_stop = stop;
+    // Back off from the table so the fingers do not drag on it while closing.
+    const float at =
+        std::max(0.0f, done - (on_support ? static_cast<float>(p.support_backoff_m) : 0.0f));
+    origin = pre_origin + approach * at;
+    gripper.move_to(origin, axes);
+    for (int b = 0; b < steps_for(p.stop_settle_s, dt); ++b) world.step(dt);
+    break;
   }
-  record.grasp_depth_m = (origin - in.point).dot(approach) + static_cast<float>(p.finger_length_m);
+  record.grasp_depth_m = (origin - in.point).dot(approach) + finger;
 
-  gripper.close();
-  for (int s = 0; s < static_cast<int>(std::ceil(p.close_time_s / dt)); ++s) world.step(dt);
-  auto held = [&] {
-    return world.touching(gripper.fingers[0], object) && world.touching(gripper.fingers[1], object);
+  // Close. The grasp-fix model attaches the object once both fingers have pressed on it from
+  // opposite sides for grasp_fix_time_s; it keeps watching through the lift.
+  const bool grasp_fix = p.success_model == SuccessModel::grasp_fix;
+  const int fix_steps = std::max(1, steps_for(p.grasp_fix_time_s, dt));
+  int opposing = 0;
+  auto step_and_watch = [&] {
+    world.step(dt);
+    if (!grasp_fix || gripper.attached()) return;
+    opposing =
+        gripper.pinches_from_opposite_sides(object, p.grasp_fix_min_angle_deg) ? opposing + 1 : 0;
+    if (opposing >= fix_steps) gripper.attach(object);
   };
-  if (gripper.gap_m() < 0.002 || !held())
+  gripper.close();
+  for (int s = 0; s < steps_for(p.close_time_s, dt); ++s) step_and_watch();
+  if (!gripper.attached() && (gripper.gap_m() < p.min_closed_gap_m || !gripper.pinches(object)))
     return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
 
+  // "Still held": the object has moved less than hold_tolerance_m in the palm's frame since
+  // the fingers closed, and the fingers have not closed past it (or the grasp fix holds it).
+  // Contact points are not used: they flicker by a millimetre on convex hulls.
+  const Eigen::Vector3f held_at = gripper.in_palm_frame(from_bt(object->getCenterOfMassPosition()));
+  auto held = [&] {
+    const float moved =
+        (gripper.in_palm_frame(from_bt(object->getCenterOfMassPosition())) - held_at).norm();
+    return (gripper.attached() || gripper.gap_m() >= p.min_closed_gap_m) &&
+           moved <= static_cast<float>(p.hold_tolerance_m);
+  };
+
   const float start_z = object->getCenterOfMassPosition().z();
-  const int lift_steps =
-      std::max(1, static_cast<int>(std::ceil(p.lift_height_m / p.lift_speed_mps / dt)));
+  const int lift_steps = std::max(1, steps_for(p.lift_height_m / p.lift_speed_mps, dt));
   const Eigen::Vector3f closed_origin = origin;
-  for (int s = 1; s <= lift_steps + static_cast<int>(0.2 / dt); ++s) {
+  for (int s = 1; s <= lift_steps + steps_for(p.lift_tail_s, dt); ++s) {
     const float rise = static_cast<float>(p.lift_height_m) *
                        std::min(1.0f, static_cast<float>(s) / static_cast<float>(lift_steps));
     origin = closed_origin + Eigen::Vector3f::UnitZ() * rise;
     gripper.move_to(origin, axes);
-    world.step(dt);
+    step_and_watch();
   }
   record.lifted_m = object->getCenterOfMassPosition().z() - start_z;
-  auto lifted = [&] {
-    return object->getCenterOfMassPosition().z() - start_z > 0.5 * p.lift_height_m && held();
-  };
-  if (!lifted()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
+  record.attached = gripper.attached();
+  if (!held()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
 
-  // Shake: rotate the gripper about Z_eff through the point between the fingertips.
+  // Turn to point upwards about the point between the fingertips, then hold.
   const Eigen::Vector3f pivot =
       origin + approach * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
-  const int shake_steps = static_cast<int>(std::ceil(p.shake_time_s / dt));
-  for (int s = 1; s <= shake_steps; ++s) {
-    const double angle =
-        p.shake_amplitude_deg * kDeg * std::sin(2.0 * M_PI * p.shake_frequency_hz * s * dt);
-    const Eigen::Matrix3f turn =
-        Eigen::AngleAxisf(static_cast<float>(angle), axes.col(2)).toRotationMatrix();
-    gripper.move_to(pivot + turn * (origin - pivot), turn * axes);
-    world.step(dt);
+  Eigen::Matrix3f current = axes;
+  const Eigen::Vector3f top = origin;
+  if (p.reorient) {
+    const Eigen::AngleAxisf turn = upward_turn(approach);
+    const int turn_steps =
+        std::max(1, steps_for(turn.angle() / (p.reorient_speed_dps * kDegToRad), dt));
+    for (int s = 1; s <= turn_steps; ++s) {
+      const Eigen::Matrix3f partial =
+          Eigen::AngleAxisf(turn.angle() * static_cast<float>(s) / static_cast<float>(turn_steps),
+                            turn.axis())
+              .toRotationMatrix();
+      current = partial * axes;
+      origin = pivot + partial * (top - pivot);
+      gripper.move_to(origin, current);
+      world.step(dt);
+    }
   }
-  if (!lifted()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
-  gripper.move_to(origin, axes);
-  for (int s = 0; s < static_cast<int>(std::ceil(p.hold_time_s / dt)); ++s) world.step(dt);
-  if (!lifted()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
+  for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) world.step(dt);
+  if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+
+  if (p.shake) {
+    // Rotate about Z_eff through the point between the fingertips.
+    const Eigen::Vector3f centre =
+        origin + current.col(0) * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
+    for (int s = 1; s <= steps_for(p.shake_time_s, dt); ++s) {
+      const double angle =
+          p.shake_amplitude_deg * kDegToRad * std::sin(2.0 * M_PI * p.shake_frequency_hz * s * dt);
+      const Eigen::Matrix3f turn =
+          Eigen::AngleAxisf(static_cast<float>(angle), current.col(2)).toRotationMatrix();
+      gripper.move_to(centre + turn * (origin - centre), turn * current);
+      world.step(dt);
+    }
+    gripper.move_to(origin, current);
+    for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) world.step(dt);
+    if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
+  }
   return finish(GraspOutcome::success, GraspReason::none);
 }
 

@@ -26,7 +26,10 @@ SweepObject sweep_object(const std::string& name_or_path, const std::string& obj
   return {simulated_object(loaded.name, loaded.mesh, loaded.model.mass_kg,
                            loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu,
                            cache_dir),
-          loaded.mesh, std::move(orientations), std::move(points_per_pose)};
+          loaded.mesh,
+          std::move(orientations),
+          std::move(points_per_pose),
+          {}};
 }
 
 std::shared_ptr<SimulatedObject> simulated_object(const std::string& name, const TriangleMesh& mesh,
@@ -40,28 +43,8 @@ std::shared_ptr<SimulatedObject> simulated_object(const std::string& name, const
   return object;
 }
 
-std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::string& cache_dir) {
-  auto rpy = [](double roll) {
-    return Eigen::AngleAxisf(static_cast<float>(roll), Eigen::Vector3f::UnitX()).toRotationMatrix();
-  };
-  const double half = M_PI / 2;
-  // Points per pose: (can, drill, hammer) = (5, 11, 8) points × 4 angles = 96 attempts and
-  // (5, 14, 8) × 5 = 135, Table 1's totals (Table 2 prints 40 for the hammer's 4-angle total,
-  // but its own counts, 20 + 10 + 2, and Table 1 give 32).
-  std::vector<PaperSweep> out;
-  for (const int set : {4, 5}) {
-    PaperSweep sweep{std::to_string(set), {}};
-    sweep.config.angles_deg = angle_set(set);
-    sweep.config.objects.push_back(
-        sweep_object("can", objects_dir, cache_dir, {rpy(0), rpy(half)}, {3, 2}));
-    sweep.config.objects.push_back(
-        sweep_object("drill", objects_dir, cache_dir, {rpy(0), rpy(half), rpy(-half)},
-                     set == 4 ? std::vector<int>{4, 4, 3} : std::vector<int>{5, 5, 4}));
-    sweep.config.objects.push_back(
-        sweep_object("hammer", objects_dir, cache_dir, {rpy(0), rpy(M_PI)}, {4, 4}));
-    out.push_back(std::move(sweep));
-  }
-  return out;
+const char* to_string(GraspSampler sampler) {
+  return sampler == GraspSampler::labels ? "labels" : "kmeans";
 }
 
 std::vector<PoseSlot> pose_slots(const SweepConfig& config) {
@@ -77,6 +60,8 @@ std::vector<PoseSlot> pose_slots(const SweepConfig& config) {
         entry.start_orientations.empty())
       throw std::invalid_argument("sweep: '" + entry.object->name +
                                   "' needs one grasp-point count per start pose");
+    if (!entry.pose_names.empty() && entry.pose_names.size() != entry.start_orientations.size())
+      throw std::invalid_argument("sweep: '" + entry.object->name + "' needs one name per pose");
     for (std::size_t pose = 0; pose < entry.start_orientations.size(); ++pose)
       slots.push_back({o, pose});
   }
@@ -96,6 +81,7 @@ PosePlan plan_pose(const SweepConfig& config, const std::vector<PoseSlot>& slots
   PlannedPose& planned = out.pose;
   planned.object = entry.object->name;
   planned.pose_index = static_cast<int>(pose);
+  planned.pose_name = entry.pose_names.empty() ? std::to_string(pose) : entry.pose_names[pose];
   const RigidPose start = resting_pose(entry.mesh, entry.start_orientations[pose], 0.0f, 0.0f,
                                        static_cast<float>(config.support_height_m), 0.001f);
   planned.settled = settle_object(*entry.object, start, config.support_height_m, config.physics);
@@ -125,24 +111,37 @@ PosePlan plan_pose(const SweepConfig& config, const std::vector<PoseSlot>& slots
   on_object.points = view.points(Eigen::all, keep);
   on_object.sensor_origin = view.sensor_origin;
   estimate_normals(on_object, config.normals, threads);
-  GraspPointParams sampling;
-  sampling.count = entry.points_per_pose[pose];
-  sampling.normal_weight_m = config.normal_weight_m;
-  sampling.seed = config.seed * 1000003u + slot;  // the slot, so that poses plan independently
-  const std::vector<std::uint32_t> points = sample_grasp_points(on_object, sampling);
+  // The sampling seed depends on the slot only, so that poses plan independently.
+  const std::uint64_t seed = config.seed * 1000003u + slot;
+  std::vector<GraspPoint> points;
+  if (config.sampler == GraspSampler::labels) {
+    LabelGraspPointParams labels = config.labels;
+    labels.seed = seed;
+    points = sample_grasp_points_by_labels(on_object, labels, threads).points;
+  } else {
+    GraspPointParams sampling;
+    sampling.count = entry.points_per_pose[pose];
+    sampling.normal_weight_m = config.normal_weight_m;
+    sampling.seed = seed;
+    points = grasp_points_at(on_object, sample_grasp_points(on_object, sampling));
+  }
   planned.cloud_points = on_object.size();
+  planned.grasp_points = points.size();
   planned.coverage = grasp_point_coverage(on_object, points);
-  for (const std::uint32_t p : points)
+  for (std::size_t g = 0; g < points.size(); ++g)
     for (const double roll : config.angles_deg) {
       GraspInput in;
       in.object = entry.object;
       in.object_pose = planned.settled;
       in.support_height_m = config.support_height_m;
-      in.point = on_object.points.col(p);
-      in.normal = on_object.normals.col(p);
+      in.point = points[g].position;
+      in.normal = points[g].normal;
       in.roll_deg = roll;
+      in.grasp_point = static_cast<int>(g);
+      in.cloud_index = points[g].nearest;
       out.attempts.push_back(in);
     }
+  planned.cloud = std::make_shared<const PointCloud>(std::move(on_object));
   return out;
 }
 

@@ -1,9 +1,11 @@
 // sweep.h — grasp sweeps: objects × poses × grasp points × roll angles, every attempt run in
-// parallel (DESIGN §3.5–3.6, paper Section 6.1).
+// parallel (paper Section 6.1).
 //
-// Planning is serial and deterministic: each start pose is settled on the support, the scene
-// is sensed with the depth camera, normals are estimated (core), and grasp points are sampled
-// on the object's part of the cloud by clustering. Running then spreads the attempts over the
+// Planning is deterministic: each start pose is settled on the support, the scene is sensed
+// with the depth camera, normals are estimated (core), and grasp points are sampled on the
+// object's part of the cloud, either by the authors' label clustering (label_grasp_points.h:
+// the number of points is emergent) or by k-means with a given count per pose (grasp_point_
+// sampling.h). Running then spreads the attempts over the
 // threads (one fresh Bullet world per attempt); records come back in plan order, identical for
 // any thread count, while on_record sees each one as it finishes. Cancellation takes effect
 // between attempts.
@@ -18,6 +20,7 @@
 
 #include "core/features/normals.h"
 #include "core/sampling/grasp_point_sampling.h"
+#include "core/sampling/label_grasp_points.h"
 #include "objects/triangle_mesh.h"
 #include "sensing/depth_camera.h"
 #include "sensing/resting_capture.h"
@@ -29,8 +32,12 @@ struct SweepObject {
   std::shared_ptr<const SimulatedObject> object;
   TriangleMesh mesh;  // cleaned collision mesh in the model frame (for sensing)
   std::vector<Eigen::Matrix3f> start_orientations;  // each rests on the support before settling
-  std::vector<int> points_per_pose;                 // grasp points sampled on each pose's view
+  std::vector<int> points_per_pose;                 // k-means: grasp points on each pose's view
+  std::vector<std::string> pose_names;              // optional, recorded ("upright", …)
 };
+
+enum class GraspSampler { kmeans, labels };
+const char* to_string(GraspSampler sampler);
 
 struct SweepConfig {
   std::vector<SweepObject> objects;
@@ -39,17 +46,23 @@ struct SweepConfig {
   Eigen::Vector3f camera_offset = kDefaultCameraOffset;  // from the object's centre
   DepthCameraParams camera;
   NormalParams normals;
-  float normal_weight_m = 0.05f;  // grasp-point clustering: see GraspPointParams
+  GraspSampler sampler = GraspSampler::kmeans;
+  float normal_weight_m = 0.05f;  // k-means sampling: see GraspPointParams
+  LabelGraspPointParams labels;   // label sampling (its seed is derived from `seed`)
   std::uint64_t seed = 1;
+  std::string object_set = "custom";  // recorded: schulz2017, gazebo or custom
   PhysicsParams physics;
 };
 
 struct PlannedPose {
   std::string object;
   int pose_index = 0;
+  std::string pose_name;
   RigidPose settled;
   std::size_t cloud_points = 0;  // object points seen by the camera
-  Coverage coverage;             // of those points by the grasp points
+  std::size_t grasp_points = 0;
+  Coverage coverage;                        // of those points by the grasp points
+  std::shared_ptr<const PointCloud> cloud;  // the sensed object points, with normals
 };
 
 struct SweepPlan {
@@ -90,18 +103,6 @@ std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int thr
                                                   const SweepCallbacks& callbacks = {});
 
 std::vector<double> angle_set(int count);  // 4 → {0,45,90,135}, 5 → {0,36,72,108,144}
-
-// The paper's data set (Section 6.1, Tables 1 and 2): the can in 2 poses (upright, on its
-// side), the drill in 3 (upright, on either side), the hammer in 2 (flat, flipped), once with
-// the 4-angle and once with the 5-angle set; grasp points per pose chosen so that the attempt
-// counts per object and angle set are the paper's (231 in all). Masses are the SDFs', the
-// hammer's the 0.7 kg of the haptix branch (the stock hammer is static and massless).
-// `cache_dir` caches the convex decompositions ("" for none).
-struct PaperSweep {
-  std::string angle_set_name;  // "4" or "5"
-  SweepConfig config;
-};
-std::vector<PaperSweep> paper_sweeps(const std::string& objects_dir, const std::string& cache_dir);
 
 // The body a sweep simulates: `mesh` (cleaned, model frame) decomposed, cached in cache_dir
 // ("" for none), with `mass_kg` (0.7 kg when absent or not positive) and `friction`.

@@ -1,11 +1,10 @@
 // sweep.cpp — `graspd sweep`: grasp sweeps from the command line, one JSON record per attempt
-// (JSONL) and a summary shaped like the paper's Tables 1 and 2. `--paper` runs the paper's
-// data set: the can in 2 poses, the drill in 3, the hammer in 2, each with the 4- and the
-// 5-angle set (231 attempts, the paper's counts per object and angle set).
+// (JSONL, in attempt order) and a summary shaped like the paper's Tables 1 and 2. `--paper`
+// runs the paper's data set (paper_sweeps.h) and prints the paper's tables beside ours;
+// `--scaled` the scaled version of it.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <Eigen/Geometry>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -15,9 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.h"
+#include "commands/physics_flags.h"
 #include "commands/progress_bar.h"
 #include "common/grasp_record_json.h"
-#include "sweeps/sweep.h"
+#include "sweeps/paper_sweeps.h"
 
 namespace graspd::commands {
 namespace {
@@ -32,16 +32,61 @@ struct SweepOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   bool paper = false;
+  bool scaled = false;
+  std::string object_set = "schulz2017";
+  std::string sampler = "kmeans";
   bool noise = false;
   std::string out;
+  PhysicsFlags physics;
 };
 
-Eigen::Matrix3f rpy(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix()
-      .cast<float>();
+// The paper's Table 2: success, failed, unfeasible per object and angle set.
+const std::map<std::pair<std::string, std::string>, std::array<int, 3>> kPaperTable2 = {
+    {{"can", "4"}, {5, 14, 1}},    {{"can", "5"}, {4, 15, 6}},     {{"drill", "4"}, {8, 5, 31}},
+    {{"drill", "5"}, {9, 13, 48}}, {{"hammer", "4"}, {20, 10, 2}}, {{"hammer", "5"}, {18, 17, 5}}};
+
+using Counts = std::array<int, 3>;  // success, failed, unfeasible
+
+void print_row(const std::string& object, const std::string& angles, const Counts& ours,
+               const Counts* paper) {
+  const int total = ours[0] + ours[1] + ours[2], executed = ours[0] + ours[1];
+  std::printf("%-10s %6s %8d %7d %11d %6d   %5.0f%% %5.0f%%", object.c_str(), angles.c_str(),
+              ours[0], ours[1], ours[2], total, total ? 100.0 * executed / total : 0.0,
+              executed ? 100.0 * ours[0] / executed : 0.0);
+  if (paper)
+    std::printf("   | %4d %4d %4d %4d", (*paper)[0], (*paper)[1], (*paper)[2],
+                (*paper)[0] + (*paper)[1] + (*paper)[2]);
+  std::printf("\n");
+}
+
+// Table 2 (per object and angle set), Table 1 (per angle set) and per object, with the paper's
+// counts beside ours for --paper (its printed totals for the hammer are swapped; these are the
+// sums of its own counts).
+void print_tables(const std::map<std::pair<std::string, std::string>, Counts>& table, bool paper) {
+  std::printf("%-10s %6s %8s %7s %11s %6s %8s %6s%s\n", "object", "angles", "success", "failed",
+              "unfeasible", "total", "executed", "succ.",
+              paper ? "   | paper: S    F    U    T" : "");
+  std::map<std::string, Counts> by_set, by_object;
+  Counts all{0, 0, 0}, paper_all{0, 0, 0};
+  std::map<std::string, Counts> paper_by_set;
+  for (const auto& [key, counts] : table) {
+    const auto known = kPaperTable2.find(key);
+    const Counts* reference = paper && known != kPaperTable2.end() ? &known->second : nullptr;
+    print_row(key.first, key.second, counts, reference);
+    for (std::size_t k = 0; k < 3; ++k) {
+      by_set[key.second][k] += counts[k];
+      by_object[key.first][k] += counts[k];
+      all[k] += counts[k];
+      if (reference) {
+        paper_by_set[key.second][k] += (*reference)[k];
+        paper_all[k] += (*reference)[k];
+      }
+    }
+  }
+  for (const auto& [set, counts] : by_set)
+    print_row("all", set, counts, paper ? &paper_by_set[set] : nullptr);
+  for (const auto& [object, counts] : by_object) print_row(object, "all", counts, nullptr);
+  print_row("total", "-", all, paper ? &paper_all : nullptr);
 }
 
 // Comma-separated finite numbers; `what` names the option in error messages.
@@ -73,19 +118,22 @@ std::vector<double> parse_angles(const std::string& text) {
 int run_sweep_command(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<PaperSweep> jobs;
-  if (o.paper) {
-    jobs = paper_sweeps(o.objects_dir, o.cache_dir);
+  if (o.paper || o.scaled) {
+    jobs = paper_sweeps({parse_object_set(o.object_set), o.scaled, o.objects_dir, o.cache_dir});
   } else {
     if (o.objects.empty())
-      throw std::invalid_argument("give --object NAME (repeatable) or --paper");
+      throw std::invalid_argument("give --object NAME (repeatable), --paper or --scaled");
     PaperSweep job{o.angles, {}};
     job.config.angles_deg = parse_angles(o.angles);
+    if (o.sampler != "kmeans" && o.sampler != "labels")
+      throw std::invalid_argument("--sampler takes kmeans or labels");
+    job.config.sampler = o.sampler == "labels" ? GraspSampler::labels : GraspSampler::kmeans;
     std::vector<Eigen::Matrix3f> poses;
     for (const std::string& text : o.poses) {
       const std::vector<double> v = parse_numbers(text, "--pose");
       if (v.size() != 3)
         throw std::invalid_argument("--pose needs ROLL,PITCH,YAW in radians, got '" + text + "'");
-      poses.push_back(rpy(v[0], v[1], v[2]));
+      poses.push_back(rpy_rotation(v[0], v[1], v[2]));
     }
     if (poses.empty()) poses.push_back(Eigen::Matrix3f::Identity());
     for (const std::string& name : o.objects)
@@ -99,20 +147,21 @@ int run_sweep_command(const SweepOptions& o) {
     file.open(o.out, std::ios::trunc);
     if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
   }
-  // Table 2: per object and angle set, success / failed / unfeasible.
-  std::map<std::pair<std::string, std::string>, std::array<int, 3>> table;
+  std::map<std::pair<std::string, std::string>, Counts> table;
   std::size_t attempts = 0;
   for (PaperSweep& job : jobs) {
     job.config.seed = o.seed;
     job.config.camera.noise.enabled = o.noise;
     job.config.camera.noise.seed = o.seed;
+    o.physics.apply(job.config.physics);
     const SweepPlan plan = plan_sweep(job.config, o.threads);
     std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
               << " attempts on " << plan.poses.size() << " poses";
     for (const PlannedPose& pose : plan.poses)
-      std::fprintf(stderr, "\n  %s pose %d: %zu points seen, coverage max %.3f m, p95 %.3f m",
-                   pose.object.c_str(), pose.pose_index, pose.cloud_points, pose.coverage.max_m,
-                   pose.coverage.p95_m);
+      std::fprintf(stderr,
+                   "\n  %s %s: %zu points seen, %zu grasp points, coverage max %.3f m, p95 %.3f m",
+                   pose.object.c_str(), pose.pose_name.c_str(), pose.cloud_points,
+                   pose.grasp_points, pose.coverage.max_m, pose.coverage.p95_m);
     std::cerr << '\n';
     std::unique_ptr<ProgressBar> bar;
     SweepCallbacks callbacks;
@@ -120,18 +169,29 @@ int run_sweep_command(const SweepOptions& o) {
       bar = std::make_unique<ProgressBar>("attempts", std::cerr);
       callbacks.progress = [&](std::size_t done, std::size_t total) { bar->update(done, total); };
     }
+    // Records reach the file in attempt order, whatever order the threads finish them in.
+    std::map<std::size_t, std::string> pending;
+    std::size_t next = 0;
+    const std::size_t first = attempts;
     callbacks.on_record = [&](std::size_t i, const GraspRecord& r) {
-      if (file.is_open())
-        file << to_json(r, plan.poses[plan.attempt_pose[i]].pose_index, job.angle_set_name).dump()
-             << '\n';
+      if (!file.is_open()) return;
+      const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
+      pending[i] = to_json(r, {first + i, pose.pose_index, pose.pose_name, job.angle_set_name,
+                               job.config.seed, job.config.camera.noise.enabled,
+                               job.config.object_set, to_string(job.config.sampler)})
+                       .dump();
+      for (auto it = pending.find(next); it != pending.end(); it = pending.find(++next)) {
+        file << it->second << '\n';
+        pending.erase(it);
+      }
     };
     const auto records = run_sweep(plan, o.threads, callbacks);
     if (bar) bar->finish();
     for (const auto& r : records) {
       if (!r) continue;
       ++table[{r->object, job.angle_set_name}][static_cast<int>(r->outcome)];
-      ++attempts;
     }
+    attempts += plan.attempts.size();
   }
   if (file.is_open()) {
     file.close();
@@ -139,17 +199,7 @@ int run_sweep_command(const SweepOptions& o) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%-10s %7s %8s %7s %11s %6s\n", "object", "angles", "success", "failed", "unfeasible",
-              "total");
-  std::array<int, 3> sum{0, 0, 0};
-  for (const auto& [key, counts] : table) {
-    std::printf("%-10s %7s %8d %7d %11d %6d\n", key.first.c_str(), key.second.c_str(), counts[0],
-                counts[1], counts[2], counts[0] + counts[1] + counts[2]);
-    for (int k = 0; k < 3; ++k)
-      sum[static_cast<std::size_t>(k)] += counts[static_cast<std::size_t>(k)];
-  }
-  std::printf("%-10s %7s %8d %7d %11d %6d\n", "total", "-", sum[0], sum[1], sum[2],
-              sum[0] + sum[1] + sum[2]);
+  print_tables(table, o.paper && !o.scaled);
   std::cerr << attempts << " attempts in " << seconds << " s"
             << (o.out.empty() ? "" : "; wrote " + o.out) << '\n';
   return 0;
@@ -171,10 +221,18 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--paper", o.paper, "the paper's data set (Tables 1 and 2)");
+  cmd->add_flag("--scaled", o.scaled, "the paper's data set scaled up: every pose, finer sampling");
+  cmd->add_option("--object-set", o.object_set,
+                  "--paper/--scaled objects: schulz2017 (the authors') or gazebo (stock)")
+      ->check(CLI::IsMember({"schulz2017", "gazebo"}));
+  cmd->add_option("--sampler", o.sampler,
+                  "grasp points for --object: kmeans (--points per pose) or labels (the authors')")
+      ->check(CLI::IsMember({"kmeans", "labels"}));
   cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
   cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
-  cmd->add_option("--out", o.out, "records as JSON lines");
+  cmd->add_option("--out", o.out, "records as JSON lines, in attempt order");
+  o.physics.add_to(*cmd);
   cmd->callback([options, &exit_code] {
     run_guarded("sweep", exit_code, [&] { return run_sweep_command(*options); });
   });

@@ -1,8 +1,11 @@
 // grasp_record_json.h — one grasp attempt as JSON, the same shape in `graspd sweep` JSONL files
-// and in the server's job results: outcome, reason, pose, point, roll and every physics
-// parameter that can change the label.
+// and in the server's job results: what was tried (object, pose, point, roll), what happened
+// (outcome, reason, depth reached, width across the fingers), and everything needed to
+// reproduce it: every physics parameter (physics_fields(), by name), the seed, the noise
+// setting, the object set, the sampler, the attempt's index in its sweep and the graspd version.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -10,7 +13,22 @@
 
 namespace graspd {
 
-nlohmann::json to_json(const GraspRecord& record, int pose_index,
-                       const std::string& angle_set_name);
+// Where an attempt sits in its sweep, and the sweep-wide settings it ran under.
+struct RecordContext {
+  std::size_t attempt = 0;  // index in plan order (the order of --out files and job results)
+  int pose_index = 0;
+  std::string pose_name;
+  std::string angle_set;
+  std::uint64_t seed = 1;
+  bool noise = false;
+  std::string object_set = "custom";
+  std::string sampler = "kmeans";
+};
+
+nlohmann::json to_json(const GraspRecord& record, const RecordContext& context);
+
+// The physics parameters as {name: value}, every row of physics_fields() (flags as booleans,
+// the success model by name).
+nlohmann::json physics_json(const PhysicsParams& params);
 
 }  // namespace graspd

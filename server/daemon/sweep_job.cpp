@@ -6,7 +6,7 @@
 
 #include "common/grasp_record_json.h"
 #include "proto/jsonrpc.h"
-#include "sweeps/sweep.h"
+#include "sweeps/paper_sweeps.h"
 
 namespace graspd::server {
 namespace {
@@ -24,60 +24,46 @@ double number(const json& v, const std::string& what) {
   return v.get<double>();
 }
 
-// The physics parameters a client may override, with their allowed ranges.
+// Overrides by the parameter table: numbers for real fields, integers for integer fields,
+// booleans for flags, a name for the success model; each in its documented range.
 void apply_physics(const json& overrides, PhysicsParams& p) {
-  struct Field {
-    const char* name;
-    double* value;
-    double min, max;
-  };
-  const Field fields[] = {
-      {"time_step_s", &p.time_step_s, 1e-4, 0.02},
-      {"gravity_mps2", &p.gravity_mps2, 0.0, 100.0},
-      {"max_opening_m", &p.max_opening_m, 0.01, 0.5},
-      {"finger_length_m", &p.finger_length_m, 0.01, 0.3},
-      {"finger_mass_kg", &p.finger_mass_kg, 0.001, 5.0},
-      {"finger_force_n", &p.finger_force_n, 0.1, 1000.0},
-      {"finger_speed_mps", &p.finger_speed_mps, 0.001, 2.0},
-      {"finger_friction", &p.finger_friction, 0.0, 10.0},
-      {"grasp_depth_m", &p.grasp_depth_m, 0.001, 0.3},
-      {"lift_height_m", &p.lift_height_m, 0.0, 1.0},
-      {"shake_amplitude_deg", &p.shake_amplitude_deg, 0.0, 90.0},
-      {"shake_frequency_hz", &p.shake_frequency_hz, 0.0, 20.0},
-      {"shake_time_s", &p.shake_time_s, 0.0, 10.0},
-      {"hold_time_s", &p.hold_time_s, 0.0, 10.0},
-      {"support_friction", &p.support_friction, 0.0, 10.0},
-  };
+  if (!overrides.is_object()) bad("'physics' must be an object of parameter overrides");
   for (const auto& [key, value] : overrides.items()) {
-    if (key == "solver_iterations") {
-      if (!value.is_number_integer() || value.get<int>() < 1 || value.get<int>() > 1000)
-        bad("physics.solver_iterations must be an integer in 1…1000");
-      p.solver_iterations = value.get<int>();
-      continue;
-    }
-    const auto* field = std::find_if(std::begin(fields), std::end(fields),
-                                     [&](const Field& f) { return key == f.name; });
-    if (field == std::end(fields)) {
-      std::string known = "solver_iterations";
-      for (const Field& f : fields) known += std::string(", ") + f.name;
+    const PhysicsField* field = find_physics_field(key);
+    if (!field) {
+      std::string known;
+      for (const PhysicsField& f : physics_fields())
+        known += (known.empty() ? "" : ", ") + std::string(f.name);
       bad("physics." + key + " is not an adjustable parameter (known: " + known + ")");
     }
-    const double v = number(value, "physics." + key);
-    if (v < field->min || v > field->max)
-      bad("physics." + key + " must be in " + std::to_string(field->min) + "…" +
-          std::to_string(field->max));
-    *field->value = v;
+    double v = 0.0;
+    if (std::holds_alternative<SuccessModel PhysicsParams::*>(field->member)) {
+      if (!value.is_string()) bad("physics." + key + " must be \"hold\" or \"grasp_fix\"");
+      try {
+        v = static_cast<double>(parse_success_model(value.get<std::string>()));
+      } catch (const std::invalid_argument& e) {
+        bad(std::string("physics.") + e.what());
+      }
+    } else if (std::holds_alternative<bool PhysicsParams::*>(field->member)) {
+      if (!value.is_boolean()) bad("physics." + key + " must be true or false");
+      v = value.get<bool>() ? 1.0 : 0.0;
+    } else if (std::holds_alternative<int PhysicsParams::*>(field->member)) {
+      if (!value.is_number_integer()) bad("physics." + key + " must be an integer");
+      v = value.get<double>();
+    } else {
+      v = number(value, "physics." + key);
+    }
+    try {
+      set_value(p, *field, v);
+    } catch (const std::invalid_argument& e) {
+      bad(e.what());
+    }
   }
 }
 
 Eigen::Matrix3f rpy(const json& pose, const std::string& what) {
   if (!pose.is_array() || pose.size() != 3) bad(what + " must be [roll, pitch, yaw] in radians");
-  const double r = number(pose[0], what), p = number(pose[1], what), y = number(pose[2], what);
-  return (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix()
-      .cast<float>();
+  return rpy_rotation(number(pose[0], what), number(pose[1], what), number(pose[2], what));
 }
 
 // Applies seed, noise and physics overrides to every part.
@@ -95,18 +81,12 @@ class SweepJob : public JobWork {
  public:
   json params;
   TaskPool* pool = nullptr;
-  std::string objects_dir, cache_dir;
-  bool paper = false;  // the parts are loaded when planning: loading the stock objects is slow
   std::vector<PaperSweep> parts;
   std::vector<std::shared_ptr<const StoredObject>> held;  // keeps meshes and bodies alive
   std::vector<SweepPlan> plans;
   std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
 
   std::size_t plan() override {
-    if (paper) {
-      parts = paper_sweeps(objects_dir, cache_dir);
-      configure(parts, params);
-    }
     // Every pose of every part is one piece of planning; they run on all workers.
     std::vector<std::vector<PoseSlot>> slots;
     std::vector<std::pair<std::size_t, std::size_t>> pieces;  // (part, slot)
@@ -142,8 +122,11 @@ class SweepJob : public JobWork {
     const auto [part, attempt] = index.at(task);
     const SweepPlan& plan = plans[part];
     const GraspRecord record = run_grasp_attempt(plan.attempts[attempt], plan.physics);
-    return to_json(record, plan.poses[plan.attempt_pose[attempt]].pose_index,
-                   parts[part].angle_set_name);
+    const PlannedPose& pose = plan.poses[plan.attempt_pose[attempt]];
+    const SweepConfig& config = parts[part].config;
+    return to_json(record,
+                   {task, pose.pose_index, pose.pose_name, parts[part].angle_set_name, config.seed,
+                    config.camera.noise.enabled, config.object_set, to_string(config.sampler)});
   }
 
   [[nodiscard]] std::vector<std::string> objects() const override {
@@ -161,9 +144,18 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
   job->pool = &pool;
   const bool paper = params.value("paper", false);
   if (paper == params.contains("objects")) bad("give either 'objects' or 'paper': true");
+  if (paper && params.contains("angles_deg"))
+    bad("'angles_deg' cannot be combined with 'paper': the paper uses its 4- and 5-angle sets");
+  if (!paper && (params.contains("object_set") || params.contains("scaled")))
+    bad("'object_set' and 'scaled' go with 'paper': true");
   if (paper) {
     try {
-      job->parts = paper_sweeps(registry.context().objects_dir, registry.context().cache_dir);
+      PaperSweepOptions options;
+      options.object_set = parse_object_set(params.value("object_set", "schulz2017"));
+      options.scaled = params.value("scaled", false);
+      options.objects_dir = registry.context().objects_dir;
+      options.cache_dir = registry.context().cache_dir;
+      job->parts = paper_sweeps(options);
     } catch (const std::exception& e) {
       throw RpcError(ErrorCode::internal_error,
                      std::string("the stock objects cannot be loaded: ") + e.what());
@@ -206,8 +198,11 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
       if (!points.is_number_integer() || points.get<std::int64_t>() < 1 ||
           points.get<std::int64_t>() > 1000)
         bad(where + ".points_per_pose must be an integer in 1…1000");
-      SweepObject sweep_object{object->simulated, *object->mesh, poses,
-                               std::vector<int>(poses.size(), points.get<int>())};
+      SweepObject sweep_object{object->simulated,
+                               *object->mesh,
+                               poses,
+                               std::vector<int>(poses.size(), points.get<int>()),
+                               {}};
       part.config.objects.push_back(std::move(sweep_object));
       job->held.push_back(std::move(object));
     }

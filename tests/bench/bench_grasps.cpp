@@ -14,7 +14,7 @@
 #include <cstdio>
 #include <map>
 
-#include "sweeps/sweep.h"
+#include "sweeps/paper_sweeps.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<SweepPlan> plans;
-  for (const PaperSweep& sweep : paper_sweeps(GRASPD_DATA_DIR "/objects", cache))
+  for (const PaperSweep& sweep :
+       paper_sweeps({ObjectSet::schulz2017, false, GRASPD_DATA_DIR "/objects", cache}))
     plans.push_back(plan_sweep(sweep.config));
   std::map<std::string, SweepPlan> by_object;
   for (const SweepPlan& plan : plans)

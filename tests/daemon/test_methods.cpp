@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "proto/base64.h"
@@ -258,22 +259,43 @@ TEST_F(Methods, AJobOutlivesItsConnection) {
   EXPECT_EQ(status["done"], 16);
 }
 
-TEST_F(Methods, PaperDataSetIs231Attempts) {
+TEST_F(Methods, PaperDataSetCarriesItsSettingsAndOverridesInEveryRecord) {
   auto c = server->connect();
-  const std::string job = c.call("sweep.start", {{"paper", true}})["job"];
+  const std::string job =
+      c.call("sweep.start",
+             {{"paper", true},
+              {"seed", 2},
+              {"physics", {{"success_model", "grasp_fix"}, {"solver_iterations", 60}}}})["job"];
   const json status = wait_for_job(c, job);
   ASSERT_EQ(status["state"], "succeeded") << status.dump();
-  EXPECT_EQ(status["total"], 231);
   std::map<std::string, int> per_set;
-  for (const json& r : job_records(c, job))
+  std::set<std::string> poses;
+  std::size_t attempt = 0;
+  for (const json& r : job_records(c, job)) {
     ++per_set[r["object"].get<std::string>() + "/" + r["angle_set"].get<std::string>()];
-  // Table 1 of the paper: can 20 + 25, drill 44 + 70, hammer 32 + 40.
-  EXPECT_EQ(per_set["coke_can/4"], 20);
-  EXPECT_EQ(per_set["coke_can/5"], 25);
-  EXPECT_EQ(per_set["drill/4"], 44);
-  EXPECT_EQ(per_set["drill/5"], 70);
-  EXPECT_EQ(per_set["hammer/4"], 32);
-  EXPECT_EQ(per_set["hammer/5"], 40);
+    poses.insert(r["object"].get<std::string>() + "/" + r["pose_name"].get<std::string>());
+    EXPECT_EQ(r["attempt"], attempt++);
+    EXPECT_EQ(r["object_set"], "schulz2017");
+    EXPECT_EQ(r["sampler"], "labels");
+    EXPECT_EQ(r["seed"], 2);
+    EXPECT_EQ(r["noise"], false);
+    EXPECT_EQ(r["physics"]["success_model"], "grasp_fix");
+    EXPECT_EQ(r["physics"]["solver_iterations"], 60);
+    EXPECT_EQ(r["physics"]["shake"], false);
+    EXPECT_EQ(r["physics"]["reorient"], true);
+    EXPECT_GT(r["physics"].size(), 40u);
+    EXPECT_TRUE(r.contains("object_width_m") && r.contains("grasp_depth_m"));
+  }
+  EXPECT_EQ(attempt, status["total"].get<std::size_t>());
+  // The paper's poses: the can twice, the drill three times, the hammer twice; and the same
+  // grasp points under both angle sets.
+  EXPECT_EQ(poses,
+            (std::set<std::string>{"can/upright", "can/lying", "drill/yaw_0", "drill/yaw_-90",
+                                   "drill/yaw_180", "hammer/upright", "hammer/lying"}));
+  for (const std::string object : {"can", "drill", "hammer"}) {
+    EXPECT_GT(per_set[object + "/4"], 0) << object;
+    EXPECT_EQ(per_set[object + "/4"] / 4, per_set[object + "/5"] / 5) << object;
+  }
 }
 
 TEST_F(Methods, UnixSocketServesTheSameApi) {

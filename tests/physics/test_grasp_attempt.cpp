@@ -71,7 +71,7 @@ TEST(GraspAttempt, AGraspFromBelowTheSupportIsUnfeasible) {
   EXPECT_EQ(r.reason, GraspReason::approach_from_below);
 }
 
-TEST(GraspAttempt, AnObjectWiderThanTheOpeningIsUnfeasible) {
+TEST(GraspAttempt, AnObjectWiderThanTheOpeningIsTriedAndFails) {
   const Eigen::Vector3f size(0.05f, 0.12f, 0.05f);  // 12 cm across Y_eff at roll 0 from the top
   GraspInput in = on_floor(box_object(size, 0.3), size);
   in.point = Eigen::Vector3f(0, 0, 0.05f);
@@ -79,8 +79,13 @@ TEST(GraspAttempt, AnObjectWiderThanTheOpeningIsUnfeasible) {
   const Eigen::Matrix3f axes = effector_axes(in.normal, 0.0);
   ASSERT_GT(std::fabs(axes.col(1).dot(Eigen::Vector3f::UnitY())), 0.99f) << axes;
   GraspRecord r = run_grasp_attempt(in);
-  EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
-  EXPECT_EQ(r.reason, GraspReason::wider_than_opening);
+  // Executed, as in the authors' experiment: a fingertip lands on the top and the fingers
+  // close on nothing there.
+  EXPECT_EQ(r.outcome, GraspOutcome::failed);
+  EXPECT_EQ(r.reason, GraspReason::nothing_grasped);
+  EXPECT_EQ(r.approach_stop, ApproachStop::finger_blocked);
+  EXPECT_GT(r.object_width_m, 0.115);  // 12 cm, measured through the hulls' margins
+  EXPECT_LT(r.grasp_depth_m, 0.01);
   in.roll_deg = 90.0;  // close across the 5 cm side instead
   r = run_grasp_attempt(in);
   EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
@@ -145,8 +150,9 @@ TEST(GraspAttempt, OnTheUprightCanOnlyRollsClosingAcrossItSucceed) {
                  to_string(r.reason));
     if (roll == 0.0) {  // closes along y: across the 6.7 cm can
       EXPECT_EQ(r.outcome, GraspOutcome::success);
-    } else {  // closes along its 12.4 cm height
-      EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
+    } else {  // closes along its 12.4 cm height: tried, and fails
+      EXPECT_EQ(r.outcome, GraspOutcome::failed);
+      EXPECT_GT(r.object_width_m, 0.11);
     }
   }
 }
@@ -177,7 +183,9 @@ TEST(GraspAttempt, TheHammerMadeDynamicCanBeLifted) {
   in.point = Eigen::Vector3f((x_low + x_high) / 2, y, z_top);
   in.normal = Eigen::Vector3f::UnitZ();
   in.roll_deg = 90.0;  // Y_eff along world x: across the handle
-  const GraspRecord r = run_grasp_attempt(in);
+  PhysicsParams lift_only;
+  lift_only.reorient = false;  // held by the handle and turned upwards, it swings out
+  const GraspRecord r = run_grasp_attempt(in, lift_only);
   EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
   EXPECT_GT(r.lifted_m, 0.08);
 }

@@ -1,0 +1,120 @@
+// physics_params.h — every number that can change a grasp label, and the one table that
+// describes them (name, unit, range, default, meaning).
+//
+// The table is the single source for everything that names a parameter: the command line's
+// flags (`graspd sweep --time-step-s …`), the server's `physics` overrides and their validation,
+// and the `physics` object of every record. A field of PhysicsParams without a row here is
+// invisible to all three: add the row with the field.
+//
+// Units: metres, kilograms, seconds, newtons, degrees where named. Plain data; thread-safe.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace graspd {
+
+// How success is judged after the lift (the paper's evaluation, and its grasp-fixing plug-in).
+enum class SuccessModel {
+  hold,       // the fingers alone must keep the object through lift, reorientation and hold
+  grasp_fix,  // once both fingers press from opposite sides for grasp_fix_time_s, the object
+              // is attached to the palm (Gazebo's grasp-fix plug-in, which the authors used)
+};
+const char* to_string(SuccessModel model);
+
+struct PhysicsParams {
+  // Bullet.
+  double time_step_s = 1.0 / 240.0;
+  int solver_iterations = 50;
+  double gravity_mps2 = 9.81;
+  // Gripper (PR2-like). Fingers are boxes: length along the approach, thickness along the
+  // closing direction, width along Z_eff; the palm is a box behind them.
+  double max_opening_m = 0.09;  // inner gap between the fingers when fully open
+  double finger_length_m = 0.05;
+  double finger_thickness_m = 0.012;
+  double finger_width_m = 0.02;
+  double finger_mass_kg = 0.05;
+  double finger_force_n = 40.0;   // per finger, the motor's force limit
+  double finger_speed_mps = 0.1;  // closing speed of each finger
+  double finger_friction = 1.0;
+  double palm_depth_m = 0.04;   // along X_eff
+  double palm_width_m = 0.12;   // along Y_eff
+  double palm_height_m = 0.04;  // along Z_eff
+  // Approach.
+  double pre_grasp_clearance_m = 0.03;  // fingertips this far from the point before approach
+  double approach_speed_mps = 0.1;
+  // The approach ends with the fingertips grasp_depth_m past the point along −n, or earlier
+  // where the palm meets the object, a fingertip is blocked by it, or the gripper meets the
+  // support; the fingers then close where it stopped.
+  double grasp_depth_m = 0.045;
+  double finger_blocked_cos = 0.7;   // a finger contact whose normal is this close to the
+                                     // approach axis (|cos|) blocks the approach
+  double support_backoff_m = 0.005;  // retreat after touching the support, before closing
+  double stop_settle_s = 0.05;       // wait after the approach stops, before closing
+  // Close, lift, reorient, hold.
+  double close_time_s = 0.6;
+  double min_closed_gap_m = 0.002;  // fingers closer than this hold nothing
+  double lift_height_m = 0.1;
+  double lift_speed_mps = 0.2;
+  double lift_tail_s = 0.2;  // held still at the top before the check
+  // After the lift the gripper turns to point upwards (approach axis +Z), as the authors'
+  // evaluation did, about the point between the fingertips.
+  bool reorient = true;
+  double reorient_speed_dps = 120.0;
+  double hold_time_s = 0.5;
+  // "Still held": the object has moved less than this in the palm's frame since the fingers
+  // closed, and the fingers have not closed past it.
+  double hold_tolerance_m = 0.05;
+  // The optional stricter check: a shake about Z_eff after the hold.
+  bool shake = false;
+  double shake_amplitude_deg = 20.0;
+  double shake_frequency_hz = 2.0;
+  double shake_time_s = 1.0;
+  // Success model.
+  SuccessModel success_model = SuccessModel::hold;
+  double grasp_fix_time_s = 0.1;           // opposing contact this long attaches the object
+  double grasp_fix_min_angle_deg = 120.0;  // angle between the two fingers' contact normals
+  // Settling the object before sensing and grasping.
+  double settle_time_s = 1.0;
+  double settle_speed_mps = 0.005;  // at rest below this linear speed …
+  double settle_spin_radps = 0.05;  // … and this angular speed, for 0.1 s
+  double support_friction = 0.6;    // the Gazebo table top's μ
+  // Optional reachability (off unless asked): a PR2-like arm from a fixed base cannot place the
+  // wrist farther than reach_m from its shoulder. The shoulder is given relative to the
+  // object's settled position (x, y) and the support's top (height).
+  bool reach_check = false;
+  double reach_m = 0.82;            // PR2 upper arm + forearm + wrist, with margin
+  double shoulder_x_m = -0.75;      // the robot stands on −X, facing the object
+  double shoulder_y_m = -0.19;      // the right arm
+  double shoulder_height_m = 0.47;  // above the support's top
+  double wrist_offset_m = 0.18;     // from the point between the fingertips back to the wrist
+};
+
+// One row of the table. `member` says the type: real, integer, flag or the success model.
+struct PhysicsField {
+  using Member = std::variant<double PhysicsParams::*, int PhysicsParams::*, bool PhysicsParams::*,
+                              SuccessModel PhysicsParams::*>;
+  const char* name;  // snake_case: record key, server override key, flag --name-with-dashes
+  const char* unit;  // "s", "m", "kg", "N", "m/s", "deg", "Hz", "deg/s", "rad/s", "m/s^2", "1"
+  double min, max;   // inclusive range (flags 0…1; the model 0…1 as its index)
+  const char* help;
+  Member member;
+};
+
+const std::vector<PhysicsField>& physics_fields();
+const PhysicsField* find_physics_field(const std::string& name);  // nullptr when unknown
+
+// A field's value as a double (flags 0/1, the success model as its index) and back; set_value
+// throws std::invalid_argument naming the field and its range when the value is outside it or
+// not an integer where one is needed.
+double get_value(const PhysicsParams& params, const PhysicsField& field);
+void set_value(PhysicsParams& params, const PhysicsField& field, double value);
+// The success model by name ("hold", "grasp_fix"); throws std::invalid_argument otherwise.
+SuccessModel parse_success_model(const std::string& name);
+
+// Every field in range, and the relations between them (grasp depth < finger length).
+// Throws std::invalid_argument naming the first problem.
+void validate(const PhysicsParams& params);
+
+}  // namespace graspd

@@ -1,0 +1,45 @@
+// paper_sweeps.cpp — see paper_sweeps.h.
+#include "sweeps/paper_sweeps.h"
+
+#include "sweeps/paper_objects.h"
+
+namespace graspd {
+
+LabelGraspPointParams scaled_label_sampling() {
+  LabelGraspPointParams params;
+  params.label_classes = 16;
+  params.min_class_fraction = 0.02;
+  params.min_cluster_fraction = 0.05;
+  params.dbscan_min_points = 20;
+  return params;
+}
+
+std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options) {
+  const std::vector<PaperObject> objects =
+      paper_objects(options.object_set, options.objects_dir, options.cache_dir);
+  std::vector<PaperSweep> out;
+  for (const int set : {4, 5}) {
+    PaperSweep sweep{std::to_string(set), {}};
+    SweepConfig& config = sweep.config;
+    config.angles_deg = angle_set(set);
+    config.sampler = GraspSampler::labels;
+    if (options.scaled) config.labels = scaled_label_sampling();
+    config.camera_offset = kPr2HeadCameraOffset;
+    config.object_set = to_string(options.object_set);
+    if (options.object_set == ObjectSet::schulz2017) config.support_height_m = kLowTableTop_m;
+    for (const PaperObject& object : objects) {
+      SweepObject entry{object.body, object.mesh, {}, {}, {}};
+      for (const NamedPose& pose : object.poses) {
+        if (!pose.in_paper && !options.scaled) continue;
+        entry.start_orientations.push_back(rpy_rotation(pose.roll, pose.pitch, pose.yaw));
+        entry.points_per_pose.push_back(0);  // unused by the label sampler
+        entry.pose_names.push_back(pose.name);
+      }
+      config.objects.push_back(std::move(entry));
+    }
+    out.push_back(std::move(sweep));
+  }
+  return out;
+}
+
+}  // namespace graspd

@@ -1,0 +1,43 @@
+// paper_sweeps.h — the paper's data set as sweep configurations (Section 6.1, Tables 1 and 2),
+// and a scaled version of it for experiments that need narrower confidence intervals.
+//
+// `--paper`: the can in 2 poses, the drill in 3, the hammer in 2 (paper_objects.h says which),
+// each swept once with the 4-angle and once with the 5-angle roll set; grasp points come from
+// the authors' label clustering, so their number (and the attempt count) is emergent; the
+// camera sits where the PR2's head Kinect did (about 1.08 m from the object, 41° above the
+// horizontal); success is judged with the reorientation check and no shake (PhysicsParams'
+// defaults). `scaled`: every listed pose and a finer label clustering, for at least 10× the
+// attempts. Units: metres, degrees.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sweeps/paper_objects.h"
+#include "sweeps/sweep.h"
+
+namespace graspd {
+
+struct PaperSweep {
+  std::string angle_set_name;  // "4", "5" or "custom"
+  SweepConfig config;
+};
+
+struct PaperSweepOptions {
+  ObjectSet object_set = ObjectSet::schulz2017;
+  bool scaled = false;
+  std::string objects_dir;
+  std::string cache_dir;  // convex decompositions ("" for none)
+};
+
+// The PR2 head Kinect relative to the object's centre: 0.82 m back (the robot stands on −X),
+// 0.71 m up: 40.9° above the horizontal.
+inline const Eigen::Vector3f kPr2HeadCameraOffset{-0.82f, 0.0f, 0.71f};
+
+// One configuration per angle set, in the order 4, 5. Throws what loading the objects throws.
+std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options);
+
+// The label clustering of the scaled configuration (finer than the authors').
+LabelGraspPointParams scaled_label_sampling();
+
+}  // namespace graspd

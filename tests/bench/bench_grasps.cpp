@@ -7,7 +7,8 @@
 // included (every attempt builds its own Bullet world), and prints attempts per second and
 // the 2-thread speed-up (medians of --repeats timings of --passes passes each); (2) reruns the
 // whole data set with the time step halved and with the solver iterations doubled and prints the
-// fraction of attempts whose outcome changes. Not a test: it asserts nothing.
+// fraction of attempts whose outcome changes, and the fraction that the grasp-fix success model
+// labels differently. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -105,5 +106,9 @@ int main(int argc, char** argv) {
   std::printf("  solver iterations %d -> %d: %.1f%%\n", base.solver_iterations,
               double_iterations.solver_iterations,
               100.0 * changed(outcomes(plans, double_iterations)));
+  PhysicsParams grasp_fix = base;
+  grasp_fix.success_model = SuccessModel::grasp_fix;
+  std::printf("  success model hold -> grasp_fix: %.1f%%\n",
+              100.0 * changed(outcomes(plans, grasp_fix)));
   return 0;
 }

@@ -17,7 +17,7 @@ SweepConfig can_sweep() {
   object->shape = decompose(can.mesh);
   object->mass_kg = 0.39;
   SweepConfig config;
-  config.objects.push_back({object, can.mesh, {Eigen::Matrix3f::Identity()}, {3}});
+  config.objects.push_back({object, can.mesh, {Eigen::Matrix3f::Identity()}, {3}, {}});
   config.camera.width = 320;
   config.camera.height = 240;
   return config;

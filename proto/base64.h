@@ -1,4 +1,4 @@
-// base64.h — bulk numbers on the wire (DESIGN §4): standard base64 (RFC 4648, with padding) of
+// base64.h — bulk numbers on the wire: standard base64 (RFC 4648, with padding) of
 // little-endian float32 arrays, about 5.3 characters per float against ~19 for JSON numbers.
 // Pure functions, thread-safe.
 #pragma once

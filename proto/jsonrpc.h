@@ -1,4 +1,4 @@
-// jsonrpc.h — JSON-RPC 2.0 framing for graspd (DESIGN §4): error codes, request parsing and
+// jsonrpc.h — JSON-RPC 2.0 framing for graspd: error codes, request parsing and
 // the shapes of responses and notifications. One message is one line of UTF-8 JSON.
 //
 // Used by the server (to parse what clients send) and by the clients (to build requests and

@@ -1,4 +1,4 @@
-// baselines.h — the paper's comparison descriptors through PCL (DESIGN §3.4): SHOT (352 values),
+// baselines.h — the paper's comparison descriptors through PCL: SHOT (352 values),
 // Spin Images (153, image width 8) and FPFH (33).
 //
 // Same inputs as DCH: a cloud with normals, queries naming its points, a support radius in

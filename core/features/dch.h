@@ -1,4 +1,4 @@
-// dch.h — Directed Curvature Histograms (Schulz, Guerrero, Bustos; DESIGN §3.2).
+// dch.h — Directed Curvature Histograms (Schulz, Guerrero, Bustos; core/README.md).
 //
 // For a target point p with unit normal n, B bands run from p in the tangent plane along
 // d_j = cos(φ_j)·e1 + sin(φ_j)·e2, φ_j = α + j·Δ (Δ = 2π/B for half-line bands, π/B for

@@ -1,4 +1,4 @@
-// normals.h — surface normal estimation (paper Section 5, DESIGN §3.1).
+// normals.h — surface normal estimation (paper Section 5, core/README.md).
 //
 // Each normal is the eigenvector of the smallest eigenvalue of the covariance of the point's
 // neighbourhood (k nearest points, or all points within a radius), i.e. the normal of the

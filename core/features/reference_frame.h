@@ -1,4 +1,4 @@
-// reference_frame.h — the in-plane reference direction that orients DCH bands (DESIGN §3.3).
+// reference_frame.h — the in-plane reference direction that orients DCH bands (core/README.md).
 //
 // A frame is (e1, e2) in the tangent plane of a point with unit normal n: e1 is an axis
 // projected onto the plane and normalised, e2 = n × e1. The axis comes from

@@ -1,5 +1,5 @@
 // convex_decomposition.h — the convex pieces a dynamic object's collision shape is built from
-// (DESIGN §5: Bullet's author recommends a compound of convex hulls over GImpact).
+// (Bullet's author recommends a compound of convex hulls over GImpact).
 //
 // A mesh whose volume fills its convex hull (ratio ≥ convex_fill_ratio, closed meshes only) is
 // one hull; anything else goes through HACD (Bullet extras), whose hulls are kept. HACD is slow,

@@ -216,20 +216,7 @@ TriangleMesh collision_mesh(const GazeboModel& model) {
     }
     parts.push_back(transformed(local, g.pose.rotation, g.pose.translation));
   }
-  TriangleMesh merged;
-  Eigen::Index vertices = 0, triangles = 0;
-  for (const auto& p : parts) vertices += p.vertices.cols(), triangles += p.triangles.cols();
-  merged.vertices.resize(3, vertices);
-  merged.triangles.resize(3, triangles);
-  Eigen::Index v = 0, t = 0;
-  for (const auto& p : parts) {
-    merged.vertices.middleCols(v, p.vertices.cols()) = p.vertices;
-    merged.triangles.middleCols(t, p.triangles.cols()) =
-        p.triangles.array() + static_cast<std::uint32_t>(v);
-    v += p.vertices.cols();
-    t += p.triangles.cols();
-  }
-  return merged;
+  return concatenated(parts);
 }
 
 }  // namespace graspd

@@ -56,4 +56,21 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Matrix3f& rotati
   return out;
 }
 
+TriangleMesh concatenated(const std::vector<TriangleMesh>& parts) {
+  TriangleMesh merged;
+  Eigen::Index vertices = 0, triangles = 0;
+  for (const auto& p : parts) vertices += p.vertices.cols(), triangles += p.triangles.cols();
+  merged.vertices.resize(3, vertices);
+  merged.triangles.resize(3, triangles);
+  Eigen::Index v = 0, t = 0;
+  for (const auto& p : parts) {
+    merged.vertices.middleCols(v, p.vertices.cols()) = p.vertices;
+    merged.triangles.middleCols(t, p.triangles.cols()) =
+        p.triangles.array() + static_cast<std::uint32_t>(v);
+    v += p.vertices.cols();
+    t += p.triangles.cols();
+  }
+  return merged;
+}
+
 }  // namespace graspd

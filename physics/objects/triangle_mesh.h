@@ -5,6 +5,8 @@
 // outside when the mesh is closed. A value type; share read-only between threads.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <cstdint>
 
@@ -43,5 +45,8 @@ MeshMeasurements measure(const TriangleMesh& mesh);
 // mesh transformed by a rigid pose (rotation then translation) and/or a uniform scale.
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Matrix3f& rotation,
                          const Eigen::Vector3f& translation, float scale = 1.0f);
+
+// The parts as one mesh (vertices appended in order, triangle indices shifted).
+TriangleMesh concatenated(const std::vector<TriangleMesh>& parts);
 
 }  // namespace graspd

@@ -1,4 +1,4 @@
-// depth_camera.h — a synthetic depth camera (Kinect-like pinhole, DESIGN §3.7) that ray-casts a
+// depth_camera.h — a synthetic depth camera (Kinect-like pinhole) that ray-casts a
 // static scene of triangle meshes and returns the partial, single-view cloud descriptors are
 // computed on.
 //

@@ -30,26 +30,6 @@ std::shared_ptr<SimulatedObject> body_of_hulls(const std::string& name,
   return body;
 }
 
-TriangleMesh concatenated(const std::vector<TriangleMesh>& parts) {
-  TriangleMesh out;
-  Eigen::Index vertices = 0, triangles = 0;
-  for (const TriangleMesh& p : parts) {
-    vertices += p.vertices.cols();
-    triangles += p.triangles.cols();
-  }
-  out.vertices.resize(3, vertices);
-  out.triangles.resize(3, triangles);
-  vertices = triangles = 0;
-  for (const TriangleMesh& p : parts) {
-    out.vertices.middleCols(vertices, p.vertices.cols()) = p.vertices;
-    out.triangles.middleCols(triangles, p.triangles.cols()) =
-        p.triangles.array() + static_cast<std::uint32_t>(vertices);
-    vertices += p.vertices.cols();
-    triangles += p.triangles.cols();
-  }
-  return out;
-}
-
 std::vector<NamedPose> can_poses() {
   return {{"upright", 0, 0, 0, true},
           {"lying", M_PI / 2, 0, 0, true},

@@ -1,4 +1,4 @@
-// job_manager.h — long work as jobs (DESIGN §4): queued → running → succeeded | failed |
+// job_manager.h — long work as jobs: queued → running → succeeded | failed |
 // cancelled, never backwards, every state and every finished task persisted.
 //
 // A job is planned once (one batch task) and then split into small tasks (one grasp attempt

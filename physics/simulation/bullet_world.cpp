@@ -147,6 +147,23 @@ bool World::touching(const btCollisionObject* a, const btCollisionObject* b,
   return false;
 }
 
+bool World::within(const btCollisionObject* a, const btCollisionObject* b,
+                   double tolerance_m) const {
+  struct Nearest : btCollisionWorld::ContactResultCallback {
+    btScalar limit;
+    bool found = false;
+    explicit Nearest(btScalar l) : limit(l) {}
+    btScalar addSingleResult(btManifoldPoint& point, const btCollisionObjectWrapper*, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
+      if (point.getDistance() <= limit) found = true;
+      return 0;
+    }
+  } nearest(static_cast<btScalar>(tolerance_m));
+  world_->contactPairTest(const_cast<btCollisionObject*>(a), const_cast<btCollisionObject*>(b),
+                          nearest);
+  return nearest.found;
+}
+
 Eigen::Vector3f World::contact_normal(const btCollisionObject* a, const btCollisionObject* b,
                                       double tolerance_m) const {
   btVector3 sum(0, 0, 0);

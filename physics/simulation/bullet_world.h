@@ -54,6 +54,10 @@ class World {
   // True when the two bodies currently touch (a contact point within `tolerance_m`).
   bool touching(const btCollisionObject* a, const btCollisionObject* b,
                 double tolerance_m = 0.001) const;
+  // True when the two bodies are now within `tolerance_m` of each other, by a fresh narrow-phase
+  // test (touching() reads the contact cache of the last step, which can keep a point of a pair
+  // the broad phase has stopped updating).
+  bool within(const btCollisionObject* a, const btCollisionObject* b, double tolerance_m) const;
   // The mean contact normal between the two bodies (world frame, pointing from b toward a)
   // over contact points within `tolerance_m`; zero when they do not touch.
   [[nodiscard]] Eigen::Vector3f contact_normal(const btCollisionObject* a,

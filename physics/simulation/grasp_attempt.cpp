@@ -40,18 +40,20 @@ int steps_for(double seconds, double dt) {
   return static_cast<int>(std::ceil(seconds / dt));
 }
 
-// The object's extent along Y_eff within the finger slab at the final pose, by ray casts.
+// The object's extent along Y_eff within the finger slab at the final pose: the span between
+// the outermost surface points that rays along ±Y_eff meet on either side. The two extremes may
+// lie on different rays (a cylinder seen by tilted pads is wider than any one chord), so this is
+// what two parallel pads would have to straddle.
 double width_between_fingers(const btRigidBody& object, const Eigen::Vector3f& origin,
                              const Eigen::Matrix3f& axes, const PhysicsParams& p) {
-  double widest = 0.0;
   const float reach = 0.5f;
+  double highest = -reach;  // along +Y_eff, the object's far side as the +Y finger sees it
+  double lowest = reach;
   for (int i = 1; i <= 4; ++i)
-    for (int j = -1; j <= 1; ++j) {
+    for (int j = -2; j <= 2; ++j) {
       const Eigen::Vector3f centre = origin +
                                      axes.col(0) * static_cast<float>(p.finger_length_m * i / 4) +
-                                     axes.col(2) * static_cast<float>(j * p.finger_width_m / 2);
-      double ends[2];
-      bool hit = true;
+                                     axes.col(2) * static_cast<float>(j * p.finger_width_m / 4);
       for (int side = 0; side < 2; ++side) {
         const float sign = side == 0 ? 1.0f : -1.0f;
         const btVector3 from = to_bt(Eigen::Vector3f(centre + axes.col(1) * (sign * reach)));
@@ -61,15 +63,15 @@ double width_between_fingers(const btRigidBody& object, const Eigen::Vector3f& o
                                         btTransform(btQuaternion::getIdentity(), to),
                                         const_cast<btRigidBody*>(&object),
                                         object.getCollisionShape(), object.getWorldTransform(), cb);
-        if (!cb.hasHit()) {
-          hit = false;
-          break;
-        }
-        ends[side] = double(reach) * (1.0 - 2.0 * cb.m_closestHitFraction) * sign;
+        if (!cb.hasHit()) continue;
+        const double at = double(reach) * (1.0 - 2.0 * cb.m_closestHitFraction) * sign;
+        if (side == 0)
+          highest = std::max(highest, at);
+        else
+          lowest = std::min(lowest, at);
       }
-      if (hit) widest = std::max(widest, ends[0] - ends[1]);
     }
-  return widest;
+  return highest > lowest ? highest - lowest : 0.0;
 }
 
 // The rotation that turns the approach axis to world +Z: about approach × Z, or, for a
@@ -267,16 +269,19 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   if (!gripper.attached() && (gripper.gap_m() < p.min_closed_gap_m || !gripper.pinches(object)))
     return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
 
-  // "Still held": the object has moved less than hold_tolerance_m in the palm's frame since
-  // the fingers closed, and the fingers have not closed past it (or the grasp fix holds it).
-  // Contact points are not used: they flicker by a millimetre on convex hulls.
-  const Eigen::Vector3f held_at = gripper.in_palm_frame(from_bt(object->getCenterOfMassPosition()));
-  auto held = [&] {
-    const float moved =
-        (gripper.in_palm_frame(from_bt(object->getCenterOfMassPosition())) - held_at).norm();
-    return (gripper.attached() || gripper.gap_m() >= p.min_closed_gap_m) &&
-           moved <= static_cast<float>(p.hold_tolerance_m);
+  // "Still held", as the authors' camera check judged it: the object is still at the gripper
+  // (within hold_tolerance_m of a finger or the palm) and the fingers have not closed past it,
+  // or the grasp fix holds it. An object that pivots in the grip is still held. After the lift
+  // a part may still rest on the table (the carry lifts it clear); from the evaluation pose on,
+  // it must not.
+  auto at_gripper = [&] {
+    if (gripper.attached()) return true;
+    return gripper.gap_m() >= p.min_closed_gap_m &&
+           (world.within(gripper.finger(0), object, p.hold_tolerance_m) ||
+            world.within(gripper.finger(1), object, p.hold_tolerance_m) ||
+            world.within(gripper.palm(), object, p.hold_tolerance_m));
   };
+  auto held = [&] { return at_gripper() && !world.within(object, support, 0.001); };
 
   const float start_z = object->getCenterOfMassPosition().z();
   const int lift_steps = std::max(1, steps_for(p.lift_height_m / p.lift_speed_mps, dt));
@@ -290,27 +295,29 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   }
   record.lifted_m = object->getCenterOfMassPosition().z() - start_z;
   record.attached = gripper.attached();
-  if (!held()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
+  if (!at_gripper()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
 
-  // Turn to point upwards about the point between the fingertips, then hold.
+  // Move to the evaluation pose: carry the point between the fingertips up to the carry height
+  // (at the lift speed) while turning the gripper to point upwards about it (when `reorient`),
+  // then hold.
   const Eigen::Vector3f pivot =
       origin + approach * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
+  const Eigen::AngleAxisf turn =
+      p.reorient ? upward_turn(approach) : Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
+  const float rise =
+      std::max(0.0f, static_cast<float>(in.support_height_m + p.carry_height_m) - pivot.z());
+  const int move_steps = std::max(steps_for(turn.angle() / (p.reorient_speed_dps * kDegToRad), dt),
+                                  steps_for(rise / p.lift_speed_mps, dt));
   Eigen::Matrix3f current = axes;
-  const Eigen::Vector3f top = origin;
-  if (p.reorient) {
-    const Eigen::AngleAxisf turn = upward_turn(approach);
-    const int turn_steps =
-        std::max(1, steps_for(turn.angle() / (p.reorient_speed_dps * kDegToRad), dt));
-    for (int s = 1; s <= turn_steps; ++s) {
-      const Eigen::Matrix3f partial =
-          Eigen::AngleAxisf(turn.angle() * static_cast<float>(s) / static_cast<float>(turn_steps),
-                            turn.axis())
-              .toRotationMatrix();
-      current = partial * axes;
-      origin = pivot + partial * (top - pivot);
-      gripper.move_to(origin, current);
-      world.step(dt);
-    }
+  const Eigen::Vector3f lifted_origin = origin;
+  for (int s = 1; s <= move_steps; ++s) {
+    const float done = static_cast<float>(s) / static_cast<float>(move_steps);
+    const Eigen::Matrix3f partial =
+        Eigen::AngleAxisf(turn.angle() * done, turn.axis()).toRotationMatrix();
+    current = partial * axes;
+    origin = pivot + Eigen::Vector3f::UnitZ() * (rise * done) + partial * (lifted_origin - pivot);
+    gripper.move_to(origin, current);
+    world.step(dt);
   }
   for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) world.step(dt);
   if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
@@ -322,9 +329,9 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     for (int s = 1; s <= steps_for(p.shake_time_s, dt); ++s) {
       const double angle =
           p.shake_amplitude_deg * kDegToRad * std::sin(2.0 * M_PI * p.shake_frequency_hz * s * dt);
-      const Eigen::Matrix3f turn =
+      const Eigen::Matrix3f swing =
           Eigen::AngleAxisf(static_cast<float>(angle), current.col(2)).toRotationMatrix();
-      gripper.move_to(centre + turn * (origin - centre), turn * current);
+      gripper.move_to(centre + swing * (origin - centre), swing * current);
       world.step(dt);
     }
     gripper.move_to(origin, current);

@@ -7,9 +7,11 @@
 // support, or (optional) the wrist is out of a PR2-like arm's reach. Everything else is
 // executed: an approach that meets the object closes where it stopped, and a candidate wider
 // than the opening is tried, and fails. Success is judged as the authors' evaluation did: after
-// the lift the gripper turns to point upwards (approach axis +Z), holds, and the object must
-// still be between the fingers (success_model hold), or, with the grasp-fix model, attached
-// once both fingers pressed from opposite sides (physics_params.h).
+// the lift the gripper is carried up to an evaluation pose, turned to point upwards (approach
+// axis +Z), and holds; the object must still be at the gripper (within hold_tolerance_m of a
+// finger or the palm, fingers not closed past it; pivoting in the grip is allowed, as their
+// camera check allowed it) and off the support (success_model hold), or, with the grasp-fix
+// model, attached once both fingers pressed from opposite sides (physics_params.h).
 //
 // Effector frame (paper Fig. 3): X_eff = −n is the approach axis, the fingers close along
 // Y_eff, Z_eff = X_eff × Y_eff. At roll 0, Z_eff is the world up axis projected onto the plane
@@ -36,8 +38,8 @@ enum class GraspOutcome { success, failed, unfeasible };
 enum class GraspReason {
   none,                    // success
   nothing_grasped,         // failed: the fingers closed without holding the object
-  slipped_on_lift,         // failed: lost during the lift
-  dropped_on_reorient,     // failed: lost while turning upwards or in the hold
+  slipped_on_lift,         // failed: no longer at the gripper after the lift
+  dropped_on_reorient,     // failed: lost on the way to the evaluation pose or in the hold
   dropped_on_shake,        // failed: lost in the optional shake
   pre_grasp_in_collision,  // unfeasible: the gripper's pre-grasp pose overlaps object or support
   approach_from_below,     // unfeasible: the gripper would start under the support surface

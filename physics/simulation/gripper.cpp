@@ -103,8 +103,4 @@ void Gripper::attach(btRigidBody* object) {
   attached_ = true;
 }
 
-Eigen::Vector3f Gripper::in_palm_frame(const Eigen::Vector3f& world_point) const {
-  return from_bt(palm_->getWorldTransform().inverse() * to_bt(world_point));
-}
-
 }  // namespace graspd::bullet

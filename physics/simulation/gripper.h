@@ -40,8 +40,6 @@ class Gripper {
   // Welds `object` to the palm where it is now (the grasp-fix model).
   void attach(btRigidBody* object);
   [[nodiscard]] bool attached() const { return attached_; }
-  // Where a point of the world is in the palm's frame.
-  [[nodiscard]] Eigen::Vector3f in_palm_frame(const Eigen::Vector3f& world_point) const;
 
  private:
   [[nodiscard]] btTransform palm_pose(const Eigen::Vector3f& origin,

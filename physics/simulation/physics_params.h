@@ -62,10 +62,14 @@ struct PhysicsParams {
   // evaluation did, about the point between the fingertips.
   bool reorient = true;
   double reorient_speed_dps = 120.0;
+  // While it turns, the gripper carries the point between the fingertips up to this height
+  // above the support (the authors' evaluation pose was about 0.33 m above their table), so
+  // that an object swinging in the grip hangs free of the table.
+  double carry_height_m = 0.3;
   double hold_time_s = 0.5;
-  // "Still held": the object has moved less than this in the palm's frame since the fingers
-  // closed, and the fingers have not closed past it.
-  double hold_tolerance_m = 0.05;
+  // "Still held": the object is within this distance of a finger or the palm and off the
+  // support, and the fingers have not closed past it.
+  double hold_tolerance_m = 0.005;
   // The optional stricter check: a shake about Z_eff after the hold.
   bool shake = false;
   double shake_amplitude_deg = 20.0;

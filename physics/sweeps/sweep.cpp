@@ -167,6 +167,29 @@ SweepPlan plan_sweep(const SweepConfig& config, int threads) {
   return assemble_plan(config, std::move(poses));
 }
 
+SweepPlan with_angles(const SweepPlan& plan, const std::vector<double>& angles_deg) {
+  if (angles_deg.empty()) throw std::invalid_argument("sweep: no roll angles");
+  for (const double a : angles_deg)
+    if (!std::isfinite(a)) throw std::invalid_argument("sweep: non-finite roll angle");
+  SweepPlan out;
+  out.poses = plan.poses;
+  out.physics = plan.physics;
+  // Attempts come pose by pose, point by point; the first attempt of each point stands for it.
+  for (std::size_t i = 0; i < plan.attempts.size(); ++i) {
+    const GraspInput& first = plan.attempts[i];
+    if (i > 0 && plan.attempt_pose[i - 1] == plan.attempt_pose[i] &&
+        plan.attempts[i - 1].grasp_point == first.grasp_point)
+      continue;
+    for (const double roll : angles_deg) {
+      GraspInput attempt = first;
+      attempt.roll_deg = roll;
+      out.attempts.push_back(std::move(attempt));
+      out.attempt_pose.push_back(plan.attempt_pose[i]);
+    }
+  }
+  return out;
+}
+
 std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int threads,
                                                   const SweepCallbacks& callbacks) {
   const auto total = static_cast<std::int64_t>(plan.attempts.size());

@@ -92,6 +92,11 @@ PosePlan plan_pose(const SweepConfig& config, const std::vector<PoseSlot>& slots
                    int threads = 0);
 SweepPlan assemble_plan(const SweepConfig& config, std::vector<PosePlan> poses);
 
+// The same poses and grasp points with another roll set: what plan_sweep gives for the
+// configuration with only its angles changed (planning does not depend on the angles), without
+// sensing and sampling again. Throws std::invalid_argument on an empty or non-finite set.
+SweepPlan with_angles(const SweepPlan& plan, const std::vector<double>& angles_deg);
+
 struct SweepCallbacks {
   std::function<void(std::size_t attempt, const GraspRecord&)> on_record;  // serialised
   std::function<void(std::size_t done, std::size_t total)> progress;       // serialised

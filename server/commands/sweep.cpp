@@ -36,6 +36,7 @@ struct SweepOptions {
   std::string object_set = "schulz2017";
   std::string sampler = "kmeans";
   bool noise = false;
+  bool per_pose = false;
   std::string out;
   PhysicsFlags physics;
 };
@@ -87,6 +88,18 @@ void print_tables(const std::map<std::pair<std::string, std::string>, Counts>& t
     print_row("all", set, counts, paper ? &paper_by_set[set] : nullptr);
   for (const auto& [object, counts] : by_object) print_row(object, "all", counts, nullptr);
   print_row("total", "-", all, paper ? &paper_all : nullptr);
+}
+
+// Success / failed / unfeasible per object, pose and angle set.
+void print_pose_table(const std::map<std::array<std::string, 3>, Counts>& table) {
+  std::printf("\n%-10s %-10s %6s %8s %7s %11s %6s %8s %6s\n", "object", "pose", "angles", "success",
+              "failed", "unfeasible", "total", "executed", "succ.");
+  for (const auto& [key, c] : table) {
+    const int total = c[0] + c[1] + c[2], executed = c[0] + c[1];
+    std::printf("%-10s %-10s %6s %8d %7d %11d %6d   %5.0f%% %5.0f%%\n", key[0].c_str(),
+                key[1].c_str(), key[2].c_str(), c[0], c[1], c[2], total,
+                total ? 100.0 * executed / total : 0.0, executed ? 100.0 * c[0] / executed : 0.0);
+  }
 }
 
 // Comma-separated finite numbers; `what` names the option in error messages.
@@ -148,13 +161,26 @@ int run_sweep_command(const SweepOptions& o) {
     if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
   }
   std::map<std::pair<std::string, std::string>, Counts> table;
+  std::map<std::array<std::string, 3>, Counts> pose_table;
   std::size_t attempts = 0;
+  double planning_s = 0.0;
+  SweepPlan first_plan;
+  double attempts_s = 0.0;
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   for (PaperSweep& job : jobs) {
     job.config.seed = o.seed;
     job.config.camera.noise.enabled = o.noise;
     job.config.camera.noise.seed = o.seed;
     o.physics.apply(job.config.physics);
-    const SweepPlan plan = plan_sweep(job.config, o.threads);
+    const auto planning_start = std::chrono::steady_clock::now();
+    // The paper's angle sets share their poses and grasp points: plan them once.
+    const bool replan = &job == &jobs.front() || !(o.paper || o.scaled);
+    const SweepPlan plan =
+        replan ? plan_sweep(job.config, o.threads) : with_angles(first_plan, job.config.angles_deg);
+    if (&job == &jobs.front()) first_plan = plan;
+    planning_s += since(planning_start);
     std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
               << " attempts on " << plan.poses.size() << " poses";
     for (const PlannedPose& pose : plan.poses)
@@ -185,11 +211,16 @@ int run_sweep_command(const SweepOptions& o) {
         pending.erase(it);
       }
     };
+    const auto attempts_start = std::chrono::steady_clock::now();
     const auto records = run_sweep(plan, o.threads, callbacks);
+    attempts_s += since(attempts_start);
     if (bar) bar->finish();
-    for (const auto& r : records) {
-      if (!r) continue;
-      ++table[{r->object, job.angle_set_name}][static_cast<int>(r->outcome)];
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      if (!records[i]) continue;
+      const GraspRecord& r = *records[i];
+      ++table[{r.object, job.angle_set_name}][static_cast<int>(r.outcome)];
+      const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
+      ++pose_table[{r.object, pose.pose_name, job.angle_set_name}][static_cast<int>(r.outcome)];
     }
     attempts += plan.attempts.size();
   }
@@ -197,11 +228,13 @@ int run_sweep_command(const SweepOptions& o) {
     file.close();
     if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = since(start);
   print_tables(table, o.paper && !o.scaled);
-  std::cerr << attempts << " attempts in " << seconds << " s"
-            << (o.out.empty() ? "" : "; wrote " + o.out) << '\n';
+  if (o.per_pose) print_pose_table(pose_table);
+  std::fprintf(stderr, "%zu attempts in %.1f s (planning %.1f s, attempts %.1f s: %.0f/s)%s\n",
+               attempts, seconds, planning_s, attempts_s,
+               attempts_s > 0 ? double(attempts) / attempts_s : 0.0,
+               o.out.empty() ? "" : ("; wrote " + o.out).c_str());
   return 0;
 }
 
@@ -229,6 +262,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
                   "grasp points for --object: kmeans (--points per pose) or labels (the authors')")
       ->check(CLI::IsMember({"kmeans", "labels"}));
   cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
+  cmd->add_flag("--per-pose", o.per_pose, "also print the counts per object, pose and angle set");
   cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
   cmd->add_option("--out", o.out, "records as JSON lines, in attempt order");

@@ -1,6 +1,7 @@
 // bench_grasps.cpp — grasp-attempt throughput and label stability on the paper's data set.
 //
-//   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P]
+//   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--set NAME=VALUE]...
+//                [--no-throughput] [--no-stability]
 //
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; 231
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
@@ -8,12 +9,15 @@
 // the 2-thread speed-up (medians of --repeats timings of --passes passes each); (2) reruns the
 // whole data set with the time step halved and with the solver iterations doubled and prints the
 // fraction of attempts whose outcome changes, and the fraction that the grasp-fix success model
-// labels differently. Not a test: it asserts nothing.
+// labels differently. --set overrides a physics parameter (the table's names) for planning and
+// attempts alike, to weigh a candidate default. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <variant>
 
 #include "sweeps/paper_sweeps.h"
 
@@ -36,30 +40,50 @@ std::vector<GraspOutcome> outcomes(const std::vector<SweepPlan>& plans,
   return out;
 }
 
-}  // namespace
+// NAME=VALUE onto `physics`; false (with a message) when NAME is not a parameter.
+bool apply_override(const std::string& text, PhysicsParams& physics) {
+  const std::size_t eq = text.find('=');
+  const auto& fields = physics_fields();
+  const auto field = std::find_if(fields.begin(), fields.end(), [&](const PhysicsField& f) {
+    return eq != std::string::npos && text.compare(0, eq, f.name) == 0 && f.name[eq] == '\0';
+  });
+  if (field == fields.end()) {
+    std::fprintf(stderr, "--set %s: not NAME=VALUE with a physics parameter's name\n",
+                 text.c_str());
+    return false;
+  }
+  const std::string value = text.substr(eq + 1);
+  set_value(physics, *field,
+            std::holds_alternative<SuccessModel PhysicsParams::*>(field->member)
+                ? static_cast<double>(parse_success_model(value))
+                : std::stod(value));
+  return true;
+}
 
-int main(int argc, char** argv) {
-  CLI::App app{"grasp attempts per second and label stability"};
-  std::string cache = "/tmp/graspd_hull_cache";
-  int repeats = 3;
-  int passes = 8;
-  app.add_option("--cache-dir", cache, "convex decomposition cache");
-  app.add_option("--repeats", repeats, "timings per figure (median reported)");
-  app.add_option("--passes", passes,
-                 "passes over an object's attempts per timing (short timings are mostly noise)");
-  CLI11_PARSE(app, argc, argv);
+void print_label_mix(const std::vector<SweepPlan>& plans, const std::vector<GraspOutcome>& labels) {
+  std::map<std::string, std::array<int, 3>> counts;
+  std::size_t k = 0;
+  for (const SweepPlan& plan : plans)
+    for (const GraspInput& attempt : plan.attempts)
+      ++counts[attempt.object->name][static_cast<int>(labels[k++])];
+  std::printf("%-10s %8s %8s %11s %9s %9s\n", "object", "success", "failed", "unfeasible",
+              "executed", "succ/exec");
+  for (const auto& [name, c] : counts) {
+    const int executed = c[0] + c[1];
+    std::printf("%-10s %8d %8d %11d %8.0f%% %8.0f%%\n", name.c_str(), c[0], c[1], c[2],
+                100.0 * executed / (executed + c[2]), executed ? 100.0 * c[0] / executed : 0.0);
+  }
+  std::printf("\n");
+}
 
-  std::vector<SweepPlan> plans;
-  for (const PaperSweep& sweep :
-       paper_sweeps({ObjectSet::schulz2017, false, GRASPD_DATA_DIR "/objects", cache}))
-    plans.push_back(plan_sweep(sweep.config));
+// Each object's attempts with 1 and 2 threads, world set-up included.
+void time_attempts(const std::vector<SweepPlan>& plans, int repeats, int passes) {
   std::map<std::string, SweepPlan> by_object;
   for (const SweepPlan& plan : plans)
-    for (std::size_t i = 0; i < plan.attempts.size(); ++i) {
-      SweepPlan& p = by_object[plan.attempts[i].object->name];
+    for (const GraspInput& attempt : plan.attempts) {
+      SweepPlan& p = by_object[attempt.object->name];
       p.physics = plan.physics;
-      p.attempts.push_back(plan.attempts[i]);
-      p.attempt_pose.push_back(0);
+      p.attempts.push_back(attempt);
     }
   std::printf("%-10s %9s %13s %13s %9s  %s\n", "object", "attempts", "1 thread /s", "2 threads /s",
               "speed-up", "pieces");
@@ -76,10 +100,9 @@ int main(int argc, char** argv) {
       std::vector<double> rates;
       for (int r = 0; r < repeats; ++r) {
         const auto start = Clock::now();
-        for (int pass = 0; pass < passes; ++pass) run_sweep(plan, t);
-        rates.push_back(
-            static_cast<double>(plan.attempts.size() * static_cast<std::size_t>(passes)) /
-            std::chrono::duration<double>(Clock::now() - start).count());
+        run_sweep(plan, t);
+        rates.push_back(static_cast<double>(plan.attempts.size()) /
+                        std::chrono::duration<double>(Clock::now() - start).count());
       }
       rate[t - 1] = median(rates);
     }
@@ -87,28 +110,67 @@ int main(int argc, char** argv) {
                 rate[1] / rate[0], plan.attempts[0].object->shape.hulls.size());
     std::fflush(stdout);
   }
+}
 
+// Outcome changes when the time step is halved, the solver iterations doubled, and with the
+// other success model, on the same plans.
+void print_stability(const std::vector<SweepPlan>& plans,
+                     const std::vector<GraspOutcome>& reference) {
   const PhysicsParams base = plans[0].physics;
-  const auto reference = outcomes(plans, base);
+  auto changed = [&](const PhysicsParams& other) {
+    const auto labels = outcomes(plans, other);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < reference.size(); ++i) n += reference[i] != labels[i];
+    return 100.0 * static_cast<double>(n) / static_cast<double>(reference.size());
+  };
   PhysicsParams half_step = base;
   half_step.time_step_s /= 2;
   PhysicsParams double_iterations = base;
   double_iterations.solver_iterations *= 2;
-  auto changed = [&](const std::vector<GraspOutcome>& other) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < reference.size(); ++i) n += reference[i] != other[i];
-    return static_cast<double>(n) / static_cast<double>(reference.size());
-  };
+  PhysicsParams other_model = base;
+  other_model.success_model =
+      base.success_model == SuccessModel::hold ? SuccessModel::grasp_fix : SuccessModel::hold;
   std::printf("\nlabel stability on the paper's %zu attempts (outcome changes)\n",
               reference.size());
   std::printf("  time step %.5f -> %.5f s: %.1f%%\n", base.time_step_s, half_step.time_step_s,
-              100.0 * changed(outcomes(plans, half_step)));
+              changed(half_step));
   std::printf("  solver iterations %d -> %d: %.1f%%\n", base.solver_iterations,
-              double_iterations.solver_iterations,
-              100.0 * changed(outcomes(plans, double_iterations)));
-  PhysicsParams grasp_fix = base;
-  grasp_fix.success_model = SuccessModel::grasp_fix;
-  std::printf("  success model hold -> grasp_fix: %.1f%%\n",
-              100.0 * changed(outcomes(plans, grasp_fix)));
+              double_iterations.solver_iterations, changed(double_iterations));
+  std::printf("  success model %s -> %s: %.1f%%\n", to_string(base.success_model),
+              to_string(other_model.success_model), changed(other_model));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grasp attempts per second and label stability"};
+  std::string cache = "/tmp/graspd_hull_cache";
+  int repeats = 3;
+  int passes = 8;
+  std::vector<std::string> overrides;
+  bool no_throughput = false;
+  bool no_stability = false;
+  app.add_option("--cache-dir", cache, "convex decomposition cache");
+  app.add_option("--repeats", repeats, "timings per figure (median reported)");
+  app.add_option("--passes", passes,
+                 "passes over an object's attempts per timing (short timings are mostly noise)");
+  app.add_option("--set", overrides, "NAME=VALUE: a physics parameter for this run (repeatable)");
+  app.add_flag("--no-throughput", no_throughput, "skip the timings");
+  app.add_flag("--no-stability", no_stability, "skip the label-stability reruns");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<SweepPlan> plans;
+  for (PaperSweep& sweep :
+       paper_sweeps({ObjectSet::schulz2017, false, GRASPD_DATA_DIR "/objects", cache})) {
+    for (const std::string& text : overrides)
+      if (!apply_override(text, sweep.config.physics)) return 2;
+    // The angle sets share poses and grasp points (with_angles).
+    plans.push_back(plans.empty() ? plan_sweep(sweep.config)
+                                  : with_angles(plans.front(), sweep.config.angles_deg));
+  }
+  const std::vector<GraspOutcome> labels = outcomes(plans, plans[0].physics);
+  print_label_mix(plans, labels);
+  if (!no_throughput) time_attempts(plans, std::max(1, repeats), std::max(1, passes));
+  if (!no_stability) print_stability(plans, labels);
   return 0;
 }

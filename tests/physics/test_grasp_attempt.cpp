@@ -6,28 +6,14 @@
 
 #include <Eigen/Dense>
 
+#include "box_on_floor.h"
 #include "objects/object_library.h"
-#include "objects/primitives.h"
-#include "simulation/grasp_attempt.h"
 
 namespace graspd {
 namespace {
 
-std::shared_ptr<const SimulatedObject> box_object(const Eigen::Vector3f& size, double mass) {
-  auto object = std::make_shared<SimulatedObject>();
-  object->name = "box";
-  object->shape = decompose(box_mesh(size));
-  object->mass_kg = mass;
-  return object;
-}
-
-GraspInput on_floor(std::shared_ptr<const SimulatedObject> object, const Eigen::Vector3f& size) {
-  GraspInput in;
-  in.object = std::move(object);
-  in.object_pose.translation = Eigen::Vector3f(0, 0, size.z() / 2 + 0.0005f);
-  in.object_pose = settle_object(*in.object, in.object_pose, 0.0);
-  return in;
-}
+using testing::box_object;
+using testing::on_floor;
 
 TEST(GraspAttempt, ABoxHeldBetweenTheFingersIsLifted) {
   const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);

@@ -1,29 +1,16 @@
 // Every outcome reason produced on purpose: a box too heavy for the fingers slips on the lift
-// (and holds with the grasp-fix model), a tall bar held near its top swings out when the
+// (and holds with the grasp-fix model), a grip that held the lift gives way when the
 // gripper turns upwards, the shake throws what the reorientation kept, the arm's reach, and
 // the parameter table itself.
 #include <gtest/gtest.h>
 
-#include "objects/primitives.h"
-#include "simulation/grasp_attempt.h"
+#include "box_on_floor.h"
 
 namespace graspd {
 namespace {
 
-std::shared_ptr<const SimulatedObject> box(const Eigen::Vector3f& size, double mass) {
-  auto object = std::make_shared<SimulatedObject>();
-  object->name = "box";
-  object->shape = decompose(box_mesh(size));
-  object->mass_kg = mass;
-  return object;
-}
-
 GraspInput standing(const Eigen::Vector3f& size, double mass) {
-  GraspInput in;
-  in.object = box(size, mass);
-  in.object_pose.translation = Eigen::Vector3f(0, 0, size.z() / 2 + 0.0005f);
-  in.object_pose = settle_object(*in.object, in.object_pose, 0.0);
-  return in;
+  return testing::on_floor(testing::box_object(size, mass), size);
 }
 
 // A 1 kg bar, 3 × 3 × 20 cm, standing; grasped from the side (+x) `z_m` above its centre,
@@ -53,12 +40,15 @@ TEST(GraspOutcomes, TooLittleForceSlipsOnTheLiftAndTheGraspFixHoldsIt) {
   EXPECT_EQ(fixed.physics.success_model, SuccessModel::grasp_fix);
 }
 
-TEST(GraspOutcomes, HeldNearItsTopTheBarSwingsOutWhenTheGripperTurnsUpwards) {
-  const GraspRecord r = bar_grasp(0.08f, 10.0);
+TEST(GraspOutcomes, AGripThatHoldsTheLiftCanGiveWayWhenTheGripperTurnsUpwards) {
+  // 8 N per finger carries the 1 kg bar up, but not through the turn.
+  const GraspRecord r = bar_grasp(0.08f, 8.0);
   EXPECT_EQ(r.reason, GraspReason::dropped_on_reorient) << what(r);
+  EXPECT_GT(r.lifted_m, 0.08);
   PhysicsParams no_turn;
-  no_turn.reorient = false;
-  EXPECT_EQ(bar_grasp(0.08f, 10.0, no_turn).outcome, GraspOutcome::success);
+  no_turn.reorient = false;  // carried up without turning, it stays
+  EXPECT_EQ(bar_grasp(0.08f, 8.0, no_turn).outcome, GraspOutcome::success);
+  EXPECT_EQ(bar_grasp(0.08f, 14.0).outcome, GraspOutcome::success);  // a firmer grip holds
 }
 
 TEST(GraspOutcomes, TheOptionalShakeThrowsWhatTheReorientationKept) {

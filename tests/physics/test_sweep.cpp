@@ -29,6 +29,20 @@ bool same(const GraspRecord& a, const GraspRecord& b) {
          a.grasp_depth_m == b.grasp_depth_m;
 }
 
+// The two plans attempt the same grasps in the same order.
+void expect_same_attempts(const SweepPlan& a, const SweepPlan& b) {
+  ASSERT_EQ(a.attempts.size(), b.attempts.size());
+  EXPECT_EQ(a.attempt_pose, b.attempt_pose);
+  for (std::size_t i = 0; i < a.attempts.size(); ++i) {
+    EXPECT_EQ(a.attempts[i].point, b.attempts[i].point) << i;
+    EXPECT_EQ(a.attempts[i].normal, b.attempts[i].normal) << i;
+    EXPECT_EQ(a.attempts[i].roll_deg, b.attempts[i].roll_deg) << i;
+    EXPECT_EQ(a.attempts[i].grasp_point, b.attempts[i].grasp_point) << i;
+    EXPECT_EQ(a.attempts[i].cloud_index, b.attempts[i].cloud_index) << i;
+    EXPECT_EQ(a.attempts[i].object_pose.translation, b.attempts[i].object_pose.translation) << i;
+  }
+}
+
 TEST(Sweep, PlansSensesAndRunsDeterministically) {
   const SweepConfig config = can_sweep();
   const SweepPlan plan = plan_sweep(config, 2);
@@ -63,16 +77,21 @@ TEST(Sweep, PosesPlannedOutOfOrderAssembleToTheSamePlan) {
   std::vector<PosePlan> pieces(2);
   pieces[1] = plan_pose(config, slots, 1, 1);  // the second pose first, as a worker may
   pieces[0] = plan_pose(config, slots, 0, 2);
-  const SweepPlan assembled = assemble_plan(config, std::move(pieces));
-  ASSERT_EQ(assembled.attempts.size(), whole.attempts.size());
-  EXPECT_EQ(assembled.attempt_pose, whole.attempt_pose);
-  for (std::size_t i = 0; i < whole.attempts.size(); ++i) {
-    EXPECT_EQ(assembled.attempts[i].point, whole.attempts[i].point) << i;
-    EXPECT_EQ(assembled.attempts[i].normal, whole.attempts[i].normal) << i;
-    EXPECT_EQ(assembled.attempts[i].roll_deg, whole.attempts[i].roll_deg) << i;
-    EXPECT_EQ(assembled.attempts[i].object_pose.translation,
-              whole.attempts[i].object_pose.translation);
-  }
+  expect_same_attempts(assemble_plan(config, std::move(pieces)), whole);
+}
+
+TEST(Sweep, AnotherAngleSetReusesThePlanAsReplanningWould) {
+  SweepConfig config = can_sweep();
+  config.objects[0].start_orientations.push_back(
+      Eigen::AngleAxisf(1.5707963f, Eigen::Vector3f::UnitX()).toRotationMatrix());
+  config.objects[0].points_per_pose.push_back(2);
+  const SweepPlan four = plan_sweep(config, 2);
+  config.angles_deg = angle_set(5);
+  const SweepPlan replanned = plan_sweep(config, 2);
+  const SweepPlan reused = with_angles(four, config.angles_deg);
+  EXPECT_EQ(reused.attempts.size(), 5u * 5u);
+  expect_same_attempts(reused, replanned);
+  EXPECT_THROW(with_angles(four, {}), std::invalid_argument);
 }
 
 TEST(Sweep, CancellationStopsBetweenAttempts) {

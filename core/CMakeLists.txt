@@ -23,6 +23,7 @@ add_library(graspd_core
   sampling/dbscan.cpp
   sampling/label_grasp_points.cpp
   io/binary_number.cpp
+  io/declared_points.cpp
   io/cloud_io.cpp
   io/pcd_format.cpp
   io/ply_format.cpp

@@ -6,9 +6,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "core/io/cloud_io.h"
 
 namespace graspd::cloud_formats {
 
@@ -23,11 +26,20 @@ struct DecodedColumns {
 // 4 or 8 bytes, little-endian unless `swap`. Throws std::runtime_error on other kinds/sizes.
 double read_binary_number(const char* bytes, char kind, int size, bool swap = false);
 
+// Both decoders check the header's point count against `max_points` (PointLimitExceeded) and
+// against the least number of bytes that many points need before allocating any column.
 // PCD v0.5–0.7: DATA ascii, binary or binary_compressed (LZF).
-DecodedColumns decode_pcd(const std::string& bytes);
+DecodedColumns decode_pcd(const std::string& bytes,
+                          std::size_t max_points = std::numeric_limits<std::size_t>::max());
 // PLY 1.0: ascii, binary_little_endian, binary_big_endian; the "vertex" element's x, y, z and
 // nx, ny, nz (or normal_x, …) properties.
-DecodedColumns decode_ply(const std::string& bytes);
+DecodedColumns decode_ply(const std::string& bytes,
+                          std::size_t max_points = std::numeric_limits<std::size_t>::max());
+
+// Throws PointLimitExceeded when `points` > `max_points`, and std::runtime_error when
+// `points` records of at least `min_record_bytes` each cannot fit in `available_bytes`.
+void check_declared_points(std::size_t points, std::size_t max_points, std::size_t min_record_bytes,
+                           std::size_t available_bytes);
 
 // Binary PCD with positions, and normals when given (empty matrix: none), and VIEWPOINT;
 // organised as width × (n / width) when width > 0, else unorganised (HEIGHT 1).

@@ -37,7 +37,8 @@ std::string read_file(const std::string& path) {
 
 }  // namespace
 
-PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report) {
+PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report,
+                            std::size_t max_points) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw std::runtime_error("cannot read point cloud '" + path + "': no such file");
@@ -51,7 +52,10 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report) {
 
   cloud_formats::DecodedColumns columns;
   try {
-    columns = ext == ".pcd" ? cloud_formats::decode_pcd(bytes) : cloud_formats::decode_ply(bytes);
+    columns = ext == ".pcd" ? cloud_formats::decode_pcd(bytes, max_points)
+                            : cloud_formats::decode_ply(bytes, max_points);
+  } catch (const PointLimitExceeded& e) {
+    throw PointLimitExceeded("cannot read point cloud '" + path + "': " + e.what());
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("cannot read point cloud '" + path + "': " + e.what());
   }

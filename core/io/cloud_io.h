@@ -9,6 +9,8 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "core/geometry/point_cloud.h"
@@ -22,9 +24,19 @@ struct CloudLoadReport {
   std::size_t invalid_normals = 0;  // kept points whose stored normal is NaN or not unit
 };
 
-// Reads `path` by extension (.pcd or .ply). Throws on an unreadable, malformed or empty file,
-// or when no finite point remains.
-PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report = nullptr);
+// Thrown when a file's header declares more points than the caller allows; nothing has been
+// allocated for them.
+struct PointLimitExceeded : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Reads `path` by extension (.pcd or .ply). The header's point count is checked against
+// `max_points` (PointLimitExceeded) and against the bytes the file really has before anything
+// is allocated for the points, so a small file cannot claim billions of them. Throws
+// std::runtime_error on an unreadable, malformed or empty file, or when no finite point
+// remains.
+PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report = nullptr,
+                            std::size_t max_points = std::numeric_limits<std::size_t>::max());
 
 // Writes positions (and normals when present) as binary PCD with the sensor origin as
 // VIEWPOINT. With `organised_width` > 0 the file is an organised width × (size / width) image

@@ -83,7 +83,7 @@ struct Wanted {  // index into fields of each column graspd reads, -1 when absen
 
 }  // namespace
 
-DecodedColumns decode_pcd(const std::string& bytes) {
+DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
   std::vector<Field> fields;
   std::size_t width = 0, height = 1, points = 0;
   bool have_points = false;
@@ -152,6 +152,24 @@ DecodedColumns decode_pcd(const std::string& bytes) {
   }
   if (want.x < 0 || want.y < 0 || want.z < 0) fail("the file has no x/y/z fields");
   const bool normals = want.nx >= 0 && want.ny >= 0 && want.nz >= 0;
+  const std::size_t body_size = pos <= bytes.size() ? bytes.size() - pos : 0;
+  std::size_t tokens_per_point = 0;
+  for (const Field& f : fields) tokens_per_point += static_cast<std::size_t>(f.count);
+  if (data_kind == "ascii") {
+    // Every value takes at least one character and one separator (the last may lack it).
+    check_declared_points(points, max_points, 2 * tokens_per_point, body_size + 1);
+  } else if (data_kind == "binary") {
+    check_declared_points(points, max_points, record, body_size);
+  } else if (data_kind == "binary_compressed") {
+    // LZF turns 3 bytes into at most 264: the compressed body bounds what it can hold.
+    const std::size_t compressed_body = body_size > 8 ? body_size - 8 : 0;
+    check_declared_points(points, max_points, record,
+                          compressed_body > std::numeric_limits<std::size_t>::max() / 88
+                              ? std::numeric_limits<std::size_t>::max()
+                              : compressed_body * 88 + 264);
+  } else {
+    fail("unknown DATA kind '" + data_kind + "'");
+  }
   out.points = points;
   for (auto* c : {&out.x, &out.y, &out.z}) c->resize(points);
   if (normals)
@@ -162,11 +180,10 @@ DecodedColumns decode_pcd(const std::string& bytes) {
 
   if (data_kind == "ascii") {
     // Tokens per point: one per element of every field.
-    std::size_t tokens_per_point = 0;
     std::vector<std::size_t> first_token(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      first_token[i] = tokens_per_point;
-      tokens_per_point += static_cast<std::size_t>(fields[i].count);
+    for (std::size_t i = 0, t = 0; i < fields.size(); ++i) {
+      first_token[i] = t;
+      t += static_cast<std::size_t>(fields[i].count);
     }
     const char* p = bytes.data() + std::min(pos, bytes.size());
     const char* const end = bytes.data() + bytes.size();
@@ -199,7 +216,6 @@ DecodedColumns decode_pcd(const std::string& bytes) {
   }
 
   const char* body = bytes.data() + pos;
-  const std::size_t body_size = pos <= bytes.size() ? bytes.size() - pos : 0;
   if (data_kind == "binary") {
     if (body_size < points * record) fail("binary data is shorter than POINTS × record size");
     for (const auto& [field, column] : columns) {
@@ -228,9 +244,8 @@ DecodedColumns decode_pcd(const std::string& bytes) {
       for (std::size_t i = 0; i < points; ++i)
         (*column)[i] = read_scalar(block + i * element, f.type, f.size);
     }
-    return out;
   }
-  fail("unknown DATA kind '" + data_kind + "'");
+  return out;
 }
 
 std::string encode_pcd(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& normals,

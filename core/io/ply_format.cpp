@@ -54,7 +54,7 @@ bool scalar_type(const std::string& t, int& size, char& kind) {
 
 }  // namespace
 
-DecodedColumns decode_ply(const std::string& bytes) {
+DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
   if (bytes.compare(0, 3, "ply") != 0) fail("not a PLY file (no 'ply' magic)");
   std::string format;
   std::vector<Element> elements;
@@ -163,6 +163,14 @@ DecodedColumns decode_ply(const std::string& bytes) {
       if (!normals)
         for (auto& t : target)
           if (t == &out.nx || t == &out.ny || t == &out.nz) t = nullptr;
+      // The least a vertex takes: each scalar's bytes (one character and a separator in
+      // ascii), each list's length field.
+      std::size_t min_record = 0;
+      for (const Property& prop : e.properties)
+        min_record +=
+            ascii ? 2 : static_cast<std::size_t>(prop.is_list ? prop.count_size : prop.size);
+      check_declared_points(e.count, max_points, min_record,
+                            static_cast<std::size_t>(end - p) + (ascii ? 1 : 0));
       for (auto* c : {&out.x, &out.y, &out.z}) c->resize(e.count);
       if (normals)
         for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(e.count);

@@ -156,7 +156,9 @@ void build_cloud(StoredObject& object, const json& spec, const ObjectBuildContex
   if (spec.contains("path")) {
     const fs::path path = confine_to_data_dir(context.data_dir, spec["path"].get<std::string>());
     try {
-      cloud = read_point_cloud(path.string());
+      cloud = read_point_cloud(path.string(), nullptr, context.max_points_per_cloud);
+    } catch (const PointLimitExceeded& e) {
+      throw RpcError(ErrorCode::limit_exceeded, e.what());
     } catch (const std::exception& e) {
       bad(std::string("cannot read cloud: ") + e.what());
     }

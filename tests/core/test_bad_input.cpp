@@ -1,6 +1,8 @@
 // Bad input gets a clear error that names the problem.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <fstream>
 
 #include "core/features/compute_descriptors.h"
@@ -105,7 +107,7 @@ TEST(BadInput, UnreadableFiles) {
   const std::string truncated = dir + "/truncated.pcd";
   std::ofstream(truncated) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                               "WIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\nabc";
-  expect_error([&] { read_point_cloud(truncated); }, "shorter");
+  expect_error([&] { read_point_cloud(truncated); }, "has only 3 bytes");
   const std::string all_nan = dir + "/nan.pcd";
   std::ofstream(all_nan) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                             "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan 0 0\n";
@@ -114,6 +116,56 @@ TEST(BadInput, UnreadableFiles) {
   std::ofstream(bad_ply) << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
                             "property float y\nend_header\n1 2\n3 4\n";
   expect_error([&] { read_point_cloud(bad_ply); }, "no x/y/z");
+}
+
+long peak_rss_kb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// A small file whose header declares hundreds of millions of points fails before anything is
+// allocated for them (it used to reserve 2.4 GB for 200 million PLY vertices first), and a
+// count over the caller's limit says so with its own exception type.
+TEST(BadInput, HeadersThatDeclareMorePointsThanTheFileHolds) {
+  const std::string dir = testing::TempDir();
+  const std::string pcd_head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+      "WIDTH 200000000\nHEIGHT 1\nPOINTS 200000000\nDATA ";
+  const std::string ply_head =
+      "ply\nformat FORMAT 1.0\nelement vertex 4000000000\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
+  struct Case {
+    std::string name, text;
+  };
+  std::vector<Case> cases = {
+      {"ascii.pcd", pcd_head + "ascii\n1 2 3\n4 5 6\n"},
+      {"binary.pcd", pcd_head + "binary\n" + std::string(24, '\0')},
+      {"compressed.pcd", pcd_head + "binary_compressed\n" + std::string(16, '\0')},
+      {"ascii.ply", ply_head},
+      {"binary.ply", ply_head + std::string(24, '\0')},
+      {"big.ply", ply_head + std::string(24, '\0')},
+  };
+  cases[3].text.replace(cases[3].text.find("FORMAT"), 6, "ascii");
+  cases[3].text += "1 2 3\n";
+  cases[4].text.replace(cases[4].text.find("FORMAT"), 6, "binary_little_endian");
+  cases[5].text.replace(cases[5].text.find("FORMAT"), 6, "binary_big_endian");
+  const long before_kb = peak_rss_kb();
+  for (const Case& c : cases) {
+    const std::string path = dir + "/declares_" + c.name;
+    std::ofstream(path, std::ios::binary) << c.text;
+    SCOPED_TRACE(c.name);
+    expect_error([&] { read_point_cloud(path); }, "declares");
+    // Over a caller's limit: its own type, whatever the file holds.
+    EXPECT_THROW(read_point_cloud(path, nullptr, 1000), PointLimitExceeded);
+  }
+  EXPECT_LT(peak_rss_kb() - before_kb, 200 * 1024) << "KiB of peak RSS added by the readers";
+  // A file that holds what it declares still reads, at the limit.
+  const std::string fits = dir + "/fits.pcd";
+  std::ofstream(fits) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                         "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6";
+  EXPECT_EQ(read_point_cloud(fits, nullptr, 2).size(), 2u);
+  EXPECT_THROW(read_point_cloud(fits, nullptr, 1), PointLimitExceeded);
 }
 
 }  // namespace

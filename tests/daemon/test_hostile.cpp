@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "proto/base64.h"
@@ -28,7 +29,17 @@ TEST(Hostile, EveryBadRequestGetsTheRightError) {
   std::filesystem::create_symlink("/etc", dir + "/escape");
   std::filesystem::create_symlink("/etc/passwd", dir + "/escape.npy");
   std::filesystem::create_directories(dir + "/models");
-  ServerProcess server(dir, {"--workers", "1"});
+  // A 147-byte PLY that declares 200 million vertices: refused from its header, before any
+  // allocation (it used to reserve 2.4 GB first).
+  std::ofstream(dir + "/huge.ply") << "ply\nformat binary_little_endian 1.0\n"
+                                      "element vertex 200000000\nproperty float x\n"
+                                      "property float y\nproperty float z\nend_header\n"
+                                   << std::string(24, '\0');
+  std::ofstream(dir + "/huge.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                      "COUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\n"
+                                      "DATA binary\n"
+                                   << std::string(24, '\0');
+  ServerProcess server(dir, {"--workers", "1", "--max-points", "100000"});
   auto c = server.connect();
   const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
   const std::string cloud =
@@ -77,6 +88,10 @@ TEST(Hostile, EveryBadRequestGetsTheRightError) {
        -32005},
       {"missing file", request("object.submit", {{"type", "cloud"}, {"path", "nothing.pcd"}}),
        -32005},
+      {"a header over the point limit",
+       request("object.submit", {{"type", "cloud"}, {"path", "huge.ply"}}), -32003},
+      {"a header declaring more points than the file holds",
+       request("object.submit", {{"type", "cloud"}, {"path", "huge.pcd"}}), -32602},
       {"a folder without a model",
        request("object.submit", {{"type", "model"}, {"source", "models"}}), -32602},
       {"triangle index out of range",

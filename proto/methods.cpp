@@ -109,7 +109,8 @@ std::vector<MethodSpec> build() {
                               {"connections", "integer"},
                               {"objects", "integer"},
                               {"jobs", "object"},
-                              {"pending_requests", "integer"}}),
+                              {"pending_requests", "integer"},
+                              {"storage", "string"}}),
                {},
                false});
   m.push_back(

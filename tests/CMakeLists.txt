@@ -54,10 +54,13 @@ target_compile_definitions(physics_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOUR
 target_compile_options(physics_tests PRIVATE ${GRASPD_WARNINGS})
 gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
 
-# The daemon driven over its sockets: every method, hostile input, crash and restart, load.
+# The daemon driven over its sockets: every method, hostile input, crash and restart, load, a
+# full disk (the store is opened directly for its integrity check).
+find_package(SQLite3 REQUIRED)
 add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp daemon/test_hostile.cpp
-  daemon/test_output_files.cpp daemon/test_resume.cpp daemon/test_protocol_doc.cpp)
-target_link_libraries(daemon_tests PRIVATE graspd_client GTest::gtest_main)
+  daemon/test_output_files.cpp daemon/test_resume.cpp daemon/test_protocol_doc.cpp
+  daemon/test_storage.cpp)
+target_link_libraries(daemon_tests PRIVATE graspd_client GTest::gtest_main SQLite::SQLite3)
 target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPD_LOAD_BINARY="$<TARGET_FILE:graspd-load>"
   GRASPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

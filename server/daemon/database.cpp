@@ -10,6 +10,20 @@
 namespace graspd::server {
 namespace {
 
+// SQLite's verdict on a failed call as the exception callers act on: the disk refusing a write
+// is StorageError (the server pauses and retries); anything else is a plain runtime_error.
+[[noreturn]] void throw_failure(sqlite3* db, const std::string& message) {
+  switch (sqlite3_errcode(db) & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+    case SQLITE_READONLY:
+    case SQLITE_CANTOPEN:
+      throw StorageError(message);
+    default:
+      throw std::runtime_error(message);
+  }
+}
+
 // A prepared statement that finalises itself; bind() takes 1-based positions.
 class Statement {
  public:
@@ -52,7 +66,7 @@ class Statement {
 
  private:
   [[noreturn]] void fail(const char* what) const {
-    throw std::runtime_error(std::string("database ") + what + ": " + sqlite3_errmsg(db_));
+    throw_failure(db_, std::string("database ") + what + ": " + sqlite3_errmsg(db_));
   }
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
@@ -74,6 +88,10 @@ Database::Database(const std::string& path) {
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=NORMAL");
   exec("PRAGMA foreign_keys=ON");
+  // SQLite's default lets the log grow to 1000 pages (~4 MB) and never shrinks it: on a small
+  // disk the log alone filled it after ~116 attempts.
+  exec("PRAGMA wal_autocheckpoint=256");
+  exec("PRAGMA journal_size_limit=1048576");
   exec(R"(CREATE TABLE IF NOT EXISTS objects (
             id TEXT PRIMARY KEY, seq INTEGER NOT NULL, spec TEXT NOT NULL, created_at REAL NOT NULL);
           CREATE TABLE IF NOT EXISTS jobs (
@@ -84,7 +102,15 @@ Database::Database(const std::string& path) {
             WHERE client_key IS NOT NULL;
           CREATE TABLE IF NOT EXISTS attempts (
             job_id TEXT NOT NULL REFERENCES jobs(id), idx INTEGER NOT NULL, record TEXT NOT NULL,
-            PRIMARY KEY (job_id, idx)) WITHOUT ROWID;)");
+            PRIMARY KEY (job_id, idx)) WITHOUT ROWID;
+          -- The highest id number ever given, so that deleting the newest object cannot make
+          -- its id come back after a restart (a client_key retry would then name another
+          -- object). Kept by a trigger: atomic with the insert.
+          CREATE TABLE IF NOT EXISTS high_water (name TEXT PRIMARY KEY, seq INTEGER NOT NULL);
+          CREATE TRIGGER IF NOT EXISTS objects_high_water AFTER INSERT ON objects BEGIN
+            INSERT INTO high_water (name, seq) VALUES ('objects', NEW.seq)
+              ON CONFLICT (name) DO UPDATE SET seq = MAX(seq, excluded.seq);
+          END;)");
 }
 
 Database::~Database() {
@@ -96,13 +122,15 @@ void Database::exec(const char* sql) {
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw std::runtime_error(std::string("database: ") + message);
+    throw_failure(db_, std::string("database: ") + message);
   }
 }
 
 std::int64_t Database::max_sequence(const std::string& table) {
   std::lock_guard lock(mutex_);
-  const std::string sql = "SELECT COALESCE(MAX(seq), 0) FROM " + table;
+  const std::string sql = "SELECT MAX(COALESCE((SELECT MAX(seq) FROM " + table +
+                          "), 0), COALESCE((SELECT seq FROM high_water WHERE name = '" + table +
+                          "'), 0))";
   Statement s(db_, sql.c_str());
   return s.step() ? s.integer(0) : 0;
 }
@@ -196,6 +224,12 @@ std::vector<std::pair<std::int64_t, std::string>> Database::attempts(const std::
   std::vector<std::pair<std::int64_t, std::string>> out;
   while (s.step()) out.emplace_back(s.integer(0), s.text(1));
   return out;
+}
+
+bool Database::checkpoint() {
+  std::lock_guard lock(mutex_);
+  return sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr) ==
+         SQLITE_OK;
 }
 
 }  // namespace graspd::server

@@ -3,14 +3,20 @@
 // finished attempt record. A record is committed the moment its attempt finishes, so a crash
 // loses at most attempts that were still running.
 //
+// The write-ahead log is checkpointed every 256 pages and truncated to 1 MB afterwards, so it
+// cannot take a small disk for itself. A write the disk refuses (full, read-only, I/O error)
+// throws StorageError and leaves the store as it was before the call: each call is one
+// transaction, rolled back whole.
+//
 // Thread safety: every method may be called from any thread (one connection, serialised by a
-// mutex; each call is one short transaction). Throws std::runtime_error on SQLite failures.
+// mutex). Throws std::runtime_error on other SQLite failures.
 #pragma once
 
 #include <cstdint>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,6 +39,12 @@ struct StoredJobRow {
   std::int64_t total = -1;  // -1 until planned
   std::string error;
   double created_at = 0.0, started_at = 0.0, finished_at = 0.0;
+};
+
+// The disk refused a write: full (SQLITE_FULL), read-only, or an I/O error. Nothing of the
+// failed call was stored.
+struct StorageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 class Database {
@@ -61,6 +73,11 @@ class Database {
   std::vector<std::pair<std::int64_t, std::string>> attempts(const std::string& job,
                                                              std::int64_t offset,
                                                              std::int64_t limit);
+
+  // Moves the write-ahead log into the database file and truncates it (frees the disk space
+  // the log held). False when SQLite could not finish it (the disk is still full, or a reader
+  // holds an old snapshot); harmless either way.
+  bool checkpoint();
 
  private:
   void exec(const char* sql);

@@ -32,6 +32,10 @@ std::string Dispatcher::run(const Handler& handler, const json& id, bool notify,
     response = proto::make_result(id, handler(params, session));
   } catch (const RpcError& e) {
     response = proto::make_error(id, e.code(), e.what(), e.data());
+  } catch (const StorageError& e) {  // the disk refused the write; nothing was stored
+    services_.log->warn("{}: {}", method, e.what());
+    response = proto::make_error(id, ErrorCode::storage_error,
+                                 std::string("the data directory refuses writes: ") + e.what());
   } catch (const std::exception& e) {
     // A bug or an unexpected library failure: reported, logged, never fatal.
     services_.log->error("{} failed: {}", method, e.what());

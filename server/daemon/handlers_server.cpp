@@ -56,7 +56,11 @@ void add_server_handlers(HandlerTable& table, Services& s) {
                 {"connections", s.connections.load()},
                 {"objects", s.objects.size()},
                 {"jobs", {{"queued", queued}, {"running", running}}},
-                {"pending_requests", s.pending_requests.load()}};
+                {"pending_requests", s.pending_requests.load()},
+                {"storage", [&] {
+                   const std::string problem = s.jobs.storage_problem();
+                   return problem.empty() ? std::string("ok") : problem;
+                 }()}};
   };
   table["rpc.discover"] = [](const json&, ClientSession&) {
     static const json document = proto::openrpc_document(proto::method_specs(), GRASPD_VERSION);

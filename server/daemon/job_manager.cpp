@@ -34,6 +34,7 @@ struct JobManager::Job {
   std::size_t done = 0, next = 0, in_flight = 0;
   std::array<std::size_t, 3> outcomes{0, 0, 0};
   bool cancel_requested = false;
+  std::map<std::size_t, std::string> held;  // finished records the store refused, by index
   std::vector<std::weak_ptr<Connection>> subscribers;
   Clock::time_point last_notified{};
 
@@ -52,10 +53,17 @@ JobManager::JobManager(Database& database, TaskPool& pool, JobFactory factory,
       factory_(std::move(factory)),
       max_queued_jobs_(max_queued_jobs) {
   next_sequence_ = database_.max_sequence("jobs") + 1;
+  retry_thread_ = std::thread([this] { retry_storage(); });
 }
 
 JobManager::~JobManager() {
   stop();
+  {
+    std::lock_guard lock(mutex_);
+    retry_exit_ = true;
+  }
+  storage_wake_.notify_all();
+  retry_thread_.join();
 }
 
 std::vector<std::string> JobManager::restore() {
@@ -126,7 +134,8 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
 }
 
 void JobManager::pump() {
-  if (stopping_ || jobs_.empty()) return;
+  // While the store refuses writes, finished records pile up in memory: start nothing new.
+  if (stopping_ || jobs_.empty() || !storage_problem_.empty()) return;
   const auto workers = static_cast<std::size_t>(pool_.workers());
   bool progressed = true;
   while (in_flight_ < workers && progressed) {
@@ -227,7 +236,14 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
 void JobManager::on_task_done(const std::string& id, std::size_t index, const json& record,
                               const std::string& error) {
   // Committed before anything else: a finished attempt survives any crash after this line.
-  if (error.empty()) database_.insert_attempt(id, static_cast<std::int64_t>(index), record.dump());
+  std::string refused;
+  if (error.empty()) {
+    try {
+      database_.insert_attempt(id, static_cast<std::int64_t>(index), record.dump());
+    } catch (const std::exception& e) {  // StorageError, or any other failure to store it
+      refused = e.what();
+    }
+  }
   {
     std::lock_guard lock(mutex_);
     Job& job = find(id);
@@ -235,22 +251,86 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
     --in_flight_;
     if (!error.empty()) {
       if (!job.finished()) finish(job, "failed", "task " + std::to_string(index) + ": " + error);
+    } else if (!refused.empty()) {
+      job.held[index] = record.dump();
+      storage_failed(refused);
     } else if (!job.done_mask[index]) {
       job.done_mask[index] = true;
       ++job.done;
       job.count_outcome(record);
     }
-    if (!job.finished()) {
-      if (job.cancel_requested && job.in_flight == 0)
-        finish(job, "cancelled", "");
-      else if (job.done == job.total)
-        finish(job, "succeeded", "");
-      else
-        notify(job, false);
-    }
+    settle(job);
     pump();
   }
   flush_notifications();
+}
+
+void JobManager::settle(Job& job) {
+  if (job.finished()) return;
+  if (job.cancel_requested && job.in_flight == 0)
+    finish(job, "cancelled", "");
+  else if (job.done == job.total && job.held.empty())
+    finish(job, "succeeded", "");
+  else
+    notify(job, false);
+}
+
+void JobManager::storage_failed(const std::string& why) {
+  if (storage_problem_.empty() && event_log_)
+    event_log_("the store refuses writes (" + why + "); jobs paused, retrying every second");
+  storage_problem_ = why;
+  storage_wake_.notify_all();
+}
+
+std::string JobManager::storage_problem() const {
+  std::lock_guard lock(mutex_);
+  return storage_problem_;
+}
+
+bool JobManager::store_held_locked() {
+  for (auto& [_, job] : jobs_) {
+    while (!job->held.empty()) {
+      const auto it = job->held.begin();
+      database_.insert_attempt(job->row.id, static_cast<std::int64_t>(it->first), it->second);
+      if (!job->done_mask[it->first]) {
+        job->done_mask[it->first] = true;
+        ++job->done;
+        job->count_outcome(json::parse(it->second));
+      }
+      job->held.erase(it);
+    }
+  }
+  while (!unsaved_rows_.empty()) {
+    database_.update_job(find(*unsaved_rows_.begin()).row);
+    unsaved_rows_.erase(unsaved_rows_.begin());
+  }
+  return true;
+}
+
+void JobManager::retry_storage() {
+  std::unique_lock lock(mutex_);
+  while (!retry_exit_) {
+    if (storage_problem_.empty()) {
+      storage_wake_.wait(lock);
+      continue;
+    }
+    storage_wake_.wait_for(lock, std::chrono::seconds(1));
+    if (retry_exit_ || storage_problem_.empty()) continue;
+    database_.checkpoint();  // frees the log's pages when it can
+    try {
+      store_held_locked();
+    } catch (const std::exception& e) {
+      storage_problem_ = e.what();
+      continue;
+    }
+    if (event_log_) event_log_("the store takes writes again; jobs go on");
+    storage_problem_.clear();
+    for (auto& [_, job] : jobs_) settle(*job);
+    pump();
+    lock.unlock();
+    flush_notifications();
+    lock.lock();
+  }
 }
 
 void JobManager::finish(Job& job, const std::string& state, const std::string& error) {
@@ -266,7 +346,12 @@ void JobManager::finish(Job& job, const std::string& state, const std::string& e
 }
 
 void JobManager::persist(const Job& job) {
-  database_.update_job(job.row);
+  try {
+    database_.update_job(job.row);
+  } catch (const std::exception& e) {  // kept in memory; the retry thread stores it later
+    unsaved_rows_.insert(job.row.id);
+    storage_failed(e.what());
+  }
 }
 
 json JobManager::status_of(const Job& job) const {
@@ -284,6 +369,8 @@ json JobManager::status_of(const Job& job) const {
               {"finished_at", job.row.finished_at > 0 ? json(job.row.finished_at) : json(nullptr)}};
   if (!job.row.error.empty()) out["error"] = job.row.error;
   if (!job.row.client_key.empty()) out["client_key"] = job.row.client_key;
+  if (!storage_problem_.empty() && !job.finished())
+    out["paused"] = "the store refuses writes: " + storage_problem_ + " (retrying every second)";
   return out;
 }
 

@@ -9,18 +9,27 @@
 // takes effect between tasks. Subscribed connections get job.progress notifications (at most
 // every 100 ms per job, and on every state change).
 //
+// When the disk refuses a write (Database::StorageError) nothing is lost and nothing stops:
+// the finished record stays in memory, no new task starts, job.status says "paused" with the
+// reason, and a retry thread tries the store every second; once a write succeeds the held
+// records and job rows are stored and the jobs go on. A crash while paused loses only the held
+// records, and their attempts run again on restart (planning is deterministic).
+//
 // Thread safety: every public method may be called from any thread.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "daemon/connection.h"
@@ -77,6 +86,9 @@ class JobManager {
   // Called (under the manager's lock: keep it quick) with a line per state change, for the log.
   void set_event_log(std::function<void(const std::string&)> log) { event_log_ = std::move(log); }
 
+  // "" while the store takes writes; else why it does not (jobs are paused meanwhile).
+  std::string storage_problem() const;
+
   // No new tasks after this; running ones finish and are recorded (TaskPool::stop waits).
   void stop();
 
@@ -89,7 +101,11 @@ class JobManager {
   void on_task_done(const std::string& id, std::size_t index, const nlohmann::json& record,
                     const std::string& error);
   void finish(Job& job, const std::string& state, const std::string& error);  // mutex_ held
-  void persist(const Job& job);
+  void settle(Job& job);         // mutex_ held: finish or notify after a task's result
+  void persist(const Job& job);  // mutex_ held; on a storage error the row is kept for later
+  void storage_failed(const std::string& why);  // mutex_ held
+  void retry_storage();                         // the retry thread's loop
+  bool store_held_locked();                     // mutex_ held; true when all is stored
   nlohmann::json status_of(const Job& job) const;
   void notify(Job& job, bool force);  // mutex_ held; sends outside via queue
   void flush_notifications();
@@ -108,6 +124,11 @@ class JobManager {
   bool stopping_ = false;
   std::vector<std::pair<std::weak_ptr<Connection>, std::string>> outbox_;  // guarded by mutex_
   std::function<void(const std::string&)> event_log_;
+  std::string storage_problem_;         // guarded by mutex_; "" when the store takes writes
+  std::set<std::string> unsaved_rows_;  // jobs whose row could not be persisted
+  std::condition_variable storage_wake_;
+  bool retry_exit_ = false;
+  std::thread retry_thread_;  // last: started after everything it uses
 };
 
 }  // namespace graspd::server

@@ -36,7 +36,8 @@ std::shared_ptr<spdlog::logger> make_logger(const ServerConfig& config) {
   return log;
 }
 
-// Written atomically so that clients and tests never read half a file.
+// Written atomically so that clients and tests never read half a file; throws when the disk
+// refuses it (a full disk must not leave an empty server.json behind).
 void write_server_json(const fs::path& data_dir, const Services& s) {
   const nlohmann::json info = {
       {"pid", static_cast<std::int64_t>(getpid())},
@@ -46,7 +47,15 @@ void write_server_json(const fs::path& data_dir, const Services& s) {
       {"unix", s.unix_socket.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.unix_socket)},
       {"version", GRASPD_VERSION}};
   const fs::path tmp = data_dir / "server.json.tmp";
-  std::ofstream(tmp) << info.dump(2) << '\n';
+  std::ofstream out(tmp, std::ios::trunc);
+  out << info.dump(2) << '\n';
+  out.close();
+  if (!out) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot write " + (data_dir / "server.json").string() +
+                             " (is the disk full?)");
+  }
   fs::rename(tmp, data_dir / "server.json");
 }
 
@@ -117,7 +126,15 @@ int run_server(ServerConfig config) {
 
   Dispatcher dispatcher(services);
   Network network(services, dispatcher);
-  write_server_json(data_dir, services);
+  try {
+    write_server_json(data_dir, services);
+  } catch (const std::exception&) {
+    // Running tasks report to the job manager: stop them before it goes away.
+    jobs.stop();
+    pool.stop();
+    network.shutdown();  // removes the socket: nothing is left behind
+    throw;
+  }
   log->info(
       "graspd {} serving {} with {} workers; data in {}", GRASPD_VERSION,
       (config.tcp ? "tcp " + config.bind_address + ":" + std::to_string(services.tcp_port.load())

@@ -105,6 +105,11 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-descriptor-queries", l.max_descriptor_queries,
                   "queries per descriptor.compute")
       ->capture_default_str();
+  cmd->add_option("--max-job-attempts", l.max_attempts_per_job,
+                  "attempts one sweep may plan (objects × poses × points × angles)")
+      ->capture_default_str();
+  cmd->add_option("--max-job-poses", l.max_poses_per_job, "start poses one sweep may plan")
+      ->capture_default_str();
   cmd->callback([config, config_file, cmd, &exit_code] {
     run_guarded("serve", exit_code, [&] {
       if (!config_file->empty()) apply_config_file(*cmd, *config_file);

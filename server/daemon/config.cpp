@@ -25,7 +25,7 @@ void validate(const ServerConfig& config) {
   if (l.max_message_bytes < 1024) throw std::invalid_argument("--max-message-bytes must be ≥ 1024");
   if (l.max_connections < 1 || l.max_objects < 1 || l.max_queued_jobs < 1 ||
       l.max_points_per_cloud < 1 || l.max_pending_per_connection < 1 ||
-      l.max_descriptor_queries < 1)
+      l.max_descriptor_queries < 1 || l.max_attempts_per_job < 1 || l.max_poses_per_job < 1)
     throw std::invalid_argument("limits must be at least 1");
 }
 

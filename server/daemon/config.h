@@ -18,6 +18,10 @@ struct Limits {
   std::size_t max_queued_jobs = 64;                // queued + running
   std::size_t max_pending_per_connection = 16;     // requests waiting for a worker
   std::size_t max_descriptor_queries = 1'000'000;  // per descriptor.compute
+  // A sweep's planned size, checked at sweep.start before anything is planned: a plan costs
+  // about 160 bytes per attempt and up to 0.5 MB per pose (its sensed cloud).
+  std::size_t max_attempts_per_job = 500'000;
+  std::size_t max_poses_per_job = 256;
 };
 
 struct ServerConfig {

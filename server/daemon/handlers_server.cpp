@@ -48,7 +48,9 @@ void add_server_handlers(HandlerTable& table, Services& s) {
                   {"max_connections", l.max_connections},
                   {"max_queued_jobs", l.max_queued_jobs},
                   {"max_pending_per_connection", l.max_pending_per_connection},
-                  {"max_descriptor_queries", l.max_descriptor_queries}}}};
+                  {"max_descriptor_queries", l.max_descriptor_queries},
+                  {"max_attempts_per_job", l.max_attempts_per_job},
+                  {"max_poses_per_job", l.max_poses_per_job}}}};
   };
   table["server.health"] = [&s](const json&, ClientSession&) {
     const auto [queued, running] = s.jobs.queued_and_running();

@@ -207,7 +207,10 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
     --job.in_flight;
     --in_flight_;
     job.planning = false;
-    if (!error.empty()) {
+    if (job.finished() || stopping_) {
+      // Cancelled while planning, or planning cut short by a shutdown (planned again on the
+      // next start): nothing to record.
+    } else if (!error.empty()) {
       finish(job, "failed", "planning failed: " + error);
     } else {
       job.planned = true;
@@ -410,8 +413,11 @@ json JobManager::cancel(const std::string& id) {
     std::lock_guard lock(mutex_);
     Job& job = find(id);
     if (!job.finished() && !job.cancel_requested) {
+      // Persisted at once, so a restart cannot resume it; planning stops at its next pose and
+      // attempts already running finish and are recorded.
       job.cancel_requested = true;
-      if (job.in_flight == 0) finish(job, "cancelled", "");
+      if (job.work) job.work->stop_requested = true;
+      finish(job, "cancelled", "");
     }
     out = status_of(job);
     out["cancel_requested"] = job.cancel_requested;  // false: it had ended already
@@ -497,6 +503,8 @@ std::array<std::size_t, 2> JobManager::counts_locked() const {
 void JobManager::stop() {
   std::lock_guard lock(mutex_);
   stopping_ = true;
+  for (auto& [_, job] : jobs_)  // planning in progress ends at its next pose
+    if (job->work && job->planning) job->work->stop_requested = true;
 }
 
 }  // namespace graspd::server

@@ -5,9 +5,10 @@
 // each) fed to the worker pool's batch queue, never more at a time than there are workers, in
 // round-robin over the unfinished jobs. A task's record is committed as soon as it finishes;
 // a job found unfinished at start-up is planned again (planning is deterministic) and runs
-// only the tasks without a record, so its results equal an uninterrupted run's. Cancellation
-// takes effect between tasks. Subscribed connections get job.progress notifications (at most
-// every 100 ms per job, and on every state change).
+// only the tasks without a record, so its results equal an uninterrupted run's. A cancel is
+// persisted at once (a restart does not resume the job); planning stops at its next pose, and
+// attempts already running finish and are recorded. Subscribed connections get job.progress
+// notifications (at most every 100 ms per job, and on every state change).
 //
 // When the disk refuses a write (Database::StorageError) nothing is lost and nothing stops:
 // the finished record stays in memory, no new task starts, job.status says "paused" with the
@@ -39,10 +40,12 @@
 namespace graspd::server {
 
 // The work of one job kind. plan() and run() are called on workers; run() concurrently for
-// distinct indices. Both may throw: the job then fails with the exception's message.
+// distinct indices. Both may throw: the job then fails with the exception's message. plan()
+// should return (or throw) soon after stop_requested is set: a cancel or a shutdown.
 class JobWork {
  public:
   virtual ~JobWork() = default;
+  std::atomic<bool> stop_requested{false};
   virtual std::size_t plan() = 0;                     // returns the number of tasks
   virtual nlohmann::json run(std::size_t index) = 0;  // one task's record
   [[nodiscard]] virtual std::vector<std::string> objects() const = 0;  // ids it uses

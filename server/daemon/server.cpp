@@ -110,9 +110,9 @@ int run_server(ServerConfig config) {
   ObjectRegistry objects(database, context, config.limits.max_objects);
   JobManager jobs(
       database, pool,
-      [&objects, &pool](const std::string& kind,
-                        const nlohmann::json& params) -> std::unique_ptr<JobWork> {
-        if (kind == "sweep") return make_sweep_job(params, objects, pool);
+      [&objects, &pool, limits = config.limits](
+          const std::string& kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
+        if (kind == "sweep") return make_sweep_job(params, objects, pool, limits);
         throw proto::RpcError(proto::ErrorCode::invalid_params, "unknown job kind '" + kind + "'");
       },
       config.limits.max_queued_jobs);

@@ -77,6 +77,29 @@ void configure(std::vector<PaperSweep>& parts, const json& params) {
   }
 }
 
+// The planned size from the parameters alone (label sampling's point count is emergent: its
+// attempts are bounded by the poses), refused before any planning starts.
+void check_size(const std::vector<PaperSweep>& parts, const Limits& limits) {
+  std::size_t poses = 0, attempts = 0;
+  for (const PaperSweep& part : parts)
+    for (const SweepObject& object : part.config.objects) {
+      poses += object.start_orientations.size();
+      if (part.config.sampler == GraspSampler::kmeans)
+        for (const int points : object.points_per_pose)
+          attempts += static_cast<std::size_t>(points) * part.config.angles_deg.size();
+    }
+  if (poses > limits.max_poses_per_job)
+    throw RpcError(ErrorCode::limit_exceeded,
+                   "the sweep has " + std::to_string(poses) + " start poses; the limit is " +
+                       std::to_string(limits.max_poses_per_job) + " (--max-job-poses)");
+  if (attempts > limits.max_attempts_per_job)
+    throw RpcError(ErrorCode::limit_exceeded,
+                   "the sweep would plan " + std::to_string(attempts) +
+                       " attempts (objects × poses × points × angles); the limit is " +
+                       std::to_string(limits.max_attempts_per_job) +
+                       " (--max-job-attempts): split it into several jobs");
+}
+
 class SweepJob : public JobWork {
  public:
   json params;
@@ -99,10 +122,12 @@ class SweepJob : public JobWork {
     pool->run_shared(
         pieces.size(),
         [&](std::size_t i) {
+          if (stop_requested) return;  // cancelled or shutting down: the rest is skipped
           const auto [part, slot] = pieces[i];
           planned[i] = plan_pose(parts[part].config, slots[part], slot, /*threads=*/1);
         },
         /*interactive=*/false);
+    if (stop_requested) throw std::runtime_error("planning stopped");
     plans.clear();
     index.clear();
     std::size_t next = 0;
@@ -139,7 +164,7 @@ class SweepJob : public JobWork {
 }  // namespace
 
 std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry& registry,
-                                        TaskPool& pool) {
+                                        TaskPool& pool, const Limits& limits) {
   auto job = std::make_unique<SweepJob>();
   job->pool = &pool;
   const bool paper = params.value("paper", false);
@@ -209,6 +234,7 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
     job->parts.push_back(std::move(part));
   }
   configure(job->parts, params);
+  check_size(job->parts, limits);
   return job;
 }
 

@@ -11,14 +11,17 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "daemon/config.h"
 #include "daemon/job_manager.h"
 #include "daemon/object_registry.h"
 
 namespace graspd::server {
 
-// Throws RpcError(invalid_params / not_found) for parameters that cannot run.
-// Planning spreads the poses over `pool`'s workers (the plan is the same for any number).
+// Throws RpcError(invalid_params / not_found) for parameters that cannot run, and
+// RpcError(limit_exceeded) when the sweep would plan more poses or attempts than `limits`
+// allow (counted before anything is planned). Planning spreads the poses over `pool`'s workers
+// (the plan is the same for any number) and stops early once JobWork::stop_requested is set.
 std::unique_ptr<JobWork> make_sweep_job(const nlohmann::json& params, const ObjectRegistry& objects,
-                                        TaskPool& pool);
+                                        TaskPool& pool, const Limits& limits);
 
 }  // namespace graspd::server

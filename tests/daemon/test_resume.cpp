@@ -96,6 +96,37 @@ TEST(Resume, SigtermStopsCleanlyAndEverythingSurvives) {
             "obj-2");
 }
 
+TEST(Resume, ACancelDuringPlanningStopsItAndIsKeptAcrossARestart) {
+  const std::string dir = make_temp_dir("cancel-planning");
+  {
+    ServerProcess server(dir, {"--workers", "1"});
+    auto c = server.connect();
+    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+    // 64 poses: many seconds of planning on one worker.
+    const std::string job =
+        c.call("sweep.start", {{"objects",
+                                {{{"object", can},
+                                  {"poses", std::vector<json>(64, {0.3, 0.2, 0.1})},
+                                  {"points_per_pose", 3}}}}})["job"];
+    for (int i = 0; i < 500 && c.call("job.status", {{"job", job}})["state"] != "running"; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const json cancelled = c.call("job.cancel", {{"job", job}});
+    EXPECT_EQ(cancelled["state"], "cancelled");  // at once, not after planning
+    EXPECT_TRUE(cancelled["total"].is_null()) << "planning had finished: the test proves nothing";
+    // The worker is free again soon: planning stopped at its next pose.
+    const std::string small =
+        c.call("sweep.start", {{"objects", {{{"object", can}, {"points_per_pose", 1}}}}})["job"];
+    EXPECT_EQ(wait_for_job(c, small)["state"], "succeeded");
+    server.kill_hard();  // no clean shutdown: the cancel must already be on disk
+  }
+  ServerProcess restarted(dir, {"--workers", "1"});
+  auto c = restarted.connect();
+  const json status = c.call("job.status", {{"job", "job-1"}});
+  EXPECT_EQ(status["state"], "cancelled");
+  EXPECT_EQ(status["done"], 0);
+  EXPECT_EQ(restarted.log().find("resuming job-1"), std::string::npos) << restarted.log();
+}
+
 TEST(Config, FileAndEnvironmentSetTheLimits) {
   const std::string dir = make_temp_dir("config");
   {

@@ -2,13 +2,44 @@
 #include "proto/jsonrpc.h"
 
 #include <atomic>
+#include <set>
 #include <vector>
 
 namespace graspd::proto {
+namespace {
+
+// Thrown from inside the parser to stop at once: a line nested past the limit or with a
+// repeated key is refused without building the rest of it.
+struct Refused {
+  std::string why;
+};
+
+nlohmann::json parse_checked(const std::string& line) {
+  std::vector<std::set<std::string>> keys;  // one set per open object
+  const nlohmann::json::parser_callback_t check =
+      [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        using Event = nlohmann::json::parse_event_t;
+        if (depth > kMaxJsonDepth)
+          throw Refused{"nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"};
+        if (event == Event::object_start) keys.emplace_back();
+        if (event == Event::object_end && !keys.empty()) keys.pop_back();
+        if (event == Event::key && !keys.empty() &&
+            !keys.back().insert(parsed.get<std::string>()).second)
+          throw Refused{"the key '" + parsed.get<std::string>() + "' appears twice in one object"};
+        return true;
+      };
+  try {
+    return nlohmann::json::parse(line, check, /*allow_exceptions=*/false);
+  } catch (const Refused& refused) {
+    throw RpcError(ErrorCode::invalid_request, "refused: " + refused.why);
+  }
+}
+
+}  // namespace
 
 Request parse_request(const std::string& line, nlohmann::json& id_out) {
   id_out = nullptr;
-  nlohmann::json message = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+  nlohmann::json message = parse_checked(line);
   if (message.is_discarded()) throw RpcError(ErrorCode::parse_error, "the line is not valid JSON");
   if (message.is_array())
     throw RpcError(ErrorCode::invalid_request,

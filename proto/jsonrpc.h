@@ -55,6 +55,9 @@ struct Request {
 // RpcError(invalid_request) for JSON that is not a single JSON-RPC 2.0 request (batches
 // included: graspd answers them with an error, see proto/README.md). `id_out` receives the
 // request's id whenever one could be read, so that the error can echo it.
+// Deeper JSON than this is refused while parsing (a 60 MB nested line must not stall the
+// network thread), and so is an object with a repeated key (which value was meant?).
+inline constexpr int kMaxJsonDepth = 64;
 Request parse_request(const std::string& line, nlohmann::json& id_out);
 
 nlohmann::json make_request(const nlohmann::json& id, const std::string& method,

@@ -95,7 +95,14 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-points", l.max_points_per_cloud, "points per cloud")
       ->capture_default_str();
   cmd->add_option("--max-objects", l.max_objects, "objects held")->capture_default_str();
-  cmd->add_option("--max-connections", l.max_connections, "open connections")
+  cmd->add_option("--max-connections", l.max_connections, "open connections per transport")
+      ->capture_default_str();
+  cmd->add_option("--auth-timeout-s", l.auth_timeout_s,
+                  "close TCP connections that have not authenticated by then (0: never)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--idle-timeout-s", l.idle_timeout_s,
+         "close connections silent both ways this long with nothing in progress (0: never)")
       ->capture_default_str();
   cmd->add_option("--max-queued-jobs", l.max_queued_jobs, "queued + running jobs")
       ->capture_default_str();

@@ -22,6 +22,8 @@ void validate(const ServerConfig& config) {
     throw std::invalid_argument("--worker-nice must be in 0…19");
   if (config.workers < 0) throw std::invalid_argument("--workers must be 0 (all cores) or more");
   const Limits& l = config.limits;
+  if (!(l.auth_timeout_s >= 0) || !(l.idle_timeout_s >= 0))
+    throw std::invalid_argument("--auth-timeout-s and --idle-timeout-s must be ≥ 0 (0: none)");
   if (l.max_message_bytes < 1024) throw std::invalid_argument("--max-message-bytes must be ≥ 1024");
   if (l.max_connections < 1 || l.max_objects < 1 || l.max_queued_jobs < 1 ||
       l.max_points_per_cloud < 1 || l.max_pending_per_connection < 1 ||

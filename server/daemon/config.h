@@ -14,8 +14,10 @@ struct Limits {
   std::size_t max_message_bytes = 64u << 20;  // one request line
   std::size_t max_points_per_cloud = 2'000'000;
   std::size_t max_objects = 1000;
-  std::size_t max_connections = 256;
-  std::size_t max_queued_jobs = 64;                // queued + running
+  std::size_t max_connections = 256;  // per transport: TCP and the Unix socket each
+  double auth_timeout_s = 10.0;       // a TCP connection must authenticate within this (0: no)
+  double idle_timeout_s = 600.0;      // nothing in or out and nothing in progress (0: never)
+  std::size_t max_queued_jobs = 64;   // queued + running
   std::size_t max_pending_per_connection = 16;     // requests waiting for a worker
   std::size_t max_descriptor_queries = 1'000'000;  // per descriptor.compute
   // A sweep's planned size, checked at sweep.start before anything is planned: a plan costs

@@ -50,7 +50,9 @@ void add_server_handlers(HandlerTable& table, Services& s) {
                   {"max_pending_per_connection", l.max_pending_per_connection},
                   {"max_descriptor_queries", l.max_descriptor_queries},
                   {"max_attempts_per_job", l.max_attempts_per_job},
-                  {"max_poses_per_job", l.max_poses_per_job}}}};
+                  {"max_poses_per_job", l.max_poses_per_job},
+                  {"auth_timeout_s", l.auth_timeout_s},
+                  {"idle_timeout_s", l.idle_timeout_s}}}};
   };
   table["server.health"] = [&s](const json&, ClientSession&) {
     const auto [queued, running] = s.jobs.queued_and_running();

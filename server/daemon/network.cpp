@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 
+#include <malloc.h>
+
 #include <asio.hpp>
 #include <deque>
 #include <filesystem>
@@ -15,7 +17,13 @@ namespace graspd::server {
 namespace {
 
 using proto::ErrorCode;
-constexpr std::size_t kMaxQueuedOutputBytes = 512u << 20;  // a client that stops reading
+// A client that stops reading: past kPauseReadingBytes of unsent answers its requests are no
+// longer read (TCP holds it back), past kMaxQueuedOutputBytes it is dropped.
+constexpr std::size_t kPauseReadingBytes = 4u << 20;
+constexpr std::size_t kMaxQueuedOutputBytes = 64u << 20;
+// Before session.auth a line is at most this long: a token request is tiny, and a stranger's
+// 40 MB line must not be parsed at all.
+constexpr std::size_t kUnauthenticatedLineBytes = 64u << 10;
 
 class SessionBase : public Connection {
  public:
@@ -30,7 +38,7 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
       : socket_(std::move(socket)),
         services_(services),
         dispatcher_(dispatcher),
-        buffer_(services.config.limits.max_message_bytes + 1),
+        timer_(socket_.get_executor()),
         id_(id),
         on_close_(std::move(on_close)) {
     client_ = std::make_shared<ClientSession>();
@@ -40,6 +48,8 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
 
   void start() {
     client_->connection = this->shared_from_this();
+    last_activity_ = std::chrono::steady_clock::now();
+    watch();
     read();
   }
 
@@ -53,6 +63,8 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
         self->close();
         return;
       }
+      self->peak_queued_bytes_ = std::max(self->peak_queued_bytes_, self->queued_bytes_);
+      self->last_activity_ = std::chrono::steady_clock::now();
       self->out_.push_back(std::move(line));
       if (!self->writing_) self->write();
     });
@@ -66,42 +78,88 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
     if (closed_) return;
     closed_ = true;
     asio::error_code ignored;
+    timer_.cancel();
     socket_.shutdown(Socket::shutdown_both, ignored);
     socket_.close(ignored);
     on_close_(id_);
+    // Megabytes of answers a slow reader never took: give them back to the system.
+    if (peak_queued_bytes_ > (16u << 20)) malloc_trim(0);
   }
 
  private:
+  [[nodiscard]] std::size_t line_limit() const {
+    return client_->authenticated ? services_.config.limits.max_message_bytes
+                                  : kUnauthenticatedLineBytes;
+  }
+
   void read() {
-    asio::async_read_until(socket_, buffer_, '\n',
+    asio::async_read_until(socket_, asio::dynamic_buffer(input_, line_limit() + 1), '\n',
                            [self = this->shared_from_this()](asio::error_code ec, std::size_t n) {
                              self->on_read(ec, n);
                            });
   }
 
+  // Closes a connection that has not authenticated within auth_timeout_s, or that has been
+  // silent both ways for idle_timeout_s with nothing in progress: idle sockets must not hold
+  // the connection slots for ever.
+  void watch() {
+    timer_.expires_after(std::chrono::milliseconds(500));
+    timer_.async_wait([self = this->shared_from_this()](asio::error_code ec) {
+      if (ec || self->closed_) return;
+      const Limits& l = self->services_.config.limits;
+      const double idle_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - self->last_activity_)
+              .count();
+      const double age_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - self->opened_).count();
+      std::string why;
+      if (!self->client_->authenticated && l.auth_timeout_s > 0 && age_s > l.auth_timeout_s)
+        why = "no session.auth within " + std::to_string(static_cast<int>(l.auth_timeout_s)) +
+              " s (auth_timeout_s)";
+      else if (l.idle_timeout_s > 0 && idle_s > l.idle_timeout_s && self->client_->pending == 0 &&
+               !self->writing_)
+        why = "idle for " + std::to_string(static_cast<int>(l.idle_timeout_s)) +
+              " s (idle_timeout_s)";
+      if (why.empty()) {
+        self->watch();
+        return;
+      }
+      self->services_.log->info("connection {}: closing: {}", self->id_, why);
+      self->close_after_write_ = true;
+      self->send(proto::to_line(
+          proto::make_error(nullptr, ErrorCode::unauthorized, "closing the connection: " + why)));
+    });
+  }
+
   void on_read(asio::error_code ec, std::size_t n) {
     if (closed_) return;
     if (ec == asio::error::not_found) {  // the buffer filled up without a newline
-      services_.log->warn("connection {}: message over {} bytes; closing", id_,
-                          services_.config.limits.max_message_bytes);
+      const std::size_t limit = line_limit();
+      services_.log->warn("connection {}: message over {} bytes; closing", id_, limit);
       close_after_write_ = true;
-      send(proto::to_line(proto::make_error(
-          nullptr, ErrorCode::message_too_large,
-          "message exceeds " + std::to_string(services_.config.limits.max_message_bytes) +
-              " bytes (max_message_bytes); closing the connection")));
+      send(proto::to_line(
+          proto::make_error(nullptr, ErrorCode::message_too_large,
+                            "message exceeds " + std::to_string(limit) +
+                                (client_->authenticated ? " bytes (max_message_bytes)"
+                                                        : " bytes, the limit before session.auth") +
+                                "; closing the connection")));
       return;
     }
     if (ec) {
       close();
       return;
     }
-    std::string line(asio::buffers_begin(buffer_.data()),
-                     asio::buffers_begin(buffer_.data()) + static_cast<std::ptrdiff_t>(n) - 1);
-    buffer_.consume(n);
+    std::string line = input_.substr(0, n - 1);
+    input_.erase(0, n);
+    last_activity_ = std::chrono::steady_clock::now();
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") != std::string::npos) dispatcher_.handle(line, client_);
     if (close_after_write_) {
       if (!writing_ && out_.empty()) close();
+      return;
+    }
+    if (queued_bytes_ > kPauseReadingBytes) {
+      reading_paused_ = true;  // the write handler reads on once the answers have drained
       return;
     }
     read();
@@ -127,20 +185,28 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
                           self->write();
                         else if (self->close_after_write_)
                           self->close();
+                        if (self->reading_paused_ && !self->closed_ &&
+                            self->queued_bytes_ <= kPauseReadingBytes / 2) {
+                          self->reading_paused_ = false;
+                          self->read();
+                        }
                       });
   }
 
   Socket socket_;
   Services& services_;
   Dispatcher& dispatcher_;
-  asio::streambuf buffer_;
+  std::string input_;  // bytes read, up to and past the next newline
+  asio::steady_timer timer_;
+  std::chrono::steady_clock::time_point opened_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_activity_;
   std::uint64_t id_;
   std::function<void(std::uint64_t)> on_close_;
   std::shared_ptr<ClientSession> client_;
   std::deque<std::string> out_;
   std::string batch_;
-  std::size_t queued_bytes_ = 0;
-  bool writing_ = false, closed_ = false, close_after_write_ = false;
+  std::size_t queued_bytes_ = 0, peak_queued_bytes_ = 0;
+  bool writing_ = false, closed_ = false, close_after_write_ = false, reading_paused_ = false;
 };
 
 }  // namespace
@@ -153,11 +219,13 @@ struct Network::Impl {
   std::optional<asio::local::stream_protocol::acceptor> unix_acceptor;
   asio::signal_set signals{io, SIGINT, SIGTERM};
   std::map<std::uint64_t, std::weak_ptr<SessionBase>> sessions;
+  std::set<std::uint64_t> unix_sessions;  // the Unix socket has max_connections slots of its own
   std::uint64_t next_id = 1;
 
   Impl(Services& s, Dispatcher& d) : services(s), dispatcher(d) {}
 
   void on_close(std::uint64_t id) {
+    unix_sessions.erase(id);
     if (sessions.erase(id)) {
       --services.connections;
       services.log->debug("connection {} closed", id);
@@ -167,9 +235,12 @@ struct Network::Impl {
   template <class Socket>
   void admit(Socket socket, bool is_tcp, const std::string& peer) {
     const std::uint64_t id = next_id++;
-    if (services.connections >= services.config.limits.max_connections) {
-      services.log->warn("refusing connection from {}: {} connections open, the limit", peer,
-                         services.connections.load());
+    // Each transport has its own slots: strangers filling the TCP ones cannot lock out the
+    // local users of the Unix socket.
+    const std::size_t open = is_tcp ? sessions.size() - unix_sessions.size() : unix_sessions.size();
+    if (open >= services.config.limits.max_connections) {
+      services.log->warn("refusing connection from {}: {} {} connections open, the limit", peer,
+                         open, is_tcp ? "TCP" : "Unix");
       const std::string line = proto::to_line(proto::make_error(
           nullptr, ErrorCode::limit_exceeded, "too many connections (max_connections); try later"));
       asio::error_code ignored;
@@ -182,6 +253,7 @@ struct Network::Impl {
         std::make_shared<Session<Socket>>(std::move(socket), services, dispatcher, id, is_tcp,
                                           [this](std::uint64_t closed) { on_close(closed); });
     sessions[id] = session;
+    if (!is_tcp) unix_sessions.insert(id);
     services.log->debug("connection {} from {}", id, peer);
     session->start();
   }

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <optional>
 
 #include "common/grasp_record_json.h"
 #include "proto/jsonrpc.h"
@@ -105,11 +106,22 @@ class SweepJob : public JobWork {
   json params;
   TaskPool* pool = nullptr;
   std::vector<PaperSweep> parts;
+  // The paper's data set: its stock objects are loaded (and decomposed) by plan(), on a
+  // worker, not by sweep.start on the network thread (seconds on a cold cache).
+  std::optional<PaperSweepOptions> paper;
   std::vector<std::shared_ptr<const StoredObject>> held;  // keeps meshes and bodies alive
   std::vector<SweepPlan> plans;
   std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
 
   std::size_t plan() override {
+    if (paper && parts.empty()) {
+      try {
+        parts = paper_sweeps(*paper);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(std::string("the stock objects cannot be loaded: ") + e.what());
+      }
+      configure(parts, params);
+    }
     // Every pose of every part is one piece of planning; they run on all workers.
     std::vector<std::vector<PoseSlot>> slots;
     std::vector<std::pair<std::size_t, std::size_t>> pieces;  // (part, slot)
@@ -167,6 +179,7 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
                                         TaskPool& pool, const Limits& limits) {
   auto job = std::make_unique<SweepJob>();
   job->pool = &pool;
+  job->params = params;
   const bool paper = params.value("paper", false);
   if (paper == params.contains("objects")) bad("give either 'objects' or 'paper': true");
   if (paper && params.contains("angles_deg"))
@@ -174,17 +187,19 @@ std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry
   if (!paper && (params.contains("object_set") || params.contains("scaled")))
     bad("'object_set' and 'scaled' go with 'paper': true");
   if (paper) {
+    PaperSweepOptions options;
     try {
-      PaperSweepOptions options;
       options.object_set = parse_object_set(params.value("object_set", "schulz2017"));
-      options.scaled = params.value("scaled", false);
-      options.objects_dir = registry.context().objects_dir;
-      options.cache_dir = registry.context().cache_dir;
-      job->parts = paper_sweeps(options);
-    } catch (const std::exception& e) {
-      throw RpcError(ErrorCode::internal_error,
-                     std::string("the stock objects cannot be loaded: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+      bad(e.what());
     }
+    options.scaled = params.value("scaled", false);
+    options.objects_dir = registry.context().objects_dir;
+    options.cache_dir = registry.context().cache_dir;
+    job->paper = options;
+    std::vector<PaperSweep> probe(1);
+    configure(probe, params);  // the overrides are checked now, applied in plan()
+    return job;                // its size is fixed by the paper's objects: at most 10 poses
   } else {
     PaperSweep part;
     part.angle_set_name = "custom";

@@ -14,6 +14,9 @@ void validate(const ServerConfig& config) {
   if (config.data_dir.empty()) throw std::invalid_argument("--data-dir is required");
   if (config.port < 0 || config.port > 65535)
     throw std::invalid_argument("--port must be in 0…65535");
+  if (!config.tcp && config.unix_socket == "none")
+    throw std::invalid_argument(
+        "--no-tcp with --unix-socket none leaves the server no endpoint to answer on");
   if (!is_loopback_address(config.bind_address) && config.token.size() < 16)
     throw std::invalid_argument("binding " + config.bind_address +
                                 " (not loopback) needs --token (at least 16 characters), which "

@@ -221,6 +221,7 @@ struct Network::Impl {
   std::map<std::uint64_t, std::weak_ptr<SessionBase>> sessions;
   std::set<std::uint64_t> unix_sessions;  // the Unix socket has max_connections slots of its own
   std::uint64_t next_id = 1;
+  std::chrono::steady_clock::time_point last_accept_warning{};
 
   Impl(Services& s, Dispatcher& d) : services(s), dispatcher(d) {}
 
@@ -261,15 +262,12 @@ struct Network::Impl {
   void accept_tcp() {
     tcp->async_accept([this](asio::error_code ec, asio::ip::tcp::socket socket) {
       if (ec == asio::error::operation_aborted) return;
-      if (!ec) {
-        asio::error_code ignored;
-        socket.set_option(asio::ip::tcp::no_delay(true), ignored);
-        const auto endpoint = socket.remote_endpoint(ignored);
-        admit(std::move(socket), true,
-              endpoint.address().to_string() + ":" + std::to_string(endpoint.port()));
-      } else {
-        services.log->warn("accept failed: {}", ec.message());
-      }
+      if (ec) return accept_failed(ec, [this] { accept_tcp(); });
+      asio::error_code ignored;
+      socket.set_option(asio::ip::tcp::no_delay(true), ignored);
+      const auto endpoint = socket.remote_endpoint(ignored);
+      admit(std::move(socket), true,
+            endpoint.address().to_string() + ":" + std::to_string(endpoint.port()));
       accept_tcp();
     });
   }
@@ -278,12 +276,25 @@ struct Network::Impl {
     unix_acceptor->async_accept(
         [this](asio::error_code ec, asio::local::stream_protocol::socket socket) {
           if (ec == asio::error::operation_aborted) return;
-          if (!ec)
-            admit(std::move(socket), false, "unix socket");
-          else
-            services.log->warn("accept failed: {}", ec.message());
+          if (ec) return accept_failed(ec, [this] { accept_unix(); });
+          admit(std::move(socket), false, "unix socket");
           accept_unix();
         });
+  }
+
+  // Out of file descriptors (or another accept error): the pending connection stays in the
+  // backlog and would fail again at once, so wait a little before the next accept, and log
+  // at most once a second instead of spinning a core.
+  void accept_failed(const asio::error_code& ec, std::function<void()> again) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_accept_warning > std::chrono::seconds(1)) {
+      services.log->warn("accept failed: {} (retrying every 100 ms)", ec.message());
+      last_accept_warning = now;
+    }
+    auto timer = std::make_shared<asio::steady_timer>(io, std::chrono::milliseconds(100));
+    timer->async_wait([timer, again = std::move(again)](asio::error_code wait) {
+      if (!wait) again();
+    });
   }
 };
 

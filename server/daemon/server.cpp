@@ -6,6 +6,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -93,6 +94,8 @@ class DataDirLock {
 
 int run_server(ServerConfig config) {
   validate(config);
+  // The store, server.json, the log and output files are the server user's alone.
+  umask(0077);
   fs::create_directories(config.data_dir);
   const fs::path data_dir = fs::canonical(config.data_dir);
   config.data_dir = data_dir.string();

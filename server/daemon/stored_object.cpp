@@ -234,7 +234,53 @@ std::shared_ptr<const DchEngine> StoredObject::dch_engine(const DchParams& param
   return engine;
 }
 
+// Every parameter must belong to the object's type (and shape), and each thing comes from
+// exactly one source: `vertices` with `vertices_base64`, or a sphere with `size_m`, would
+// leave it to chance which one was meant.
+void check_fields(const json& spec) {
+  const std::string type = spec.at("type").get<std::string>();
+  std::set<std::string> allowed = {"type", "name"};
+  auto allow = [&](std::initializer_list<const char*> keys) {
+    for (const char* k : keys) allowed.insert(k);
+  };
+  auto one_of = [&](std::initializer_list<const char*> keys, bool required) {
+    std::string given, all;
+    int count = 0;
+    for (const char* k : keys) {
+      all += (all.empty() ? "'" : ", '") + std::string(k) + "'";
+      if (spec.contains(k)) {
+        ++count;
+        given += (given.empty() ? "'" : " and '") + std::string(k) + "'";
+      }
+    }
+    if (count > 1) bad("give only one of " + all + ", not " + given);
+    if (required && count == 0) bad("type " + type + " needs one of " + all);
+  };
+  if (type == "model") {
+    allow({"source", "mass_kg", "friction"});
+  } else if (type == "mesh") {
+    allow({"vertices", "vertices_base64", "triangles", "mass_kg", "friction"});
+    one_of({"vertices", "vertices_base64"}, true);
+  } else if (type == "primitive") {
+    allow({"shape", "mass_kg", "friction"});
+    const std::string shape = spec.value("shape", "");
+    if (shape == "box") allow({"size_m"});
+    if (shape == "cylinder") allow({"radius_m", "length_m"});
+    if (shape == "sphere") allow({"radius_m"});
+  } else if (type == "cloud") {
+    allow({"path", "points", "points_base64", "normals", "normals_base64", "normal_k",
+           "sensor_origin"});
+    one_of({"path", "points", "points_base64"}, true);
+    one_of({"path", "normals", "normals_base64"}, false);
+  }
+  for (const auto& [key, _] : spec.items())
+    if (!allowed.count(key))
+      bad("'" + key + "' does not apply to type " + type +
+          (type == "primitive" ? " (shape " + spec.value("shape", std::string("?")) + ")" : ""));
+}
+
 std::shared_ptr<StoredObject> build_object(const json& spec, const ObjectBuildContext& context) {
+  check_fields(spec);
   auto object = std::make_shared<StoredObject>();
   object->type = spec.at("type").get<std::string>();
   object->name = spec.value("name", "");

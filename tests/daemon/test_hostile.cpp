@@ -95,6 +95,29 @@ TEST(Hostile, EveryBadRequestGetsTheRightError) {
                                                         {"points_per_pose", 1000}}))},
                 {"angles_deg", std::vector<double>(36, 10.0)}}),
        -32003},
+      {"two sources for a mesh's vertices",
+       request("object.submit",
+               {{"type", "mesh"},
+                {"vertices", {0, 0, 0, 1, 0, 0, 0, 1, 0}},
+                {"vertices_base64", proto::encode_float32(std::vector<float>{0, 0, 0})},
+                {"triangles", {0, 1, 2}}}),
+       -32602},
+      {"points and a cloud file",
+       request("object.submit", {{"type", "cloud"}, {"path", "huge.pcd"}, {"points", {0, 0, 0}}}),
+       -32602},
+      {"a sphere with a box's size",
+       request("object.submit", {{"type", "primitive"},
+                                 {"shape", "sphere"},
+                                 {"radius_m", 0.05},
+                                 {"size_m", {0.1, 0.1, 0.1}}}),
+       -32602},
+      {"a model with points",
+       request("object.submit", {{"type", "model"}, {"source", "can"}, {"points", {0, 0, 0}}}),
+       -32602},
+      {"solver iterations past 32 bits",
+       request("sweep.start", {{"objects", {{{"object", can}, {"points_per_pose", 1}}}},
+                               {"physics", {{"solver_iterations", std::int64_t{4294967297}}}}}),
+       -32602},
       {"a header over the point limit",
        request("object.submit", {{"type", "cloud"}, {"path", "huge.ply"}}), -32003},
       {"a header declaring more points than the file holds",
@@ -196,7 +219,7 @@ TEST(Hostile, EveryBadRequestGetsTheRightError) {
        -32602},
       {"solver iterations past int",
        request("sweep.start", {{"objects", {{{"object", can}}}},
-                               {"physics", {{"solver_iterations", 4294967297}}}}),
+                               {"physics", {{"solver_iterations", std::int64_t{4294967297}}}}}),
        -32602},
       {"fractional solver iterations",
        request("sweep.start",
@@ -340,6 +363,26 @@ TEST(Hostile, NonLoopbackBindNeedsAToken) {
                                      make_temp_dir("bind") + " --bind 0.0.0.0 --port 0 2>&1");
   EXPECT_EQ(rc, 1);
   EXPECT_NE(out.find("needs --token"), std::string::npos) << out;
+}
+
+TEST(Hostile, AServerWithNoEndpointDoesNotStart) {
+  const auto [rc, out] = run_command(std::string(GRASPD_BINARY) + " serve --data-dir " +
+                                     make_temp_dir("noend") + " --no-tcp --unix-socket none 2>&1");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("no endpoint"), std::string::npos) << out;
+}
+
+TEST(Hostile, TheStoreAndTheEndpointsFileAreTheServersAlone) {
+  const std::string dir = make_temp_dir("modes");
+  ServerProcess server(dir);
+  server.connect().call("object.submit",
+                        {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}});
+  for (const char* name : {"graspd.db", "server.json"}) {
+    const auto perms = std::filesystem::status(dir + "/" + name).permissions();
+    EXPECT_EQ(perms & (std::filesystem::perms::group_all | std::filesystem::perms::others_all),
+              std::filesystem::perms::none)
+        << name;
+  }
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ add_library(graspd_daemon
   daemon/network.cpp
   daemon/object_registry.cpp
   daemon/output_file.cpp
+  daemon/auth_throttle.cpp
   daemon/server.cpp
   daemon/stored_object.cpp
   daemon/sweep_job.cpp

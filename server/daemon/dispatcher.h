@@ -25,6 +25,7 @@ struct ClientSession {
   // Set once before the first request and never changed; empty once the connection closed.
   std::weak_ptr<Connection> connection;
   std::uint64_t id = 0;  // the connection's number, for logs
+  std::string peer;      // the client's address without its port ("unix" on the Unix socket)
   std::atomic<bool> authenticated{true};
   std::atomic<std::size_t> pending{0};  // requests of this connection on the worker pool
   int failed_auth = 0;                  // session.auth runs on the network thread only

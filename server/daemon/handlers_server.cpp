@@ -71,8 +71,18 @@ void add_server_handlers(HandlerTable& table, Services& s) {
     return document;
   };
   table["session.auth"] = [&s](const json& params, ClientSession& session) {
+    if (!s.config.token.empty()) {
+      if (const double wait = s.auth_throttle.wait_s(session.peer); wait > 0) {
+        if (const auto c = session.connection.lock()) c->close_after_reply();
+        throw proto::RpcError(proto::ErrorCode::unauthorized,
+                              "too many wrong tokens from " + session.peer +
+                                  " (or from everyone) in the last minute; try again in " +
+                                  std::to_string(static_cast<int>(wait) + 1) + " s");
+      }
+    }
     if (!s.config.token.empty() &&
         !same_token(params["token"].get<std::string>(), s.config.token)) {
+      s.auth_throttle.record_failure(session.peer);
       // Guessing is slowed down: a few tries per connection, then it is closed.
       constexpr int kTries = 3;
       s.log->warn("connection {}: wrong access token", session.id);

@@ -10,6 +10,7 @@
 #include <deque>
 #include <filesystem>
 #include <set>
+#include <thread>
 
 #include "proto/jsonrpc.h"
 
@@ -34,7 +35,7 @@ template <class Socket>
 class Session : public SessionBase, public std::enable_shared_from_this<Session<Socket>> {
  public:
   Session(Socket socket, Services& services, Dispatcher& dispatcher, std::uint64_t id, bool tcp,
-          std::function<void(std::uint64_t)> on_close)
+          std::string peer, std::function<void(std::uint64_t)> on_close)
       : socket_(std::move(socket)),
         services_(services),
         dispatcher_(dispatcher),
@@ -43,6 +44,7 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
         on_close_(std::move(on_close)) {
     client_ = std::make_shared<ClientSession>();
     client_->id = id;
+    client_->peer = peer;
     client_->authenticated = !(tcp && !services.config.token.empty());
   }
 
@@ -234,7 +236,7 @@ struct Network::Impl {
   }
 
   template <class Socket>
-  void admit(Socket socket, bool is_tcp, const std::string& peer) {
+  void admit(Socket socket, bool is_tcp, const std::string& peer, const std::string& address) {
     const std::uint64_t id = next_id++;
     // Each transport has its own slots: strangers filling the TCP ones cannot lock out the
     // local users of the Unix socket.
@@ -250,9 +252,9 @@ struct Network::Impl {
       return;
     }
     ++services.connections;
-    auto session =
-        std::make_shared<Session<Socket>>(std::move(socket), services, dispatcher, id, is_tcp,
-                                          [this](std::uint64_t closed) { on_close(closed); });
+    auto session = std::make_shared<Session<Socket>>(
+        std::move(socket), services, dispatcher, id, is_tcp, address,
+        [this](std::uint64_t closed) { on_close(closed); });
     sessions[id] = session;
     if (!is_tcp) unix_sessions.insert(id);
     services.log->debug("connection {} from {}", id, peer);
@@ -267,7 +269,8 @@ struct Network::Impl {
       socket.set_option(asio::ip::tcp::no_delay(true), ignored);
       const auto endpoint = socket.remote_endpoint(ignored);
       admit(std::move(socket), true,
-            endpoint.address().to_string() + ":" + std::to_string(endpoint.port()));
+            endpoint.address().to_string() + ":" + std::to_string(endpoint.port()),
+            endpoint.address().to_string());
       accept_tcp();
     });
   }
@@ -277,7 +280,7 @@ struct Network::Impl {
         [this](asio::error_code ec, asio::local::stream_protocol::socket socket) {
           if (ec == asio::error::operation_aborted) return;
           if (ec) return accept_failed(ec, [this] { accept_unix(); });
-          admit(std::move(socket), false, "unix socket");
+          admit(std::move(socket), false, "unix socket", "unix");
           accept_unix();
         });
   }
@@ -336,16 +339,22 @@ Network::Network(Services& services, Dispatcher& dispatcher)
 
 Network::~Network() = default;
 
-void Network::run_until_signal() {
-  impl_->signals.async_wait([this](asio::error_code ec, int signal) {
+void Network::run_until_signal(const std::function<void()>& drain) {
+  std::thread drainer;
+  impl_->signals.async_wait([this, &drain, &drainer](asio::error_code ec, int signal) {
     if (ec) return;
     impl_->services.log->info("signal {}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+    impl_->services.stopping = true;
     asio::error_code ignored;
     if (impl_->tcp) impl_->tcp->close(ignored);
     if (impl_->unix_acceptor) impl_->unix_acceptor->close(ignored);
-    impl_->io.stop();
+    drainer = std::thread([this, &drain] {
+      drain();
+      asio::post(impl_->io, [this] { impl_->io.stop(); });
+    });
   });
   impl_->io.run();
+  if (drainer.joinable()) drainer.join();
 }
 
 void Network::shutdown() {

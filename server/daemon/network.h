@@ -8,6 +8,7 @@
 // other connection untouched. SIGINT / SIGTERM make run() return after the acceptors closed.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -25,9 +26,11 @@ class Network {
   Network(const Network&) = delete;
   Network& operator=(const Network&) = delete;
 
-  // Serves until SIGINT or SIGTERM; then stops accepting and returns (sessions are closed by
-  // shutdown()).
-  void run_until_signal();
+  // Serves until SIGINT or SIGTERM. Then it stops accepting, sets services.stopping and runs
+  // `drain` (letting running work finish) on another thread while the open connections are
+  // still answered (server.health says "stopping"); returns once `drain` is done (sessions
+  // are closed by shutdown()).
+  void run_until_signal(const std::function<void()>& drain);
   // Closes every session and runs the network thread until their last writes are done.
   void shutdown();
 

@@ -144,12 +144,11 @@ int run_server(ServerConfig config) {
                   : std::string()) +
           (services.unix_socket.empty() ? "" : " unix " + services.unix_socket),
       workers, config.data_dir);
-  network.run_until_signal();
-
-  services.stopping = true;
-  jobs.stop();
-  log->info("waiting for running tasks to finish");
-  pool.stop();
+  network.run_until_signal([&] {
+    jobs.stop();
+    log->info("waiting for running tasks to finish");
+    pool.stop();
+  });
   network.shutdown();
   std::error_code ignored;
   fs::remove(data_dir / "server.json", ignored);

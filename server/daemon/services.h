@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "daemon/auth_throttle.h"
 #include "daemon/config.h"
 #include "daemon/job_manager.h"
 #include "daemon/object_registry.h"
@@ -37,6 +38,7 @@ struct Services {
   std::atomic<bool> stopping{false};
   std::atomic<int> tcp_port{0};  // the bound port (after --port 0)
   std::string unix_socket;       // "" when disabled
+  AuthThrottle auth_throttle;
   // Read once: std::thread::hardware_concurrency() opens a /sys file on every call.
   unsigned cores = std::max(1u, std::thread::hardware_concurrency());
 };

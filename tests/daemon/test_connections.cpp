@@ -59,6 +59,31 @@ TEST(Connections, BeforeSessionAuthALineIsShortAndTheClockRuns) {
                   .is_string());
 }
 
+TEST(Connections, TokenGuessingIsLimitedPerAddressAcrossReconnects) {
+  ServerProcess server(make_temp_dir("guessing"), {"--token", kToken});
+  auto local = client::RpcClient(server.unix_endpoint(), 10.0);  // needs no token
+  for (int i = 0; i < 5; ++i) {
+    auto guesser = server.connect(10.0);
+    try {
+      guesser.call("session.auth", {{"token", "guess-number-" + std::to_string(i)}});
+      ADD_FAILURE() << "a wrong token was accepted";
+    } catch (const client::RpcCallError& e) {
+      EXPECT_EQ(e.code(), -32001);
+    }
+  }
+  // The sixth try from this address within the minute is refused unread, even with the
+  // right token; the Unix socket's users are not affected.
+  auto next = server.connect(10.0);
+  try {
+    next.call("session.auth", {{"token", kToken}});
+    ADD_FAILURE() << "the throttle let a sixth attempt through";
+  } catch (const client::RpcCallError& e) {
+    EXPECT_EQ(e.code(), -32001);
+    EXPECT_NE(std::string(e.what()).find("too many wrong tokens"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(local.call("server.health")["status"], "ok");
+}
+
 TEST(Connections, IdleConnectionsGiveTheirSlotBackAndUnixHasItsOwn) {
   ServerProcess server(make_temp_dir("idle"), {"--max-connections", "2", "--idle-timeout-s", "2"});
   auto a = server.connect(10.0);

@@ -2,6 +2,7 @@
 // finishes with records identical to an uninterrupted run's; objects and finished jobs survive
 // restarts; SIGTERM stops cleanly; concurrent clients see no errors.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -125,6 +126,44 @@ TEST(Resume, ACancelDuringPlanningStopsItAndIsKeptAcrossARestart) {
   EXPECT_EQ(status["state"], "cancelled");
   EXPECT_EQ(status["done"], 0);
   EXPECT_EQ(restarted.log().find("resuming job-1"), std::string::npos) << restarted.log();
+}
+
+TEST(Resume, AfterSigtermOpenConnectionsHearStoppingWhileRunningWorkFinishes) {
+  ServerProcess server(make_temp_dir("draining"), {"--workers", "1"});
+  auto worker_client = server.connect(120.0);
+  auto watcher = server.connect(30.0);
+  // A dense 1 mm grid and a wide radius: a descriptor request that runs for a while.
+  std::vector<double> grid;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) grid.insert(grid.end(), {i * 0.001, j * 0.001, 0.0});
+  const std::string plane =
+      worker_client.call("object.submit", {{"type", "cloud"}, {"points", grid}})["id"];
+  worker_client.send_line(json{{"jsonrpc", "2.0"},
+                               {"id", 9},
+                               {"method", "descriptor.compute"},
+                               {"params",
+                                {{"object", plane},
+                                 {"all_points", true},
+                                 {"method", "spin"},
+                                 {"radius_m", 0.012},
+                                 {"output", "plane.npy"}}}}
+                              .dump());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(server.pid(), SIGTERM);
+  bool heard_stopping = false;
+  for (int i = 0; i < 500 && !heard_stopping; ++i) {
+    try {
+      heard_stopping = watcher.call("server.health")["status"] == "stopping";
+    } catch (const client::ConnectionError&) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(heard_stopping) << "the open connection was dropped at once";
+  const json reply = json::parse(worker_client.read_line());
+  EXPECT_EQ(reply["id"], 9);
+  EXPECT_TRUE(reply.contains("result")) << reply.dump();  // the running request finished
+  EXPECT_EQ(server.terminate(), 0);
 }
 
 TEST(Config, FileAndEnvironmentSetTheLimits) {

@@ -5,7 +5,9 @@
 // any request failed (so tests can assert zero errors).
 //
 // Methods in the mix: server.info, server.health, job.status (of --job, or of the newest job),
-// object.list, descriptor.compute (needs --cloud: a cloud object id, 8 points per request).
+// object.list, descriptor.compute (needs --cloud: a cloud object id, 8 points per request),
+// sweep.start (needs --object: a mesh object id; a 1-point, 1-angle sweep under one of 8
+// client keys, so the load creates at most 8 jobs and then gets them back, created: false).
 #include <fcntl.h>
 #include <sys/epoll.h>
 #include <sys/socket.h>
@@ -94,7 +96,8 @@ class LoadLoop {
     epoll_ctl(epoll_, EPOLL_CTL_ADD, c.fd, &ev);
   }
 
-  void run(const std::vector<std::string>& lines, Clock::time_point deadline,
+  // lines[method]: the request lines of that method (one is drawn per request).
+  void run(const std::vector<std::vector<std::string>>& lines, Clock::time_point deadline,
            std::int64_t max_requests, std::atomic<std::int64_t>& issued) {
     std::size_t active = 0;
     auto send_next = [&](Conn& c) {
@@ -102,7 +105,8 @@ class LoadLoop {
         return false;
       c.method = choose();
       c.sent = Clock::now();
-      write_all(c.fd, lines[c.method]);
+      const auto& variants = lines[c.method];
+      write_all(c.fd, variants[variants.size() == 1 ? 0 : rng_() % variants.size()]);
       return true;
     };
     for (Conn& c : conns_) active += send_next(c);
@@ -183,7 +187,8 @@ class LoadLoop {
 
 int main(int argc, char** argv) {
   CLI::App app{"graspd-load — concurrent request load against a graspd server"};
-  std::string connect = "127.0.0.1:7350", data_dir, mix_text = "server.info", job, cloud, token;
+  std::string connect = "127.0.0.1:7350", data_dir, mix_text = "server.info", job, cloud, token,
+              object;
   int connections = 32, threads = 1;
   double duration_s = 5.0;
   std::int64_t max_requests = 0;
@@ -202,6 +207,7 @@ int main(int argc, char** argv) {
   app.add_option("--mix", mix_text, "METHOD=WEIGHT,… e.g. server.info=9,job.status=1");
   app.add_option("--job", job, "job id for job.status (default: the newest job)");
   app.add_option("--cloud", cloud, "cloud object id for descriptor.compute");
+  app.add_option("--object", object, "mesh object id for sweep.start");
   app.add_option("--token", token, "access token")->envname("GRASPD_TOKEN");
   app.add_flag("--json", json_output, "print the summary as JSON");
   CLI11_PARSE(app, argc, argv);
@@ -227,13 +233,19 @@ int main(int argc, char** argv) {
       }
       if (e.method == "descriptor.compute" && cloud.empty())
         throw std::runtime_error("descriptor.compute in the mix needs --cloud OBJECT");
+      if (e.method == "sweep.start" && object.empty())
+        throw std::runtime_error("sweep.start in the mix needs --object OBJECT");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "graspd-load: %s\n", e.what());
     return 3;
   }
-  auto params_for = [&](const std::string& method) -> json {
+  auto params_for = [&](const std::string& method, int variant) -> json {
     if (method == "job.status") return {{"job", job}};
+    if (method == "sweep.start")
+      return {{"objects", {{{"object", object}, {"points_per_pose", 1}}}},
+              {"angles_deg", {0}},
+              {"client_key", "graspd-load-" + std::to_string(variant)}};
     if (method == "descriptor.compute")
       return {{"object", cloud}, {"points", {0, 1, 2, 3, 4, 5, 6, 7}}};
     return json::object();
@@ -252,10 +264,13 @@ int main(int argc, char** argv) {
                   std::chrono::duration<double>(duration_s > 0 ? duration_s : 1e6));
   // One request line per method, prepared once: a connection has one request in flight, so a
   // fixed id is enough.
-  std::vector<std::string> request_lines;
-  for (const MixEntry& e : mix)
-    request_lines.push_back(
-        graspd::proto::to_line(graspd::proto::make_request(1, e.method, params_for(e.method))));
+  std::vector<std::vector<std::string>> request_lines;
+  for (const MixEntry& e : mix) {
+    request_lines.emplace_back();
+    for (int v = 0; v < (e.method == "sweep.start" ? 8 : 1); ++v)
+      request_lines.back().push_back(graspd::proto::to_line(
+          graspd::proto::make_request(1, e.method, params_for(e.method, v))));
+  }
 
   std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t)

@@ -190,20 +190,38 @@ TEST(Config, FileAndEnvironmentSetTheLimits) {
   }
 }
 
-TEST(Load, ThirtyTwoConcurrentClientsWithoutErrors) {
+long peak_rss_kb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+TEST(Load, SixtyFourClientsWithAMixedLoadWithoutErrors) {
   ServerProcess server(make_temp_dir("load"));
   auto c = server.connect();
   const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const std::string cloud =
+      c.call("cloud.capture", {{"object", can}, {"width", 160}, {"height", 120}})["object"];
   c.call("sweep.start",
          {{"objects", {{{"object", can}, {"points_per_pose", 30}}}}});  // keeps the workers busy
-  const auto [rc, out] = run_command(
-      std::string(GRASPD_LOAD_BINARY) + " --connect " + server.endpoint() +
-      " -c 32 -d 3 --mix server.info=5,server.health=2,job.status=2,object.list=1 --json");
+  // Cheap reads, descriptor requests on the workers, and sweep.start (8 client keys: at most
+  // 8 new jobs, the rest answered with the existing ones) from 64 connections at once.
+  const auto [rc, out] =
+      run_command(std::string(GRASPD_LOAD_BINARY) + " --connect " + server.endpoint() +
+                  " --cloud " + cloud + " --object " + can +
+                  " -c 64 -d 4 --mix server.info=4,server.health=2,job.status=2,object.list=1,"
+                  "descriptor.compute=2,sweep.start=1 --json");
   ASSERT_EQ(rc, 0) << out;
   const json summary = json::parse(out);
   EXPECT_EQ(summary["errors"], 0);
   EXPECT_GT(summary["requests"].get<int>(), 1000);
-  EXPECT_EQ(summary["connections"], 32);
+  EXPECT_EQ(summary["connections"], 64);
+  EXPECT_LE(c.call("job.list")["jobs"].size(), 9u);
+  const long peak_kb = peak_rss_kb(server.pid());
+  std::printf("load: %d requests, server peak RSS %.0f MB\n", summary["requests"].get<int>(),
+              static_cast<double>(peak_kb) / 1024.0);
+  EXPECT_LT(peak_kb, 1024 * 1024) << "KiB";
   EXPECT_EQ(c.call("server.health")["status"], "ok");
 }
 

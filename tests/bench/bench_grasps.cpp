@@ -43,11 +43,9 @@ std::vector<GraspOutcome> outcomes(const std::vector<SweepPlan>& plans,
 // NAME=VALUE onto `physics`; false (with a message) when NAME is not a parameter.
 bool apply_override(const std::string& text, PhysicsParams& physics) {
   const std::size_t eq = text.find('=');
-  const auto& fields = physics_fields();
-  const auto field = std::find_if(fields.begin(), fields.end(), [&](const PhysicsField& f) {
-    return eq != std::string::npos && text.compare(0, eq, f.name) == 0 && f.name[eq] == '\0';
-  });
-  if (field == fields.end()) {
+  const PhysicsField* field =
+      eq == std::string::npos ? nullptr : find_physics_field(text.substr(0, eq));
+  if (!field) {
     std::fprintf(stderr, "--set %s: not NAME=VALUE with a physics parameter's name\n",
                  text.c_str());
     return false;

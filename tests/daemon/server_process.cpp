@@ -114,6 +114,25 @@ nlohmann::json wait_for_job(client::RpcClient& c, const std::string& job) {
   throw std::runtime_error("job " + job + " did not finish within 120 s");
 }
 
+nlohmann::json uninterrupted_sweep(
+    const std::string& data_dir, const std::function<nlohmann::json(const std::string&)>& params) {
+  ServerProcess server(data_dir, {"--workers", "2"});
+  auto c = server.connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const std::string job = c.call("sweep.start", params(can))["job"];
+  const nlohmann::json status = wait_for_job(c, job);
+  if (status["state"] != "succeeded")
+    throw std::runtime_error("the reference sweep ended " + status.dump());
+  return job_records(c, job);
+}
+
+long proc_status_kb(pid_t pid, const std::string& field) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind(field + ":", 0) == 0) return std::stol(line.substr(field.size() + 1));
+  return -1;
+}
+
 nlohmann::json job_records(client::RpcClient& c, const std::string& job) {
   nlohmann::json records = nlohmann::json::array();
   for (nlohmann::json offset = 0; !offset.is_null();) {

@@ -4,6 +4,7 @@
 
 #include <sys/types.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,14 @@ nlohmann::json wait_for_job(client::RpcClient& c, const std::string& job);
 
 // Every attempt record of a job, read page by page with job.results.
 nlohmann::json job_records(client::RpcClient& c, const std::string& job);
+
+// A sweep of the stock can, `params(can_id)`, on a fresh two-worker server in `data_dir`, run
+// to the end: its records, the reference that interrupted runs are compared with.
+nlohmann::json uninterrupted_sweep(const std::string& data_dir,
+                                   const std::function<nlohmann::json(const std::string&)>& params);
+
+// A kB field of /proc/PID/status ("VmRSS", "VmHWM"); -1 when absent.
+long proc_status_kb(pid_t pid, const std::string& field);
 
 // Runs a command line through the shell; returns (exit code, stdout).
 std::pair<int, std::string> run_command(const std::string& command);

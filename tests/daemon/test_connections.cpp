@@ -24,13 +24,6 @@ std::string request(const std::string& method, const json& params = json::object
   return json{{"jsonrpc", "2.0"}, {"id", 1}, {"method", method}, {"params", params}}.dump();
 }
 
-long rss_kb(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
-
 TEST(Connections, BeforeSessionAuthALineIsShortAndTheClockRuns) {
   ServerProcess server(make_temp_dir("stranger"), {"--token", kToken, "--auth-timeout-s", "1"});
   auto member = server.connect();
@@ -130,7 +123,7 @@ TEST(Connections, DeepOrAmbiguousJsonIsRefused) {
 
 TEST(Connections, AClientThatDoesNotReadIsNoLongerRead) {
   ServerProcess server(make_temp_dir("slowreader"));
-  const long before_kb = rss_kb(server.pid());
+  const long before_kb = proc_status_kb(server.pid(), "VmRSS");
   // Pipeline rpc.discover (tens of kilobytes per answer) and never read: the server stops
   // reading this client once a few megabytes wait for it, so the sender blocks.
   const int greedy = client::connect_endpoint(server.endpoint());
@@ -147,7 +140,7 @@ TEST(Connections, AClientThatDoesNotReadIsNoLongerRead) {
     }
   });
   std::this_thread::sleep_for(std::chrono::seconds(3));
-  const long during_kb = rss_kb(server.pid());
+  const long during_kb = proc_status_kb(server.pid(), "VmRSS");
   EXPECT_LT(sent.load(), kLines) << "the server kept reading a client that does not read";
   EXPECT_LT(during_kb - before_kb, 100 * 1024) << "KiB added to the server's RSS";
   EXPECT_EQ(server.connect(10.0).call("server.health")["status"], "ok");

@@ -26,15 +26,7 @@ json sweep_params(const std::string& object) {
 
 TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
   // The reference: uninterrupted, two workers.
-  json reference;
-  {
-    ServerProcess server(make_temp_dir("reference"), {"--workers", "2"});
-    auto c = server.connect();
-    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
-    const std::string job = c.call("sweep.start", sweep_params(can))["job"];
-    ASSERT_EQ(wait_for_job(c, job)["state"], "succeeded");
-    reference = job_records(c, job);
-  }
+  const json reference = uninterrupted_sweep(make_temp_dir("reference"), sweep_params);
   ASSERT_EQ(reference.size(), 80u);
 
   // The same sweep on one worker, killed part-way.
@@ -190,13 +182,6 @@ TEST(Config, FileAndEnvironmentSetTheLimits) {
   }
 }
 
-long peak_rss_kb(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
-
 TEST(Load, SixtyFourClientsWithAMixedLoadWithoutErrors) {
   ServerProcess server(make_temp_dir("load"));
   auto c = server.connect();
@@ -218,7 +203,7 @@ TEST(Load, SixtyFourClientsWithAMixedLoadWithoutErrors) {
   EXPECT_GT(summary["requests"].get<int>(), 1000);
   EXPECT_EQ(summary["connections"], 64);
   EXPECT_LE(c.call("job.list")["jobs"].size(), 9u);
-  const long peak_kb = peak_rss_kb(server.pid());
+  const long peak_kb = proc_status_kb(server.pid(), "VmHWM");
   std::printf("load: %d requests, server peak RSS %.0f MB\n", summary["requests"].get<int>(),
               static_cast<double>(peak_kb) / 1024.0);
   EXPECT_LT(peak_kb, 1024 * 1024) << "KiB";

@@ -72,15 +72,7 @@ TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   if (!small.mounted())
     GTEST_SKIP() << "mounting a tmpfs needs root; the full-disk case is skipped";
 
-  json reference;
-  {
-    ServerProcess server(root + "/reference", {"--workers", "2"});
-    auto c = server.connect();
-    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
-    const std::string job = c.call("sweep.start", sweep_params(can))["job"];
-    ASSERT_EQ(wait_for_job(c, job)["state"], "succeeded");
-    reference = job_records(c, job);
-  }
+  const json reference = uninterrupted_sweep(root + "/reference", sweep_params);
   ASSERT_EQ(reference.size(), 80u);
 
   const std::string dir = root + "/mnt/data";

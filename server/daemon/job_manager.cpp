@@ -290,7 +290,7 @@ std::string JobManager::storage_problem() const {
   return storage_problem_;
 }
 
-bool JobManager::store_held_locked() {
+void JobManager::store_held_locked() {
   for (auto& [_, job] : jobs_) {
     while (!job->held.empty()) {
       const auto it = job->held.begin();
@@ -307,7 +307,6 @@ bool JobManager::store_held_locked() {
     database_.update_job(find(*unsaved_rows_.begin()).row);
     unsaved_rows_.erase(unsaved_rows_.begin());
   }
-  return true;
 }
 
 void JobManager::retry_storage() {

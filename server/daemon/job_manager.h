@@ -108,7 +108,7 @@ class JobManager {
   void persist(const Job& job);  // mutex_ held; on a storage error the row is kept for later
   void storage_failed(const std::string& why);  // mutex_ held
   void retry_storage();                         // the retry thread's loop
-  bool store_held_locked();                     // mutex_ held; true when all is stored
+  void store_held_locked();  // mutex_ held; throws (keeping the rest) when the store refuses
   nlohmann::json status_of(const Job& job) const;
   void notify(Job& job, bool force);  // mutex_ held; sends outside via queue
   void flush_notifications();

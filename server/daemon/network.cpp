@@ -7,6 +7,7 @@
 #include <malloc.h>
 
 #include <asio.hpp>
+#include <csignal>
 #include <deque>
 #include <filesystem>
 #include <set>
@@ -364,6 +365,12 @@ void Network::shutdown() {
       if (auto session = weak.lock()) session->close();
   });
   impl_->io.run_for(std::chrono::seconds(2));
+  // Releasing the signal set restores the default action, which would let a repeated SIGTERM
+  // kill the process while it writes its last words: from here on, stop signals are ignored.
+  asio::error_code ignored_ec;
+  impl_->signals.clear(ignored_ec);
+  std::signal(SIGINT, SIG_IGN);
+  std::signal(SIGTERM, SIG_IGN);
   if (!impl_->services.unix_socket.empty()) {
     std::error_code ignored;
     std::filesystem::remove(impl_->services.unix_socket, ignored);

@@ -94,6 +94,11 @@ void ServerProcess::kill_hard() {
 int ServerProcess::terminate() {
   if (pid_ <= 0) return -1;
   kill(pid_, SIGTERM);
+  return wait_exit();
+}
+
+int ServerProcess::wait_exit() {
+  if (pid_ <= 0) return -1;
   int status = 0;
   waitpid(pid_, &status, 0);
   pid_ = -1;

@@ -36,6 +36,7 @@ class ServerProcess {
 
   void kill_hard();  // SIGKILL, waits for the process
   int terminate();   // SIGTERM, waits; returns the exit status (or -1 if killed by a signal)
+  int wait_exit();   // waits without signalling (a signal was already sent); as terminate()
   [[nodiscard]] bool running() const;
 
  private:

@@ -155,7 +155,8 @@ TEST(Resume, AfterSigtermOpenConnectionsHearStoppingWhileRunningWorkFinishes) {
   const json reply = json::parse(worker_client.read_line());
   EXPECT_EQ(reply["id"], 9);
   EXPECT_TRUE(reply.contains("result")) << reply.dump();  // the running request finished
-  EXPECT_EQ(server.terminate(), 0);
+  // A second SIGTERM here could land after the signal handlers are gone: wait for the first.
+  EXPECT_EQ(server.wait_exit(), 0) << server.log();
 }
 
 TEST(Config, FileAndEnvironmentSetTheLimits) {

@@ -12,18 +12,18 @@ cd "$(dirname "$0")"
 
 # What each package is for: compilers and build tools; Eigen (all geometry); PCL (the SHOT,
 # Spin Image and FPFH baselines; its CMake config needs MPI's C target, hence libopenmpi-dev);
-# nanoflann (k-nearest neighbours for normals); CLI11 (command line); for physics/: assimp
-# (Collada, STL, OBJ, PLY meshes), tinyxml2 (Gazebo model.sdf), Bullet and its extras (HACD
-# convex decomposition); nlohmann-json (JSON records and the protocol); GoogleTest; for the
-# server: standalone Asio (sockets), spdlog (logs), SQLite (the store); Python 3 with NumPy (the
-# Python client and its tests); redis-server and redis-tools (redis-benchmark, the baseline of
-# the server benchmark).
+# nanoflann (k-nearest neighbours for normals); libsvm (the grasp classifier); CLI11 (command
+# line); for physics/: assimp (Collada, STL, OBJ, PLY meshes), tinyxml2 (Gazebo model.sdf),
+# Bullet and its extras (HACD convex decomposition); nlohmann-json (JSON records and the
+# protocol); GoogleTest; for the server: standalone Asio (sockets), spdlog (logs), SQLite (the
+# store); Python 3 with NumPy (the Python client and its tests); redis-server and redis-tools
+# (redis-benchmark, the baseline of the server benchmark).
 PACKAGES=(
   build-essential cmake ninja-build
   libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
   libassimp-dev libtinyxml2-dev libbullet-dev libbullet-extras-dev
   libgtest-dev nlohmann-json3-dev
-  libasio-dev libspdlog-dev libsqlite3-dev python3 python3-numpy redis-server redis-tools
+  libsvm-dev libasio-dev libspdlog-dev libsqlite3-dev python3 python3-numpy redis-server redis-tools
 )
 
 if [ "${SKIP_APT:-0}" != 1 ]; then

@@ -49,3 +49,20 @@ target_compile_options(graspd_pcl PRIVATE ${GRASPD_WARNINGS})
 set_target_properties(graspd_pcl PROPERTIES CXX_VISIBILITY_PRESET hidden PREFIX "lib")
 set_source_files_properties(features/baselines.cpp PROPERTIES
   COMPILE_DEFINITIONS "GRASPD_PCL_MODULE_PATH=\"$<TARGET_FILE:graspd_pcl>\"")
+
+# core/learning — the grasp classifier: libsvm's C-SVC, cross-validation and ROC. Its own
+# library, so that only the programs that learn link libsvm.
+find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+add_library(graspd_learning
+  learning/labelled_set.cpp
+  learning/feature_scaling.cpp
+  learning/svm_classifier.cpp
+  learning/group_folds.cpp
+  learning/grid_search.cpp
+  learning/roc.cpp
+)
+target_include_directories(graspd_learning PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(graspd_learning SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(graspd_learning PUBLIC graspd_core PRIVATE ${LIBSVM_LIBRARY})
+target_compile_options(graspd_learning PRIVATE ${GRASPD_WARNINGS})

@@ -22,9 +22,10 @@ add_executable(core_tests
   core/test_fast_math.cpp
   core/test_descriptor_writer.cpp
   core/test_grasp_point_sampling.cpp core/test_label_grasp_points.cpp
+  core/test_learning.cpp
   $<TARGET_OBJECTS:core_tests_pcl>
 )
-target_link_libraries(core_tests PRIVATE graspd_core GTest::gtest_main ${PCL_IO_LIBRARIES}
+target_link_libraries(core_tests PRIVATE graspd_core graspd_learning GTest::gtest_main ${PCL_IO_LIBRARIES}
   ${PCL_COMMON_LIBRARIES})
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_compile_definitions(core_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,0 +1,274 @@
+// svm_classifier.cpp — libsvm C-SVC training, our own RBF decision values, and the model text.
+#include "core/learning/svm_classifier.h"
+
+#include <libsvm/svm.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace graspd {
+namespace {
+
+void quiet(const char*) {}
+
+// libsvm's progress printer is a process-wide pointer: set it once, before any training.
+void silence_libsvm() {
+  static std::once_flag once;
+  std::call_once(once, [] { svm_set_print_string_function(&quiet); });
+}
+
+// libsvm's sparse rows over one contiguous node array (zeros left out, as libsvm expects).
+struct LibsvmProblem {
+  std::vector<svm_node> nodes;
+  std::vector<svm_node*> rows;
+  std::vector<double> targets;
+  svm_problem problem{};
+};
+
+std::vector<svm_node> sparse_row(const Eigen::VectorXd& column) {
+  std::vector<svm_node> row;
+  for (Eigen::Index r = 0; r < column.size(); ++r)
+    if (column[r] != 0.0) row.push_back({static_cast<int>(r) + 1, column[r]});
+  row.push_back({-1, 0.0});
+  return row;
+}
+
+void make_problem(const Eigen::MatrixXd& scaled, const std::vector<std::uint8_t>& labels,
+                  LibsvmProblem& out) {
+  std::vector<std::size_t> starts;
+  for (Eigen::Index i = 0; i < scaled.cols(); ++i) {
+    starts.push_back(out.nodes.size());
+    const std::vector<svm_node> row = sparse_row(scaled.col(i));
+    out.nodes.insert(out.nodes.end(), row.begin(), row.end());
+  }
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    out.rows.push_back(out.nodes.data() + starts[i]);
+    out.targets.push_back(labels[i] == 1 ? 1.0 : -1.0);
+  }
+  out.problem.l = static_cast<int>(out.rows.size());
+  out.problem.y = out.targets.data();
+  out.problem.x = out.rows.data();
+}
+
+void check_params(const SvmParams& params) {
+  if (!(params.c > 0.0) || !std::isfinite(params.c))
+    throw std::invalid_argument("svm: C must be a positive number");
+  if (!(params.gamma > 0.0) || !std::isfinite(params.gamma))
+    throw std::invalid_argument("svm: gamma must be a positive number");
+  if (!(params.tolerance > 0.0) || !(params.cache_mb > 0.0))
+    throw std::invalid_argument("svm: tolerance and cache must be positive");
+}
+
+// Trains with libsvm and hands the model to `use` while the problem it points into is alive.
+template <typename Use>
+void with_libsvm_model(const LabelledSet& set, const SvmParams& params,
+                       const FeatureScaling& scaling, Use&& use) {
+  LibsvmProblem data;
+  make_problem(scaling.apply(set.features), set.labels, data);
+  const double n = static_cast<double>(set.size());
+  const auto n_success = static_cast<double>(set.positives());
+  int weight_labels[2] = {1, -1};
+  double weights[2] = {n / (2.0 * n_success), n / (2.0 * (n - n_success))};
+  svm_parameter p{};
+  p.svm_type = C_SVC;
+  p.kernel_type = RBF;
+  p.gamma = params.gamma;
+  p.C = params.c;
+  p.eps = params.tolerance;
+  p.cache_size = params.cache_mb;
+  p.shrinking = 1;
+  p.probability = 0;
+  p.nr_weight = params.balance_classes ? 2 : 0;
+  p.weight_label = weight_labels;
+  p.weight = weights;
+  if (const char* error = svm_check_parameter(&data.problem, &p))
+    throw std::invalid_argument(std::string("svm: ") + error);
+  silence_libsvm();
+  svm_model* model = svm_train(&data.problem, &p);
+  try {
+    use(*model);
+  } catch (...) {
+    svm_free_and_destroy_model(&model);
+    throw;
+  }
+  svm_free_and_destroy_model(&model);
+}
+
+void check_training_set(const LabelledSet& set) {
+  check_labelled_set(set);
+  if (set.size() == 0) throw std::invalid_argument("svm: the training set is empty");
+  const std::size_t successes = set.positives();
+  if (successes == 0 || successes == set.size())
+    throw std::invalid_argument(std::string("svm: the training set has only ") +
+                                (successes == 0 ? "failures" : "successes") + " (" +
+                                std::to_string(set.size()) + " attempts)");
+}
+
+std::string hex(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%a", value);
+  return text;
+}
+
+}  // namespace
+
+SvmModel train_svm(const LabelledSet& set, const SvmParams& params) {
+  check_params(params);
+  check_training_set(set);
+  SvmModel out;
+  out.params = params;
+  out.scaling = fit_feature_scaling(set.features);
+  with_libsvm_model(set, params, out.scaling, [&](const svm_model& model) {
+    // libsvm's decision value is positive for model.label[0]: make it positive for success.
+    const double sign = model.label[0] == 1 ? 1.0 : -1.0;
+    const auto dim = out.scaling.dim();
+    out.support_vectors = Eigen::MatrixXd::Zero(dim, model.l);
+    out.coefficients.resize(model.l);
+    for (int i = 0; i < model.l; ++i) {
+      for (const svm_node* node = model.SV[i]; node->index != -1; ++node)
+        out.support_vectors(node->index - 1, i) = node->value;
+      out.coefficients[i] = sign * model.sv_coef[0][i];
+    }
+    out.rho = sign * model.rho[0];
+  });
+  return out;
+}
+
+Eigen::VectorXd SvmModel::decision_values(const Eigen::MatrixXf& features) const {
+  if (!features.allFinite())
+    throw std::invalid_argument("svm: a feature to score is NaN or infinite");
+  const Eigen::MatrixXd scaled = scaling.apply(features);
+  Eigen::VectorXd values(scaled.cols());
+  for (Eigen::Index j = 0; j < scaled.cols(); ++j) {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < support_vectors.cols(); ++i)
+      sum += coefficients[i] *
+             std::exp(-params.gamma * (support_vectors.col(i) - scaled.col(j)).squaredNorm());
+    values[j] = sum - rho;
+  }
+  return values;
+}
+
+Eigen::VectorXd libsvm_decision_values(const LabelledSet& training, const SvmParams& params,
+                                       const Eigen::MatrixXf& features) {
+  check_params(params);
+  check_training_set(training);
+  const FeatureScaling scaling = fit_feature_scaling(training.features);
+  const Eigen::MatrixXd scaled = scaling.apply(features);
+  Eigen::VectorXd values(scaled.cols());
+  with_libsvm_model(training, params, scaling, [&](const svm_model& model) {
+    const double sign = model.label[0] == 1 ? 1.0 : -1.0;
+    for (Eigen::Index j = 0; j < scaled.cols(); ++j) {
+      const std::vector<svm_node> row = sparse_row(scaled.col(j));
+      double value = 0.0;
+      svm_predict_values(&model, row.data(), &value);
+      values[j] = sign * value;
+    }
+  });
+  return values;
+}
+
+std::string serialize_svm_model(const SvmModel& model) {
+  std::ostringstream out;
+  out << "graspd-svm-model 1\n"
+      << "dim " << model.dim() << " support_vectors " << model.support_vectors.cols() << "\n"
+      << "c " << hex(model.params.c) << " gamma " << hex(model.params.gamma) << " balance "
+      << (model.params.balance_classes ? 1 : 0) << " tolerance " << hex(model.params.tolerance)
+      << " cache_mb " << hex(model.params.cache_mb) << "\n"
+      << "rho " << hex(model.rho) << "\n";
+  out << "min";
+  for (Eigen::Index r = 0; r < model.dim(); ++r) out << ' ' << hex(model.scaling.minimum[r]);
+  out << "\nmax";
+  for (Eigen::Index r = 0; r < model.dim(); ++r) out << ' ' << hex(model.scaling.maximum[r]);
+  out << "\n";
+  for (Eigen::Index i = 0; i < model.support_vectors.cols(); ++i) {
+    out << hex(model.coefficients[i]);
+    for (Eigen::Index r = 0; r < model.dim(); ++r) out << ' ' << hex(model.support_vectors(r, i));
+    out << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+class ModelReader {
+ public:
+  explicit ModelReader(std::string_view text) : in_(std::string(text)) {}
+  void expect(const std::string& word) {
+    std::string got;
+    if (!(in_ >> got) || got != word)
+      throw std::invalid_argument("svm model: expected '" + word + "', found '" + got + "'");
+  }
+  double number(const char* what) {
+    std::string token;
+    if (!(in_ >> token)) throw std::invalid_argument(std::string("svm model: missing ") + what);
+    char* end = nullptr;
+    const double value = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(value))
+      throw std::invalid_argument(std::string("svm model: bad ") + what + " '" + token + "'");
+    return value;
+  }
+  Eigen::Index count(const char* what, double limit) {
+    const double value = number(what);
+    if (value < 0 || value > limit || value != std::floor(value))
+      throw std::invalid_argument(std::string("svm model: bad ") + what);
+    return static_cast<Eigen::Index>(value);
+  }
+  bool at_end() {
+    std::string rest;
+    return !(in_ >> rest);
+  }
+
+ private:
+  std::istringstream in_;
+};
+
+}  // namespace
+
+SvmModel parse_svm_model(std::string_view text) {
+  ModelReader in(text);
+  in.expect("graspd-svm-model");
+  in.expect("1");
+  SvmModel model;
+  in.expect("dim");
+  const Eigen::Index dim = in.count("dim", 1e6);
+  in.expect("support_vectors");
+  const Eigen::Index n_sv = in.count("support vector count", 1e8);
+  if (dim == 0 || static_cast<double>(dim) * static_cast<double>(n_sv) > 1e9)
+    throw std::invalid_argument("svm model: implausible size");
+  in.expect("c");
+  model.params.c = in.number("C");
+  in.expect("gamma");
+  model.params.gamma = in.number("gamma");
+  in.expect("balance");
+  model.params.balance_classes = in.count("balance", 1) == 1;
+  in.expect("tolerance");
+  model.params.tolerance = in.number("tolerance");
+  in.expect("cache_mb");
+  model.params.cache_mb = in.number("cache_mb");
+  check_params(model.params);
+  in.expect("rho");
+  model.rho = in.number("rho");
+  model.scaling.minimum.resize(dim);
+  model.scaling.maximum.resize(dim);
+  in.expect("min");
+  for (Eigen::Index r = 0; r < dim; ++r) model.scaling.minimum[r] = in.number("minimum");
+  in.expect("max");
+  for (Eigen::Index r = 0; r < dim; ++r) model.scaling.maximum[r] = in.number("maximum");
+  model.support_vectors.resize(dim, n_sv);
+  model.coefficients.resize(n_sv);
+  for (Eigen::Index i = 0; i < n_sv; ++i) {
+    model.coefficients[i] = in.number("coefficient");
+    for (Eigen::Index r = 0; r < dim; ++r)
+      model.support_vectors(r, i) = in.number("support vector value");
+  }
+  if (!in.at_end()) throw std::invalid_argument("svm model: text after the last support vector");
+  return model;
+}
+
+}  // namespace graspd

@@ -1,5 +1,5 @@
-# physics — objects and (next) Bullet worlds, the gripper, grasp trials, the depth sensor and
-# sweeps. Depends on core; nothing here knows about sockets.
+# physics — objects, Bullet worlds, the gripper, grasp trials, the depth sensor, sweeps and the
+# learning experiment built on them. Depends on core; nothing here knows about sockets.
 find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 # Debian's Bullet (single precision, built without BT_THREADSAFE: one world per thread).
@@ -25,7 +25,10 @@ add_library(graspd_physics
   sweeps/sweep.cpp
   sweeps/paper_objects.cpp
   sweeps/paper_sweeps.cpp
+  experiments/attempt_features.cpp
+  experiments/grasp_experiment.cpp
+  experiments/grasp_dataset.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
+target_link_libraries(graspd_physics PUBLIC graspd_core graspd_learning Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})

@@ -3,7 +3,8 @@
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 
-add_library(graspd_records common/grasp_record_json.cpp)
+add_library(graspd_records common/grasp_record_json.cpp common/experiment_json.cpp
+  common/experiment_report.cpp common/roc_svg.cpp)
 target_include_directories(graspd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
 target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
@@ -45,6 +46,7 @@ add_library(graspd_commands
   commands/run_guarded.cpp
   commands/serve.cpp
   commands/sweep.cpp
+  commands/experiment.cpp
 )
 target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11

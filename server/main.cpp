@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   graspd::commands::add_normals_command(app, exit_code);
   graspd::commands::add_capture_command(app, exit_code);
   graspd::commands::add_sweep_command(app, exit_code);
+  graspd::commands::add_experiment_command(app, exit_code);
   graspd::commands::add_serve_command(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -5,6 +5,14 @@
 
 namespace graspd {
 
+const std::map<std::pair<std::string, std::string>, OutcomeCounts>& paper_table2() {
+  static const std::map<std::pair<std::string, std::string>, OutcomeCounts> table = {
+      {{"can", "4"}, {5, 14, 1}},     {{"can", "5"}, {4, 15, 6}},
+      {{"drill", "4"}, {8, 5, 31}},   {{"drill", "5"}, {9, 13, 48}},
+      {{"hammer", "4"}, {20, 10, 2}}, {{"hammer", "5"}, {18, 17, 5}}};
+  return table;
+}
+
 LabelGraspPointParams scaled_label_sampling() {
   LabelGraspPointParams params;
   params.label_classes = 16;

@@ -10,6 +10,8 @@
 // attempts. Units: metres, degrees.
 #pragma once
 
+#include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,10 @@ inline const Eigen::Vector3f kPr2HeadCameraOffset{-0.82f, 0.0f, 0.71f};
 
 // One configuration per angle set, in the order 4, 5. Throws what loading the objects throws.
 std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options);
+
+// The paper's Table 2: (success, failed, unfeasible) per (object, angle set).
+using OutcomeCounts = std::array<int, 3>;
+const std::map<std::pair<std::string, std::string>, OutcomeCounts>& paper_table2();
 
 // The label clustering of the scaled configuration (finer than the authors').
 LabelGraspPointParams scaled_label_sampling();

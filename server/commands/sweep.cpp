@@ -41,12 +41,7 @@ struct SweepOptions {
   PhysicsFlags physics;
 };
 
-// The paper's Table 2: success, failed, unfeasible per object and angle set.
-const std::map<std::pair<std::string, std::string>, std::array<int, 3>> kPaperTable2 = {
-    {{"can", "4"}, {5, 14, 1}},    {{"can", "5"}, {4, 15, 6}},     {{"drill", "4"}, {8, 5, 31}},
-    {{"drill", "5"}, {9, 13, 48}}, {{"hammer", "4"}, {20, 10, 2}}, {{"hammer", "5"}, {18, 17, 5}}};
-
-using Counts = std::array<int, 3>;  // success, failed, unfeasible
+using Counts = OutcomeCounts;  // success, failed, unfeasible
 
 void print_row(const std::string& object, const std::string& angles, const Counts& ours,
                const Counts* paper) {
@@ -71,8 +66,8 @@ void print_tables(const std::map<std::pair<std::string, std::string>, Counts>& t
   Counts all{0, 0, 0}, paper_all{0, 0, 0};
   std::map<std::string, Counts> paper_by_set;
   for (const auto& [key, counts] : table) {
-    const auto known = kPaperTable2.find(key);
-    const Counts* reference = paper && known != kPaperTable2.end() ? &known->second : nullptr;
+    const auto known = paper_table2().find(key);
+    const Counts* reference = paper && known != paper_table2().end() ? &known->second : nullptr;
     print_row(key.first, key.second, counts, reference);
     for (std::size_t k = 0; k < 3; ++k) {
       by_set[key.second][k] += counts[k];

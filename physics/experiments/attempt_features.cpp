@@ -1,0 +1,95 @@
+// attempt_features.cpp — per-pose descriptor batches scattered back into attempt order.
+#include "experiments/attempt_features.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/features/compute_descriptors.h"
+
+namespace graspd {
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+DescriptorParams descriptor_params(const std::string& method) {
+  DescriptorParams params;
+  params.method = *parse_descriptor_method(method);
+  params.dch = dch_preset("schulz2017-grasp");
+  params.dch.frame.kind = FrameKind::effector;
+  params.baseline.radius_m = params.dch.radius_m;
+  return params;
+}
+
+// One descriptor per attempt, computed pose by pose on the pose's own cloud.
+DescriptorSet describe(const SweepPlan& plan, const DescriptorParams& params, int threads) {
+  DescriptorSet out;
+  out.values.resize(descriptor_length(params), static_cast<Eigen::Index>(plan.attempts.size()));
+  out.status.resize(plan.attempts.size(), DescriptorStatus::ok);
+  for (std::size_t pose = 0; pose < plan.poses.size(); ++pose) {
+    std::vector<std::size_t> attempts;
+    std::vector<DescriptorQuery> queries;
+    for (std::size_t a = 0; a < plan.attempts.size(); ++a) {
+      if (plan.attempt_pose[a] != pose) continue;
+      attempts.push_back(a);
+      queries.push_back(
+          {plan.attempts[a].cloud_index, 0.0f, effector_reference_axis(plan.attempts[a])});
+    }
+    if (queries.empty()) continue;
+    const DescriptorSet batch =
+        compute_descriptors(*plan.poses[pose].cloud, queries, params, {threads, {}});
+    for (std::size_t k = 0; k < attempts.size(); ++k) {
+      out.values.col(static_cast<Eigen::Index>(attempts[k])) =
+          batch.values.col(static_cast<Eigen::Index>(k));
+      out.status[attempts[k]] = batch.status[k];
+    }
+  }
+  return out;
+}
+
+Eigen::MatrixXf roll_features(const SweepPlan& plan) {
+  Eigen::MatrixXf roll(2, static_cast<Eigen::Index>(plan.attempts.size()));
+  for (std::size_t a = 0; a < plan.attempts.size(); ++a) {
+    const double twice = 2.0 * plan.attempts[a].roll_deg * kDegree;
+    roll(0, static_cast<Eigen::Index>(a)) = static_cast<float>(std::sin(twice));
+    roll(1, static_cast<Eigen::Index>(a)) = static_cast<float>(std::cos(twice));
+  }
+  return roll;
+}
+
+}  // namespace
+
+const std::vector<std::string>& feature_row_names() {
+  static const std::vector<std::string> names{"dch",       "shot",      "spin",      "fpfh",
+                                              "shot+roll", "spin+roll", "fpfh+roll", "roll"};
+  return names;
+}
+
+bool is_feature_row(const std::string& name) {
+  for (const std::string& row : feature_row_names())
+    if (row == name) return true;
+  return false;
+}
+
+Eigen::Vector3f effector_reference_axis(const GraspInput& attempt) {
+  return effector_axes(attempt.normal, attempt.roll_deg).col(2);
+}
+
+DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads) {
+  if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
+  const Eigen::MatrixXf roll = roll_features(plan);
+  if (row == "roll") {
+    DescriptorSet out;
+    out.values = roll;
+    out.status.assign(plan.attempts.size(), DescriptorStatus::ok);
+    return out;
+  }
+  const std::size_t plus = row.find("+roll");
+  DescriptorSet out = describe(plan, descriptor_params(row.substr(0, plus)), threads);
+  if (plus == std::string::npos) return out;
+  Eigen::MatrixXf joined(out.values.rows() + 2, out.values.cols());
+  joined << out.values, roll;
+  out.values = std::move(joined);
+  return out;
+}
+
+}  // namespace graspd

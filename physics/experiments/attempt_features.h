@@ -1,0 +1,39 @@
+// attempt_features.h — the feature vector of every attempt of a sweep plan, for learning.
+//
+// Each attempt is described at the sensed cloud point nearest its grasp point (GraspInput::
+// cloud_index), on the cloud that point was sampled from (the pose's sensed object points, with
+// the sensor noise model when it was on), with that cloud's normals:
+//   dch:  the `schulz2017-grasp` preset in the effector frame of the attempt, so the descriptor
+//         encodes the roll: band 0 runs along the gripper's Z axis Z_eff (grasp_attempt.h) and
+//         the fingers close along the band at 90°. The query angle is 0; the roll is in Z_eff.
+//         A roll α turns Z_eff by −α about the surface normal (it turns right-handedly about
+//         the approach axis −n), so this equals the global-frame DCH with axis Z_eff(0) at
+//         angle −α.
+//   shot, spin, fpfh: PCL's descriptors with the same normals and support radius (0.03 m);
+//         rotation invariant, so every roll of a point gets the same vector.
+//   X+roll: X followed by (sin 2α, cos 2α): the roll as plain features, period 180° because a
+//         two-finger gripper turned by 180° makes the same grasp.
+//   roll: (sin 2α, cos 2α) alone.
+// Columns follow the plan's attempt order; a column whose descriptor failed holds NaN and its
+// status says why. Deterministic for any thread count (the descriptors are).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/features/descriptor.h"
+#include "sweeps/sweep.h"
+
+namespace graspd {
+
+// The feature rows of the experiment, in report order.
+const std::vector<std::string>& feature_row_names();  // dch, shot, spin, fpfh, shot+roll, …
+bool is_feature_row(const std::string& name);
+
+// Throws std::invalid_argument for an unknown row name.
+DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads = 0);
+
+// The gripper's Z axis of an attempt (the effector frame's reference axis), world frame.
+Eigen::Vector3f effector_reference_axis(const GraspInput& attempt);
+
+}  // namespace graspd

@@ -1,0 +1,125 @@
+// grasp_experiment.cpp — selecting attempts, learning per feature row, scoring the held-out set.
+#include "experiments/grasp_experiment.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "experiments/attempt_features.h"
+
+namespace graspd {
+namespace {
+
+const AngleSetData& angle_set_named(const std::vector<AngleSetData>& data,
+                                    const std::string& name) {
+  for (const AngleSetData& set : data)
+    if (set.name == name) return set;
+  throw std::invalid_argument("experiment: no angle set '" + name + "' in the data");
+}
+
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// The executed attempts of `objects` in `set`, in plan order.
+std::vector<std::size_t> executed_attempts(const AngleSetData& set,
+                                           const std::vector<std::string>& objects) {
+  if (set.records.size() != set.plan.attempts.size())
+    throw std::invalid_argument("experiment: angle set '" + set.name + "' has " +
+                                std::to_string(set.records.size()) + " records for " +
+                                std::to_string(set.plan.attempts.size()) + " planned attempts");
+  std::vector<std::size_t> out;
+  for (std::size_t a = 0; a < set.records.size(); ++a)
+    if (set.records[a].outcome != GraspOutcome::unfeasible &&
+        contains(objects, set.records[a].object))
+      out.push_back(a);
+  return out;
+}
+
+LabelledSet labelled(const AngleSetData& set, const DescriptorSet& features,
+                     const std::vector<std::size_t>& attempts) {
+  LabelledSet out;
+  out.features.resize(features.values.rows(), static_cast<Eigen::Index>(attempts.size()));
+  for (std::size_t k = 0; k < attempts.size(); ++k) {
+    out.features.col(static_cast<Eigen::Index>(k)) =
+        features.values.col(static_cast<Eigen::Index>(attempts[k]));
+    out.labels.push_back(set.records[attempts[k]].outcome == GraspOutcome::success ? 1 : 0);
+    out.groups.push_back(grasp_point_group(set.plan, attempts[k]));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ExperimentSpec> paper_experiments() {
+  return {{"4→4", "4", "4"}, {"5→5", "5", "5"}, {"4→5", "4", "5"}, {"5→4", "5", "4"}};
+}
+
+std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt) {
+  return static_cast<std::int64_t>(plan.attempt_pose.at(attempt)) * 1'000'000 +
+         plan.attempts.at(attempt).grasp_point;
+}
+
+ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const ExperimentSpec& spec,
+                                const ExperimentOptions& options, const FeatureSource& features) {
+  const AngleSetData& train_set = angle_set_named(data, spec.train_angles);
+  const AngleSetData& test_set = angle_set_named(data, spec.test_angles);
+  const std::vector<std::size_t> train_attempts =
+      executed_attempts(train_set, options.train_objects);
+  const std::vector<std::size_t> test_attempts = executed_attempts(test_set, options.test_objects);
+  ExperimentResult result{spec, {}};
+  const std::vector<std::string>& rows = options.rows.empty() ? feature_row_names() : options.rows;
+  for (const std::string& name : rows) {
+    if (!is_feature_row(name))
+      throw std::invalid_argument("experiment: unknown row '" + name + "'");
+    RowResult row;
+    row.row = name;
+    const ValidColumns train =
+        keep_finite_columns(labelled(train_set, features(train_set, name), train_attempts));
+    const ValidColumns test =
+        keep_finite_columns(labelled(test_set, features(test_set, name), test_attempts));
+    row.dim = static_cast<int>(train.set.dim());
+    row.n_train = train.set.size();
+    row.n_test = test.set.size();
+    row.train_successes = train.set.positives();
+    row.test_successes = test.set.positives();
+    row.train_excluded = train.excluded;
+    row.test_excluded = test.excluded;
+    GridSearchParams search = options.search;
+    search.seed = options.seed;
+    search.threads = options.threads;
+    row.search = train_with_grid_search(train.set, search);
+    const Eigen::VectorXd scores = row.search.model.decision_values(test.set.features);
+    row.roc = roc_curve(scores, test.set.labels);
+    row.auc_ci =
+        bootstrap_auc_interval(scores, test.set.labels, options.bootstrap_resamples, options.seed);
+    row.at_threshold = metrics_at_threshold(scores, test.set.labels, 0.0);
+    row.test_scores.assign(scores.data(), scores.data() + scores.size());
+    for (std::size_t k : test.kept) row.test_attempts.push_back(test_attempts[k]);
+    result.rows.push_back(std::move(row));
+  }
+  return result;
+}
+
+const DescriptorSet& FeatureCache::get(const AngleSetData& set, const std::string& row) {
+  auto it = features_.find({set.name, row});
+  if (it == features_.end())
+    it = features_.emplace(std::pair(set.name, row), attempt_features(set.plan, row, threads_))
+             .first;
+  return it->second;
+}
+
+std::vector<ExperimentResult> run_experiments(const std::vector<AngleSetData>& data,
+                                              const std::vector<ExperimentSpec>& specs,
+                                              const ExperimentOptions& options,
+                                              FeatureCache& cache) {
+  const FeatureSource features = [&](const AngleSetData& set,
+                                     const std::string& row) -> const DescriptorSet& {
+    return cache.get(set, row);
+  };
+  std::vector<ExperimentResult> results;
+  for (const ExperimentSpec& spec : specs)
+    results.push_back(run_experiment(data, spec, options, features));
+  return results;
+}
+
+}  // namespace graspd

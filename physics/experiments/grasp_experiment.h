@@ -1,0 +1,103 @@
+// grasp_experiment.h — the paper's learning experiment (Section 7) on a grasp data set: train a
+// classifier on some objects' attempts, rank a held-out object's attempts, and measure the
+// ranking by its ROC curve.
+//
+// The data set is one sweep per angle set (the paper's "4" and "5"), each a plan and its
+// records. An experiment trains on the executed attempts (success or failed; unfeasible ones
+// are left out) of the training objects in one angle set and tests on the executed attempts of
+// the test objects in another (4→4, 5→5, 4→5, 5→4). For every feature row
+// (attempt_features.h) it runs the grid search of core/learning (stratified folds that keep
+// the rolls of a grasp point together), trains on the whole training set, scores the test set,
+// and reports the ROC curve, its AUC with a bootstrap interval, and the confusion counts at
+// the SVM's own threshold (decision value 0). Invalid descriptors are left out and counted.
+//
+// Deterministic for the same data set and options, whatever the thread count.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/features/descriptor.h"
+#include "core/learning/grid_search.h"
+#include "core/learning/roc.h"
+#include "simulation/grasp_attempt.h"
+#include "sweeps/sweep.h"
+
+namespace graspd {
+
+struct AngleSetData {
+  std::string name;  // "4", "5"
+  SweepPlan plan;
+  std::vector<GraspRecord> records;  // one per planned attempt, in plan order
+};
+
+struct ExperimentSpec {
+  std::string name;  // "4→4"
+  std::string train_angles, test_angles;
+};
+
+// The paper's four: 4→4, 5→5, 4→5, 5→4.
+std::vector<ExperimentSpec> paper_experiments();
+
+struct ExperimentOptions {
+  std::vector<std::string> train_objects{"can", "drill"};
+  std::vector<std::string> test_objects{"hammer"};
+  std::vector<std::string> rows;  // feature rows; empty: all of feature_row_names()
+  GridSearchParams search;        // its threads are set from `threads`
+  int bootstrap_resamples = 2000;
+  std::uint64_t seed = 1;  // of the folds and the bootstrap
+  int threads = 0;         // ≤ 0: all cores
+};
+
+struct RowResult {
+  std::string row;
+  std::size_t n_train = 0, n_test = 0;  // attempts used
+  std::size_t train_successes = 0, test_successes = 0;
+  std::size_t train_excluded = 0, test_excluded = 0;  // invalid descriptors left out
+  int dim = 0;
+  GridSearchResult search;  // cells, best cell, folds used, the trained model
+  RocCurve roc;             // on the test set
+  AucInterval auc_ci;
+  ThresholdMetrics at_threshold;  // decision value 0
+  std::vector<double> test_scores;
+  std::vector<std::size_t> test_attempts;  // attempt index (test angle set) of each score
+};
+
+struct ExperimentResult {
+  ExperimentSpec spec;
+  std::vector<RowResult> rows;
+};
+
+// Features of one row for one angle set: cached by the caller and passed in, so that the four
+// experiments compute each descriptor once per angle set.
+using FeatureSource = std::function<const DescriptorSet&(const AngleSetData&, const std::string&)>;
+
+// Throws std::invalid_argument on an unknown angle set or row, and passes on what learning
+// throws (one class only in the training or test attempts, too few grasp points for two folds).
+ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const ExperimentSpec& spec,
+                                const ExperimentOptions& options, const FeatureSource& features);
+
+// Each feature row of each angle set computed once, on first use. Not thread-safe; the data
+// must outlive it.
+class FeatureCache {
+ public:
+  explicit FeatureCache(int threads = 0) : threads_(threads) {}
+  const DescriptorSet& get(const AngleSetData& set, const std::string& row);
+
+ private:
+  int threads_;
+  std::map<std::pair<std::string, std::string>, DescriptorSet> features_;
+};
+
+// Every experiment of `specs` on `data`, features from `cache`.
+std::vector<ExperimentResult> run_experiments(const std::vector<AngleSetData>& data,
+                                              const std::vector<ExperimentSpec>& specs,
+                                              const ExperimentOptions& options,
+                                              FeatureCache& cache);
+
+// The grasp point an attempt belongs to, as a group id for the folds: (pose, point).
+std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt);
+
+}  // namespace graspd

@@ -1,0 +1,138 @@
+// experiment.cpp — `graspd experiment`: the paper's learning experiment in-process. Runs the
+// grasp data (the paper's or the scaled configuration), the four train/test experiments for
+// every feature row, prints the AUC table and writes the report directory
+// (common/experiment_report.h).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands/commands.h"
+#include "commands/physics_flags.h"
+#include "commands/progress_bar.h"
+#include "common/experiment_report.h"
+#include "experiments/attempt_features.h"
+#include "experiments/grasp_dataset.h"
+
+namespace graspd::commands {
+namespace {
+
+struct ExperimentCommandOptions {
+  bool paper = false;  // the default; the flag is accepted for symmetry with --scaled
+  bool scaled = false;
+  std::string out;
+  std::string object_set = "schulz2017";
+  std::string objects_dir = GRASPD_DATA_DIR "/objects";
+  std::string cache_dir;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool noise = false;
+  std::vector<std::string> rows;
+  std::string grid = "authors";
+  int folds = 10;
+  int bootstrap = 2000;
+  PhysicsFlags physics;
+};
+
+void print_auc_table(const std::vector<ExperimentResult>& results) {
+  if (results.empty()) return;
+  std::printf("%-10s", "AUC");
+  for (const RowResult& row : results.front().rows) std::printf(" %10s", row.row.c_str());
+  std::printf("\n");
+  for (const ExperimentResult& result : results) {
+    std::printf("%-10s", (result.spec.train_angles + " -> " + result.spec.test_angles).c_str());
+    for (const RowResult& row : result.rows)
+      std::printf(" %10.3f%s", row.roc.auc, row.roc.constant_scores ? "!" : "");
+    std::printf("\n");
+  }
+}
+
+int run_experiment_command(ExperimentCommandOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  for (const std::string& row : o.rows)
+    if (!is_feature_row(row)) throw std::invalid_argument("--rows: unknown row '" + row + "'");
+  ExperimentRun run;
+  run.configuration = o.scaled ? "scaled" : "paper";
+  run.object_set = o.object_set;
+  run.seed = o.seed;
+  run.noise = o.noise;
+  run.options.rows = o.rows;
+  run.options.seed = o.seed;
+  run.options.threads = o.threads;
+  run.options.bootstrap_resamples = o.bootstrap;
+  run.options.search.folds = o.folds;
+  run.options.search.grid = o.grid == "extended" ? SvmGrid::extended() : SvmGrid::authors();
+
+  std::vector<PaperSweep> sweeps =
+      paper_sweeps({parse_object_set(o.object_set), o.scaled, o.objects_dir, o.cache_dir});
+  for (PaperSweep& sweep : sweeps) {
+    sweep.config.seed = o.seed;
+    sweep.config.camera.noise.enabled = o.noise;
+    sweep.config.camera.noise.seed = o.seed;
+    o.physics.apply(sweep.config.physics);
+  }
+  run.physics = sweeps.front().config.physics;
+  std::unique_ptr<ProgressBar> bar;
+  GraspDataCallbacks callbacks;
+  callbacks.planned = [&](const std::string& set, const SweepPlan& plan) {
+    std::fprintf(stderr, "angle set %s: %zu attempts on %zu poses\n", set.c_str(),
+                 plan.attempts.size(), plan.poses.size());
+    if (isatty(STDERR_FILENO)) bar = std::make_unique<ProgressBar>("attempts", std::cerr);
+  };
+  callbacks.progress = [&](const std::string&, std::size_t done, std::size_t total) {
+    if (bar) bar->update(done, total);
+  };
+  run.data = collect_grasp_data(sweeps, o.threads, callbacks);
+  if (bar) bar->finish();
+  const double data_s = since(start);
+
+  const auto learning_start = std::chrono::steady_clock::now();
+  FeatureCache features(o.threads);
+  run.results = run_experiments(run.data, paper_experiments(), run.options, features);
+  const double learning_s = since(learning_start);
+  print_auc_table(run.results);
+  if (!o.out.empty()) write_experiment_report(run, features, o.out);
+  std::fprintf(stderr, "data %.1f s, learning %.1f s%s\n", data_s, learning_s,
+               o.out.empty() ? "" : ("; report in " + o.out + "/report.md").c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_experiment_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<ExperimentCommandOptions>();
+  ExperimentCommandOptions& o = *options;
+  CLI::App* cmd = app.add_subcommand(
+      "experiment", "the paper's experiment: grasp data, SVMs per descriptor, ROC on the hammer");
+  auto* paper = cmd->add_flag("--paper", o.paper, "the paper's configuration (the default)");
+  cmd->add_flag("--scaled", o.scaled, "the scaled configuration (about 10x the attempts)")
+      ->excludes(paper);
+  cmd->add_option("--out", o.out, "report directory (results.json, report.md, plots, data)");
+  cmd->add_option("--object-set", o.object_set, "schulz2017 (the authors') or gazebo (stock)")
+      ->check(CLI::IsMember({"schulz2017", "gazebo"}));
+  cmd->add_option("--seed", o.seed, "seed for sampling, noise, folds and the bootstrap");
+  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
+  cmd->add_option("--rows", o.rows, "feature rows (default all: dch shot spin fpfh shot+roll …)")
+      ->delimiter(',');
+  cmd->add_option("--grid", o.grid, "C and gamma grid: authors (6 x 5) or extended (10 x 10)")
+      ->check(CLI::IsMember({"authors", "extended"}));
+  cmd->add_option("--folds", o.folds, "cross-validation folds")->check(CLI::Range(2, 100));
+  cmd->add_option("--bootstrap", o.bootstrap, "bootstrap resamples for the AUC interval")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
+  cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  o.physics.add_to(*cmd);
+  cmd->callback([options, &exit_code] {
+    run_guarded("experiment", exit_code, [&] { return run_experiment_command(*options); });
+  });
+}
+
+}  // namespace graspd::commands

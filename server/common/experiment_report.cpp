@@ -1,0 +1,208 @@
+// experiment_report.cpp — report.md, attempts.csv, the libsvm files and the plots.
+#include "common/experiment_report.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/roc_svg.h"
+#include "experiments/attempt_features.h"
+#include "sweeps/paper_sweeps.h"
+
+namespace graspd {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string format(const char* pattern, auto... values) {
+  char text[256];
+  std::snprintf(text, sizeof text, pattern, values...);
+  return text;
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  const fs::path part = path.string() + ".part";
+  {
+    std::ofstream out(part, std::ios::trunc | std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write '" + part.string() + "'");
+  }
+  fs::rename(part, path);
+}
+
+void data_tables(std::ostringstream& md, const ExperimentRun& run) {
+  const bool paper = run.configuration == "paper" && run.object_set == "schulz2017";
+  md << "## The grasp data\n\n"
+     << "Attempts per object and angle set (Table 2"
+     << (paper ? "; the paper's counts beside ours" : "") << "). Unfeasible attempts are left "
+     << "out of learning.\n\n| object | angles | success | failed | unfeasible | total |"
+     << (paper ? " paper S / F / U |" : "") << "\n|---|---|---|---|---|---|"
+     << (paper ? "---|" : "") << "\n";
+  std::array<int, 3> all{};
+  for (const auto& [set, objects] : outcome_table(run.data))
+    for (const auto& [object, c] : objects) {
+      md << "| " << object << " | " << set << " | " << c[0] << " | " << c[1] << " | " << c[2]
+         << " | " << c[0] + c[1] + c[2] << " |";
+      if (paper) {
+        const auto known = paper_table2().find({object, set});
+        if (known != paper_table2().end())
+          md << ' ' << known->second[0] << " / " << known->second[1] << " / " << known->second[2]
+             << " |";
+        else
+          md << " |";
+      }
+      md << "\n";
+      for (std::size_t k = 0; k < 3; ++k) all[k] += c[k];
+    }
+  md << "| total | - | " << all[0] << " | " << all[1] << " | " << all[2] << " | "
+     << all[0] + all[1] + all[2] << " |" << (paper ? " 64 / 74 / 93 |" : "") << "\n\n";
+}
+
+void result_table(std::ostringstream& md, const ExperimentResult& result) {
+  md << "### " << result.spec.name << ": train on " << result.spec.train_angles
+     << " angles, test on " << result.spec.test_angles << " angles\n\n"
+     << "![ROC](" << roc_file_stem(result.spec) << ".svg)\n\n"
+     << "| features | AUC | 95% CI | train (succ.) | test (succ.) | C | γ | folds | CV AUC | "
+        "accuracy | TPR | FPR | precision |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<std::string> warnings;
+  for (const RowResult& row : result.rows) {
+    const ThresholdMetrics& m = row.at_threshold;
+    md << "| " << row.row << " | " << format("%.3f", row.roc.auc) << " | "
+       << format("%.3f–%.3f", row.auc_ci.lower, row.auc_ci.upper) << " | " << row.n_train << " ("
+       << row.train_successes << ") | " << row.n_test << " (" << row.test_successes << ") | "
+       << format("%g", row.search.best.c) << " | " << format("%g", row.search.best.gamma) << " | "
+       << row.search.folds << " | " << format("%.3f", row.search.best.mean_auc) << " | "
+       << format("%.2f", m.accuracy) << " | " << format("%.2f", m.true_positive_rate) << " | "
+       << format("%.2f", m.false_positive_rate) << " | " << format("%.2f", m.precision) << " |\n";
+    if (row.roc.constant_scores)
+      warnings.push_back(row.row +
+                         ": every test attempt got the same score; its AUC of 0.5 "
+                         "says the model ranks nothing");
+    if (row.search.folds < row.search.requested_folds)
+      warnings.push_back(row.row + ": " + std::to_string(row.search.folds) + " folds instead of " +
+                         std::to_string(row.search.requested_folds) +
+                         " (too few grasp points with a success or a failure)");
+    if (row.train_excluded + row.test_excluded > 0)
+      warnings.push_back(row.row + ": " + std::to_string(row.train_excluded) + " training and " +
+                         std::to_string(row.test_excluded) +
+                         " test attempts left out (invalid descriptor)");
+  }
+  md << "\n";
+  for (const std::string& w : warnings) md << "- " << w << "\n";
+  if (!warnings.empty()) md << "\n";
+}
+
+bool valid_column(const DescriptorSet& f, std::size_t a) {
+  return f.status[a] == DescriptorStatus::ok &&
+         f.values.col(static_cast<Eigen::Index>(a)).allFinite();
+}
+
+std::string attempts_csv(const ExperimentRun& run, FeatureCache& features,
+                         const std::vector<std::string>& rows) {
+  std::ostringstream csv;
+  csv << "angle_set,attempt,object,pose,grasp_point,roll_deg,outcome,reason,x_m,y_m,z_m,"
+         "normal_x,normal_y,normal_z,cloud_index,invalid_features\n";
+  for (const AngleSetData& set : run.data)
+    for (std::size_t a = 0; a < set.records.size(); ++a) {
+      const GraspRecord& r = set.records[a];
+      std::string invalid;
+      for (const std::string& row : rows)
+        if (!valid_column(features.get(set, row), a)) invalid += (invalid.empty() ? "" : ";") + row;
+      csv << set.name << ',' << a << ',' << r.object << ','
+          << set.plan.poses[set.plan.attempt_pose[a]].pose_name << ',' << r.grasp_point << ','
+          << r.roll_deg << ',' << to_string(r.outcome) << ',' << to_string(r.reason) << ','
+          << format("%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.point.x(), r.point.y(), r.point.z(),
+                    r.normal.x(), r.normal.y(), r.normal.z())
+          << ',' << r.cloud_index << ',' << invalid << "\n";
+    }
+  return csv.str();
+}
+
+// libsvm's format: label (+1 success, −1 failed, 0 unfeasible) then index:value for the non-zero
+// features. libsvm has no missing-value marker, so an attempt whose descriptor is invalid gets
+// label 0 and no features, like an unfeasible one; attempts.csv's invalid_features says which.
+std::string libsvm_text(const ExperimentRun& run, FeatureCache& features, const std::string& row) {
+  std::ostringstream out;
+  for (const AngleSetData& set : run.data) {
+    const DescriptorSet& f = features.get(set, row);
+    for (std::size_t a = 0; a < set.records.size(); ++a) {
+      const auto column = f.values.col(static_cast<Eigen::Index>(a));
+      const bool valid = valid_column(f, a);
+      const GraspOutcome outcome = set.records[a].outcome;
+      out << (!valid || outcome == GraspOutcome::unfeasible
+                  ? "0"
+                  : (outcome == GraspOutcome::success ? "+1" : "-1"));
+      if (valid)
+        for (Eigen::Index r = 0; r < column.size(); ++r)
+          if (column[r] != 0.0f) out << ' ' << r + 1 << ':' << format("%.9g", column[r]);
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& plotted_rows() {
+  static const std::vector<std::string> rows{"dch", "shot", "spin", "fpfh"};
+  return rows;
+}
+
+std::string roc_file_stem(const ExperimentSpec& spec) {
+  return "roc_" + spec.train_angles + "to" + spec.test_angles;
+}
+
+std::string experiment_markdown(const ExperimentRun& run) {
+  std::ostringstream md;
+  md << "# graspd experiment: " << run.configuration << " configuration\n\n"
+     << "Object set `" << run.object_set << "`, seed " << run.seed << ", sensor noise "
+     << (run.noise ? "on" : "off") << ". Train on ";
+  for (const std::string& o : run.options.train_objects) md << o << ' ';
+  md << "(10-fold cross-validation over C and γ, folds that keep the rolls of a grasp point "
+        "together); test on ";
+  for (const std::string& o : run.options.test_objects) md << o << ' ';
+  md << "(never seen in training).\n\n";
+  data_tables(md, run);
+  md << "## Results\n\nAUC of the test object's attempts ranked by the SVM's decision value, "
+        "with a stratified bootstrap 95% interval ("
+     << run.options.bootstrap_resamples
+     << " resamples). Accuracy, TPR, FPR and precision are at the SVM's own threshold "
+        "(decision value 0).\n\n";
+  for (const ExperimentResult& result : run.results) result_table(md, result);
+  md << "## Conventions\n\n"
+     << "- **DCH** is the `schulz2017-grasp` preset (8 half-line bands, 72 values) in the "
+        "effector frame of each attempt: band 0 runs along the gripper's Z axis and the fingers "
+        "close along the band at 90°. A roll α turns that axis by −α about the surface normal, "
+        "so our descriptor equals the global-frame DCH with the roll-0 axis at angle −α.\n"
+     << "- **SHOT, Spin Images, FPFH** (PCL) at the same cloud point, with the same normals and "
+        "support radius (0.03 m); they are rotation invariant, so every roll of a point has the "
+        "same vector.\n"
+     << "- **X+roll** adds (sin 2α, cos 2α) to X; **roll** is those two alone: what knowing "
+        "the roll buys without an oriented descriptor.\n"
+     << "- Every attempt is described at the sensed cloud point nearest its grasp point, on "
+        "the cloud the point was sampled from.\n"
+     << "- `attempts.csv` lists every attempt; `features/<row>.libsvm` has the same rows "
+        "(label +1 success, −1 failed, 0 unfeasible or invalid descriptor; the CSV's "
+        "`invalid_features` names the rows whose descriptor failed for that attempt).\n";
+  return md.str();
+}
+
+void write_experiment_report(const ExperimentRun& run, FeatureCache& features,
+                             const std::string& dir) {
+  const fs::path root(dir);
+  fs::create_directories(root / "features");
+  write_file(root / "results.json", experiment_results_json(run).dump(2) + "\n");
+  write_file(root / "report.md", experiment_markdown(run));
+  const std::vector<std::string>& rows =
+      run.options.rows.empty() ? feature_row_names() : run.options.rows;
+  write_file(root / "attempts.csv", attempts_csv(run, features, rows));
+  for (const ExperimentResult& result : run.results)
+    write_file(root / (roc_file_stem(result.spec) + ".svg"), roc_svg(result, plotted_rows()));
+  for (const std::string& row : rows)
+    write_file(root / "features" / (row + ".libsvm"), libsvm_text(run, features, row));
+}
+
+}  // namespace graspd

@@ -1,0 +1,32 @@
+// experiment_report.h — the directory a person opens after an experiment:
+//   results.json          every number (experiment_json.h)
+//   report.md             the data tables beside the paper's, one AUC table per experiment,
+//                         the conventions, and warnings (reduced folds, constant scores)
+//   roc_<train>to<test>.svg  one ROC plot per experiment with the four descriptors
+//   attempts.csv          every attempt of every angle set: where, what roll, what happened
+//   features/<row>.libsvm each feature row in libsvm's text format, rows as in attempts.csv
+// so that any other tool can redo the learning. Written to DIR (created if needed); files of
+// the same names are replaced, each through a temporary file and a rename.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/experiment_json.h"
+
+namespace graspd {
+
+// The four descriptors the paper compares, the rows the ROC plots show.
+const std::vector<std::string>& plotted_rows();
+
+// The file name of an experiment's plot without its extension: "roc_4to5".
+std::string roc_file_stem(const ExperimentSpec& spec);
+
+// Throws std::runtime_error naming the file that could not be written.
+void write_experiment_report(const ExperimentRun& run, FeatureCache& features,
+                             const std::string& dir);
+
+// report.md's text, for printing.
+std::string experiment_markdown(const ExperimentRun& run);
+
+}  // namespace graspd

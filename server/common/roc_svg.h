@@ -1,0 +1,14 @@
+// roc_svg.h — one experiment's ROC curves as a self-contained SVG plot (no scripts, no fonts
+// beyond the generic sans-serif), one coloured curve per descriptor with its AUC in the legend.
+#pragma once
+
+#include <string>
+
+#include "experiments/grasp_experiment.h"
+
+namespace graspd {
+
+// The rows named in `rows` (in that order; rows the result lacks are skipped).
+std::string roc_svg(const ExperimentResult& result, const std::vector<std::string>& rows);
+
+}  // namespace graspd

@@ -17,13 +17,15 @@ cd "$(dirname "$0")"
 # Bullet and its extras (HACD convex decomposition); nlohmann-json (JSON records and the
 # protocol); GoogleTest; for the server: standalone Asio (sockets), spdlog (logs), SQLite (the
 # store); Python 3 with NumPy (the Python client and its tests); redis-server and redis-tools
-# (redis-benchmark, the baseline of the server benchmark).
+# (redis-benchmark, the baseline of the server benchmark); for the experiment's report: npm
+# (CMake fetches three.js with it), Chromium and a font (PNG plots, the report page's test).
 PACKAGES=(
   build-essential cmake ninja-build
   libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
   libassimp-dev libtinyxml2-dev libbullet-dev libbullet-extras-dev
   libgtest-dev nlohmann-json3-dev
   libsvm-dev libasio-dev libspdlog-dev libsqlite3-dev python3 python3-numpy redis-server redis-tools
+  chromium fonts-dejavu-core
 )
 
 if [ "${SKIP_APT:-0}" != 1 ]; then
@@ -31,6 +33,8 @@ if [ "${SKIP_APT:-0}" != 1 ]; then
   for p in "${PACKAGES[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
+  # Any npm will do (Debian's, or one that came with a Node.js from elsewhere).
+  command -v npm >/dev/null || missing+=(npm)
   if [ ${#missing[@]} -gt 0 ]; then
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
     echo "setup.sh: installing ${missing[*]}"

@@ -3,11 +3,35 @@
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 
+# three.js for report.html's 3D view, vendored from npm at configure time (setup.sh installs
+# npm); without it the report has its tables and plots and says why the 3D view is missing.
+set(GRASPD_THREE_VERSION 0.170.0)
+set(GRASPD_THREE_DIR ${CMAKE_BINARY_DIR}/vendor/three-${GRASPD_THREE_VERSION})
+set(GRASPD_THREE_JS ${GRASPD_THREE_DIR}/package/build/three.module.min.js)
+if(NOT EXISTS ${GRASPD_THREE_JS})
+  find_program(GRASPD_NPM npm)
+  if(GRASPD_NPM)
+    file(MAKE_DIRECTORY ${GRASPD_THREE_DIR})
+    execute_process(COMMAND ${GRASPD_NPM} pack three@${GRASPD_THREE_VERSION} --silent
+      WORKING_DIRECTORY ${GRASPD_THREE_DIR} RESULT_VARIABLE npm_result OUTPUT_QUIET ERROR_QUIET)
+    if(npm_result EQUAL 0)
+      execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf three-${GRASPD_THREE_VERSION}.tgz
+        package/build/three.module.min.js package/LICENSE package/package.json
+        WORKING_DIRECTORY ${GRASPD_THREE_DIR})
+    endif()
+  endif()
+  if(NOT EXISTS ${GRASPD_THREE_JS})
+    message(WARNING "three.js ${GRASPD_THREE_VERSION} could not be fetched with npm: "
+      "report.html will have no 3D view")
+  endif()
+endif()
+
 add_library(graspd_records common/grasp_record_json.cpp common/experiment_json.cpp
-  common/experiment_report.cpp common/roc_svg.cpp)
+  common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp)
 target_include_directories(graspd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
-target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
+  GRASPD_THREE_JS="${GRASPD_THREE_JS}")
 target_compile_options(graspd_records PRIVATE ${GRASPD_WARNINGS})
 
 add_library(graspd_daemon

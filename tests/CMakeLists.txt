@@ -38,10 +38,11 @@ if(GRASPD_BUILD_BENCHMARKS)
 endif()
 
 # The graspd binary driven as a user drives it.
-add_executable(server_tests server/test_describe_cli.cpp)
-target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+add_executable(server_tests server/test_describe_cli.cpp server/test_experiment_cli.cpp)
+target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+  graspd_records)
 target_compile_definitions(server_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
-  GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data" GRASPD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_options(server_tests PRIVATE ${GRASPD_WARNINGS})
 add_dependencies(server_tests graspd)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)

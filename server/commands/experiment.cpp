@@ -97,7 +97,9 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   run.results = run_experiments(run.data, paper_experiments(), run.options, features);
   const double learning_s = since(learning_start);
   print_auc_table(run.results);
-  if (!o.out.empty()) write_experiment_report(run, features, o.out);
+  if (!o.out.empty())
+    for (const std::string& note : write_experiment_report(run, features, o.out))
+      std::fprintf(stderr, "note: %s\n", note.c_str());
   std::fprintf(stderr, "data %.1f s, learning %.1f s%s\n", data_s, learning_s,
                o.out.empty() ? "" : ("; report in " + o.out + "/report.md").c_str());
   return 0;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/experiment_html.h"
+#include "common/headless_browser.h"
 #include "common/roc_svg.h"
 #include "experiments/attempt_features.h"
 #include "sweeps/paper_sweeps.h"
@@ -190,19 +192,28 @@ std::string experiment_markdown(const ExperimentRun& run) {
   return md.str();
 }
 
-void write_experiment_report(const ExperimentRun& run, FeatureCache& features,
-                             const std::string& dir) {
+std::vector<std::string> write_experiment_report(const ExperimentRun& run, FeatureCache& features,
+                                                 const std::string& dir) {
+  std::vector<std::string> notes;
   const fs::path root(dir);
   fs::create_directories(root / "features");
   write_file(root / "results.json", experiment_results_json(run).dump(2) + "\n");
   write_file(root / "report.md", experiment_markdown(run));
+  write_file(root / "report.html", experiment_html(run));
   const std::vector<std::string>& rows =
       run.options.rows.empty() ? feature_row_names() : run.options.rows;
   write_file(root / "attempts.csv", attempts_csv(run, features, rows));
-  for (const ExperimentResult& result : run.results)
-    write_file(root / (roc_file_stem(result.spec) + ".svg"), roc_svg(result, plotted_rows()));
+  for (const ExperimentResult& result : run.results) {
+    const fs::path svg = root / (roc_file_stem(result.spec) + ".svg");
+    write_file(svg, roc_svg(result, plotted_rows()));
+    const fs::path png = root / (roc_file_stem(result.spec) + ".png");
+    if (!notes.empty()) continue;  // no browser: said once
+    const BrowserResult drawn = screenshot(svg, png, kRocSvgWidth, kRocSvgHeight);
+    if (!drawn.ok) notes.push_back("no PNG plots: " + drawn.error);
+  }
   for (const std::string& row : rows)
     write_file(root / "features" / (row + ".libsvm"), libsvm_text(run, features, row));
+  return notes;
 }
 
 }  // namespace graspd

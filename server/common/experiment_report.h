@@ -2,7 +2,10 @@
 //   results.json          every number (experiment_json.h)
 //   report.md             the data tables beside the paper's, one AUC table per experiment,
 //                         the conventions, and warnings (reduced folds, constant scores)
-//   roc_<train>to<test>.svg  one ROC plot per experiment with the four descriptors
+//   report.html           the tables, the plots and a 3D view of the clouds and grasps
+//                         (experiment_html.h), offline
+//   roc_<train>to<test>.svg  one ROC plot per experiment with the four descriptors, and a PNG
+//                         copy drawn by headless Chromium (headless_browser.h) when present
 //   attempts.csv          every attempt of every angle set: where, what roll, what happened
 //   features/<row>.libsvm each feature row in libsvm's text format, rows as in attempts.csv
 // so that any other tool can redo the learning. Written to DIR (created if needed); files of
@@ -22,9 +25,10 @@ const std::vector<std::string>& plotted_rows();
 // The file name of an experiment's plot without its extension: "roc_4to5".
 std::string roc_file_stem(const ExperimentSpec& spec);
 
-// Throws std::runtime_error naming the file that could not be written.
-void write_experiment_report(const ExperimentRun& run, FeatureCache& features,
-                             const std::string& dir);
+// Throws std::runtime_error naming the file that could not be written. Returns notes on what
+// could not be made (the PNG plots without a browser).
+std::vector<std::string> write_experiment_report(const ExperimentRun& run, FeatureCache& features,
+                                                 const std::string& dir);
 
 // report.md's text, for printing.
 std::string experiment_markdown(const ExperimentRun& run);

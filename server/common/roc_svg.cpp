@@ -28,7 +28,8 @@ double y_of(double tpr) {
 
 std::string roc_svg(const ExperimentResult& result, const std::vector<std::string>& rows) {
   std::ostringstream svg;
-  const double width = kLeft + kSize + 200, height = kTop + kSize + 60;
+  const double width = kRocSvgWidth,
+               height = kRocSvgHeight;  // kLeft + kSize + 200, kTop + kSize + 60
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" viewBox=\"0 0 " << width << ' ' << height
       << "\" font-family=\"sans-serif\" font-size=\"13\">\n"

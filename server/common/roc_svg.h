@@ -8,6 +8,9 @@
 
 namespace graspd {
 
+// The plot's size in pixels (for rendering it to PNG).
+inline constexpr int kRocSvgWidth = 660, kRocSvgHeight = 500;
+
 // The rows named in `rows` (in that order; rows the result lacks are skipped).
 std::string roc_svg(const ExperimentResult& result, const std::vector<std::string>& rows);
 

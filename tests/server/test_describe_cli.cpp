@@ -10,29 +10,9 @@
 #include <sstream>
 #include <string>
 
+#include "graspd_command.h"
+
 namespace {
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CommandResult graspd(const std::string& args) {
-  // ctest runs tests in parallel processes: the stderr file must be private to this one.
-  const std::string err_path =
-      testing::TempDir() + "/graspd_stderr_" + std::to_string(getpid()) + ".txt";
-  const std::string command = std::string(GRASPD_BINARY) + " " + args + " 2>" + err_path;
-  CommandResult run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  char buffer[65536];
-  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  run.err.assign(std::istreambuf_iterator<char>(err), {});
-  return run;
-}
 
 const std::string kMilk = GRASPD_DATA_DIR "/clouds/milk.pcd";
 const std::string kScene = GRASPD_DATA_DIR "/clouds/milk_cartoon_all_small_clorox.pcd";
@@ -177,7 +157,8 @@ TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
   ASSERT_EQ(records.size(), 4u);
   for (const auto& record : records) {
     EXPECT_EQ(record["object"], "coke_can");
-    EXPECT_TRUE(record.contains("point") && record.contains("normal") && record.contains("roll_deg"));
+    EXPECT_TRUE(record.contains("point") && record.contains("normal") &&
+                record.contains("roll_deg"));
     EXPECT_TRUE(record["outcome"] == "success" || record["outcome"] == "failed" ||
                 record["outcome"] == "unfeasible");
     EXPECT_EQ(record["physics"]["solver_iterations"], 50);

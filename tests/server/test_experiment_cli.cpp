@@ -1,0 +1,113 @@
+// `graspd experiment` as a user runs it: the paper's configuration end to end, the report
+// directory's files and their agreement, the same results.json for any thread count, and
+// report.html opened in headless Chromium without a console error (its screenshot is kept).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/headless_browser.h"
+#include "graspd_command.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::size_t line_count(const fs::path& path) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+// The paper's configuration with two feature rows (the rest cost time, not coverage).
+const std::string kArgs = "experiment --paper --rows dch,roll --bootstrap 200";
+
+TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("experiment_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const CommandResult r = graspd(kArgs + " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 -> 5"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("report in"), std::string::npos) << r.err;
+
+  const json results = json::parse(read_text(dir / "results.json"));
+  ASSERT_EQ(results["experiments"].size(), 4u);
+  std::size_t attempts = 0;
+  for (const auto& [set, objects] : results["data"].items())
+    for (const auto& [object, counts] : objects.items())
+      attempts += counts["success"].get<std::size_t>() + counts["failed"].get<std::size_t>() +
+                  counts["unfeasible"].get<std::size_t>();
+  for (const json& experiment : results["experiments"]) {
+    for (const char* row : {"dch", "roll"}) {
+      const json& d = experiment["descriptors"][row];
+      const double auc = d["auc"];
+      EXPECT_GE(auc, 0.0);
+      EXPECT_LE(auc, 1.0);
+      EXPECT_LE(d["auc_ci"][0].get<double>(), auc);
+      EXPECT_GE(d["auc_ci"][1].get<double>(), auc);
+      EXPECT_GT(d["n_train"].get<int>(), d["train_successes"].get<int>());
+      EXPECT_GT(d["n_test"].get<int>(), 0);
+      EXPECT_EQ(d["roc"].front(), json::parse("[0.0, 0.0]"));
+      EXPECT_EQ(d["roc"].back(), json::parse("[1.0, 1.0]"));
+      EXPECT_GT(d["params"]["c"].get<double>(), 0.0);
+      EXPECT_GT(d["params"]["gamma"].get<double>(), 0.0);
+    }
+    EXPECT_EQ(experiment["descriptors"]["dch"]["dim"], 72);
+  }
+  // One CSV row per attempt, and the libsvm files in the same order.
+  EXPECT_EQ(line_count(dir / "attempts.csv"), attempts + 1);
+  EXPECT_EQ(line_count(dir / "features" / "dch.libsvm"), attempts);
+  EXPECT_EQ(line_count(dir / "features" / "roll.libsvm"), attempts);
+  const std::string report = read_text(dir / "report.md");
+  EXPECT_NE(report.find("paper S / F / U"), std::string::npos);
+  EXPECT_NE(report.find("| dch | "), std::string::npos);
+  for (const char* plot : {"roc_4to4.svg", "roc_5to5.svg", "roc_4to5.svg", "roc_5to4.svg"})
+    EXPECT_TRUE(fs::exists(dir / plot)) << plot;
+
+  // Another thread count, the same bytes.
+  const fs::path again = dir.string() + "_one_thread";
+  const CommandResult one = graspd(kArgs + " --threads 1 --out " + again.string());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(read_text(again / "results.json"), read_text(dir / "results.json"));
+  EXPECT_EQ(read_text(again / "features" / "dch.libsvm"),
+            read_text(dir / "features" / "dch.libsvm"));
+
+  if (graspd::find_chromium().empty()) GTEST_SKIP() << "no chromium: report.html not opened";
+  for (const char* plot : {"roc_4to4.png", "roc_5to5.png", "roc_4to5.png", "roc_5to4.png"})
+    EXPECT_GT(fs::file_size(dir / plot), 1000u) << plot;
+  const graspd::BrowserResult page = graspd::dump_dom((dir / "report.html").string());
+  ASSERT_TRUE(page.ok) << page.error;
+  EXPECT_EQ(page.dom.find("data-console-errors"), std::string::npos)
+      << page.dom.substr(0, page.dom.find("<style>"));
+  const std::size_t status = page.dom.find("<b id=\"status\">");
+  ASSERT_NE(status, std::string::npos);
+  EXPECT_EQ(page.dom.substr(status + 15, 3), "ok:") << page.dom.substr(status, 120);
+  const std::string shot = std::string(GRASPD_TEST_OUTPUT_DIR) + "/report_screenshot.png";
+  EXPECT_TRUE(graspd::screenshot((dir / "report.html").string(), shot, 1300, 1000).ok);
+  fs::remove_all(dir);
+  fs::remove_all(again);
+}
+
+TEST(ExperimentCli, BadOptionsAreRefusedClearly) {
+  CommandResult r = graspd("experiment --rows dch,sift");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("unknown row 'sift'"), std::string::npos) << r.err;
+  r = graspd("experiment --folds 1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--folds"), std::string::npos) << r.err;
+  r = graspd("experiment --paper --scaled");
+  EXPECT_NE(r.exit_code, 0);
+}
+
+}  // namespace

@@ -5,7 +5,8 @@ target_include_directories(graspd_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_client PUBLIC graspd_proto)
 target_compile_options(graspd_client PRIVATE ${GRASPD_WARNINGS})
 
-add_executable(graspctl graspctl/main.cpp)
+add_executable(graspctl graspctl/main.cpp graspctl/client_session.cpp
+  graspctl/experiment_command.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client CLI11::CLI11)
 target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
 

@@ -51,6 +51,7 @@ add_library(graspd_daemon
   daemon/server.cpp
   daemon/stored_object.cpp
   daemon/sweep_job.cpp
+  daemon/experiment_job.cpp
   daemon/task_pool.cpp
 )
 target_include_directories(graspd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -60,7 +60,7 @@ std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt) {
 }
 
 ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const ExperimentSpec& spec,
-                                const ExperimentOptions& options, const FeatureSource& features) {
+                                const ExperimentOptions& options, ExperimentCache& cache) {
   const AngleSetData& train_set = angle_set_named(data, spec.train_angles);
   const AngleSetData& test_set = angle_set_named(data, spec.test_angles);
   const std::vector<std::size_t> train_attempts =
@@ -74,9 +74,9 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
     RowResult row;
     row.row = name;
     const ValidColumns train =
-        keep_finite_columns(labelled(train_set, features(train_set, name), train_attempts));
+        keep_finite_columns(labelled(train_set, cache.features(train_set, name), train_attempts));
     const ValidColumns test =
-        keep_finite_columns(labelled(test_set, features(test_set, name), test_attempts));
+        keep_finite_columns(labelled(test_set, cache.features(test_set, name), test_attempts));
     row.dim = static_cast<int>(train.set.dim());
     row.n_train = train.set.size();
     row.n_test = test.set.size();
@@ -87,7 +87,8 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
     GridSearchParams search = options.search;
     search.seed = options.seed;
     search.threads = options.threads;
-    row.search = train_with_grid_search(train.set, search);
+    row.search = cache.search(spec.train_angles, name,
+                              [&] { return train_with_grid_search(train.set, search); });
     const Eigen::VectorXd scores = row.search.model.decision_values(test.set.features);
     row.roc = roc_curve(scores, test.set.labels);
     row.auc_ci =
@@ -100,7 +101,7 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
   return result;
 }
 
-const DescriptorSet& FeatureCache::get(const AngleSetData& set, const std::string& row) {
+const DescriptorSet& ExperimentCache::features(const AngleSetData& set, const std::string& row) {
   auto it = features_.find({set.name, row});
   if (it == features_.end())
     it = features_.emplace(std::pair(set.name, row), attempt_features(set.plan, row, threads_))
@@ -108,17 +109,21 @@ const DescriptorSet& FeatureCache::get(const AngleSetData& set, const std::strin
   return it->second;
 }
 
+const GridSearchResult& ExperimentCache::search(const std::string& train_angles,
+                                                const std::string& row,
+                                                const std::function<GridSearchResult()>& compute) {
+  auto it = searches_.find({train_angles, row});
+  if (it == searches_.end()) it = searches_.emplace(std::pair(train_angles, row), compute()).first;
+  return it->second;
+}
+
 std::vector<ExperimentResult> run_experiments(const std::vector<AngleSetData>& data,
                                               const std::vector<ExperimentSpec>& specs,
                                               const ExperimentOptions& options,
-                                              FeatureCache& cache) {
-  const FeatureSource features = [&](const AngleSetData& set,
-                                     const std::string& row) -> const DescriptorSet& {
-    return cache.get(set, row);
-  };
+                                              ExperimentCache& cache) {
   std::vector<ExperimentResult> results;
   for (const ExperimentSpec& spec : specs)
-    results.push_back(run_experiment(data, spec, options, features));
+    results.push_back(run_experiment(data, spec, options, cache));
   return results;
 }
 

@@ -70,32 +70,33 @@ struct ExperimentResult {
   std::vector<RowResult> rows;
 };
 
-// Features of one row for one angle set: cached by the caller and passed in, so that the four
-// experiments compute each descriptor once per angle set.
-using FeatureSource = std::function<const DescriptorSet&(const AngleSetData&, const std::string&)>;
-
-// Throws std::invalid_argument on an unknown angle set or row, and passes on what learning
-// throws (one class only in the training or test attempts, too few grasp points for two folds).
-ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const ExperimentSpec& spec,
-                                const ExperimentOptions& options, const FeatureSource& features);
-
-// Each feature row of each angle set computed once, on first use. Not thread-safe; the data
-// must outlive it.
-class FeatureCache {
+// What the four experiments share, computed once on first use: each feature row of each angle
+// set, and each training set's grid search (4→4 and 4→5 train the same model). Not
+// thread-safe; the data must outlive it.
+class ExperimentCache {
  public:
-  explicit FeatureCache(int threads = 0) : threads_(threads) {}
-  const DescriptorSet& get(const AngleSetData& set, const std::string& row);
+  explicit ExperimentCache(int threads = 0) : threads_(threads) {}
+  const DescriptorSet& features(const AngleSetData& set, const std::string& row);
+  const GridSearchResult& search(const std::string& train_angles, const std::string& row,
+                                 const std::function<GridSearchResult()>& compute);
 
  private:
   int threads_;
   std::map<std::pair<std::string, std::string>, DescriptorSet> features_;
+  std::map<std::pair<std::string, std::string>, GridSearchResult> searches_;
 };
 
-// Every experiment of `specs` on `data`, features from `cache`.
+// One experiment. Throws std::invalid_argument on an unknown angle set or row, and passes on
+// what learning throws (one class only in the training or test attempts, too few grasp points
+// for two folds).
+ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const ExperimentSpec& spec,
+                                const ExperimentOptions& options, ExperimentCache& cache);
+
+// Every experiment of `specs` on `data`.
 std::vector<ExperimentResult> run_experiments(const std::vector<AngleSetData>& data,
                                               const std::vector<ExperimentSpec>& specs,
                                               const ExperimentOptions& options,
-                                              FeatureCache& cache);
+                                              ExperimentCache& cache);
 
 // The grasp point an attempt belongs to, as a group id for the folds: (pose, point).
 std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt);

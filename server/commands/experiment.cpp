@@ -93,7 +93,7 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   const double data_s = since(start);
 
   const auto learning_start = std::chrono::steady_clock::now();
-  FeatureCache features(o.threads);
+  ExperimentCache features(o.threads);
   run.results = run_experiments(run.data, paper_experiments(), run.options, features);
   const double learning_s = since(learning_start);
   print_auc_table(run.results);

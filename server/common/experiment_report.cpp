@@ -1,6 +1,7 @@
 // experiment_report.cpp — report.md, attempts.csv, the libsvm files and the plots.
 #include "common/experiment_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,7 +103,7 @@ bool valid_column(const DescriptorSet& f, std::size_t a) {
          f.values.col(static_cast<Eigen::Index>(a)).allFinite();
 }
 
-std::string attempts_csv(const ExperimentRun& run, FeatureCache& features,
+std::string attempts_csv(const ExperimentRun& run, ExperimentCache& features,
                          const std::vector<std::string>& rows) {
   std::ostringstream csv;
   csv << "angle_set,attempt,object,pose,grasp_point,roll_deg,outcome,reason,x_m,y_m,z_m,"
@@ -112,7 +113,8 @@ std::string attempts_csv(const ExperimentRun& run, FeatureCache& features,
       const GraspRecord& r = set.records[a];
       std::string invalid;
       for (const std::string& row : rows)
-        if (!valid_column(features.get(set, row), a)) invalid += (invalid.empty() ? "" : ";") + row;
+        if (!valid_column(features.features(set, row), a))
+          invalid += (invalid.empty() ? "" : ";") + row;
       csv << set.name << ',' << a << ',' << r.object << ','
           << set.plan.poses[set.plan.attempt_pose[a]].pose_name << ',' << r.grasp_point << ','
           << r.roll_deg << ',' << to_string(r.outcome) << ',' << to_string(r.reason) << ','
@@ -126,10 +128,11 @@ std::string attempts_csv(const ExperimentRun& run, FeatureCache& features,
 // libsvm's format: label (+1 success, −1 failed, 0 unfeasible) then index:value for the non-zero
 // features. libsvm has no missing-value marker, so an attempt whose descriptor is invalid gets
 // label 0 and no features, like an unfeasible one; attempts.csv's invalid_features says which.
-std::string libsvm_text(const ExperimentRun& run, FeatureCache& features, const std::string& row) {
+std::string libsvm_text(const ExperimentRun& run, ExperimentCache& features,
+                        const std::string& row) {
   std::ostringstream out;
   for (const AngleSetData& set : run.data) {
-    const DescriptorSet& f = features.get(set, row);
+    const DescriptorSet& f = features.features(set, row);
     for (std::size_t a = 0; a < set.records.size(); ++a) {
       const auto column = f.values.col(static_cast<Eigen::Index>(a));
       const bool valid = valid_column(f, a);
@@ -151,6 +154,16 @@ std::string libsvm_text(const ExperimentRun& run, FeatureCache& features, const 
 const std::vector<std::string>& plotted_rows() {
   static const std::vector<std::string> rows{"dch", "shot", "spin", "fpfh"};
   return rows;
+}
+
+std::vector<std::string> model_names(const ExperimentRun& run) {
+  std::vector<std::string> names;
+  for (const ExperimentResult& result : run.results)
+    for (const RowResult& row : result.rows) {
+      const std::string name = result.spec.train_angles + "_" + row.row;
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  return names;
 }
 
 std::string roc_file_stem(const ExperimentSpec& spec) {
@@ -192,11 +205,17 @@ std::string experiment_markdown(const ExperimentRun& run) {
   return md.str();
 }
 
-std::vector<std::string> write_experiment_report(const ExperimentRun& run, FeatureCache& features,
+std::vector<std::string> write_experiment_report(const ExperimentRun& run,
+                                                 ExperimentCache& features,
                                                  const std::string& dir) {
   std::vector<std::string> notes;
   const fs::path root(dir);
   fs::create_directories(root / "features");
+  fs::create_directories(root / "models");
+  for (const ExperimentResult& result : run.results)
+    for (const RowResult& row : result.rows)
+      write_file(root / "models" / (result.spec.train_angles + "_" + row.row + ".model"),
+                 serialize_svm_model(row.search.model));
   write_file(root / "results.json", experiment_results_json(run).dump(2) + "\n");
   write_file(root / "report.md", experiment_markdown(run));
   write_file(root / "report.html", experiment_html(run));

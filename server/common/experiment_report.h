@@ -8,6 +8,7 @@
 //                         copy drawn by headless Chromium (headless_browser.h) when present
 //   attempts.csv          every attempt of every angle set: where, what roll, what happened
 //   features/<row>.libsvm each feature row in libsvm's text format, rows as in attempts.csv
+//   models/<name>.model   each trained classifier (svm_classifier.h's text form)
 // so that any other tool can redo the learning. Written to DIR (created if needed); files of
 // the same names are replaced, each through a temporary file and a rename.
 #pragma once
@@ -22,13 +23,17 @@ namespace graspd {
 // The four descriptors the paper compares, the rows the ROC plots show.
 const std::vector<std::string>& plotted_rows();
 
+// One model per training angle set and feature row, named "<train angles>_<row>" (the
+// experiments 4→4 and 4→5 train the same model).
+std::vector<std::string> model_names(const ExperimentRun& run);
+
 // The file name of an experiment's plot without its extension: "roc_4to5".
 std::string roc_file_stem(const ExperimentSpec& spec);
 
 // Throws std::runtime_error naming the file that could not be written. Returns notes on what
 // could not be made (the PNG plots without a browser).
-std::vector<std::string> write_experiment_report(const ExperimentRun& run, FeatureCache& features,
-                                                 const std::string& dir);
+std::vector<std::string> write_experiment_report(const ExperimentRun& run,
+                                                 ExperimentCache& features, const std::string& dir);
 
 // report.md's text, for printing.
 std::string experiment_markdown(const ExperimentRun& run);

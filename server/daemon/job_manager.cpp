@@ -152,6 +152,7 @@ void JobManager::pump() {
       } else {
         while (job.next < job.total && job.done_mask[job.next]) ++job.next;
         if (job.next >= job.total) continue;
+        if (job.work->runs_last(job.next) && job.done + 1 < job.total) continue;
         start_task(job, job.next++);
       }
       round_robin_ = it->first;
@@ -223,6 +224,9 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
           job.done_mask[static_cast<std::size_t>(index)] = true;
           ++job.done;
         }
+      if (job.work->wants_records() && job.done > 0)
+        for (const auto& [index, text] : database_.attempts(id, 0, job.row.total))
+          job.work->recorded(static_cast<std::size_t>(index), json::parse(text));
       persist(job);
       if (job.cancel_requested)
         finish(job, "cancelled", "");
@@ -261,6 +265,7 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
       job.done_mask[index] = true;
       ++job.done;
       job.count_outcome(record);
+      if (job.work->wants_records()) job.work->recorded(index, record);
     }
     settle(job);
     pump();
@@ -298,7 +303,9 @@ void JobManager::store_held_locked() {
       if (!job->done_mask[it->first]) {
         job->done_mask[it->first] = true;
         ++job->done;
-        job->count_outcome(json::parse(it->second));
+        const json record = json::parse(it->second);
+        job->count_outcome(record);
+        if (job->work && job->work->wants_records()) job->work->recorded(it->first, record);
       }
       job->held.erase(it);
     }

@@ -49,6 +49,12 @@ class JobWork {
   virtual std::size_t plan() = 0;                     // returns the number of tasks
   virtual nlohmann::json run(std::size_t index) = 0;  // one task's record
   [[nodiscard]] virtual std::vector<std::string> objects() const = 0;  // ids it uses
+  // A task that starts only once every other task has its record (an experiment's learning).
+  [[nodiscard]] virtual bool runs_last(std::size_t /*index*/) const { return false; }
+  // With wants_records(), recorded() sees every stored record: those a resumed job already had
+  // (once planned) and each new one as it is committed, always before a runs_last task starts.
+  [[nodiscard]] virtual bool wants_records() const { return false; }
+  virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
 };
 
 // Creates the work for (kind, params); throws RpcError for params that cannot work (an unknown

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "daemon/dispatcher.h"
+#include "daemon/experiment_job.h"
 #include "daemon/network.h"
 #include "daemon/sweep_job.h"
 #include "proto/jsonrpc.h"
@@ -116,6 +117,7 @@ int run_server(ServerConfig config) {
       [&objects, &pool, limits = config.limits](
           const std::string& kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
         if (kind == "sweep") return make_sweep_job(params, objects, pool, limits);
+        if (kind == "experiment") return make_experiment_job(params, objects, pool, limits);
         throw proto::RpcError(proto::ErrorCode::invalid_params, "unknown job kind '" + kind + "'");
       },
       config.limits.max_queued_jobs);

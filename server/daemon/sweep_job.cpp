@@ -101,83 +101,69 @@ void check_size(const std::vector<PaperSweep>& parts, const Limits& limits) {
                        " (--max-job-attempts): split it into several jobs");
 }
 
-class SweepJob : public JobWork {
- public:
-  json params;
-  TaskPool* pool = nullptr;
-  std::vector<PaperSweep> parts;
-  // The paper's data set: its stock objects are loaded (and decomposed) by plan(), on a
-  // worker, not by sweep.start on the network thread (seconds on a cold cache).
-  std::optional<PaperSweepOptions> paper;
-  std::vector<std::shared_ptr<const StoredObject>> held;  // keeps meshes and bodies alive
-  std::vector<SweepPlan> plans;
-  std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
-
-  std::size_t plan() override {
-    if (paper && parts.empty()) {
-      try {
-        parts = paper_sweeps(*paper);
-      } catch (const std::exception& e) {
-        throw std::runtime_error(std::string("the stock objects cannot be loaded: ") + e.what());
-      }
-      configure(parts, params);
-    }
-    // Every pose of every part is one piece of planning; they run on all workers.
-    std::vector<std::vector<PoseSlot>> slots;
-    std::vector<std::pair<std::size_t, std::size_t>> pieces;  // (part, slot)
-    for (std::size_t part = 0; part < parts.size(); ++part) {
-      slots.push_back(pose_slots(parts[part].config));
-      for (std::size_t slot = 0; slot < slots.back().size(); ++slot)
-        pieces.emplace_back(part, slot);
-    }
-    std::vector<PosePlan> planned(pieces.size());
-    pool->run_shared(
-        pieces.size(),
-        [&](std::size_t i) {
-          if (stop_requested) return;  // cancelled or shutting down: the rest is skipped
-          const auto [part, slot] = pieces[i];
-          planned[i] = plan_pose(parts[part].config, slots[part], slot, /*threads=*/1);
-        },
-        /*interactive=*/false);
-    if (stop_requested) throw std::runtime_error("planning stopped");
-    plans.clear();
-    index.clear();
-    std::size_t next = 0;
-    for (std::size_t part = 0; part < parts.size(); ++part) {
-      std::vector<PosePlan> poses(
-          std::make_move_iterator(planned.begin() + static_cast<std::ptrdiff_t>(next)),
-          std::make_move_iterator(planned.begin() +
-                                  static_cast<std::ptrdiff_t>(next + slots[part].size())));
-      next += slots[part].size();
-      plans.push_back(assemble_plan(parts[part].config, std::move(poses)));
-      for (std::size_t a = 0; a < plans.back().attempts.size(); ++a) index.emplace_back(part, a);
-    }
-    return index.size();
-  }
-
-  json run(std::size_t task) override {
-    const auto [part, attempt] = index.at(task);
-    const SweepPlan& plan = plans[part];
-    const GraspRecord record = run_grasp_attempt(plan.attempts[attempt], plan.physics);
-    const PlannedPose& pose = plan.poses[plan.attempt_pose[attempt]];
-    const SweepConfig& config = parts[part].config;
-    return to_json(record,
-                   {task, pose.pose_index, pose.pose_name, parts[part].angle_set_name, config.seed,
-                    config.camera.noise.enabled, config.object_set, to_string(config.sampler)});
-  }
-
-  [[nodiscard]] std::vector<std::string> objects() const override {
-    std::vector<std::string> ids;
-    for (const auto& object : held) ids.push_back(object->id);
-    return ids;
-  }
-};
-
 }  // namespace
 
-std::unique_ptr<JobWork> make_sweep_job(const json& params, const ObjectRegistry& registry,
-                                        TaskPool& pool, const Limits& limits) {
-  auto job = std::make_unique<SweepJob>();
+std::size_t SweepWork::plan() {
+  if (paper && parts.empty()) {
+    try {
+      parts = paper_sweeps(*paper);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("the stock objects cannot be loaded: ") + e.what());
+    }
+    configure(parts, params);
+  }
+  // Every pose of every part is one piece of planning; they run on all workers.
+  std::vector<std::vector<PoseSlot>> slots;
+  std::vector<std::pair<std::size_t, std::size_t>> pieces;  // (part, slot)
+  for (std::size_t part = 0; part < parts.size(); ++part) {
+    slots.push_back(pose_slots(parts[part].config));
+    for (std::size_t slot = 0; slot < slots.back().size(); ++slot) pieces.emplace_back(part, slot);
+  }
+  std::vector<PosePlan> planned(pieces.size());
+  pool->run_shared(
+      pieces.size(),
+      [&](std::size_t i) {
+        if (stop_requested) return;  // cancelled or shutting down: the rest is skipped
+        const auto [part, slot] = pieces[i];
+        planned[i] = plan_pose(parts[part].config, slots[part], slot, /*threads=*/1);
+      },
+      /*interactive=*/false);
+  if (stop_requested) throw std::runtime_error("planning stopped");
+  plans.clear();
+  index.clear();
+  std::size_t next = 0;
+  for (std::size_t part = 0; part < parts.size(); ++part) {
+    std::vector<PosePlan> poses(
+        std::make_move_iterator(planned.begin() + static_cast<std::ptrdiff_t>(next)),
+        std::make_move_iterator(planned.begin() +
+                                static_cast<std::ptrdiff_t>(next + slots[part].size())));
+    next += slots[part].size();
+    plans.push_back(assemble_plan(parts[part].config, std::move(poses)));
+    for (std::size_t a = 0; a < plans.back().attempts.size(); ++a) index.emplace_back(part, a);
+  }
+  return index.size();
+}
+
+json SweepWork::run(std::size_t task) {
+  const auto [part, attempt] = index.at(task);
+  const SweepPlan& plan = plans[part];
+  const GraspRecord record = run_grasp_attempt(plan.attempts[attempt], plan.physics);
+  const PlannedPose& pose = plan.poses[plan.attempt_pose[attempt]];
+  const SweepConfig& config = parts[part].config;
+  return to_json(record,
+                 {task, pose.pose_index, pose.pose_name, parts[part].angle_set_name, config.seed,
+                  config.camera.noise.enabled, config.object_set, to_string(config.sampler)});
+}
+
+std::vector<std::string> SweepWork::objects() const {
+  std::vector<std::string> ids;
+  for (const auto& object : held) ids.push_back(object->id);
+  return ids;
+}
+
+std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegistry& registry,
+                                          TaskPool& pool, const Limits& limits) {
+  auto job = std::make_unique<SweepWork>();
   job->pool = &pool;
   job->params = params;
   const bool paper = params.value("paper", false);

@@ -9,19 +9,43 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "daemon/config.h"
 #include "daemon/job_manager.h"
 #include "daemon/object_registry.h"
+#include "sweeps/paper_sweeps.h"
 
 namespace graspd::server {
+
+// A sweep job's work. After plan(), `parts` and `plans` hold the configuration and plan of each
+// part (the paper's configuration: angle set "4", then "5"); task i is the attempts of part 0
+// in plan order, then those of part 1, and so on.
+class SweepWork : public JobWork {
+ public:
+  std::size_t plan() override;
+  nlohmann::json run(std::size_t task) override;
+  [[nodiscard]] std::vector<std::string> objects() const override;
+
+  nlohmann::json params;
+  TaskPool* pool = nullptr;
+  std::vector<PaperSweep> parts;
+  // The paper's data set: its stock objects are loaded (and decomposed) by plan(), on a
+  // worker, not by sweep.start on the network thread (seconds on a cold cache).
+  std::optional<PaperSweepOptions> paper;
+  std::vector<std::shared_ptr<const StoredObject>> held;  // keeps meshes and bodies alive
+  std::vector<SweepPlan> plans;
+  std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
+};
 
 // Throws RpcError(invalid_params / not_found) for parameters that cannot run, and
 // RpcError(limit_exceeded) when the sweep would plan more poses or attempts than `limits`
 // allow (counted before anything is planned). Planning spreads the poses over `pool`'s workers
 // (the plan is the same for any number) and stops early once JobWork::stop_requested is set.
-std::unique_ptr<JobWork> make_sweep_job(const nlohmann::json& params, const ObjectRegistry& objects,
-                                        TaskPool& pool, const Limits& limits);
+std::unique_ptr<SweepWork> make_sweep_job(const nlohmann::json& params,
+                                          const ObjectRegistry& objects, TaskPool& pool,
+                                          const Limits& limits);
 
 }  // namespace graspd::server

@@ -133,7 +133,7 @@ TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
   ExperimentOptions options;
   options.rows = {"dch", "fpfh", "roll"};
   options.bootstrap_resamples = 200;
-  FeatureCache cache;
+  ExperimentCache cache;
   const std::vector<ExperimentResult> results =
       run_experiments(data, paper_experiments(), options, cache);
   ASSERT_EQ(results.size(), 4u);
@@ -154,7 +154,7 @@ TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
     }
   }
   // The same inputs give the same numbers.
-  FeatureCache again;
+  ExperimentCache again;
   const auto repeat = run_experiments(data, {paper_experiments()[2]}, options, again);
   EXPECT_EQ(repeat[0].rows[0].test_scores, results[2].rows[0].test_scores);
 }
@@ -165,7 +165,7 @@ TEST(Experiment, AMissingAngleSetOrOneClassIsAClearError) {
   ExperimentOptions options;
   options.rows = {"roll"};
   options.train_objects = {"can"};
-  FeatureCache cache;
+  ExperimentCache cache;
   EXPECT_THROW(run_experiments({set}, {{"4→5", "4", "5"}}, options, cache), std::invalid_argument);
   for (GraspRecord& r : set.records)
     if (r.outcome == GraspOutcome::success) r.outcome = GraspOutcome::failed;

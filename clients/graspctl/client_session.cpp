@@ -1,0 +1,79 @@
+// client_session.cpp — see client_session.h.
+#include "client_session.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+namespace graspd::graspctl {
+
+using client::RpcClient;
+using nlohmann::json;
+
+std::unique_ptr<RpcClient> open(const Options& o) {
+  std::string endpoint = o.connect;
+  if (endpoint.empty()) {
+    if (const char* env = std::getenv("GRASPD_CONNECT"))
+      endpoint = env;
+    else if (!o.data_dir.empty())
+      endpoint = graspd::client::endpoint_from_data_dir(o.data_dir);
+    else
+      endpoint = "127.0.0.1:7350";
+  }
+  auto client = std::make_unique<RpcClient>(endpoint, o.timeout_s);
+  if (!o.token.empty()) client->call("session.auth", {{"token", o.token}});
+  return client;
+}
+
+void print_job(const json& j) {
+  const json& c = j["outcomes"];
+  const std::string total = j["total"].is_null() ? "?" : std::to_string(j["total"].get<long>());
+  std::printf("%-8s %-10s %6ld/%-6s success %ld  failed %ld  unfeasible %ld%s\n",
+              j.value("job", "").c_str(), j.value("state", "").c_str(), j["done"].get<long>(),
+              total.c_str(), c.value("success", 0L), c.value("failed", 0L),
+              c.value("unfeasible", 0L),
+              j.contains("error") ? ("  error: " + j["error"].get<std::string>()).c_str() : "");
+}
+
+json follow(RpcClient& client, const std::string& job, bool quiet) {
+  const bool tty = isatty(STDERR_FILENO) && !quiet;
+  json status = client.call("job.subscribe", {{"job", job}});
+  auto draw = [&](const json& s) {
+    if (!tty) return;
+    const double total = s["total"].is_null() ? 0.0 : s["total"].get<double>();
+    const double done = s["done"].get<double>();
+    const int width = 30, filled = total > 0 ? static_cast<int>(width * done / total) : 0;
+    std::fprintf(stderr, "\r%s %-9s [%s%s] %.0f/%s", job.c_str(), s.value("state", "").c_str(),
+                 std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done,
+                 total > 0 ? std::to_string(static_cast<long>(total)).c_str() : "?");
+    std::fflush(stderr);
+  };
+  auto finished = [](const json& s) {
+    const std::string state = s.value("state", "");
+    return state == "succeeded" || state == "failed" || state == "cancelled";
+  };
+  draw(status);
+  while (!finished(status)) {
+    if (auto n = client.wait_notification(1.0)) {
+      if (n->value("method", "") == "job.progress" && (*n)["params"].value("job", "") == job)
+        status = (*n)["params"];
+    } else {
+      status = client.call("job.status", {{"job", job}});  // a missed notification cannot stall us
+    }
+    draw(status);
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  return status;
+}
+
+void emit(const Options& o, const json& result, const std::function<void(const json&)>& human) {
+  if (o.json_output)
+    std::cout << result.dump(2) << '\n';
+  else
+    human(result);
+}
+
+}  // namespace graspd::graspctl

@@ -1,0 +1,34 @@
+// client_session.h — what graspctl's subcommands share: the connection options, opening a
+// session, following a job with a progress bar, and printing a result as text or JSON.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "rpc/rpc_client.h"
+
+namespace graspd::graspctl {
+
+struct Options {
+  std::string connect, data_dir, token;
+  bool json_output = false;
+  double timeout_s = 0.0;
+};
+
+// Connects (--connect, else $GRASPD_CONNECT, else DIR/server.json, else 127.0.0.1:7350) and
+// authenticates when a token is given. Throws client::ConnectionError.
+std::unique_ptr<client::RpcClient> open(const Options& o);
+
+void print_job(const nlohmann::json& status);
+
+// Prints a progress bar (on a terminal, unless quiet) until the job ends; returns its final
+// status.
+nlohmann::json follow(client::RpcClient& client, const std::string& job, bool quiet);
+
+// The JSON result with --json, else human(result).
+void emit(const Options& o, const nlohmann::json& result,
+          const std::function<void(const nlohmann::json&)>& human);
+
+}  // namespace graspd::graspctl

@@ -1,0 +1,91 @@
+// experiment_command.cpp — see experiment_command.h.
+#include "experiment_command.h"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+namespace graspd::graspctl {
+
+using nlohmann::json;
+
+void print_auc_table(const json& results) {
+  const json& experiments = results["experiments"];
+  if (experiments.empty()) return;
+  std::printf("%-8s", "AUC");
+  for (const auto& [row, _] : experiments[0]["descriptors"].items())
+    std::printf(" %10s", row.c_str());
+  std::printf("   dch 95%% CI\n");
+  for (const json& e : experiments) {
+    std::printf("%-8s", e.value("name", "").c_str());
+    for (const auto& [row, d] : e["descriptors"].items())
+      std::printf(" %10.3f", d["auc"].get<double>());
+    if (e["descriptors"].contains("dch"))
+      std::printf("   %.3f–%.3f", e["descriptors"]["dch"]["auc_ci"][0].get<double>(),
+                  e["descriptors"]["dch"]["auc_ci"][1].get<double>());
+    std::printf("\n");
+  }
+}
+
+namespace {
+
+struct ExperimentArgs {
+  bool scaled = false, noise = false, no_wait = false;
+  std::int64_t seed = 1;
+  std::vector<std::string> rows;
+  std::string report, key;
+};
+
+}  // namespace
+
+void add_experiment_command(CLI::App& app, const Options& o, std::function<int()>& action) {
+  auto args = std::make_shared<ExperimentArgs>();
+  auto* cmd = app.add_subcommand("experiment",
+                                 "run the paper's experiment on the server; print the AUC table");
+  cmd->add_flag("--scaled", args->scaled, "the scaled configuration (about 10x the attempts)");
+  cmd->add_option("--seed", args->seed, "sampling, noise, folds and bootstrap seed");
+  cmd->add_flag("--noise", args->noise, "sense with depth noise");
+  cmd->add_option("--rows", args->rows, "feature rows (default all)")->delimiter(',');
+  cmd->add_option("--report", args->report, "report directory name under DATA_DIR/reports");
+  cmd->add_option("--key", args->key, "client key: retrying with it does not start a second job");
+  cmd->add_flag("--no-wait", args->no_wait, "print the job id and return");
+  cmd->callback([&o, &action, args] {
+    action = [&o, args] {
+      json p = {{"seed", args->seed}, {"scaled", args->scaled}, {"noise", args->noise}};
+      if (!args->rows.empty()) p["rows"] = args->rows;
+      if (!args->report.empty()) p["report"] = args->report;
+      if (!args->key.empty()) p["client_key"] = args->key;
+      auto client = open(o);
+      const auto start = std::chrono::steady_clock::now();
+      const json started = client->call("experiment.start", p);
+      const std::string job = started["job"];
+      if (args->no_wait) {
+        emit(o, started, [&](const json&) {
+          std::printf("%s %s\n", job.c_str(), started.value("state", "").c_str());
+        });
+        return 0;
+      }
+      const json status = follow(*client, job, o.json_output);
+      if (status["state"] != "succeeded") {
+        emit(o, status, print_job);
+        return 4;
+      }
+      const json outcome = client->call("experiment.results", {{"job", job}});
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      emit(o, outcome, [&](const json& r) {
+        print_auc_table(r["results"]);
+        std::string where = r.value("report_dir", "");
+        if (!o.data_dir.empty()) where = o.data_dir + "/" + where;
+        std::printf("%s: %zu attempts and the learning in %.0f s; report in %s/report.html\n",
+                    job.c_str(), status["total"].get<std::size_t>() - 1, seconds, where.c_str());
+        for (const json& note : r.value("notes", json::array()))
+          std::printf("note: %s\n", note.get<std::string>().c_str());
+      });
+      return 0;
+    };
+  });
+}
+
+}  // namespace graspd::graspctl

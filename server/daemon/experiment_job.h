@@ -1,0 +1,32 @@
+// experiment_job.h — the "experiment" job kind: the paper's learning experiment run by the
+// server, with the same numbers as `graspd experiment` (results.json byte for byte).
+//
+// Its tasks are the grasp attempts of the paper's (or the scaled) configuration, exactly those
+// of a sweep job with `paper: true` (sweep_job.h), and one last task that learns: it starts
+// once every attempt has its record, rebuilds the data set from the plan and the records
+// (after a restart, from the stored ones), runs the four experiments and writes the report
+// directory (common/experiment_report.h) to DATA_DIR/reports/<report>, models included. Its
+// record is {"results": results.json, "report_dir", "models": [ids]}.
+//
+// Parameters: scaled, object_set, seed, noise, physics (as sweep.start's), rows, folds, grid
+// ("authors" or "extended"), bootstrap, report (a directory name).
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "daemon/config.h"
+#include "daemon/job_manager.h"
+#include "daemon/object_registry.h"
+
+namespace graspd::server {
+
+// Throws RpcError(invalid_params) for parameters that cannot run.
+std::unique_ptr<JobWork> make_experiment_job(const nlohmann::json& params,
+                                             const ObjectRegistry& objects, TaskPool& pool,
+                                             const Limits& limits);
+
+// The default report directory name for these parameters: experiment-<paper|scaled>-seed<N>.
+std::string default_report_name(const nlohmann::json& params);
+
+}  // namespace graspd::server

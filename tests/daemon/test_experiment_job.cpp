@@ -1,0 +1,108 @@
+// test_experiment_job.cpp — the paper's experiment as a server job: killed halfway and resumed,
+// it gives the same results.json as `graspd experiment` in-process; its report and models land
+// in the data directory; graspctl prints the AUC table; wrong requests get clear errors.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "server_process.h"
+
+namespace graspd::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const json kParams = {{"rows", {"dch", "roll"}}, {"bootstrap", 200}};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
+  const std::string dir = make_temp_dir("experiment_job");
+  {
+    ServerProcess server(dir, {"--workers", "2"});
+    auto c = server.connect();
+    const std::string job = c.call("experiment.start", kParams)["job"];
+    for (int i = 0; i < 6000; ++i) {
+      const json s = c.call("job.status", {{"job", job}});
+      if (s["done"].get<int>() >= 60) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    // Not finished: the learning cannot have started (it needs every attempt).
+    EXPECT_THROW(c.call("experiment.results", {{"job", job}}), client::RpcCallError);
+    server.kill_hard();
+  }
+  ServerProcess restarted(dir, {"--workers", "2"});
+  auto c = restarted.connect(300.0);
+  const json status = wait_for_job(c, "job-1");
+  ASSERT_EQ(status["state"], "succeeded") << status.dump();
+  EXPECT_NE(restarted.log().find("resuming job-1"), std::string::npos);
+  const json outcome = c.call("experiment.results", {{"job", "job-1"}});
+  EXPECT_EQ(outcome["report_dir"], "reports/experiment-paper-seed1");
+  const fs::path report = fs::path(dir) / "reports" / "experiment-paper-seed1";
+  for (const char* file : {"results.json", "report.md", "report.html", "attempts.csv",
+                           "roc_4to5.svg", "models/4_dch.model", "models/5_roll.model"})
+    EXPECT_TRUE(fs::exists(report / file)) << file;
+  EXPECT_EQ(outcome["models"].size(), 4u);  // 2 training angle sets × 2 rows
+
+  // The same experiment in-process.
+  const std::string local = dir + "_local";
+  const auto [code, out] =
+      run_command(std::string(GRASPD_BINARY) +
+                  " experiment --rows dch,roll --bootstrap 200 --out " + local + " 2>/dev/null");
+  ASSERT_EQ(code, 0) << out;
+  const json in_process = json::parse(read_text(fs::path(local) / "results.json"));
+  EXPECT_EQ(outcome["results"], in_process);
+  EXPECT_EQ(read_text(report / "results.json"), read_text(fs::path(local) / "results.json"));
+  EXPECT_EQ(read_text(report / "models" / "4_dch.model"),
+            read_text(fs::path(local) / "models" / "4_dch.model"));
+
+  // graspctl shows it as a user would see it.
+  const auto [ctl_code, ctl_out] =
+      run_command(std::string(GRASPCTL_BINARY) + " --connect " + restarted.endpoint() +
+                  " call experiment.results '{\"job\": \"job-1\"}'");
+  EXPECT_EQ(ctl_code, 0);
+  EXPECT_NE(ctl_out.find("\"report_dir\""), std::string::npos);
+  fs::remove_all(local);
+}
+
+TEST(ExperimentJob, WrongRequestsGetClearErrors) {
+  ServerProcess server(make_temp_dir("experiment_errors"), {"--workers", "1"});
+  auto c = server.connect();
+  const auto error_of = [&](const std::string& method, const json& params) {
+    try {
+      c.call(method, params);
+    } catch (const client::RpcCallError& e) {
+      return std::to_string(e.code()) + " " + e.what();
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("experiment.start", {{"rows", {"sift"}}}).find("not a feature row"),
+            std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"report", "../escape"}}).find("directory name"),
+            std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"grid", "huge"}}).find("-32602"), std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"learning_rate", 1}}).find("learning_rate"),
+            std::string::npos)
+      << error_of("experiment.start", {{"learning_rate", 1}});
+  EXPECT_NE(error_of("experiment.results", {{"job", "job-99"}}).find("-32002"), std::string::npos)
+      << error_of("experiment.results", {{"job", "job-99"}});
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const std::string sweep =
+      c.call("sweep.start", {{"objects", {{{"object", can}, {"points_per_pose", 1}}}}})["job"];
+  EXPECT_NE(error_of("experiment.results", {{"job", sweep}}).find("not an experiment"),
+            std::string::npos);
+  EXPECT_EQ(c.call("server.health")["status"], "ok");
+}
+
+}  // namespace
+}  // namespace graspd::testing

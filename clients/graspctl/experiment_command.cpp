@@ -13,14 +13,18 @@ using nlohmann::json;
 void print_auc_table(const json& results) {
   const json& experiments = results["experiments"];
   if (experiments.empty()) return;
+  // The paper's four first, then the other rows in the report's order.
+  std::vector<std::string> rows;
+  for (const char* row :
+       {"dch", "shot", "spin", "fpfh", "shot+roll", "spin+roll", "fpfh+roll", "roll"})
+    if (experiments[0]["descriptors"].contains(row)) rows.push_back(row);
   std::printf("%-8s", "AUC");
-  for (const auto& [row, _] : experiments[0]["descriptors"].items())
-    std::printf(" %10s", row.c_str());
+  for (const std::string& row : rows) std::printf(" %10s", row.c_str());
   std::printf("   dch 95%% CI\n");
   for (const json& e : experiments) {
     std::printf("%-8s", e.value("name", "").c_str());
-    for (const auto& [row, d] : e["descriptors"].items())
-      std::printf(" %10.3f", d["auc"].get<double>());
+    for (const std::string& row : rows)
+      std::printf(" %10.3f", e["descriptors"][row]["auc"].get<double>());
     if (e["descriptors"].contains("dch"))
       std::printf("   %.3f–%.3f", e["descriptors"]["dch"]["auc_ci"][0].get<double>(),
                   e["descriptors"]["dch"]["auc_ci"][1].get<double>());

@@ -234,6 +234,15 @@ class Client:
         """sweep.start; returns the job id (a retry with the same client_key returns the same)."""
         return self.call("sweep.start", **params)["job"]
 
+    def start_experiment(self, **params):
+        """experiment.start (the paper's experiment as a job); returns the job id."""
+        return self.call("experiment.start", **params)["job"]
+
+    def experiment_results(self, job):
+        """experiment.results of a finished experiment: {results, report_dir, models, notes};
+        `results` is the report's results.json."""
+        return self.call("experiment.results", job=job)
+
     def job_status(self, job):
         return self.call("job.status", job=job)
 

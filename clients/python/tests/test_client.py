@@ -158,6 +158,30 @@ class ClientTest(unittest.TestCase):
         finally:
             shutil.rmtree(out_dir, ignore_errors=True)
 
+    def test_experiment_batch(self):
+        examples = os.path.join(HERE, "..", "examples")
+        run = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"), "--data-dir",
+                              self.server.dir, "--seeds", "1", "--rows", "dch", "roll",
+                              "--bootstrap", "100"], capture_output=True, text=True, timeout=600)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        # The printed AUCs are those of the report the server wrote.
+        with open(os.path.join(self.server.dir, "reports", "seed-study-paper-1", "results.json"),
+                  encoding="utf-8") as f:
+            results = json.load(f)
+        for e in results["experiments"]:
+            line = next(x for x in run.stdout.splitlines() if x.split()[1:2] == [e["name"]])
+            self.assertAlmostEqual(float(line.split()[2]), e["descriptors"]["dch"]["auc"], places=3)
+        # Submitting again with the same client key finds the same finished job.
+        with self.client() as c:
+            jobs = [j for j in c.jobs() if j["kind"] == "experiment"]
+            self.assertEqual(len(jobs), 1)
+            again = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"),
+                                    "--data-dir", self.server.dir, "--seeds", "1", "--rows", "dch",
+                                    "roll", "--bootstrap", "100"], capture_output=True, text=True,
+                                   timeout=120)
+            self.assertEqual(again.stdout, run.stdout)
+            self.assertEqual(len([j for j in c.jobs() if j["kind"] == "experiment"]), 1)
+
 
 if __name__ == "__main__":
     unittest.main()

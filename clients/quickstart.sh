@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# quickstart.sh — the paper's experiment through the server, as the design intends: starts
+# `graspd serve` on a data directory (default: ./graspd-data), runs the experiment as a job with
+# graspctl (its progress on a terminal), prints the AUC table and where the report is, and stops
+# the server. Extra arguments go to `graspctl experiment` (for example --scaled or --rows dch,spin).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DATA_DIR="${GRASPD_DATA_DIR:-$PWD/graspd-data}"
+mkdir -p "$DATA_DIR"
+build/server/graspd serve --data-dir "$DATA_DIR" --port 0 >"$DATA_DIR/quickstart-server.log" 2>&1 &
+server=$!
+trap 'kill -TERM $server 2>/dev/null; wait $server 2>/dev/null || true' EXIT
+for _ in $(seq 600); do
+  [ -f "$DATA_DIR/server.json" ] && grep -q "\"pid\": *$server\b" "$DATA_DIR/server.json" && break
+  kill -0 $server 2>/dev/null || { cat "$DATA_DIR/quickstart-server.log" >&2; exit 1; }
+  sleep 0.1
+done
+build/clients/graspctl --data-dir "$DATA_DIR" experiment "$@"

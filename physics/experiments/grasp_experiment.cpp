@@ -2,6 +2,7 @@
 #include "experiments/grasp_experiment.h"
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 
 #include "experiments/attempt_features.h"
@@ -46,6 +47,31 @@ LabelledSet labelled(const AngleSetData& set, const DescriptorSet& features,
     out.groups.push_back(grasp_point_group(set.plan, attempts[k]));
   }
   return out;
+}
+
+// The model as a grasp planner: on each test pose, the top_k of all its candidates (unfeasible
+// ones included, as a planner would see them) by decision value, ties by plan order.
+TopPicks top_picks(const AngleSetData& set, const DescriptorSet& features, const SvmModel& model,
+                   const std::vector<std::string>& objects, int top_k) {
+  TopPicks top;
+  top.k = top_k;
+  std::map<std::size_t, std::vector<std::pair<double, std::size_t>>> by_pose;
+  for (std::size_t a = 0; a < set.records.size(); ++a) {
+    const auto column = features.values.col(static_cast<Eigen::Index>(a));
+    if (!contains(objects, set.records[a].object) || !column.allFinite()) continue;
+    const double score = model.decision_values(column)[0];
+    by_pose[set.plan.attempt_pose[a]].emplace_back(-score, a);
+    ++top.candidates;
+    top.candidate_successes += set.records[a].outcome == GraspOutcome::success;
+  }
+  for (auto& [pose, scored] : by_pose) {
+    std::sort(scored.begin(), scored.end());
+    for (std::size_t k = 0; k < scored.size() && k < static_cast<std::size_t>(top_k); ++k) {
+      ++top.picked;
+      top.picked_successes += set.records[scored[k].second].outcome == GraspOutcome::success;
+    }
+  }
+  return top;
 }
 
 }  // namespace
@@ -96,6 +122,8 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
     row.at_threshold = metrics_at_threshold(scores, test.set.labels, 0.0);
     row.test_scores.assign(scores.data(), scores.data() + scores.size());
     for (std::size_t k : test.kept) row.test_attempts.push_back(test_attempts[k]);
+    row.top = top_picks(test_set, cache.features(test_set, name), row.search.model,
+                        options.test_objects, options.top_k);
     result.rows.push_back(std::move(row));
   }
   return result;

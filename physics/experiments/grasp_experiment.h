@@ -47,8 +47,18 @@ struct ExperimentOptions {
   std::vector<std::string> rows;  // feature rows; empty: all of feature_row_names()
   GridSearchParams search;        // its threads are set from `threads`
   int bootstrap_resamples = 2000;
+  int top_k = 3;           // grasps the model picks per test pose (TopPicks)
   std::uint64_t seed = 1;  // of the folds and the bootstrap
   int threads = 0;         // ≤ 0: all cores
+};
+
+// The trained model used as a grasp planner on the test set: per test pose, the top k of all
+// candidate (point, roll) pairs by decision value, unfeasible ones included; picking at random
+// would succeed at candidate_successes / candidates.
+struct TopPicks {
+  int k = 3;
+  std::size_t picked = 0, picked_successes = 0;
+  std::size_t candidates = 0, candidate_successes = 0;
 };
 
 struct RowResult {
@@ -63,6 +73,7 @@ struct RowResult {
   ThresholdMetrics at_threshold;  // decision value 0
   std::vector<double> test_scores;
   std::vector<std::size_t> test_attempts;  // attempt index (test angle set) of each score
+  TopPicks top;
 };
 
 struct ExperimentResult {

@@ -6,7 +6,8 @@
 // unfeasible}}}, "experiments": [{name, train_angles, test_angles, "descriptors": {"<row>":
 // {auc, auc_ci: [lower, upper], n_train, n_test, train_successes, test_successes,
 // train_excluded, test_excluded, dim, constant_scores, roc: [[fpr, tpr], …], params: {c, gamma,
-// folds, requested_folds, cv_auc}, at_threshold: {threshold, accuracy, tpr, fpr, precision}}}}]}.
+// folds, requested_folds, cv_auc}, at_threshold: {threshold, accuracy, tpr, fpr, precision},
+// top_picks: {k, picked, picked_successes, candidates, candidate_successes}}}}]}.
 // No timings: the file is a function of the inputs.
 #pragma once
 

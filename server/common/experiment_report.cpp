@@ -68,8 +68,8 @@ void result_table(std::ostringstream& md, const ExperimentResult& result) {
      << " angles, test on " << result.spec.test_angles << " angles\n\n"
      << "![ROC](" << roc_file_stem(result.spec) << ".svg)\n\n"
      << "| features | AUC | 95% CI | train (succ.) | test (succ.) | C | γ | folds | CV AUC | "
-        "accuracy | TPR | FPR | precision |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "accuracy | TPR | FPR | precision | top-3 succ. |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> warnings;
   for (const RowResult& row : result.rows) {
     const ThresholdMetrics& m = row.at_threshold;
@@ -92,6 +92,16 @@ void result_table(std::ostringstream& md, const ExperimentResult& result) {
       warnings.push_back(row.row + ": " + std::to_string(row.train_excluded) + " training and " +
                          std::to_string(row.test_excluded) +
                          " test attempts left out (invalid descriptor)");
+  }
+  if (!result.rows.empty()) {
+    const TopPicks& t = result.rows.front().top;
+    md << "\nTop-3: the model as a grasp planner, its 3 best-scored candidates on each test pose "
+          "(unfeasible ones included); picking at random succeeds at "
+       << t.candidate_successes << "/" << t.candidates << " = "
+       << format("%.0f%%", t.candidates ? 100.0 * static_cast<double>(t.candidate_successes) /
+                                              static_cast<double>(t.candidates)
+                                        : 0.0)
+       << ".\n";
   }
   md << "\n";
   for (const std::string& w : warnings) md << "- " << w << "\n";

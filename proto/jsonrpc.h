@@ -44,6 +44,11 @@ class RpcError : public std::runtime_error {
   nlohmann::json data_;
 };
 
+// The common case: a request's parameters cannot work (−32602), and the message says why.
+[[noreturn]] inline void throw_invalid_params(const std::string& message) {
+  throw RpcError(ErrorCode::invalid_params, message);
+}
+
 struct Request {
   nlohmann::json id;  // null for a notification
   bool is_notification = false;

@@ -48,7 +48,7 @@ void compute_dch_parallel(Services& s, const DchEngine& engine, int dim,
 }
 
 [[noreturn]] void bad(const std::string& message) {
-  throw RpcError(ErrorCode::invalid_params, message);
+  proto::throw_invalid_params(message);
 }
 
 DescriptorParams descriptor_params(const json& p) {

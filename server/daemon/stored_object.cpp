@@ -26,7 +26,7 @@ constexpr std::size_t kEnginesPerCloud = 4;
 const std::set<std::string> kStockNames = {"drill", "hammer", "can", "table"};
 
 [[noreturn]] void bad(const std::string& message) {
-  throw RpcError(ErrorCode::invalid_params, message);
+  proto::throw_invalid_params(message);
 }
 
 // x,y,z triples from a JSON array or a base64 float32 string (whichever is given).

@@ -17,7 +17,7 @@ using proto::ErrorCode;
 using proto::RpcError;
 
 [[noreturn]] void bad(const std::string& message) {
-  throw RpcError(ErrorCode::invalid_params, message);
+  proto::throw_invalid_params(message);
 }
 
 double number(const json& v, const std::string& what) {

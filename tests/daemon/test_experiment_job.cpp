@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../common/file_text.h"
 #include "server_process.h"
 
 namespace graspd::testing {
@@ -18,13 +19,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const json kParams = {{"rows", {"dch", "roll"}}, {"bootstrap", 200}};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   const std::string dir = make_temp_dir("experiment_job");
@@ -60,11 +54,12 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
       run_command(std::string(GRASPD_BINARY) +
                   " experiment --rows dch,roll --bootstrap 200 --out " + local + " 2>/dev/null");
   ASSERT_EQ(code, 0) << out;
-  const json in_process = json::parse(read_text(fs::path(local) / "results.json"));
+  const json in_process = json::parse(test::file_text(fs::path(local) / "results.json"));
   EXPECT_EQ(outcome["results"], in_process);
-  EXPECT_EQ(read_text(report / "results.json"), read_text(fs::path(local) / "results.json"));
-  EXPECT_EQ(read_text(report / "models" / "4_dch.model"),
-            read_text(fs::path(local) / "models" / "4_dch.model"));
+  EXPECT_EQ(test::file_text(report / "results.json"),
+            test::file_text(fs::path(local) / "results.json"));
+  EXPECT_EQ(test::file_text(report / "models" / "4_dch.model"),
+            test::file_text(fs::path(local) / "models" / "4_dch.model"));
 
   // graspctl shows it as a user would see it.
   const auto [ctl_code, ctl_out] =

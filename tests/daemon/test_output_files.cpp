@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../common/file_text.h"
 #include "server_process.h"
 
 namespace graspd::testing {
@@ -15,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> part_files(const fs::path& dir) {
   std::vector<std::string> found;
@@ -58,7 +52,7 @@ class OutputFiles : public ::testing::Test {
 };
 
 TEST_F(OutputFiles, TheServersOwnFilesAreNeverWritten) {
-  const std::string endpoints = read_file(fs::path(dir) / "server.json");
+  const std::string endpoints = test::file_text(fs::path(dir) / "server.json");
   // The NUL makes a name whose extension looks right but that opens graspd.db.
   EXPECT_EQ(write(std::string("graspd.db\0.json", 15)), -32005);
   EXPECT_EQ(write("server.json"), -32005);
@@ -66,7 +60,7 @@ TEST_F(OutputFiles, TheServersOwnFilesAreNeverWritten) {
   EXPECT_EQ(write("graspd.db-wal.json"), -32005);
   EXPECT_EQ(write("graspd.lock.npy"), -32005);
   EXPECT_EQ(write("cache/x.npy"), -32005);
-  EXPECT_EQ(read_file(fs::path(dir) / "server.json"), endpoints);
+  EXPECT_EQ(test::file_text(fs::path(dir) / "server.json"), endpoints);
 
   // The store still works, and still opens after a restart.
   {
@@ -105,7 +99,7 @@ TEST_F(OutputFiles, PlantedSymlinksAreReplacedOrRefusedNeverFollowed) {
   EXPECT_EQ(write("results/x.npy"), 0);
   EXPECT_TRUE(fs::is_regular_file(fs::path(dir) / "results" / "x.npy"));
 
-  EXPECT_EQ(read_file(victim), "precious");
+  EXPECT_EQ(test::file_text(victim), "precious");
   EXPECT_FALSE(fs::exists(fs::path(outside) / "x.npy"));
   std::vector<std::string> left;
   for (const auto& entry : fs::directory_iterator(dir))

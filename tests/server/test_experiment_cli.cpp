@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../common/file_text.h"
 #include "common/headless_browser.h"
 #include "graspd_command.h"
 
@@ -15,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::size_t line_count(const fs::path& path) {
   std::ifstream in(path);
@@ -41,7 +35,7 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   EXPECT_NE(r.out.find("4 -> 5"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("report in"), std::string::npos) << r.err;
 
-  const json results = json::parse(read_text(dir / "results.json"));
+  const json results = json::parse(graspd::test::file_text(dir / "results.json"));
   ASSERT_EQ(results["experiments"].size(), 4u);
   std::size_t attempts = 0;
   for (const auto& [set, objects] : results["data"].items())
@@ -69,7 +63,7 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   EXPECT_EQ(line_count(dir / "attempts.csv"), attempts + 1);
   EXPECT_EQ(line_count(dir / "features" / "dch.libsvm"), attempts);
   EXPECT_EQ(line_count(dir / "features" / "roll.libsvm"), attempts);
-  const std::string report = read_text(dir / "report.md");
+  const std::string report = graspd::test::file_text(dir / "report.md");
   EXPECT_NE(report.find("paper S / F / U"), std::string::npos);
   EXPECT_NE(report.find("| dch | "), std::string::npos);
   for (const char* plot : {"roc_4to4.svg", "roc_5to5.svg", "roc_4to5.svg", "roc_5to4.svg"})
@@ -79,9 +73,10 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   const fs::path again = dir.string() + "_one_thread";
   const CommandResult one = graspd(kArgs + " --threads 1 --out " + again.string());
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  EXPECT_EQ(read_text(again / "results.json"), read_text(dir / "results.json"));
-  EXPECT_EQ(read_text(again / "features" / "dch.libsvm"),
-            read_text(dir / "features" / "dch.libsvm"));
+  EXPECT_EQ(graspd::test::file_text(again / "results.json"),
+            graspd::test::file_text(dir / "results.json"));
+  EXPECT_EQ(graspd::test::file_text(again / "features" / "dch.libsvm"),
+            graspd::test::file_text(dir / "features" / "dch.libsvm"));
 
   if (graspd::find_chromium().empty()) GTEST_SKIP() << "no chromium: report.html not opened";
   for (const char* plot : {"roc_4to4.png", "roc_5to5.png", "roc_4to5.png", "roc_5to4.png"})

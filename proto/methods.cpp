@@ -315,6 +315,29 @@ std::vector<MethodSpec> build() {
                               {"notes", "array"}}),
                {kNotFound, kConflict},
                false});
+  m.push_back({"model.list",
+               "the classifiers finished experiment jobs trained",
+               {},
+               object_schema({{"models", "array"}}),
+               {},
+               false});
+  m.push_back(
+      {"model.predict",
+       "score candidate grasps (cloud points × rolls) with a trained model; the best first",
+       {param("model", T::string, "model id, as model.list gives it (job-N/4_dch)", true),
+        object_id("cloud object id"),
+        array_of(param("points", T::array, "cloud point indices", true), T::integer, 1, 100000),
+        array_of(param("angles_deg", T::array, "rolls (default 0,45,90,135)"), T::number, 1, 36),
+        with_default(
+            ranged(param("top_k", T::integer, "how many best candidates to return"), 1, 1000), 3)},
+       object_schema({{"model", "string"},
+                      {"object", "string"},
+                      {"row", "string"},
+                      {"count", "integer"},
+                      {"scores", "array"},
+                      {"best", "array"}}),
+       {kNotFound, kLimit},
+       true});
   m.push_back({"job.status",
                "a job's state and progress",
                {job_id()},

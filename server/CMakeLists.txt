@@ -41,6 +41,7 @@ add_library(graspd_daemon
   daemon/dispatcher.cpp
   daemon/handlers_descriptors.cpp
   daemon/handlers_jobs.cpp
+  daemon/handlers_models.cpp
   daemon/handlers_objects.cpp
   daemon/handlers_server.cpp
   daemon/job_manager.cpp

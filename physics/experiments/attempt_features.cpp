@@ -20,38 +20,12 @@ DescriptorParams descriptor_params(const std::string& method) {
   return params;
 }
 
-// One descriptor per attempt, computed pose by pose on the pose's own cloud.
-DescriptorSet describe(const SweepPlan& plan, const DescriptorParams& params, int threads) {
-  DescriptorSet out;
-  out.values.resize(descriptor_length(params), static_cast<Eigen::Index>(plan.attempts.size()));
-  out.status.resize(plan.attempts.size(), DescriptorStatus::ok);
-  for (std::size_t pose = 0; pose < plan.poses.size(); ++pose) {
-    std::vector<std::size_t> attempts;
-    std::vector<DescriptorQuery> queries;
-    for (std::size_t a = 0; a < plan.attempts.size(); ++a) {
-      if (plan.attempt_pose[a] != pose) continue;
-      attempts.push_back(a);
-      queries.push_back(
-          {plan.attempts[a].cloud_index, 0.0f, effector_reference_axis(plan.attempts[a])});
-    }
-    if (queries.empty()) continue;
-    const DescriptorSet batch =
-        compute_descriptors(*plan.poses[pose].cloud, queries, params, {threads, {}});
-    for (std::size_t k = 0; k < attempts.size(); ++k) {
-      out.values.col(static_cast<Eigen::Index>(attempts[k])) =
-          batch.values.col(static_cast<Eigen::Index>(k));
-      out.status[attempts[k]] = batch.status[k];
-    }
-  }
-  return out;
-}
-
-Eigen::MatrixXf roll_features(const SweepPlan& plan) {
-  Eigen::MatrixXf roll(2, static_cast<Eigen::Index>(plan.attempts.size()));
-  for (std::size_t a = 0; a < plan.attempts.size(); ++a) {
-    const double twice = 2.0 * plan.attempts[a].roll_deg * kDegree;
-    roll(0, static_cast<Eigen::Index>(a)) = static_cast<float>(std::sin(twice));
-    roll(1, static_cast<Eigen::Index>(a)) = static_cast<float>(std::cos(twice));
+Eigen::MatrixXf roll_features(const std::vector<GraspQuery>& queries) {
+  Eigen::MatrixXf roll(2, static_cast<Eigen::Index>(queries.size()));
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const double twice = 2.0 * queries[q].roll_deg * kDegree;
+    roll(0, static_cast<Eigen::Index>(q)) = static_cast<float>(std::sin(twice));
+    roll(1, static_cast<Eigen::Index>(q)) = static_cast<float>(std::cos(twice));
   }
   return roll;
 }
@@ -74,21 +48,53 @@ Eigen::Vector3f effector_reference_axis(const GraspInput& attempt) {
   return effector_axes(attempt.normal, attempt.roll_deg).col(2);
 }
 
-DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads) {
+DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
+                             const std::string& row, int threads) {
   if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
-  const Eigen::MatrixXf roll = roll_features(plan);
+  const Eigen::MatrixXf roll = roll_features(queries);
   if (row == "roll") {
     DescriptorSet out;
     out.values = roll;
-    out.status.assign(plan.attempts.size(), DescriptorStatus::ok);
+    out.status.assign(queries.size(), DescriptorStatus::ok);
     return out;
   }
   const std::size_t plus = row.find("+roll");
-  DescriptorSet out = describe(plan, descriptor_params(row.substr(0, plus)), threads);
+  std::vector<DescriptorQuery> descriptor_queries;
+  for (const GraspQuery& q : queries)
+    descriptor_queries.push_back({q.point, 0.0f, effector_axes(q.normal, q.roll_deg).col(2)});
+  DescriptorSet out = compute_descriptors(cloud, descriptor_queries,
+                                          descriptor_params(row.substr(0, plus)), {threads, {}});
   if (plus == std::string::npos) return out;
   Eigen::MatrixXf joined(out.values.rows() + 2, out.values.cols());
   joined << out.values, roll;
   out.values = std::move(joined);
+  return out;
+}
+
+DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads) {
+  if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
+  DescriptorSet out;
+  out.status.assign(plan.attempts.size(), DescriptorStatus::ok);
+  // Pose by pose on the pose's own cloud, scattered back into attempt order.
+  for (std::size_t pose = 0; pose < plan.poses.size(); ++pose) {
+    std::vector<std::size_t> attempts;
+    std::vector<GraspQuery> queries;
+    for (std::size_t a = 0; a < plan.attempts.size(); ++a) {
+      if (plan.attempt_pose[a] != pose) continue;
+      const GraspInput& in = plan.attempts[a];
+      attempts.push_back(a);
+      queries.push_back({in.cloud_index, in.normal, in.roll_deg});
+    }
+    if (queries.empty()) continue;
+    const DescriptorSet batch = grasp_features(*plan.poses[pose].cloud, queries, row, threads);
+    if (out.values.size() == 0)
+      out.values.resize(batch.values.rows(), static_cast<Eigen::Index>(plan.attempts.size()));
+    for (std::size_t k = 0; k < attempts.size(); ++k) {
+      out.values.col(static_cast<Eigen::Index>(attempts[k])) =
+          batch.values.col(static_cast<Eigen::Index>(k));
+      out.status[attempts[k]] = batch.status[k];
+    }
+  }
   return out;
 }
 

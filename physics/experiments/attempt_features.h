@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/features/descriptor.h"
+#include "core/geometry/point_cloud.h"
 #include "sweeps/sweep.h"
 
 namespace graspd {
@@ -32,6 +33,19 @@ bool is_feature_row(const std::string& name);
 
 // Throws std::invalid_argument for an unknown row name.
 DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads = 0);
+
+// One candidate grasp on a cloud: the point (a column of the cloud), the approach normal the
+// effector frame is built from (grasp_attempt.h's effector_axes), and the roll.
+struct GraspQuery {
+  std::uint32_t point = 0;
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
+  double roll_deg = 0.0;
+};
+
+// The features of `row` for candidates on one cloud with normals (what attempt_features
+// computes pose by pose): for scoring new candidates with a trained model.
+DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
+                             const std::string& row, int threads = 0);
 
 // The gripper's Z axis of an attempt (the effector frame's reference axis), world frame.
 Eigen::Vector3f effector_reference_axis(const GraspInput& attempt);

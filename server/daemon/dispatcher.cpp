@@ -18,6 +18,7 @@ Dispatcher::Dispatcher(Services& services) : services_(services) {
   add_object_handlers(handlers_, services);
   add_descriptor_handlers(handlers_, services);
   add_job_handlers(handlers_, services);
+  add_model_handlers(handlers_, services);
   for (const proto::MethodSpec& spec : proto::method_specs())
     if (!handlers_.count(spec.name)) throw std::logic_error("no handler for " + spec.name);
   for (const auto& [name, _] : handlers_)

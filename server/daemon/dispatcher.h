@@ -43,6 +43,7 @@ void add_server_handlers(HandlerTable& table, Services& services);
 void add_object_handlers(HandlerTable& table, Services& services);
 void add_descriptor_handlers(HandlerTable& table, Services& services);
 void add_job_handlers(HandlerTable& table, Services& services);
+void add_model_handlers(HandlerTable& table, Services& services);
 
 class Dispatcher {
  public:

@@ -61,6 +61,33 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   EXPECT_EQ(test::file_text(report / "models" / "4_dch.model"),
             test::file_text(fs::path(local) / "models" / "4_dch.model"));
 
+  // The models live in the store and score new candidates.
+  const json models = c.call("model.list")["models"];
+  ASSERT_EQ(models.size(), 4u);
+  EXPECT_EQ(models[0]["model"], "job-1/4_dch");
+  EXPECT_EQ(models[0]["dim"], 72);
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const std::string cloud = c.call("cloud.capture", {{"object", can}})["object"];
+  const json points = {10, 200, 400};
+  const json dch =
+      c.call("model.predict",
+             {{"model", "job-1/4_dch"}, {"object", cloud}, {"points", points}, {"top_k", 5}});
+  ASSERT_EQ(dch["scores"].size(), 12u);  // 3 points × the 4 default rolls
+  ASSERT_EQ(dch["best"].size(), 5u);
+  for (std::size_t i = 1; i < 5; ++i)
+    EXPECT_GE(dch["best"][i - 1]["score"].get<double>(), dch["best"][i]["score"].get<double>());
+  // The roll model sees only the roll: the same score at every point for one angle.
+  const json roll =
+      c.call("model.predict", {{"model", "job-1/4_roll"}, {"object", cloud}, {"points", points}});
+  for (std::size_t a = 0; a < 4; ++a) {
+    EXPECT_EQ(roll["scores"][a], roll["scores"][4 + a]);
+    EXPECT_EQ(roll["scores"][a], roll["scores"][8 + a]);
+  }
+  EXPECT_NE(roll["scores"][0], roll["scores"][2]);  // 0° and 90° differ
+  EXPECT_THROW(
+      c.call("model.predict", {{"model", "job-1/4_dch"}, {"object", can}, {"points", points}}),
+      client::RpcCallError);  // a mesh, not a cloud
+
   // graspctl shows it as a user would see it.
   const auto [ctl_code, ctl_out] =
       run_command(std::string(GRASPCTL_BINARY) + " --connect " + restarted.endpoint() +

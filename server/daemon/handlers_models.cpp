@@ -1,0 +1,139 @@
+// handlers_models.cpp — model.list and model.predict: the classifiers a finished experiment
+// job trained (experiment_job.h) and kept in its report directory, and scoring candidate grasps
+// on a cloud object with one of them: the model as a grasp planner.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/learning/svm_classifier.h"
+#include "daemon/dispatcher.h"
+#include "experiments/attempt_features.h"
+
+namespace graspd::server {
+namespace {
+
+using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+using proto::throw_invalid_params;
+
+// The outcome record of every succeeded experiment job, oldest first.
+std::vector<std::pair<std::string, json>> experiment_outcomes(Services& s) {
+  std::vector<std::pair<std::string, json>> out;
+  const json listed = s.jobs.list("succeeded");  // kept: a range over a temporary's member dangles
+  for (const json& job : listed["jobs"]) {
+    if (job["kind"] != "experiment") continue;
+    const std::string id = job["job"];
+    const std::int64_t last = job["total"].get<std::int64_t>() - 1;
+    out.emplace_back(id, s.jobs.results(id, last, 1)["records"].at(0));
+  }
+  return out;
+}
+
+// {model, job, train_angles, row, dim, c, gamma, cv_auc, file} of one stored model.
+json model_entry(const std::string& job, const json& outcome, const std::string& name) {
+  const std::size_t cut = name.find('_');
+  const std::string train = name.substr(0, cut), row = name.substr(cut + 1);
+  json entry = {{"model", job + "/" + name},
+                {"job", job},
+                {"train_angles", train},
+                {"row", row},
+                {"file", outcome.value("report_dir", "") + "/models/" + name + ".model"}};
+  for (const json& e : outcome["results"]["experiments"])
+    if (e["train_angles"] == train && e["descriptors"].contains(row)) {
+      const json& d = e["descriptors"][row];
+      entry["dim"] = d["dim"];
+      entry["c"] = d["params"]["c"];
+      entry["gamma"] = d["params"]["gamma"];
+      entry["cv_auc"] = d["params"]["cv_auc"];
+      entry["support_vectors"] = d["params"]["support_vectors"];
+      break;
+    }
+  return entry;
+}
+
+json find_model(Services& s, const std::string& id) {
+  for (const auto& [job, outcome] : experiment_outcomes(s))
+    for (const json& name : outcome.value("models", json::array()))
+      if (job + "/" + name.get<std::string>() == id) return model_entry(job, outcome, name);
+  throw RpcError(ErrorCode::not_found, "no model '" + id + "' (model.list lists them)",
+                 {{"model", id}});
+}
+
+SvmModel load_model(Services& s, const json& entry) {
+  std::ifstream in(std::filesystem::path(s.config.data_dir) / entry["file"].get<std::string>(),
+                   std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && text.str().empty())
+    throw std::runtime_error("the model file " + entry["file"].get<std::string>() +
+                             " is missing from the data directory");
+  return parse_svm_model(text.str());
+}
+
+json predict(Services& s, const json& p) {
+  const json entry = find_model(s, p["model"]);
+  const auto object = s.objects.get(p["object"]);
+  if (!object->cloud)
+    throw_invalid_params("'" + object->id + "' is a mesh; scoring needs a cloud object");
+  const PointCloud& cloud = *object->cloud;
+  std::vector<std::uint32_t> points;
+  for (const json& v : p["points"]) {
+    const auto index = v.get<std::int64_t>();
+    if (index < 0 || index >= cloud.points.cols())
+      throw_invalid_params("point " + std::to_string(index) + " is not in the cloud (it has " +
+                           std::to_string(cloud.points.cols()) + " points)");
+    points.push_back(static_cast<std::uint32_t>(index));
+  }
+  const json angles = p.value("angles_deg", json::array({0.0, 45.0, 90.0, 135.0}));
+  if (points.size() * angles.size() > s.config.limits.max_descriptor_queries)
+    throw RpcError(ErrorCode::limit_exceeded, "too many candidates (points × angles)");
+  std::vector<GraspQuery> queries;
+  for (const std::uint32_t point : points)
+    for (const json& a : angles) {
+      if (std::abs(a.get<double>()) > 360.0)
+        throw_invalid_params("'angles_deg' must be in -360…360");
+      queries.push_back({point, cloud.normals.col(point), a.get<double>()});
+    }
+  const SvmModel model = load_model(s, entry);
+  const DescriptorSet features = grasp_features(cloud, queries, entry["row"], 1);
+  if (features.values.rows() != model.dim())
+    throw std::runtime_error("the model expects " + std::to_string(model.dim()) +
+                             " features, the row gives " + std::to_string(features.values.rows()));
+  json scores = json::array(), ranked = json::array();
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const auto column = features.values.col(static_cast<Eigen::Index>(q));
+    if (!column.allFinite()) {
+      scores.push_back(nullptr);  // the descriptor failed here (status in descriptor.compute)
+      continue;
+    }
+    const double score = model.decision_values(column)[0];
+    scores.push_back(score);
+    order.emplace_back(-score, q);
+  }
+  std::sort(order.begin(), order.end());
+  const std::size_t k = std::min<std::size_t>(p.value("top_k", 3), order.size());
+  for (std::size_t i = 0; i < k; ++i) {
+    const GraspQuery& q = queries[order[i].second];
+    ranked.push_back({{"point", q.point}, {"angle_deg", q.roll_deg}, {"score", -order[i].first}});
+  }
+  return {{"model", entry["model"]}, {"object", object->id}, {"row", entry["row"]},
+          {"count", queries.size()}, {"scores", scores},     {"best", ranked}};
+}
+
+}  // namespace
+
+void add_model_handlers(HandlerTable& table, Services& s) {
+  table["model.list"] = [&s](const json&, ClientSession&) {
+    json models = json::array();
+    for (const auto& [job, outcome] : experiment_outcomes(s))
+      for (const json& name : outcome.value("models", json::array()))
+        models.push_back(model_entry(job, outcome, name));
+    return json{{"models", models}};
+  };
+  table["model.predict"] = [&s](const json& p, ClientSession&) { return predict(s, p); };
+}
+
+}  // namespace graspd::server

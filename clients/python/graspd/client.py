@@ -243,6 +243,17 @@ class Client:
         `results` is the report's results.json."""
         return self.call("experiment.results", job=job)
 
+    def models(self):
+        """model.list: every classifier a finished experiment trained."""
+        return self.call("model.list")["models"]
+
+    def predict(self, model, object_id, points, angles_deg=None, top_k=3):
+        """model.predict: scores of candidate grasps (points × rolls), and the best top_k."""
+        params = {"model": model, "object": object_id, "points": list(points), "top_k": top_k}
+        if angles_deg is not None:
+            params["angles_deg"] = list(angles_deg)
+        return self.call("model.predict", **params)
+
     def job_status(self, job):
         return self.call("job.status", job=job)
 

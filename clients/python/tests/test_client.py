@@ -181,6 +181,14 @@ class ClientTest(unittest.TestCase):
                                    timeout=120)
             self.assertEqual(again.stdout, run.stdout)
             self.assertEqual(len([j for j in c.jobs() if j["kind"] == "experiment"]), 1)
+            # Its models score new candidates on a sensed cloud.
+            models = [m["model"] for m in c.models()]
+            self.assertEqual(len(models), 4)
+            can = c.submit_object(type="model", source="can")["id"]
+            cloud = c.capture(can)["object"]
+            scored = c.predict(models[0], cloud, [5, 50], angles_deg=[0, 90], top_k=2)
+            self.assertEqual(len(scored["scores"]), 4)
+            self.assertGreaterEqual(scored["best"][0]["score"], scored["best"][1]["score"])
 
 
 if __name__ == "__main__":

@@ -110,6 +110,7 @@ PosePlan plan_pose(const SweepConfig& config, const std::vector<PoseSlot>& slots
   PointCloud on_object;
   on_object.points = view.points(Eigen::all, keep);
   on_object.sensor_origin = view.sensor_origin;
+  if (config.smoothing) on_object = gaussian_smooth(on_object, *config.smoothing, threads);
   estimate_normals(on_object, config.normals, threads);
   // The sampling seed depends on the slot only, so that poses plan independently.
   const std::uint64_t seed = config.seed * 1000003u + slot;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/features/normals.h"
+#include "core/filters/gaussian_smoothing.h"
 #include "core/sampling/grasp_point_sampling.h"
 #include "core/sampling/label_grasp_points.h"
 #include "objects/triangle_mesh.h"
@@ -46,6 +47,9 @@ struct SweepConfig {
   Eigen::Vector3f camera_offset = kDefaultCameraOffset;  // from the object's centre
   DepthCameraParams camera;
   NormalParams normals;
+  // Smooth the sensed object points before their normals are estimated (paper Section 5: a
+  // remedy for sensor noise); none by default.
+  std::optional<SmoothingParams> smoothing;
   GraspSampler sampler = GraspSampler::kmeans;
   float normal_weight_m = 0.05f;  // k-means sampling: see GraspPointParams
   LabelGraspPointParams labels;   // label sampling (its seed is derived from `seed`)

@@ -30,6 +30,7 @@ struct ExperimentCommandOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   bool noise = false;
+  float smooth_sigma_m = 0.0f, smooth_radius_m = 0.0f;
   std::vector<std::string> rows;
   std::string grid = "authors";
   int folds = 10;
@@ -62,6 +63,9 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   run.object_set = o.object_set;
   run.seed = o.seed;
   run.noise = o.noise;
+  if (o.smooth_sigma_m > 0.0f)
+    run.smoothing = SmoothingParams{
+        o.smooth_sigma_m, o.smooth_radius_m > 0.0f ? o.smooth_radius_m : 2.0f * o.smooth_sigma_m};
   run.options.rows = o.rows;
   run.options.seed = o.seed;
   run.options.threads = o.threads;
@@ -75,6 +79,7 @@ int run_experiment_command(ExperimentCommandOptions& o) {
     sweep.config.seed = o.seed;
     sweep.config.camera.noise.enabled = o.noise;
     sweep.config.camera.noise.seed = o.seed;
+    sweep.config.smoothing = run.smoothing;
     o.physics.apply(sweep.config.physics);
   }
   run.physics = sweeps.front().config.physics;
@@ -122,6 +127,12 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
+  cmd->add_option("--smooth-sigma", o.smooth_sigma_m,
+                  "Gaussian smoothing of the sensed clouds before normals, sigma in metres")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--smooth-radius", o.smooth_radius_m,
+                  "smoothing neighbourhood in metres (default 2 x sigma)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--rows", o.rows, "feature rows (default all: dch shot spin fpfh shot+roll …)")
       ->delimiter(',');
   cmd->add_option("--grid", o.grid, "C and gamma grid: authors (6 x 5) or extended (10 x 10)")

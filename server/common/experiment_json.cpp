@@ -75,6 +75,9 @@ nlohmann::json experiment_results_json(const ExperimentRun& run) {
             {"object_set", run.object_set},
             {"seed", run.seed},
             {"noise", run.noise},
+            {"smoothing", run.smoothing ? nlohmann::json{{"sigma_m", run.smoothing->sigma_m},
+                                                         {"radius_m", run.smoothing->radius_m}}
+                                        : nlohmann::json(nullptr)},
             {"train_objects", run.options.train_objects},
             {"test_objects", run.options.test_objects},
             {"bootstrap_resamples", run.options.bootstrap_resamples},

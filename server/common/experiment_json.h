@@ -1,7 +1,7 @@
 // experiment_json.h — an experiment run as results.json: the same bytes whether the run was
 // made in-process (`graspd experiment`) or by the server (`experiment.start`).
 //
-// Shape: {"graspd_version", "configuration": {name, object_set, seed, noise, success_model,
+// Shape: {"graspd_version", "configuration": {name, object_set, seed, noise, smoothing,
 // train_objects, test_objects, physics}, "data": {"<angle set>": {"<object>": {success, failed,
 // unfeasible}}}, "experiments": [{name, train_angles, test_angles, "descriptors": {"<row>":
 // {auc, auc_ci: [lower, upper], n_train, n_test, train_successes, test_successes,
@@ -12,6 +12,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct ExperimentRun {
   std::string object_set = "schulz2017";
   std::uint64_t seed = 1;
   bool noise = false;
+  std::optional<SmoothingParams> smoothing;  // of the sensed clouds, when on
   ExperimentOptions options;
   PhysicsParams physics;
   std::vector<AngleSetData> data;

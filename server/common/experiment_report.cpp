@@ -184,7 +184,11 @@ std::string experiment_markdown(const ExperimentRun& run) {
   std::ostringstream md;
   md << "# graspd experiment: " << run.configuration << " configuration\n\n"
      << "Object set `" << run.object_set << "`, seed " << run.seed << ", sensor noise "
-     << (run.noise ? "on" : "off") << ". Train on ";
+     << (run.noise ? "on" : "off") << ", smoothing "
+     << (run.smoothing
+             ? format("σ %.4g m within %.4g m", run.smoothing->sigma_m, run.smoothing->radius_m)
+             : std::string("off"))
+     << ". Train on ";
   for (const std::string& o : run.options.train_objects) md << o << ' ';
   md << "(10-fold cross-validation over C and γ, folds that keep the rolls of a grasp point "
         "together); test on ";

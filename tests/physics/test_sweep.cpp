@@ -94,6 +94,28 @@ TEST(Sweep, AnotherAngleSetReusesThePlanAsReplanningWould) {
   EXPECT_THROW(with_angles(four, {}), std::invalid_argument);
 }
 
+TEST(Sweep, SmoothingMovesTheSensedPointsBeforeTheirNormalsAndIsDeterministic) {
+  SweepConfig config = can_sweep();
+  config.camera.noise.enabled = true;
+  const SweepPlan raw = plan_sweep(config, 2);
+  config.smoothing = SmoothingParams{0.004f, 0.008f};
+  const SweepPlan smooth = plan_sweep(config, 2);
+  const PointCloud& a = *raw.poses[0].cloud;
+  const PointCloud& b = *smooth.poses[0].cloud;
+  ASSERT_EQ(a.size(), b.size());  // the same points seen, moved
+  EXPECT_GT((a.points - b.points).cwiseAbs().maxCoeff(), 1e-4f);
+  // Smoothing removes noise: the normals of neighbouring points agree better.
+  const auto roughness = [](const PointCloud& c) {
+    double sum = 0.0;
+    for (Eigen::Index i = 1; i < c.normals.cols(); ++i)
+      sum += 1.0 - std::abs(c.normals.col(i).dot(c.normals.col(i - 1)));
+    return sum / static_cast<double>(c.normals.cols() - 1);
+  };
+  EXPECT_LT(roughness(b), roughness(a));
+  const SweepPlan again = plan_sweep(config, 1);
+  EXPECT_EQ(again.poses[0].cloud->points, b.points);
+}
+
 TEST(Sweep, CancellationStopsBetweenAttempts) {
   const SweepPlan plan = plan_sweep(can_sweep(), 1);
   std::atomic<bool> cancel{false};

@@ -289,6 +289,7 @@ std::vector<MethodSpec> build() {
                             0, 9.007199254740992e15),
                      1),
         with_default(param("noise", T::boolean, "sense with depth noise"), false),
+        param("smoothing", T::object, "{sigma_m, radius_m}: smooth the sensed clouds"),
         param("physics", T::object, "overrides of the simulation parameters (see README)"),
         array_of(param("rows", T::array, "feature rows (default all: dch, shot, spin, fpfh, …)"),
                  T::string, 1, 8),

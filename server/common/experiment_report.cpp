@@ -61,6 +61,25 @@ void data_tables(std::ostringstream& md, const ExperimentRun& run) {
     }
   md << "| total | - | " << all[0] << " | " << all[1] << " | " << all[2] << " | "
      << all[0] + all[1] + all[2] << " |" << (paper ? " 64 / 74 / 93 |" : "") << "\n\n";
+  // Table 1: per angle set, the paper's sums of its Table 2 beside ours.
+  md << "Per angle set (Table 1):\n\n| angles | success | failed | unfeasible | total |"
+     << (paper ? " paper S / F / U |" : "") << "\n|---|---|---|---|---|" << (paper ? "---|" : "")
+     << "\n";
+  for (const auto& [set, objects] : outcome_table(run.data)) {
+    std::array<int, 3> ours{}, theirs{};
+    for (const auto& [object, c] : objects) {
+      const auto known = paper_table2().find({object, set});
+      for (std::size_t k = 0; k < 3; ++k) {
+        ours[k] += c[k];
+        if (known != paper_table2().end()) theirs[k] += known->second[k];
+      }
+    }
+    md << "| " << set << " | " << ours[0] << " | " << ours[1] << " | " << ours[2] << " | "
+       << ours[0] + ours[1] + ours[2] << " |";
+    if (paper) md << ' ' << theirs[0] << " / " << theirs[1] << " / " << theirs[2] << " |";
+    md << "\n";
+  }
+  md << "\n";
 }
 
 void result_table(std::ostringstream& md, const ExperimentResult& result) {

@@ -123,12 +123,12 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
                                              TaskPool& pool, const Limits& limits) {
   static const std::set<std::string> known{"scaled",    "object_set", "seed",  "noise",
                                            "physics",   "rows",       "folds", "grid",
-                                           "bootstrap", "report",     "name"};
+                                           "bootstrap", "report",     "name",  "smoothing"};
   for (const auto& [key, _] : params.items())
     if (!known.count(key))
       throw_invalid_params("'" + key + "' is not an experiment.start parameter");
   json sweep_params{{"paper", true}};
-  for (const char* key : {"scaled", "object_set", "seed", "noise", "physics"})
+  for (const char* key : {"scaled", "object_set", "seed", "noise", "physics", "smoothing"})
     if (params.contains(key)) sweep_params[key] = params[key];
   auto work = std::make_unique<ExperimentWork>();
   work->sweep = make_sweep_job(sweep_params, registry, pool, limits);
@@ -139,6 +139,7 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   s.object_set = value_of(params, "object_set", std::string("schulz2017"));
   s.seed = value_of(params, "seed", std::uint64_t{1});
   s.noise = value_of(params, "noise", false);
+  s.smoothing = smoothing_of(params);
   if (params.contains("rows")) {
     if (!params["rows"].is_array() || params["rows"].empty())
       throw_invalid_params("'rows' must be a list of feature rows");

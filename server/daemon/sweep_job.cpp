@@ -67,7 +67,26 @@ Eigen::Matrix3f rpy(const json& pose, const std::string& what) {
   return rpy_rotation(number(pose[0], what), number(pose[1], what), number(pose[2], what));
 }
 
-// Applies seed, noise and physics overrides to every part.
+}  // namespace
+
+std::optional<SmoothingParams> smoothing_of(const json& params) {
+  if (!params.contains("smoothing")) return std::nullopt;
+  const json& p = params["smoothing"];
+  if (!p.is_object() || !p.contains("sigma_m"))
+    bad("'smoothing' must be {sigma_m, radius_m} in metres (radius_m defaults to 2 sigma_m)");
+  for (const auto& [key, _] : p.items())
+    if (key != "sigma_m" && key != "radius_m") bad("smoothing." + key + " is not known");
+  const double sigma = number(p["sigma_m"], "smoothing.sigma_m");
+  const double radius =
+      p.contains("radius_m") ? number(p["radius_m"], "smoothing.radius_m") : 2.0 * sigma;
+  if (!(sigma > 0.0 && sigma <= 0.1) || !(radius > 0.0 && radius <= 0.2))
+    bad("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
+  return SmoothingParams{static_cast<float>(sigma), static_cast<float>(radius)};
+}
+
+namespace {
+
+// Applies seed, noise, smoothing and physics overrides to every part.
 void configure(std::vector<PaperSweep>& parts, const json& params) {
   for (PaperSweep& part : parts) {
     SweepConfig& config = part.config;
@@ -75,6 +94,7 @@ void configure(std::vector<PaperSweep>& parts, const json& params) {
     config.camera.noise.enabled = params.value("noise", false);
     config.camera.noise.seed = config.seed;
     if (params.contains("physics")) apply_physics(params["physics"], config.physics);
+    config.smoothing = smoothing_of(params);
   }
 }
 

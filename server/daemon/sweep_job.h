@@ -40,6 +40,10 @@ class SweepWork : public JobWork {
   std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
 };
 
+// The `smoothing` parameter ({sigma_m, radius_m}) of a sweep or experiment request, checked;
+// nullopt when absent. Throws RpcError(invalid_params).
+std::optional<SmoothingParams> smoothing_of(const nlohmann::json& params);
+
 // Throws RpcError(invalid_params / not_found) for parameters that cannot run, and
 // RpcError(limit_exceeded) when the sweep would plan more poses or attempts than `limits`
 // allow (counted before anything is planned). Planning spreads the poses over `pool`'s workers

@@ -113,6 +113,13 @@ TEST(ExperimentJob, WrongRequestsGetClearErrors) {
   EXPECT_NE(error_of("experiment.start", {{"report", "../escape"}}).find("directory name"),
             std::string::npos);
   EXPECT_NE(error_of("experiment.start", {{"grid", "huge"}}).find("-32602"), std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"smoothing", json::object({{"sigma_m", -1}})}})
+                .find("smoothing"),
+            std::string::npos);
+  EXPECT_NE(error_of("experiment.start",
+                     {{"smoothing", json::object({{"sigma_m", 0.004}, {"width", 1}})}})
+                .find("smoothing.width"),
+            std::string::npos);
   EXPECT_NE(error_of("experiment.start", {{"learning_rate", 1}}).find("learning_rate"),
             std::string::npos)
       << error_of("experiment.start", {{"learning_rate", 1}});

@@ -92,4 +92,56 @@ void add_experiment_command(CLI::App& app, const Options& o, std::function<int()
   });
 }
 
+void add_model_commands(CLI::App& app, const Options& o, std::function<int()>& action) {
+  app.add_subcommand("models", "the classifiers finished experiments trained")
+      ->callback([&o, &action] {
+        action = [&o] {
+          emit(o, open(o)->call("model.list"), [](const json& r) {
+            for (const json& m : r["models"])
+              std::printf(
+                  "%-16s row %-10s trained on %s angles, dim %d, C %g, gamma %g, CV AUC %.3f\n",
+                  m.value("model", "").c_str(), m.value("row", "").c_str(),
+                  m.value("train_angles", "").c_str(), m.value("dim", 0), m.value("c", 0.0),
+                  m.value("gamma", 0.0), m.value("cv_auc", 0.0));
+          });
+          return 0;
+        };
+      });
+  struct PlanArgs {
+    std::string model, object;
+    std::vector<std::int64_t> points;
+    std::vector<double> angles;
+    int top = 3;
+  };
+  auto args = std::make_shared<PlanArgs>();
+  auto* plan = app.add_subcommand(
+      "plan", "rank candidate grasps (cloud points x rolls) on a cloud object with a model");
+  plan->add_option("model", args->model, "model id (graspctl models)")->required();
+  plan->add_option("object", args->object, "cloud object id")->required();
+  plan->add_option("--points", args->points, "cloud point indices I,J,K")
+      ->delimiter(',')
+      ->required();
+  plan->add_option("--angles", args->angles, "rolls in degrees (default 0,45,90,135)")
+      ->delimiter(',');
+  plan->add_option("--top", args->top, "how many of the best to print")->check(CLI::Range(1, 1000));
+  plan->callback([&o, &action, args] {
+    action = [&o, args] {
+      json p = {{"model", args->model},
+                {"object", args->object},
+                {"points", args->points},
+                {"top_k", args->top}};
+      if (!args->angles.empty()) p["angles_deg"] = args->angles;
+      emit(o, open(o)->call("model.predict", p), [](const json& r) {
+        std::printf("%zu candidates scored with %s (%s); best first:\n",
+                    r["count"].get<std::size_t>(), r.value("model", "").c_str(),
+                    r.value("row", "").c_str());
+        for (const json& b : r["best"])
+          std::printf("  point %-8ld roll %6.1f deg  score %+.4f\n", b["point"].get<long>(),
+                      b["angle_deg"].get<double>(), b["score"].get<double>());
+      });
+      return 0;
+    };
+  });
+}
+
 }  // namespace graspd::graspctl

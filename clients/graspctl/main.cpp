@@ -310,6 +310,7 @@ int main(int argc, char** argv) {
   });
 
   add_experiment_command(app, o, action);
+  add_model_commands(app, o, action);
 
   try {
     app.parse(argc, argv);

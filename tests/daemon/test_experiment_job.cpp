@@ -94,6 +94,18 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
                   " call experiment.results '{\"job\": \"job-1\"}'");
   EXPECT_EQ(ctl_code, 0);
   EXPECT_NE(ctl_out.find("\"report_dir\""), std::string::npos);
+  const auto [plan_code, plan_out] =
+      run_command(std::string(GRASPCTL_BINARY) + " --connect " + restarted.endpoint() +
+                  " plan job-1/4_dch " + cloud + " --points 10,200,400 --top 2");
+  EXPECT_EQ(plan_code, 0) << plan_out;
+  EXPECT_NE(plan_out.find("12 candidates scored with job-1/4_dch (dch); best first"),
+            std::string::npos)
+      << plan_out;
+  std::size_t best_lines = 0;
+  for (std::size_t at = plan_out.find("  point "); at != std::string::npos;
+       at = plan_out.find("  point ", at + 1))
+    ++best_lines;
+  EXPECT_EQ(best_lines, 2u) << plan_out;
   fs::remove_all(local);
 }
 

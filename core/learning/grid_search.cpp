@@ -37,10 +37,15 @@ GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearch
   const GroupFolds folds =
       stratified_group_folds(set.labels, set.groups, params.folds, params.seed);
 
-  std::vector<std::vector<std::size_t>> train_of(folds.folds), validate_of(folds.folds);
-  for (std::size_t i = 0; i < set.size(); ++i)
-    for (int f = 0; f < folds.folds; ++f)
-      (folds.fold_of[i] == f ? validate_of : train_of)[f].push_back(i);
+  // Each fold's training and validation columns, copied once for all the cells.
+  std::vector<LabelledSet> train_of, validate_of;
+  for (int f = 0; f < folds.folds; ++f) {
+    std::vector<std::size_t> train, validate;
+    for (std::size_t i = 0; i < set.size(); ++i)
+      (folds.fold_of[i] == f ? validate : train).push_back(i);
+    train_of.push_back(select_columns(set, train));
+    validate_of.push_back(select_columns(set, validate));
+  }
 
   const std::size_t n_gamma = params.grid.gamma_values.size();
   const std::size_t cells = params.grid.c_values.size() * n_gamma;
@@ -54,13 +59,13 @@ GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearch
     const std::size_t cell = task / static_cast<std::size_t>(folds.folds);
     const auto fold = static_cast<std::size_t>(task % static_cast<std::size_t>(folds.folds));
     try {
-      const LabelledSet validation = select_columns(set, validate_of[fold]);
+      const LabelledSet& validation = validate_of[fold];
       const std::size_t successes = validation.positives();
       if (successes == 0 || successes == validation.size()) continue;
       SvmParams cell_params = params.base;
       cell_params.c = params.grid.c_values[cell / n_gamma];
       cell_params.gamma = params.grid.gamma_values[cell % n_gamma];
-      const SvmModel model = train_svm(select_columns(set, train_of[fold]), cell_params);
+      const SvmModel model = train_svm(train_of[fold], cell_params);
       fold_auc[task] = roc_curve(model.decision_values(validation.features), validation.labels).auc;
     } catch (const std::exception& e) {
       errors[task] = e.what();

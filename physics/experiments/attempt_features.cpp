@@ -44,8 +44,8 @@ bool is_feature_row(const std::string& name) {
   return false;
 }
 
-Eigen::Vector3f effector_reference_axis(const GraspInput& attempt) {
-  return effector_axes(attempt.normal, attempt.roll_deg).col(2);
+Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double roll_deg) {
+  return effector_axes(normal, roll_deg).col(2);
 }
 
 DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
@@ -61,7 +61,7 @@ DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQue
   const std::size_t plus = row.find("+roll");
   std::vector<DescriptorQuery> descriptor_queries;
   for (const GraspQuery& q : queries)
-    descriptor_queries.push_back({q.point, 0.0f, effector_axes(q.normal, q.roll_deg).col(2)});
+    descriptor_queries.push_back({q.point, 0.0f, effector_reference_axis(q.normal, q.roll_deg)});
   DescriptorSet out = compute_descriptors(cloud, descriptor_queries,
                                           descriptor_params(row.substr(0, plus)), {threads, {}});
   if (plus == std::string::npos) return out;

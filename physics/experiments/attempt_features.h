@@ -47,7 +47,8 @@ struct GraspQuery {
 DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
                              const std::string& row, int threads = 0);
 
-// The gripper's Z axis of an attempt (the effector frame's reference axis), world frame.
-Eigen::Vector3f effector_reference_axis(const GraspInput& attempt);
+// The gripper's Z axis for a grasp at `normal` with `roll_deg` (the effector frame's reference
+// axis: effector_axes' third column), in the normal's frame.
+Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double roll_deg);
 
 }  // namespace graspd

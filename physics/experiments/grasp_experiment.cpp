@@ -121,7 +121,6 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
         bootstrap_auc_interval(scores, test.set.labels, options.bootstrap_resamples, options.seed);
     row.at_threshold = metrics_at_threshold(scores, test.set.labels, 0.0);
     row.test_scores.assign(scores.data(), scores.data() + scores.size());
-    for (std::size_t k : test.kept) row.test_attempts.push_back(test_attempts[k]);
     row.top = top_picks(test_set, cache.features(test_set, name), row.search.model,
                         options.test_objects, options.top_k);
     result.rows.push_back(std::move(row));

@@ -70,9 +70,8 @@ struct RowResult {
   GridSearchResult search;  // cells, best cell, folds used, the trained model
   RocCurve roc;             // on the test set
   AucInterval auc_ci;
-  ThresholdMetrics at_threshold;  // decision value 0
-  std::vector<double> test_scores;
-  std::vector<std::size_t> test_attempts;  // attempt index (test angle set) of each score
+  ThresholdMetrics at_threshold;    // decision value 0
+  std::vector<double> test_scores;  // decision values of the test attempts used, in plan order
   TopPicks top;
 };
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "common/experiment_html.h"
@@ -245,10 +246,13 @@ std::vector<std::string> write_experiment_report(const ExperimentRun& run,
   const fs::path root(dir);
   fs::create_directories(root / "features");
   fs::create_directories(root / "models");
+  std::set<std::string> written;  // 4→4 and 4→5 share their models
   for (const ExperimentResult& result : run.results)
-    for (const RowResult& row : result.rows)
-      write_file(root / "models" / (result.spec.train_angles + "_" + row.row + ".model"),
-                 serialize_svm_model(row.search.model));
+    for (const RowResult& row : result.rows) {
+      const std::string name = result.spec.train_angles + "_" + row.row;
+      if (written.insert(name).second)
+        write_file(root / "models" / (name + ".model"), serialize_svm_model(row.search.model));
+    }
   write_file(root / "results.json", experiment_results_json(run).dump(2) + "\n");
   write_file(root / "report.md", experiment_markdown(run));
   write_file(root / "report.html", experiment_html(run));

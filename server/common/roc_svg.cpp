@@ -44,8 +44,7 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
         << "<line x1=\"" << number(x_of(0)) << "\" y1=\"" << number(y_of(t)) << "\" x2=\""
         << number(x_of(1)) << "\" y2=\"" << number(y_of(t)) << "\" stroke=\"#eee\"/>\n";
     if (i % 2 == 0) {
-      char label[8];
-      std::snprintf(label, sizeof label, "%.1f", t);
+      const std::string label = number(t);
       svg << "<text x=\"" << number(x_of(t)) << "\" y=\"" << number(y_of(0) + 18)
           << "\" text-anchor=\"middle\">" << label << "</text>\n"
           << "<text x=\"" << number(x_of(0) - 8) << "\" y=\"" << number(y_of(t) + 4)

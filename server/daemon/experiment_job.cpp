@@ -49,7 +49,7 @@ class ExperimentWork : public JobWork {
     return learn();
   }
 
-  [[nodiscard]] std::vector<std::string> objects() const override { return {}; }
+  [[nodiscard]] std::vector<std::string> objects() const override { return sweep->objects(); }
   [[nodiscard]] bool runs_last(std::size_t task) const override {
     return task == sweep->index.size();
   }

@@ -84,7 +84,7 @@ TEST(AttemptFeatures, TheReferenceAxisIsTheGrippersZAndRollsChangeOnlyDch) {
   const SweepPlan plan = cylinder_plan({"can"}, {0.0, 90.0}, 3);
   for (const GraspInput& in : plan.attempts) {
     const Eigen::Matrix3f axes = effector_axes(in.normal, in.roll_deg);
-    EXPECT_TRUE(effector_reference_axis(in).isApprox(axes.col(2)));
+    EXPECT_TRUE(effector_reference_axis(in.normal, in.roll_deg).isApprox(axes.col(2)));
     EXPECT_NEAR(axes.col(0).dot(-in.normal), 1.0f, 1e-5f);  // approach along −n
   }
   // On a cylinder, along the axis and around it differ: DCH at 0° and 90° differ, the

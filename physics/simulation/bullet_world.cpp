@@ -25,8 +25,22 @@ RigidPose from_bt(const btTransform& t) {
   return pose;
 }
 
+namespace {
+
+// A grasp world holds a handful of bodies: Bullet's default pools (4096 manifolds and
+// algorithms, several MB cleared per world) cost more to set up than a short attempt's steps.
+// Past the pool Bullet allocates from the heap, so this bounds nothing.
+btDefaultCollisionConstructionInfo small_world_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 256;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  return info;
+}
+
+}  // namespace
+
 World::World(double gravity_mps2, int solver_iterations)
-    : config_(std::make_unique<btDefaultCollisionConfiguration>()),
+    : config_(std::make_unique<btDefaultCollisionConfiguration>(small_world_pools())),
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
       solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),

@@ -282,6 +282,10 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
             world.within(gripper.palm(), object, p.hold_tolerance_m));
   };
   auto held = [&] { return at_gripper() && !world.within(object, support, 0.001); };
+  // Fingers that have closed past the object stay closed (their motor drives them shut), so
+  // the final check is already decided: stop simulating there. The label is the same as after
+  // the full script; lifted_m is then measured at that moment.
+  auto fingers_shut = [&] { return !gripper.attached() && gripper.gap_m() < p.min_closed_gap_m; };
 
   const float start_z = object->getCenterOfMassPosition().z();
   const int lift_steps = std::max(1, steps_for(p.lift_height_m / p.lift_speed_mps, dt));
@@ -292,6 +296,7 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     origin = closed_origin + Eigen::Vector3f::UnitZ() * rise;
     gripper.move_to(origin, axes);
     step_and_watch();
+    if (fingers_shut()) break;
   }
   record.lifted_m = object->getCenterOfMassPosition().z() - start_z;
   record.attached = gripper.attached();
@@ -318,8 +323,12 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     origin = pivot + Eigen::Vector3f::UnitZ() * (rise * done) + partial * (lifted_origin - pivot);
     gripper.move_to(origin, current);
     world.step(dt);
+    if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
   }
-  for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) world.step(dt);
+  for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) {
+    world.step(dt);
+    if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+  }
   if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
 
   if (p.shake) {
@@ -333,9 +342,13 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
           Eigen::AngleAxisf(static_cast<float>(angle), current.col(2)).toRotationMatrix();
       gripper.move_to(centre + swing * (origin - centre), swing * current);
       world.step(dt);
+      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
     }
     gripper.move_to(origin, current);
-    for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) world.step(dt);
+    for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) {
+      world.step(dt);
+      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
+    }
     if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
   }
   return finish(GraspOutcome::success, GraspReason::none);

@@ -25,6 +25,9 @@ Gripper::Gripper(World& world, const PhysicsParams& p, const Eigen::Vector3f& or
                                    axes.col(1) * sign * static_cast<float>(half_gap + t / 2);
     fingers_[side] = world.add_box({p.finger_length_m / 2, t / 2, p.finger_width_m / 2},
                                    p.finger_mass_kg, p.finger_friction, frame(axes, centre));
+    // Bullet applies spinning friction only on contacts that also have rolling friction.
+    fingers_[side]->setSpinningFriction(static_cast<btScalar>(p.finger_spinning_friction_m));
+    fingers_[side]->setRollingFriction(static_cast<btScalar>(p.finger_rolling_friction_m));
     // Slider frames: X along the finger's outward direction (palm-local ±Y).
     const btMatrix3x3 outward = side == 0 ? btMatrix3x3(0, -1, 0, 1, 0, 0, 0, 0, 1)
                                           : btMatrix3x3(0, 1, 0, -1, 0, 0, 0, 0, 1);

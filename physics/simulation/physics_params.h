@@ -34,10 +34,15 @@ struct PhysicsParams {
   double finger_length_m = 0.05;
   double finger_thickness_m = 0.012;
   double finger_width_m = 0.02;
-  double finger_mass_kg = 0.05;
+  double finger_mass_kg = 0.2;    // a PR2 finger: its link (0.17 kg) and its tip (0.04 kg)
   double finger_force_n = 40.0;   // per finger, the motor's force limit
   double finger_speed_mps = 0.1;  // closing speed of each finger
   double finger_friction = 1.0;
+  // A pad presses on a patch, not a point: it resists the object turning about the contact
+  // normal (spinning) and rolling across the pad, up to this lever arm times the normal force
+  // (times the object's friction). Without them a point contact lets the object pivot out.
+  double finger_spinning_friction_m = 0.01;
+  double finger_rolling_friction_m = 0.01;
   double palm_depth_m = 0.04;   // along X_eff
   double palm_width_m = 0.12;   // along Y_eff
   double palm_height_m = 0.04;  // along Z_eff

@@ -1,7 +1,7 @@
 // bench_grasps.cpp — grasp-attempt throughput and label stability on the paper's data set.
 //
 //   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--set NAME=VALUE]...
-//                [--no-throughput] [--no-stability]
+//                [--against NAME=VALUE]... [--no-throughput] [--no-stability]
 //
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; 231
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
@@ -10,7 +10,10 @@
 // whole data set with the time step halved and with the solver iterations doubled and prints the
 // fraction of attempts whose outcome changes, and the fraction that the grasp-fix success model
 // labels differently. --set overrides a physics parameter (the table's names) for planning and
-// attempts alike, to weigh a candidate default. Not a test: it asserts nothing.
+// attempts alike, to weigh a candidate default. --against times one thread over all attempts
+// with the planned physics and with those overrides, alternately (--repeats rounds, medians),
+// and prints the cost ratio and the outcomes that change: a candidate default weighed on the
+// same plans in the same run. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -31,11 +34,11 @@ double median(std::vector<double> v) {
 }
 
 std::vector<GraspOutcome> outcomes(const std::vector<SweepPlan>& plans,
-                                   const PhysicsParams& physics) {
+                                   const PhysicsParams& physics, int threads = 0) {
   std::vector<GraspOutcome> out;
   for (SweepPlan plan : plans) {
     plan.physics = physics;
-    for (const auto& r : run_sweep(plan, 0)) out.push_back(r->outcome);
+    for (const auto& r : run_sweep(plan, threads)) out.push_back(r->outcome);
   }
   return out;
 }
@@ -138,6 +141,34 @@ void print_stability(const std::vector<SweepPlan>& plans,
               to_string(other_model.success_model), changed(other_model));
 }
 
+// The planned physics against `candidate` on one thread, alternating, on the same plans.
+void compare(const std::vector<SweepPlan>& plans, const PhysicsParams& candidate, int repeats) {
+  std::vector<double> base_s, candidate_s;
+  std::vector<GraspOutcome> base_labels, candidate_labels;
+  auto timed = [&](const PhysicsParams& physics, std::vector<double>& seconds) {
+    const auto start = Clock::now();
+    auto labels = outcomes(plans, physics, 1);
+    seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    return labels;
+  };
+  for (int r = 0; r < repeats; ++r) {
+    base_labels = timed(plans[0].physics, base_s);
+    candidate_labels = timed(candidate, candidate_s);
+  }
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < base_labels.size(); ++i)
+    changed += base_labels[i] != candidate_labels[i];
+  const double n = static_cast<double>(base_labels.size());
+  std::printf("against the overrides (%zu attempts, 1 thread, median of %d):\n", base_labels.size(),
+              repeats);
+  std::printf("  planned physics %8.1f attempts/s\n", n / median(base_s));
+  std::printf("  overrides       %8.1f attempts/s  (%.2fx)\n", n / median(candidate_s),
+              median(base_s) / median(candidate_s));
+  std::printf("  outcomes changed: %zu (%.1f%%)\n\n", changed,
+              100.0 * static_cast<double>(changed) / n);
+  print_label_mix(plans, candidate_labels);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -145,7 +176,7 @@ int main(int argc, char** argv) {
   std::string cache = "/tmp/graspd_hull_cache";
   int repeats = 3;
   int passes = 8;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, against;
   bool no_throughput = false;
   bool no_stability = false;
   app.add_option("--cache-dir", cache, "convex decomposition cache");
@@ -153,6 +184,8 @@ int main(int argc, char** argv) {
   app.add_option("--passes", passes,
                  "passes over an object's attempts per timing (short timings are mostly noise)");
   app.add_option("--set", overrides, "NAME=VALUE: a physics parameter for this run (repeatable)");
+  app.add_option("--against", against,
+                 "NAME=VALUE: compare the planned physics with these overrides (repeatable)");
   app.add_flag("--no-throughput", no_throughput, "skip the timings");
   app.add_flag("--no-stability", no_stability, "skip the label-stability reruns");
   CLI11_PARSE(app, argc, argv);
@@ -168,6 +201,12 @@ int main(int argc, char** argv) {
   }
   const std::vector<GraspOutcome> labels = outcomes(plans, plans[0].physics);
   print_label_mix(plans, labels);
+  if (!against.empty()) {
+    PhysicsParams candidate = plans[0].physics;
+    for (const std::string& text : against)
+      if (!apply_override(text, candidate)) return 2;
+    compare(plans, candidate, std::max(1, repeats));
+  }
   if (!no_throughput) time_attempts(plans, std::max(1, repeats), std::max(1, passes));
   if (!no_stability) print_stability(plans, labels);
   return 0;

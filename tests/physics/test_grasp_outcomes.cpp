@@ -1,7 +1,7 @@
 // Every outcome reason produced on purpose: a box too heavy for the fingers slips on the lift
 // (and holds with the grasp-fix model), a grip that held the lift gives way when the
-// gripper turns upwards, the shake throws what the reorientation kept, the arm's reach, and
-// the parameter table itself.
+// gripper turns upwards, the pads keep an off-centre grip from pivoting out, the shake throws what
+// the reorientation kept, the arm's reach, and the parameter table itself.
 #include <gtest/gtest.h>
 
 #include "box_on_floor.h"
@@ -41,14 +41,27 @@ TEST(GraspOutcomes, TooLittleForceSlipsOnTheLiftAndTheGraspFixHoldsIt) {
 }
 
 TEST(GraspOutcomes, AGripThatHoldsTheLiftCanGiveWayWhenTheGripperTurnsUpwards) {
-  // 8 N per finger carries the 1 kg bar up, but not through the turn.
-  const GraspRecord r = bar_grasp(0.08f, 8.0);
+  // 6.5 N per finger carries the 1 kg bar up, but not through the turn (held 9 cm above its
+  // centre, the turn's lever is long).
+  const GraspRecord r = bar_grasp(0.09f, 6.5);
   EXPECT_EQ(r.reason, GraspReason::dropped_on_reorient) << what(r);
   EXPECT_GT(r.lifted_m, 0.08);
   PhysicsParams no_turn;
   no_turn.reorient = false;  // carried up without turning, it stays
-  EXPECT_EQ(bar_grasp(0.08f, 8.0, no_turn).outcome, GraspOutcome::success);
-  EXPECT_EQ(bar_grasp(0.08f, 14.0).outcome, GraspOutcome::success);  // a firmer grip holds
+  EXPECT_EQ(bar_grasp(0.09f, 6.5, no_turn).outcome, GraspOutcome::success);
+  EXPECT_EQ(bar_grasp(0.09f, 14.0).outcome, GraspOutcome::success);  // a firmer grip holds
+}
+
+TEST(GraspOutcomes, PadsResistTheObjectPivotingOutOfTheGrip) {
+  // Held 9 cm above its centre, the bar's weight turns it about the contact normal; the pads'
+  // torsional friction keeps it, point contacts do not.
+  EXPECT_EQ(bar_grasp(0.09f, 10.0).outcome, GraspOutcome::success);
+  PhysicsParams point_contacts;
+  point_contacts.finger_spinning_friction_m = 0.0;
+  point_contacts.finger_rolling_friction_m = 0.0;
+  const GraspRecord r = bar_grasp(0.09f, 10.0, point_contacts);
+  EXPECT_EQ(r.outcome, GraspOutcome::failed) << what(r);
+  EXPECT_EQ(r.physics.finger_spinning_friction_m, 0.0);
 }
 
 TEST(GraspOutcomes, TheOptionalShakeThrowsWhatTheReorientationKept) {

@@ -1,7 +1,7 @@
 // Every outcome reason produced on purpose: a box too heavy for the fingers slips on the lift
-// (and holds with the grasp-fix model), a grip that held the lift gives way when the
-// gripper turns upwards, the pads keep an off-centre grip from pivoting out, the shake throws what
-// the reorientation kept, the arm's reach, and the parameter table itself.
+// (and holds with the grasp-fix model), a grip that held the lift gives way when the gripper
+// turns upwards, the pads keep an off-centre grip from pivoting out, the shake throws what the
+// reorientation kept, the arm's reach, and the parameter table itself.
 #include <gtest/gtest.h>
 
 #include "box_on_floor.h"

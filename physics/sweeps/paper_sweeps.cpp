@@ -33,6 +33,11 @@ std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options) {
     config.sampler = GraspSampler::labels;
     if (options.scaled) config.labels = scaled_label_sampling();
     config.camera_offset = kPr2HeadCameraOffset;
+    // The authors' labels came from Gazebo's grasp-fix plug-in (the object welded to the palm
+    // once both fingers press on it from opposite sides), then the turn upwards and the check
+    // that it is still held: that is the grasp_fix model. `hold` (fingers alone) stays one
+    // override away.
+    config.physics.success_model = SuccessModel::grasp_fix;
     config.object_set = to_string(options.object_set);
     if (options.object_set == ObjectSet::schulz2017) config.support_height_m = kLowTableTop_m;
     for (const PaperObject& object : objects) {

@@ -5,9 +5,9 @@
 // each swept once with the 4-angle and once with the 5-angle roll set; grasp points come from
 // the authors' label clustering, so their number (and the attempt count) is emergent; the
 // camera sits where the PR2's head Kinect did (about 1.08 m from the object, 41° above the
-// horizontal); success is judged with the reorientation check and no shake (PhysicsParams'
-// defaults). `scaled`: every listed pose and a finer label clustering, for at least 10× the
-// attempts. Units: metres, degrees.
+// horizontal); success is judged as the authors judged it: the grasp-fix model (their Gazebo
+// plug-in), then the reorientation check, no shake. `scaled`: every listed pose and a finer
+// label clustering, for at least 10× the attempts. Units: metres, degrees.
 #pragma once
 
 #include <array>

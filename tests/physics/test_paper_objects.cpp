@@ -57,6 +57,12 @@ TEST(PaperObjects, ThePaperConfigurationSweepsBothAngleSetsFromThePr2Head) {
   EXPECT_EQ(sweeps[0].config.sampler, GraspSampler::labels);
   EXPECT_EQ(sweeps[0].config.object_set, "schulz2017");
   EXPECT_DOUBLE_EQ(sweeps[0].config.support_height_m, kLowTableTop_m);
+  // Judged as the authors' Gazebo set-up judged it: grasp fix, the turn upwards, no shake.
+  for (const PaperSweep& sweep : sweeps) {
+    EXPECT_EQ(sweep.config.physics.success_model, SuccessModel::grasp_fix);
+    EXPECT_TRUE(sweep.config.physics.reorient);
+    EXPECT_FALSE(sweep.config.physics.shake);
+  }
   const std::vector<PaperSweep> scaled =
       paper_sweeps({ObjectSet::schulz2017, true, kObjects, kCache});
   std::size_t paper_poses = 0, scaled_poses = 0;

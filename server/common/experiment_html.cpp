@@ -107,7 +107,7 @@ std::string tables_html(const ExperimentRun& run) {
          << roc_svg(result, plotted_rows())
          << "<table><tr><th>features</th><th>AUC</th><th>95% CI</th><th>train (succ.)</th>"
             "<th>test (succ.)</th><th>C</th><th>γ</th><th>CV AUC</th><th>acc.</th><th>TPR</th>"
-            "<th>FPR</th></tr>";
+            "<th>FPR</th><th>prec.</th><th>top-3 succ.</th></tr>";
     for (const RowResult& row : result.rows)
       html << "<tr><td>" << escape_html(row.row) << (row.roc.constant_scores ? " ⚠ constant" : "")
            << "</td><td>" << fixed(row.roc.auc, 3) << "</td><td>" << fixed(row.auc_ci.lower, 3)
@@ -117,8 +117,17 @@ std::string tables_html(const ExperimentRun& run) {
            << "</td><td>" << fixed(row.search.best.mean_auc, 3) << "</td><td>"
            << fixed(row.at_threshold.accuracy, 2) << "</td><td>"
            << fixed(row.at_threshold.true_positive_rate, 2) << "</td><td>"
-           << fixed(row.at_threshold.false_positive_rate, 2) << "</td></tr>";
+           << fixed(row.at_threshold.false_positive_rate, 2) << "</td><td>"
+           << fixed(row.at_threshold.precision, 2) << "</td><td>" << row.top.picked_successes << "/"
+           << row.top.picked << "</td></tr>";
     html << "</table></div>";
+    if (!result.rows.empty()) {
+      const TopPicks& t = result.rows.front().top;
+      html << "<p>Top-3: the model as a grasp planner, the success of its 3 best-scored "
+              "candidates on each test pose (unfeasible ones included); picking at random "
+              "succeeds at "
+           << t.candidate_successes << "/" << t.candidates << ".</p>";
+    }
   }
   return html.str();
 }

@@ -99,7 +99,8 @@ void result_table(std::ostringstream& md, const ExperimentResult& result) {
        << format("%g", row.search.best.c) << " | " << format("%g", row.search.best.gamma) << " | "
        << row.search.folds << " | " << format("%.3f", row.search.best.mean_auc) << " | "
        << format("%.2f", m.accuracy) << " | " << format("%.2f", m.true_positive_rate) << " | "
-       << format("%.2f", m.false_positive_rate) << " | " << format("%.2f", m.precision) << " |\n";
+       << format("%.2f", m.false_positive_rate) << " | " << format("%.2f", m.precision) << " | "
+       << row.top.picked_successes << "/" << row.top.picked << " |\n";
     if (row.roc.constant_scores)
       warnings.push_back(row.row +
                          ": every test attempt got the same score; its AUC of 0.5 "

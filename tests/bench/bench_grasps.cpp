@@ -1,19 +1,20 @@
 // bench_grasps.cpp — grasp-attempt throughput and label stability on the paper's data set.
 //
-//   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--set NAME=VALUE]...
+//   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--scaled] [--set NAME=VALUE]...
 //                [--against NAME=VALUE]... [--no-throughput] [--no-stability]
 //
-// Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; 231
+// Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; about 340
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
 // included (every attempt builds its own Bullet world), and prints attempts per second and
 // the 2-thread speed-up (medians of --repeats timings of --passes passes each); (2) reruns the
-// whole data set with the time step halved and with the solver iterations doubled and prints the
-// fraction of attempts whose outcome changes, and the fraction that the grasp-fix success model
-// labels differently. --set overrides a physics parameter (the table's names) for planning and
-// attempts alike, to weigh a candidate default. --against times one thread over all attempts
-// with the planned physics and with those overrides, alternately (--repeats rounds, medians),
-// and prints the cost ratio and the outcomes that change: a candidate default weighed on the
-// same plans in the same run. Not a test: it asserts nothing.
+// whole data set with the time step halved and with the solver iterations doubled and prints
+// the fraction of attempts whose outcome changes, and the fraction that the other success
+// model labels differently. --scaled plans the scaled data set instead (about 2400 attempts:
+// a sampling error of about 0.5% on those fractions instead of 1.3%). --set overrides a
+// physics parameter (the table's names) for planning and attempts alike. --against times one
+// thread over all attempts with the planned physics and with those overrides, alternately
+// (--repeats rounds, medians), and prints the cost ratio and the outcomes that change: a
+// candidate default weighed on the same plans in the same run. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -131,8 +132,7 @@ void print_stability(const std::vector<SweepPlan>& plans,
   PhysicsParams other_model = base;
   other_model.success_model =
       base.success_model == SuccessModel::hold ? SuccessModel::grasp_fix : SuccessModel::hold;
-  std::printf("\nlabel stability on the paper's %zu attempts (outcome changes)\n",
-              reference.size());
+  std::printf("\nlabel stability on %zu attempts (outcome changes)\n", reference.size());
   std::printf("  time step %.5f -> %.5f s: %.1f%%\n", base.time_step_s, half_step.time_step_s,
               changed(half_step));
   std::printf("  solver iterations %d -> %d: %.1f%%\n", base.solver_iterations,
@@ -179,6 +179,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides, against;
   bool no_throughput = false;
   bool no_stability = false;
+  bool scaled = false;
   app.add_option("--cache-dir", cache, "convex decomposition cache");
   app.add_option("--repeats", repeats, "timings per figure (median reported)");
   app.add_option("--passes", passes,
@@ -186,13 +187,14 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "NAME=VALUE: a physics parameter for this run (repeatable)");
   app.add_option("--against", against,
                  "NAME=VALUE: compare the planned physics with these overrides (repeatable)");
+  app.add_flag("--scaled", scaled, "the scaled data set instead of the paper's");
   app.add_flag("--no-throughput", no_throughput, "skip the timings");
   app.add_flag("--no-stability", no_stability, "skip the label-stability reruns");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<SweepPlan> plans;
   for (PaperSweep& sweep :
-       paper_sweeps({ObjectSet::schulz2017, false, GRASPD_DATA_DIR "/objects", cache})) {
+       paper_sweeps({ObjectSet::schulz2017, scaled, GRASPD_DATA_DIR "/objects", cache})) {
     for (const std::string& text : overrides)
       if (!apply_override(text, sweep.config.physics)) return 2;
     // The angle sets share poses and grasp points (with_angles).

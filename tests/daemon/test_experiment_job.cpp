@@ -1,6 +1,7 @@
 // test_experiment_job.cpp — the paper's experiment as a server job: killed halfway and resumed,
 // it gives the same results.json as `graspd experiment` in-process; its report and models land
-// in the data directory; graspctl prints the AUC table; wrong requests get clear errors.
+// in the data directory; graspctl prints the AUC table; noise, smoothing and physics overrides
+// give the same results as the command line's flags; wrong requests get clear errors.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -106,6 +107,39 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
        at = plan_out.find("  point ", at + 1))
     ++best_lines;
   EXPECT_EQ(best_lines, 2u) << plan_out;
+  fs::remove_all(local);
+}
+
+TEST(ExperimentJob, NoiseSmoothingAndPhysicsOverridesGiveTheInProcessResultsToo) {
+  // The options that change the data reach the job exactly as the command line's flags do.
+  const std::string dir = make_temp_dir("experiment_job_options");
+  ServerProcess server(dir, {"--workers", "2"});
+  auto c = server.connect();
+  const std::string job =
+      c.call("experiment.start", {{"rows", {"roll"}},
+                                  {"bootstrap", 50},
+                                  {"seed", 2},
+                                  {"noise", true},
+                                  {"smoothing", {{"sigma_m", 0.004}, {"radius_m", 0.008}}},
+                                  {"physics", {{"success_model", "hold"}}},
+                                  {"report", "options"}})["job"];
+  const json status = wait_for_job(c, job);
+  ASSERT_EQ(status["state"], "succeeded") << status.dump();
+  const std::string local = dir + "_local";
+  const auto [code, out] =
+      run_command(std::string(GRASPD_BINARY) +
+                  " experiment --rows roll --bootstrap 50 --seed 2 --noise --smooth-sigma 0.004"
+                  " --smooth-radius 0.008 --success-model hold --out " +
+                  local + " 2>/dev/null");
+  ASSERT_EQ(code, 0) << out;
+  const fs::path report = fs::path(dir) / "reports" / "options";
+  const std::string served = test::file_text(report / "results.json");
+  EXPECT_EQ(served, test::file_text(fs::path(local) / "results.json"));
+  EXPECT_EQ(test::file_text(report / "attempts.csv"),
+            test::file_text(fs::path(local) / "attempts.csv"));
+  const json results = json::parse(served);
+  EXPECT_TRUE(results["configuration"]["noise"].get<bool>()) << results["configuration"].dump();
+  EXPECT_EQ(results["configuration"]["physics"]["success_model"], "hold");
   fs::remove_all(local);
 }
 

@@ -5,11 +5,10 @@
 #include <stdexcept>
 
 #include "core/features/compute_descriptors.h"
+#include "core/geometry/angles.h"
 
 namespace graspd {
 namespace {
-
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 DescriptorParams descriptor_params(const std::string& method) {
   DescriptorParams params;
@@ -23,7 +22,7 @@ DescriptorParams descriptor_params(const std::string& method) {
 Eigen::MatrixXf roll_features(const std::vector<GraspQuery>& queries) {
   Eigen::MatrixXf roll(2, static_cast<Eigen::Index>(queries.size()));
   for (std::size_t q = 0; q < queries.size(); ++q) {
-    const double twice = 2.0 * queries[q].roll_deg * kDegree;
+    const double twice = 2.0 * queries[q].roll_deg * kRadiansPerDegree;
     roll(0, static_cast<Eigen::Index>(q)) = static_cast<float>(std::sin(twice));
     roll(1, static_cast<Eigen::Index>(q)) = static_cast<float>(std::cos(twice));
   }

@@ -15,11 +15,10 @@
 #include <string>
 
 #include "core/common/parallel.h"
+#include "core/geometry/angles.h"
 
 namespace graspd {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
@@ -117,13 +116,13 @@ PointCloud DepthCamera::capture(const CameraPose& pose, const DepthCameraParams&
   const Eigen::Vector3f down = forward.cross(right);  // optical frame: x right, y down, z forward
 
   const int w = params.width, h = params.height;
-  const double fx = 0.5 * w / std::tan(0.5 * params.horizontal_fov_deg * kDeg);
-  const double fy = 0.5 * h / std::tan(0.5 * params.vertical_fov_deg * kDeg);
+  const double fx = 0.5 * w / std::tan(0.5 * params.horizontal_fov_deg * kRadiansPerDegree);
+  const double fy = 0.5 * h / std::tan(0.5 * params.vertical_fov_deg * kRadiansPerDegree);
   const std::int64_t pixels = std::int64_t{w} * h;
   Eigen::Matrix3Xf hits(3, pixels);
   std::vector<std::uint8_t> hit(static_cast<std::size_t>(pixels), 0);
   const DepthNoise& noise = params.noise;
-  const double cos_dropout = std::cos(noise.grazing_dropout_deg * kDeg);
+  const double cos_dropout = std::cos(noise.grazing_dropout_deg * kRadiansPerDegree);
   const btTransform identity = btTransform::getIdentity();
 
 #pragma omp parallel for num_threads(resolve_thread_count(threads)) schedule(dynamic, 1024)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/geometry/angles.h"
 #include "simulation/bullet_world.h"
 #include "simulation/gripper.h"
 
@@ -16,8 +17,6 @@ namespace {
 using bullet::from_bt;
 using bullet::Gripper;
 using bullet::to_bt;
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 void validate_input(const GraspInput& in, const PhysicsParams& p) {
   auto fail = [](const std::string& what) {
@@ -140,7 +139,7 @@ Eigen::Matrix3f effector_axes(const Eigen::Vector3f& normal, double roll_deg) {
   if (up.norm() < 1e-3f) up = Eigen::Vector3f::UnitX() - x.dot(Eigen::Vector3f::UnitX()) * x;
   const Eigen::Vector3f z0 = up.normalized();
   const Eigen::Vector3f y0 = z0.cross(x);  // right-handed: X × Y = Z
-  const Eigen::AngleAxisf roll(static_cast<float>(roll_deg * kDegToRad), x);
+  const Eigen::AngleAxisf roll(static_cast<float>(roll_deg * kRadiansPerDegree), x);
   Eigen::Matrix3f axes;
   axes.col(0) = x;
   axes.col(1) = roll * y0;
@@ -311,8 +310,9 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
       p.reorient ? upward_turn(approach) : Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
   const float rise =
       std::max(0.0f, static_cast<float>(in.support_height_m + p.carry_height_m) - pivot.z());
-  const int move_steps = std::max(steps_for(turn.angle() / (p.reorient_speed_dps * kDegToRad), dt),
-                                  steps_for(rise / p.lift_speed_mps, dt));
+  const int move_steps =
+      std::max(steps_for(turn.angle() / (p.reorient_speed_dps * kRadiansPerDegree), dt),
+               steps_for(rise / p.lift_speed_mps, dt));
   Eigen::Matrix3f current = axes;
   const Eigen::Vector3f lifted_origin = origin;
   for (int s = 1; s <= move_steps; ++s) {
@@ -336,8 +336,8 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     const Eigen::Vector3f centre =
         origin + current.col(0) * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
     for (int s = 1; s <= steps_for(p.shake_time_s, dt); ++s) {
-      const double angle =
-          p.shake_amplitude_deg * kDegToRad * std::sin(2.0 * M_PI * p.shake_frequency_hz * s * dt);
+      const double angle = p.shake_amplitude_deg * kRadiansPerDegree *
+                           std::sin(2.0 * M_PI * p.shake_frequency_hz * s * dt);
       const Eigen::Matrix3f swing =
           Eigen::AngleAxisf(static_cast<float>(angle), current.col(2)).toRotationMatrix();
       gripper.move_to(centre + swing * (origin - centre), swing * current);

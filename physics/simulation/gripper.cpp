@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "core/geometry/angles.h"
+
 namespace graspd::bullet {
 
 btTransform frame(const Eigen::Matrix3f& axes, const Eigen::Vector3f& origin) {
@@ -85,7 +87,7 @@ bool Gripper::pinches_from_opposite_sides(const btCollisionObject* object,
   const Eigen::Vector3f a = world_.contact_normal(fingers_[0], object);
   const Eigen::Vector3f b = world_.contact_normal(fingers_[1], object);
   if (a.isZero() || b.isZero()) return false;
-  return static_cast<double>(a.dot(b)) <= std::cos(min_angle_deg * M_PI / 180.0);
+  return static_cast<double>(a.dot(b)) <= std::cos(min_angle_deg * kRadiansPerDegree);
 }
 
 bool Gripper::finger_blocked(const btCollisionObject* object, const Eigen::Vector3f& approach,

@@ -20,12 +20,11 @@
 #include "commands/commands.h"
 #include "commands/progress_bar.h"
 #include "core/features/compute_descriptors.h"
+#include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
 
 namespace graspd::commands {
 namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 struct DescribeOptions {
   CloudPreparation cloud;
@@ -66,9 +65,9 @@ DescriptorParams build_params(const DescribeOptions& o) {
     d.band_shape = o.band_shape == "full" ? BandShape::full_line : BandShape::half_line;
   if (!o.statistic.empty())
     d.statistic = o.statistic == "mean" ? DchStatistic::mean_angle : DchStatistic::histogram;
-  if (o.bin_width_deg != 0.0) d.bin_width_rad = o.bin_width_deg * kDegToRad;
-  if (!std::isnan(o.angle_min_deg)) d.angle_min_rad = o.angle_min_deg * kDegToRad;
-  if (!std::isnan(o.angle_max_deg)) d.angle_max_rad = o.angle_max_deg * kDegToRad;
+  if (o.bin_width_deg != 0.0) d.bin_width_rad = o.bin_width_deg * kRadiansPerDegree;
+  if (!std::isnan(o.angle_min_deg)) d.angle_min_rad = o.angle_min_deg * kRadiansPerDegree;
+  if (!std::isnan(o.angle_max_deg)) d.angle_max_rad = o.angle_max_deg * kRadiansPerDegree;
   if (o.strict_range) d.truncate_toward_zero = false;
   if (o.no_normalize) d.normalize_bands = false;
   if (o.distance_bins != 0) d.distance_bins = o.distance_bins;
@@ -120,7 +119,7 @@ void print_summary(std::ostream& s, const Summary& summary, const DescriptorPara
   char line[64];
   s << "band";
   for (int b = 0; b < per_band; ++b) {
-    const double edge = histogram ? (d.angle_min_rad + b * d.bin_width_rad) / kDegToRad
+    const double edge = histogram ? (d.angle_min_rad + b * d.bin_width_rad) / kRadiansPerDegree
                                   : d.radius_m * b / d.distance_bins * 1000.0;
     std::snprintf(line, sizeof line, histogram ? " %6.0f" : " %5.1fmm", edge);
     s << line;
@@ -142,7 +141,7 @@ std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
   std::vector<float> angles_rad;
   for (const double a : (o.angles_deg.empty() ? std::vector<double>{0.0} : o.angles_deg)) {
     if (!std::isfinite(a)) throw std::invalid_argument("--angle-deg must be finite");
-    angles_rad.push_back(static_cast<float>(a * kDegToRad));
+    angles_rad.push_back(static_cast<float>(a * kRadiansPerDegree));
   }
   const PointCloud& cloud = prepared.cloud;
   if (o.indices.empty()) return queries_for_all_points(cloud.size(), angles_rad);
@@ -217,7 +216,7 @@ int run_describe(const DescribeOptions& o) {
     row_angle.resize(part.size());
     for (std::size_t q = 0; q < part.size(); ++q) {
       row_index[q] = cloud.original_index(part[q].point);
-      row_angle[q] = static_cast<float>(part[q].angle_rad / kDegToRad);
+      row_angle[q] = static_cast<float>(part[q].angle_rad / kRadiansPerDegree);
     }
     writer->write(set, {row_index, row_angle});
   };

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/features/compute_descriptors.h"
+#include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
 #include "core/search/knn_index.h"
 #include "daemon/dispatcher.h"
@@ -19,7 +20,6 @@ using nlohmann::json;
 using proto::ErrorCode;
 using proto::RpcError;
 
-constexpr double kDegToRad = 0.017453292519943295;
 constexpr std::size_t kInlineLimit = 4096;  // numbers; more go as base64 under "auto"
 
 constexpr std::size_t kChunkQueries = 2048;  // DCH requests are split into chunks of this size
@@ -64,7 +64,8 @@ DescriptorParams descriptor_params(const json& p) {
   if (p.contains("statistic"))
     d.statistic =
         p["statistic"] == "mean_angle" ? DchStatistic::mean_angle : DchStatistic::histogram;
-  if (p.contains("bin_width_deg")) d.bin_width_rad = p["bin_width_deg"].get<double>() * kDegToRad;
+  if (p.contains("bin_width_deg"))
+    d.bin_width_rad = p["bin_width_deg"].get<double>() * kRadiansPerDegree;
   if (p.contains("distance_bins")) d.distance_bins = p["distance_bins"];
   const std::string frame = p.value("frame", "global");
   d.frame.kind = frame == "effector" ? FrameKind::effector
@@ -137,7 +138,7 @@ json compute(Services& s, const json& p) {
   std::vector<float> angles_rad;
   for (const json& a : p.value("angles_deg", json::array({0.0}))) {
     if (std::abs(a.get<double>()) > 360.0) bad("'angles_deg' entries must be in -360…360");
-    angles_rad.push_back(static_cast<float>(a.get<double>() * kDegToRad));
+    angles_rad.push_back(static_cast<float>(a.get<double>() * kRadiansPerDegree));
   }
   const std::size_t count = columns.size() * angles_rad.size();
   // The output name is checked before any work: a refused name costs nothing.
@@ -217,7 +218,7 @@ json compute(Services& s, const json& p) {
     std::vector<float> angles;
     for (const DescriptorQuery& q : queries) {
       indices.push_back(cloud.original_index(q.point));
-      angles.push_back(static_cast<float>(q.angle_rad / kDegToRad));
+      angles.push_back(static_cast<float>(q.angle_rad / kRadiansPerDegree));
     }
     write_output_file(*output_target, [&](std::ostream& file) {
       write_descriptors(file, *output_format, set, {indices, angles}, p.value("method", "dch"));

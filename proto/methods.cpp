@@ -35,6 +35,12 @@ ParamSpec array_of(ParamSpec p, T items, std::optional<double> min_len = {},
   p.maximum = max_len;
   return p;
 }
+// Every element of an array of numbers in [min, max].
+ParamSpec items_in(ParamSpec p, double min, double max) {
+  p.item_minimum = min;
+  p.item_maximum = max;
+  return p;
+}
 ParamSpec with_default(ParamSpec p, json value) {
   p.default_value = std::move(value);
   return p;
@@ -229,8 +235,10 @@ std::vector<MethodSpec> build() {
         param("all_points", T::boolean, "every point of the cloud, in order"),
         array_of(param("coordinates", T::array, "x,y,z per query: the nearest cloud point"),
                  T::number, 3),
-        array_of(param("angles_deg", T::array, "roll angles; every point gets every angle"),
-                 T::number, 1, 360),
+        items_in(
+            array_of(param("angles_deg", T::array, "roll angles; every point gets every angle"),
+                     T::number, 1, 360),
+            -360, 360),
         array_of(param("effector_axes", T::array,
                        "frame effector: the gripper's Z axis x,y,z per point"),
                  T::number, 3),
@@ -263,8 +271,9 @@ std::vector<MethodSpec> build() {
                      "schulz2017"),
         with_default(param("scaled", T::boolean, "paper: every pose, finer sampling (>= 10x)"),
                      false),
-        array_of(param("angles_deg", T::array, "roll angles (default 0,45,90,135)"), T::number, 1,
-                 36),
+        items_in(array_of(param("angles_deg", T::array, "roll angles (default 0,45,90,135)"),
+                          T::number, 1, 36),
+                 -360, 360),
         with_default(ranged(param("seed", T::integer, "grasp-point sampling and noise seed"), 0,
                             9.007199254740992e15),
                      1),
@@ -328,7 +337,9 @@ std::vector<MethodSpec> build() {
        {param("model", T::string, "model id, as model.list gives it (job-N/4_dch)", true),
         object_id("cloud object id"),
         array_of(param("points", T::array, "cloud point indices", true), T::integer, 1, 100000),
-        array_of(param("angles_deg", T::array, "rolls (default 0,45,90,135)"), T::number, 1, 36),
+        items_in(array_of(param("angles_deg", T::array, "rolls (default 0,45,90,135)"), T::number,
+                          1, 36),
+                 -360, 360),
         with_default(
             ranged(param("top_k", T::integer, "how many best candidates to return"), 1, 1000), 3)},
        object_schema({{"model", "string"},

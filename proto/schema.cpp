@@ -61,7 +61,11 @@ nlohmann::json param_schema(const ParamSpec& p) {
   if (p.minimum) schema[is_array ? "minItems" : "minimum"] = *p.minimum;
   if (p.maximum) schema[is_array ? "maxItems" : "maximum"] = *p.maximum;
   if (!p.choices.empty()) schema["enum"] = p.choices;
-  if (is_array) schema["items"] = type_schema(p.items);
+  if (is_array) {
+    schema["items"] = type_schema(p.items);
+    if (p.item_minimum) schema["items"]["minimum"] = *p.item_minimum;
+    if (p.item_maximum) schema["items"]["maximum"] = *p.item_maximum;
+  }
   if (!p.default_value.is_null()) schema["default"] = p.default_value;
   return schema;
 }
@@ -111,11 +115,19 @@ void validate_params(const MethodSpec& method, const nlohmann::json& params) {
     }
     if (value.is_array()) {
       check_range(*spec, static_cast<double>(value.size()), "length ");
-      for (std::size_t i = 0; i < value.size(); ++i)
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        const std::string element = "element " + std::to_string(i) + " ";
         if (!has_type(value[i], spec->items))
-          reject(key, "element " + std::to_string(i) + " must be " +
-                          (spec->items == ParamType::integer ? "an " : "a ") +
+          reject(key, element + "must be " + (spec->items == ParamType::integer ? "an " : "a ") +
                           to_string(spec->items) + " (got " + value[i].type_name() + ")");
+        if (!value[i].is_number()) continue;
+        const double v = value[i].get<double>();
+        if ((spec->item_minimum && v < *spec->item_minimum) ||
+            (spec->item_maximum && v > *spec->item_maximum))
+          reject(key, element + "must be in " + format_number(spec->item_minimum.value_or(-1e308)) +
+                          "…" + format_number(spec->item_maximum.value_or(1e308)) + " (got " +
+                          format_number(v) + ")");
+      }
     }
   }
   for (const ParamSpec& p : method.params)

@@ -19,10 +19,11 @@ struct ParamSpec {
   ParamType type = ParamType::any;
   bool required = false;
   std::string description;
-  std::optional<double> minimum, maximum;  // numbers, integers; array length for arrays
-  std::vector<std::string> choices;        // strings: the allowed values
-  ParamType items = ParamType::any;        // arrays: the type of every element
-  nlohmann::json default_value = nullptr;  // documented default (null: none)
+  std::optional<double> minimum, maximum;            // numbers, integers; array length for arrays
+  std::vector<std::string> choices;                  // strings: the allowed values
+  ParamType items = ParamType::any;                  // arrays: the type of every element
+  std::optional<double> item_minimum, item_maximum;  // arrays of numbers: every element's range
+  nlohmann::json default_value = nullptr;            // documented default (null: none)
 };
 
 struct MethodSpec {
@@ -37,7 +38,8 @@ struct MethodSpec {
 
 // Throws RpcError(invalid_params) naming the first offending parameter: an unknown name, a
 // missing required one, a wrong type, a number outside [minimum, maximum], a string not among
-// the choices, an array of the wrong length or element type. Numbers in JSON are always finite.
+// the choices, an array of the wrong length or element type, an element outside its range. Numbers
+// in JSON are always finite.
 void validate_params(const MethodSpec& method, const nlohmann::json& params);
 
 // An OpenRPC 1.2.6 document for `methods`, with graspd's error codes as components.

@@ -136,10 +136,8 @@ json compute(Services& s, const json& p) {
   const DescriptorParams params = descriptor_params(p);
   const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
   std::vector<float> angles_rad;
-  for (const json& a : p.value("angles_deg", json::array({0.0}))) {
-    if (std::abs(a.get<double>()) > 360.0) bad("'angles_deg' entries must be in -360…360");
+  for (const json& a : p.value("angles_deg", json::array({0.0})))  // in ±360: the table's rule
     angles_rad.push_back(static_cast<float>(a.get<double>() * kRadiansPerDegree));
-  }
   const std::size_t count = columns.size() * angles_rad.size();
   // The output name is checked before any work: a refused name costs nothing.
   std::optional<OutputTarget> output_target;

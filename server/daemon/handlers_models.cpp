@@ -91,11 +91,8 @@ json predict(Services& s, const json& p) {
     throw RpcError(ErrorCode::limit_exceeded, "too many candidates (points × angles)");
   std::vector<GraspQuery> queries;
   for (const std::uint32_t point : points)
-    for (const json& a : angles) {
-      if (std::abs(a.get<double>()) > 360.0)
-        throw_invalid_params("'angles_deg' must be in -360…360");
+    for (const json& a : angles)  // in ±360: the method table's rule
       queries.push_back({point, cloud.normals.col(point), a.get<double>()});
-    }
   const SvmModel model = load_model(s, entry);
   const DescriptorSet features = grasp_features(cloud, queries, entry["row"], 1);
   if (features.values.rows() != model.dim())

@@ -211,10 +211,8 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
     part.angle_set_name = "custom";
     if (params.contains("angles_deg")) {
       part.config.angles_deg.clear();
-      for (const json& a : params["angles_deg"]) {
-        if (std::abs(a.get<double>()) > 360.0) bad("'angles_deg' entries must be in -360…360");
+      for (const json& a : params["angles_deg"])  // in ±360: the method table's rule
         part.config.angles_deg.push_back(a.get<double>());
-      }
     } else {
       part.angle_set_name = "4";
     }

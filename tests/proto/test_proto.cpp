@@ -103,6 +103,17 @@ TEST(Schema, ValidatesTypesRangesChoicesAndNames) {
   EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0}}}),
             1);  // length
   EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0, 0}}}), 0);
+  // Element ranges: every roll within one turn either way.
+  EXPECT_EQ(validation_error("sweep.start", {{"angles_deg", {0, -360, 360}}}), 0);
+  EXPECT_EQ(validation_error("sweep.start", {{"angles_deg", {0, 360.5}}}), 1);
+  try {
+    validate_params(*find_method("model.predict"), {{"angles_deg", {0, 400}}});
+    ADD_FAILURE() << "a roll of 400° was accepted";
+  } catch (const RpcError& e) {
+    EXPECT_NE(std::string(e.what()).find("element 1 must be in -360…360 (got 400)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Schema, OpenRpcDocumentDescribesEveryMethod) {
@@ -116,6 +127,13 @@ TEST(Schema, OpenRpcDocumentDescribesEveryMethod) {
   EXPECT_EQ(results["params"][2]["name"], "limit");
   EXPECT_EQ(results["params"][2]["schema"]["maximum"], 1000);
   EXPECT_EQ(results["params"][2]["schema"]["default"], 100);
+  for (const json& m : doc["methods"]) {
+    if (m["name"] != "sweep.start") continue;
+    for (const json& p : m["params"])
+      if (p["name"] == "angles_deg") {
+        EXPECT_EQ(p["schema"]["items"]["maximum"], 360);
+      }
+  }
   for (const json& m : doc["methods"])
     for (const json& e : m["errors"]) {
       const std::string ref = e["$ref"];

@@ -336,7 +336,9 @@ std::vector<MethodSpec> build() {
        "score candidate grasps (cloud points × rolls) with a trained model; the best first",
        {param("model", T::string, "model id, as model.list gives it (job-N/4_dch)", true),
         object_id("cloud object id"),
-        array_of(param("points", T::array, "cloud point indices", true), T::integer, 1, 100000),
+        array_of(
+            param("points", T::array, "positions in the stored cloud (not file indices)", true),
+            T::integer, 1, 100000),
         items_in(array_of(param("angles_deg", T::array, "rolls (default 0,45,90,135)"), T::number,
                           1, 36),
                  -360, 360),

@@ -332,13 +332,15 @@ std::vector<MethodSpec> build() {
                {},
                false});
   m.push_back(
-      {"model.predict",
-       "score candidate grasps (cloud points × rolls) with a trained model; the best first",
+      {"grasp.plan",
+       "rank candidate grasps (cloud points × rolls) on a cloud object with a trained model",
        {param("model", T::string, "model id, as model.list gives it (job-N/4_dch)", true),
         object_id("cloud object id"),
-        array_of(
-            param("points", T::array, "positions in the stored cloud (not file indices)", true),
-            T::integer, 1, 100000),
+        array_of(param("points", T::array, "point indices (original file indices)"), T::integer, 1,
+                 100000),
+        param("all_points", T::boolean, "every point of the cloud, in order"),
+        array_of(param("coordinates", T::array, "x,y,z per candidate: the nearest cloud point"),
+                 T::number, 3),
         items_in(array_of(param("angles_deg", T::array, "rolls (default 0,45,90,135)"), T::number,
                           1, 36),
                  -360, 360),
@@ -348,6 +350,7 @@ std::vector<MethodSpec> build() {
                       {"object", "string"},
                       {"row", "string"},
                       {"count", "integer"},
+                      {"points", "array"},
                       {"scores", "array"},
                       {"best", "array"}}),
        {kNotFound, kLimit},

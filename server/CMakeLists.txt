@@ -35,6 +35,7 @@ target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERS
 target_compile_options(graspd_records PRIVATE ${GRASPD_WARNINGS})
 
 add_library(graspd_daemon
+  daemon/cloud_points.cpp
   daemon/config.cpp
   daemon/data_paths.cpp
   daemon/database.cpp

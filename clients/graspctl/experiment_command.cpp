@@ -110,6 +110,7 @@ void add_model_commands(CLI::App& app, const Options& o, std::function<int()>& a
   struct PlanArgs {
     std::string model, object;
     std::vector<std::int64_t> points;
+    bool all_points = false;
     std::vector<double> angles;
     int top = 3;
   };
@@ -118,26 +119,38 @@ void add_model_commands(CLI::App& app, const Options& o, std::function<int()>& a
       "plan", "rank candidate grasps (cloud points x rolls) on a cloud object with a model");
   plan->add_option("model", args->model, "model id (graspctl models)")->required();
   plan->add_option("object", args->object, "cloud object id")->required();
-  plan->add_option("--points", args->points, "cloud point indices I,J,K")
-      ->delimiter(',')
-      ->required();
+  auto* points =
+      plan->add_option("--points", args->points, "candidate point indices I,J,K (file indices)")
+          ->delimiter(',');
+  plan->add_flag("--all", args->all_points, "every point of the cloud is a candidate")
+      ->excludes(points);
   plan->add_option("--angles", args->angles, "rolls in degrees (default 0,45,90,135)")
       ->delimiter(',');
   plan->add_option("--top", args->top, "how many of the best to print")->check(CLI::Range(1, 1000));
   plan->callback([&o, &action, args] {
+    if (args->points.empty() && !args->all_points)
+      throw CLI::ValidationError("give --points I,J,K or --all");
     action = [&o, args] {
-      json p = {{"model", args->model},
-                {"object", args->object},
-                {"points", args->points},
-                {"top_k", args->top}};
+      json p = {{"model", args->model}, {"object", args->object}, {"top_k", args->top}};
+      if (args->all_points)
+        p["all_points"] = true;
+      else
+        p["points"] = args->points;
       if (!args->angles.empty()) p["angles_deg"] = args->angles;
-      emit(o, open(o)->call("model.predict", p), [](const json& r) {
+      emit(o, open(o)->call("grasp.plan", p), [](const json& r) {
         std::printf("%zu candidates scored with %s (%s); best first:\n",
                     r["count"].get<std::size_t>(), r.value("model", "").c_str(),
                     r.value("row", "").c_str());
-        for (const json& b : r["best"])
-          std::printf("  point %-8ld roll %6.1f deg  score %+.4f\n", b["point"].get<long>(),
-                      b["angle_deg"].get<double>(), b["score"].get<double>());
+        for (const json& b : r["best"]) {
+          const json& at = b["position"];
+          const json& in = b["approach"];
+          std::printf(
+              "  point %-8ld roll %6.1f deg  score %+.4f  at (%.3f, %.3f, %.3f) m  approach "
+              "(%+.2f, %+.2f, %+.2f)\n",
+              b["point"].get<long>(), b["angle_deg"].get<double>(), b["score"].get<double>(),
+              at[0].get<double>(), at[1].get<double>(), at[2].get<double>(), in[0].get<double>(),
+              in[1].get<double>(), in[2].get<double>());
+        }
       });
       return 0;
     };

@@ -16,7 +16,7 @@ namespace graspd::graspctl {
 // Registers the subcommand; its callback sets `action` (run after parsing).
 void add_experiment_command(CLI::App& app, const Options& options, std::function<int()>& action);
 
-// `graspctl models` (model.list) and `graspctl plan` (model.predict: the model as a planner).
+// `graspctl models` (model.list) and `graspctl plan` (grasp.plan: the model as a planner).
 void add_model_commands(CLI::App& app, const Options& options, std::function<int()>& action);
 
 // The AUC table of an experiment's results.json: a row per experiment, a column per feature

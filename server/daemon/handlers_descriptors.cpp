@@ -3,12 +3,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 
 #include "core/features/compute_descriptors.h"
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
-#include "core/search/knn_index.h"
+#include "daemon/cloud_points.h"
 #include "daemon/dispatcher.h"
 #include "daemon/output_file.h"
 #include "proto/base64.h"
@@ -85,46 +84,6 @@ DescriptorParams descriptor_params(const json& p) {
     }
   }
   return params;
-}
-
-// Cloud columns for the requested points: original file indices, or nearest to coordinates.
-std::vector<std::uint32_t> resolve_points(const PointCloud& cloud, const json& p) {
-  const bool all = p.value("all_points", false);
-  if (int(p.contains("points")) + int(p.contains("coordinates")) + int(all) != 1)
-    bad("give one of 'points' (indices), 'coordinates' (x,y,z triples) or 'all_points': true");
-  std::vector<std::uint32_t> columns;
-  if (all) {
-    columns.resize(cloud.size());
-    std::iota(columns.begin(), columns.end(), 0u);
-    return columns;
-  }
-  if (p.contains("points")) {
-    for (const json& v : p["points"]) {
-      const std::int64_t original = v.get<std::int64_t>();
-      const auto column = original < 0 || original > UINT32_MAX
-                              ? std::nullopt
-                              : find_by_original_index(cloud, static_cast<std::uint32_t>(original));
-      if (!column)
-        bad("point " + std::to_string(original) + " is not in the cloud (" +
-            std::to_string(cloud.size()) + " valid points)");
-      columns.push_back(static_cast<std::uint32_t>(*column));
-    }
-    return columns;
-  }
-  const json& c = p["coordinates"];
-  if (c.size() % 3 != 0) bad("'coordinates' needs x,y,z triples");
-  const KnnIndex index(cloud.points);
-  std::vector<std::uint32_t> found;
-  std::vector<float> distances;
-  for (std::size_t i = 0; i < c.size(); i += 3) {
-    const Eigen::Vector3f at(c[i].get<float>(), c[i + 1].get<float>(), c[i + 2].get<float>());
-    if (!at.allFinite())
-      bad("'coordinates' entry " + std::to_string(i / 3) + " is not a finite position in metres");
-    index.knn_search(at, 1, found, distances);
-    if (found.empty()) bad("no cloud point near 'coordinates' entry " + std::to_string(i / 3));
-    columns.push_back(found[0]);
-  }
-  return columns;
 }
 
 json compute(Services& s, const json& p) {

@@ -1,12 +1,13 @@
-// handlers_models.cpp — model.list and model.predict: the classifiers a finished experiment
-// job trained (experiment_job.h) and kept in its report directory, and scoring candidate grasps
-// on a cloud object with one of them: the model as a grasp planner.
+// handlers_models.cpp — model.list and grasp.plan: the classifiers a finished experiment job
+// trained (experiment_job.h) and kept in its report directory, and the model as a grasp planner:
+// scoring candidate grasps (cloud points × rolls) on a cloud object and returning the best.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/learning/svm_classifier.h"
+#include "daemon/cloud_points.h"
 #include "daemon/dispatcher.h"
 #include "experiments/attempt_features.h"
 
@@ -72,34 +73,37 @@ SvmModel load_model(Services& s, const json& entry) {
   return parse_svm_model(text.str());
 }
 
-json predict(Services& s, const json& p) {
+json triple(const Eigen::Vector3f& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+json plan(Services& s, const json& p) {
   const json entry = find_model(s, p["model"]);
   const auto object = s.objects.get(p["object"]);
   if (!object->cloud)
-    throw_invalid_params("'" + object->id + "' is a mesh; scoring needs a cloud object");
+    throw_invalid_params("'" + object->id + "' is a mesh; planning needs a cloud object");
   const PointCloud& cloud = *object->cloud;
-  std::vector<std::uint32_t> points;
-  for (const json& v : p["points"]) {
-    const auto index = v.get<std::int64_t>();
-    if (index < 0 || index >= cloud.points.cols())
-      throw_invalid_params("point " + std::to_string(index) + " is not in the cloud (it has " +
-                           std::to_string(cloud.points.cols()) + " points)");
-    points.push_back(static_cast<std::uint32_t>(index));
-  }
+  // The same point rule as descriptor.compute: an index there is the same point here.
+  const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
   const json angles = p.value("angles_deg", json::array({0.0, 45.0, 90.0, 135.0}));
-  if (points.size() * angles.size() > s.config.limits.max_descriptor_queries)
-    throw RpcError(ErrorCode::limit_exceeded, "too many candidates (points × angles)");
+  const std::size_t count = columns.size() * angles.size();
+  if (count > s.config.limits.max_descriptor_queries)
+    throw RpcError(ErrorCode::limit_exceeded,
+                   std::to_string(count) + " candidates (points × angles) exceed the limit of " +
+                       std::to_string(s.config.limits.max_descriptor_queries));
   std::vector<GraspQuery> queries;
-  for (const std::uint32_t point : points)
+  queries.reserve(count);
+  for (const std::uint32_t column : columns)
     for (const json& a : angles)  // in ±360: the method table's rule
-      queries.push_back({point, cloud.normals.col(point), a.get<double>()});
+      queries.push_back({column, cloud.normals.col(column), a.get<double>()});
   const SvmModel model = load_model(s, entry);
   const DescriptorSet features = grasp_features(cloud, queries, entry["row"], 1);
   if (features.values.rows() != model.dim())
     throw std::runtime_error("the model expects " + std::to_string(model.dim()) +
                              " features, the row gives " + std::to_string(features.values.rows()));
-  json scores = json::array(), ranked = json::array();
-  std::vector<std::pair<double, std::size_t>> order;
+  json scores = json::array(), ranked = json::array(), points = json::array();
+  for (const std::uint32_t column : columns) points.push_back(cloud.original_index(column));
+  std::vector<std::pair<double, std::size_t>> order;  // (−score, candidate): best first, stable
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const auto column = features.values.col(static_cast<Eigen::Index>(q));
     if (!column.allFinite()) {
@@ -114,10 +118,15 @@ json predict(Services& s, const json& p) {
   const std::size_t k = std::min<std::size_t>(p.value("top_k", 3), order.size());
   for (std::size_t i = 0; i < k; ++i) {
     const GraspQuery& q = queries[order[i].second];
-    ranked.push_back({{"point", q.point}, {"angle_deg", q.roll_deg}, {"score", -order[i].first}});
+    ranked.push_back({{"point", cloud.original_index(q.point)},
+                      {"angle_deg", q.roll_deg},
+                      {"score", -order[i].first},
+                      {"position", triple(cloud.points.col(q.point))},
+                      {"approach", triple(-q.normal)}});
   }
   return {{"model", entry["model"]}, {"object", object->id}, {"row", entry["row"]},
-          {"count", queries.size()}, {"scores", scores},     {"best", ranked}};
+          {"count", queries.size()}, {"points", points},     {"scores", scores},
+          {"best", ranked}};
 }
 
 }  // namespace
@@ -130,7 +139,7 @@ void add_model_handlers(HandlerTable& table, Services& s) {
         models.push_back(model_entry(job, outcome, name));
     return json{{"models", models}};
   };
-  table["model.predict"] = [&s](const json& p, ClientSession&) { return predict(s, p); };
+  table["grasp.plan"] = [&s](const json& p, ClientSession&) { return plan(s, p); };
 }
 
 }  // namespace graspd::server

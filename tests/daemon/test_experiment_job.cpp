@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -69,25 +70,52 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   EXPECT_EQ(models[0]["dim"], 72);
   const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
   const std::string cloud = c.call("cloud.capture", {{"object", can}})["object"];
-  const json points = {10, 200, 400};
   const json dch =
-      c.call("model.predict",
-             {{"model", "job-1/4_dch"}, {"object", cloud}, {"points", points}, {"top_k", 5}});
-  ASSERT_EQ(dch["scores"].size(), 12u);  // 3 points × the 4 default rolls
+      c.call("grasp.plan",
+             {{"model", "job-1/4_dch"}, {"object", cloud}, {"all_points", true}, {"top_k", 5}});
+  const json points = dch["points"];  // the captured cloud's pixel indices, increasing
+  ASSERT_GT(points.size(), 100u);
+  ASSERT_EQ(dch["scores"].size(), 4 * points.size());  // every point × the 4 default rolls
   ASSERT_EQ(dch["best"].size(), 5u);
   for (std::size_t i = 1; i < 5; ++i)
     EXPECT_GE(dch["best"][i - 1]["score"].get<double>(), dch["best"][i]["score"].get<double>());
+  for (const json& b : dch["best"]) {
+    EXPECT_EQ(b["position"].size(), 3u);
+    EXPECT_NEAR(std::hypot(b["approach"][0].get<double>(), b["approach"][1].get<double>(),
+                           b["approach"][2].get<double>()),
+                1.0, 1e-5);
+  }
+  // An index means the point descriptor.compute means: the best ones, given back, score the same.
+  const json best0 = dch["best"][0], best1 = dch["best"][1];
+  const json again = c.call("grasp.plan", {{"model", "job-1/4_dch"},
+                                           {"object", cloud},
+                                           {"points", {best1["point"], best0["point"]}},
+                                           {"angles_deg", {best0["angle_deg"]}}});
+  EXPECT_EQ(again["points"], json({best1["point"], best0["point"]}));
+  EXPECT_EQ(again["scores"][1], best0["score"]);  // point-major: the second point's only roll
+  EXPECT_EQ(again["best"][0]["score"], best0["score"]);  // nothing scores above the best
+  EXPECT_EQ(
+      c.call("descriptor.compute", {{"object", cloud}, {"points", {best0["point"]}}})["count"], 1);
+  // A pixel that saw nothing is no point of the cloud, in either method.
+  std::int64_t missing = 0;
+  while (missing < static_cast<std::int64_t>(points.size()) && points[missing] == missing)
+    ++missing;
+  for (const char* method : {"grasp.plan", "descriptor.compute"})
+    EXPECT_THROW(
+        c.call(method, {{"model", "job-1/4_dch"}, {"object", cloud}, {"points", {missing}}}),
+        client::RpcCallError)
+        << method;
   // The roll model sees only the roll: the same score at every point for one angle.
-  const json roll =
-      c.call("model.predict", {{"model", "job-1/4_roll"}, {"object", cloud}, {"points", points}});
+  const json roll = c.call("grasp.plan", {{"model", "job-1/4_roll"},
+                                          {"object", cloud},
+                                          {"points", {points[0], points[50], points[100]}}});
   for (std::size_t a = 0; a < 4; ++a) {
     EXPECT_EQ(roll["scores"][a], roll["scores"][4 + a]);
     EXPECT_EQ(roll["scores"][a], roll["scores"][8 + a]);
   }
   EXPECT_NE(roll["scores"][0], roll["scores"][2]);  // 0° and 90° differ
-  EXPECT_THROW(
-      c.call("model.predict", {{"model", "job-1/4_dch"}, {"object", can}, {"points", points}}),
-      client::RpcCallError);  // a mesh, not a cloud
+  EXPECT_THROW(c.call("grasp.plan", {{"model", "job-1/4_dch"}, {"object", can}, {"points", {0}}}),
+               client::RpcCallError);  // a mesh, not a cloud
 
   // graspctl shows it as a user would see it.
   const auto [ctl_code, ctl_out] =
@@ -97,10 +125,13 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   EXPECT_NE(ctl_out.find("\"report_dir\""), std::string::npos);
   const auto [plan_code, plan_out] =
       run_command(std::string(GRASPCTL_BINARY) + " --connect " + restarted.endpoint() +
-                  " plan job-1/4_dch " + cloud + " --points 10,200,400 --top 2");
+                  " plan job-1/4_dch " + cloud + " --all --top 2");
   EXPECT_EQ(plan_code, 0) << plan_out;
-  EXPECT_NE(plan_out.find("12 candidates scored with job-1/4_dch (dch); best first"),
+  EXPECT_NE(plan_out.find(std::to_string(4 * points.size()) +
+                          " candidates scored with job-1/4_dch (dch); best first"),
             std::string::npos)
+      << plan_out;
+  EXPECT_NE(plan_out.find("point " + std::to_string(best0["point"].get<long>())), std::string::npos)
       << plan_out;
   std::size_t best_lines = 0;
   for (std::size_t at = plan_out.find("  point "); at != std::string::npos;

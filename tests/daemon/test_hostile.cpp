@@ -167,7 +167,7 @@ TEST(Hostile, EveryBadRequestGetsTheRightError) {
        request("sweep.start", {{"objects", {{{"object", can}}}}, {"angles_deg", {-361}}}), -32602},
       {"planner roll past a turn",
        request(
-           "model.predict",
+           "grasp.plan",
            {{"model", "job-1/4_dch"}, {"object", cloud}, {"points", {0}}, {"angles_deg", {720}}}),
        -32602},
       {"negative point", request("descriptor.compute", {{"object", cloud}, {"points", {-1}}}),

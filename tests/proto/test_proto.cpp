@@ -107,7 +107,7 @@ TEST(Schema, ValidatesTypesRangesChoicesAndNames) {
   EXPECT_EQ(validation_error("sweep.start", {{"angles_deg", {0, -360, 360}}}), 0);
   EXPECT_EQ(validation_error("sweep.start", {{"angles_deg", {0, 360.5}}}), 1);
   try {
-    validate_params(*find_method("model.predict"), {{"angles_deg", {0, 400}}});
+    validate_params(*find_method("grasp.plan"), {{"angles_deg", {0, 400}}});
     ADD_FAILURE() << "a roll of 400° was accepted";
   } catch (const RpcError& e) {
     EXPECT_NE(std::string(e.what()).find("element 1 must be in -360…360 (got 400)"),

@@ -247,12 +247,18 @@ class Client:
         """model.list: every classifier a finished experiment trained."""
         return self.call("model.list")["models"]
 
-    def predict(self, model, object_id, points, angles_deg=None, top_k=3):
-        """model.predict: scores of candidate grasps (points × rolls), and the best top_k."""
-        params = {"model": model, "object": object_id, "points": list(points), "top_k": top_k}
+    def plan(self, model, object_id, points=None, angles_deg=None, top_k=3, all_points=False):
+        """grasp.plan: a trained model's scores for candidate grasps (points × rolls) on a cloud
+        object, and the best top_k as {point, angle_deg, score, position, approach}. `points` are
+        file indices, as in descriptors(); all_points=True makes every point a candidate."""
+        params = {"model": model, "object": object_id, "top_k": top_k}
+        if all_points:
+            params["all_points"] = True
+        else:
+            params["points"] = list(points)
         if angles_deg is not None:
             params["angles_deg"] = list(angles_deg)
-        return self.call("model.predict", **params)
+        return self.call("grasp.plan", **params)
 
     def job_status(self, job):
         return self.call("job.status", job=job)

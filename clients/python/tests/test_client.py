@@ -186,9 +186,14 @@ class ClientTest(unittest.TestCase):
             self.assertEqual(len(models), 4)
             can = c.submit_object(type="model", source="can")["id"]
             cloud = c.capture(can)["object"]
-            scored = c.predict(models[0], cloud, [5, 50], angles_deg=[0, 90], top_k=2)
-            self.assertEqual(len(scored["scores"]), 4)
-            self.assertGreaterEqual(scored["best"][0]["score"], scored["best"][1]["score"])
+            scored = c.plan(models[0], cloud, all_points=True, angles_deg=[0, 90], top_k=2)
+            self.assertEqual(len(scored["scores"]), 2 * len(scored["points"]))
+            best = scored["best"]
+            self.assertGreaterEqual(best[0]["score"], best[1]["score"])
+            # A best point's index names the same point when given back, as in descriptors().
+            again = c.plan(models[0], cloud, [best[0]["point"]], angles_deg=[best[0]["angle_deg"]])
+            self.assertEqual(again["best"][0]["score"], best[0]["score"])
+            self.assertEqual(again["best"][0]["position"], best[0]["position"])
 
 
 if __name__ == "__main__":

@@ -16,6 +16,18 @@ endif()
 option(GRASPD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRASPD_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 
+# Sanitizer builds (tests/fuzz/README.md): every target of this build gets -fsanitize=<list>.
+# The normal build leaves it empty and builds the ASan+UBSan suite as a clang sub-build.
+set(GRASPD_SANITIZE "" CACHE STRING "-fsanitize list for the whole build: address,undefined or thread")
+option(GRASPD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(GRASPD_SANITIZE)
+  add_compile_options(-fsanitize=${GRASPD_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${GRASPD_SANITIZE})
+  if(GRASPD_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 # Warnings for our own code only (third-party headers are included as SYSTEM).
 set(GRASPD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 

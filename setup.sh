@@ -18,7 +18,9 @@ cd "$(dirname "$0")"
 # protocol); GoogleTest; for the server: standalone Asio (sockets), spdlog (logs), SQLite (the
 # store); Python 3 with NumPy (the Python client and its tests); redis-server and redis-tools
 # (redis-benchmark, the baseline of the server benchmark); for the experiment's report: npm
-# (CMake fetches three.js with it), Chromium and a font (PNG plots, the report page's test).
+# (CMake fetches three.js with it), Chromium and a font (PNG plots, the report page's test);
+# clang with its sanitizer and libFuzzer runtimes and LLVM's OpenMP (the sanitizer suite,
+# tests/fuzz, a clang sub-build in build/sanitize).
 PACKAGES=(
   build-essential cmake ninja-build
   libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
@@ -26,6 +28,7 @@ PACKAGES=(
   libgtest-dev nlohmann-json3-dev
   libsvm-dev libasio-dev libspdlog-dev libsqlite3-dev python3 python3-numpy redis-server redis-tools
   chromium fonts-dejavu-core
+  clang libclang-rt-14-dev libomp-dev
 )
 
 if [ "${SKIP_APT:-0}" != 1 ]; then

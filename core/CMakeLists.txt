@@ -5,6 +5,7 @@
 # own PCD/PLY decoders for the same reason (pcl_io would also load VTK).
 add_library(graspd_core
   common/huge_pages.cpp
+  common/child_process.cpp
   common/parallel.cpp
   geometry/point_cloud.cpp
   search/radius_grid.cpp

@@ -94,8 +94,9 @@ const char* to_string(ParamType type) {
 
 void validate_params(const MethodSpec& method, const nlohmann::json& params) {
   for (const auto& [key, value] : params.items()) {
+    const std::string& name = key;  // clang 14 cannot capture a structured binding
     const auto spec = std::find_if(method.params.begin(), method.params.end(),
-                                   [&](const ParamSpec& p) { return p.name == key; });
+                                   [&](const ParamSpec& p) { return p.name == name; });
     if (spec == method.params.end()) {
       std::string known;
       for (const ParamSpec& p : method.params) known += (known.empty() ? "" : ", ") + p.name;

@@ -6,7 +6,8 @@ find_package(SQLite3 REQUIRED)
 # three.js for report.html's 3D view, vendored from npm at configure time (setup.sh installs
 # npm); without it the report has its tables and plots and says why the 3D view is missing.
 set(GRASPD_THREE_VERSION 0.170.0)
-set(GRASPD_THREE_DIR ${CMAKE_BINARY_DIR}/vendor/three-${GRASPD_THREE_VERSION})
+set(GRASPD_THREE_DIR ${CMAKE_BINARY_DIR}/vendor/three-${GRASPD_THREE_VERSION} CACHE PATH
+  "where three.js is vendored (a sub-build shares the main build's)")
 set(GRASPD_THREE_JS ${GRASPD_THREE_DIR}/package/build/three.module.min.js)
 if(NOT EXISTS ${GRASPD_THREE_JS})
   find_program(GRASPD_NPM npm)

@@ -85,3 +85,6 @@ add_test(NAME python_client
   COMMAND ${GRASPD_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
 set_tests_properties(python_client PROPERTIES TIMEOUT 600
   ENVIRONMENT "GRASPD_BINARY=$<TARGET_FILE:graspd>")
+
+# The fuzzers, and the ASan+UBSan suite (a clang sub-build of this tree) that runs them.
+add_subdirectory(fuzz)

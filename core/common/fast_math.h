@@ -10,8 +10,8 @@
 
 // Marks a hot loop to be compiled twice, for AVX2 and for baseline x86-64, with the choice made
 // once at load time. No FMA is enabled, so both versions perform the same IEEE operations and
-// give bit-identical results.
-#if defined(__x86_64__) && defined(__GNUC__)
+// give bit-identical results. GCC only: clang 14 (the sanitizer build) cannot clone templates.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define GRASPD_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define GRASPD_VECTOR_CLONES

@@ -77,6 +77,21 @@ int parse_int(const std::string& s, const char* what) {
   return v;
 }
 
+// A count in the header (WIDTH, HEIGHT, POINTS): not negative.
+std::size_t parse_count(const std::string& s, const char* what) {
+  const int v = parse_int(s, what);
+  if (v < 0) fail(std::string(what) + " must not be negative (got " + s + ")");
+  return static_cast<std::size_t>(v);
+}
+
+float parse_finite_float(const std::string& s, const char* what) {
+  float v = 0.0f;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
+    fail(std::string("bad ") + what + " value '" + s + "'");
+  return v;
+}
+
 struct Wanted {  // index into fields of each column graspd reads, -1 when absent
   int x = -1, y = -1, z = -1, nx = -1, ny = -1, nz = -1;
 };
@@ -116,15 +131,16 @@ DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
         }
       }
     } else if (key == "WIDTH" && w.size() == 2) {
-      width = static_cast<std::size_t>(parse_int(w[1], "WIDTH"));
+      width = parse_count(w[1], "WIDTH");
     } else if (key == "HEIGHT" && w.size() == 2) {
-      height = static_cast<std::size_t>(parse_int(w[1], "HEIGHT"));
+      height = parse_count(w[1], "HEIGHT");
     } else if (key == "POINTS" && w.size() == 2) {
-      points = static_cast<std::size_t>(parse_int(w[1], "POINTS"));
+      points = parse_count(w[1], "POINTS");
       have_points = true;
     } else if (key == "VIEWPOINT" && w.size() == 8) {
       Eigen::Vector3f origin;
-      for (int a = 0; a < 3; ++a) origin[a] = std::stof(w[static_cast<std::size_t>(a) + 1]);
+      for (int a = 0; a < 3; ++a)
+        origin[a] = parse_finite_float(w[static_cast<std::size_t>(a) + 1], "VIEWPOINT");
       out.sensor_origin = origin;
     } else if (key == "DATA" && w.size() == 2) {
       data_kind = w[1];
@@ -152,6 +168,9 @@ DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
   }
   if (want.x < 0 || want.y < 0 || want.z < 0) fail("the file has no x/y/z fields");
   const bool normals = want.nx >= 0 && want.ny >= 0 && want.nz >= 0;
+  // Normals are read all three or not at all: a file with normal_y but no normal_x must not
+  // write into the normal columns, which stay empty (found by tests/fuzz/fuzz_cloud_readers).
+  if (!normals) want.nx = want.ny = want.nz = -1;
   const std::size_t body_size = pos <= bytes.size() ? bytes.size() - pos : 0;
   std::size_t tokens_per_point = 0;
   for (const Field& f : fields) tokens_per_point += static_cast<std::size_t>(f.count);

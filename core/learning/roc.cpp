@@ -24,7 +24,7 @@ void check_inputs(const Eigen::VectorXd& scores, const std::vector<std::uint8_t>
 // The area under the curve only, without the points (the bootstrap's inner loop).
 double auc_of_sorted(const std::vector<std::pair<double, std::uint8_t>>& by_score,
                      std::size_t positives, std::size_t negatives) {
-  double area = 0.0, tp = 0.0, fp = 0.0;
+  double area = 0.0, tp = 0.0;
   for (std::size_t i = 0; i < by_score.size();) {
     double tie_tp = 0.0, tie_fp = 0.0;
     const double score = by_score[i].first;
@@ -32,7 +32,6 @@ double auc_of_sorted(const std::vector<std::pair<double, std::uint8_t>>& by_scor
       (by_score[i].second ? tie_tp : tie_fp) += 1.0;
     area += tie_fp * (tp + tie_tp / 2.0);
     tp += tie_tp;
-    fp += tie_fp;
   }
   return area / (static_cast<double>(positives) * static_cast<double>(negatives));
 }

@@ -4,7 +4,9 @@
 // (Gazebo-classic ignores it too, so the stock models stand as Gazebo shows them), and STL/OBJ/
 // PLY coordinates are taken as metres. All node transforms are applied and every mesh of the
 // file is merged into one. Throws std::runtime_error naming the file on a missing, unreadable
-// or empty file, a file without triangles, or non-finite coordinates. Thread-safe.
+// or empty file, a file without triangles, or non-finite coordinates. assimp runs in a child
+// process (core/common/child_process.h), so a file that crashes it or makes it loop is an error
+// too, and a PLY file must first pass graspd's own PLY reader (core/io). Thread-safe.
 #pragma once
 
 #include <string>

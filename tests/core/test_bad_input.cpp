@@ -168,5 +168,32 @@ TEST(BadInput, HeadersThatDeclareMorePointsThanTheFileHolds) {
   EXPECT_THROW(read_point_cloud(fits, nullptr, 1), PointLimitExceeded);
 }
 
+// Inputs the fuzzers found (tests/fuzz/regressions): each once crashed a reader or leaked an
+// exception the callers do not expect.
+TEST(BadInput, WhatTheFuzzersFound) {
+  const std::string dir = testing::TempDir();
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z normal_y normal_z\nSIZE 4 4 4 4 4\n"
+      "TYPE F F F F F\nCOUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\n";
+  // Two of the three normal fields: wrote past the empty normal columns (heap overflow).
+  const std::string partial = dir + "/partial_normals.pcd";
+  std::ofstream(partial) << head << "POINTS 2\nDATA ascii\n1 2 3 0 1\n4 5 6 0 1\n";
+  CloudLoadReport report;
+  const PointCloud cloud = read_point_cloud(partial, &report);
+  EXPECT_EQ(cloud.size(), 2u);
+  EXPECT_FALSE(cloud.has_normals());
+  EXPECT_FALSE(report.file_has_normals);
+  // A VIEWPOINT that is not a number: std::stof's std::invalid_argument ("stof") escaped.
+  const std::string viewpoint = dir + "/viewpoint.pcd";
+  std::ofstream(viewpoint) << head << "VIEWPOINT p 0 0.5 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+                           << "1 2 3 0 1\n4 5 6 0 1\n";
+  expect_error([&] { read_point_cloud(viewpoint); }, "bad VIEWPOINT value 'p'");
+  // A negative count wrapped around to 2^64 − 1 points.
+  const std::string negative = dir + "/negative.pcd";
+  std::ofstream(negative) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                          << "COUNT 1 1 1\nWIDTH -1\nHEIGHT 1\nDATA ascii\n1 2 3\n";
+  expect_error([&] { read_point_cloud(negative); }, "WIDTH must not be negative");
+}
+
 }  // namespace
 }  // namespace graspd

@@ -61,4 +61,7 @@ long proc_status_kb(pid_t pid, const std::string& field);
 // Runs a command line through the shell; returns (exit code, stdout).
 std::pair<int, std::string> run_command(const std::string& command);
 
+// PRAGMA integrity_check of the store at `db_path`, opened read-only: "ok" or what is wrong.
+std::string integrity_check(const std::string& db_path);
+
 }  // namespace graspd::testing

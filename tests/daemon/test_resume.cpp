@@ -1,6 +1,7 @@
 // test_resume.cpp — persistence: kill -9 in the middle of a sweep, restart, and the job
-// finishes with records identical to an uninterrupted run's; objects and finished jobs survive
-// restarts; SIGTERM stops cleanly; concurrent clients see no errors.
+// finishes with records identical to an uninterrupted run's, also after five kills in a row
+// (the store passing integrity_check after each); objects and finished jobs survive restarts;
+// SIGTERM stops cleanly; 64 concurrent clients see no errors and no request starves.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -60,6 +61,36 @@ TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
       log, m, std::regex("resuming job-1 \\(running, ([0-9]+) tasks already recorded")))
       << log;
   EXPECT_GE(std::stoul(m[1]), done_at_kill);  // finished attempts were kept, not redone
+}
+
+TEST(Resume, FiveKillsInARowLoseNoFinishedAttempt) {
+  const json reference = uninterrupted_sweep(make_temp_dir("reference_five"), sweep_params);
+  const std::string dir = make_temp_dir("five_kills");
+  std::size_t recorded = 0;
+  for (int kill = 1; kill <= 5; ++kill) {
+    ServerProcess server(dir, {"--workers", "1"});
+    auto c = server.connect();
+    if (kill == 1) {
+      const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+      ASSERT_EQ(c.call("sweep.start", sweep_params(can))["job"], "job-1");
+    }
+    // Every attempt finished before a kill is still there after the restart, then a few more.
+    std::size_t done = c.call("job.status", {{"job", "job-1"}})["done"];
+    ASSERT_GE(done, recorded) << "finished attempts lost by kill " << kill - 1;
+    for (int i = 0; i < 20000 && done < recorded + 4; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      done = c.call("job.status", {{"job", "job-1"}})["done"];
+    }
+    recorded = done;
+    server.kill_hard();
+    EXPECT_EQ(integrity_check(dir + "/graspd.db"), "ok") << "after kill " << kill;
+  }
+  ASSERT_LT(recorded, 80u) << "the sweep finished before the fifth kill: the test proves less";
+  ServerProcess restarted(dir, {"--workers", "2"});
+  auto c = restarted.connect();
+  EXPECT_EQ(wait_for_job(c, "job-1")["state"], "succeeded");
+  EXPECT_EQ(job_records(c, "job-1"), reference);
+  EXPECT_EQ(integrity_check(dir + "/graspd.db"), "ok");
 }
 
 TEST(Resume, SigtermStopsCleanlyAndEverythingSurvives) {
@@ -208,6 +239,13 @@ TEST(Load, SixtyFourClientsWithAMixedLoadWithoutErrors) {
   std::printf("load: %d requests, server peak RSS %.0f MB\n", summary["requests"].get<int>(),
               static_cast<double>(peak_kb) / 1024.0);
   EXPECT_LT(peak_kb, 1024 * 1024) << "KiB";
+  // No request starves: the documented bound (README, "The reliability suite") is 5 s for a
+  // read and 30 s for work that queues for a worker, under this load on 2 cores.
+  for (const auto& [method, stats] : summary["methods"].items()) {
+    const bool queued = method == "descriptor.compute" || method == "sweep.start";
+    std::printf("load: %s max %.0f ms\n", method.c_str(), stats["max_ms"].get<double>());
+    EXPECT_LT(stats["max_ms"].get<double>(), queued ? 30000.0 : 5000.0) << method;
+  }
   EXPECT_EQ(c.call("server.health")["status"], "ok");
 }
 

@@ -3,7 +3,6 @@
 // by itself when space returns, with records identical to an uninterrupted run's and a store
 // that passes integrity_check; object ids never come back after the newest object is deleted.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <chrono>
 #include <filesystem>
@@ -51,20 +50,6 @@ class SmallFilesystem {
   std::string dir_;
   bool mounted_ = false;
 };
-
-std::string integrity_check(const std::string& db_path) {
-  sqlite3* db = nullptr;
-  std::string verdict = "cannot open";
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* stmt = nullptr;
-    if (sqlite3_prepare_v2(db, "PRAGMA integrity_check", -1, &stmt, nullptr) == SQLITE_OK &&
-        sqlite3_step(stmt) == SQLITE_ROW)
-      verdict = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
-    sqlite3_finalize(stmt);
-  }
-  sqlite3_close(db);
-  return verdict;
-}
 
 TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   const std::string root = make_temp_dir("fulldisk");

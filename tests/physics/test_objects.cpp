@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "objects/gazebo_model.h"
 #include "objects/mesh_cleaning.h"
@@ -157,6 +158,52 @@ TEST(Objects, BadMeshesAndModelsAreClearErrors) {
   EXPECT_THROW(load_mesh(dir + "/empty.stl"), std::runtime_error);
   std::ofstream(dir + "/garbage.obj") << "this is not a mesh\n";
   EXPECT_THROW(load_mesh(dir + "/garbage.obj"), std::runtime_error);
+  // A face naming a vertex the file does not have: assimp's OBJ importer refuses it, its PLY
+  // importer passes it through, and graspd's check catches it.
+  std::ofstream(dir + "/bad_index.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n";
+  EXPECT_THROW(load_mesh(dir + "/bad_index.obj"), std::runtime_error);
+  std::ofstream(dir + "/bad_index.ply")
+      << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+         "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n";
+  try {
+    load_mesh(dir + "/bad_index.ply");
+    ADD_FAILURE() << "a face past the vertex list was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("naming vertex 3 of 3"), std::string::npos) << e.what();
+  }
+  // A face whose vertex count is binary junk fails an assertion inside assimp, which would call
+  // abort(); graspd turns it into an error (physics/objects/mesh_io.cpp).
+  std::ofstream(dir + "/asserts.ply", std::ios::binary)
+      << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+         "end_header\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n3 0 2 1\n3 0 1 3\n"
+      << std::string("\x01\0\0\0\0\0\0M3\0\0\0\0\0\0\0\0 1 2 3\n", 24);
+  try {
+    load_mesh(dir + "/asserts.ply");
+    ADD_FAILURE() << "assimp's failed assertion was not reported";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("internal check"), std::string::npos) << e.what();
+  }
+  // Files that crash assimp itself (SIGBUS; tests/fuzz/regressions keeps them): the import runs
+  // in a child process, so this process gets an error and lives on. The regression files start
+  // with the fuzzer's extension byte.
+  const std::string regressions = std::string(GRASPD_DATA_DIR) + "/../tests/fuzz/regressions/";
+  std::ifstream crash(regressions + "fuzz_mesh_reader/ply_crashes_assimp_sigbus", std::ios::binary);
+  ASSERT_TRUE(crash);
+  const std::string crash_bytes((std::istreambuf_iterator<char>(crash)), {});
+  std::ofstream(dir + "/crashes_assimp.ply", std::ios::binary) << crash_bytes.substr(1);
+  EXPECT_THROW(load_mesh(dir + "/crashes_assimp.ply"), std::runtime_error);
+  // assimp's PLY importer loops forever on this header (tests/fuzz found it); ours refuses it.
+  std::ofstream(dir + "/hangs_assimp.ply", std::ios::binary)
+      << "ply\nformat ascii 1.0\nelement vertehar int vertex_indices\n"
+      << std::string(72, '\xff') << "end_header\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n3 0 2 1\n";
+  try {
+    load_mesh(dir + "/hangs_assimp.ply");
+    ADD_FAILURE() << "a malformed PLY header was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot load mesh"), std::string::npos) << e.what();
+  }
   // A mesh of only degenerate (zero-area) triangles has nothing left after cleaning.
   std::ofstream(dir + "/flat.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
   EXPECT_THROW(clean_mesh(load_mesh(dir + "/flat.obj")), std::runtime_error);

@@ -1,7 +1,8 @@
 // test_storage.cpp — the store when the disk says no, and across restarts: a sweep on a full
 // file system pauses instead of killing the server, keeps every finished record, and goes on
 // by itself when space returns, with records identical to an uninterrupted run's and a store
-// that passes integrity_check; object ids never come back after the newest object is deleted.
+// that passes integrity_check; a read-only store is a clear error at start-up and loses
+// nothing; object ids never come back after the newest object is deleted.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -45,6 +46,12 @@ class SmallFilesystem {
     return written;
   }
   void free_space() const { fs::remove(dir_ + "/filler"); }
+  // Remounts the file system read-only or writable again; true when mount agreed.
+  [[nodiscard]] bool set_read_only(bool read_only) const {
+    return run_command(std::string("mount -o remount,") + (read_only ? "ro" : "rw") + " '" + dir_ +
+                       "' 2>&1")
+               .first == 0;
+  }
 
  private:
   std::string dir_;
@@ -101,6 +108,41 @@ TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   EXPECT_NE(server.log().find("takes writes again"), std::string::npos);
   EXPECT_EQ(server.terminate(), 0);
   EXPECT_EQ(integrity_check(dir + "/graspd.db"), "ok");
+}
+
+TEST(Storage, ARemountedReadOnlyStoreIsAClearErrorAndLosesNothing) {
+  // A file system with the store open for writing cannot be remounted read-only (EBUSY), so
+  // the case an operator meets is a restart on a read-only directory.
+  const std::string root = make_temp_dir("readonly");
+  SmallFilesystem small(root + "/mnt");
+  if (!small.mounted())
+    GTEST_SKIP() << "mounting a tmpfs needs root; the read-only case is skipped";
+  const std::string dir = root + "/mnt/data";
+  json records;
+  {
+    ServerProcess server(dir, {"--workers", "1"});
+    auto c = server.connect();
+    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+    const std::string job = c.call("sweep.start", sweep_params(can))["job"];
+    EXPECT_EQ(wait_for_job(c, job)["state"], "succeeded");
+    records = job_records(c, job);
+    EXPECT_EQ(server.terminate(), 0);
+  }
+  ASSERT_TRUE(small.set_read_only(true));
+  // Neither the existing store nor a new directory can be served: the server says which and
+  // exits on its own.
+  for (const std::string& data : {dir, root + "/mnt/new"}) {
+    const auto [code, out] = run_command("timeout 20 " + std::string(GRASPD_BINARY) +
+                                         " serve --data-dir '" + data + "' --port 0 2>&1");
+    EXPECT_NE(code, 0) << out;
+    EXPECT_NE(code, 124) << "the server ran until timeout stopped it: " << out;
+    EXPECT_NE(out.find(data), std::string::npos) << out;
+  }
+  ASSERT_TRUE(small.set_read_only(false));
+  EXPECT_EQ(integrity_check(dir + "/graspd.db"), "ok");
+  ServerProcess restarted(dir);
+  auto c = restarted.connect();
+  EXPECT_EQ(job_records(c, "job-1"), records);
 }
 
 TEST(Storage, ObjectIdsNeverRepeatAfterARestart) {

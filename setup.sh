@@ -5,6 +5,10 @@
 #   ./setup.sh                 install missing packages, configure, build
 #   BUILD_TYPE=Debug ./setup.sh
 #   SKIP_APT=1 ./setup.sh      build only (packages already present)
+#   SETUP_PROFILE=image ./setup.sh
+#                              what the container image's build stage runs (docker/Dockerfile):
+#                              the build packages only (no Chromium, Redis, clang, NumPy) and the
+#                              programs only (no tests, benchmarks or sanitizer sub-build)
 #
 # Runs as root on a fresh Debian bookworm machine (uses sudo when not root).
 set -euo pipefail
@@ -21,15 +25,27 @@ cd "$(dirname "$0")"
 # (CMake fetches three.js with it), Chromium and a font (PNG plots, the report page's test);
 # clang with its sanitizer and libFuzzer runtimes and LLVM's OpenMP (the sanitizer suite,
 # tests/fuzz, a clang sub-build in build/sanitize).
-PACKAGES=(
+BUILD_PACKAGES=(
   build-essential cmake ninja-build
   libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
   libassimp-dev libtinyxml2-dev libbullet-dev libbullet-extras-dev
   libgtest-dev nlohmann-json3-dev
-  libsvm-dev libasio-dev libspdlog-dev libsqlite3-dev python3 python3-numpy redis-server redis-tools
+  libsvm-dev libasio-dev libspdlog-dev libsqlite3-dev
+)
+TEST_PACKAGES=(
+  python3 python3-numpy redis-server redis-tools
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev libomp-dev
 )
+CMAKE_ARGS=()
+case "${SETUP_PROFILE:-full}" in
+  full) PACKAGES=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
+  image)
+    PACKAGES=("${BUILD_PACKAGES[@]}")
+    CMAKE_ARGS=(-DGRASPD_BUILD_TESTS=OFF -DGRASPD_BUILD_BENCHMARKS=OFF)
+    ;;
+  *) echo "setup.sh: SETUP_PROFILE is full or image, not '${SETUP_PROFILE}'" >&2; exit 2 ;;
+esac
 
 if [ "${SKIP_APT:-0}" != 1 ]; then
   missing=()
@@ -47,5 +63,5 @@ if [ "${SKIP_APT:-0}" != 1 ]; then
   fi
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "${CMAKE_ARGS[@]}" >/dev/null
 cmake --build build --parallel "$(nproc)"

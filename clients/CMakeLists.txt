@@ -6,6 +6,7 @@ target_link_libraries(graspd_client PUBLIC graspd_proto)
 target_compile_options(graspd_client PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(graspctl graspctl/main.cpp graspctl/client_session.cpp
+  graspctl/server_commands.cpp graspctl/object_commands.cpp graspctl/job_commands.cpp
   graspctl/experiment_command.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client CLI11::CLI11)
 target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
@@ -13,3 +14,5 @@ target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
 add_executable(graspd-load load/graspd_load.cpp)
 target_link_libraries(graspd-load PRIVATE graspd_client CLI11::CLI11 Threads::Threads)
 target_compile_options(graspd-load PRIVATE ${GRASPD_WARNINGS})
+
+install(TARGETS graspctl graspd-load RUNTIME DESTINATION bin)

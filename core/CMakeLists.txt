@@ -48,6 +48,7 @@ target_compile_definitions(graspd_pcl PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(graspd_pcl PRIVATE graspd_core ${PCL_LIBRARIES})
 target_compile_options(graspd_pcl PRIVATE ${GRASPD_WARNINGS})
 set_target_properties(graspd_pcl PROPERTIES CXX_VISIBILITY_PRESET hidden PREFIX "lib")
+install(TARGETS graspd_pcl LIBRARY DESTINATION lib/graspd)
 set_source_files_properties(features/baselines.cpp PROPERTIES
   COMPILE_DEFINITIONS "GRASPD_PCL_MODULE_PATH=\"$<TARGET_FILE:graspd_pcl>\"")
 

@@ -73,14 +73,16 @@ add_library(graspd_commands
   commands/progress_bar.cpp
   commands/run_guarded.cpp
   commands/serve.cpp
+  commands/stock_objects.cpp
   commands/sweep.cpp
   commands/experiment.cpp
 )
 target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11
   PRIVATE graspd_daemon graspd_records nlohmann_json::nlohmann_json)
-# Stock models for `graspd capture` and `serve`; --objects-dir overrides it for an installed binary.
-target_compile_definitions(graspd_commands PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# Stock models when --objects-dir is not given: the installed copy, else this source tree's
+# (stock_objects.h).
+target_compile_definitions(graspd_commands PRIVATE GRASPD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(graspd main.cpp)
@@ -88,3 +90,9 @@ add_dependencies(graspd graspd_pcl)  # loaded at run time for the baselines
 target_link_libraries(graspd PRIVATE graspd_commands)
 target_compile_definitions(graspd PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 target_compile_options(graspd PRIVATE ${GRASPD_WARNINGS})
+
+# `cmake --install build --prefix PREFIX`: the binaries in PREFIX/bin, the PCL baselines module
+# in PREFIX/lib/graspd (core/features/baselines.cpp looks there), the stock models and their
+# licences in PREFIX/share/graspd/data (stock_objects.h). The container image is this layout.
+install(TARGETS graspd RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/objects DESTINATION share/graspd/data)

@@ -1,5 +1,7 @@
-// main.cpp — the graspd binary: the offline commands (describe, normals, capture, sweep) and the
-// experiment server (`graspd serve`).
+// main.cpp — the graspd binary: the offline commands (describe, normals, capture, sweep,
+// experiment) and the experiment server (`graspd serve`).
+//
+// Exit codes: 0 success; 1 the command failed (its error on stderr); 2 usage error.
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.h"
@@ -18,7 +20,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 2;  // CLI11's own codes differ by error; --help is not one
   }
   return exit_code;
 }

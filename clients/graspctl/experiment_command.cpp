@@ -1,15 +1,21 @@
-// experiment_command.cpp — see experiment_command.h.
-#include "experiment_command.h"
+// experiment_command.cpp — graspctl experiment, models and plan: the paper's experiment as a
+// server job, and the classifiers it trained used as a grasp planner.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 
+#include "commands.h"
+
 namespace graspd::graspctl {
 
 using nlohmann::json;
 
+namespace {
+
+// The AUC table of an experiment's results.json: a row per experiment, a column per feature
+// row, the bootstrap interval of DCH beside it.
 void print_auc_table(const json& results) {
   const json& experiments = results["experiments"];
   if (experiments.empty()) return;
@@ -32,8 +38,6 @@ void print_auc_table(const json& results) {
   }
 }
 
-namespace {
-
 struct ExperimentArgs {
   bool scaled = false, noise = false, no_wait = false;
   std::int64_t seed = 1;
@@ -43,7 +47,7 @@ struct ExperimentArgs {
 
 }  // namespace
 
-void add_experiment_command(CLI::App& app, const Options& o, std::function<int()>& action) {
+void add_experiment_command(CLI::App& app, const Options& o, Action& action) {
   auto args = std::make_shared<ExperimentArgs>();
   auto* cmd = app.add_subcommand("experiment",
                                  "run the paper's experiment on the server; print the AUC table");
@@ -92,7 +96,7 @@ void add_experiment_command(CLI::App& app, const Options& o, std::function<int()
   });
 }
 
-void add_model_commands(CLI::App& app, const Options& o, std::function<int()>& action) {
+void add_model_commands(CLI::App& app, const Options& o, Action& action) {
   app.add_subcommand("models", "the classifiers finished experiments trained")
       ->callback([&o, &action] {
         action = [&o] {

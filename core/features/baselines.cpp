@@ -2,7 +2,8 @@
 // plug-in module (graspd_pcl), which is loaded with dlopen on first use so that processes that
 // never compute a baseline do not pay PCL's start-up cost.
 //
-// The module is looked for at $GRASPD_PCL_MODULE, next to the running executable, and at the
+// The module is looked for at $GRASPD_PCL_MODULE, next to the running executable, in
+// ../lib/graspd beside it (the installed layout, `cmake --install`), and at the
 // build tree's path compiled in as GRASPD_PCL_MODULE_PATH.
 #include <dlfcn.h>
 
@@ -27,7 +28,12 @@ const PclBaselineTable& table() {
     if (const char* env = std::getenv("GRASPD_PCL_MODULE")) candidates.emplace_back(env);
     std::error_code ec;
     const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) candidates.push_back((exe.parent_path() / "libgraspd_pcl.so").string());
+    if (!ec) {
+      candidates.push_back((exe.parent_path() / "libgraspd_pcl.so").string());
+      // The installed layout (PREFIX/bin/graspd, PREFIX/lib/graspd/libgraspd_pcl.so).
+      candidates.push_back(
+          (exe.parent_path().parent_path() / "lib/graspd/libgraspd_pcl.so").string());
+    }
 #ifdef GRASPD_PCL_MODULE_PATH
     candidates.emplace_back(GRASPD_PCL_MODULE_PATH);
 #endif

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "commands/commands.h"
+#include "commands/stock_objects.h"
 #include "core/io/cloud_io.h"
 #include "objects/object_library.h"
 #include "sensing/resting_capture.h"
@@ -16,7 +17,7 @@ namespace {
 
 struct CaptureOptions {
   std::string object;
-  std::string objects_dir = GRASPD_DATA_DIR "/objects";
+  std::string objects_dir = stock_objects_dir();
   bool no_table = false;
   std::vector<float> pose;  // x, y, clearance, roll, pitch, yaw
   std::vector<float> camera, look_at;

@@ -35,9 +35,12 @@ void add_cloud_options(CLI::App& app, CloudPreparation& prep) {
       ->check(positive_number());
 }
 
-CLI::Validator positive_number() {
+namespace {
+
+// A CLI11 check: empty when `text` is a number that satisfies `ok`, else why not.
+CLI::Validator number_check(bool (*ok)(double), const char* rule, const char* name) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [ok, rule](std::string& text) -> std::string {
         double value = 0.0;
         try {
           std::size_t used = 0;
@@ -46,10 +49,21 @@ CLI::Validator positive_number() {
         } catch (const std::exception&) {
           return "'" + text + "' is not a number";
         }
-        if (!(value > 0.0) || !std::isfinite(value)) return "must be positive, got " + text;
+        if (!ok(value)) return std::string("must be ") + rule + ", got " + text;
         return {};
       },
-      "POSITIVE");
+      name);
+}
+
+}  // namespace
+
+CLI::Validator positive_number() {
+  return number_check([](double v) { return v > 0.0 && std::isfinite(v); }, "positive", "POSITIVE");
+}
+
+CLI::Validator finite_number() {
+  return number_check([](double v) { return static_cast<bool>(std::isfinite(v)); }, "finite",
+                      "NUMBER");
 }
 
 PreparedCloud load_cloud(const CloudPreparation& prep) {

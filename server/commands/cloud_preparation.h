@@ -42,8 +42,10 @@ struct PreparedCloud {
 PreparedCloud load_cloud(const CloudPreparation& prep);
 void complete_normals(const CloudPreparation& prep, PreparedCloud& prepared);
 
-// A CLI11 check for options that must be positive finite numbers, with a readable message.
+// CLI11 checks for options (or each item of a delimited list) that must be positive finite, or
+// finite, numbers, with a readable message.
 CLI::Validator positive_number();
+CLI::Validator finite_number();
 
 // A one-paragraph human report of the load/normal steps (for stderr).
 std::string describe_preparation(const PreparedCloud& prepared);

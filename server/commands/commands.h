@@ -1,6 +1,6 @@
 // commands.h — the subcommands of the graspd binary (the offline tools and `serve`). Each add_* registers a CLI11
 // subcommand whose callback runs the command and stores its exit code in `exit_code`
-// (0 success, 1 runtime failure; usage errors are reported by CLI11 with code 2).
+// (0 success, 1 runtime failure; main() turns every usage error CLI11 reports into 2).
 #pragma once
 
 #include <functional>

@@ -13,6 +13,7 @@
 #include "commands/commands.h"
 #include "commands/physics_flags.h"
 #include "commands/progress_bar.h"
+#include "commands/stock_objects.h"
 #include "common/experiment_report.h"
 #include "experiments/attempt_features.h"
 #include "experiments/grasp_dataset.h"
@@ -25,7 +26,7 @@ struct ExperimentCommandOptions {
   bool scaled = false;
   std::string out;
   std::string object_set = "schulz2017";
-  std::string objects_dir = GRASPD_DATA_DIR "/objects";
+  std::string objects_dir = stock_objects_dir();
   std::string cache_dir;
   std::uint64_t seed = 1;
   int threads = 0;

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "commands/commands.h"
+#include "commands/stock_objects.h"
 #include "daemon/server.h"
 
 namespace graspd::commands {
@@ -56,7 +57,7 @@ void apply_config_file(CLI::App& cmd, const std::string& path) {
 void add_serve_command(CLI::App& app, int& exit_code) {
   auto config = std::make_shared<server::ServerConfig>();
   server::ServerConfig& c = *config;
-  c.objects_dir = GRASPD_DATA_DIR "/objects";
+  c.objects_dir = stock_objects_dir();
   CLI::App* cmd = app.add_subcommand(
       "serve", "run the experiment server (JSON-RPC over TCP and a Unix socket)");
   auto config_file = std::make_shared<std::string>();

@@ -13,9 +13,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "commands/cloud_preparation.h"
 #include "commands/commands.h"
 #include "commands/physics_flags.h"
 #include "commands/progress_bar.h"
+#include "commands/stock_objects.h"
 #include "common/grasp_record_json.h"
 #include "sweeps/paper_sweeps.h"
 
@@ -24,11 +26,11 @@ namespace {
 
 struct SweepOptions {
   std::vector<std::string> objects;
-  std::string objects_dir = GRASPD_DATA_DIR "/objects";
+  std::string objects_dir = stock_objects_dir();
   std::string cache_dir;
-  std::vector<std::string> poses;  // "ROLL,PITCH,YAW" per start pose
+  std::vector<std::vector<double>> poses;  // ROLL,PITCH,YAW (rad) per start pose
   int points = 5;
-  std::string angles = "4";
+  std::vector<double> angles_deg;  // empty: the paper's set of 4; {4} or {5}: that set
   std::uint64_t seed = 1;
   int threads = 0;
   bool paper = false;
@@ -97,30 +99,24 @@ void print_pose_table(const std::map<std::array<std::string, 3>, Counts>& table)
   }
 }
 
-// Comma-separated finite numbers; `what` names the option in error messages.
-std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
+// The roll angles of --angles and the name the summary gives them.
+PaperSweep angle_sweep(const std::vector<double>& angles_deg) {
+  for (const int set : {4, 5}) {
+    if (angles_deg == std::vector<double>{static_cast<double>(set)} ||
+        (set == 4 && angles_deg.empty())) {
+      PaperSweep job{std::to_string(set), {}};
+      job.config.angles_deg = angle_set(set);
+      return job;
     }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
-      throw std::invalid_argument(what + ": '" + item + "' is not a number");
-    out.push_back(v);
   }
-  return out;
-}
-
-std::vector<double> parse_angles(const std::string& text) {
-  if (text == "4" || text == "5") return angle_set(std::stoi(text));
-  std::vector<double> out = parse_numbers(text, "--angles");
-  if (out.empty()) throw std::invalid_argument("--angles needs 4, 5 or a list of degrees");
-  return out;
+  PaperSweep job{"", {}};
+  for (const double a : angles_deg) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%s%g", job.angle_set_name.empty() ? "" : ",", a);
+    job.angle_set_name += text;
+  }
+  job.config.angles_deg = angles_deg;
+  return job;
 }
 
 int run_sweep_command(const SweepOptions& o) {
@@ -131,16 +127,15 @@ int run_sweep_command(const SweepOptions& o) {
   } else {
     if (o.objects.empty())
       throw std::invalid_argument("give --object NAME (repeatable), --paper or --scaled");
-    PaperSweep job{o.angles, {}};
-    job.config.angles_deg = parse_angles(o.angles);
+    PaperSweep job = angle_sweep(o.angles_deg);
     if (o.sampler != "kmeans" && o.sampler != "labels")
       throw std::invalid_argument("--sampler takes kmeans or labels");
     job.config.sampler = o.sampler == "labels" ? GraspSampler::labels : GraspSampler::kmeans;
     std::vector<Eigen::Matrix3f> poses;
-    for (const std::string& text : o.poses) {
-      const std::vector<double> v = parse_numbers(text, "--pose");
+    for (const std::vector<double>& v : o.poses) {
       if (v.size() != 3)
-        throw std::invalid_argument("--pose needs ROLL,PITCH,YAW in radians, got '" + text + "'");
+        throw std::invalid_argument("--pose needs ROLL,PITCH,YAW in radians, got " +
+                                    std::to_string(v.size()) + " numbers");
       poses.push_back(rpy_rotation(v[0], v[1], v[2]));
     }
     if (poses.empty()) poses.push_back(Eigen::Matrix3f::Identity());
@@ -242,9 +237,13 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
       app.add_subcommand("sweep", "run grasp attempts: objects × poses × points × rolls");
   cmd->add_option("--object", o.objects,
                   "drill, hammer, can, a model folder or a mesh (repeatable)");
-  cmd->add_option("--pose", o.poses, "start orientation ROLL,PITCH,YAW in radians (repeatable)");
+  cmd->add_option("--pose", o.poses, "start orientation ROLL,PITCH,YAW in radians (repeatable)")
+      ->delimiter(',')
+      ->check(finite_number());
   cmd->add_option("--points", o.points, "grasp points per pose")->check(CLI::Range(1, 1000));
-  cmd->add_option("--angles", o.angles, "4, 5 (the paper's sets) or a list of degrees");
+  cmd->add_option("--angles", o.angles_deg, "4, 5 (the paper's sets) or a list of degrees")
+      ->delimiter(',')
+      ->check(finite_number());
   cmd->add_option("--seed", o.seed, "seed for grasp-point sampling and sensor noise");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);

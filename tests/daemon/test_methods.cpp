@@ -327,6 +327,15 @@ TEST_F(Methods, Graspctl) {
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angles 0,90");
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0 --points 1,2");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3) << "one roll (0) by default";
+  // Bad lists are usage errors (2), before any connection.
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,x 2>&1");
+  EXPECT_EQ(rc, 2) << out;
+  std::tie(rc, out) = run_command(ctl + "sweep --object " + id + " --pose 0,0 2>&1");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("ROLL,PITCH,YAW"), std::string::npos) << out;
   std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id +
                                   " --points 2 --pose 0,0,0 --angles 0,90 --follow");
   ASSERT_EQ(rc, 0) << out;

@@ -83,6 +83,11 @@ TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   }
   ASSERT_NE(health["storage"], "ok") << "the sweep never met the full disk";
   EXPECT_EQ(health["status"], "ok");
+  // `graspctl health` (the container's HEALTHCHECK) reports it as unhealthy, with the reason.
+  const std::string ctl_health = std::string(GRASPCTL_BINARY) + " --data-dir " + dir + " health";
+  auto [rc, out] = run_command(ctl_health);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("storage: "), std::string::npos) << out;
   const json paused = c.call("job.status", {{"job", job}});
   EXPECT_EQ(paused["state"], "running");
   EXPECT_TRUE(paused.contains("paused")) << paused.dump();
@@ -103,6 +108,7 @@ TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   EXPECT_EQ(status["state"], "succeeded") << status.dump();
   EXPECT_FALSE(status.contains("paused"));
   EXPECT_EQ(c.call("server.health")["storage"], "ok");
+  EXPECT_EQ(run_command(ctl_health).first, 0);
   EXPECT_EQ(job_records(c, job), reference);
   EXPECT_NE(server.log().find("refuses writes"), std::string::npos);
   EXPECT_NE(server.log().find("takes writes again"), std::string::npos);

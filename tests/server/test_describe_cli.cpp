@@ -163,8 +163,16 @@ TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
                 record["outcome"] == "unfeasible");
     EXPECT_EQ(record["physics"]["solver_iterations"], 50);
   }
+  // Lists are CLI11 delimited options: a bad item is a usage error naming it.
   const CommandResult bad = graspd("sweep --object can --angles 10,abc");
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("'abc' is not a number"), std::string::npos) << bad.err;
+  const CommandResult nan_pose = graspd("sweep --object can --pose 0,nan,0");
+  EXPECT_EQ(nan_pose.exit_code, 2);
+  EXPECT_NE(nan_pose.err.find("must be finite"), std::string::npos) << nan_pose.err;
+  const CommandResult short_pose = graspd("sweep --object can --pose 0,0");
+  EXPECT_EQ(short_pose.exit_code, 1);
+  EXPECT_NE(short_pose.err.find("ROLL,PITCH,YAW"), std::string::npos) << short_pose.err;
   const CommandResult none = graspd("sweep");
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.err.find("--paper"), std::string::npos) << none.err;

@@ -1,0 +1,171 @@
+// object_commands.cpp — graspctl object submit|list|get|delete, capture and describe: the
+// objects a server holds, the clouds it senses, and descriptors at their points.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+
+namespace graspd::graspctl {
+namespace {
+
+using nlohmann::json;
+
+void print_object(const json& o) {
+  std::printf("%-8s %-10s %-16s", o.value("id", "").c_str(), o.value("type", "").c_str(),
+              o.value("name", "").c_str());
+  if (o.contains("points")) std::printf(" %zu points", o["points"].get<std::size_t>());
+  if (o.contains("triangles"))
+    std::printf(" %zu triangles, %zu hull(s), %.3g kg", o["triangles"].get<std::size_t>(),
+                o["hulls"].get<std::size_t>(), o["mass_kg"].get<double>());
+  std::printf("\n");
+}
+
+struct SubmitArgs {
+  std::string model, cloud_path, name;
+  std::vector<double> box, cylinder;
+  double sphere = 0, mass = 0;
+};
+
+// object.submit's parameters from exactly one of the source flags.
+json submit_params(const SubmitArgs& a) {
+  json p;
+  if (!a.model.empty())
+    p = {{"type", "model"}, {"source", a.model}};
+  else if (!a.cloud_path.empty())
+    p = {{"type", "cloud"}, {"path", a.cloud_path}};
+  else if (!a.box.empty())
+    p = {{"type", "primitive"}, {"shape", "box"}, {"size_m", a.box}};
+  else if (!a.cylinder.empty())
+    p = {{"type", "primitive"},
+         {"shape", "cylinder"},
+         {"radius_m", a.cylinder[0]},
+         {"length_m", a.cylinder[1]}};
+  else if (a.sphere > 0)
+    p = {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", a.sphere}};
+  else
+    throw CLI::ValidationError("give --model, --cloud, --box, --cylinder or --sphere");
+  if (!a.name.empty()) p["name"] = a.name;
+  if (a.mass > 0) p["mass_kg"] = a.mass;
+  return p;
+}
+
+void add_object_group(CLI::App& app, const Options& o, Action& action) {
+  auto* object = app.add_subcommand("object", "submit, list, get, delete objects");
+  object->require_subcommand(1);
+
+  auto args = std::make_shared<SubmitArgs>();
+  auto* submit = object->add_subcommand("submit", "add an object");
+  submit->add_option("--model", args->model,
+                     "stock name (drill, hammer, can) or a data-directory path");
+  submit->add_option("--cloud", args->cloud_path, "a .pcd/.ply under the server's data directory");
+  submit->add_option("--box", args->box, "a box X,Y,Z (m)")->delimiter(',')->expected(3);
+  submit->add_option("--cylinder", args->cylinder, "a cylinder RADIUS,LENGTH (m)")
+      ->delimiter(',')
+      ->expected(2);
+  submit->add_option("--sphere", args->sphere, "a sphere RADIUS (m)");
+  submit->add_option("--name", args->name, "label");
+  submit->add_option("--mass", args->mass, "mass in kg");
+  submit->callback([&o, &action, args] {
+    if (!args->cylinder.empty() && args->cylinder.size() != 2)
+      throw CLI::ValidationError("--cylinder needs RADIUS,LENGTH");
+    const json params = submit_params(*args);
+    action = [&o, params] {
+      emit(o, open(o)->call("object.submit", params), print_object);
+      return 0;
+    };
+  });
+
+  object->add_subcommand("list", "every object")->callback([&o, &action] {
+    action = [&o] {
+      emit(o, open(o)->call("object.list"), [](const json& r) {
+        for (const json& x : r["objects"]) print_object(x);
+      });
+      return 0;
+    };
+  });
+
+  auto id = std::make_shared<std::string>();
+  for (const std::string verb : {"get", "delete"}) {
+    auto* sub = object->add_subcommand(verb, verb + " one object");
+    sub->add_option("id", *id)->required();
+    sub->callback([&o, &action, id, verb] {
+      action = [&o, id, verb] {
+        emit(o, open(o)->call("object." + verb, {{"object", *id}}), [&](const json& r) {
+          if (verb == "get")
+            print_object(r);
+          else
+            std::printf("deleted %s\n", id->c_str());
+        });
+        return 0;
+      };
+    });
+  }
+}
+
+void add_capture(CLI::App& app, const Options& o, Action& action) {
+  struct CaptureArgs {
+    std::string object;
+    bool noise = false;
+  };
+  auto args = std::make_shared<CaptureArgs>();
+  auto* capture =
+      app.add_subcommand("capture", "sense a mesh object; store the cloud as a new object");
+  capture->add_option("object", args->object)->required();
+  capture->add_flag("--noise", args->noise, "Kinect-like noise");
+  capture->callback([&o, &action, args] {
+    action = [&o, args] {
+      emit(o, open(o)->call("cloud.capture", {{"object", args->object}, {"noise", args->noise}}),
+           [](const json& r) {
+             std::printf("%zu points stored as %s\n", r["points"].get<std::size_t>(),
+                         r.value("object", "-").c_str());
+           });
+      return 0;
+    };
+  });
+}
+
+void add_describe(CLI::App& app, const Options& o, Action& action) {
+  struct DescribeArgs {
+    std::string object, method = "dch", preset = "schulz2017-grasp";
+    std::vector<std::int64_t> points;
+    std::vector<double> angles_deg{0.0};
+    double radius_m = 0;
+  };
+  auto args = std::make_shared<DescribeArgs>();
+  auto* describe = app.add_subcommand("describe", "descriptors of a cloud object at points");
+  describe->add_option("object", args->object)->required();
+  describe->add_option("--points", args->points, "point indices I,J,K")->delimiter(',')->required();
+  describe->add_option("--angles", args->angles_deg, "roll angles in degrees A,B")->delimiter(',');
+  describe->add_option("--method", args->method, "dch, shot, spin, fpfh");
+  describe->add_option("--preset", args->preset, "DCH preset");
+  describe->add_option("--radius", args->radius_m, "support radius (m)");
+  describe->callback([&o, &action, args] {
+    action = [&o, args] {
+      json p = {{"object", args->object},
+                {"method", args->method},
+                {"points", args->points},
+                {"angles_deg", args->angles_deg},
+                {"format", "json"}};
+      if (args->method == "dch") p["preset"] = args->preset;
+      if (args->radius_m > 0) p["radius_m"] = args->radius_m;
+      emit(o, open(o)->call("descriptor.compute", p), [](const json& r) {
+        for (const json& v : r["values"]) {
+          for (const json& x : v) std::printf("%s ", x.is_null() ? "nan" : x.dump().c_str());
+          std::printf("\n");
+        }
+      });
+      return 0;
+    };
+  });
+}
+
+}  // namespace
+
+void add_object_commands(CLI::App& app, const Options& o, Action& action) {
+  add_object_group(app, o, action);
+  add_capture(app, o, action);
+  add_describe(app, o, action);
+}
+
+}  // namespace graspd::graspctl

@@ -1,0 +1,20 @@
+// stock_objects.cpp — the default of every --objects-dir flag.
+#include "commands/stock_objects.h"
+
+#include <filesystem>
+#include <system_error>
+
+namespace graspd::commands {
+
+std::string stock_objects_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share/graspd/data/objects";
+    if (fs::is_directory(installed, ec)) return installed.string();
+  }
+  return GRASPD_SOURCE_DATA_DIR "/objects";
+}
+
+}  // namespace graspd::commands

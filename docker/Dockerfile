@@ -28,7 +28,8 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive xargs -a /usr/local/share/graspd/runtime-packages.txt \
       apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --user-group --uid 10001 --home-dir /var/lib/graspd --create-home \
+ && groupadd --gid 10001 graspd \
+ && useradd --no-log-init --uid 10001 --gid graspd --home-dir /var/lib/graspd --create-home \
       --shell /usr/sbin/nologin graspd
 USER graspd
 WORKDIR /var/lib/graspd

@@ -32,6 +32,29 @@ import time
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BASES = {"debian:bookworm": "bookworm", "debian:bookworm-slim": "bookworm"}
 
+# What the official images add to a minbase root: apt keeps no downloaded packages (both), and
+# the -slim variant installs no documentation, manual pages or translations.
+APT_CLEAN = ('DPkg::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb '
+             '/var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };\n'
+             'APT::Update::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb '
+             '/var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };\n'
+             'Dir::Cache::pkgcache ""; Dir::Cache::srcpkgcache "";\n')
+SLIM_EXCLUDES = ("/usr/share/doc/*", "/usr/share/man/*", "/usr/share/groff/*",
+                 "/usr/share/info/*", "/usr/share/lintian/*", "/usr/share/linda/*",
+                 "/usr/share/locale/*")
+
+
+def dress_like(root, image):
+    with open(os.path.join(root, "etc/apt/apt.conf.d/docker-clean"), "w") as f:
+        f.write(APT_CLEAN)
+    if not image.endswith("-slim"):
+        return
+    with open(os.path.join(root, "etc/dpkg/dpkg.cfg.d/docker"), "w") as f:
+        f.writelines(f"path-exclude {p}\n" for p in SLIM_EXCLUDES)
+        f.write("path-include /usr/share/doc/*/copyright\n")
+    for pattern in SLIM_EXCLUDES:
+        subprocess.run(["sh", "-c", f"rm -rf {root}{pattern}"], check=True)
+
 
 def log(message):
     print(f"[prove {time.strftime('%H:%M:%S')}] {message}", flush=True)
@@ -189,8 +212,10 @@ def make_base(work, suite, mirror, timings):
     return tarball
 
 
-def build(args, timings):
-    stages, current = {}, None
+def build(args, timings, stages):
+    """Carries out the Dockerfile; `stages` (name → Stage) is filled as they start, so that the
+    caller can unmount them whatever happens."""
+    current = None
     instructions = parse_dockerfile(os.path.join(REPO, "docker/Dockerfile"))
     for keyword, text in instructions:
         if keyword == "FROM":
@@ -202,17 +227,25 @@ def build(args, timings):
             if image not in BASES:
                 raise SystemExit(f"prove: no debootstrap recipe for base image {image}")
             root = os.path.join(args.work, f"stage-{name}")
-            remove_root(root)
-            os.makedirs(root)
-            subprocess.run(["tar", "-C", root, "-xf",
-                            make_base(args.work, BASES[image], args.mirror, timings)], check=True)
+            if args.rerun:
+                if not os.path.isdir(root):
+                    raise SystemExit(f"prove: --rerun needs {root} from an earlier --keep run")
+            else:
+                remove_root(root)
+                os.makedirs(root)
+                subprocess.run(["tar", "-C", root, "-xf",
+                                make_base(args.work, BASES[image], args.mirror, timings)],
+                               check=True)
+                dress_like(root, image)
             current = Stage(root, name)
             stages[name] = current
             current.mount()
             log(f"stage {name}: FROM {image}")
             continue
         started = time.monotonic()
-        if keyword == "COPY":
+        if keyword in ("COPY", "RUN") and args.rerun:
+            pass  # built by the earlier run
+        elif keyword == "COPY":
             words = text.split()
             from_root = None
             if words[0].startswith("--from="):
@@ -235,9 +268,9 @@ def build(args, timings):
         elif keyword == "CMD":
             current.cmd = exec_form(text)
         elif keyword == "HEALTHCHECK":
-            words = shlex.split(text)
-            options = {w.split("=")[0]: w.split("=")[1] for w in words if w.startswith("--")}
-            command = text[text.index("CMD") + 3:].strip()
+            head, _, command = text.partition("CMD")
+            options = dict(w.split("=", 1) for w in shlex.split(head))
+            command = command.strip()
             current.healthcheck = (options, exec_form(command))
         elif keyword == "STOPSIGNAL":
             current.stopsignal = text
@@ -247,7 +280,7 @@ def build(args, timings):
             raise SystemExit(f"prove: the Dockerfile instruction {keyword} is not understood")
         phase = f"{current.name}: {keyword}"
         timings[phase] = timings.get(phase, 0.0) + time.monotonic() - started
-    return current, stages
+    return current
 
 
 def seconds(text):
@@ -341,6 +374,8 @@ def main():
     parser.add_argument("--work", default="/var/tmp/graspd-proof")
     parser.add_argument("--mirror", default="http://deb.debian.org/debian")
     parser.add_argument("--keep", action="store_true", help="keep the stage roots afterwards")
+    parser.add_argument("--rerun", action="store_true",
+                        help="run the image built by an earlier --keep run again (no COPY, RUN)")
     args = parser.parse_args()
     if os.geteuid() != 0:
         raise SystemExit("prove: needs root (debootstrap, chroot, mount)")
@@ -348,7 +383,7 @@ def main():
     timings, started = {}, time.monotonic()
     image, stages = None, {}
     try:
-        image, stages = build(args, timings)  # the final stage is left mounted
+        image = build(args, timings, stages)  # the final stage is left mounted
         run_container(image, timings, os.path.join(args.work, "server.log"))
     finally:
         for stage in stages.values():
@@ -357,7 +392,8 @@ def main():
                            image.root], capture_output=True, text=True).stdout.split()[0]
     log(f"runtime root (the image's content): {size}")
     for phase, t in timings.items():
-        log(f"  {phase:<40} {t:7.0f} s")
+        if t >= 0.5:
+            log(f"  {phase:<40} {t:7.0f} s")
     log(f"  {'total':<40} {time.monotonic() - started:7.0f} s")
     if not args.keep:
         for stage in stages.values():

@@ -28,7 +28,6 @@ enum class ErrorCode : int {
   shutting_down = -32006,   // the server is stopping and takes no new work
   message_too_large = -32007,
   storage_error = -32008,  // the data directory cannot be written: disk full, read-only, I/O
-  request_cancelled = -32800,
 };
 
 // An error to send back; handlers throw it, the dispatcher turns it into a response.

@@ -171,7 +171,6 @@ nlohmann::json openrpc_document(const std::vector<MethodSpec>& methods,
       {ErrorCode::message_too_large, "message too large: the line exceeds the maximum size"},
       {ErrorCode::storage_error,
        "storage error: the data directory cannot be written (disk full, read-only)"},
-      {ErrorCode::request_cancelled, "request cancelled before it ran"},
   };
   for (const auto& [code, message] : codes)
     errors[std::to_string(static_cast<int>(code))] = {{"code", static_cast<int>(code)},

@@ -68,7 +68,16 @@ target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:gra
   GRASPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(daemon_tests PRIVATE ${GRASPD_WARNINGS})
 add_dependencies(daemon_tests graspd graspctl graspd-load)
-gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# A sanitized build (tests/fuzz/sanitize_all.sh) runs the server several times slower.
+if(GRASPD_SANITIZE)
+  set(graspd_daemon_test_timeout_s 1800)
+  set(graspd_python_test_timeout_s 3600)
+else()
+  set(graspd_daemon_test_timeout_s 300)
+  set(graspd_python_test_timeout_s 600)
+endif()
+gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT ${graspd_daemon_test_timeout_s})
 
 add_executable(proto_tests proto/test_proto.cpp)
 target_link_libraries(proto_tests PRIVATE graspd_proto GTest::gtest_main)
@@ -83,8 +92,13 @@ if(NOT GRASPD_PYTHON)
 endif()
 add_test(NAME python_client
   COMMAND ${GRASPD_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
-set_tests_properties(python_client PROPERTIES TIMEOUT 600
+set_tests_properties(python_client PROPERTIES TIMEOUT ${graspd_python_test_timeout_s}
   ENVIRONMENT "GRASPD_BINARY=$<TARGET_FILE:graspd>")
 
 # The fuzzers, and the ASan+UBSan suite (a clang sub-build of this tree) that runs them.
 add_subdirectory(fuzz)
+
+# `cmake --install` gives the container image's layout, and the installed programs use it.
+add_test(NAME install_layout
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/install_layout.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_layout PROPERTIES TIMEOUT 300)

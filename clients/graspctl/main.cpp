@@ -9,7 +9,7 @@
 #include "commands.h"
 
 using graspd::client::ConnectionError;
-using graspd::client::RpcCallError;
+using graspd::proto::RpcError;
 using namespace graspd::graspctl;
 
 int main(int argc, char** argv) {
@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
     return action ? action() : 0;
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;  // --help is not an error
-  } catch (const RpcCallError& e) {
-    std::fprintf(stderr, "graspctl: server error %d: %s\n", e.code(), e.what());
+  } catch (const RpcError& e) {
+    std::fprintf(stderr, "graspctl: server error %d: %s\n", static_cast<int>(e.code()), e.what());
     return 1;
   } catch (const ConnectionError& e) {
     std::fprintf(stderr, "graspctl: %s\n", e.what());

@@ -137,8 +137,8 @@ nlohmann::json RpcClient::call(const std::string& method, const nlohmann::json& 
     if (message["id"] != id && !message["id"].is_null()) continue;
     if (message.contains("error")) {
       const nlohmann::json& e = message["error"];
-      throw RpcCallError(e.value("code", 0), e.value("message", "unknown error"),
-                         e.value("data", nlohmann::json()));
+      throw proto::RpcError(static_cast<proto::ErrorCode>(e.value("code", 0)),
+                            e.value("message", "unknown error"), e.value("data", nlohmann::json()));
     }
     return message["result"];
   }

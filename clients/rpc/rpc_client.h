@@ -12,20 +12,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "proto/jsonrpc.h"
+
 namespace graspd::client {
-
-// The server answered with a JSON-RPC error.
-class RpcCallError : public std::runtime_error {
- public:
-  RpcCallError(int code, const std::string& message, nlohmann::json data)
-      : std::runtime_error(message), code_(code), data_(std::move(data)) {}
-  [[nodiscard]] int code() const { return code_; }
-  [[nodiscard]] const nlohmann::json& data() const { return data_; }
-
- private:
-  int code_;
-  nlohmann::json data_;
-};
 
 // Connecting failed, or the connection broke or timed out.
 class ConnectionError : public std::runtime_error {
@@ -40,7 +29,9 @@ class RpcClient {
   RpcClient(const RpcClient&) = delete;
   RpcClient& operator=(const RpcClient&) = delete;
 
-  // Sends a request and waits for its response. Throws RpcCallError or ConnectionError.
+  // Sends a request and waits for its response. Throws proto::RpcError (proto/jsonrpc.h: the server
+  // answered with a JSON-RPC error; its code may be one this client does not know) or
+  // ConnectionError.
   nlohmann::json call(const std::string& method,
                       const nlohmann::json& params = nlohmann::json::object());
 

@@ -17,7 +17,10 @@ constexpr float kSignEpsilon = 1e-7f;           // |d_j·n_q| at or below this g
 constexpr float kAboveMinusOne = -0.99999994f;  // the float just above −1
 constexpr int kPresetBins = 9;  // the published 20° histogram has a specialised, fused loop
 
-void reserve(std::vector<float>& v, std::size_t n) {
+// Grows (never shrinks) a scratch buffer to at least n elements: the kernels write it by
+// index, and a buffer reused across points keeps its largest size, so steady state allocates
+// nothing.
+void grow_to(std::vector<float>& v, std::size_t n) {
   if (v.size() < n) v.resize(n);
 }
 }  // namespace
@@ -33,7 +36,7 @@ void gather_block(const RadiusGrid& grid, const PointCloud& cloud, std::uint32_t
     total += range.end - range.begin;
   }
   for (auto* v : {&block.x, &block.y, &block.z, &block.nx, &block.ny, &block.nz})
-    reserve(*v, total);
+    grow_to(*v, total);
   std::size_t k = 0;
   for (int c = 0; c < count; ++c) {
     const auto& range = grid.cells()[cells[static_cast<std::size_t>(c)]];
@@ -110,7 +113,7 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
                         Neighbourhood& nb) {
   const std::size_t m = block.size;
   // +16: the vector path stores whole 16-lane registers past the last kept element.
-  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) reserve(*v, m + 16);
+  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) grow_to(*v, m + 16);
 #if defined(__x86_64__) && defined(__GNUC__)
   if (have_avx512()) {
     nb.size = collect_avx512(block, p, radius_sq, nb);
@@ -120,11 +123,19 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
   collect_neighbours_portable(block, p, radius_sq, nb);
 }
 
+bool collect_neighbours_is_vectorised() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return have_avx512();
+#else
+  return false;
+#endif
+}
+
 void collect_neighbours_portable(const Block& block, const Eigen::Vector3f& p, float radius_sq,
                                  Neighbourhood& nb) {
   const std::size_t m = block.size;
-  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) reserve(*v, m + 16);
-  reserve(nb.squared_distance, m);
+  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) grow_to(*v, m + 16);
+  grow_to(nb.squared_distance, m);
   if (nb.selected.size() < m) nb.selected.resize(m);
   squared_distances(m, block.x.data(), block.y.data(), block.z.data(), p.x(), p.y(), p.z(),
                     nb.squared_distance.data());
@@ -176,7 +187,7 @@ GRASPD_VECTOR_CLONES void project_loop(std::size_t m, const float* __restrict e1
 
 void project_neighbours(const Eigen::Vector3f& n, const TangentFrame& base, Neighbourhood& nb) {
   const std::size_t m = nb.size;
-  for (auto* v : {&nb.u, &nb.v, &nb.a, &nb.b, &nb.cos_angle, &nb.angle}) reserve(*v, m);
+  for (auto* v : {&nb.u, &nb.v, &nb.a, &nb.b, &nb.cos_angle, &nb.angle}) grow_to(*v, m);
   project_loop(m, base.e1.data(), base.e2.data(), n.data(), nb.dx.data(), nb.dy.data(),
                nb.dz.data(), nb.qnx.data(), nb.qny.data(), nb.qnz.data(), nb.u.data(), nb.v.data(),
                nb.a.data(), nb.b.data(), nb.cos_angle.data(), nb.angle.data());
@@ -341,7 +352,7 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
   const auto half_width = static_cast<float>(params.band_half_width_m);
 
   if (nb.bin.size() < m) nb.bin.resize(m);
-  reserve(nb.theta, m);
+  grow_to(nb.theta, m);
   auto& counts = nb.bin_counts;
   counts.resize(slots);
   nb.bin_sums.resize(slots);

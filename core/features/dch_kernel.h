@@ -54,6 +54,9 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
                         Neighbourhood& nb);
 void collect_neighbours_portable(const Block& block, const Eigen::Vector3f& p, float radius_sq,
                                  Neighbourhood& nb);
+// Whether collect_neighbours takes the AVX-512 path on this processor (else it is the portable
+// one, and comparing the two proves nothing).
+bool collect_neighbours_is_vectorised();
 
 // Fills u, v, a, b, cos_angle and angle for the base frame.
 void project_neighbours(const Eigen::Vector3f& n, const TangentFrame& base, Neighbourhood& nb);

@@ -313,8 +313,12 @@ void add_describe_command(CLI::App& app, int& exit_code) {
       ->expected(3)
       ->delimiter(',');
   cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf");
-  cmd->add_option("--index", o.indices, "point index in the file (repeatable); default: all");
-  cmd->add_option("--angle-deg", o.angles_deg, "roll angle in degrees (repeatable); default 0");
+  cmd->add_option("--index", o.indices,
+                  "point indices in the file I,J,… (repeatable); default: all")
+      ->delimiter(',');
+  cmd->add_option("--angle-deg", o.angles_deg,
+                  "roll angles in degrees A,B,… (repeatable); default 0")
+      ->delimiter(',');
   cmd->add_option("--threads", o.cloud.threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--format", o.format, "csv, json or npy")

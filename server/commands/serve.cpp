@@ -81,6 +81,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--token", c.token, "access token clients send with session.auth (TCP)")
       ->envname("GRASPD_TOKEN");
   cmd->add_option("--objects-dir", c.objects_dir, "the stock models")
+      ->capture_default_str()
       ->envname("GRASPD_OBJECTS_DIR");
   cmd->add_option("--workers", c.workers, "worker threads (0: one per core)")
       ->envname("GRASPD_WORKERS");

@@ -46,9 +46,7 @@ void compute_dch_parallel(Services& s, const DchEngine& engine, int dim,
       /*interactive=*/true);
 }
 
-[[noreturn]] void bad(const std::string& message) {
-  proto::throw_invalid_params(message);
-}
+using proto::throw_invalid_params;
 
 DescriptorParams descriptor_params(const json& p) {
   DescriptorParams params;
@@ -73,14 +71,15 @@ DescriptorParams descriptor_params(const json& p) {
   if (p.contains("axis")) {
     const json& a = p["axis"];
     d.frame.global_axis = {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
-    if (d.frame.global_axis.norm() < 1e-6f) bad("'axis' must not be the zero vector");
+    if (d.frame.global_axis.norm() < 1e-6f)
+      throw_invalid_params("'axis' must not be the zero vector");
   }
   params.baseline.radius_m = d.radius_m;
   if (params.method == DescriptorMethod::dch) {
     try {
       validate(d);
     } catch (const std::invalid_argument& e) {
-      bad(e.what());
+      throw_invalid_params(e.what());
     }
   }
   return params;
@@ -89,8 +88,8 @@ DescriptorParams descriptor_params(const json& p) {
 json compute(Services& s, const json& p) {
   const auto object = s.objects.get(p["object"]);
   if (!object->cloud)
-    bad("'" + object->id +
-        "' is a mesh; descriptors need a cloud object (cloud.capture makes one)");
+    throw_invalid_params("'" + object->id +
+                         "' is a mesh; descriptors need a cloud object (cloud.capture makes one)");
   const PointCloud& cloud = *object->cloud;
   const DescriptorParams params = descriptor_params(p);
   const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
@@ -106,7 +105,7 @@ json compute(Services& s, const json& p) {
     const std::string& name = output_target->name;
     const std::size_t dot = name.rfind('.');
     output_format = parse_descriptor_format(dot == std::string::npos ? "" : name.substr(dot + 1));
-    if (!output_format) bad("'output' must end in .npy, .csv or .json");
+    if (!output_format) throw_invalid_params("'output' must end in .npy, .csv or .json");
   }
   if (count > s.config.limits.max_descriptor_queries)
     throw RpcError(ErrorCode::limit_exceeded,
@@ -115,7 +114,8 @@ json compute(Services& s, const json& p) {
   const bool effector =
       params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector;
   if (effector && (!p.contains("effector_axes") || p["effector_axes"].size() != 3 * columns.size()))
-    bad("frame effector needs 'effector_axes': the gripper's Z axis x,y,z for each point");
+    throw_invalid_params(
+        "frame effector needs 'effector_axes': the gripper's Z axis x,y,z for each point");
   std::vector<DescriptorQuery> queries;
   queries.reserve(count);
   for (std::size_t i = 0; i < columns.size(); ++i)
@@ -145,7 +145,7 @@ json compute(Services& s, const json& p) {
       set = compute_descriptors(cloud, queries, params, {1, {}});
     }
   } catch (const std::invalid_argument& e) {
-    bad(e.what());
+    throw_invalid_params(e.what());
   }
 
   const auto dim = static_cast<std::size_t>(set.values.rows());

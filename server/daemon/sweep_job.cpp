@@ -16,40 +16,42 @@ using nlohmann::json;
 using proto::ErrorCode;
 using proto::RpcError;
 
-[[noreturn]] void bad(const std::string& message) {
-  proto::throw_invalid_params(message);
-}
+using proto::throw_invalid_params;
 
 double number(const json& v, const std::string& what) {
-  if (!v.is_number()) bad(what + " must be a number");
+  if (!v.is_number()) throw_invalid_params(what + " must be a number");
   return v.get<double>();
 }
 
 // Overrides by the parameter table: numbers for real fields, integers for integer fields,
 // booleans for flags, a name for the success model; each in its documented range.
 void apply_physics(const json& overrides, PhysicsParams& p) {
-  if (!overrides.is_object()) bad("'physics' must be an object of parameter overrides");
+  if (!overrides.is_object())
+    throw_invalid_params("'physics' must be an object of parameter overrides");
   for (const auto& [key, value] : overrides.items()) {
     const PhysicsField* field = find_physics_field(key);
     if (!field) {
       std::string known;
       for (const PhysicsField& f : physics_fields())
         known += (known.empty() ? "" : ", ") + std::string(f.name);
-      bad("physics." + key + " is not an adjustable parameter (known: " + known + ")");
+      throw_invalid_params("physics." + key + " is not an adjustable parameter (known: " + known +
+                           ")");
     }
     double v = 0.0;
     if (std::holds_alternative<SuccessModel PhysicsParams::*>(field->member)) {
-      if (!value.is_string()) bad("physics." + key + " must be \"hold\" or \"grasp_fix\"");
+      if (!value.is_string())
+        throw_invalid_params("physics." + key + " must be \"hold\" or \"grasp_fix\"");
       try {
         v = static_cast<double>(parse_success_model(value.get<std::string>()));
       } catch (const std::invalid_argument& e) {
-        bad(std::string("physics.") + e.what());
+        throw_invalid_params(std::string("physics.") + e.what());
       }
     } else if (std::holds_alternative<bool PhysicsParams::*>(field->member)) {
-      if (!value.is_boolean()) bad("physics." + key + " must be true or false");
+      if (!value.is_boolean()) throw_invalid_params("physics." + key + " must be true or false");
       v = value.get<bool>() ? 1.0 : 0.0;
     } else if (std::holds_alternative<int PhysicsParams::*>(field->member)) {
-      if (!value.is_number_integer()) bad("physics." + key + " must be an integer");
+      if (!value.is_number_integer())
+        throw_invalid_params("physics." + key + " must be an integer");
       v = value.get<double>();
     } else {
       v = number(value, "physics." + key);
@@ -57,13 +59,14 @@ void apply_physics(const json& overrides, PhysicsParams& p) {
     try {
       set_value(p, *field, v);
     } catch (const std::invalid_argument& e) {
-      bad(e.what());
+      throw_invalid_params(e.what());
     }
   }
 }
 
 Eigen::Matrix3f rpy(const json& pose, const std::string& what) {
-  if (!pose.is_array() || pose.size() != 3) bad(what + " must be [roll, pitch, yaw] in radians");
+  if (!pose.is_array() || pose.size() != 3)
+    throw_invalid_params(what + " must be [roll, pitch, yaw] in radians");
   return rpy_rotation(number(pose[0], what), number(pose[1], what), number(pose[2], what));
 }
 
@@ -73,14 +76,16 @@ std::optional<SmoothingParams> smoothing_of(const json& params) {
   if (!params.contains("smoothing")) return std::nullopt;
   const json& p = params["smoothing"];
   if (!p.is_object() || !p.contains("sigma_m"))
-    bad("'smoothing' must be {sigma_m, radius_m} in metres (radius_m defaults to 2 sigma_m)");
+    throw_invalid_params(
+        "'smoothing' must be {sigma_m, radius_m} in metres (radius_m defaults to 2 sigma_m)");
   for (const auto& [key, _] : p.items())
-    if (key != "sigma_m" && key != "radius_m") bad("smoothing." + key + " is not known");
+    if (key != "sigma_m" && key != "radius_m")
+      throw_invalid_params("smoothing." + key + " is not known");
   const double sigma = number(p["sigma_m"], "smoothing.sigma_m");
   const double radius =
       p.contains("radius_m") ? number(p["radius_m"], "smoothing.radius_m") : 2.0 * sigma;
   if (!(sigma > 0.0 && sigma <= 0.1) || !(radius > 0.0 && radius <= 0.2))
-    bad("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
+    throw_invalid_params("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
   return SmoothingParams{static_cast<float>(sigma), static_cast<float>(radius)};
 }
 
@@ -187,17 +192,19 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
   job->pool = &pool;
   job->params = params;
   const bool paper = params.value("paper", false);
-  if (paper == params.contains("objects")) bad("give either 'objects' or 'paper': true");
+  if (paper == params.contains("objects"))
+    throw_invalid_params("give either 'objects' or 'paper': true");
   if (paper && params.contains("angles_deg"))
-    bad("'angles_deg' cannot be combined with 'paper': the paper uses its 4- and 5-angle sets");
+    throw_invalid_params(
+        "'angles_deg' cannot be combined with 'paper': the paper uses its 4- and 5-angle sets");
   if (!paper && (params.contains("object_set") || params.contains("scaled")))
-    bad("'object_set' and 'scaled' go with 'paper': true");
+    throw_invalid_params("'object_set' and 'scaled' go with 'paper': true");
   if (paper) {
     PaperSweepOptions options;
     try {
       options.object_set = parse_object_set(params.value("object_set", "schulz2017"));
     } catch (const std::invalid_argument& e) {
-      bad(e.what());
+      throw_invalid_params(e.what());
     }
     options.scaled = params.value("scaled", false);
     options.objects_dir = registry.context().objects_dir;
@@ -222,17 +229,18 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
       const std::string where = "objects[" + std::to_string(i) + "]";
       for (const auto& [key, _] : entry.items())
         if (key != "object" && key != "poses" && key != "points_per_pose")
-          bad(where + "." + key + " is not known (object, poses, points_per_pose)");
+          throw_invalid_params(where + "." + key +
+                               " is not known (object, poses, points_per_pose)");
       if (!entry.contains("object") || !entry["object"].is_string())
-        bad(where + ".object must be an object id");
+        throw_invalid_params(where + ".object must be an object id");
       auto object = registry.get(entry["object"].get<std::string>());
       if (!object->is_mesh())
-        bad(where + ": '" + object->id +
-            "' is a cloud; sweeps need a mesh object (model, mesh, primitive)");
+        throw_invalid_params(where + ": '" + object->id +
+                             "' is a cloud; sweeps need a mesh object (model, mesh, primitive)");
       std::vector<Eigen::Matrix3f> poses;
       if (entry.contains("poses")) {
         if (!entry["poses"].is_array() || entry["poses"].empty() || entry["poses"].size() > 64)
-          bad(where + ".poses must be a list of 1…64 [roll, pitch, yaw]");
+          throw_invalid_params(where + ".poses must be a list of 1…64 [roll, pitch, yaw]");
         for (std::size_t k = 0; k < entry["poses"].size(); ++k)
           poses.push_back(rpy(entry["poses"][k], where + ".poses[" + std::to_string(k) + "]"));
       } else {
@@ -241,7 +249,7 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
       const json points = entry.value("points_per_pose", json(5));
       if (!points.is_number_integer() || points.get<std::int64_t>() < 1 ||
           points.get<std::int64_t>() > 1000)
-        bad(where + ".points_per_pose must be an integer in 1…1000");
+        throw_invalid_params(where + ".points_per_pose must be an integer in 1…1000");
       SweepObject sweep_object{object->simulated,
                                *object->mesh,
                                poses,

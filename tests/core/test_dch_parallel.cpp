@@ -68,6 +68,8 @@ TEST(DchDeterminism, RepeatedRunsAreBitIdentical) {
 }
 
 TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
+  if (!dch_kernel::collect_neighbours_is_vectorised())
+    GTEST_SKIP() << "this processor has no AVX-512: collect_neighbours is the portable path";
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> coord(-0.05f, 0.05f);
   dch_kernel::Block block;

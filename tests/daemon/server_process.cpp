@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -112,13 +113,22 @@ bool ServerProcess::running() const {
   return pid_ > 0 && waitpid(pid_, &status, WNOHANG) == 0;
 }
 
+double test_time_scale() {
+  const char* text = std::getenv("GRASPD_TEST_TIME_SCALE");
+  const double scale = text ? std::atof(text) : 1.0;
+  return scale >= 1.0 ? scale : 1.0;
+}
+
 nlohmann::json wait_for_job(client::RpcClient& c, const std::string& job) {
-  for (int i = 0; i < 12000; ++i) {
+  const double limit_s = 120.0 * test_time_scale();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
+  while (std::chrono::steady_clock::now() < deadline) {
     nlohmann::json s = c.call("job.status", {{"job", job}});
     if (s["state"] == "succeeded" || s["state"] == "failed" || s["state"] == "cancelled") return s;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  throw std::runtime_error("job " + job + " did not finish within 120 s");
+  throw std::runtime_error("job " + job + " did not finish within " +
+                           std::to_string(static_cast<int>(limit_s)) + " s");
 }
 
 nlohmann::json uninterrupted_sweep(

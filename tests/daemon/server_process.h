@@ -44,7 +44,12 @@ class ServerProcess {
   pid_t pid_ = -1;
 };
 
-// Polls job.status until the job has ended (at most 120 s); returns its final status.
+// $GRASPD_TEST_TIME_SCALE (at least 1; tests/fuzz/sanitize_all.sh sets it for the slower
+// sanitized server): the factor on the tests' own waiting limits.
+double test_time_scale();
+
+// Polls job.status until the job has ended (at most 120 s × test_time_scale()); returns its
+// final status.
 nlohmann::json wait_for_job(client::RpcClient& c, const std::string& job);
 
 // Every attempt record of a job, read page by page with job.results.

@@ -12,6 +12,18 @@
 
 #include "server_process.h"
 
+// Whether this test (and so the server it drives, built alike) runs under AddressSanitizer.
+#if defined(__SANITIZE_ADDRESS__)
+#define GRASPD_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GRASPD_TEST_UNDER_ASAN 1
+#endif
+#endif
+#ifndef GRASPD_TEST_UNDER_ASAN
+#define GRASPD_TEST_UNDER_ASAN 0
+#endif
+
 namespace graspd::testing {
 namespace {
 
@@ -59,8 +71,8 @@ TEST(Connections, TokenGuessingIsLimitedPerAddressAcrossReconnects) {
     try {
       guesser.call("session.auth", {{"token", "guess-number-" + std::to_string(i)}});
       ADD_FAILURE() << "a wrong token was accepted";
-    } catch (const client::RpcCallError& e) {
-      EXPECT_EQ(e.code(), -32001);
+    } catch (const proto::RpcError& e) {
+      EXPECT_EQ(e.code(), proto::ErrorCode::unauthorized);
     }
   }
   // The sixth try from this address within the minute is refused unread, even with the
@@ -69,8 +81,8 @@ TEST(Connections, TokenGuessingIsLimitedPerAddressAcrossReconnects) {
   try {
     next.call("session.auth", {{"token", kToken}});
     ADD_FAILURE() << "the throttle let a sixth attempt through";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32001);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::unauthorized);
     EXPECT_NE(std::string(e.what()).find("too many wrong tokens"), std::string::npos) << e.what();
   }
   EXPECT_EQ(local.call("server.health")["status"], "ok");
@@ -88,8 +100,8 @@ TEST(Connections, IdleConnectionsGiveTheirSlotBackAndUnixHasItsOwn) {
   try {
     server.connect(10.0).call("server.health");
     ADD_FAILURE() << "a third TCP connection was served";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32003);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::limit_exceeded);
   }
   // `a` keeps talking, `b` goes quiet and loses its slot, which a newcomer then gets.
   for (int i = 0; i < 20; ++i) {
@@ -141,7 +153,13 @@ TEST(Connections, AClientThatDoesNotReadIsNoLongerRead) {
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const long during_kb = proc_status_kb(server.pid(), "VmRSS");
   EXPECT_LT(sent.load(), kLines) << "the server kept reading a client that does not read";
+#if GRASPD_TEST_UNDER_ASAN
+  // AddressSanitizer keeps freed memory in a quarantine (256 MB by default) and adds shadow
+  // memory, so RSS says nothing there; the sender blocking above is what is checked.
+  (void)during_kb;
+#else
   EXPECT_LT(during_kb - before_kb, 100 * 1024) << "KiB added to the server's RSS";
+#endif
   EXPECT_EQ(server.connect(10.0).call("server.health")["status"], "ok");
   ::shutdown(greedy, SHUT_RDWR);
   sender.join();

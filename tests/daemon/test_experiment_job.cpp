@@ -34,7 +34,7 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     // Not finished: the learning cannot have started (it needs every attempt).
-    EXPECT_THROW(c.call("experiment.results", {{"job", job}}), client::RpcCallError);
+    EXPECT_THROW(c.call("experiment.results", {{"job", job}}), proto::RpcError);
     server.kill_hard();
   }
   ServerProcess restarted(dir, {"--workers", "2"});
@@ -103,7 +103,7 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   for (const char* method : {"grasp.plan", "descriptor.compute"})
     EXPECT_THROW(
         c.call(method, {{"model", "job-1/4_dch"}, {"object", cloud}, {"points", {missing}}}),
-        client::RpcCallError)
+        proto::RpcError)
         << method;
   // The roll model sees only the roll: the same score at every point for one angle.
   const json roll = c.call("grasp.plan", {{"model", "job-1/4_roll"},
@@ -115,7 +115,7 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   }
   EXPECT_NE(roll["scores"][0], roll["scores"][2]);  // 0° and 90° differ
   EXPECT_THROW(c.call("grasp.plan", {{"model", "job-1/4_dch"}, {"object", can}, {"points", {0}}}),
-               client::RpcCallError);  // a mesh, not a cloud
+               proto::RpcError);  // a mesh, not a cloud
 
   // graspctl shows it as a user would see it.
   const auto [ctl_code, ctl_out] =
@@ -180,8 +180,8 @@ TEST(ExperimentJob, WrongRequestsGetClearErrors) {
   const auto error_of = [&](const std::string& method, const json& params) {
     try {
       c.call(method, params);
-    } catch (const client::RpcCallError& e) {
-      return std::to_string(e.code()) + " " + e.what();
+    } catch (const proto::RpcError& e) {
+      return std::to_string(static_cast<int>(e.code())) + " " + e.what();
     }
     return std::string("no error");
   };

@@ -292,8 +292,8 @@ TEST(Hostile, ConnectionLimit) {
   try {
     refused.call("server.health");
     ADD_FAILURE() << "a third connection was served";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32003);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::limit_exceeded);
   }
   EXPECT_EQ(a.call("server.health")["connections"], 2);
 }
@@ -304,14 +304,14 @@ TEST(Hostile, TokenIsRequiredWhenConfigured) {
   try {
     c.call("server.info");
     ADD_FAILURE() << "served without the token";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32001);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::unauthorized);
   }
   try {
     c.call("session.auth", {{"token", "guess"}});
     ADD_FAILURE() << "accepted a wrong token";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32001);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::unauthorized);
   }
   EXPECT_EQ(c.call("session.auth", {{"token", "correct-horse-battery-staple"}})["authenticated"],
             true);
@@ -319,7 +319,7 @@ TEST(Hostile, TokenIsRequiredWhenConfigured) {
   // Guessing: the third wrong token closes the connection.
   auto guesser = server.connect(10.0);
   for (int i = 0; i < 3; ++i)
-    EXPECT_THROW(guesser.call("session.auth", {{"token", "guess"}}), client::RpcCallError);
+    EXPECT_THROW(guesser.call("session.auth", {{"token", "guess"}}), proto::RpcError);
   EXPECT_THROW(guesser.call("server.health"), client::ConnectionError);
   EXPECT_EQ(c.call("server.health")["status"], "ok");
 }

@@ -146,7 +146,7 @@ TEST_F(Methods, ObjectsCaptureDescriptors) {
   EXPECT_EQ(dch["dim"], 72);
 
   EXPECT_EQ(c.call("object.delete", {{"object", tetra["id"]}})["deleted"], tetra["id"]);
-  EXPECT_THROW(c.call("object.get", {{"object", tetra["id"]}}), client::RpcCallError);
+  EXPECT_THROW(c.call("object.get", {{"object", tetra["id"]}}), proto::RpcError);
 }
 
 TEST_F(Methods, LargeDescriptorRequestsSplitAcrossWorkersGiveIdenticalValues) {
@@ -233,8 +233,8 @@ TEST_F(Methods, CancelStopsBetweenAttempts) {
   try {
     c.call("object.delete", {{"object", can["id"]}});
     ADD_FAILURE() << "deleting an object in use succeeded";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32004);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::conflict);
   }
   c.call("job.cancel", {{"job", started["job"]}});
   const json status = wait_for_job(c, started["job"]);

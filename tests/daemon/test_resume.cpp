@@ -209,8 +209,8 @@ TEST(Config, FileAndEnvironmentSetTheLimits) {
   try {
     c.call("object.submit", {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}});
     ADD_FAILURE() << "the object limit was not enforced";
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32003);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::limit_exceeded);
   }
 }
 

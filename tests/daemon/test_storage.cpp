@@ -95,8 +95,8 @@ TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   // A write request gets the storage error, or succeeds if a page was free; never −32603.
   try {
     c.call("object.submit", {{"type", "primitive"}, {"shape", "sphere"}, {"radius_m", 0.03}});
-  } catch (const client::RpcCallError& e) {
-    EXPECT_EQ(e.code(), -32008) << e.what();
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::storage_error) << e.what();
   }
   std::this_thread::sleep_for(std::chrono::seconds(2));  // paused: nothing crashes meanwhile
   ASSERT_TRUE(server.running()) << server.log();

@@ -23,6 +23,9 @@ esac
 cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DGRASPD_SANITIZE="$sanitize" -DGRASPD_BUILD_BENCHMARKS=OFF \
   >/dev/null
+# The tests' own waiting limits (wait_for_job, the Python client's) stretch by this factor:
+# the sanitized server is several times slower.
+export GRASPD_TEST_TIME_SCALE=${GRASPD_TEST_TIME_SCALE:-10}
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$here/lsan.supp

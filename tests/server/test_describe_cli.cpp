@@ -37,6 +37,10 @@ TEST(DescribeCli, CsvRowsPerPointAndAngle) {
   EXPECT_EQ(rows[3].rfind("7,0,", 0), 0u);
   EXPECT_EQ(std::count(rows[1].begin(), rows[1].end(), ','), 73);
   EXPECT_NE(r.err.find("13704 points"), std::string::npos) << r.err;
+  // Both list forms, as in graspctl: comma-separated or repeated.
+  const CommandResult listed = graspd("describe " + kMilk + " --index 0,7 --angle-deg 0,45");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  EXPECT_EQ(listed.out, r.out);
 }
 
 TEST(DescribeCli, JsonAndNpyOutputs) {

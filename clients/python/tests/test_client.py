@@ -16,6 +16,9 @@ import graspd  # noqa: E402
 from graspd import Client, RpcError  # noqa: E402
 
 BINARY = os.environ.get("GRASPD_BINARY", os.path.join(HERE, "../../../build/server/graspd"))
+# The factor on this file's waiting limits; tests/fuzz/sanitize_all.sh sets it for a sanitized
+# (several times slower) server.
+SCALE = max(1.0, float(os.environ.get("GRASPD_TEST_TIME_SCALE", "1")))
 
 
 class LiveServer:
@@ -39,7 +42,7 @@ class LiveServer:
 
     def stop(self):
         self.proc.terminate()
-        self.proc.wait(30)
+        self.proc.wait(30 * SCALE)
         self.log.close()
         shutil.rmtree(self.dir, ignore_errors=True)
 
@@ -69,6 +72,7 @@ class ClientTest(unittest.TestCase):
         cls.server.stop()
 
     def client(self, **kw):
+        kw.setdefault("timeout", 120.0 * SCALE)
         return Client(data_dir=self.server.dir, **kw)
 
     def test_server_methods(self):
@@ -130,7 +134,7 @@ class ClientTest(unittest.TestCase):
             self.assertEqual(c.start_sweep(objects=[{"object": can["id"], "points_per_pose": 2}],
                                            client_key="py-1"), job)
             seen = []
-            status = c.wait(job, on_progress=seen.append, timeout=120)
+            status = c.wait(job, on_progress=seen.append, timeout=120 * SCALE)
             self.assertEqual(status["state"], "succeeded")
             self.assertEqual(c.job_status(job)["done"], 8)
             records = list(c.results(job, page_size=3))
@@ -146,13 +150,13 @@ class ClientTest(unittest.TestCase):
             csv_path = os.path.join(out_dir, "attempts.csv")
             run = subprocess.run([sys.executable, os.path.join(examples, "batch_sweep.py"), "--data-dir",
                                   self.server.dir, "--seeds", "1", "2", "--points", "2", "--out", csv_path],
-                                 capture_output=True, text=True, timeout=300)
+                                 capture_output=True, text=True, timeout=300 * SCALE)
             self.assertEqual(run.returncode, 0, run.stderr)
             with open(csv_path, encoding="utf-8") as f:
                 self.assertEqual(len(f.readlines()), 1 + 2 * 16)  # header + 2 seeds × 2 poses × 2 points × 4 rolls
             run = subprocess.run([sys.executable, os.path.join(examples, "grasp_descriptors.py"), "--data-dir",
                                   self.server.dir, "--points", "2", "--out", os.path.join(out_dir, "can")],
-                                 capture_output=True, text=True, timeout=300)
+                                 capture_output=True, text=True, timeout=300 * SCALE)
             self.assertEqual(run.returncode, 0, run.stderr)
             self.assertIn("wrote", run.stdout)
         finally:
@@ -162,7 +166,8 @@ class ClientTest(unittest.TestCase):
         examples = os.path.join(HERE, "..", "examples")
         run = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"), "--data-dir",
                               self.server.dir, "--seeds", "1", "--rows", "dch", "roll",
-                              "--bootstrap", "100"], capture_output=True, text=True, timeout=600)
+                              "--bootstrap", "100"], capture_output=True, text=True,
+                             timeout=600 * SCALE)
         self.assertEqual(run.returncode, 0, run.stderr)
         # The printed AUCs are those of the report the server wrote.
         with open(os.path.join(self.server.dir, "reports", "seed-study-paper-1", "results.json"),
@@ -178,7 +183,7 @@ class ClientTest(unittest.TestCase):
             again = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"),
                                     "--data-dir", self.server.dir, "--seeds", "1", "--rows", "dch",
                                     "roll", "--bootstrap", "100"], capture_output=True, text=True,
-                                   timeout=120)
+                                   timeout=120 * SCALE)
             self.assertEqual(again.stdout, run.stdout)
             self.assertEqual(len([j for j in c.jobs() if j["kind"] == "experiment"]), 1)
             # Its models score new candidates on a sensed cloud.

@@ -15,6 +15,10 @@ namespace graspd::testing {
 // A fresh directory under the system temp dir, unique per process and tag.
 std::string make_temp_dir(const std::string& tag);
 
+// $GRASPD_TEST_TIME_SCALE (at least 1; tests/fuzz/sanitize_all.sh sets it for the slower
+// sanitized server): the factor on the tests' own waiting limits.
+double test_time_scale();
+
 class ServerProcess {
  public:
   // Starts `graspd serve --data-dir DIR --port 0 <args>` and waits (up to 60 s) until it has
@@ -30,8 +34,9 @@ class ServerProcess {
   [[nodiscard]] pid_t pid() const { return pid_; }
   [[nodiscard]] std::string log() const;
 
+  // `timeout_s` is stretched by test_time_scale() (a sanitized server answers slower).
   client::RpcClient connect(double timeout_s = 60.0) const {
-    return client::RpcClient(endpoint_, timeout_s);
+    return client::RpcClient(endpoint_, timeout_s * test_time_scale());
   }
 
   void kill_hard();  // SIGKILL, waits for the process
@@ -43,10 +48,6 @@ class ServerProcess {
   std::string data_dir_, log_path_, endpoint_;
   pid_t pid_ = -1;
 };
-
-// $GRASPD_TEST_TIME_SCALE (at least 1; tests/fuzz/sanitize_all.sh sets it for the slower
-// sanitized server): the factor on the tests' own waiting limits.
-double test_time_scale();
 
 // Polls job.status until the job has ended (at most 120 s × test_time_scale()); returns its
 // final status.

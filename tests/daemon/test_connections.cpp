@@ -156,7 +156,7 @@ TEST(Connections, AClientThatDoesNotReadIsNoLongerRead) {
 #if GRASPD_TEST_UNDER_ASAN
   // AddressSanitizer keeps freed memory in a quarantine (256 MB by default) and adds shadow
   // memory, so RSS says nothing there; the sender blocking above is what is checked.
-  (void)during_kb;
+  (void)before_kb, (void)during_kb;
 #else
   EXPECT_LT(during_kb - before_kb, 100 * 1024) << "KiB added to the server's RSS";
 #endif

@@ -30,6 +30,13 @@ export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$here/lsan.supp
 export TSAN_OPTIONS="suppressions=$here/tsan.supp halt_on_error=1 second_deadlock_stack=1"
+# LLVM's OpenMP runtime is not built with TSan; its Archer tool (libomp-14-dev) tells TSan the
+# happens-before of OpenMP's barriers and forks, without which every loop would be a "race".
+if [ "$mode" = thread ]; then
+  archer=$(ls /usr/lib/llvm-*/lib/libarcher.so 2>/dev/null | sort -V | tail -1)
+  [ -n "$archer" ] || { echo "sanitize_all.sh: no libarcher.so (apt-get install libomp-dev)" >&2; exit 1; }
+  export OMP_TOOL_LIBRARIES=$archer
+fi
 if [ "$mode" = address ]; then
   cmake --build "$dir" --parallel "$(nproc)"
   ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" --timeout 1800

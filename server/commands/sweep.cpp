@@ -101,13 +101,12 @@ void print_pose_table(const std::map<std::array<std::string, 3>, Counts>& table)
 
 // The roll angles of --angles and the name the summary gives them.
 PaperSweep angle_sweep(const std::vector<double>& angles_deg) {
-  for (const int set : {4, 5}) {
-    if (angles_deg == std::vector<double>{static_cast<double>(set)} ||
-        (set == 4 && angles_deg.empty())) {
-      PaperSweep job{std::to_string(set), {}};
-      job.config.angles_deg = angle_set(set);
-      return job;
-    }
+  const bool set_of_5 = angles_deg == std::vector<double>{5.0};
+  if (angles_deg.empty() || angles_deg == std::vector<double>{4.0} || set_of_5) {
+    const int set = set_of_5 ? 5 : 4;
+    PaperSweep job{std::to_string(set), {}};
+    job.config.angles_deg = angle_set(set);
+    return job;
   }
   PaperSweep job{"", {}};
   for (const double a : angles_deg) {

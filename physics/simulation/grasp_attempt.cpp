@@ -83,6 +83,38 @@ Eigen::AngleAxisf upward_turn(const Eigen::Vector3f& approach) {
   return {angle, axis.normalized()};
 }
 
+// The way from the lifted grip to the evaluation pose: the point between the fingertips
+// (`pivot`) is carried up to the carry height (at the lift speed) while the gripper turns to
+// point upwards about it (when `reorient`), in `steps` time steps.
+struct CarryMotion {
+  Eigen::Vector3f start_origin, pivot;
+  Eigen::AngleAxisf turn;
+  float rise = 0.0f;
+  int steps = 0;
+  // The gripper's origin and axes a fraction `done` (0…1) of the way.
+  void at(float done, const Eigen::Matrix3f& axes, Eigen::Vector3f& origin,
+          Eigen::Matrix3f& current) const {
+    const Eigen::Matrix3f partial =
+        Eigen::AngleAxisf(turn.angle() * done, turn.axis()).toRotationMatrix();
+    current = partial * axes;
+    origin = pivot + Eigen::Vector3f::UnitZ() * (rise * done) + partial * (start_origin - pivot);
+  }
+};
+
+CarryMotion carry_motion(const Eigen::Vector3f& lifted_origin, const Eigen::Matrix3f& axes,
+                         double grasp_depth_m, const GraspInput& in, const PhysicsParams& p) {
+  CarryMotion m;
+  m.start_origin = lifted_origin;
+  m.pivot = lifted_origin + axes.col(0) * static_cast<float>(p.finger_length_m - grasp_depth_m);
+  m.turn =
+      p.reorient ? upward_turn(axes.col(0)) : Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
+  m.rise = std::max(0.0f, static_cast<float>(in.support_height_m + p.carry_height_m) - m.pivot.z());
+  m.steps = std::max(
+      steps_for(m.turn.angle() / (p.reorient_speed_dps * kRadiansPerDegree), p.time_step_s),
+      steps_for(m.rise / p.lift_speed_mps, p.time_step_s));
+  return m;
+}
+
 }  // namespace
 
 const char* to_string(GraspOutcome outcome) {
@@ -252,20 +284,42 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   record.grasp_depth_m = (origin - in.point).dot(approach) + finger;
 
   // Close. The grasp-fix model attaches the object once both fingers have pressed on it from
-  // opposite sides for grasp_fix_time_s; it keeps watching through the lift.
+  // opposite sides for grasp_fix_time_s; it keeps watching through the lift. Like the Gazebo
+  // plug-in's grip count, the time is a leaky count: a step in opposing contact adds dt, a step
+  // without takes dt away. A contact point that drops out for one step (they come and go as a
+  // finger slides over a hull's edges) then delays the fix instead of restarting it, so whether
+  // it happens depends less on how many steps the close takes (halving the time step flipped
+  // 6.3% of the scaled set's labels with a count that restarted, 4.9% with this one).
   const bool grasp_fix = p.success_model == SuccessModel::grasp_fix;
-  const int fix_steps = std::max(1, steps_for(p.grasp_fix_time_s, dt));
-  int opposing = 0;
+  double opposing_s = 0.0;
   auto step_and_watch = [&] {
     world.step(dt);
     if (!grasp_fix || gripper.attached()) return;
-    opposing =
-        gripper.pinches_from_opposite_sides(object, p.grasp_fix_min_angle_deg) ? opposing + 1 : 0;
-    if (opposing >= fix_steps) gripper.attach(object);
+    const bool opposing = gripper.pinches_from_opposite_sides(object, p.grasp_fix_min_angle_deg);
+    opposing_s = opposing ? opposing_s + dt : std::max(0.0, opposing_s - dt);
+    if (opposing && opposing_s >= p.grasp_fix_time_s - 1e-9) gripper.attach(object);
   };
+  // Once attached, the object moves rigidly with the palm, and its being held is certain: the
+  // only thing the rest of the script can still decide is whether the object, carried where the
+  // weld takes it, is off the support at the evaluation pose (held()). That is decided here at
+  // once, without simulating the remaining steps (they are a third of a full attempt's).
+  auto finish_welded = [&](const Eigen::Vector3f& lifted_origin, double lifted_m) {
+    record.attached = true;
+    record.lifted_m = lifted_m;
+    Eigen::Vector3f at;
+    Eigen::Matrix3f axes_at;
+    carry_motion(lifted_origin, axes, record.grasp_depth_m, in, p).at(1.0f, axes, at, axes_at);
+    object->setWorldTransform(gripper.welded_object_pose(at, axes_at));
+    if (world.within(object, support, 0.001))
+      return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+    return finish(GraspOutcome::success, GraspReason::none);
+  };
+  const Eigen::Vector3f lift_rise = Eigen::Vector3f::UnitZ() * static_cast<float>(p.lift_height_m);
+
   gripper.close();
-  for (int s = 0; s < steps_for(p.close_time_s, dt); ++s) step_and_watch();
-  if (!gripper.attached() && (gripper.gap_m() < p.min_closed_gap_m || !gripper.pinches(object)))
+  for (int s = 0; s < steps_for(p.close_time_s, dt) && !gripper.attached(); ++s) step_and_watch();
+  if (gripper.attached()) return finish_welded(origin + lift_rise, p.lift_height_m);
+  if (gripper.gap_m() < p.min_closed_gap_m || !gripper.pinches(object))
     return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
 
   // "Still held", as the authors' camera check judged it: the object is still at the gripper
@@ -295,32 +349,20 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     origin = closed_origin + Eigen::Vector3f::UnitZ() * rise;
     gripper.move_to(origin, axes);
     step_and_watch();
+    if (gripper.attached())
+      return finish_welded(closed_origin + lift_rise, object->getCenterOfMassPosition().z() -
+                                                          start_z + p.lift_height_m - rise);
     if (fingers_shut()) break;
   }
   record.lifted_m = object->getCenterOfMassPosition().z() - start_z;
   record.attached = gripper.attached();
   if (!at_gripper()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
 
-  // Move to the evaluation pose: carry the point between the fingertips up to the carry height
-  // (at the lift speed) while turning the gripper to point upwards about it (when `reorient`),
-  // then hold.
-  const Eigen::Vector3f pivot =
-      origin + approach * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
-  const Eigen::AngleAxisf turn =
-      p.reorient ? upward_turn(approach) : Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
-  const float rise =
-      std::max(0.0f, static_cast<float>(in.support_height_m + p.carry_height_m) - pivot.z());
-  const int move_steps =
-      std::max(steps_for(turn.angle() / (p.reorient_speed_dps * kRadiansPerDegree), dt),
-               steps_for(rise / p.lift_speed_mps, dt));
+  // Move to the evaluation pose (CarryMotion), then hold.
+  const CarryMotion carry = carry_motion(origin, axes, record.grasp_depth_m, in, p);
   Eigen::Matrix3f current = axes;
-  const Eigen::Vector3f lifted_origin = origin;
-  for (int s = 1; s <= move_steps; ++s) {
-    const float done = static_cast<float>(s) / static_cast<float>(move_steps);
-    const Eigen::Matrix3f partial =
-        Eigen::AngleAxisf(turn.angle() * done, turn.axis()).toRotationMatrix();
-    current = partial * axes;
-    origin = pivot + Eigen::Vector3f::UnitZ() * (rise * done) + partial * (lifted_origin - pivot);
+  for (int s = 1; s <= carry.steps; ++s) {
+    carry.at(static_cast<float>(s) / static_cast<float>(carry.steps), axes, origin, current);
     gripper.move_to(origin, current);
     world.step(dt);
     if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);

@@ -13,6 +13,10 @@
 // camera check allowed it) and off the support (success_model hold), or, with the grasp-fix
 // model, attached once both fingers pressed from opposite sides (physics_params.h).
 //
+// Once the grasp fix has welded the object, the rest of the script is decided without stepping
+// through it, as nothing in it can change the outcome but where the object ends: it is placed
+// where the weld carries it at the evaluation pose, and must be off the support there.
+//
 // Effector frame (paper Fig. 3): X_eff = −n is the approach axis, the fingers close along
 // Y_eff, Z_eff = X_eff × Y_eff. At roll 0, Z_eff is the world up axis projected onto the plane
 // ⟂ n (world +X when n is vertical); a roll α turns Y_eff and Z_eff right-handedly about X_eff.

@@ -101,11 +101,15 @@ bool Gripper::finger_blocked(const btCollisionObject* object, const Eigen::Vecto
 
 void Gripper::attach(btRigidBody* object) {
   if (attached_) return;
-  const btTransform palm_to_object =
-      palm_->getWorldTransform().inverse() * object->getWorldTransform();
-  world_.add_constraint<btFixedConstraint>(*palm_, *object, palm_to_object,
+  palm_to_object_ = palm_->getWorldTransform().inverse() * object->getWorldTransform();
+  world_.add_constraint<btFixedConstraint>(*palm_, *object, palm_to_object_,
                                            btTransform::getIdentity());
   attached_ = true;
+}
+
+btTransform Gripper::welded_object_pose(const Eigen::Vector3f& origin,
+                                        const Eigen::Matrix3f& axes) const {
+  return palm_pose(origin, axes) * palm_to_object_;
 }
 
 }  // namespace graspd::bullet

@@ -40,6 +40,9 @@ class Gripper {
   // Welds `object` to the palm where it is now (the grasp-fix model).
   void attach(btRigidBody* object);
   [[nodiscard]] bool attached() const { return attached_; }
+  // Where the welded object is when the gripper is at `origin` with `axes` (after attach()).
+  [[nodiscard]] btTransform welded_object_pose(const Eigen::Vector3f& origin,
+                                               const Eigen::Matrix3f& axes) const;
 
  private:
   [[nodiscard]] btTransform palm_pose(const Eigen::Vector3f& origin,
@@ -52,6 +55,7 @@ class Gripper {
   btRigidBody* fingers_[2] = {nullptr, nullptr};
   btSliderConstraint* sliders_[2] = {nullptr, nullptr};
   bool attached_ = false;
+  btTransform palm_to_object_ = btTransform::getIdentity();
 };
 
 // A rigid frame from effector axes (columns) and an origin.

@@ -83,6 +83,7 @@ struct PhysicsParams {
   // Success model.
   SuccessModel success_model = SuccessModel::hold;
   double grasp_fix_time_s = 0.1;           // opposing contact this long attaches the object
+                                           // (a leaky count: time out of contact counts back)
   double grasp_fix_min_angle_deg = 120.0;  // angle between the two fingers' contact normals
   // Settling the object before sensing and grasping.
   double settle_time_s = 1.0;

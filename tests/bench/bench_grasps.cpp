@@ -1,7 +1,7 @@
 // bench_grasps.cpp — grasp-attempt throughput and label stability on the paper's data set.
 //
 //   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--scaled] [--set NAME=VALUE]...
-//                [--against NAME=VALUE]... [--no-throughput] [--no-stability]
+//                [--against NAME=VALUE]... [--no-throughput] [--no-stability] [--breakdown]
 //
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; about 340
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
@@ -14,7 +14,8 @@
 // physics parameter (the table's names) for planning and attempts alike. --against times one
 // thread over all attempts with the planned physics and with those overrides, alternately
 // (--repeats rounds, medians), and prints the cost ratio and the outcomes that change: a
-// candidate default weighed on the same plans in the same run. Not a test: it asserts nothing.
+// candidate default weighed on the same plans in the same run, with its most common outcome
+// changes; --breakdown lists those for the stability reruns too. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -34,14 +35,47 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::vector<GraspOutcome> outcomes(const std::vector<SweepPlan>& plans,
-                                   const PhysicsParams& physics, int threads = 0) {
-  std::vector<GraspOutcome> out;
+// What a label comparison needs of a record.
+struct Label {
+  std::string object;
+  GraspOutcome outcome;
+  GraspReason reason;
+  bool operator!=(const Label& other) const { return outcome != other.outcome; }
+  [[nodiscard]] std::string text() const {
+    return std::string(to_string(outcome)) + "/" + to_string(reason);
+  }
+};
+
+std::vector<Label> outcomes(const std::vector<SweepPlan>& plans, const PhysicsParams& physics,
+                            int threads = 0) {
+  std::vector<Label> out;
   for (SweepPlan plan : plans) {
     plan.physics = physics;
-    for (const auto& r : run_sweep(plan, threads)) out.push_back(r->outcome);
+    for (const auto& r : run_sweep(plan, threads))
+      out.push_back({r->object, r->outcome, r->reason});
   }
   return out;
+}
+
+// The share of attempts whose outcome differs; with `breakdown`, the most common changes
+// (object, reason before → after), which show where the labels are marginal.
+double changed_share(const std::vector<Label>& reference, const std::vector<Label>& labels,
+                     bool breakdown) {
+  std::map<std::string, int> changes;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    if (!(reference[i] != labels[i])) continue;
+    ++n;
+    ++changes[reference[i].object + ": " + reference[i].text() + " -> " + labels[i].text()];
+  }
+  if (breakdown) {
+    std::vector<std::pair<int, std::string>> sorted;
+    for (const auto& [what, count] : changes) sorted.emplace_back(-count, what);
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < std::min<std::size_t>(sorted.size(), 8); ++i)
+      std::printf("      %4d  %s\n", -sorted[i].first, sorted[i].second.c_str());
+  }
+  return 100.0 * static_cast<double>(n) / static_cast<double>(reference.size());
 }
 
 // NAME=VALUE onto `physics`; false (with a message) when NAME is not a parameter.
@@ -62,12 +96,12 @@ bool apply_override(const std::string& text, PhysicsParams& physics) {
   return true;
 }
 
-void print_label_mix(const std::vector<SweepPlan>& plans, const std::vector<GraspOutcome>& labels) {
+void print_label_mix(const std::vector<SweepPlan>& plans, const std::vector<Label>& labels) {
   std::map<std::string, std::array<int, 3>> counts;
   std::size_t k = 0;
   for (const SweepPlan& plan : plans)
     for (const GraspInput& attempt : plan.attempts)
-      ++counts[attempt.object->name][static_cast<int>(labels[k++])];
+      ++counts[attempt.object->name][static_cast<int>(labels[k++].outcome)];
   std::printf("%-10s %8s %8s %11s %9s %9s\n", "object", "success", "failed", "unfeasible",
               "executed", "succ/exec");
   for (const auto& [name, c] : counts) {
@@ -116,14 +150,11 @@ void time_attempts(const std::vector<SweepPlan>& plans, int repeats, int passes)
 
 // Outcome changes when the time step is halved, the solver iterations doubled, and with the
 // other success model, on the same plans.
-void print_stability(const std::vector<SweepPlan>& plans,
-                     const std::vector<GraspOutcome>& reference) {
+void print_stability(const std::vector<SweepPlan>& plans, const std::vector<Label>& reference,
+                     bool breakdown) {
   const PhysicsParams base = plans[0].physics;
   auto changed = [&](const PhysicsParams& other) {
-    const auto labels = outcomes(plans, other);
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < reference.size(); ++i) n += reference[i] != labels[i];
-    return 100.0 * static_cast<double>(n) / static_cast<double>(reference.size());
+    return changed_share(reference, outcomes(plans, other), breakdown);
   };
   PhysicsParams half_step = base;
   half_step.time_step_s /= 2;
@@ -133,18 +164,20 @@ void print_stability(const std::vector<SweepPlan>& plans,
   other_model.success_model =
       base.success_model == SuccessModel::hold ? SuccessModel::grasp_fix : SuccessModel::hold;
   std::printf("\nlabel stability on %zu attempts (outcome changes)\n", reference.size());
-  std::printf("  time step %.5f -> %.5f s: %.1f%%\n", base.time_step_s, half_step.time_step_s,
-              changed(half_step));
-  std::printf("  solver iterations %d -> %d: %.1f%%\n", base.solver_iterations,
-              double_iterations.solver_iterations, changed(double_iterations));
-  std::printf("  success model %s -> %s: %.1f%%\n", to_string(base.success_model),
-              to_string(other_model.success_model), changed(other_model));
+  std::printf("  time step %.5f -> %.5f s:\n", base.time_step_s, half_step.time_step_s);
+  std::printf("    %.1f%%\n", changed(half_step));
+  std::printf("  solver iterations %d -> %d:\n", base.solver_iterations,
+              double_iterations.solver_iterations);
+  std::printf("    %.1f%%\n", changed(double_iterations));
+  std::printf("  success model %s -> %s:\n", to_string(base.success_model),
+              to_string(other_model.success_model));
+  std::printf("    %.1f%%\n", changed(other_model));
 }
 
 // The planned physics against `candidate` on one thread, alternating, on the same plans.
 void compare(const std::vector<SweepPlan>& plans, const PhysicsParams& candidate, int repeats) {
   std::vector<double> base_s, candidate_s;
-  std::vector<GraspOutcome> base_labels, candidate_labels;
+  std::vector<Label> base_labels, candidate_labels;
   auto timed = [&](const PhysicsParams& physics, std::vector<double>& seconds) {
     const auto start = Clock::now();
     auto labels = outcomes(plans, physics, 1);
@@ -155,17 +188,14 @@ void compare(const std::vector<SweepPlan>& plans, const PhysicsParams& candidate
     base_labels = timed(plans[0].physics, base_s);
     candidate_labels = timed(candidate, candidate_s);
   }
-  std::size_t changed = 0;
-  for (std::size_t i = 0; i < base_labels.size(); ++i)
-    changed += base_labels[i] != candidate_labels[i];
   const double n = static_cast<double>(base_labels.size());
   std::printf("against the overrides (%zu attempts, 1 thread, median of %d):\n", base_labels.size(),
               repeats);
   std::printf("  planned physics %8.1f attempts/s\n", n / median(base_s));
   std::printf("  overrides       %8.1f attempts/s  (%.2fx)\n", n / median(candidate_s),
               median(base_s) / median(candidate_s));
-  std::printf("  outcomes changed: %zu (%.1f%%)\n\n", changed,
-              100.0 * static_cast<double>(changed) / n);
+  std::printf("  outcomes changed:\n");
+  std::printf("    %.1f%%\n\n", changed_share(base_labels, candidate_labels, true));
   print_label_mix(plans, candidate_labels);
 }
 
@@ -180,6 +210,7 @@ int main(int argc, char** argv) {
   bool no_throughput = false;
   bool no_stability = false;
   bool scaled = false;
+  bool breakdown = false;
   app.add_option("--cache-dir", cache, "convex decomposition cache");
   app.add_option("--repeats", repeats, "timings per figure (median reported)");
   app.add_option("--passes", passes,
@@ -190,6 +221,8 @@ int main(int argc, char** argv) {
   app.add_flag("--scaled", scaled, "the scaled data set instead of the paper's");
   app.add_flag("--no-throughput", no_throughput, "skip the timings");
   app.add_flag("--no-stability", no_stability, "skip the label-stability reruns");
+  app.add_flag("--breakdown", breakdown,
+               "list the most common outcome changes (object, reason before -> after)");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<SweepPlan> plans;
@@ -201,7 +234,7 @@ int main(int argc, char** argv) {
     plans.push_back(plans.empty() ? plan_sweep(sweep.config)
                                   : with_angles(plans.front(), sweep.config.angles_deg));
   }
-  const std::vector<GraspOutcome> labels = outcomes(plans, plans[0].physics);
+  const std::vector<Label> labels = outcomes(plans, plans[0].physics);
   print_label_mix(plans, labels);
   if (!against.empty()) {
     PhysicsParams candidate = plans[0].physics;
@@ -210,6 +243,6 @@ int main(int argc, char** argv) {
     compare(plans, candidate, std::max(1, repeats));
   }
   if (!no_throughput) time_attempts(plans, std::max(1, repeats), std::max(1, passes));
-  if (!no_stability) print_stability(plans, labels);
+  if (!no_stability) print_stability(plans, labels, breakdown);
   return 0;
 }

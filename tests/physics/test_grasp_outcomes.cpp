@@ -1,5 +1,6 @@
 // Every outcome reason produced on purpose: a box too heavy for the fingers slips on the lift
-// (and holds with the grasp-fix model), a grip that held the lift gives way when the gripper
+// (and holds with the grasp-fix model, whose weld carries it rigidly and still needs opposing
+// contact to attach), a grip that held the lift gives way when the gripper
 // turns upwards, the pads keep an off-centre grip from pivoting out, the shake throws what the
 // reorientation kept, the arm's reach, and the parameter table itself.
 #include <gtest/gtest.h>
@@ -38,6 +39,36 @@ TEST(GraspOutcomes, TooLittleForceSlipsOnTheLiftAndTheGraspFixHoldsIt) {
   EXPECT_EQ(fixed.outcome, GraspOutcome::success) << what(fixed);
   EXPECT_TRUE(fixed.attached);
   EXPECT_EQ(fixed.physics.success_model, SuccessModel::grasp_fix);
+}
+
+TEST(GraspOutcomes, AnAttachedObjectMovesWithThePalmAndMustEndOffTheSupport) {
+  PhysicsParams fix;
+  fix.success_model = SuccessModel::grasp_fix;
+  const GraspRecord carried = bar_grasp(0.07f, 40.0, fix);
+  ASSERT_TRUE(carried.attached) << what(carried);
+  EXPECT_EQ(carried.outcome, GraspOutcome::success);
+  EXPECT_NEAR(carried.lifted_m, fix.lift_height_m, 1e-6);  // attached while closing: rigidly up
+  // Neither lifted nor carried nor turned, the welded bar still stands on the support at the
+  // evaluation pose: not held, as the simulated hold would have judged it.
+  fix.lift_height_m = 0.0;
+  fix.carry_height_m = 0.0;
+  fix.reorient = false;
+  const GraspRecord grounded = bar_grasp(0.07f, 40.0, fix);
+  EXPECT_TRUE(grounded.attached);
+  EXPECT_EQ(grounded.reason, GraspReason::dropped_on_reorient) << what(grounded);
+}
+
+TEST(GraspOutcomes, TheGraspFixNeedsOpposingContactEvenWithoutWaiting) {
+  PhysicsParams fix;
+  fix.success_model = SuccessModel::grasp_fix;
+  fix.grasp_fix_time_s = 0.0;
+  GraspInput air = standing({0.03f, 0.03f, 0.2f}, 1.0);
+  air.point = Eigen::Vector3f(0.3f, 0.3f, 0.2f);  // closes on nothing
+  air.normal = Eigen::Vector3f::UnitZ();
+  const GraspRecord r = run_grasp_attempt(air, fix);
+  EXPECT_FALSE(r.attached);
+  EXPECT_EQ(r.reason, GraspReason::nothing_grasped) << what(r);
+  EXPECT_TRUE(bar_grasp(0.07f, 40.0, fix).attached);
 }
 
 TEST(GraspOutcomes, AGripThatHoldsTheLiftCanGiveWayWhenTheGripperTurnsUpwards) {

@@ -69,6 +69,7 @@ add_library(graspd_commands
   commands/cloud_preparation.cpp
   commands/describe.cpp
   commands/normals.cpp
+  commands/number_validators.cpp
   commands/physics_flags.cpp
   commands/progress_bar.cpp
   commands/run_guarded.cpp

@@ -175,6 +175,9 @@ DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
       if (normals)
         for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(e.count);
     }
+    // An element without properties takes no bytes, whatever its count (a declared count near
+    // 2^64 would otherwise spin here: found by tests/fuzz/fuzz_mesh_reader).
+    if (e.properties.empty()) continue;
     for (std::size_t row = 0; row < e.count; ++row)
       for (std::size_t i = 0; i < e.properties.size(); ++i) {
         const Property& prop = e.properties[i];

@@ -302,7 +302,7 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   // Once attached, the object moves rigidly with the palm, and its being held is certain: the
   // only thing the rest of the script can still decide is whether the object, carried where the
   // weld takes it, is off the support at the evaluation pose (held()). That is decided here at
-  // once, without simulating the remaining steps (they are a third of a full attempt's).
+  // once, without simulating the remaining steps (most of a successful attempt's).
   auto finish_welded = [&](const Eigen::Vector3f& lifted_origin, double lifted_m) {
     record.attached = true;
     record.lifted_m = lifted_m;

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "commands/number_validators.h"
+
 namespace graspd::commands {
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -33,37 +35,6 @@ void add_cloud_options(CLI::App& app, CloudPreparation& prep) {
       ->each([&prep](const std::string&) { prep.smooth = true; });
   app.add_option("--smooth-radius", prep.smoothing.radius_m, "smoothing radius (m)")
       ->check(positive_number());
-}
-
-namespace {
-
-// A CLI11 check: empty when `text` is a number that satisfies `ok`, else why not.
-CLI::Validator number_check(bool (*ok)(double), const char* rule, const char* name) {
-  return CLI::Validator(
-      [ok, rule](std::string& text) -> std::string {
-        double value = 0.0;
-        try {
-          std::size_t used = 0;
-          value = std::stod(text, &used);
-          if (used != text.size()) return "'" + text + "' is not a number";
-        } catch (const std::exception&) {
-          return "'" + text + "' is not a number";
-        }
-        if (!ok(value)) return std::string("must be ") + rule + ", got " + text;
-        return {};
-      },
-      name);
-}
-
-}  // namespace
-
-CLI::Validator positive_number() {
-  return number_check([](double v) { return v > 0.0 && std::isfinite(v); }, "positive", "POSITIVE");
-}
-
-CLI::Validator finite_number() {
-  return number_check([](double v) { return static_cast<bool>(std::isfinite(v)); }, "finite",
-                      "NUMBER");
 }
 
 PreparedCloud load_cloud(const CloudPreparation& prep) {

@@ -9,7 +9,9 @@
 #include "core/geometry/point_cloud.h"
 #include "core/io/cloud_io.h"
 
-#include <CLI/CLI.hpp>
+namespace CLI {
+class App;
+}
 
 namespace graspd::commands {
 
@@ -41,11 +43,6 @@ struct PreparedCloud {
 // std::runtime_error / std::invalid_argument with a user-facing message.
 PreparedCloud load_cloud(const CloudPreparation& prep);
 void complete_normals(const CloudPreparation& prep, PreparedCloud& prepared);
-
-// CLI11 checks for options (or each item of a delimited list) that must be positive finite, or
-// finite, numbers, with a readable message.
-CLI::Validator positive_number();
-CLI::Validator finite_number();
 
 // A one-paragraph human report of the load/normal steps (for stderr).
 std::string describe_preparation(const PreparedCloud& prepared);

@@ -18,6 +18,7 @@
 
 #include "commands/cloud_preparation.h"
 #include "commands/commands.h"
+#include "commands/number_validators.h"
 #include "commands/progress_bar.h"
 #include "core/features/compute_descriptors.h"
 #include "core/geometry/angles.h"

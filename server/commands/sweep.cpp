@@ -15,6 +15,7 @@
 
 #include "commands/cloud_preparation.h"
 #include "commands/commands.h"
+#include "commands/number_validators.h"
 #include "commands/physics_flags.h"
 #include "commands/progress_bar.h"
 #include "commands/stock_objects.h"

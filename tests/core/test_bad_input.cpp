@@ -116,6 +116,13 @@ TEST(BadInput, UnreadableFiles) {
   std::ofstream(bad_ply) << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
                             "property float y\nend_header\n1 2\n3 4\n";
   expect_error([&] { read_point_cloud(bad_ply); }, "no x/y/z");
+  // An element with no properties and a count near 2^64 takes no bytes: skipped at once (the
+  // sanitized build used to spin through the count; found by the mesh fuzzer).
+  const std::string empty_element = dir + "/empty_element.ply";
+  std::ofstream(empty_element) << "ply\nformat ascii 1.0\nelement junk 18446744073709551615\n"
+                                  "element vertex 1\nproperty float x\nproperty float y\n"
+                                  "property float z\nend_header\n1 2 3\n";
+  EXPECT_EQ(read_point_cloud(empty_element).size(), 1u);
 }
 
 long peak_rss_kb() {

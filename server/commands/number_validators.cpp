@@ -1,0 +1,41 @@
+// number_validators.cpp — see number_validators.h.
+#include "commands/number_validators.h"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <string>
+
+namespace graspd::commands {
+
+namespace {
+
+// A CLI11 check: empty when `text` is a number that satisfies `ok`, else why not.
+CLI::Validator number_check(bool (*ok)(double), const char* rule, const char* name) {
+  return CLI::Validator(
+      [ok, rule](std::string& text) -> std::string {
+        double value = 0.0;
+        try {
+          std::size_t used = 0;
+          value = std::stod(text, &used);
+          if (used != text.size()) return "'" + text + "' is not a number";
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        if (!ok(value)) return std::string("must be ") + rule + ", got " + text;
+        return {};
+      },
+      name);
+}
+
+}  // namespace
+
+CLI::Validator positive_number() {
+  return number_check([](double v) { return v > 0.0 && std::isfinite(v); }, "positive", "POSITIVE");
+}
+
+CLI::Validator finite_number() {
+  return number_check([](double v) { return static_cast<bool>(std::isfinite(v)); }, "finite",
+                      "NUMBER");
+}
+
+}  // namespace graspd::commands

@@ -1,0 +1,16 @@
+// number_validators.h — CLI11 checks for numeric options of the graspd subcommands: an option
+// (or each item of a delimited list) that must be a positive finite, or a finite, number, with
+// a message that names the rule and the value. CLI11 stays out of this header: include
+// <CLI/CLI.hpp> where the validator is used.
+#pragma once
+
+namespace CLI {
+class Validator;
+}
+
+namespace graspd::commands {
+
+CLI::Validator positive_number();
+CLI::Validator finite_number();
+
+}  // namespace graspd::commands

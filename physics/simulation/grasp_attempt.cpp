@@ -294,7 +294,7 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   double opposing_s = 0.0;
   auto step_and_watch = [&] {
     world.step(dt);
-    if (!grasp_fix || gripper.attached()) return;
+    if (!grasp_fix) return;  // (after attaching, the script ends: finish_welded)
     const bool opposing = gripper.pinches_from_opposite_sides(object, p.grasp_fix_min_angle_deg);
     opposing_s = opposing ? opposing_s + dt : std::max(0.0, opposing_s - dt);
     if (opposing && opposing_s >= p.grasp_fix_time_s - 1e-9) gripper.attach(object);
@@ -323,12 +323,11 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
 
   // "Still held", as the authors' camera check judged it: the object is still at the gripper
-  // (within hold_tolerance_m of a finger or the palm) and the fingers have not closed past it,
-  // or the grasp fix holds it. An object that pivots in the grip is still held. After the lift
-  // a part may still rest on the table (the carry lifts it clear); from the evaluation pose on,
-  // it must not.
+  // (within hold_tolerance_m of a finger or the palm) and the fingers have not closed past it.
+  // An object that pivots in the grip is still held. After the lift a part may still rest on
+  // the table (the carry lifts it clear); from the evaluation pose on, it must not. (A welded
+  // object never gets here: finish_welded decides it.)
   auto at_gripper = [&] {
-    if (gripper.attached()) return true;
     return gripper.gap_m() >= p.min_closed_gap_m &&
            (world.within(gripper.finger(0), object, p.hold_tolerance_m) ||
             world.within(gripper.finger(1), object, p.hold_tolerance_m) ||
@@ -338,7 +337,7 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   // Fingers that have closed past the object stay closed (their motor drives them shut), so
   // the final check is already decided: stop simulating there. The label is the same as after
   // the full script; lifted_m is then measured at that moment.
-  auto fingers_shut = [&] { return !gripper.attached() && gripper.gap_m() < p.min_closed_gap_m; };
+  auto fingers_shut = [&] { return gripper.gap_m() < p.min_closed_gap_m; };
 
   const float start_z = object->getCenterOfMassPosition().z();
   const int lift_steps = std::max(1, steps_for(p.lift_height_m / p.lift_speed_mps, dt));
@@ -355,7 +354,6 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
     if (fingers_shut()) break;
   }
   record.lifted_m = object->getCenterOfMassPosition().z() - start_z;
-  record.attached = gripper.attached();
   if (!at_gripper()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
 
   // Move to the evaluation pose (CarryMotion), then hold.

@@ -40,7 +40,6 @@ struct Label {
   std::string object;
   GraspOutcome outcome;
   GraspReason reason;
-  bool operator!=(const Label& other) const { return outcome != other.outcome; }
   [[nodiscard]] std::string text() const {
     return std::string(to_string(outcome)) + "/" + to_string(reason);
   }
@@ -64,7 +63,7 @@ double changed_share(const std::vector<Label>& reference, const std::vector<Labe
   std::map<std::string, int> changes;
   std::size_t n = 0;
   for (std::size_t i = 0; i < reference.size(); ++i) {
-    if (!(reference[i] != labels[i])) continue;
+    if (reference[i].outcome == labels[i].outcome) continue;
     ++n;
     ++changes[reference[i].object + ": " + reference[i].text() + " -> " + labels[i].text()];
   }

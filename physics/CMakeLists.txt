@@ -23,6 +23,7 @@ add_library(graspd_physics
   simulation/gripper.cpp
   simulation/physics_params.cpp
   sweeps/sweep.cpp
+  sweeps/sweep_shard.cpp
   sweeps/paper_objects.cpp
   sweeps/paper_sweeps.cpp
   experiments/attempt_features.cpp

@@ -28,7 +28,8 @@ if(NOT EXISTS ${GRASPD_THREE_JS})
 endif()
 
 add_library(graspd_records common/grasp_record_json.cpp common/experiment_json.cpp
-  common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp)
+  common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp
+  common/shard_records.cpp)
 target_include_directories(graspd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
 target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
@@ -76,6 +77,7 @@ add_library(graspd_commands
   commands/serve.cpp
   commands/stock_objects.cpp
   commands/sweep.cpp
+  commands/merge.cpp
   commands/experiment.cpp
 )
 target_include_directories(graspd_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -83,7 +85,8 @@ target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::C
   PRIVATE graspd_daemon graspd_records nlohmann_json::nlohmann_json)
 # Stock models when --objects-dir is not given: the installed copy, else this source tree's
 # (stock_objects.h).
-target_compile_definitions(graspd_commands PRIVATE GRASPD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(graspd_commands PRIVATE GRASPD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  GRASPD_VERSION="${PROJECT_VERSION}")
 target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(graspd main.cpp)

@@ -1,4 +1,4 @@
-// main.cpp — the graspd binary: the offline commands (describe, normals, capture, sweep,
+// main.cpp — the graspd binary: the offline commands (describe, normals, capture, sweep, merge,
 // experiment) and the experiment server (`graspd serve`).
 //
 // Exit codes: 0 success; 1 the command failed (its error on stderr); 2 usage error.
@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   graspd::commands::add_normals_command(app, exit_code);
   graspd::commands::add_capture_command(app, exit_code);
   graspd::commands::add_sweep_command(app, exit_code);
+  graspd::commands::add_merge_command(app, exit_code);
   graspd::commands::add_experiment_command(app, exit_code);
   graspd::commands::add_serve_command(app, exit_code);
   try {

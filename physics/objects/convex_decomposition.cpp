@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/common/fnv1a.h"
 #include "objects/mesh_cleaning.h"
 
 namespace graspd {
@@ -19,14 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t hash) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 0x100000001b3ull;
-  return hash;
-}
-
 std::string cache_key(const TriangleMesh& mesh, const DecompositionParams& p) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
+  std::uint64_t h = kFnv1aOffset;
   h = fnv1a(mesh.vertices.data(), sizeof(float) * static_cast<std::size_t>(mesh.vertices.size()),
             h);
   h = fnv1a(mesh.triangles.data(),
@@ -35,9 +30,7 @@ std::string cache_key(const TriangleMesh& mesh, const DecompositionParams& p) {
                             double(p.min_clusters), double(p.max_vertices_per_hull),
                             p.compacity_weight,     p.volume_weight};
   h = fnv1a(numbers, sizeof numbers, h);
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
+  return hex_digest(h);
 }
 
 constexpr char kMagic[8] = {'g', 'r', 's', 'p', 'h', 'u', 'l', '1'};

@@ -193,22 +193,25 @@ SweepPlan with_angles(const SweepPlan& plan, const std::vector<double>& angles_d
 
 std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int threads,
                                                   const SweepCallbacks& callbacks) {
-  const auto total = static_cast<std::int64_t>(plan.attempts.size());
+  std::vector<std::size_t> selected;
+  for (std::size_t i = 0; i < plan.attempts.size(); ++i)
+    if (!callbacks.selected || callbacks.selected(i)) selected.push_back(i);
+  const auto total = static_cast<std::int64_t>(selected.size());
   std::vector<std::optional<GraspRecord>> records(plan.attempts.size());
   std::mutex report;
   std::size_t done = 0;
   std::exception_ptr failure;
 #pragma omp parallel for num_threads(resolve_thread_count(threads)) schedule(dynamic, 1)
-  for (std::int64_t i = 0; i < total; ++i) {
+  for (std::int64_t k = 0; k < total; ++k) {
     if ((callbacks.cancel && callbacks.cancel->load()) || failure) continue;
+    const std::size_t i = selected[static_cast<std::size_t>(k)];
     try {
-      GraspRecord record =
-          run_grasp_attempt(plan.attempts[static_cast<std::size_t>(i)], plan.physics);
+      GraspRecord record = run_grasp_attempt(plan.attempts[i], plan.physics);
       std::lock_guard<std::mutex> lock(report);
-      records[static_cast<std::size_t>(i)] = record;
+      records[i] = record;
       ++done;
-      if (callbacks.on_record) callbacks.on_record(static_cast<std::size_t>(i), record);
-      if (callbacks.progress) callbacks.progress(done, plan.attempts.size());
+      if (callbacks.on_record) callbacks.on_record(i, record);
+      if (callbacks.progress) callbacks.progress(done, selected.size());
     } catch (...) {  // exceptions must not cross the OpenMP region
       std::lock_guard<std::mutex> lock(report);
       if (!failure) failure = std::current_exception();

@@ -105,9 +105,12 @@ struct SweepCallbacks {
   std::function<void(std::size_t attempt, const GraspRecord&)> on_record;  // serialised
   std::function<void(std::size_t done, std::size_t total)> progress;       // serialised
   const std::atomic<bool>* cancel = nullptr;
+  // Runs only the attempts this accepts (a shard's: sweep_shard.h); null runs every one.
+  // progress's total counts the accepted ones.
+  std::function<bool(std::size_t attempt)> selected;
 };
 
-// One entry per planned attempt; empty where cancellation skipped it.
+// One entry per planned attempt; empty where cancellation or `selected` skipped it.
 std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int threads = 0,
                                                   const SweepCallbacks& callbacks = {});
 

@@ -1,6 +1,6 @@
-// commands.h — the subcommands of the graspd binary (the offline tools and `serve`). Each add_* registers a CLI11
-// subcommand whose callback runs the command and stores its exit code in `exit_code`
-// (0 success, 1 runtime failure; main() turns every usage error CLI11 reports into 2).
+// commands.h — the subcommands of the graspd binary (the offline tools and `serve`). Each add_*
+// registers a CLI11 subcommand whose callback runs the command and stores its exit code in
+// `exit_code` (0 success, 1 runtime failure; main() turns every usage error CLI11 reports into 2).
 #pragma once
 
 #include <functional>
@@ -19,6 +19,7 @@ void add_describe_command(CLI::App& app, int& exit_code);
 void add_normals_command(CLI::App& app, int& exit_code);
 void add_capture_command(CLI::App& app, int& exit_code);
 void add_sweep_command(CLI::App& app, int& exit_code);
+void add_merge_command(CLI::App& app, int& exit_code);
 void add_experiment_command(CLI::App& app, int& exit_code);
 void add_serve_command(CLI::App& app, int& exit_code);
 

@@ -3,7 +3,10 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <stdexcept>
 #include <string>
+
+#include "sweeps/sweep_shard.h"
 
 namespace graspd::commands {
 
@@ -36,6 +39,19 @@ CLI::Validator positive_number() {
 CLI::Validator finite_number() {
   return number_check([](double v) { return static_cast<bool>(std::isfinite(v)); }, "finite",
                       "NUMBER");
+}
+
+CLI::Validator shard_text() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          parse_shard(text);
+          return {};
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+      },
+      "INDEX/COUNT");
 }
 
 }  // namespace graspd::commands

@@ -1,7 +1,7 @@
 // number_validators.h — CLI11 checks for numeric options of the graspd subcommands: an option
 // (or each item of a delimited list) that must be a positive finite, or a finite, number, with
-// a message that names the rule and the value. CLI11 stays out of this header: include
-// <CLI/CLI.hpp> where the validator is used.
+// a message that names the rule and the value; and a shard's INDEX/COUNT (sweep_shard.h). CLI11
+// stays out of this header: include <CLI/CLI.hpp> where the validator is used.
 #pragma once
 
 namespace CLI {
@@ -12,5 +12,6 @@ namespace graspd::commands {
 
 CLI::Validator positive_number();
 CLI::Validator finite_number();
+CLI::Validator shard_text();  // parse_shard's rules
 
 }  // namespace graspd::commands

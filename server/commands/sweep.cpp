@@ -1,17 +1,20 @@
 // sweep.cpp — `graspd sweep`: grasp sweeps from the command line, one JSON record per attempt
 // (JSONL, in attempt order) and a summary shaped like the paper's Tables 1 and 2. `--paper`
 // runs the paper's data set (paper_sweeps.h) and prints the paper's tables beside ours;
-// `--scaled` the scaled version of it.
+// `--scaled` the scaled version of it. `--shard i/N` runs one shard of the sweep (sweep_shard.h)
+// and writes its manifest beside the records, for `graspd merge`.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands/cloud_preparation.h"
 #include "commands/commands.h"
@@ -20,7 +23,10 @@
 #include "commands/progress_bar.h"
 #include "commands/stock_objects.h"
 #include "common/grasp_record_json.h"
+#include "common/shard_records.h"
+#include "core/common/fnv1a.h"
 #include "sweeps/paper_sweeps.h"
+#include "sweeps/sweep_shard.h"
 
 namespace graspd::commands {
 namespace {
@@ -41,6 +47,7 @@ struct SweepOptions {
   bool noise = false;
   bool per_pose = false;
   std::string out;
+  std::string shard;  // "i/N", empty for the whole sweep
   PhysicsFlags physics;
 };
 
@@ -119,8 +126,25 @@ PaperSweep angle_sweep(const std::vector<double>& angles_deg) {
   return job;
 }
 
+// What a shard's manifest records of the command line (for people, and merge's messages).
+nlohmann::json shard_configuration(const SweepOptions& o, const std::vector<PaperSweep>& jobs) {
+  nlohmann::json angle_sets = nlohmann::json::array();
+  for (const PaperSweep& job : jobs) angle_sets.push_back(job.angle_set_name);
+  return {{"data_set", o.paper    ? "paper"
+                       : o.scaled ? "scaled"
+                                  : "objects"},
+          {"object_set", jobs.front().config.object_set},
+          {"objects", o.objects},
+          {"seed", o.seed},
+          {"noise", o.noise},
+          {"sampler", to_string(jobs.front().config.sampler)},
+          {"angle_sets", angle_sets}};
+}
+
 int run_sweep_command(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
+  std::optional<SweepShard> shard;
+  if (!o.shard.empty()) shard = parse_shard(o.shard);  // (checked, with --out, by the parser)
   std::vector<PaperSweep> jobs;
   if (o.paper || o.scaled) {
     jobs = paper_sweeps({parse_object_set(o.object_set), o.scaled, o.objects_dir, o.cache_dir});
@@ -145,6 +169,8 @@ int run_sweep_command(const SweepOptions& o) {
     jobs.push_back(std::move(job));
   }
 
+  // A manifest left by an earlier run of this shard would vouch for the records being replaced.
+  if (shard) std::filesystem::remove(shard_manifest_path(o.out));
   std::ofstream file;
   if (!o.out.empty()) {
     file.open(o.out, std::ios::trunc);
@@ -152,7 +178,9 @@ int run_sweep_command(const SweepOptions& o) {
   }
   std::map<std::pair<std::string, std::string>, Counts> table;
   std::map<std::array<std::string, 3>, Counts> pose_table;
-  std::size_t attempts = 0;
+  std::size_t attempts = 0, attempts_run = 0;
+  // Of everything that decides the records (shards compare it), and of the bytes written.
+  std::uint64_t plan_hash = kFnv1aOffset, records_hash = kFnv1aOffset;
   double planning_s = 0.0;
   SweepPlan first_plan;
   double attempts_s = 0.0;
@@ -171,6 +199,11 @@ int run_sweep_command(const SweepOptions& o) {
         replan ? plan_sweep(job.config, o.threads) : with_angles(first_plan, job.config.angles_deg);
     if (&job == &jobs.front()) first_plan = plan;
     planning_s += since(planning_start);
+    plan_hash =
+        plan_digest(plan, fnv1a(job.angle_set_name + '/' + std::to_string(job.config.seed) + '/' +
+                                    (job.config.camera.noise.enabled ? "noise/" : "/") +
+                                    job.config.object_set + '/' + to_string(job.config.sampler),
+                                plan_hash));
     std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
               << " attempts on " << plan.poses.size() << " poses";
     for (const PlannedPose& pose : plan.poses)
@@ -186,9 +219,14 @@ int run_sweep_command(const SweepOptions& o) {
       callbacks.progress = [&](std::size_t done, std::size_t total) { bar->update(done, total); };
     }
     // Records reach the file in attempt order, whatever order the threads finish them in.
-    std::map<std::size_t, std::string> pending;
-    std::size_t next = 0;
     const std::size_t first = attempts;
+    callbacks.selected = [&](std::size_t i) { return !shard || shard->holds(first + i); };
+    const auto next_selected = [&](std::size_t i) {
+      while (i < plan.attempts.size() && !callbacks.selected(i)) ++i;
+      return i;
+    };
+    std::map<std::size_t, std::string> pending;
+    std::size_t next = next_selected(0);
     callbacks.on_record = [&](std::size_t i, const GraspRecord& r) {
       if (!file.is_open()) return;
       const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
@@ -196,9 +234,12 @@ int run_sweep_command(const SweepOptions& o) {
                                job.config.seed, job.config.camera.noise.enabled,
                                job.config.object_set, to_string(job.config.sampler)})
                        .dump();
-      for (auto it = pending.find(next); it != pending.end(); it = pending.find(++next)) {
-        file << it->second << '\n';
+      for (auto it = pending.find(next); it != pending.end(); it = pending.find(next)) {
+        it->second += '\n';
+        file << it->second;
+        records_hash = fnv1a(it->second, records_hash);
         pending.erase(it);
+        next = next_selected(next + 1);
       }
     };
     const auto attempts_start = std::chrono::steady_clock::now();
@@ -207,6 +248,7 @@ int run_sweep_command(const SweepOptions& o) {
     if (bar) bar->finish();
     for (std::size_t i = 0; i < records.size(); ++i) {
       if (!records[i]) continue;
+      ++attempts_run;
       const GraspRecord& r = *records[i];
       ++table[{r.object, job.angle_set_name}][static_cast<int>(r.outcome)];
       const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
@@ -218,12 +260,27 @@ int run_sweep_command(const SweepOptions& o) {
     file.close();
     if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
   }
+  if (shard) {
+    ShardManifest manifest;
+    manifest.command = "sweep";
+    manifest.shard = *shard;
+    manifest.attempts_total = attempts;
+    manifest.attempts = attempts_run;
+    manifest.plan_digest = hex_digest(plan_hash);
+    manifest.records_digest = hex_digest(records_hash);
+    manifest.records_file = std::filesystem::path(o.out).filename().string();
+    manifest.graspd_version = GRASPD_VERSION;
+    manifest.configuration = shard_configuration(o, jobs);
+    write_shard_manifest(manifest, o.out);
+    std::fprintf(stderr, "shard %s: %zu of %zu attempts; manifest %s\n", shard->text().c_str(),
+                 attempts_run, attempts, shard_manifest_path(o.out).c_str());
+  }
   const double seconds = since(start);
   print_tables(table, o.paper && !o.scaled);
   if (o.per_pose) print_pose_table(pose_table);
   std::fprintf(stderr, "%zu attempts in %.1f s (planning %.1f s, attempts %.1f s: %.0f/s)%s\n",
-               attempts, seconds, planning_s, attempts_s,
-               attempts_s > 0 ? double(attempts) / attempts_s : 0.0,
+               attempts_run, seconds, planning_s, attempts_s,
+               attempts_s > 0 ? double(attempts_run) / attempts_s : 0.0,
                o.out.empty() ? "" : ("; wrote " + o.out).c_str());
   return 0;
 }
@@ -259,7 +316,12 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--per-pose", o.per_pose, "also print the counts per object, pose and angle set");
   cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
-  cmd->add_option("--out", o.out, "records as JSON lines, in attempt order");
+  CLI::Option* out = cmd->add_option("--out", o.out, "records as JSON lines, in attempt order");
+  cmd->add_option("--shard", o.shard,
+                  "INDEX/COUNT: run only shard INDEX (from 0) of COUNT; --out gets a manifest "
+                  "beside it for `graspd merge`")
+      ->check(shard_text())
+      ->needs(out);
   o.physics.add_to(*cmd);
   cmd->callback([options, &exit_code] {
     run_guarded("sweep", exit_code, [&] { return run_sweep_command(*options); });

@@ -6,6 +6,7 @@
 
 #include "objects/object_library.h"
 #include "sweeps/sweep.h"
+#include "sweeps/sweep_shard.h"
 
 namespace graspd {
 namespace {
@@ -64,6 +65,61 @@ TEST(Sweep, PlansSensesAndRunsDeterministically) {
     EXPECT_TRUE(same(*one[i], *two[i])) << "attempt " << i;
     EXPECT_TRUE(same(*one[i], *again[i])) << "attempt " << i;
   }
+}
+
+TEST(SweepShard, ShardsPartitionTheAttemptsAndRunOnlyTheirOwn) {
+  for (const std::size_t total : {0u, 1u, 7u, 12u, 100u})
+    for (const std::size_t count : {1u, 3u, 4u, 13u}) {
+      std::vector<int> owners(total, 0);
+      std::size_t held = 0;
+      for (std::size_t index = 0; index < count; ++index) {
+        const SweepShard shard{index, count};
+        std::size_t mine = 0;
+        for (std::size_t a = 0; a < total; ++a) mine += shard.holds(a), owners[a] += shard.holds(a);
+        EXPECT_EQ(mine, shard.attempts_of(total)) << shard.text() << " of " << total;
+        held += mine;
+      }
+      EXPECT_EQ(held, total);
+      for (const int n : owners) EXPECT_EQ(n, 1);
+    }
+  const SweepPlan plan = plan_sweep(can_sweep(), 2);
+  const SweepShard shard = parse_shard("1/3");
+  SweepCallbacks callbacks;
+  callbacks.selected = [&](std::size_t a) { return shard.holds(a); };
+  std::size_t last_total = 0;
+  callbacks.progress = [&](std::size_t, std::size_t total) { last_total = total; };
+  const auto records = run_sweep(plan, 2, callbacks);
+  const auto all = run_sweep(plan, 1);
+  EXPECT_EQ(last_total, shard.attempts_of(plan.attempts.size()));
+  for (std::size_t a = 0; a < records.size(); ++a) {
+    EXPECT_EQ(records[a].has_value(), shard.holds(a)) << a;
+    if (records[a]) {
+      EXPECT_TRUE(same(*records[a], *all[a])) << a;
+    }
+  }
+}
+
+TEST(SweepShard, BadShardTextIsRefusedWithTheRule) {
+  EXPECT_EQ(parse_shard("0/1").count, 1u);
+  EXPECT_EQ(parse_shard("7/8").index, 7u);
+  for (const char* bad :
+       {"", "3", "1/", "/4", "4/4", "-1/4", "1/0", "a/4", "1/4x", "1 /4", "0/100001"})
+    EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
+}
+
+TEST(SweepShard, PlanDigestFollowsWhatDecidesTheRecords) {
+  const SweepConfig config = can_sweep();
+  const SweepPlan plan = plan_sweep(config, 2);
+  const std::uint64_t digest = plan_digest(plan, 0);
+  EXPECT_EQ(plan_digest(plan_sweep(config, 1), 0), digest);  // whatever the thread count
+  SweepPlan heavier = plan;
+  heavier.physics.finger_force_n += 1.0;
+  EXPECT_NE(plan_digest(heavier, 0), digest);
+  EXPECT_NE(plan_digest(with_angles(plan, {0.0, 90.0}), 0), digest);
+  SweepConfig higher = config;
+  higher.support_height_m += 0.1;
+  EXPECT_NE(plan_digest(plan_sweep(higher, 2), 0), digest);
+  EXPECT_NE(plan_digest(plan, 1), digest);  // chained onto another prefix
 }
 
 TEST(Sweep, PosesPlannedOutOfOrderAssembleToTheSamePlan) {

@@ -37,4 +37,9 @@ SweepShard parse_shard(const std::string& text);
 // several plans by passing the previous digest as `hash`.
 std::uint64_t plan_digest(const SweepPlan& plan, std::uint64_t hash);
 
+// plan_digest of `plan` after the settings its records carry (the angle set's name, the seed,
+// the noise setting, the object set and the sampler of `config`).
+std::uint64_t sweep_digest(const SweepConfig& config, const std::string& angle_set,
+                           const SweepPlan& plan, std::uint64_t hash);
+
 }  // namespace graspd

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -23,6 +22,7 @@
 #include "commands/progress_bar.h"
 #include "commands/stock_objects.h"
 #include "common/grasp_record_json.h"
+#include "common/records_file.h"
 #include "common/shard_records.h"
 #include "core/common/fnv1a.h"
 #include "sweeps/paper_sweeps.h"
@@ -171,16 +171,12 @@ int run_sweep_command(const SweepOptions& o) {
 
   // A manifest left by an earlier run of this shard would vouch for the records being replaced.
   if (shard) std::filesystem::remove(shard_manifest_path(o.out));
-  std::ofstream file;
-  if (!o.out.empty()) {
-    file.open(o.out, std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
-  }
+  std::optional<RecordsWriter> writer;
+  if (!o.out.empty()) writer.emplace(o.out, shard.value_or(SweepShard{}));
   std::map<std::pair<std::string, std::string>, Counts> table;
   std::map<std::array<std::string, 3>, Counts> pose_table;
   std::size_t attempts = 0, attempts_run = 0;
-  // Of everything that decides the records (shards compare it), and of the bytes written.
-  std::uint64_t plan_hash = kFnv1aOffset, records_hash = kFnv1aOffset;
+  std::uint64_t plan_hash = kFnv1aOffset;  // of everything that decides the records
   double planning_s = 0.0;
   SweepPlan first_plan;
   double attempts_s = 0.0;
@@ -199,11 +195,7 @@ int run_sweep_command(const SweepOptions& o) {
         replan ? plan_sweep(job.config, o.threads) : with_angles(first_plan, job.config.angles_deg);
     if (&job == &jobs.front()) first_plan = plan;
     planning_s += since(planning_start);
-    plan_hash =
-        plan_digest(plan, fnv1a(job.angle_set_name + '/' + std::to_string(job.config.seed) + '/' +
-                                    (job.config.camera.noise.enabled ? "noise/" : "/") +
-                                    job.config.object_set + '/' + to_string(job.config.sampler),
-                                plan_hash));
+    plan_hash = sweep_digest(job.config, job.angle_set_name, plan, plan_hash);
     std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
               << " attempts on " << plan.poses.size() << " poses";
     for (const PlannedPose& pose : plan.poses)
@@ -218,29 +210,14 @@ int run_sweep_command(const SweepOptions& o) {
       bar = std::make_unique<ProgressBar>("attempts", std::cerr);
       callbacks.progress = [&](std::size_t done, std::size_t total) { bar->update(done, total); };
     }
-    // Records reach the file in attempt order, whatever order the threads finish them in.
-    const std::size_t first = attempts;
+    const std::size_t first = attempts;  // attempts are numbered over every angle set
     callbacks.selected = [&](std::size_t i) { return !shard || shard->holds(first + i); };
-    const auto next_selected = [&](std::size_t i) {
-      while (i < plan.attempts.size() && !callbacks.selected(i)) ++i;
-      return i;
-    };
-    std::map<std::size_t, std::string> pending;
-    std::size_t next = next_selected(0);
     callbacks.on_record = [&](std::size_t i, const GraspRecord& r) {
-      if (!file.is_open()) return;
+      if (!writer) return;
       const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
-      pending[i] = to_json(r, {first + i, pose.pose_index, pose.pose_name, job.angle_set_name,
-                               job.config.seed, job.config.camera.noise.enabled,
-                               job.config.object_set, to_string(job.config.sampler)})
-                       .dump();
-      for (auto it = pending.find(next); it != pending.end(); it = pending.find(next)) {
-        it->second += '\n';
-        file << it->second;
-        records_hash = fnv1a(it->second, records_hash);
-        pending.erase(it);
-        next = next_selected(next + 1);
-      }
+      writer->add(
+          first + i,
+          to_json(r, sweep_record_context(job.config, job.angle_set_name, pose, first + i)).dump());
     };
     const auto attempts_start = std::chrono::steady_clock::now();
     const auto records = run_sweep(plan, o.threads, callbacks);
@@ -256,22 +233,11 @@ int run_sweep_command(const SweepOptions& o) {
     }
     attempts += plan.attempts.size();
   }
-  if (file.is_open()) {
-    file.close();
-    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
-  }
+  if (writer) writer->finish();
   if (shard) {
-    ShardManifest manifest;
-    manifest.command = "sweep";
-    manifest.shard = *shard;
-    manifest.attempts_total = attempts;
-    manifest.attempts = attempts_run;
-    manifest.plan_digest = hex_digest(plan_hash);
-    manifest.records_digest = hex_digest(records_hash);
-    manifest.records_file = std::filesystem::path(o.out).filename().string();
-    manifest.graspd_version = GRASPD_VERSION;
-    manifest.configuration = shard_configuration(o, jobs);
-    write_shard_manifest(manifest, o.out);
+    write_shard_manifest(shard_manifest("sweep", *shard, attempts, plan_hash, *writer, o.out,
+                                        shard_configuration(o, jobs)),
+                         o.out);
     std::fprintf(stderr, "shard %s: %zu of %zu attempts; manifest %s\n", shard->text().c_str(),
                  attempts_run, attempts, shard_manifest_path(o.out).c_str());
   }

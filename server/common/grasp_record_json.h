@@ -10,6 +10,7 @@
 #include <string>
 
 #include "simulation/grasp_attempt.h"
+#include "sweeps/sweep.h"
 
 namespace graspd {
 
@@ -25,7 +26,17 @@ struct RecordContext {
   std::string sampler = "kmeans";
 };
 
+// The context of the attempt numbered `attempt` over its whole run, planned on `pose` by a sweep
+// of `config` with the roll set named `angle_set`.
+RecordContext sweep_record_context(const SweepConfig& config, const std::string& angle_set,
+                                   const PlannedPose& pose, std::size_t attempt);
+
 nlohmann::json to_json(const GraspRecord& record, const RecordContext& context);
+
+// The record's own fields back from to_json's shape (its `physics` is left at the defaults: the
+// caller compares physics_json). Throws nlohmann::json::exception on a missing or ill-typed
+// field and std::invalid_argument on an unknown outcome, reason or approach stop.
+GraspRecord record_from_json(const nlohmann::json& json);
 
 // The physics parameters as {name: value}, every row of physics_fields() (flags as booleans,
 // the success model by name).

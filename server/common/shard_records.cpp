@@ -94,6 +94,23 @@ std::string shard_manifest_path(const std::string& records_path) {
   return records_path + kManifestSuffix;
 }
 
+ShardManifest shard_manifest(const std::string& command, const SweepShard& shard,
+                             std::size_t attempts_total, std::uint64_t plan_hash,
+                             const RecordsWriter& writer, const std::string& records_path,
+                             nlohmann::json configuration) {
+  ShardManifest m;
+  m.command = command;
+  m.shard = shard;
+  m.attempts_total = attempts_total;
+  m.attempts = writer.written();
+  m.plan_digest = hex_digest(plan_hash);
+  m.records_digest = hex_digest(writer.digest());
+  m.records_file = fs::path(records_path).filename().string();
+  m.graspd_version = GRASPD_VERSION;
+  m.configuration = std::move(configuration);
+  return m;
+}
+
 void write_shard_manifest(const ShardManifest& m, const std::string& records_path) {
   const json doc = {{"graspd_shard_manifest", kManifestFormat},
                     {"command", m.command},

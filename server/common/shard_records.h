@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/records_file.h"
 #include "sweeps/sweep_shard.h"
 
 namespace graspd {
@@ -34,6 +35,13 @@ struct ShardManifest {
 };
 
 std::string shard_manifest_path(const std::string& records_path);  // <records>.shard.json
+
+// The manifest of a finished shard of `command` whose records `writer` wrote to records_path;
+// `plan_hash` is the chained sweep_digest of the run's plans.
+ShardManifest shard_manifest(const std::string& command, const SweepShard& shard,
+                             std::size_t attempts_total, std::uint64_t plan_hash,
+                             const RecordsWriter& writer, const std::string& records_path,
+                             nlohmann::json configuration);
 
 // Written to a temporary file and renamed into place, so a manifest is whole or absent.
 // Throws std::runtime_error when it cannot be written.

@@ -35,7 +35,7 @@ void run_grasp_data(std::vector<AngleSetData>& data, int threads,
       run.selected = [&](std::size_t i) { return callbacks.selected(first + i); };
     if (callbacks.on_record)
       run.on_record = [&](std::size_t i, const GraspRecord& r) {
-        callbacks.on_record(s, first + i, r);
+        callbacks.on_record(s, i, first + i, r);
       };
     set.records.clear();
     const auto records = run_sweep(set.plan, threads, run);

@@ -24,8 +24,10 @@ struct GraspDataCallbacks {
   const std::atomic<bool>* cancel = nullptr;  // checked between attempts
   // Runs only the attempts this accepts (by their number over all sets); null runs every one.
   std::function<bool(std::size_t attempt)> selected;
-  // Each record as it finishes (serialised), with its set and its number over all sets.
-  std::function<void(std::size_t set, std::size_t attempt, const GraspRecord&)> on_record;
+  // Each record as it finishes (serialised): its set, its index in the set's plan and its
+  // number over all sets.
+  std::function<void(std::size_t set, std::size_t index, std::size_t attempt, const GraspRecord&)>
+      on_record;
 };
 
 // Every angle set planned, in the order of `sweeps`; records empty. Throws

@@ -2,19 +2,29 @@
 // grasp data (the paper's or the scaled configuration), the four train/test experiments for
 // every feature row, prints the AUC table and writes the report directory
 // (common/experiment_report.h).
+//
+// On a cluster the data stage runs as shards (`--shard i/N --out-records F`, sweep_shard.h), the
+// shards are merged (`graspd merge`), and `--records` runs the learning stage on the merged
+// records: it plans again (deterministic) and reads the outcomes instead of simulating them.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands/commands.h"
+#include "commands/number_validators.h"
 #include "commands/physics_flags.h"
 #include "commands/progress_bar.h"
 #include "commands/stock_objects.h"
 #include "common/experiment_report.h"
+#include "common/records_file.h"
+#include "common/shard_records.h"
+#include "core/common/fnv1a.h"
 #include "experiments/attempt_features.h"
 #include "experiments/grasp_dataset.h"
 
@@ -36,8 +46,57 @@ struct ExperimentCommandOptions {
   std::string grid = "authors";
   int folds = 10;
   int bootstrap = 2000;
+  std::string shard;        // "i/N": run this shard of the data stage only
+  std::string out_records;  // the data stage's records (JSON lines)
+  std::string records;      // learn from these records instead of running the data stage
   PhysicsFlags physics;
 };
+
+// The data stage: plan, then run the attempts (all, or the shard's) into `data`, writing them to
+// --out-records. A shard writes its manifest and leaves `data`'s records empty.
+void run_data_stage(const ExperimentCommandOptions& o, const std::vector<PaperSweep>& sweeps,
+                    std::vector<AngleSetData>& data, GraspDataCallbacks callbacks) {
+  std::optional<SweepShard> shard;
+  if (!o.shard.empty()) shard = parse_shard(o.shard);
+  if (shard) std::filesystem::remove(shard_manifest_path(o.out_records));
+  std::optional<RecordsWriter> writer;
+  if (!o.out_records.empty()) writer.emplace(o.out_records, shard.value_or(SweepShard{}));
+  if (shard) callbacks.selected = [&](std::size_t attempt) { return shard->holds(attempt); };
+  callbacks.on_record = [&](std::size_t s, std::size_t index, std::size_t attempt,
+                            const GraspRecord& r) {
+    if (!writer) return;
+    const SweepPlan& plan = data[s].plan;
+    const PlannedPose& pose = plan.poses[plan.attempt_pose[index]];
+    writer->add(
+        attempt,
+        to_json(r, sweep_record_context(sweeps[s].config, data[s].name, pose, attempt)).dump());
+  };
+  run_grasp_data(data, o.threads, callbacks);
+  if (writer) writer->finish();
+  if (!shard) return;
+  std::uint64_t plan_hash = kFnv1aOffset;
+  std::size_t total = 0;
+  nlohmann::json angle_sets = nlohmann::json::array();
+  for (std::size_t s = 0; s < data.size(); ++s) {
+    plan_hash = sweep_digest(sweeps[s].config, data[s].name, data[s].plan, plan_hash);
+    total += data[s].plan.attempts.size();
+    angle_sets.push_back(data[s].name);
+  }
+  const nlohmann::json configuration = {{"data_set", o.scaled ? "scaled" : "paper"},
+                                        {"object_set", o.object_set},
+                                        {"seed", o.seed},
+                                        {"noise", o.noise},
+                                        {"smooth_sigma_m", o.smooth_sigma_m},
+                                        {"smooth_radius_m", o.smooth_radius_m},
+                                        {"angle_sets", angle_sets}};
+  write_shard_manifest(
+      shard_manifest("experiment", *shard, total, plan_hash, *writer, o.out_records, configuration),
+      o.out_records);
+  std::fprintf(stderr,
+               "shard %s: %zu of %zu attempts in %s; when every shard is done: graspd merge, then "
+               "graspd experiment --records\n",
+               shard->text().c_str(), writer->written(), total, o.out_records.c_str());
+}
 
 void print_auc_table(const std::vector<ExperimentResult>& results) {
   if (results.empty()) return;
@@ -94,8 +153,19 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   callbacks.progress = [&](const std::string&, std::size_t done, std::size_t total) {
     if (bar) bar->update(done, total);
   };
-  run.data = collect_grasp_data(sweeps, o.threads, callbacks);
-  if (bar) bar->finish();
+  run.data = plan_grasp_data(sweeps, o.threads, callbacks);
+  if (o.records.empty()) {
+    run_data_stage(o, sweeps, run.data, callbacks);
+    if (bar) bar->finish();
+    if (!o.shard.empty()) return 0;
+  } else {
+    std::vector<PlannedSet> sets;
+    for (std::size_t s = 0; s < sweeps.size(); ++s)
+      sets.push_back({&sweeps[s].config, run.data[s].name, &run.data[s].plan});
+    std::vector<std::vector<GraspRecord>> records = read_planned_records(o.records, sets);
+    for (std::size_t s = 0; s < sets.size(); ++s) run.data[s].records = std::move(records[s]);
+    if (bar) bar->finish();
+  }
   const double data_s = since(start);
 
   const auto learning_start = std::chrono::steady_clock::now();
@@ -121,7 +191,8 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   auto* paper = cmd->add_flag("--paper", o.paper, "the paper's configuration (the default)");
   cmd->add_flag("--scaled", o.scaled, "the scaled configuration (about 10x the attempts)")
       ->excludes(paper);
-  cmd->add_option("--out", o.out, "report directory (results.json, report.md, plots, data)");
+  CLI::Option* out =
+      cmd->add_option("--out", o.out, "report directory (results.json, report.md, plots, data)");
   cmd->add_option("--object-set", o.object_set, "schulz2017 (the authors') or gazebo (stock)")
       ->check(CLI::IsMember({"schulz2017", "gazebo"}));
   cmd->add_option("--seed", o.seed, "seed for sampling, noise, folds and the bootstrap");
@@ -143,6 +214,19 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  CLI::Option* out_records = cmd->add_option(
+      "--out-records", o.out_records, "the data stage's records as JSON lines, in attempt order");
+  cmd->add_option("--shard", o.shard,
+                  "INDEX/COUNT: run only this shard of the data stage (no learning) into "
+                  "--out-records, with a manifest for `graspd merge`")
+      ->check(shard_text())
+      ->needs(out_records)
+      ->excludes(out);
+  cmd->add_option("--records", o.records,
+                  "learn from these records (a merged or whole run's) instead of simulating; "
+                  "they must be this configuration's")
+      ->excludes(out_records)
+      ->excludes("--shard");
   o.physics.add_to(*cmd);
   cmd->callback([options, &exit_code] {
     run_guarded("experiment", exit_code, [&] { return run_experiment_command(*options); });

@@ -55,15 +55,15 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
   std::string line;
   const auto fail = [&](const std::string& why) {
     return std::runtime_error("records '" + path + "' line " + std::to_string(attempt + 1) + ": " +
-                              why + " (records of another configuration or graspd build)");
+                              why);
   };
   for (const PlannedSet& set : sets) {
-    const std::string physics = physics_json(set.plan->physics).dump();
+    const json physics = physics_json(set.plan->physics);
     out.emplace_back();
     for (std::size_t i = 0; i < set.plan->attempts.size(); ++i, ++attempt) {
       if (!std::getline(in, line))
-        throw fail("the file ends, but the plans have " + std::to_string(attempt + 1) +
-                   " attempts or more");
+        throw fail("the file ends after " + std::to_string(attempt) +
+                   " records, but the run has more attempts (a shard's or a cut-off file?)");
       json j;
       GraspRecord record;
       try {
@@ -77,7 +77,8 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
           *set.config, set.angle_set, set.plan->poses[set.plan->attempt_pose[i]], attempt);
       const auto differ = [&](const std::string& field, const std::string& found,
                               const std::string& expected) {
-        return fail(field + " is " + found + ", the plan's " + expected);
+        return fail(field + " is " + found + ", the plan's " + expected +
+                    ": records of another configuration, object file or graspd build");
       };
       const std::string found_attempt = j.value("attempt", json()).dump();
       if (found_attempt != json(attempt).dump())
@@ -98,14 +99,18 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
         throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
       if (j.value("graspd_version", "") != GRASPD_VERSION)
         throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
-      if (j.value("physics", json()).dump() != physics)
-        throw fail("the physics parameters differ from the run's");
+      const json& found_physics = j.value("physics", json::object());
+      for (const auto& [name, value] : physics.items())
+        if (!found_physics.contains(name) || found_physics[name] != value)
+          throw differ("physics parameter " + name,
+                       found_physics.contains(name) ? found_physics[name].dump() : "missing",
+                       value.dump());
       record.physics = set.plan->physics;
       out.back().push_back(std::move(record));
     }
   }
   if (std::getline(in, line))
-    throw fail("the plans have " + std::to_string(attempt) + " attempts, the file has more");
+    throw fail("the run has " + std::to_string(attempt) + " attempts, the file has more records");
   return out;
 }
 

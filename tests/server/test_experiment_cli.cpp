@@ -94,6 +94,47 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   fs::remove_all(again);
 }
 
+// The data stage as cluster shards, merged, then learned from: the records and the results are
+// the unsharded run's, byte for byte; records of another configuration are refused.
+TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("sharded_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string args = kArgs + " --cache-dir " + (dir / "hulls").string();
+  const auto at = [&](const std::string& name) { return (dir / name).string(); };
+  const CommandResult whole =
+      graspd(args + " --out-records " + at("whole.jsonl") + " --out " + at("whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  for (const char* shard : {"0", "1"}) {
+    const CommandResult r = graspd(args + " --threads 1 --shard " + shard + "/2 --out-records " +
+                                   at(std::string("shard-") + shard + ".jsonl"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("graspd merge"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("AUC"), std::string::npos) << "a shard does not learn: " << r.out;
+  }
+  const CommandResult merged = graspd("merge " + at("shard-1.jsonl") + " " + at("shard-0.jsonl") +
+                                      " --out " + at("merged.jsonl"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(graspd::test::file_text(at("merged.jsonl")),
+            graspd::test::file_text(at("whole.jsonl")));
+
+  const CommandResult learned =
+      graspd(args + " --records " + at("merged.jsonl") + " --out " + at("learned"));
+  ASSERT_EQ(learned.exit_code, 0) << learned.err;
+  EXPECT_EQ(learned.out, whole.out);
+  const std::string results = graspd::test::file_text(dir / "whole" / "results.json");
+  ASSERT_FALSE(results.empty());
+  EXPECT_EQ(graspd::test::file_text(dir / "learned" / "results.json"), results);
+
+  const CommandResult other = graspd(args + " --seed 2 --records " + at("merged.jsonl"));
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.err.find("line 1: the point is"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("another configuration"), std::string::npos) << other.err;
+  const CommandResult both = graspd(args + " --shard 0/2 --records " + at("merged.jsonl"));
+  EXPECT_EQ(both.exit_code, 2);
+  fs::remove_all(dir);
+}
+
 TEST(ExperimentCli, BadOptionsAreRefusedClearly) {
   CommandResult r = graspd("experiment --rows dch,sift");
   EXPECT_EQ(r.exit_code, 1);

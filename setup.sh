@@ -24,7 +24,9 @@ cd "$(dirname "$0")"
 # (redis-benchmark, the baseline of the server benchmark); for the experiment's report: npm
 # (CMake fetches three.js with it), Chromium and a font (PNG plots, the report page's test);
 # clang with its sanitizer and libFuzzer runtimes and LLVM's OpenMP (the sanitizer suite,
-# tests/fuzz, a clang sub-build in build/sanitize).
+# tests/fuzz, a clang sub-build in build/sanitize); Slurm's controller, node daemon and client
+# with munge (tests/slurm starts a private single-machine cluster; without a slurm.conf in
+# /etc/slurm the packages' own services stay stopped); PyYAML (tests/k8s reads the manifests).
 BUILD_PACKAGES=(
   build-essential cmake ninja-build
   libeigen3-dev libpcl-dev libopenmpi-dev libnanoflann-dev libcli11-dev
@@ -36,6 +38,7 @@ TEST_PACKAGES=(
   python3 python3-numpy redis-server redis-tools
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev libomp-dev
+  slurmctld slurmd slurm-client munge python3-yaml
 )
 CMAKE_ARGS=()
 case "${SETUP_PROFILE:-full}" in

@@ -1,5 +1,6 @@
 # clients — speak only proto (never core or physics): the blocking C++ RPC client library,
-# graspctl (command line), graspd-load (load generator). The Python client is in python/.
+# graspctl (command line), graspd-load (load generator). The Python client is in python/;
+# slurm/ runs graspd's sharded commands on a Slurm cluster (graspd-slurm and its job scripts).
 add_library(graspd_client rpc/rpc_client.cpp)
 target_include_directories(graspd_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_client PUBLIC graspd_proto)
@@ -16,3 +17,5 @@ target_link_libraries(graspd-load PRIVATE graspd_client CLI11::CLI11 Threads::Th
 target_compile_options(graspd-load PRIVATE ${GRASPD_WARNINGS})
 
 install(TARGETS graspctl graspd-load RUNTIME DESTINATION bin)
+install(PROGRAMS slurm/graspd-slurm DESTINATION bin)
+install(PROGRAMS slurm/graspd_shard.sbatch slurm/graspd_merge.sbatch DESTINATION share/graspd/slurm)

@@ -5,7 +5,11 @@
 # when a library belongs to no package, or cannot be found.
 set -euo pipefail
 prefix=${1:?usage: runtime_packages.sh PREFIX}
-mapfile -t files < <(find "$prefix/bin" "$prefix/lib" -type f \( -perm -u+x -o -name '*.so' \))
+# ELF files only: bin/ also holds scripts (graspd-slurm).
+is_elf() { [ "$(head -c 4 "$1" | od -An -c | tr -d ' ')" = '177ELF' ]; }
+files=()
+while read -r f; do is_elf "$f" && files+=("$f"); done \
+  < <(find "$prefix/bin" "$prefix/lib" -type f \( -perm -u+x -o -name '*.so' \))
 [ ${#files[@]} -gt 0 ] || { echo "runtime_packages.sh: no programs under $prefix" >&2; exit 1; }
 missing=$(ldd "${files[@]}" | grep 'not found' || true)
 [ -z "$missing" ] || { echo "runtime_packages.sh: unresolved libraries:$missing" >&2; exit 1; }

@@ -96,6 +96,16 @@ add_test(NAME python_client
 set_tests_properties(python_client PROPERTIES TIMEOUT ${graspd_python_test_timeout_s}
   ENVIRONMENT "GRASPD_BINARY=$<TARGET_FILE:graspd>")
 
+# Sharded runs on a real single-machine Slurm cluster (skipped, with the reason, without Slurm).
+add_test(NAME slurm_cluster COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_cluster.sh
+  $<TARGET_FILE:graspd> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2)
+
+# The Kubernetes manifests' command lines, run locally index by index (docker/k8s).
+add_test(NAME k8s_manifests COMMAND ${GRASPD_PYTHON} ${PROJECT_SOURCE_DIR}/tests/k8s/manifests.py
+  $<TARGET_FILE:graspd> ${PROJECT_SOURCE_DIR})
+set_tests_properties(k8s_manifests PROPERTIES TIMEOUT 300 PROCESSORS 2)
+
 # The fuzzers, and the ASan+UBSan suite (a clang sub-build of this tree) that runs them.
 add_subdirectory(fuzz)
 

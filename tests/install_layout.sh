@@ -9,11 +9,20 @@ build=$(realpath "$1") source=$(realpath "$2")
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
-for f in bin/graspd bin/graspctl bin/graspd-load lib/graspd/libgraspd_pcl.so \
+for f in bin/graspd bin/graspctl bin/graspd-load bin/graspd-slurm lib/graspd/libgraspd_pcl.so \
+  share/graspd/slurm/graspd_shard.sbatch share/graspd/slurm/graspd_merge.sbatch \
   share/graspd/data/objects/SOURCES.md share/graspd/data/objects/LICENSE.osrf_gazebo_models \
   share/graspd/data/objects/cordless_drill/model.sdf; do
   [ -e "$prefix/$f" ] || { echo "not installed: $f" >&2; exit 1; }
 done
+
+# The installed graspd-slurm finds its job scripts in the prefix and the graspd on PATH.
+submitted=$(PATH="$prefix/bin:$PATH" "$prefix/bin/graspd-slurm" --dry-run --shards 2 \
+  --dir "$prefix/run" -- sweep --paper)
+grep -q -- "--array 0-1 .*$prefix/run/graspd_shard.sbatch" <<<"$submitted" \
+  || { echo "the installed graspd-slurm does not write a run: $submitted" >&2; exit 1; }
+grep -q "^GRASPD=$prefix/bin/graspd$" "$prefix/run/run.conf" \
+  || { echo "the installed graspd-slurm does not run the installed graspd" >&2; exit 1; }
 
 # The stock models: the installed copy is the default of --objects-dir.
 "$prefix/bin/graspd" serve --help | grep -q -- "$prefix/share/graspd/data/objects" \

@@ -3,6 +3,7 @@
 
 #include <HACD/hacdHACD.h>
 #include <LinearMath/btConvexHullComputer.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
@@ -69,8 +70,11 @@ bool read_cache(const fs::path& file, ConvexDecomposition& out) {
 void write_cache(const fs::path& file, const ConvexDecomposition& d) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
+  // Unique across threads, processes and the machines sharing a cache folder (cluster shards).
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
   std::ostringstream name;
-  name << file.string() << ".tmp." << std::this_thread::get_id();
+  name << file.string() << ".tmp." << host << '.' << getpid() << '.' << std::this_thread::get_id();
   const fs::path temporary = name.str();
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);

@@ -132,6 +132,14 @@ std::optional<DescriptorFormat> parse_descriptor_format(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<DescriptorFormat> descriptor_format_of_path(std::string_view path) {
+  const std::size_t dot = path.rfind('.');
+  const std::size_t slash = path.rfind('/');
+  if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash))
+    return std::nullopt;
+  return parse_descriptor_format(path.substr(dot + 1));
+}
+
 struct DescriptorStreamWriter::State {
   std::ostream& out;
   BufferedWriter text;

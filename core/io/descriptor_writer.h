@@ -21,6 +21,8 @@ namespace graspd {
 
 enum class DescriptorFormat { csv, json, npy };
 std::optional<DescriptorFormat> parse_descriptor_format(std::string_view name);
+// The format a file name's extension names (.csv, .json, .npy); nullopt for any other name.
+std::optional<DescriptorFormat> descriptor_format_of_path(std::string_view path);
 
 struct DescriptorRows {
   std::span<const std::uint32_t> index;  // the point's index as the user knows it (file index)

@@ -47,7 +47,7 @@ struct DescribeOptions {
   bool lrf_weighted = false;
   std::vector<long long> indices;
   std::vector<double> angles_deg;
-  std::string format = "csv";
+  std::string format;  // empty: --out's extension, else csv
   std::string out;
   bool summary_only = false;
 };
@@ -171,8 +171,16 @@ std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
 constexpr std::size_t kChunk = 32768;
 
 int run_describe(const DescribeOptions& o) {
-  const auto format = parse_descriptor_format(o.format);
+  // The format follows --out's extension unless --format names it; the two must agree.
+  const std::optional<DescriptorFormat> named =
+      o.out.empty() || o.out == "-" ? std::nullopt : descriptor_format_of_path(o.out);
+  const auto format = o.format.empty() ? std::optional(named.value_or(DescriptorFormat::csv))
+                                       : parse_descriptor_format(o.format);
   if (!format) throw std::invalid_argument("unknown format '" + o.format + "'");
+  if (named && *named != *format)
+    throw std::invalid_argument("--format " + o.format + ", but --out '" + o.out + "' ends in " +
+                                o.out.substr(o.out.rfind('.')) +
+                                ": drop one of them, or make them agree");
   const DescriptorParams params = build_params(o);
   PreparedCloud prepared = load_cloud(o.cloud);
   std::vector<DescriptorQuery> queries = build_queries(o, prepared);
@@ -322,7 +330,8 @@ void add_describe_command(CLI::App& app, int& exit_code) {
       ->delimiter(',');
   cmd->add_option("--threads", o.cloud.threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--format", o.format, "csv, json or npy")
+  cmd->add_option("--format", o.format,
+                  "csv, json or npy (default: --out's extension when it is one of those, else csv)")
       ->check(CLI::IsMember({"csv", "json", "npy"}));
   cmd->add_option("--out", o.out, "output file (default: stdout)");
   cmd->add_flag("--summary", o.summary_only, "print a summary table instead of the descriptors");

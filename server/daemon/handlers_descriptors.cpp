@@ -102,9 +102,7 @@ json compute(Services& s, const json& p) {
   std::optional<DescriptorFormat> output_format;
   if (p.contains("output")) {
     output_target = check_output_path(s.config.data_dir, p["output"].get<std::string>());
-    const std::string& name = output_target->name;
-    const std::size_t dot = name.rfind('.');
-    output_format = parse_descriptor_format(dot == std::string::npos ? "" : name.substr(dot + 1));
+    output_format = descriptor_format_of_path(output_target->name);
     if (!output_format) throw_invalid_params("'output' must end in .npy, .csv or .json");
   }
   if (count > s.config.limits.max_descriptor_queries)

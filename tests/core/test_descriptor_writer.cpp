@@ -27,6 +27,14 @@ std::string encode(DescriptorFormat format) {
   return out.str();
 }
 
+TEST(DescriptorWriter, FormatOfAPathIsItsExtension) {
+  EXPECT_EQ(descriptor_format_of_path("out/d.npy"), DescriptorFormat::npy);
+  EXPECT_EQ(descriptor_format_of_path("d.json"), DescriptorFormat::json);
+  EXPECT_EQ(descriptor_format_of_path("/a.b/d.csv"), DescriptorFormat::csv);
+  for (const char* none : {"d", "d.txt", "npy", "/a.npy/d", "d.npy.gz", ""})
+    EXPECT_FALSE(descriptor_format_of_path(none).has_value()) << none;
+}
+
 TEST(DescriptorWriter, Csv) {
   EXPECT_EQ(encode(DescriptorFormat::csv),
             "index,angle_deg,v0,v1,v2\n7,0,0.5,0,0.25\n9,45,nan,nan,nan\n");

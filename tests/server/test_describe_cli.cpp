@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "../common/file_text.h"
 #include "graspd_command.h"
 
 namespace {
@@ -58,6 +60,31 @@ TEST(DescribeCli, JsonAndNpyOutputs) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream file(npy, std::ios::binary | std::ios::ate);
   EXPECT_EQ(static_cast<std::size_t>(file.tellg()), 128u + 13704u * 72u * 4u);
+}
+
+// --out's extension names the format; --format may repeat it but not contradict it.
+TEST(DescribeCli, TheOutputFormatFollowsTheExtension) {
+  const std::string base = testing::TempDir() + "/format_" + std::to_string(getpid());
+  const std::string args = "describe " + kMilk + " --index 3,4 --out ";
+  ASSERT_EQ(graspd(args + base + ".npy").exit_code, 0);
+  EXPECT_EQ(graspd::test::file_text(base + ".npy").substr(0, 6), "\x93NUMPY");
+  ASSERT_EQ(graspd(args + base + ".json").exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(graspd::test::file_text(base + ".json"))["count"], 2);
+  ASSERT_EQ(graspd(args + base + ".csv --format csv").exit_code, 0);
+  EXPECT_EQ(graspd::test::file_text(base + ".csv").substr(0, 16), "index,angle_deg,");
+  // Another extension: CSV unless --format says otherwise.
+  ASSERT_EQ(graspd(args + base + ".txt").exit_code, 0);
+  EXPECT_EQ(graspd::test::file_text(base + ".txt").substr(0, 16), "index,angle_deg,");
+  ASSERT_EQ(graspd(args + base + ".dat --format npy").exit_code, 0);
+  EXPECT_EQ(graspd::test::file_text(base + ".dat").substr(0, 6), "\x93NUMPY");
+
+  std::filesystem::remove(base + "_wrong.npy");
+  const CommandResult wrong = graspd(args + base + "_wrong.npy --format csv");
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_NE(wrong.err.find("--format csv, but --out"), std::string::npos) << wrong.err;
+  EXPECT_FALSE(std::filesystem::exists(base + "_wrong.npy"));
+  for (const char* ext : {".npy", ".json", ".csv", ".txt", ".dat"})
+    std::filesystem::remove(base + ext);
 }
 
 TEST(DescribeCli, BaselinesThroughTheSameCommand) {

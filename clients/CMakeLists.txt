@@ -11,10 +11,12 @@ add_executable(graspctl graspctl/main.cpp graspctl/client_session.cpp
   graspctl/experiment_command.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client CLI11::CLI11)
 target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
+target_compile_definitions(graspctl PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 
 add_executable(graspd-load load/graspd_load.cpp)
 target_link_libraries(graspd-load PRIVATE graspd_client CLI11::CLI11 Threads::Threads)
 target_compile_options(graspd-load PRIVATE ${GRASPD_WARNINGS})
+target_compile_definitions(graspd-load PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS graspctl graspd-load RUNTIME DESTINATION bin)
 install(PROGRAMS slurm/graspd-slurm DESTINATION bin)

@@ -14,6 +14,7 @@ using namespace graspd::graspctl;
 
 int main(int argc, char** argv) {
   CLI::App app{"graspctl — command-line client of the graspd experiment server"};
+  app.set_version_flag("--version", std::string("graspctl ") + GRASPD_VERSION);
   app.require_subcommand(1);
   Options o;
   app.add_option("--connect", o.connect,

@@ -210,7 +210,12 @@ int main(int argc, char** argv) {
   app.add_option("--object", object, "mesh object id for sweep.start");
   app.add_option("--token", token, "access token")->envname("GRASPD_TOKEN");
   app.add_flag("--json", json_output, "print the summary as JSON");
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", std::string("graspd-load ") + GRASPD_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // usage errors exit 2, as in graspd and graspctl
+  }
   if (duration_s == 0 && max_requests == 0) {
     std::fprintf(stderr, "graspd-load: give --duration or --requests (a bound)\n");
     return 2;

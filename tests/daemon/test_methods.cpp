@@ -362,5 +362,17 @@ TEST_F(Methods, Graspctl) {
       3);
 }
 
+// Every binary names its version, and a bad flag is a usage error (exit 2) in each.
+TEST(Binaries, EveryOneHasVersionAndUsageExitCodes) {
+  for (const auto& [binary, name] : {std::pair<std::string, std::string>{GRASPD_BINARY, "graspd"},
+                                     {GRASPCTL_BINARY, "graspctl"},
+                                     {GRASPD_LOAD_BINARY, "graspd-load"}}) {
+    const auto [rc, out] = run_command(binary + " --version");
+    EXPECT_EQ(rc, 0) << name;
+    EXPECT_EQ(out.rfind(name + " ", 0), 0u) << out;
+    EXPECT_EQ(run_command(binary + " --no-such-flag 2>/dev/null").first, 2) << name;
+  }
+}
+
 }  // namespace
 }  // namespace graspd::testing

@@ -176,7 +176,7 @@ int run_sweep_command(const SweepOptions& o) {
   std::map<std::pair<std::string, std::string>, Counts> table;
   std::map<std::array<std::string, 3>, Counts> pose_table;
   std::size_t attempts = 0, attempts_run = 0;
-  std::uint64_t plan_hash = kFnv1aOffset;  // of everything that decides the records
+  std::uint64_t plan_hash = kFnv1aOffset;  // a shard's: of everything that decides the records
   double planning_s = 0.0;
   SweepPlan first_plan;
   double attempts_s = 0.0;
@@ -195,7 +195,7 @@ int run_sweep_command(const SweepOptions& o) {
         replan ? plan_sweep(job.config, o.threads) : with_angles(first_plan, job.config.angles_deg);
     if (&job == &jobs.front()) first_plan = plan;
     planning_s += since(planning_start);
-    plan_hash = sweep_digest(job.config, job.angle_set_name, plan, plan_hash);
+    if (shard) plan_hash = sweep_digest(job.config, job.angle_set_name, plan, plan_hash);
     std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
               << " attempts on " << plan.poses.size() << " poses";
     for (const PlannedPose& pose : plan.poses)

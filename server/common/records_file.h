@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "common/grasp_record_json.h"
-#include "experiments/grasp_experiment.h"
 #include "sweeps/sweep_shard.h"
 
 namespace graspd {

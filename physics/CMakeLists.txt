@@ -29,6 +29,7 @@ add_library(graspd_physics
   experiments/attempt_features.cpp
   experiments/grasp_experiment.cpp
   experiments/grasp_dataset.cpp
+  experiments/search_shard.cpp
 )
 target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_physics PUBLIC graspd_core graspd_learning Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)

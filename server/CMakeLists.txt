@@ -29,7 +29,7 @@ endif()
 
 add_library(graspd_records common/grasp_record_json.cpp common/experiment_json.cpp
   common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp
-  common/shard_records.cpp common/records_file.cpp)
+  common/shard_records.cpp common/records_file.cpp common/shard_files.cpp common/grid_shards.cpp)
 target_include_directories(graspd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
 target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"

@@ -2,7 +2,6 @@
 #include "core/learning/grid_search.h"
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +19,26 @@ std::vector<double> progression(double first, double ratio, int count) {
   return values;
 }
 
+void check_search(const LabelledSet& set, const GridSearchParams& params) {
+  check_labelled_set(set);
+  if (params.grid.c_values.empty() || params.grid.gamma_values.empty())
+    throw std::invalid_argument("grid search: the grid is empty");
+  if (set.size() == 0) throw std::invalid_argument("grid search: the training set is empty");
+}
+
+GroupFolds folds_of(const LabelledSet& set, const GridSearchParams& params) {
+  check_search(set, params);
+  return stratified_group_folds(set.labels, set.groups, params.folds, params.seed);
+}
+
+SvmParams cell_params(const GridSearchParams& params, std::size_t cell) {
+  const std::size_t n_gamma = params.grid.gamma_values.size();
+  SvmParams out = params.base;
+  out.c = params.grid.c_values[cell / n_gamma];
+  out.gamma = params.grid.gamma_values[cell % n_gamma];
+  return out;
+}
+
 }  // namespace
 
 SvmGrid SvmGrid::authors() {
@@ -29,13 +48,23 @@ SvmGrid SvmGrid::extended() {
   return {progression(0.1, 5.0, 10), progression(1e-5, 15.0, 10)};
 }
 
-GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearchParams& params) {
-  check_labelled_set(set);
-  if (params.grid.c_values.empty() || params.grid.gamma_values.empty())
-    throw std::invalid_argument("grid search: the grid is empty");
-  if (set.size() == 0) throw std::invalid_argument("grid search: the training set is empty");
-  const GroupFolds folds =
-      stratified_group_folds(set.labels, set.groups, params.folds, params.seed);
+GridSearchSize grid_search_size(const LabelledSet& set, const GridSearchParams& params) {
+  const GroupFolds folds = folds_of(set, params);
+  return {params.grid.c_values.size() * params.grid.gamma_values.size(), folds.folds,
+          folds.requested};
+}
+
+std::vector<std::optional<double>> score_grid_tasks(const LabelledSet& set,
+                                                    const GridSearchParams& params,
+                                                    const std::vector<std::size_t>& tasks) {
+  const GroupFolds folds = folds_of(set, params);
+  const auto n_folds = static_cast<std::size_t>(folds.folds);
+  const std::size_t n_tasks =
+      params.grid.c_values.size() * params.grid.gamma_values.size() * n_folds;
+  for (const std::size_t task : tasks)
+    if (task >= n_tasks)
+      throw std::invalid_argument("grid search: task " + std::to_string(task) +
+                                  " is not one of the " + std::to_string(n_tasks));
 
   // Each fold's training and validation columns, copied once for all the cells.
   std::vector<LabelledSet> train_of, validate_of;
@@ -47,45 +76,45 @@ GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearch
     validate_of.push_back(select_columns(set, validate));
   }
 
-  const std::size_t n_gamma = params.grid.gamma_values.size();
-  const std::size_t cells = params.grid.c_values.size() * n_gamma;
-  const std::size_t tasks = cells * static_cast<std::size_t>(folds.folds);
-  // NaN marks a fold that could not be scored; an error is kept and thrown after the loop.
-  std::vector<double> fold_auc(tasks, std::numeric_limits<double>::quiet_NaN());
-  std::vector<std::string> errors(tasks);
-
+  std::vector<std::optional<double>> auc(tasks.size());
+  std::vector<std::string> errors(tasks.size());  // thrown after the loop
 #pragma omp parallel for schedule(dynamic, 1) num_threads(resolve_thread_count(params.threads))
-  for (std::size_t task = 0; task < tasks; ++task) {
-    const std::size_t cell = task / static_cast<std::size_t>(folds.folds);
-    const auto fold = static_cast<std::size_t>(task % static_cast<std::size_t>(folds.folds));
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const std::size_t fold = tasks[k] % n_folds;
     try {
       const LabelledSet& validation = validate_of[fold];
       const std::size_t successes = validation.positives();
       if (successes == 0 || successes == validation.size()) continue;
-      SvmParams cell_params = params.base;
-      cell_params.c = params.grid.c_values[cell / n_gamma];
-      cell_params.gamma = params.grid.gamma_values[cell % n_gamma];
-      const SvmModel model = train_svm(train_of[fold], cell_params);
-      fold_auc[task] = roc_curve(model.decision_values(validation.features), validation.labels).auc;
+      const SvmModel model = train_svm(train_of[fold], cell_params(params, tasks[k] / n_folds));
+      auc[k] = roc_curve(model.decision_values(validation.features), validation.labels).auc;
     } catch (const std::exception& e) {
-      errors[task] = e.what();
+      errors[k] = e.what();
     }
   }
   for (const std::string& error : errors)
     if (!error.empty()) throw std::invalid_argument("grid search: " + error);
+  return auc;
+}
 
+GridSearchResult finish_grid_search(const LabelledSet& set, const GridSearchParams& params,
+                                    const std::vector<std::optional<double>>& task_auc) {
+  const GridSearchSize size = grid_search_size(set, params);
+  if (task_auc.size() != size.tasks())
+    throw std::invalid_argument("grid search: " + std::to_string(task_auc.size()) + " scores for " +
+                                std::to_string(size.tasks()) + " trainings");
   GridSearchResult result;
-  result.folds = folds.folds;
-  result.requested_folds = folds.requested;
-  for (std::size_t cell = 0; cell < cells; ++cell) {
+  result.folds = size.folds;
+  result.requested_folds = size.requested_folds;
+  for (std::size_t cell = 0; cell < size.cells; ++cell) {
+    const SvmParams svm = cell_params(params, cell);
     GridCell g;
-    g.c = params.grid.c_values[cell / n_gamma];
-    g.gamma = params.grid.gamma_values[cell % n_gamma];
+    g.c = svm.c;
+    g.gamma = svm.gamma;
     double sum = 0.0;
-    for (int f = 0; f < folds.folds; ++f) {
-      const double auc = fold_auc[cell * static_cast<std::size_t>(folds.folds) + f];
-      if (std::isnan(auc)) continue;
-      sum += auc;
+    for (int f = 0; f < size.folds; ++f) {
+      const std::optional<double>& auc = task_auc[cell * static_cast<std::size_t>(size.folds) + f];
+      if (!auc) continue;
+      sum += *auc;
       ++g.folds_scored;
     }
     g.mean_auc = g.folds_scored > 0 ? sum / g.folds_scored : 0.0;
@@ -100,6 +129,12 @@ GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearch
   best.gamma = result.best.gamma;
   result.model = train_svm(set, best);
   return result;
+}
+
+GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearchParams& params) {
+  std::vector<std::size_t> every(grid_search_size(set, params).tasks());
+  for (std::size_t task = 0; task < every.size(); ++task) every[task] = task;
+  return finish_grid_search(set, params, score_grid_tasks(set, params, every));
 }
 
 }  // namespace graspd

@@ -9,9 +9,16 @@
 // The (cell, fold) trainings run in parallel on `threads` OpenMP threads (≤ 0: all cores);
 // each is deterministic and their results are combined in a fixed order, so the result is
 // bit-identical for any thread count.
+//
+// The search also runs in parts, for a cluster: grid_search_size numbers its trainings (task =
+// cell · folds + fold), score_grid_tasks runs any subset of them wherever, and
+// finish_grid_search combines every task's score into the result train_with_grid_search gives,
+// bit for bit.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/learning/labelled_set.h"
@@ -52,7 +59,27 @@ struct GridSearchResult {
 };
 
 // Throws std::invalid_argument on an empty grid, a set check_labelled_set refuses, one class
-// only, or too few grasp points for two folds.
+// only, or too few grasp points for two folds (as do the three functions below).
 GridSearchResult train_with_grid_search(const LabelledSet& set, const GridSearchParams& params);
+
+// The trainings a search on `set` runs: cells × folds, the folds being those the data allows.
+struct GridSearchSize {
+  std::size_t cells = 0;
+  int folds = 0, requested_folds = 0;
+  std::size_t tasks() const { return cells * static_cast<std::size_t>(folds); }
+};
+GridSearchSize grid_search_size(const LabelledSet& set, const GridSearchParams& params);
+
+// The validation AUC of each of `tasks` (each < grid_search_size(set, params).tasks()), in the
+// order given; nullopt where the fold's validation part lacks a class and is not scored.
+std::vector<std::optional<double>> score_grid_tasks(const LabelledSet& set,
+                                                    const GridSearchParams& params,
+                                                    const std::vector<std::size_t>& tasks);
+
+// The search's result from every task's score (task_auc[task], as score_grid_tasks gives it):
+// the cells' means, the best cell, and the final model trained on the whole set. Throws
+// std::invalid_argument when task_auc does not hold one score per task.
+GridSearchResult finish_grid_search(const LabelledSet& set, const GridSearchParams& params,
+                                    const std::vector<std::optional<double>>& task_auc);
 
 }  // namespace graspd

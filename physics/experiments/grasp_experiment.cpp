@@ -74,6 +74,15 @@ TopPicks top_picks(const AngleSetData& set, const DescriptorSet& features, const
   return top;
 }
 
+// The rows of `options` (all by default); throws on an unknown one.
+const std::vector<std::string>& experiment_rows(const ExperimentOptions& options) {
+  const std::vector<std::string>& rows = options.rows.empty() ? feature_row_names() : options.rows;
+  for (const std::string& name : rows)
+    if (!is_feature_row(name))
+      throw std::invalid_argument("experiment: unknown row '" + name + "'");
+  return rows;
+}
+
 }  // namespace
 
 std::vector<ExperimentSpec> paper_experiments() {
@@ -85,22 +94,42 @@ std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt) {
          plan.attempts.at(attempt).grasp_point;
 }
 
+std::vector<std::pair<std::string, std::string>> experiment_searches(
+    const std::vector<ExperimentSpec>& specs, const ExperimentOptions& options) {
+  std::vector<std::string> train_sets;
+  for (const ExperimentSpec& spec : specs)
+    if (!contains(train_sets, spec.train_angles)) train_sets.push_back(spec.train_angles);
+  std::vector<std::pair<std::string, std::string>> searches;
+  for (const std::string& set : train_sets)
+    for (const std::string& row : experiment_rows(options)) searches.emplace_back(set, row);
+  return searches;
+}
+
+ValidColumns experiment_training_set(const std::vector<AngleSetData>& data,
+                                     const std::string& train_angles, const std::string& row,
+                                     const ExperimentOptions& options, ExperimentCache& cache) {
+  const AngleSetData& set = angle_set_named(data, train_angles);
+  return keep_finite_columns(
+      labelled(set, cache.features(set, row), executed_attempts(set, options.train_objects)));
+}
+
+GridSearchParams experiment_search_params(const ExperimentOptions& options) {
+  GridSearchParams search = options.search;
+  search.seed = options.seed;
+  search.threads = options.threads;
+  return search;
+}
+
 ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const ExperimentSpec& spec,
                                 const ExperimentOptions& options, ExperimentCache& cache) {
-  const AngleSetData& train_set = angle_set_named(data, spec.train_angles);
   const AngleSetData& test_set = angle_set_named(data, spec.test_angles);
-  const std::vector<std::size_t> train_attempts =
-      executed_attempts(train_set, options.train_objects);
   const std::vector<std::size_t> test_attempts = executed_attempts(test_set, options.test_objects);
   ExperimentResult result{spec, {}};
-  const std::vector<std::string>& rows = options.rows.empty() ? feature_row_names() : options.rows;
-  for (const std::string& name : rows) {
-    if (!is_feature_row(name))
-      throw std::invalid_argument("experiment: unknown row '" + name + "'");
+  for (const std::string& name : experiment_rows(options)) {
     RowResult row;
     row.row = name;
     const ValidColumns train =
-        keep_finite_columns(labelled(train_set, cache.features(train_set, name), train_attempts));
+        experiment_training_set(data, spec.train_angles, name, options, cache);
     const ValidColumns test =
         keep_finite_columns(labelled(test_set, cache.features(test_set, name), test_attempts));
     row.dim = static_cast<int>(train.set.dim());
@@ -110,11 +139,8 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
     row.test_successes = test.set.positives();
     row.train_excluded = train.excluded;
     row.test_excluded = test.excluded;
-    GridSearchParams search = options.search;
-    search.seed = options.seed;
-    search.threads = options.threads;
-    row.search = cache.search(spec.train_angles, name,
-                              [&] { return train_with_grid_search(train.set, search); });
+    row.search =
+        cache.search(spec.train_angles, name, train.set, experiment_search_params(options));
     const Eigen::VectorXd scores = row.search.model.decision_values(test.set.features);
     row.roc = roc_curve(scores, test.set.labels);
     row.auc_ci =
@@ -137,11 +163,21 @@ const DescriptorSet& ExperimentCache::features(const AngleSetData& set, const st
 }
 
 const GridSearchResult& ExperimentCache::search(const std::string& train_angles,
-                                                const std::string& row,
-                                                const std::function<GridSearchResult()>& compute) {
-  auto it = searches_.find({train_angles, row});
-  if (it == searches_.end()) it = searches_.emplace(std::pair(train_angles, row), compute()).first;
-  return it->second;
+                                                const std::string& row, const LabelledSet& train,
+                                                const GridSearchParams& params) {
+  const Key key(train_angles, row);
+  auto it = searches_.find(key);
+  if (it != searches_.end()) return it->second;
+  const auto scores = scores_.find(key);
+  return searches_
+      .emplace(key, scores == scores_.end() ? train_with_grid_search(train, params)
+                                            : finish_grid_search(train, params, scores->second))
+      .first->second;
+}
+
+void ExperimentCache::use_scores(const std::string& train_angles, const std::string& row,
+                                 std::vector<std::optional<double>> task_auc) {
+  scores_[Key(train_angles, row)] = std::move(task_auc);
 }
 
 std::vector<ExperimentResult> run_experiments(const std::vector<AngleSetData>& data,

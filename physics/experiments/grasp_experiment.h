@@ -14,8 +14,8 @@
 // Deterministic for the same data set and options, whatever the thread count.
 #pragma once
 
-#include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,14 +87,35 @@ class ExperimentCache {
  public:
   explicit ExperimentCache(int threads = 0) : threads_(threads) {}
   const DescriptorSet& features(const AngleSetData& set, const std::string& row);
+  // The grid search of (train_angles, row) on `train`: from the scores given to use_scores when
+  // there are some (search_shard.h), else by train_with_grid_search.
   const GridSearchResult& search(const std::string& train_angles, const std::string& row,
-                                 const std::function<GridSearchResult()>& compute);
+                                 const LabelledSet& train, const GridSearchParams& params);
+  // Every training's score of the search of (train_angles, row), computed elsewhere.
+  void use_scores(const std::string& train_angles, const std::string& row,
+                  std::vector<std::optional<double>> task_auc);
 
  private:
+  using Key = std::pair<std::string, std::string>;
   int threads_;
-  std::map<std::pair<std::string, std::string>, DescriptorSet> features_;
-  std::map<std::pair<std::string, std::string>, GridSearchResult> searches_;
+  std::map<Key, DescriptorSet> features_;
+  std::map<Key, GridSearchResult> searches_;
+  std::map<Key, std::vector<std::optional<double>>> scores_;
 };
+
+// The grid searches the experiments of `specs` run, as (training angle set, row) pairs: the
+// training angle sets in the order the specs first name them, each with every row of `options`.
+std::vector<std::pair<std::string, std::string>> experiment_searches(
+    const std::vector<ExperimentSpec>& specs, const ExperimentOptions& options);
+
+// The training set of a search: the executed attempts of the training objects in the angle set
+// `train_angles`, with finite features of `row` (invalid descriptors counted and left out).
+ValidColumns experiment_training_set(const std::vector<AngleSetData>& data,
+                                     const std::string& train_angles, const std::string& row,
+                                     const ExperimentOptions& options, ExperimentCache& cache);
+
+// options.search with the experiment's seed and thread count.
+GridSearchParams experiment_search_params(const ExperimentOptions& options);
 
 // One experiment. Throws std::invalid_argument on an unknown angle set or row, and passes on
 // what learning throws (one class only in the training or test attempts, too few grasp points

@@ -6,6 +6,8 @@
 // On a cluster the data stage runs as shards (`--shard i/N --out-records F`, sweep_shard.h), the
 // shards are merged (`graspd merge`), and `--records` runs the learning stage on the merged
 // records: it plans again (deterministic) and reads the outcomes instead of simulating them.
+// The learning stage's cross-validation trainings shard the same way (`--grid-shard i/N
+// --out-grid F` on the records, search_shard.h), and `--grid-results` combines them.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -22,11 +24,14 @@
 #include "commands/progress_bar.h"
 #include "commands/stock_objects.h"
 #include "common/experiment_report.h"
+#include "common/grid_shards.h"
 #include "common/records_file.h"
+#include "common/shard_files.h"
 #include "common/shard_records.h"
 #include "core/common/fnv1a.h"
 #include "experiments/attempt_features.h"
 #include "experiments/grasp_dataset.h"
+#include "experiments/search_shard.h"
 
 namespace graspd::commands {
 namespace {
@@ -49,6 +54,9 @@ struct ExperimentCommandOptions {
   std::string shard;        // "i/N": run this shard of the data stage only
   std::string out_records;  // the data stage's records (JSON lines)
   std::string records;      // learn from these records instead of running the data stage
+  std::string grid_shard;   // "i/N": score only this shard of the learning stage's trainings
+  std::string out_grid;     // … into this grid shard file
+  std::vector<std::string> grid_results;  // combine these grid shards instead of training
   PhysicsFlags physics;
 };
 
@@ -98,6 +106,27 @@ void run_data_stage(const ExperimentCommandOptions& o, const std::vector<PaperSw
                shard->text().c_str(), writer->written(), total, o.out_records.c_str());
 }
 
+// One grid shard of the learning stage: score its trainings and write them to --out-grid.
+int run_grid_shard(const ExperimentCommandOptions& o, const ExperimentRun& run,
+                   ExperimentCache& features, const std::string& digest) {
+  const SweepShard shard = parse_shard(o.grid_shard);
+  GridShardFile file;
+  file.shard = shard;
+  file.learning_digest = digest;
+  file.searches = score_search_shard(run.data, paper_experiments(), run.options, features, shard);
+  write_grid_shard(o.out_grid, file);
+  std::size_t scored = 0, total = 0;
+  for (const SearchScores& s : file.searches) {
+    scored += s.tasks.size();
+    total += s.size.tasks();
+  }
+  std::fprintf(stderr,
+               "grid shard %s: %zu of %zu trainings in %s; when every grid shard is done: graspd "
+               "experiment … --records %s --grid-results <their files or folder>\n",
+               shard.text().c_str(), scored, total, o.out_grid.c_str(), o.records.c_str());
+  return 0;
+}
+
 void print_auc_table(const std::vector<ExperimentResult>& results) {
   if (results.empty()) return;
   std::printf("%-10s", "AUC");
@@ -132,6 +161,13 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   run.options.bootstrap_resamples = o.bootstrap;
   run.options.search.folds = o.folds;
   run.options.search.grid = o.grid == "extended" ? SvmGrid::extended() : SvmGrid::authors();
+
+  // The grid shards are checked before the data are planned again.
+  std::string grid_digest;
+  std::optional<std::vector<SearchScores>> grid_scores;
+  if (!o.grid_shard.empty() || !o.grid_results.empty())
+    grid_digest = learning_digest(read_file_bytes(o.records), run.options);
+  if (!o.grid_results.empty()) grid_scores = read_grid_shards(o.grid_results, grid_digest);
 
   std::vector<PaperSweep> sweeps =
       paper_sweeps({parse_object_set(o.object_set), o.scaled, o.objects_dir, o.cache_dir});
@@ -170,6 +206,9 @@ int run_experiment_command(ExperimentCommandOptions& o) {
 
   const auto learning_start = std::chrono::steady_clock::now();
   ExperimentCache features(o.threads);
+  if (!o.grid_shard.empty()) return run_grid_shard(o, run, features, grid_digest);
+  if (grid_scores)
+    use_search_scores(run.data, paper_experiments(), run.options, features, *grid_scores);
   run.results = run_experiments(run.data, paper_experiments(), run.options, features);
   const double learning_s = since(learning_start);
   print_auc_table(run.results);
@@ -227,6 +266,23 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
                   "they must be this configuration's")
       ->excludes(out_records)
       ->excludes("--shard");
+  CLI::Option* records = cmd->get_option("--records");
+  CLI::Option* out_grid = cmd->add_option("--out-grid", o.out_grid,
+                                          "the grid shard's scores (JSON; name it *.grid.json)");
+  CLI::Option* grid_shard =
+      cmd->add_option("--grid-shard", o.grid_shard,
+                      "INDEX/COUNT: run only this shard of the learning stage's cross-validation "
+                      "trainings on --records, into --out-grid (no report)")
+          ->check(shard_text())
+          ->needs(records)
+          ->needs(out_grid)
+          ->excludes(out);
+  out_grid->needs(grid_shard);
+  cmd->add_option("--grid-results", o.grid_results,
+                  "combine these grid shards (files, or folders of *.grid.json) instead of "
+                  "training the grid again; with --records")
+      ->needs(records)
+      ->excludes(grid_shard);
   o.physics.add_to(*cmd);
   cmd->callback([options, &exit_code] {
     run_guarded("experiment", exit_code, [&] { return run_experiment_command(*options); });

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/shard_files.h"
 #include "core/common/fnv1a.h"
 
 namespace graspd {
@@ -25,51 +26,23 @@ std::runtime_error error(const std::string& what) {
   return std::runtime_error(what);
 }
 
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw error("cannot read '" + path.string() + "'");
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-bool has_suffix(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() &&
-         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 // The manifests named by the inputs, in the order given (folders: sorted by name).
 std::vector<fs::path> manifest_paths(const std::vector<std::string>& inputs) {
   std::vector<fs::path> out;
-  for (const std::string& input : inputs) {
-    const fs::path path(input);
-    if (fs::is_directory(path)) {
-      std::vector<fs::path> found;
-      for (const auto& entry : fs::directory_iterator(path))
-        if (entry.is_regular_file() &&
-            has_suffix(entry.path().filename().string(), kManifestSuffix))
-          found.push_back(entry.path());
-      if (found.empty()) throw error("no shard manifests (*.shard.json) in '" + input + "'");
-      std::sort(found.begin(), found.end());
-      out.insert(out.end(), found.begin(), found.end());
-    } else if (has_suffix(input, kManifestSuffix)) {
+  for (const fs::path& path :
+       expand_shard_folders(inputs, kManifestSuffix, "shard manifests (*.shard.json)")) {
+    if (ends_with(path.string(), kManifestSuffix)) {
       out.push_back(path);
-    } else {
-      const fs::path manifest = shard_manifest_path(input);
-      if (!fs::exists(manifest))
-        throw error("'" + input + "' has no manifest '" + manifest.string() +
-                    "': its shard did not finish (run that shard again)");
-      out.push_back(manifest);
+      continue;
     }
+    const fs::path manifest = shard_manifest_path(path.string());
+    if (!fs::exists(manifest))
+      throw error("'" + path.string() + "' has no manifest '" + manifest.string() +
+                  "': its shard did not finish (run that shard again)");
+    out.push_back(manifest);
   }
   if (out.empty()) throw error("no shards given");
   return out;
-}
-
-std::string shard_list(const std::vector<std::size_t>& indices) {
-  std::string text;
-  for (std::size_t k = 0; k < indices.size() && k < 20; ++k)
-    text += (k ? ", " : "") + std::to_string(indices[k]);
-  if (indices.size() > 20) text += ", … (" + std::to_string(indices.size()) + " in all)";
-  return text;
 }
 
 // Every shard must describe the same sweep as the first.
@@ -123,24 +96,13 @@ void write_shard_manifest(const ShardManifest& m, const std::string& records_pat
                     {"records_digest", m.records_digest},
                     {"graspd_version", m.graspd_version},
                     {"configuration", m.configuration}};
-  const std::string path = shard_manifest_path(records_path);
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << doc.dump(2) << '\n';
-    if (!out) throw std::runtime_error("cannot write '" + temporary + "'");
-  }
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec)
-    throw std::runtime_error("cannot rename '" + temporary + "' to '" + path +
-                             "': " + ec.message());
+  write_file_atomically(shard_manifest_path(records_path), doc.dump(2) + '\n');
 }
 
 ShardManifest read_shard_manifest(const std::string& path) {
   json doc;
   try {
-    doc = json::parse(read_bytes(path));
+    doc = json::parse(read_file_bytes(path));
   } catch (const json::exception& e) {
     throw error("'" + path + "' is not a shard manifest (" + e.what() + ")");
   }
@@ -176,22 +138,13 @@ MergeSummary merge_shard_records(const std::vector<std::string>& inputs,
   std::vector<ShardManifest> manifests;
   for (const fs::path& path : paths) manifests.push_back(read_shard_manifest(path.string()));
 
-  std::map<std::size_t, std::size_t> by_index;  // shard index → position in manifests
+  std::vector<std::size_t> indices;
   for (std::size_t k = 0; k < manifests.size(); ++k) {
     check_same_sweep(manifests.front(), paths.front(), manifests[k], paths[k]);
-    const auto [it, inserted] = by_index.emplace(manifests[k].shard.index, k);
-    if (!inserted)
-      throw error("shard " + manifests[k].shard.text() + " is given twice: '" +
-                  paths[it->second].string() + "' and '" + paths[k].string() + "'");
+    indices.push_back(manifests[k].shard.index);
   }
   const std::size_t count = manifests.front().shard.count;
-  std::vector<std::size_t> missing;
-  for (std::size_t i = 0; i < count; ++i)
-    if (!by_index.count(i)) missing.push_back(i);
-  if (!missing.empty())
-    throw error(std::string(missing.size() == 1 ? "shard " : "shards ") + shard_list(missing) +
-                " of " + std::to_string(count) + (missing.size() == 1 ? " is" : " are") +
-                " missing");
+  check_every_shard_once(indices, paths, count, "shard");
 
   const std::size_t total = manifests.front().attempts_total;
   std::vector<std::optional<std::string>> lines(total);
@@ -200,7 +153,7 @@ MergeSummary merge_shard_records(const std::vector<std::string>& inputs,
     const fs::path records = paths[k].parent_path() / m.records_file;
     if (fs::weakly_canonical(records) == fs::weakly_canonical(out_path))
       throw error("the output '" + out_path + "' is one of the shards' records files");
-    const std::string bytes = read_bytes(records);
+    const std::string bytes = read_file_bytes(records);
     if (hex_digest(fnv1a(bytes)) != m.records_digest)
       throw error("'" + records.string() + "' changed after shard " + m.shard.text() +
                   " finished (its digest is not the manifest's): run that shard again");
@@ -225,16 +178,9 @@ MergeSummary merge_shard_records(const std::vector<std::string>& inputs,
                   " records, its manifest " + std::to_string(m.attempts));
   }
 
-  const std::string temporary = out_path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw error("cannot open '" + temporary + "' for writing");
+  write_file_atomically(out_path, [&](std::ostream& out) {
     for (const std::optional<std::string>& line : lines) out << *line << '\n';
-    if (!out) throw error("writing '" + temporary + "' failed");
-  }
-  std::error_code ec;
-  fs::rename(temporary, out_path, ec);
-  if (ec) throw error("cannot rename '" + temporary + "' to '" + out_path + "': " + ec.message());
+  });
   return {count, total, manifests.front().plan_digest};
 }
 

@@ -274,5 +274,30 @@ TEST(GridSearch, SameResultForAnyThreadCountAndAWorkingModel) {
   EXPECT_EQ(SvmGrid::extended().c_values.size(), 10u);
 }
 
+TEST(GridSearch, TasksScoredInPartsFinishAsTheWholeSearch) {
+  const LabelledSet train = two_clouds(80, 3, 1.2, 0.35, 17, 3);
+  GridSearchParams params;
+  const GridSearchResult whole = train_with_grid_search(train, params);
+  const GridSearchSize size = grid_search_size(train, params);
+  ASSERT_EQ(size.cells, 30u);
+  ASSERT_EQ(size.tasks(), 30u * static_cast<std::size_t>(whole.folds));
+  std::vector<std::size_t> even, odd;
+  for (std::size_t task = 0; task < size.tasks(); ++task) (task % 2 ? odd : even).push_back(task);
+  params.threads = 1;
+  const auto even_auc = score_grid_tasks(train, params, even);
+  const auto odd_auc = score_grid_tasks(train, params, odd);
+  std::vector<std::optional<double>> every(size.tasks());
+  for (std::size_t k = 0; k < even.size(); ++k) every[even[k]] = even_auc[k];
+  for (std::size_t k = 0; k < odd.size(); ++k) every[odd[k]] = odd_auc[k];
+  const GridSearchResult parts = finish_grid_search(train, params, every);
+  for (std::size_t i = 0; i < whole.cells.size(); ++i)
+    EXPECT_EQ(parts.cells[i].mean_auc, whole.cells[i].mean_auc);
+  EXPECT_EQ(serialize_svm_model(parts.model), serialize_svm_model(whole.model));
+
+  every.pop_back();
+  EXPECT_THROW(finish_grid_search(train, params, every), std::invalid_argument);
+  EXPECT_THROW(score_grid_tasks(train, params, {size.tasks()}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace graspd

@@ -1,6 +1,6 @@
 // test_experiment.cpp — the learning experiment on plans built by hand: the per-attempt features
 // (DCH's effector-frame convention, the rotation-invariant baselines, the roll rows) and
-// run_experiment's selection of attempts, folds and scores.
+// run_experiment's selection of attempts, folds and scores, and its grid searches run as shards.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include "core/features/dch.h"
 #include "experiments/attempt_features.h"
 #include "experiments/grasp_experiment.h"
+#include "experiments/search_shard.h"
 
 namespace graspd {
 namespace {
@@ -170,6 +171,68 @@ TEST(Experiment, AMissingAngleSetOrOneClassIsAClearError) {
   for (GraspRecord& r : set.records)
     if (r.outcome == GraspOutcome::success) r.outcome = GraspOutcome::failed;
   EXPECT_THROW(run_experiments({set}, {{"4→4", "4", "4"}}, options, cache), std::invalid_argument);
+}
+
+TEST(SearchShard, ThreeShardsCombineIntoTheUnshardedResultsAndGapsAreRefused) {
+  std::vector<AngleSetData> data;
+  for (const auto& [name, rolls] :
+       {std::pair<std::string, std::vector<double>>{"4", {0, 45, 90, 135}},
+        {"5", {0, 36, 72, 108, 144}}}) {
+    AngleSetData set{name, cylinder_plan({"can", "drill", "hammer"}, rolls, 12), {}};
+    set.records = records_by_rule(set.plan);
+    data.push_back(std::move(set));
+  }
+  ExperimentOptions options;
+  options.rows = {"roll", "dch"};
+  options.bootstrap_resamples = 50;
+  ExperimentCache whole_cache;
+  const auto whole = run_experiments(data, paper_experiments(), options, whole_cache);
+
+  std::vector<SearchScores> scores;
+  std::size_t scored = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ExperimentCache shard_cache;  // as on another machine
+    for (SearchScores& s :
+         score_search_shard(data, paper_experiments(), options, shard_cache, SweepShard{i, 3})) {
+      scored += s.tasks.size();
+      scores.push_back(std::move(s));
+    }
+  }
+  ASSERT_EQ(scores.size(), 3u * 4u);  // per shard: angle sets 4 and 5 × two rows
+  EXPECT_EQ(scored, 4u * scores.front().size.tasks());
+  ExperimentCache combined_cache;
+  use_search_scores(data, paper_experiments(), options, combined_cache, scores);
+  const auto combined = run_experiments(data, paper_experiments(), options, combined_cache);
+  for (std::size_t e = 0; e < whole.size(); ++e)
+    for (std::size_t r = 0; r < whole[e].rows.size(); ++r) {
+      const RowResult& a = whole[e].rows[r];
+      const RowResult& b = combined[e].rows[r];
+      EXPECT_EQ(a.test_scores, b.test_scores) << whole[e].spec.name << ' ' << a.row;
+      EXPECT_EQ(a.search.best.mean_auc, b.search.best.mean_auc);
+      for (std::size_t c = 0; c < a.search.cells.size(); ++c)
+        EXPECT_EQ(a.search.cells[c].mean_auc, b.search.cells[c].mean_auc);
+    }
+
+  const auto refused = [&](std::vector<SearchScores> given, const std::string& words) {
+    ExperimentCache cache;
+    try {
+      use_search_scores(data, paper_experiments(), options, cache, given);
+      ADD_FAILURE() << "accepted scores that should say: " << words;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  std::vector<SearchScores> gap = scores;
+  gap.pop_back();  // shard 2's last search
+  refused(gap, "a grid shard is missing");
+  std::vector<SearchScores> twice = scores;
+  twice.push_back(scores.front());
+  refused(twice, "given twice");
+  std::vector<SearchScores> other = scores;
+  other.front().row = "shot";
+  refused(other, "which these experiments do not run");
+  options.search.folds = 5;  // the shards' sizes are now another search's
+  refused(scores, "they come from other records or options");
 }
 
 }  // namespace

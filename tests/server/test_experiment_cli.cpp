@@ -94,8 +94,9 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   fs::remove_all(again);
 }
 
-// The data stage as cluster shards, merged, then learned from: the records and the results are
-// the unsharded run's, byte for byte; records of another configuration are refused.
+// The data stage as cluster shards, merged, then learned from, whole and as grid shards: the
+// records and the results are the unsharded run's, byte for byte; records of another
+// configuration and incomplete grid shards are refused.
 TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
   const fs::path dir = fs::path(testing::TempDir()) / ("sharded_" + std::to_string(getpid()));
   fs::remove_all(dir);
@@ -125,6 +126,30 @@ TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
   const std::string results = graspd::test::file_text(dir / "whole" / "results.json");
   ASSERT_FALSE(results.empty());
   EXPECT_EQ(graspd::test::file_text(dir / "learned" / "results.json"), results);
+
+  // The learning stage's trainings as two grid shards, combined: the same results again.
+  fs::create_directories(dir / "grid");
+  for (const char* shard : {"0", "1"}) {
+    const CommandResult r =
+        graspd(args + " --threads 1 --records " + at("merged.jsonl") + " --grid-shard " + shard +
+               "/2 --out-grid " + at(std::string("grid/") + shard + ".grid.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("--grid-results"), std::string::npos) << r.err;
+  }
+  const CommandResult combined =
+      graspd(args + " --records " + at("merged.jsonl") + " --grid-results " + at("grid") +
+             " --out " + at("grid_learned"));
+  ASSERT_EQ(combined.exit_code, 0) << combined.err;
+  EXPECT_EQ(graspd::test::file_text(dir / "grid_learned" / "results.json"), results);
+  const CommandResult gap = graspd(args + " --records " + at("merged.jsonl") + " --grid-results " +
+                                   at("grid/1.grid.json"));
+  EXPECT_EQ(gap.exit_code, 1);
+  EXPECT_NE(gap.err.find("grid shard 0 of 2 is missing"), std::string::npos) << gap.err;
+  const CommandResult other_folds =
+      graspd(args + " --folds 5 --records " + at("merged.jsonl") + " --grid-results " + at("grid"));
+  EXPECT_EQ(other_folds.exit_code, 1);
+  EXPECT_NE(other_folds.err.find("other records or learning options"), std::string::npos)
+      << other_folds.err;
 
   const CommandResult other = graspd(args + " --seed 2 --records " + at("merged.jsonl"));
   EXPECT_EQ(other.exit_code, 1);

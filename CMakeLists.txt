@@ -28,8 +28,25 @@ if(GRASPD_SANITIZE)
   endif()
 endif()
 
-# Warnings for our own code only (third-party headers are included as SYSTEM).
+# Warnings for our own code only (third-party headers are included as SYSTEM). setup.sh makes
+# them errors (GRASPD_WERROR) on the toolchain it installs, so CI keeps our code warning-free.
 set(GRASPD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+option(GRASPD_WERROR "Treat warnings in graspd's own code as errors" OFF)
+if(GRASPD_WERROR)
+  list(APPEND GRASPD_WARNINGS -Werror)
+endif()
+
+# Precompiled headers: the large header-only libraries most of a target's files include
+# (nlohmann/json, CLI11, spdlog, GoogleTest, Eigen) are parsed once per target instead of once
+# per file. They are included into every file of the target, so a file that forgets its own
+# #include still compiles here: -DGRASPD_PRECOMPILE_HEADERS=OFF checks that each file stands
+# alone.
+option(GRASPD_PRECOMPILE_HEADERS "Precompile the heavy third-party headers per target" ON)
+function(graspd_precompile_headers target)
+  if(GRASPD_PRECOMPILE_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -66,5 +66,7 @@ if [ "${SKIP_APT:-0}" != 1 ]; then
   fi
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "${CMAKE_ARGS[@]}" >/dev/null
+# -Werror on graspd's own code: this is the toolchain the code is kept warning-free on.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" -DGRASPD_WERROR=ON \
+  "${CMAKE_ARGS[@]}" >/dev/null
 cmake --build build --parallel "$(nproc)"

@@ -11,6 +11,7 @@ add_executable(graspctl graspctl/main.cpp graspctl/client_session.cpp
   graspctl/experiment_command.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client CLI11::CLI11)
 target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(graspctl <CLI/CLI.hpp> <nlohmann/json.hpp>)
 target_compile_definitions(graspctl PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 
 add_executable(graspd-load load/graspd_load.cpp)
@@ -20,4 +21,5 @@ target_compile_definitions(graspd-load PRIVATE GRASPD_VERSION="${PROJECT_VERSION
 
 install(TARGETS graspctl graspd-load RUNTIME DESTINATION bin)
 install(PROGRAMS slurm/graspd-slurm DESTINATION bin)
-install(PROGRAMS slurm/graspd_shard.sbatch slurm/graspd_merge.sbatch DESTINATION share/graspd/slurm)
+install(PROGRAMS slurm/graspd_shard.sbatch slurm/graspd_merge.sbatch slurm/graspd_grid.sbatch
+  slurm/graspd_learn.sbatch DESTINATION share/graspd/slurm)

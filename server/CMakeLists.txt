@@ -35,6 +35,7 @@ target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohma
 target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
   GRASPD_THREE_JS="${GRASPD_THREE_JS}")
 target_compile_options(graspd_records PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(graspd_records <nlohmann/json.hpp> <Eigen/Core>)
 
 add_library(graspd_daemon
   daemon/cloud_points.cpp
@@ -64,6 +65,7 @@ target_link_libraries(graspd_daemon PUBLIC graspd_core graspd_physics graspd_pro
 target_compile_definitions(graspd_daemon PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
   ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_compile_options(graspd_daemon PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(graspd_daemon <nlohmann/json.hpp> <spdlog/spdlog.h> <Eigen/Core>)
 
 add_library(graspd_commands
   commands/capture.cpp
@@ -88,6 +90,7 @@ target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::C
 target_compile_definitions(graspd_commands PRIVATE GRASPD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   GRASPD_VERSION="${PROJECT_VERSION}")
 target_compile_options(graspd_commands PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(graspd_commands <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>)
 
 add_executable(graspd main.cpp)
 add_dependencies(graspd graspd_pcl)  # loaded at run time for the baselines

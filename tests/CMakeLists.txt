@@ -10,6 +10,7 @@ target_include_directories(core_tests_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(core_tests_pcl PRIVATE ${PCL_DEFINITIONS}
   GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(core_tests_pcl PRIVATE Eigen3::Eigen GTest::gtest)
+target_compile_options(core_tests_pcl PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(core_tests
   core/test_radius_grid.cpp
@@ -30,6 +31,7 @@ target_link_libraries(core_tests PRIVATE graspd_core graspd_learning GTest::gtes
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_compile_definitions(core_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(core_tests PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(core_tests <gtest/gtest.h> <Eigen/Core>)
 add_dependencies(core_tests graspd_pcl)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
@@ -45,6 +47,7 @@ target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nloh
 target_compile_definitions(server_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
   GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data" GRASPD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_options(server_tests PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(server_tests <gtest/gtest.h> <nlohmann/json.hpp>)
 add_dependencies(server_tests graspd)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
 
@@ -55,6 +58,7 @@ add_executable(physics_tests physics/test_objects.cpp physics/test_depth_camera.
 target_link_libraries(physics_tests PRIVATE graspd_physics GTest::gtest_main)
 target_compile_definitions(physics_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(physics_tests PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(physics_tests <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
 gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
 
 # The daemon driven over its sockets: every method, hostile input, crash and restart, load, a
@@ -68,6 +72,7 @@ target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:gra
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPD_LOAD_BINARY="$<TARGET_FILE:graspd-load>"
   GRASPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(daemon_tests PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(daemon_tests <gtest/gtest.h> <nlohmann/json.hpp>)
 add_dependencies(daemon_tests graspd graspctl graspd-load)
 # A sanitized build (tests/fuzz/sanitize_all.sh) runs the server several times slower.
 if(GRASPD_SANITIZE)

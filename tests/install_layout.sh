@@ -11,6 +11,7 @@ trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 for f in bin/graspd bin/graspctl bin/graspd-load bin/graspd-slurm lib/graspd/libgraspd_pcl.so \
   share/graspd/slurm/graspd_shard.sbatch share/graspd/slurm/graspd_merge.sbatch \
+  share/graspd/slurm/graspd_grid.sbatch share/graspd/slurm/graspd_learn.sbatch \
   share/graspd/data/objects/SOURCES.md share/graspd/data/objects/LICENSE.osrf_gazebo_models \
   share/graspd/data/objects/cordless_drill/model.sdf; do
   [ -e "$prefix/$f" ] || { echo "not installed: $f" >&2; exit 1; }

@@ -12,6 +12,7 @@ target_compile_definitions(bench_search PRIVATE ${PCL_DEFINITIONS}
   GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(bench_search PRIVATE graspd_core CLI11::CLI11 ${PCL_KDTREE_LIBRARIES}
   ${PCL_COMMON_LIBRARIES})
+target_compile_options(bench_search PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(bench_grasps bench_grasps.cpp)
 target_link_libraries(bench_grasps PRIVATE graspd_physics CLI11::CLI11)

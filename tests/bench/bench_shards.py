@@ -5,14 +5,18 @@ Measures on this machine, for the paper's and the scaled data set (seed 1):
   - planning and attempt time of one shard of 8 with 2 threads (a 2-CPU Slurm task):
     every shard plans the whole sweep, then runs its eighth of the attempts;
   - the merge of the paper set's 4 shards, per record (it reads, checks and writes each once);
-  - with --learning, the learning stage on the whole run's records (`graspd experiment
-    --records`; the scaled set's takes about 8 minutes on 2 cores).
-Then prints, for 2, 64 and 1024 cores in 2-CPU shards (no more shards than attempts), the wall time and core-hours of the data
-stage, the merge and the learning stage, for the paper set, the scaled set and a 100k-attempt
-set. The 100k set is modelled as the scaled set's objects and poses repeated (so planning grows
-with it: every shard plans every pose); its learning time is an extrapolation (n^2 in the
-training set, libsvm's usual growth), not a measurement, and is marked so. Slurm's own
-scheduling delay (seconds per job) is not included.
+  - with --learning, the learning stage on the whole run's records as 8 grid shards of 2
+    threads (`graspd experiment --records R --grid-shard i/8`) and their combination
+    (`--grid-results`), each timed; a grid shard of 100000 gives the fixed cost every grid
+    shard pays (planning again and the features). The scaled set's takes about 10 minutes.
+Then prints, for 2, 64 and 1024 cores in 2-CPU shards (no more shards than attempts or
+trainings), the wall time and core-hours of the data stage, the merge and the learning stage,
+for the paper set, the scaled set and a 100k-attempt set. The learning stage's wall time is the
+fixed cost, the trainings split evenly over the grid shards, and the combination. The 100k set
+is modelled as the scaled set's objects and poses repeated (so planning grows with it: every
+shard plans every pose); its learning costs are an extrapolation (the fixed cost linear, the
+trainings and the combination n^2 in the training set, libsvm's usual growth), not a
+measurement, and are marked so. Slurm's own scheduling delay (seconds per job) is not included.
 
     python3 tests/bench/bench_shards.py --build build [--learning]
 """
@@ -43,6 +47,30 @@ def shard_costs(binary, data_set, cache, work):
     ran, _, planning, attempts_s = SUMMARY.search(err).groups()
     total = int(re.search(r"shard 0/8: \d+ of (\d+) attempts", err).group(1))
     return float(planning), float(attempts_s) / int(ran), total
+
+
+def timed(binary, args):
+    start = time.perf_counter()
+    err = graspd(binary, args)
+    return time.perf_counter() - start, err
+
+
+def learning_costs(binary, data_set, cache, work, records):
+    """(fixed s, trainings s in all, combine s, slowest shard / mean shard, trainings) of the
+    learning stage as 8 grid shards of 2 threads."""
+    base = ["experiment", f"--{data_set}", "--cache-dir", cache, "--threads", "2",
+            "--records", records]
+    fixed, err = timed(binary, base + ["--grid-shard", "0/100000", "--out-grid",
+                                       os.path.join(work, f"{data_set}-fixed.grid.json")])
+    count = int(re.search(r"grid shard 0/100000: \d+ of (\d+) trainings", err).group(1))
+    folder = os.path.join(work, f"{data_set}-grid")
+    os.makedirs(folder)
+    walls = [timed(binary, base + ["--grid-shard", f"{i}/8", "--out-grid",
+                                   os.path.join(folder, f"{i}.grid.json")])[0] for i in range(8)]
+    combine, _ = timed(binary, base + ["--grid-results", folder])
+    trainings = [max(0.0, w - fixed) for w in walls]
+    spread = max(trainings) / (sum(trainings) / len(trainings)) if sum(trainings) > 0 else 1.0
+    return fixed, sum(trainings), combine, spread, count
 
 
 def hours(seconds):
@@ -91,27 +119,38 @@ def main():
         for data_set in ("paper", "scaled"):
             records = os.path.join(work, f"{data_set}-whole.jsonl")
             graspd(binary, ["sweep", f"--{data_set}", "--cache-dir", cache, "--out", records])
-            err = graspd(binary, ["experiment", f"--{data_set}", "--cache-dir", cache,
-                                  "--records", records])
-            learning[data_set] = float(STAGES.search(err).group(2))
-            print(f"{data_set}: learning stage {learning[data_set]:.0f} s on 2 threads")
+            learning[data_set] = learning_costs(binary, data_set, cache, work, records)
+            fixed, trainings, combine, spread, count = learning[data_set]
+            print(f"{data_set}: learning stage as 8 grid shards: fixed {fixed:.1f} s per shard, "
+                  f"{count} trainings, {trainings:.0f} s in all (slowest shard {spread:.2f} x "
+                  f"the mean), combination {combine:.1f} s")
 
     scale = 100000 / costs["scaled"][2]
+    extrapolated = None
+    if "scaled" in learning:
+        fixed, trainings, combine, spread, count = learning["scaled"]
+        extrapolated = (fixed * scale, trainings * scale ** 2, combine * scale ** 2, spread, count)
     sets = [("paper", *costs["paper"], learning.get("paper"), False),
             ("scaled", *costs["scaled"], learning.get("scaled"), False),
-            ("100k", costs["scaled"][0] * scale, costs["scaled"][1], 100000,
-             learning["scaled"] * scale ** 2 if "scaled" in learning else None, True)]
+            ("100k", costs["scaled"][0] * scale, costs["scaled"][1], 100000, extrapolated, True)]
     print("\n| set | attempts | cores | shards | data stage wall | data core-hours | merge | "
-          "learning (2 cores) | planning share of the data stage |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "learning wall | learning core-hours | planning share of the data stage |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name, planning, per_attempt, total, learn, modelled in sets:
         for cores in (2, 64, 1024):
             count = min(max(1, cores // 2), total)  # no shard without attempts
             wall = planning + math.ceil(total / count) * per_attempt
             core_hours = hours(wall * 2 * count)
-            learn_text = "—" if learn is None else duration(learn) + (" (extrapolated)" if modelled else "")
+            learn_wall = learn_hours = "—"
+            if learn is not None:
+                fixed, trainings, combine, _, trainings_count = learn
+                grid = min(max(1, cores // 2), trainings_count)
+                seconds = fixed + trainings / grid + combine
+                mark = " (extrapolated)" if modelled else ""
+                learn_wall = duration(seconds) + mark
+                learn_hours = f"{hours(2 * (grid * fixed + trainings + combine)):.3g}{mark}"
             print(f"| {name} | {total} | {cores} | {count} | {duration(wall)} | {core_hours:.3g} | "
-                  f"{duration(total * merge_per_record)} | {learn_text} | "
+                  f"{duration(total * merge_per_record)} | {learn_wall} | {learn_hours} | "
                   f"{100 * planning / wall:.0f}% |")
 
 

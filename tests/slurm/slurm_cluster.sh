@@ -6,8 +6,9 @@
 #   - a 4-shard sweep through graspd-slurm --wait: the merged records equal the unsharded run's
 #     byte for byte;
 #   - shard 2 deleted and resubmitted alone: the same records again;
-#   - the paper's experiment as 2 shards, merged and learned on the cluster: the same
-#     results.json as the unsharded experiment.
+#   - the paper's experiment as 2 data shards, merged, its learning stage as 2 grid shards,
+#     combined on the cluster: the same results.json as the unsharded experiment; grid shard 1
+#     deleted and resubmitted alone: the same again.
 # Stops the daemons and removes the folder at the end, whatever happened.
 #
 #   tests/slurm/slurm_cluster.sh GRASPD_BINARY SOURCE_DIR
@@ -66,6 +67,8 @@ ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
+# Dependent jobs start within a second or two, not at the next of the minute-long scheduling passes.
+SchedulerParameters=sched_interval=1
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
@@ -84,23 +87,30 @@ if [ "$(sinfo -h -o %T 2>/dev/null)" != idle ]; then
   tail -20 "$tmp/log/slurmctld.log" "$tmp/log/slurmd.log" || true
   skip "the single-machine cluster did not come up within 60 s"
 fi
-echo "cluster up: $(sinfo -h -o '%P %D %T %c CPUs')"
+echo "cluster up (${SECONDS} s): $(sinfo -h -o '%P %D %T %c CPUs')"
 
 submit="$source_dir/clients/slurm/graspd-slurm"
 sweep=(sweep --object can --object hammer --points 3 --angles 4 --cache-dir "$tmp/hulls")
 "$graspd" "${sweep[@]}" --out "$tmp/whole.jsonl" 2>/dev/null >/dev/null
 "$submit" --shards 4 --cpus-per-task 1 --dir "$tmp/sweep" --graspd "$graspd" --wait -- "${sweep[@]}"
 cmp "$tmp/whole.jsonl" "$tmp/sweep/records.jsonl"
-echo "ok: 4 shards on Slurm merged into the unsharded records ($(wc -l <"$tmp/whole.jsonl") attempts)"
+echo "ok (${SECONDS} s): 4 shards on Slurm merged into the unsharded records ($(wc -l <"$tmp/whole.jsonl") attempts)"
 
 rm "$tmp/sweep/shards/shard-2.jsonl"
 "$submit" --resubmit 2 --dir "$tmp/sweep" --wait
 cmp "$tmp/whole.jsonl" "$tmp/sweep/records.jsonl"
-echo "ok: shard 2 resubmitted alone, the same records"
+echo "ok (${SECONDS} s): shard 2 resubmitted alone, the same records"
 
+# shellcheck disable=SC2054  # "dch,roll" is one argument
 experiment=(experiment --paper --rows dch,roll --bootstrap 200 --cache-dir "$tmp/hulls")
 "$graspd" "${experiment[@]}" --out "$tmp/whole_report" >/dev/null 2>&1
-"$submit" --shards 2 --cpus-per-task 1 --dir "$tmp/experiment" --graspd "$graspd" --wait -- \
-  "${experiment[@]}"
+"$submit" --shards 2 --grid-shards 2 --cpus-per-task 1 --merge-cpus-per-task 2 \
+  --dir "$tmp/experiment" \
+  --graspd "$graspd" --wait -- "${experiment[@]}"
 cmp "$tmp/whole_report/results.json" "$tmp/experiment/report/results.json"
-echo "ok: the experiment's data stage as 2 shards, learned on the cluster: the same results.json"
+echo "ok (${SECONDS} s): the experiment as 2 data shards and 2 grid shards on the cluster: the same results.json"
+
+rm -r "$tmp/experiment/grid/grid-1.grid.json" "$tmp/experiment/report"
+"$submit" --resubmit-grid 1 --dir "$tmp/experiment" --wait
+cmp "$tmp/whole_report/results.json" "$tmp/experiment/report/results.json"
+echo "ok (${SECONDS} s): grid shard 1 resubmitted alone, the same results.json"

@@ -15,8 +15,8 @@ for the paper set, the scaled set and a 100k-attempt set. The learning stage's w
 fixed cost, the trainings split evenly over the grid shards, and the combination. The 100k set
 is modelled as the scaled set's objects and poses repeated (so planning grows with it: every
 shard plans every pose); its learning costs are an extrapolation (the fixed cost linear, the
-trainings and the combination n^2 in the training set, libsvm's usual growth), not a
-measurement, and are marked so. Slurm's own scheduling delay (seconds per job) is not included.
+trainings and the combination's final models n^2 in the training set, libsvm's usual growth),
+not a measurement, and are marked so. Slurm's own scheduling delay (seconds per job) is not included.
 
     python3 tests/bench/bench_shards.py --build build [--learning]
 """
@@ -129,7 +129,9 @@ def main():
     extrapolated = None
     if "scaled" in learning:
         fixed, trainings, combine, spread, count = learning["scaled"]
-        extrapolated = (fixed * scale, trainings * scale ** 2, combine * scale ** 2, spread, count)
+        # The combination is the fixed cost again plus the final models (n^2).
+        extrapolated = (fixed * scale, trainings * scale ** 2,
+                        fixed * scale + max(0.0, combine - fixed) * scale ** 2, spread, count)
     sets = [("paper", *costs["paper"], learning.get("paper"), False),
             ("scaled", *costs["scaled"], learning.get("scaled"), False),
             ("100k", costs["scaled"][0] * scale, costs["scaled"][1], 100000, extrapolated, True)]

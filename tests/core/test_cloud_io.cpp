@@ -67,8 +67,9 @@ void expect_matches(const PointCloud& ours, const pcl::PointCloud<pcl::PointNorm
     ASSERT_LT(k, ours.size());
     EXPECT_EQ(ours.source_index[k], i);
     EXPECT_EQ(ours.points.col(static_cast<Eigen::Index>(k)), theirs[i].getVector3fMap());
-    if (normals)
+    if (normals) {
       EXPECT_EQ(ours.normals.col(static_cast<Eigen::Index>(k)), theirs[i].getNormalVector3fMap());
+    }
     ++k;
   }
   EXPECT_EQ(k, ours.size());

@@ -122,7 +122,8 @@ std::vector<GraspRecord> records_by_rule(const SweepPlan& plan) {
   return records;
 }
 
-TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
+// The paper's two angle sets on three cylinder "objects" of 12 points each, labelled by the rule.
+std::vector<AngleSetData> roll_rule_data() {
   std::vector<AngleSetData> data;
   for (const auto& [name, rolls] :
        {std::pair<std::string, std::vector<double>>{"4", {0, 45, 90, 135}},
@@ -131,6 +132,11 @@ TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
     set.records = records_by_rule(set.plan);
     data.push_back(std::move(set));
   }
+  return data;
+}
+
+TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
+  const std::vector<AngleSetData> data = roll_rule_data();
   ExperimentOptions options;
   options.rows = {"dch", "fpfh", "roll"};
   options.bootstrap_resamples = 200;
@@ -174,14 +180,7 @@ TEST(Experiment, AMissingAngleSetOrOneClassIsAClearError) {
 }
 
 TEST(SearchShard, ThreeShardsCombineIntoTheUnshardedResultsAndGapsAreRefused) {
-  std::vector<AngleSetData> data;
-  for (const auto& [name, rolls] :
-       {std::pair<std::string, std::vector<double>>{"4", {0, 45, 90, 135}},
-        {"5", {0, 36, 72, 108, 144}}}) {
-    AngleSetData set{name, cylinder_plan({"can", "drill", "hammer"}, rolls, 12), {}};
-    set.records = records_by_rule(set.plan);
-    data.push_back(std::move(set));
-  }
+  const std::vector<AngleSetData> data = roll_rule_data();
   ExperimentOptions options;
   options.rows = {"roll", "dch"};
   options.bootstrap_resamples = 50;

@@ -10,6 +10,7 @@ add_library(graspd_core
   geometry/point_cloud.cpp
   search/radius_grid.cpp
   search/knn_index.cpp
+  search/neighbour_counts.cpp
   filters/gaussian_smoothing.cpp
   features/descriptor.cpp
   features/normals.cpp

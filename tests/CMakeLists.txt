@@ -19,6 +19,7 @@ add_executable(core_tests
   core/test_dch_presets.cpp
   core/test_dch_parallel.cpp
   core/test_baselines.cpp
+  core/test_missing_normals.cpp
   core/test_bad_input.cpp
   core/test_fast_math.cpp
   core/test_descriptor_writer.cpp

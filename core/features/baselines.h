@@ -25,8 +25,9 @@ int shot_length();                                    // 352
 int spin_image_length(const BaselineParams& params);  // (w + 1)(2w + 1)
 int fpfh_length();                                    // 33
 
-// Each throws std::invalid_argument on a cloud without normals, non-finite normals, a query
-// out of range or a non-positive radius.
+// Each throws std::invalid_argument on a cloud without normals, infinite or non-unit normals, a
+// query out of range or a non-positive radius. A query whose point's normal is NaN gets status
+// invalid_normal, and points with NaN normals are left out of every neighbourhood (as in DCH).
 DescriptorSet compute_shot(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
                            const BaselineParams& params, const ComputeOptions& options = {});
 DescriptorSet compute_spin_image(const PointCloud& cloud, std::span<const DescriptorQuery> queries,

@@ -33,9 +33,8 @@ void validate_cloud(const PointCloud& cloud, const DchParams& params) {
   if (cloud.empty()) throw std::invalid_argument("DCH: the cloud is empty");
   if (!cloud.has_normals())
     throw std::invalid_argument("DCH: the cloud has no normals (estimate them first)");
-  if (const std::size_t bad = count_invalid_normals(cloud); bad > 0)
-    throw std::invalid_argument("DCH: " + std::to_string(bad) +
-                                " points have NaN, infinite or non-unit normals");
+  if (const auto first = first_invalid_normal(cloud))
+    throw std::invalid_argument(invalid_normals_message("DCH", cloud, *first));
 }
 
 void validate_queries(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
@@ -53,6 +52,27 @@ void validate_queries(const PointCloud& cloud, std::span<const DescriptorQuery> 
       throw std::invalid_argument("DCH: query " + std::to_string(q) +
                                   " needs a finite, non-zero effector axis for the effector frame");
   }
+}
+
+// The tangent frame the point's descriptor is measured in (before any roll), from the point's
+// normal and, for the LRF, its neighbours.
+DescriptorStatus point_frame(const Eigen::Vector3f& n, const Neighbourhood& nb, float radius,
+                             const FrameParams& frame, TangentFrame& base) {
+  switch (frame.kind) {
+    case FrameKind::global:
+      return tangent_frame(n, frame.global_axis, base);
+    case FrameKind::lrf: {
+      Eigen::Vector3f axis;
+      const DescriptorStatus status =
+          lrf_axis(std::span(nb.dx.data(), nb.size), std::span(nb.dy.data(), nb.size),
+                   std::span(nb.dz.data(), nb.size), radius, frame, axis);
+      return status == DescriptorStatus::ok ? tangent_frame(n, axis, base) : status;
+    }
+    case FrameKind::effector:
+      base = arbitrary_tangent_frame(n);
+      return DescriptorStatus::ok;
+  }
+  return DescriptorStatus::degenerate_frame;
 }
 
 }  // namespace
@@ -117,24 +137,13 @@ void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet&
 
         const Eigen::Vector3f p = cloud.points.col(point);
         const Eigen::Vector3f n = cloud.normals.col(point);
-        collect_neighbours(block, p, radius_sq, nb);
         TangentFrame base{};
         DescriptorStatus point_status = DescriptorStatus::ok;
-        switch (params.frame.kind) {
-          case FrameKind::global:
-            point_status = tangent_frame(n, params.frame.global_axis, base);
-            break;
-          case FrameKind::lrf: {
-            Eigen::Vector3f axis;
-            point_status =
-                lrf_axis(std::span(nb.dx.data(), nb.size), std::span(nb.dy.data(), nb.size),
-                         std::span(nb.dz.data(), nb.size), radius, params.frame, axis);
-            if (point_status == DescriptorStatus::ok) point_status = tangent_frame(n, axis, base);
-            break;
-          }
-          case FrameKind::effector:
-            base = arbitrary_tangent_frame(n);
-            break;
+        if (normal_is_missing(n.data())) {
+          point_status = DescriptorStatus::invalid_normal;
+        } else {
+          collect_neighbours(block, p, radius_sq, nb);
+          point_status = point_frame(n, nb, radius, params.frame, base);
         }
         if (point_status == DescriptorStatus::ok) {
           project_neighbours(n, base, nb);

@@ -78,8 +78,10 @@ class RadiusGrid;
 // may be called from several threads at once.
 class DchEngine {
  public:
-  // Throws std::invalid_argument on bad parameters, a cloud without normals or with
-  // non-finite normals.
+  // Throws std::invalid_argument on bad parameters, a cloud without normals or with infinite or
+  // non-unit normals. A NaN normal marks a point without one: its queries get invalid_normal
+  // and it is left out of every neighbourhood, so the other descriptors are those of the cloud
+  // without it.
   DchEngine(const PointCloud& cloud, const DchParams& params);
   ~DchEngine();
   DchEngine(const DchEngine&) = delete;

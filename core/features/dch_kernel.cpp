@@ -40,18 +40,21 @@ void gather_block(const RadiusGrid& grid, const PointCloud& cloud, std::uint32_t
   std::size_t k = 0;
   for (int c = 0; c < count; ++c) {
     const auto& range = grid.cells()[cells[static_cast<std::size_t>(c)]];
-    for (std::uint32_t s = range.begin; s < range.end; ++s, ++k) {
+    for (std::uint32_t s = range.begin; s < range.end; ++s) {
       const float* p = cloud.points.col(order[s]).data();
       const float* n = cloud.normals.col(order[s]).data();
+      // A point with an unknown normal has no normal to turn: it is nobody's neighbour.
+      if (normal_is_missing(n)) continue;
       block.x[k] = p[0];
       block.y[k] = p[1];
       block.z[k] = p[2];
       block.nx[k] = n[0];
       block.ny[k] = n[1];
       block.nz[k] = n[2];
+      ++k;
     }
   }
-  block.size = total;
+  block.size = k;
 }
 
 namespace {

@@ -43,7 +43,8 @@ struct Neighbourhood {
   double band_table_delta = 0.0;
 };
 
-// Copies the points of the cells around `cell` (centre included) into `block`.
+// Copies the points of the cells around `cell` (centre included) into `block`, leaving out
+// points whose normal is missing.
 void gather_block(const RadiusGrid& grid, const PointCloud& cloud, std::uint32_t cell,
                   Block& block);
 

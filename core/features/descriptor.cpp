@@ -15,6 +15,8 @@ std::string_view to_string(DescriptorStatus status) {
       return "too_few_neighbours";
     case DescriptorStatus::invalid_result:
       return "invalid_result";
+    case DescriptorStatus::invalid_normal:
+      return "invalid_normal";
   }
   return "unknown";
 }

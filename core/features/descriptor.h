@@ -20,7 +20,9 @@ enum class DescriptorStatus : std::uint8_t {
   degenerate_frame,    // reference axis parallel to the normal, or no dominant LRF direction
   too_few_neighbours,  // the neighbourhood cannot define the frame or the descriptor
   invalid_result,      // the method produced non-finite values (PCL baselines)
+  invalid_normal,      // the point's normal is missing (NaN): no frame can be built on it
 };
+inline constexpr int kDescriptorStatusCount = 5;
 std::string_view to_string(DescriptorStatus status);
 
 struct DescriptorQuery {

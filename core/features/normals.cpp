@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -87,12 +88,11 @@ void estimate_normals(PointCloud& cloud, const NormalParams& params, int threads
                                    : Eigen::Vector3f(p - centroid);
       if (!(facing.squaredNorm() > 0.0f)) facing = Eigen::Vector3f::UnitZ();
       facing.normalize();
-      Eigen::Vector3f normal;
+      Eigen::Vector3f normal = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
       if (const auto fitted = plane_normal(cloud.points, neighbours)) {
         normal = *fitted;
         if (normal.dot(facing) < 0.0f) normal = -normal;
       } else {
-        normal = facing;
         ++degenerate;
       }
       cloud.normals.col(i) = normal;

@@ -4,9 +4,9 @@
 // neighbourhood (k nearest points, or all points within a radius), i.e. the normal of the
 // least-squares plane. Its sign is chosen to face the sensor (when the cloud has a sensor
 // origin) or to point away from the cloud's centroid (closed models), per `orientation`.
-// A point whose neighbourhood has fewer than 3 points or spans no plane gets the orientation
-// direction itself as its normal and is counted in NormalReport::degenerate: normals are never
-// NaN. Deterministic for any thread count.
+// A point whose neighbourhood has fewer than 3 points or spans no plane gets a NaN normal, as in
+// PCL (descriptors of it are invalid_normal), and is counted in NormalReport::degenerate.
+// Deterministic for any thread count.
 #pragma once
 
 #include <cstddef>
@@ -28,7 +28,7 @@ struct NormalParams {
 };
 
 struct NormalReport {
-  std::size_t degenerate = 0;  // points whose neighbourhood could not define a plane
+  std::size_t degenerate = 0;  // points whose neighbourhood could not define a plane (NaN normal)
 };
 
 // Fills cloud.normals (replacing any). Throws std::invalid_argument on an empty cloud, k < 3

@@ -2,8 +2,8 @@
 // plug-in module (PCL types stay in this file). Loading PCL's shared libraries costs ~60 ms of
 // relocations at every process start (they are linked with BIND_NOW), so graspd loads this
 // module only when a baseline is first asked for (baselines.cpp). Each method runs once per
-// distinct query point, on the whole cloud as search surface, with one k-d tree built up front and
-// shared read-only by all threads.
+// distinct query point, on the cloud's points with known normals as search surface, with one
+// k-d tree built up front and shared read-only by all threads.
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/shot_omp.h>
 #include <pcl/features/spin_image.h>
@@ -27,12 +27,16 @@ using Xyz = pcl::PointCloud<pcl::PointXYZ>;
 using Normals = pcl::PointCloud<pcl::Normal>;
 using SpinHistogram = pcl::Histogram<153>;
 
+constexpr std::size_t kNoColumn = std::numeric_limits<std::size_t>::max();
+
+// The search surface is the cloud's points with a known normal (as in the DCH engine, a point
+// whose normal is NaN is nobody's neighbour); queries index it through `column_of`.
 struct PclInput {
   Xyz::Ptr points{new Xyz};
   Normals::Ptr normals{new Normals};
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree{new pcl::search::KdTree<pcl::PointXYZ>};
-  std::vector<int> unique_points;      // distinct query points, ascending
-  std::vector<std::size_t> column_of;  // query → column in the unique-point results
+  std::vector<int> unique_points;  // distinct query points with a normal, ascending surface index
+  std::vector<std::size_t> column_of;  // query → column in the unique-point results, or kNoColumn
 };
 
 PclInput prepare(const PointCloud& cloud, std::span<const DescriptorQuery> queries,
@@ -43,32 +47,42 @@ PclInput prepare(const PointCloud& cloud, std::span<const DescriptorQuery> queri
   if (cloud.empty()) throw std::invalid_argument(prefix + "the cloud is empty");
   if (!cloud.has_normals())
     throw std::invalid_argument(prefix + "the cloud has no normals (estimate them first)");
-  if (const std::size_t bad = count_invalid_normals(cloud); bad > 0)
-    throw std::invalid_argument(prefix + std::to_string(bad) +
-                                " points have NaN, infinite or non-unit normals");
-  PclInput in;
-  in.points->resize(cloud.size());
-  in.normals->resize(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto c = static_cast<Eigen::Index>(i);
-    (*in.points)[i].getVector3fMap() = cloud.points.col(c);
-    (*in.normals)[i].getNormalVector3fMap() = cloud.normals.col(c);
-    (*in.normals)[i].curvature = 0.0f;
-  }
+  if (const auto first = first_invalid_normal(cloud))
+    throw std::invalid_argument(invalid_normals_message(method, cloud, *first));
   for (std::size_t q = 0; q < queries.size(); ++q)
     if (queries[q].point >= cloud.size())
       throw std::invalid_argument(prefix + "query " + std::to_string(q) + " names point " +
                                   std::to_string(queries[q].point) + " of a cloud of " +
                                   std::to_string(cloud.size()));
-  for (const auto& q : queries) in.unique_points.push_back(static_cast<int>(q.point));
+  PclInput in;
+  std::vector<int> surface_index(cloud.size(), -1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    if (normal_is_missing(cloud.normals.col(c).data())) continue;
+    surface_index[i] = static_cast<int>(in.points->size());
+    pcl::PointXYZ point;
+    point.getVector3fMap() = cloud.points.col(c);
+    pcl::Normal normal;
+    normal.getNormalVector3fMap() = cloud.normals.col(c);
+    normal.curvature = 0.0f;
+    in.points->push_back(point);
+    in.normals->push_back(normal);
+  }
+  for (const auto& q : queries)
+    if (surface_index[q.point] >= 0) in.unique_points.push_back(surface_index[q.point]);
   std::sort(in.unique_points.begin(), in.unique_points.end());
   in.unique_points.erase(std::unique(in.unique_points.begin(), in.unique_points.end()),
                          in.unique_points.end());
   for (const auto& q : queries) {
-    const auto it = std::lower_bound(in.unique_points.begin(), in.unique_points.end(),
-                                     static_cast<int>(q.point));
+    if (surface_index[q.point] < 0) {
+      in.column_of.push_back(kNoColumn);
+      continue;
+    }
+    const auto it =
+        std::lower_bound(in.unique_points.begin(), in.unique_points.end(), surface_index[q.point]);
     in.column_of.push_back(static_cast<std::size_t>(it - in.unique_points.begin()));
   }
+  if (in.points->empty()) return in;  // every normal unknown: every query is invalid_normal
   in.tree->setInputCloud(in.points);  // built once, shared read-only
   return in;
 }
@@ -81,6 +95,12 @@ DescriptorSet scatter(const PclInput& in, int dim, GetValues values_of_unique) {
   out.values.resize(dim, static_cast<Eigen::Index>(queries));
   out.status.assign(queries, DescriptorStatus::ok);
   for (std::size_t q = 0; q < queries; ++q) {
+    if (in.column_of[q] == kNoColumn) {
+      out.values.col(static_cast<Eigen::Index>(q))
+          .setConstant(std::numeric_limits<float>::quiet_NaN());
+      out.status[q] = DescriptorStatus::invalid_normal;
+      continue;
+    }
     const float* v = values_of_unique(in.column_of[q]);
     bool finite = true;
     for (int d = 0; d < dim; ++d) finite = finite && std::isfinite(v[d]);

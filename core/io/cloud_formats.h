@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/io/cloud_io.h"
@@ -17,10 +18,17 @@ namespace graspd::cloud_formats {
 
 struct DecodedColumns {
   std::size_t points = 0;
-  std::vector<float> x, y, z;     // always present
-  std::vector<float> nx, ny, nz;  // empty when the file has no normal_x/normal_y/normal_z
+  std::size_t width = 0, height = 1;  // PCD WIDTH and HEIGHT (PLY: 0 and 1)
+  std::vector<float> x, y, z;         // always present
+  std::vector<float> nx, ny, nz;      // empty when the file has no normal_x/normal_y/normal_z
   std::optional<Eigen::Vector3f> sensor_origin;  // PCD VIEWPOINT translation
+  // PCD fields other than those above, in file order, and their values: point-major records
+  // of other_record_bytes(other_fields) bytes, little-endian, for every point of the file.
+  std::vector<CloudField> other_fields;
+  std::string other_values;
 };
+
+std::size_t other_record_bytes(const std::vector<CloudField>& fields);
 
 // One binary number of a file: kind 'F' (float), 'I' (signed) or 'U' (unsigned), size 1, 2,
 // 4 or 8 bytes, little-endian unless `swap`. Throws std::runtime_error on other kinds/sizes.
@@ -41,9 +49,13 @@ DecodedColumns decode_ply(const std::string& bytes,
 void check_declared_points(std::size_t points, std::size_t max_points, std::size_t min_record_bytes,
                            std::size_t available_bytes);
 
-// Binary PCD with positions, and normals when given (empty matrix: none), and VIEWPOINT;
-// organised as width × (n / width) when width > 0, else unorganised (HEIGHT 1).
+// Binary PCD with positions, normals when given (empty matrix: none), the other fields'
+// values (point-major, as DecodedColumns holds them) and VIEWPOINT, as a width × height image
+// (height 1: unorganised). Throws std::logic_error when width × height or the other values do
+// not match the points.
 std::string encode_pcd(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& normals,
-                       const Eigen::Vector3f& sensor_origin, int width = 0);
+                       const Eigen::Vector3f& sensor_origin, std::size_t width, std::size_t height,
+                       const std::vector<CloudField>& other_fields = {},
+                       std::string_view other_values = {});
 
 }  // namespace graspd::cloud_formats

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -81,8 +82,15 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report,
 
   if (report) {
     report->points_in_file = n;
+    // The organisation is kept only when it describes the file's points.
+    const bool organised = columns.height > 1 && columns.width * columns.height == n;
+    report->layout.width = organised ? columns.width : n;
+    report->layout.height = organised ? columns.height : 1;
+    report->layout.other_fields = std::move(columns.other_fields);
+    report->layout.other_values = std::move(columns.other_values);
     report->dropped_non_finite = n - static_cast<std::size_t>(kept);
     report->file_has_normals = with_normals;
+    report->missing_normals = with_normals ? count_missing_normals(cloud) : 0;
     report->invalid_normals = with_normals ? count_invalid_normals(cloud) : 0;
   }
   if (kept == 0)
@@ -91,39 +99,86 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report,
   return cloud;
 }
 
-void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud, int organised_width,
-                           int organised_height) {
+void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud,
+                           const CloudFileLayout& layout) {
   if (cloud.empty()) throw std::runtime_error("refusing to write an empty cloud to '" + path + "'");
+  const std::size_t record = cloud_formats::other_record_bytes(layout.other_fields);
+  const std::size_t file_points =
+      layout.other_fields.empty() ? 0
+                                  : layout.other_values.size() / std::max<std::size_t>(record, 1);
+  const bool organised = layout.height > 1;
+  const std::size_t slots = organised ? layout.width * layout.height : cloud.size();
+  // Where point i goes, and which file point's other values it carries.
+  const auto fail_fit = [&](std::size_t index, const std::string& what) {
+    throw std::runtime_error("cannot write '" + path + "' as " + what + ": point index " +
+                             std::to_string(index) + " does not fit");
+  };
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::size_t source = cloud.original_index(i);
+    if (organised && source >= slots)
+      fail_fit(source, "an organised " + std::to_string(layout.width) + "×" +
+                           std::to_string(layout.height) + " cloud");
+    if (!layout.other_fields.empty() && source >= file_points)
+      fail_fit(source, "a cloud with the file's other fields");
+  }
   const Eigen::Matrix3Xf no_normals;
   const Eigen::Matrix3Xf* points = &cloud.points;
   const Eigen::Matrix3Xf* normals = cloud.has_normals() ? &cloud.normals : &no_normals;
   Eigen::Matrix3Xf grid_points, grid_normals;
-  if (organised_width > 0) {
-    const auto slots = static_cast<Eigen::Index>(organised_width) * organised_height;
-    grid_points.setConstant(3, slots, std::numeric_limits<float>::quiet_NaN());
+  std::string other;
+  if (organised) {
+    const auto n = static_cast<Eigen::Index>(slots);
+    grid_points.setConstant(3, n, std::numeric_limits<float>::quiet_NaN());
     if (cloud.has_normals())
-      grid_normals.setConstant(3, slots, std::numeric_limits<float>::quiet_NaN());
+      grid_normals.setConstant(3, n, std::numeric_limits<float>::quiet_NaN());
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       const auto slot = static_cast<Eigen::Index>(cloud.original_index(i));
-      if (slot >= slots)
-        throw std::runtime_error("cannot write '" + path + "' as an organised " +
-                                 std::to_string(organised_width) + "×" +
-                                 std::to_string(organised_height) + " cloud: point index " +
-                                 std::to_string(slot) + " does not fit");
       grid_points.col(slot) = cloud.points.col(static_cast<Eigen::Index>(i));
       if (cloud.has_normals())
         grid_normals.col(slot) = cloud.normals.col(static_cast<Eigen::Index>(i));
     }
     points = &grid_points;
     normals = cloud.has_normals() ? &grid_normals : &no_normals;
+    // Every slot keeps its own values (an empty pixel's colour too): the file's, in order.
+    if (!layout.other_fields.empty()) other.assign(layout.other_values, 0, slots * record);
+    if (other.size() < slots * record) other.resize(slots * record, '\0');
+  } else if (!layout.other_fields.empty()) {
+    other.resize(cloud.size() * record);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      std::memcpy(other.data() + i * record,
+                  layout.other_values.data() + cloud.original_index(i) * record, record);
   }
   const std::string bytes = cloud_formats::encode_pcd(
       *points, *normals, cloud.sensor_origin.value_or(Eigen::Vector3f::Zero()),
-      organised_width > 0 ? organised_width : 0);
+      organised ? layout.width : cloud.size(), organised ? layout.height : 1, layout.other_fields,
+      other);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.close();
   if (!out) throw std::runtime_error("cannot write point cloud '" + path + "'");
+}
+
+bool remove_field(CloudFileLayout& layout, const std::string& name) {
+  const auto it = std::find_if(layout.other_fields.begin(), layout.other_fields.end(),
+                               [&](const CloudField& f) { return f.name == name; });
+  if (it == layout.other_fields.end()) return false;
+  const std::size_t record = cloud_formats::other_record_bytes(layout.other_fields);
+  std::size_t offset = 0;
+  for (auto f = layout.other_fields.begin(); f != it; ++f)
+    offset += static_cast<std::size_t>(f->size) * static_cast<std::size_t>(f->count);
+  const std::size_t width =
+      static_cast<std::size_t>(it->size) * static_cast<std::size_t>(it->count);
+  const std::size_t points = record == 0 ? 0 : layout.other_values.size() / record;
+  std::string kept;
+  kept.reserve(points * (record - width));
+  for (std::size_t i = 0; i < points; ++i) {
+    const char* r = layout.other_values.data() + i * record;
+    kept.append(r, offset);
+    kept.append(r + offset + width, record - offset - width);
+  }
+  layout.other_fields.erase(it);
+  layout.other_values = std::move(kept);
+  return true;
 }
 
 }  // namespace graspd

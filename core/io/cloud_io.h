@@ -12,16 +12,44 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/geometry/point_cloud.h"
 
 namespace graspd {
 
+// A PCD field graspd does not use (rgb, intensity, labels…) but carries through unchanged.
+struct CloudField {
+  std::string name;
+  char type = 'F';  // F float, I signed, U unsigned
+  int size = 4;     // bytes per element: 1, 2, 4 or 8
+  int count = 1;    // elements
+};
+
+// The shape of the file a cloud was read from, so that a command can write the cloud back in
+// it: the organisation (a Kinect frame's rows and columns) and the other fields' values.
+struct CloudFileLayout {
+  std::size_t width = 0, height = 1;  // organised when height > 1: width × height file points
+  std::vector<CloudField> other_fields;
+  // Little-endian values of other_fields for every file point (dropped ones too), point-major.
+  std::string other_values;
+
+  // A width × height image with no other fields (a camera's frame).
+  static CloudFileLayout image(std::size_t width, std::size_t height) {
+    CloudFileLayout layout;
+    layout.width = width;
+    layout.height = height;
+    return layout;
+  }
+};
+
 struct CloudLoadReport {
   std::size_t points_in_file = 0;
   std::size_t dropped_non_finite = 0;  // points whose x, y or z was NaN/Inf
+  CloudFileLayout layout;
   bool file_has_normals = false;
-  std::size_t invalid_normals = 0;  // kept points whose stored normal is NaN or not unit
+  std::size_t missing_normals = 0;  // kept points whose stored normal is NaN (unknown, as in PCL)
+  std::size_t invalid_normals = 0;  // kept points whose stored normal is infinite or not unit
 };
 
 // Thrown when a file's header declares more points than the caller allows; nothing has been
@@ -39,10 +67,15 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report = n
                             std::size_t max_points = std::numeric_limits<std::size_t>::max());
 
 // Writes positions (and normals when present) as binary PCD with the sensor origin as
-// VIEWPOINT. With `organised_width` > 0 the file is an organised width × (size / width) image
+// VIEWPOINT, in `layout`'s shape. Organised (height > 1), the file is a width × height image
 // like a Kinect frame: point i goes to slot source_index[i], every other slot is NaN, and
-// reading the file back restores the same source indices. Throws on failure.
+// reading the file back restores the same source indices. The other fields' values are
+// written for every slot, or for each point from its source index. Throws std::runtime_error
+// on failure or a layout the cloud does not fit (a source index beyond it).
 void write_point_cloud_pcd(const std::string& path, const PointCloud& cloud,
-                           int organised_width = 0, int organised_height = 0);
+                           const CloudFileLayout& layout = {});
+
+// Removes the field `name` from `layout` (with its values); false when it had none.
+bool remove_field(CloudFileLayout& layout, const std::string& name);
 
 }  // namespace graspd

@@ -16,12 +16,18 @@ std::vector<std::uint32_t> sample_grasp_points(const PointCloud& cloud,
   if (params.count < 1) throw std::invalid_argument("grasp points: count must be at least 1");
   if (!(params.normal_weight_m >= 0.0f) || params.iterations < 1)
     throw std::invalid_argument("grasp points: the normal weight must be >= 0, iterations >= 1");
-  if (cloud.empty()) return {};
-  Eigen::MatrixXf features(6, static_cast<Eigen::Index>(cloud.size()));
-  features.topRows<3>() = cloud.points;
-  features.bottomRows<3>() = params.normal_weight_m * cloud.normals;
+  // A point whose normal is unknown (NaN) gives no approach direction: it is never chosen.
+  std::vector<std::uint32_t> with_normal;
+  with_normal.reserve(cloud.size());
+  for (std::uint32_t i = 0; i < cloud.size(); ++i)
+    if (!normal_is_missing(cloud.normals.col(i).data())) with_normal.push_back(i);
+  if (with_normal.empty()) return {};
+  Eigen::MatrixXf features(6, static_cast<Eigen::Index>(with_normal.size()));
+  features.topRows<3>() = cloud.points(Eigen::all, with_normal);
+  features.bottomRows<3>() = params.normal_weight_m * cloud.normals(Eigen::all, with_normal);
   const KMeansResult clusters = kmeans(features, {params.count, params.iterations, params.seed});
   std::vector<std::uint32_t> chosen = nearest_columns(features, clusters.centres);
+  for (std::uint32_t& c : chosen) c = with_normal[c];
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
   return chosen;

@@ -39,8 +39,8 @@ struct Coverage {
 };
 
 // Indices into `cloud` of the chosen points (sorted, distinct; fewer than `count` when the
-// cloud has fewer points). Throws std::invalid_argument on a cloud without normals, count < 1
-// or a negative weight.
+// cloud has fewer points; points with a NaN normal are never chosen). Throws
+// std::invalid_argument on a cloud without normals, count < 1 or a negative weight.
 std::vector<std::uint32_t> sample_grasp_points(const PointCloud& cloud,
                                                const GraspPointParams& params = {});
 

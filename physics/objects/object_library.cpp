@@ -27,6 +27,11 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
   else if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
     path = fs::path(objects_dir) / name_or_path;
   if (!fs::exists(path)) {
+    if (kStockNames.count(name_or_path))
+      throw std::runtime_error(
+          "stock object '" + name_or_path + "' is not in the objects folder '" + objects_dir +
+          "' (no " + path.filename().string() + " there" +
+          (fs::is_directory(objects_dir) ? "" : "; the folder does not exist") + ")");
     std::string known;
     for (const auto& [name, folder] : kStockNames) known += (known.empty() ? "" : ", ") + name;
     throw std::runtime_error("unknown object '" + name_or_path +

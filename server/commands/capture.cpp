@@ -45,8 +45,9 @@ int run_capture(const CaptureOptions& o) {
   const CameraPose& camera = captured.camera;
   if (cloud.empty())
     throw std::runtime_error("the camera sees nothing: check --camera and --look-at");
-  write_point_cloud_pcd(o.out, cloud, o.params.width,
-                        o.params.height);  // organised, NaN = no return
+  write_point_cloud_pcd(o.out, cloud,  // organised like the camera's image, NaN = no return
+                        CloudFileLayout::image(static_cast<std::size_t>(o.params.width),
+                                               static_cast<std::size_t>(o.params.height)));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "object: " << object.name << " (" << object.mesh.triangle_count()

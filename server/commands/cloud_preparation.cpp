@@ -54,12 +54,13 @@ void complete_normals(const CloudPreparation& prep, PreparedCloud& out) {
     if (prep.smooth)
       throw std::invalid_argument(
           "--smooth-sigma moves the points, so it needs --normals estimate");
-    if (out.load.invalid_normals > 0)
-      throw std::runtime_error("'" + prep.path + "' stores " +
-                               std::to_string(out.load.invalid_normals) +
-                               " NaN or non-unit normals; use --normals estimate");
+    if (const auto first = first_invalid_normal(out.cloud))
+      throw std::runtime_error(invalid_normals_message("'" + prep.path + "'", out.cloud, *first) +
+                               "; use --normals estimate");
     return;
   }
+  // Stored normals are used as they are, NaN ones included (their descriptors are
+  // invalid_normal), unless some are broken or smoothing moves the points.
   if (prep.normals_source == "auto" && has_file_normals && !prep.smooth &&
       out.load.invalid_normals == 0)
     return;
@@ -80,9 +81,15 @@ std::string describe_preparation(const PreparedCloud& prepared) {
   s << "cloud: " << prepared.cloud.size() << " points (" << prepared.load.points_in_file
     << " in the file, " << prepared.load.dropped_non_finite << " NaN/Inf dropped), read in "
     << prepared.seconds_load << " s\n";
-  if (prepared.normals_estimated)
+  if (prepared.normals_estimated && prepared.normal_report.degenerate == 0)
+    s << "normals: estimated in " << prepared.seconds_normals << " s\n";
+  else if (prepared.normals_estimated)
     s << "normals: estimated in " << prepared.seconds_normals << " s ("
-      << prepared.normal_report.degenerate << " degenerate neighbourhoods)\n";
+      << prepared.normal_report.degenerate
+      << " degenerate neighbourhoods get NaN normals: their descriptors are invalid_normal)\n";
+  else if (prepared.load.missing_normals > 0)
+    s << "normals: from the file (" << prepared.load.missing_normals
+      << " NaN: those points get invalid_normal descriptors and are no neighbours)\n";
   else
     s << "normals: from the file\n";
   return s.str();

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include "core/features/compute_descriptors.h"
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
+#include "core/search/neighbour_counts.h"
 
 namespace graspd::commands {
 namespace {
@@ -87,7 +89,7 @@ DescriptorParams build_params(const DescribeOptions& o) {
 struct Summary {
   Eigen::VectorXd sum;
   std::size_t valid = 0;
-  std::size_t by_status[4] = {0, 0, 0, 0};
+  std::size_t by_status[kDescriptorStatusCount] = {};
   explicit Summary(int dim) : sum(Eigen::VectorXd::Zero(dim)) {}
   void add(const DescriptorSet& set) {
     for (Eigen::Index q = 0; q < set.values.cols(); ++q) {
@@ -151,11 +153,14 @@ std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
     if (index < 0 || index > std::numeric_limits<std::uint32_t>::max())
       throw std::invalid_argument("--index " + std::to_string(index) + " is out of range");
     const auto point = find_by_original_index(cloud, static_cast<std::uint32_t>(index));
+    if (!point && static_cast<std::size_t>(index) >= prepared.load.points_in_file)
+      throw std::invalid_argument("--index " + std::to_string(index) +
+                                  " is beyond the file, whose points are numbered 0 to " +
+                                  std::to_string(prepared.load.points_in_file - 1));
     if (!point)
       throw std::invalid_argument("--index " + std::to_string(index) +
-                                  " is not a valid point of the file (the file has " +
-                                  std::to_string(prepared.load.points_in_file) +
-                                  " points; NaN ones, e.g. pixels without depth, are dropped)");
+                                  " is not a valid point of the file: its position is NaN or "
+                                  "infinite (a pixel without depth), so it was dropped");
     for (const float a : angles_rad) {
       DescriptorQuery q;
       q.point = static_cast<std::uint32_t>(*point);
@@ -189,6 +194,16 @@ int run_describe(const DescribeOptions& o) {
   complete_normals(o.cloud, prepared);
   const PointCloud& cloud = prepared.cloud;
   std::cerr << describe_preparation(prepared);
+  // A radius that does not fit the cloud's scale (a file in millimetres) still gives `ok`
+  // descriptors, so the counts are always shown and a misfit is said plainly.
+  const NeighbourCounts neighbours = count_neighbours(
+      cloud,
+      static_cast<float>(params.method == DescriptorMethod::dch ? params.dch.radius_m
+                                                                : params.baseline.radius_m),
+      2000, o.cloud.threads);
+  std::cerr << to_string(neighbours) << '\n';
+  if (const std::string warning = radius_scale_warning(cloud, neighbours); !warning.empty())
+    std::cerr << "warning: " << warning << '\n';
   if (params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector)
     for (auto& q : queries)
       q.effector_axis = Eigen::Vector3f(o.effector_z[0], o.effector_z[1], o.effector_z[2]);
@@ -270,10 +285,9 @@ int run_describe(const DescribeOptions& o) {
   std::cerr << '\n';
   if (const std::size_t invalid = queries.size() - summary.valid; invalid > 0) {
     std::cerr << "invalid: " << invalid << " of " << queries.size();
-    for (const auto s : {DescriptorStatus::degenerate_frame, DescriptorStatus::too_few_neighbours,
-                         DescriptorStatus::invalid_result})
-      if (const std::size_t c = summary.by_status[static_cast<int>(s)])
-        std::cerr << ", " << c << ' ' << to_string(s);
+    for (int s = 1; s < kDescriptorStatusCount; ++s)
+      if (const std::size_t c = summary.by_status[s])
+        std::cerr << ", " << c << ' ' << to_string(static_cast<DescriptorStatus>(s));
     std::cerr << " (written as NaN / null)\n";
   }
   if (o.summary_only)
@@ -281,6 +295,28 @@ int run_describe(const DescribeOptions& o) {
   else if (!o.out.empty() && o.out != "-")
     std::cerr << "wrote " << o.out << '\n';
   return 0;
+}
+
+// The baselines take only a radius: a DCH flag given with them would be silently ignored, so
+// it is a usage error (exit 2). Several roll angles are allowed (a table laid out like DCH's),
+// but their rows are identical, which is said.
+void check_baseline_flags(const CLI::App& cmd, const DescribeOptions& o) {
+  const auto method = parse_descriptor_method(o.method);
+  if (!method || *method == DescriptorMethod::dch) return;
+  for (const char* flag :
+       {"--preset", "--bands", "--band-half-width", "--band-shape", "--statistic",
+        "--bin-width-deg", "--angle-min-deg", "--angle-max-deg", "--strict-range", "--no-normalize",
+        "--distance-bins", "--frame", "--axis", "--effector-z", "--lrf-weighted"})
+    if (cmd.count(flag) > 0)
+      throw CLI::ValidationError(flag, std::string("is a DCH parameter, and --method ") + o.method +
+                                           " would ignore it: SHOT, Spin Images and FPFH are "
+                                           "rotation invariant and take only --radius");
+  std::vector<double> angles = o.angles_deg;
+  std::sort(angles.begin(), angles.end());
+  const auto distinct = std::unique(angles.begin(), angles.end()) - angles.begin();
+  if (distinct > 1)
+    std::cerr << "note: " << o.method << " is rotation invariant, so the " << distinct
+              << " roll angles give identical rows\n";
 }
 
 }  // namespace
@@ -333,10 +369,13 @@ void add_describe_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--format", o.format,
                   "csv, json or npy (default: --out's extension when it is one of those, else csv)")
       ->check(CLI::IsMember({"csv", "json", "npy"}));
-  cmd->add_option("--out", o.out, "output file (default: stdout)");
-  cmd->add_flag("--summary", o.summary_only, "print a summary table instead of the descriptors");
+  CLI::Option* out = cmd->add_option("--out", o.out, "output file (default: stdout)");
+  cmd->add_flag("--summary", o.summary_only,
+                "print a summary table on stdout instead of writing the descriptors")
+      ->excludes(out);
   add_cloud_options(*cmd, o.cloud);
-  cmd->callback([options, &exit_code] {
+  cmd->callback([options, cmd, &exit_code] {
+    check_baseline_flags(*cmd, *options);
     run_guarded("describe", exit_code, [&] { return run_describe(*options); });
   });
 }

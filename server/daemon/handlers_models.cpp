@@ -106,8 +106,10 @@ json plan(Services& s, const json& p) {
   std::vector<std::pair<double, std::size_t>> order;  // (−score, candidate): best first, stable
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const auto column = features.values.col(static_cast<Eigen::Index>(q));
-    if (!column.allFinite()) {
-      scores.push_back(nullptr);  // the descriptor failed here (status in descriptor.compute)
+    // The descriptor failed here (status in descriptor.compute), or the point has no normal
+    // to approach along (a roll-only row would still score it).
+    if (!column.allFinite() || normal_is_missing(queries[q].normal.data())) {
+      scores.push_back(nullptr);
       continue;
     }
     const double score = model.decision_values(column)[0];

@@ -1,6 +1,7 @@
 // stored_object.cpp — building objects from their specification (see stored_object.h).
 #include "daemon/stored_object.h"
 
+#include <cmath>
 #include <set>
 
 #include "core/features/normals.h"
@@ -28,7 +29,9 @@ const std::set<std::string> kStockNames = {"drill", "hammer", "can", "table"};
 using proto::throw_invalid_params;
 
 // x,y,z triples from a JSON array or a base64 float32 string (whichever is given).
-Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::size_t max_count) {
+// With `nan_allowed` (normals), a NaN (only base64 can carry one) marks an unknown value.
+Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::size_t max_count,
+                              bool nan_allowed = false) {
   std::vector<float> values;
   if (spec.contains(name)) {
     for (const json& v : spec[name]) values.push_back(v.get<float>());
@@ -48,7 +51,8 @@ Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::si
                    "'" + name + "' has " + std::to_string(values.size() / 3) +
                        " entries; the limit is " + std::to_string(max_count));
   for (const float v : values)
-    if (!std::isfinite(v)) throw_invalid_params("'" + name + "' contains a non-finite number");
+    if (!std::isfinite(v) && !(nan_allowed && std::isnan(v)))
+      throw_invalid_params("'" + name + "' contains a non-finite number");
   Eigen::Matrix3Xf out(3, static_cast<Eigen::Index>(values.size() / 3));
   std::copy(values.begin(), values.end(), out.data());
   return out;
@@ -171,7 +175,7 @@ void build_cloud(StoredObject& object, const json& spec, const ObjectBuildContex
     cloud.points = read_triples(spec, "points", context.max_points_per_cloud);
     if (cloud.points.cols() == 0)
       throw_invalid_params("type cloud needs 'points', 'points_base64' or 'path'");
-    cloud.normals = read_triples(spec, "normals", context.max_points_per_cloud);
+    cloud.normals = read_triples(spec, "normals", context.max_points_per_cloud, true);
     if (cloud.normals.cols() != 0 && cloud.normals.cols() != cloud.points.cols())
       throw_invalid_params("'normals' must have one entry per point");
     if (spec.contains("sensor_origin")) {
@@ -182,8 +186,8 @@ void build_cloud(StoredObject& object, const json& spec, const ObjectBuildContex
     if (object.name.empty()) object.name = "cloud";
   }
   if (cloud.size() < 3) throw_invalid_params("a cloud needs at least 3 points");
-  if (cloud.has_normals() && count_invalid_normals(cloud) > 0)
-    throw_invalid_params("the cloud's normals include non-unit or non-finite vectors");
+  if (const auto first = cloud.has_normals() ? first_invalid_normal(cloud) : std::nullopt)
+    throw_invalid_params(invalid_normals_message("the cloud", cloud, *first));
   if (!cloud.has_normals()) {
     NormalParams params;
     params.k_neighbours = spec.value("normal_k", 10);

@@ -1,9 +1,9 @@
 // Bad input gets a clear error that names the problem.
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 
 #include <fstream>
+#include <limits>
 
 #include "core/features/compute_descriptors.h"
 #include "core/io/cloud_io.h"
@@ -33,16 +33,22 @@ TEST(BadInput, EmptyCloud) {
   expect_error([&] { compute_descriptors(empty, kOneQuery, shot); }, "empty");
 }
 
-TEST(BadInput, MissingOrNaNNormals) {
+// No normals, or a broken one, is an error; a NaN normal marks an unknown one (PCL's mark), and
+// only that point's descriptors are invalid (test_missing_normals.cpp has the whole contract).
+TEST(BadInput, MissingOrBrokenNormals) {
   PointCloud plane = test::plane_grid(5, 0.01f);
   PointCloud bare = plane;
   bare.normals.resize(3, 0);
   expect_error([&] { compute_dch(bare, kOneQuery, {}); }, "no normals");
-  plane.normals(0, 3) = std::nanf("");
-  expect_error([&] { compute_dch(plane, kOneQuery, {}); }, "1 points have NaN");
+  PointCloud unknown = plane;
+  unknown.normals.col(static_cast<Eigen::Index>(kOneQuery[0].point)).setConstant(std::nanf(""));
+  EXPECT_EQ(compute_dch(unknown, kOneQuery, {}).status[0], DescriptorStatus::invalid_normal);
+  plane.normals(0, 3) = std::numeric_limits<float>::infinity();
+  expect_error([&] { compute_dch(plane, kOneQuery, {}); },
+               "1 points have infinite or non-unit normals, the first point 3");
   DescriptorParams spin;
   spin.method = DescriptorMethod::spin_image;
-  expect_error([&] { compute_descriptors(plane, kOneQuery, spin); }, "NaN");
+  expect_error([&] { compute_descriptors(plane, kOneQuery, spin); }, "non-unit normals");
 }
 
 TEST(BadInput, ParameterRanges) {

@@ -6,6 +6,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/io/cloud_io.h"
@@ -135,7 +136,7 @@ TEST(CloudIo, OrganisedWritesKeepPixelIndices) {
   cloud.points = Eigen::Matrix3Xf::Random(3, 3);
   cloud.source_index = {0, 5, 11};  // pixels of a 4 × 3 image
   const std::string path = testing::TempDir() + "/organised.pcd";
-  write_point_cloud_pcd(path, cloud, 4, 3);
+  write_point_cloud_pcd(path, cloud, CloudFileLayout::image(4, 3));
   CloudLoadReport report;
   const PointCloud back = read_point_cloud(path, &report);
   EXPECT_EQ(report.points_in_file, 12u);
@@ -146,7 +147,75 @@ TEST(CloudIo, OrganisedWritesKeepPixelIndices) {
   EXPECT_EQ(pcl_read.width, 4u);
   EXPECT_EQ(pcl_read.height, 3u);
   cloud.source_index = {0, 5, 12};
-  EXPECT_THROW(write_point_cloud_pcd(path, cloud, 4, 3), std::runtime_error);
+  EXPECT_THROW(write_point_cloud_pcd(path, cloud, CloudFileLayout::image(4, 3)),
+               std::runtime_error);
+}
+
+// A Kinect-like organised frame with colour, as PCL writes it in each encoding: read, given new
+// normals and written back, it keeps its rows and columns, every pixel's colour and its points,
+// so an index names the same pixel in both files.
+TEST(CloudIo, OrganisedFramesKeepTheirShapeAndOtherFields) {
+  pcl::PointCloud<pcl::PointXYZRGBNormal> frame(5, 4);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    auto& p = frame[i];
+    p.x = u(rng), p.y = u(rng), p.z = 1.0f + u(rng);
+    if (i % 7 == 3) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();  // no depth
+    p.getNormalVector3fMap() = Eigen::Vector3f(u(rng), u(rng), 1.0f).normalized();
+    p.r = static_cast<std::uint8_t>(i * 11), p.g = static_cast<std::uint8_t>(255 - i), p.b = 7;
+    p.curvature = 0.5f;
+  }
+  frame.is_dense = false;
+  pcl::PCDWriter writer;
+  for (const std::string encoding : {"ascii", "binary", "binary_compressed"}) {
+    SCOPED_TRACE(encoding);
+    const std::string in = testing::TempDir() + "/frame_" + encoding + ".pcd";
+    if (encoding == "ascii") writer.writeASCII(in, frame, 9);
+    if (encoding == "binary") writer.writeBinary(in, frame);
+    if (encoding == "binary_compressed") writer.writeBinaryCompressed(in, frame);
+    CloudLoadReport report;
+    PointCloud cloud = read_point_cloud(in, &report);
+    EXPECT_EQ(report.layout.width, 5u);
+    EXPECT_EQ(report.layout.height, 4u);
+    ASSERT_EQ(report.layout.other_fields.size(), 2u);  // rgb and curvature, not PCL's padding
+    EXPECT_EQ(report.layout.other_fields[0].name, "rgb");
+    EXPECT_EQ(report.layout.other_fields[1].name, "curvature");
+    cloud.normals = -cloud.normals;  // "new" normals
+    CloudFileLayout layout = report.layout;
+    EXPECT_TRUE(remove_field(layout, "curvature"));
+    EXPECT_FALSE(remove_field(layout, "curvature"));
+    const std::string out = testing::TempDir() + "/frame_" + encoding + "_out.pcd";
+    write_point_cloud_pcd(out, cloud, layout);
+    pcl::PCLPointCloud2 fields;
+    ASSERT_EQ(pcl::io::loadPCDFile(out, fields), 0);
+    std::string names;
+    for (const auto& f : fields.fields) names += f.name + " ";
+    EXPECT_EQ(names, "x y z normal_x normal_y normal_z rgb ");
+    pcl::PointCloud<pcl::PointXYZRGBNormal> back;
+    ASSERT_EQ(pcl::io::loadPCDFile(out, back), 0);
+    ASSERT_EQ(back.width, 5u);
+    ASSERT_EQ(back.height, 4u);
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      EXPECT_EQ(back[i].rgba, frame[i].rgba) << i;
+      if (i % 7 == 3) {
+        EXPECT_TRUE(std::isnan(back[i].x)) << i;
+        continue;
+      }
+      EXPECT_EQ(back[i].getVector3fMap(), frame[i].getVector3fMap()) << i;
+      EXPECT_EQ(back[i].getNormalVector3fMap(), -frame[i].getNormalVector3fMap()) << i;
+    }
+    // Unorganised, the kept points carry their own pixel's colour.
+    CloudFileLayout flat = layout;
+    flat.width = 0;
+    flat.height = 1;
+    write_point_cloud_pcd(out, cloud, flat);
+    pcl::PointCloud<pcl::PointXYZRGBNormal> flat_back;
+    ASSERT_EQ(pcl::io::loadPCDFile(out, flat_back), 0);
+    ASSERT_EQ(flat_back.size(), cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      EXPECT_EQ(flat_back[i].rgba, frame[cloud.original_index(i)].rgba) << i;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Grasp points by clustering: determinism, spread over the surfaces, coverage, bad input.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "core/sampling/grasp_point_sampling.h"
 #include "synthetic_clouds.h"
 
@@ -24,6 +26,18 @@ TEST(GraspPoints, DeterministicDistinctAndCoveringMoreWithMorePoints) {
   EXPECT_LE(eight.p95_m, eight.max_m);
   // Eight clusters on a sphere of radius 5 cm leave no point much further than a quadrant.
   EXPECT_LT(eight.max_m, 0.06f);
+}
+
+// A point without a normal (NaN) gives no approach direction, so it is never a grasp point.
+TEST(GraspPoints, PointsWithoutANormalAreNeverChosen) {
+  PointCloud ball = test::sphere(2000, 0.05f);
+  for (Eigen::Index i = 0; i < ball.normals.cols(); i += 2)
+    ball.normals.col(i).setConstant(std::numeric_limits<float>::quiet_NaN());
+  GraspPointParams params;
+  params.count = 16;
+  const auto chosen = sample_grasp_points(ball, params);
+  EXPECT_EQ(chosen.size(), 16u);
+  for (const auto i : chosen) EXPECT_EQ(i % 2, 1u) << i;
 }
 
 TEST(GraspPoints, EveryFaceOfABoxGetsAPoint) {

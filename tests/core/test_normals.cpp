@@ -32,14 +32,30 @@ TEST(Normals, SphereNormalsPointOutwardWithoutASensor) {
     EXPECT_GT(ball.normals.col(i).dot(truth.col(i)), 0.995f) << i;
 }
 
-TEST(Normals, IsolatedPointsAreReportedNotNaN) {
+// As in PCL: a neighbourhood that spans no plane gives a NaN normal, counted, never an invented
+// one (the descriptors of such a point are then invalid_normal).
+TEST(Normals, DegenerateNeighbourhoodsGetNaNNormals) {
   PointCloud c;
   c.points.resize(3, 2);
   c.points << 0, 1, 0, 0, 0, 0;
   NormalReport report;
   estimate_normals(c, {}, 1, &report);
   EXPECT_EQ(report.degenerate, 2u);
-  EXPECT_TRUE(c.normals.allFinite());
+  EXPECT_TRUE(c.normals.array().isNaN().all());
+  EXPECT_EQ(count_missing_normals(c), 2u);
+  EXPECT_EQ(count_invalid_normals(c), 0u);
+
+  // A plane with a stack of 12 copies of one far point (a UV sphere's pole has such stacks):
+  // the stack's 10 nearest neighbours are all one position, the plane is unaffected.
+  PointCloud plane = test::plane_grid(10, 0.002f);
+  plane.normals.resize(3, 0);
+  const Eigen::Index grid = plane.points.cols();
+  plane.points.conservativeResize(3, grid + 12);
+  for (Eigen::Index i = grid; i < grid + 12; ++i) plane.points.col(i) << 1.0f, 1.0f, 1.0f;
+  estimate_normals(plane, {}, 2, &report);
+  EXPECT_EQ(report.degenerate, 12u);
+  EXPECT_TRUE(plane.normals.leftCols(grid).allFinite());
+  EXPECT_TRUE(plane.normals.rightCols(12).array().isNaN().all());
 }
 
 TEST(Normals, ThreadCountDoesNotChangeTheResult) {

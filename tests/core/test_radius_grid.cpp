@@ -1,10 +1,13 @@
-// RadiusGrid against brute force, and its input checks.
+// RadiusGrid against brute force, and its input checks; the neighbour-count check of a radius.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
+#include "synthetic_clouds.h"
+
 #include "core/search/knn_index.h"
+#include "core/search/neighbour_counts.h"
 #include "core/search/radius_grid.h"
 
 namespace graspd {
@@ -77,6 +80,36 @@ TEST(KnnIndex, ReturnsTheKNearestSorted) {
   std::sort(all.begin(), all.end());
   for (int k = 0; k < 8; ++k)
     EXPECT_FLOAT_EQ(d2[static_cast<std::size_t>(k)], all[static_cast<std::size_t>(k)]);
+}
+
+// A radius in metres on a cloud in millimetres gathers only the point itself: counted, and
+// said plainly. One wider than the object is flagged too; a fitting one gives no warning.
+TEST(NeighbourCounts, SayWhenTheRadiusDoesNotFitTheCloudsScale) {
+  PointCloud plane = test::plane_grid(30, 0.002f);  // 61 × 61 points, 2 mm apart
+  const NeighbourCounts fits = count_neighbours(plane, 0.005f, 500, 2);
+  EXPECT_EQ(fits.sampled, 500u);
+  EXPECT_EQ(fits.median, 21u);  // the disc of radius 2.5 spacings holds 21 grid points
+  EXPECT_LE(fits.p5, fits.median);
+  EXPECT_GE(fits.p95, fits.median);
+  EXPECT_EQ(count_neighbours(plane, 0.005f, 500, 1).p5, fits.p5);
+  EXPECT_EQ(radius_scale_warning(plane, fits), "");
+  EXPECT_EQ(to_string(fits).rfind("neighbours within 0.005 m: median 21 (5%–95%: ", 0), 0u)
+      << to_string(fits);
+
+  PointCloud millimetres = plane;
+  millimetres.points *= 1000.0f;
+  const NeighbourCounts alone = count_neighbours(millimetres, 0.05f);
+  EXPECT_EQ(alone.sampled, 2000u);  // the default sample
+  EXPECT_EQ(alone.median, 1u);
+  const std::string warning = radius_scale_warning(millimetres, alone);
+  EXPECT_NE(warning.find("is the file in millimetres?"), std::string::npos) << warning;
+
+  const NeighbourCounts everything = count_neighbours(plane, 0.5f);
+  EXPECT_EQ(everything.median, plane.size());
+  EXPECT_NE(radius_scale_warning(plane, everything).find("covers most of the cloud"),
+            std::string::npos);
+  EXPECT_THROW(count_neighbours(plane, 0.0f), std::invalid_argument);
+  EXPECT_THROW(count_neighbours(PointCloud{}, 0.01f), std::invalid_argument);
 }
 
 }  // namespace

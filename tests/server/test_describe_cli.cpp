@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -110,6 +111,90 @@ TEST(DescribeCli, StoredNormalsGiveTheSameDescriptorsAsEstimatingThem) {
   EXPECT_NE(stored.err.find("normals: from the file"), std::string::npos);
 }
 
+// `graspd normals` on a Kinect frame keeps its 640 × 480 shape and its colours, so an index
+// names the same pixel in the input and the output.
+TEST(DescribeCli, NormalsKeepAKinectFramesShapeAndColours) {
+  const std::string out =
+      testing::TempDir() + "/scene_normals_" + std::to_string(getpid()) + ".pcd";
+  const CommandResult n = graspd("normals " + kScene + " --out " + out);
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  const std::string text = graspd::test::file_text(out);
+  const std::string header = text.substr(0, text.find("DATA"));
+  EXPECT_NE(header.find("FIELDS x y z normal_x normal_y normal_z rgba\n"), std::string::npos)
+      << header;
+  EXPECT_NE(header.find("WIDTH 640\nHEIGHT 480\n"), std::string::npos) << header;
+  EXPECT_NE(header.find("POINTS 307200\n"), std::string::npos) << header;
+  const std::string args = " --index 153920 --angle-deg 0,90 --threads 2";
+  const CommandResult original = graspd("describe " + kScene + args);
+  const CommandResult stored = graspd("describe " + out + " --normals file" + args);
+  ASSERT_EQ(original.exit_code, 0) << original.err;
+  ASSERT_EQ(stored.exit_code, 0) << stored.err;
+  EXPECT_EQ(stored.out, original.out);
+}
+
+// A flat 15 × 15 patch (`spacing` apart, 2 mm by default) with stored normals, as PCL writes
+// it: `nan_normals` get NaN, `broken` gets a normal of length 2.
+std::string patch_pcd(const std::string& name, std::initializer_list<int> nan_normals,
+                      int broken = -1, double spacing = 0.002) {
+  const std::string path =
+      testing::TempDir() + "/" + name + "_" + std::to_string(getpid()) + ".pcd";
+  std::ofstream out(path);
+  out << "VERSION .7\nFIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\n"
+         "TYPE F F F F F F\nCOUNT 1 1 1 1 1 1\nWIDTH 225\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+         "POINTS 225\nDATA ascii\n";
+  for (int i = 0; i < 225; ++i) {
+    out << spacing * (i % 15) << ' ' << spacing * (i / 15) << " 0 ";
+    if (std::find(nan_normals.begin(), nan_normals.end(), i) != nan_normals.end())
+      out << "nan nan nan\n";
+    else
+      out << "0 0 " << (i == broken ? 2 : 1) << '\n';
+  }
+  return path;
+}
+
+// PCL marks a normal it could not estimate with NaN: graspd uses the stored normals, and those
+// points' descriptors are invalid_normal, counted.
+TEST(DescribeCli, StoredNaNNormalsGiveInvalidNormalDescriptors) {
+  const std::string gappy = patch_pcd("gappy", {3, 10});
+  for (const std::string source : {"file", "auto"}) {
+    const CommandResult r = graspd("describe " + gappy + " --normals " + source +
+                                   " --index 3,4,10 --angle-deg 0 --radius 0.01");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = lines(r.out);
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_NE(rows[1].find(",nan"), std::string::npos) << rows[1];
+    EXPECT_EQ(rows[2].find("nan"), std::string::npos) << rows[2];
+    EXPECT_NE(rows[3].find(",nan"), std::string::npos) << rows[3];
+    EXPECT_NE(r.err.find("normals: from the file (2 NaN"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("invalid: 2 of 3, 2 invalid_normal"), std::string::npos) << r.err;
+  }
+  const CommandResult broken =
+      graspd("describe " + patch_pcd("broken", {3}, 5) + " --normals file");
+  EXPECT_EQ(broken.exit_code, 1);
+  EXPECT_NE(broken.err.find("1 points have infinite or non-unit normals, the first point 5 "
+                            "(file index 5) with (0, 0, 2)"),
+            std::string::npos)
+      << broken.err;
+}
+
+// The same patch in millimetres: descriptors still come out, but the neighbour counts are
+// shown and the misfit of a radius in metres is said plainly.
+TEST(DescribeCli, ACloudInMillimetresIsFlagged) {
+  const std::string args = " --normals file --index 112 --radius 0.005";
+  const CommandResult metres = graspd("describe " + patch_pcd("metres", {}) + args);
+  ASSERT_EQ(metres.exit_code, 0) << metres.err;
+  EXPECT_NE(metres.err.find("neighbours within 0.005 m: median 21 "), std::string::npos)
+      << metres.err;
+  EXPECT_EQ(metres.err.find("warning"), std::string::npos) << metres.err;
+  const CommandResult mm = graspd("describe " + patch_pcd("mm", {}, -1, 2.0) + args);
+  ASSERT_EQ(mm.exit_code, 0) << mm.err;
+  EXPECT_NE(mm.err.find("neighbours within 0.005 m: median 1 "), std::string::npos) << mm.err;
+  EXPECT_NE(mm.err.find("warning: the radius 0.005 m gathers a median of 1 neighbours"),
+            std::string::npos)
+      << mm.err;
+  EXPECT_NE(mm.err.find("is the file in millimetres?"), std::string::npos) << mm.err;
+}
+
 TEST(DescribeCli, SummaryPrintsTheBandTable) {
   const CommandResult r = graspd("describe " + kMilk + " --summary --radius 0.02");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -131,8 +216,26 @@ TEST(DescribeCli, ErrorsAreClearAndNonZero) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--index 0 is not a valid point"), std::string::npos) << r.err;
 
-  r = graspd("describe " + kMilk + " --index 999999");
+  r = graspd("describe " + kMilk + " --index 999999");  // milk.pcd has no NaN points to blame
   EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--index 999999 is beyond the file, whose points are numbered 0 to 13703"),
+            std::string::npos)
+      << r.err;
+
+  // Flags that would be ignored silently are usage errors.
+  r = graspd("describe " + kMilk + " --summary --out x.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out excludes --summary"), std::string::npos) << r.err;
+  r = graspd("describe " + kMilk + " --method shot --frame lrf --index 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--frame: is a DCH parameter, and --method shot would ignore it"),
+            std::string::npos)
+      << r.err;
+  r = graspd("describe " + kMilk + " --method fpfh --index 1 --angle-deg 0,90");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("fpfh is rotation invariant, so the 2 roll angles give identical rows"),
+            std::string::npos)
+      << r.err;
 
   r = graspd("describe " + kMilk + " --frame effector");
   EXPECT_EQ(r.exit_code, 1);
@@ -166,6 +269,13 @@ TEST(CaptureCli, SensesAStockObjectForDescribe) {
   const CommandResult unknown = graspd("capture --object teapot --out " + pcd);
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.err.find("drill"), std::string::npos) << unknown.err;
+  const CommandResult nowhere =
+      graspd("capture --object drill --objects-dir /nonexistent --out " + pcd);
+  EXPECT_EQ(nowhere.exit_code, 1);
+  EXPECT_NE(nowhere.err.find("stock object 'drill' is not in the objects folder '/nonexistent' "
+                             "(no cordless_drill there; the folder does not exist)"),
+            std::string::npos)
+      << nowhere.err;
   const CommandResult blind =
       graspd("capture --object can --camera 0,0,5 --look-at 1,0,6 --out " + pcd);
   EXPECT_EQ(blind.exit_code, 1);

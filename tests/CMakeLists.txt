@@ -115,6 +115,12 @@ set_tests_properties(k8s_manifests PROPERTIES TIMEOUT 300 PROCESSORS 2)
 # The fuzzers, and the ASan+UBSan suite (a clang sub-build of this tree) that runs them.
 add_subdirectory(fuzz)
 
+# `pip install clients/python` into a fresh virtual environment, and an example run from it.
+add_test(NAME python_install
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/python_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    ${GRASPD_PYTHON})
+set_tests_properties(python_install PROPERTIES TIMEOUT 300)
+
 # `cmake --install` gives the container image's layout, and the installed programs use it.
 add_test(NAME install_layout
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install_layout.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -10,11 +10,8 @@ start them twice: it picks up the same jobs and their stored results.
 
 import argparse
 import csv
-import os
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from graspd import Client  # noqa: E402
+from graspd import Client
 
 
 def main():

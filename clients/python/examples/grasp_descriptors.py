@@ -1,18 +1,17 @@
 #!/usr/bin/env python3
 """Descriptors at grasp points: sweep an object, capture its cloud, and compute DCH at the
 cloud point nearest each attempted grasp point, at the attempt's roll angle — the (descriptor,
-label) pairs a grasp classifier learns from. Writes them as .npy (with NumPy) or CSV.
+label) pairs a grasp classifier learns from (unfeasible attempts left out, as in the paper).
+Writes them as .npy (with NumPy) or CSV.
 
+    pip install clients/python   # once
     python3 grasp_descriptors.py --data-dir /srv/graspd --object can --out can_dch
 """
 
 import argparse
 import csv
-import os
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from graspd import Client  # noqa: E402
+from graspd import Client
 
 try:
     import numpy as np
@@ -33,7 +32,9 @@ def main():
         obj = c.submit_object(type="model", source=args.object)
         job = c.start_sweep(objects=[{"object": obj["id"], "points_per_pose": args.points}])
         c.wait(job)
-        records = list(c.results(job))
+        # As in the paper, an attempt the gripper could not be placed for says nothing about the
+        # grasp: unfeasible attempts are left out, successes are 1 and failures 0.
+        records = [r for r in c.results(job) if r["outcome"] != "unfeasible"]
         # The sweep's support top is the Gazebo table's (z = 1.015 m); capture the object
         # upright on that table, as the sweep's single default pose has it.
         cloud = c.capture(obj["id"])
@@ -42,6 +43,8 @@ def main():
             matrix, _ = c.descriptors(cloud["object"], coordinates=[r["point"]], angles_deg=[r["roll_deg"]])
             features.append(list(matrix[0]))
         labels = [1 if r["outcome"] == "success" else 0 for r in records]
+        if not records:
+            raise SystemExit("every attempt was unfeasible: nothing to label")
         if np is not None:
             np.save(args.out + "_X.npy", np.array(features, dtype="f4"))
             np.save(args.out + "_y.npy", np.array(labels, dtype="i4"))

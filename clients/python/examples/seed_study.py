@@ -10,12 +10,9 @@ the same jobs (and a finished job's stored results) instead of starting them aga
 """
 
 import argparse
-import os
 import statistics
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from graspd import Client  # noqa: E402
+from graspd import Client
 
 
 def main():

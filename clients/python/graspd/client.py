@@ -138,8 +138,10 @@ class Client:
         del self._buffer[:end + 1]
         return json.loads(line)
 
-    def call(self, method, **params):
-        """Sends one request and returns its result; raises RpcError or ConnectionLost."""
+    def call(self, method, /, **params):
+        """Sends one request and returns its result; raises RpcError or ConnectionLost.
+        `method` is positional-only, so a parameter of that name (descriptor.compute's
+        method="shot") passes through to the server."""
         request_id = self._next_id
         self._next_id += 1
         message = {"jsonrpc": "2.0", "id": request_id, "method": method, "params": params}

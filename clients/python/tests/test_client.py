@@ -15,6 +15,9 @@ sys.path.insert(0, os.path.join(HERE, ".."))
 import graspd  # noqa: E402
 from graspd import Client, RpcError  # noqa: E402
 
+# The examples import the installed package; here, the source tree stands in for it
+# (tests/python_install.sh runs one from a real installation).
+EXAMPLES_ENV = dict(os.environ, PYTHONPATH=os.path.join(HERE, ".."))
 BINARY = os.environ.get("GRASPD_BINARY", os.path.join(HERE, "../../../build/server/graspd"))
 # The factor on this file's waiting limits; tests/fuzz/sanitize_all.sh sets it for a sanitized
 # (several times slower) server.
@@ -117,6 +120,26 @@ class ClientTest(unittest.TestCase):
             self.assertTrue(all(not math.isnan(float(v)) for v in matrix[0]))
             c.delete_object(cloud["id"])
 
+    def test_every_descriptor_method(self):
+        """Every method descriptor.compute offers, named as `method=` through descriptors()."""
+        with self.client(use_numpy=False) as c:
+            cloud = c.submit_cloud(self.grid(), normals=[[0, 0, 1]] * 441, name="plane")
+            spec = next(m for m in c.discover()["methods"] if m["name"] == "descriptor.compute")
+            offered = next(p for p in spec["params"] if p["name"] == "method")["schema"]["enum"]
+            self.assertEqual(set(offered), {"dch", "shot", "spin", "fpfh"})
+            dims = {"dch": 72, "shot": 352, "spin": 153, "fpfh": 33}
+            for method in offered:
+                matrix, result = c.descriptors(cloud["id"], points=[220], method=method,
+                                               radius_m=0.01)
+                self.assertEqual(result["method"], method)
+                self.assertEqual(result["shape"], [1, dims[method]])
+                self.assertEqual(len(matrix[0]), dims[method])
+            # call() itself passes a parameter named "method" through.
+            result = c.call("descriptor.compute", object=cloud["id"], points=[220], method="fpfh",
+                            radius_m=0.01)
+            self.assertEqual(result["dim"], 33)
+            c.delete_object(cloud["id"])
+
     def test_descriptors_without_numpy(self):
         self.check_descriptors(use_numpy=False)
 
@@ -150,13 +173,13 @@ class ClientTest(unittest.TestCase):
             csv_path = os.path.join(out_dir, "attempts.csv")
             run = subprocess.run([sys.executable, os.path.join(examples, "batch_sweep.py"), "--data-dir",
                                   self.server.dir, "--seeds", "1", "2", "--points", "2", "--out", csv_path],
-                                 capture_output=True, text=True, timeout=300 * SCALE)
+                                 capture_output=True, text=True, timeout=300 * SCALE, env=EXAMPLES_ENV)
             self.assertEqual(run.returncode, 0, run.stderr)
             with open(csv_path, encoding="utf-8") as f:
                 self.assertEqual(len(f.readlines()), 1 + 2 * 16)  # header + 2 seeds × 2 poses × 2 points × 4 rolls
             run = subprocess.run([sys.executable, os.path.join(examples, "grasp_descriptors.py"), "--data-dir",
                                   self.server.dir, "--points", "2", "--out", os.path.join(out_dir, "can")],
-                                 capture_output=True, text=True, timeout=300 * SCALE)
+                                 capture_output=True, text=True, timeout=300 * SCALE, env=EXAMPLES_ENV)
             self.assertEqual(run.returncode, 0, run.stderr)
             self.assertIn("wrote", run.stdout)
         finally:
@@ -167,7 +190,7 @@ class ClientTest(unittest.TestCase):
         run = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"), "--data-dir",
                               self.server.dir, "--seeds", "1", "--rows", "dch", "roll",
                               "--bootstrap", "100"], capture_output=True, text=True,
-                             timeout=600 * SCALE)
+                             timeout=600 * SCALE, env=EXAMPLES_ENV)
         self.assertEqual(run.returncode, 0, run.stderr)
         # The printed AUCs are those of the report the server wrote.
         with open(os.path.join(self.server.dir, "reports", "seed-study-paper-1", "results.json"),
@@ -183,7 +206,7 @@ class ClientTest(unittest.TestCase):
             again = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"),
                                     "--data-dir", self.server.dir, "--seeds", "1", "--rows", "dch",
                                     "roll", "--bootstrap", "100"], capture_output=True, text=True,
-                                   timeout=120 * SCALE)
+                                   timeout=120 * SCALE, env=EXAMPLES_ENV)
             self.assertEqual(again.stdout, run.stdout)
             self.assertEqual(len([j for j in c.jobs() if j["kind"] == "experiment"]), 1)
             # Its models score new candidates on a sensed cloud.

@@ -31,7 +31,8 @@ add_library(graspd_core
   io/ply_format.cpp
   io/descriptor_writer.cpp
 )
-target_include_directories(graspd_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(graspd_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/graspd>)
 target_link_libraries(graspd_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(graspd_core PRIVATE ${GRASPD_WARNINGS})
 # Linked into the plug-in module too, so it must be position independent.
@@ -66,7 +67,32 @@ add_library(graspd_learning
   learning/grid_search.cpp
   learning/roc.cpp
 )
-target_include_directories(graspd_learning PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(graspd_learning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/graspd>)
 target_include_directories(graspd_learning SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
 target_link_libraries(graspd_learning PUBLIC graspd_core PRIVATE ${LIBSVM_LIBRARY})
 target_compile_options(graspd_learning PRIVATE ${GRASPD_WARNINGS})
+
+# The installed library for other projects: find_package(graspd) gives graspd::core and
+# graspd::learning (static, with the headers under include/graspd, included as
+# "core/features/dch.h"); graspdConfig.cmake finds their Eigen and OpenMP.
+# tests/cmake_consumer.sh builds a small project against an installed copy.
+set_target_properties(graspd_core PROPERTIES EXPORT_NAME core)
+set_target_properties(graspd_learning PROPERTIES EXPORT_NAME learning)
+install(TARGETS graspd_core graspd_learning EXPORT graspdTargets
+  ARCHIVE DESTINATION lib)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/graspd/core
+  FILES_MATCHING PATTERN "*.h"
+  # Private to their .cpp files: the file decoders, the DCH inner loops, the plug-in's table.
+  PATTERN "cloud_formats.h" EXCLUDE PATTERN "dch_kernel.h" EXCLUDE
+  PATTERN "pcl_baseline_table.h" EXCLUDE)
+install(EXPORT graspdTargets NAMESPACE graspd:: DESTINATION lib/cmake/graspd)
+include(CMakePackageConfigHelpers)
+set(GRASPD_PCL_MODULE_INSTALL lib/graspd/libgraspd_pcl.so)  # where graspd_pcl is installed
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/graspdConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/graspdConfig.cmake INSTALL_DESTINATION lib/cmake/graspd
+  PATH_VARS GRASPD_PCL_MODULE_INSTALL)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/graspdConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/graspdConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/graspdConfigVersion.cmake DESTINATION lib/cmake/graspd)

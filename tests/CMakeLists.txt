@@ -121,6 +121,11 @@ add_test(NAME python_install
     ${GRASPD_PYTHON})
 set_tests_properties(python_install PROPERTIES TIMEOUT 300)
 
+# Another project builds against the installed graspd with find_package(graspd).
+add_test(NAME cmake_consumer
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cmake_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 300)
+
 # `cmake --install` gives the container image's layout, and the installed programs use it.
 add_test(NAME install_layout
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install_layout.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

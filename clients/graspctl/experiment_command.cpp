@@ -128,7 +128,7 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
           ->delimiter(',');
   plan->add_flag("--all", args->all_points, "every point of the cloud is a candidate")
       ->excludes(points);
-  plan->add_option("--angles", args->angles, "rolls in degrees (default 0,45,90,135)")
+  plan->add_option("--angle-deg", args->angles, "rolls in degrees (default 0,45,90,135)")
       ->delimiter(',');
   plan->add_option("--top", args->top, "how many of the best to print")->check(CLI::Range(1, 1000));
   plan->callback([&o, &action, args] {

@@ -48,7 +48,7 @@ void add_sweep(CLI::App& app, const Options& o, Action& action) {
                    "start orientation ROLL,PITCH,YAW in radians (repeatable)")
       ->delimiter(',');
   sweep
-      ->add_option("--angles", args->angles_deg,
+      ->add_option("--angle-deg", args->angles_deg,
                    "roll angles in degrees A,B,… (default 0,45,90,135)")
       ->delimiter(',');
   sweep->add_option("--key", args->key, "client key: retrying with it does not start a second job");

@@ -2,9 +2,12 @@
 // output by default and the server's JSON with --json, a progress bar while following a job.
 //
 // Exit codes: 0 success; 1 the server answered with an error; 2 usage error; 3 no connection
-// (or it broke); 4 a followed job ended failed or cancelled.
+// (or it broke); 4 a followed job ended failed or cancelled. `graspctl help`, no command or an
+// unknown one print the list of commands.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <iostream>
+#include <string>
 
 #include "commands.h"
 
@@ -13,9 +16,11 @@ using graspd::proto::RpcError;
 using namespace graspd::graspctl;
 
 int main(int argc, char** argv) {
-  CLI::App app{"graspctl — command-line client of the graspd experiment server"};
+  CLI::App app{"graspctl — command-line client of the graspd experiment server", "graspctl"};
   app.set_version_flag("--version", std::string("graspctl ") + GRASPD_VERSION);
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // --help shows every default
+  app.fallthrough();  // the options above also after the command: graspctl info --json
   Options o;
   app.add_option("--connect", o.connect,
                  "tcp://HOST:PORT, HOST:PORT or unix:PATH (env GRASPD_CONNECT)");
@@ -32,11 +37,18 @@ int main(int argc, char** argv) {
   add_experiment_command(app, o, action);
   add_model_commands(app, o, action);
 
+  if (argc == 2 && std::string(argv[1]) == "help") {
+    std::cout << app.help();
+    return 0;
+  }
   try {
     app.parse(argc, argv);
     return action ? action() : 0;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // --help is not an error
+    const int code = app.exit(e);  // --help is not an error
+    // No command, or an unknown one: the list of commands after CLI11's message.
+    if (code != 0 && app.get_subcommands().empty()) std::cerr << '\n' << app.help();
+    return code == 0 ? 0 : 2;
   } catch (const RpcError& e) {
     std::fprintf(stderr, "graspctl: server error %d: %s\n", static_cast<int>(e.code()), e.what());
     return 1;

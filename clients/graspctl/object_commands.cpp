@@ -136,7 +136,8 @@ void add_describe(CLI::App& app, const Options& o, Action& action) {
   auto* describe = app.add_subcommand("describe", "descriptors of a cloud object at points");
   describe->add_option("object", args->object)->required();
   describe->add_option("--points", args->points, "point indices I,J,K")->delimiter(',')->required();
-  describe->add_option("--angles", args->angles_deg, "roll angles in degrees A,B")->delimiter(',');
+  describe->add_option("--angle-deg", args->angles_deg, "roll angles in degrees A,B")
+      ->delimiter(',');
   describe->add_option("--method", args->method, "dch, shot, spin, fpfh");
   describe->add_option("--preset", args->preset, "DCH preset");
   describe->add_option("--radius", args->radius_m, "support radius (m)");

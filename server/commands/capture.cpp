@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "commands/commands.h"
+#include "commands/number_validators.h"
 #include "commands/stock_objects.h"
 #include "core/io/cloud_io.h"
 #include "objects/object_library.h"
@@ -88,7 +89,7 @@ void add_capture_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--noise", o.params.noise.enabled,
                 "Kinect-like axial noise, quantisation and grazing dropouts");
   cmd->add_option("--seed", o.params.noise.seed, "noise seed");
-  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)");
+  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
   cmd->add_option("--out", o.out, "output .pcd")->required();
   cmd->callback([options, &exit_code] {
     run_guarded("capture", exit_code, [&] { return run_capture(*options); });

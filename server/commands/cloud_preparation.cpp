@@ -25,7 +25,8 @@ void add_cloud_options(CLI::App& app, CloudPreparation& prep) {
       ->check(CLI::Range(3, 1000));
   app.add_option("--normal-radius", prep.normals.radius_m,
                  "radius (m) for PCA normals instead of k nearest")
-      ->check(positive_number());
+      ->check(positive_number())
+      ->default_str("off");
   app.add_option("--normal-orientation", prep.orientation,
                  "auto (toward the sensor when the file has a viewpoint), sensor or outward")
       ->check(CLI::IsMember({"auto", "sensor", "outward"}));

@@ -332,44 +332,58 @@ void add_describe_command(CLI::App& app, int& exit_code) {
                   "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
       ->check(CLI::IsMember(dch_preset_names()));
   cmd->add_option("--radius", o.radius_m, "support radius in metres (overrides the preset's)")
-      ->check(positive_number());
-  cmd->add_option("--bands", o.bands, "number of bands")->check(CLI::Range(1, 360));
+      ->check(positive_number())
+      ->default_str("the preset's");
+  cmd->add_option("--bands", o.bands, "number of bands")
+      ->check(CLI::Range(1, 360))
+      ->default_str("the preset's");
   cmd->add_option("--band-half-width", o.band_half_width_m, "band half-width in metres")
-      ->check(positive_number());
+      ->check(positive_number())
+      ->default_str("the preset's");
   cmd->add_option("--band-shape", o.band_shape, "half (half-line bands) or full (full-line)")
-      ->check(CLI::IsMember({"half", "full"}));
+      ->check(CLI::IsMember({"half", "full"}))
+      ->default_str("the preset's");
   cmd->add_option("--statistic", o.statistic, "histogram, or mean (mean angle per distance bin)")
-      ->check(CLI::IsMember({"histogram", "mean"}));
+      ->check(CLI::IsMember({"histogram", "mean"}))
+      ->default_str("the preset's");
   cmd->add_option("--bin-width-deg", o.bin_width_deg, "histogram bin width in degrees")
-      ->check(positive_number());
-  cmd->add_option("--angle-min-deg", o.angle_min_deg, "lower edge of the histogram range");
-  cmd->add_option("--angle-max-deg", o.angle_max_deg, "upper edge of the histogram range");
+      ->check(positive_number())
+      ->default_str("the preset's");
+  cmd->add_option("--angle-min-deg", o.angle_min_deg, "lower edge of the histogram range")
+      ->default_str("the preset's");
+  cmd->add_option("--angle-max-deg", o.angle_max_deg, "upper edge of the histogram range")
+      ->default_str("the preset's");
   cmd->add_flag("--strict-range", o.strict_range,
                 "floor binning: angles below the range are not counted (the presets truncate)");
   cmd->add_flag("--no-normalize", o.no_normalize, "histogram counts instead of per-band fractions");
   cmd->add_option("--distance-bins", o.distance_bins, "distance bins for --statistic mean")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--frame", o.frame, "reference frame: global (default), effector or lrf")
-      ->check(CLI::IsMember({"global", "effector", "lrf"}));
-  cmd->add_option("--axis", o.axis, "global frame axis X,Y,Z (default 0,-1,0)")
+      ->check(CLI::Range(1, 1000))
+      ->default_str("the preset's");
+  cmd->add_option("--frame", o.frame, "reference frame: global, effector or lrf")
+      ->check(CLI::IsMember({"global", "effector", "lrf"}))
+      ->default_str("global");
+  cmd->add_option("--axis", o.axis, "global frame axis X,Y,Z")
       ->expected(3)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->default_str("0,-1,0");
   cmd->add_option("--effector-z", o.effector_z, "effector frame: the gripper's Z axis X,Y,Z")
       ->expected(3)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->default_str("none");
   cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf");
-  cmd->add_option("--index", o.indices,
-                  "point indices in the file I,J,… (repeatable); default: all")
-      ->delimiter(',');
-  cmd->add_option("--angle-deg", o.angles_deg,
-                  "roll angles in degrees A,B,… (repeatable); default 0")
-      ->delimiter(',');
+  cmd->add_option("--index", o.indices, "point indices in the file I,J,… (repeatable)")
+      ->delimiter(',')
+      ->default_str("all");
+  cmd->add_option("--angle-deg", o.angles_deg, "roll angles in degrees A,B,… (repeatable)")
+      ->delimiter(',')
+      ->default_str("0");
   cmd->add_option("--threads", o.cloud.threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   cmd->add_option("--format", o.format,
-                  "csv, json or npy (default: --out's extension when it is one of those, else csv)")
-      ->check(CLI::IsMember({"csv", "json", "npy"}));
-  CLI::Option* out = cmd->add_option("--out", o.out, "output file (default: stdout)");
+                  "csv, json or npy (from --out's extension when it is one of those, else csv)")
+      ->check(CLI::IsMember({"csv", "json", "npy"}))
+      ->default_str("from --out");
+  CLI::Option* out = cmd->add_option("--out", o.out, "output file")->default_str("stdout");
   cmd->add_flag("--summary", o.summary_only,
                 "print a summary table on stdout instead of writing the descriptors")
       ->excludes(out);

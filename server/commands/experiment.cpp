@@ -235,8 +235,7 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--object-set", o.object_set, "schulz2017 (the authors') or gazebo (stock)")
       ->check(CLI::IsMember({"schulz2017", "gazebo"}));
   cmd->add_option("--seed", o.seed, "seed for sampling, noise, folds and the bootstrap");
-  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
   cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
   cmd->add_option("--smooth-sigma", o.smooth_sigma_m,
                   "Gaussian smoothing of the sensed clouds before normals, sigma in metres")

@@ -6,6 +6,7 @@
 
 #include "commands/cloud_preparation.h"
 #include "commands/commands.h"
+#include "commands/number_validators.h"
 
 namespace graspd::commands {
 
@@ -25,7 +26,7 @@ void add_normals_command(CLI::App& app, int& exit_code) {
          "with the normals")
       ->required();
   cmd->add_option("--threads", options->cloud.threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   add_cloud_options(*cmd, options->cloud);
   cmd->callback([options, &exit_code] {
     run_guarded("normals", exit_code, [&] {

@@ -12,6 +12,8 @@ namespace graspd::commands {
 
 namespace {
 
+constexpr long long kMaxThreads = 1024;
+
 // A CLI11 check: empty when `text` is a number that satisfies `ok`, else why not.
 CLI::Validator number_check(bool (*ok)(double), const char* rule, const char* name) {
   return CLI::Validator(
@@ -39,6 +41,25 @@ CLI::Validator positive_number() {
 CLI::Validator finite_number() {
   return number_check([](double v) { return static_cast<bool>(std::isfinite(v)); }, "finite",
                       "NUMBER");
+}
+
+CLI::Validator thread_count() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        long long value = -1;
+        try {
+          std::size_t used = 0;
+          value = std::stoll(text, &used);
+          if (used != text.size()) value = -1;
+        } catch (const std::exception&) {
+          value = -1;
+        }
+        if (value < 0 || value > kMaxThreads)
+          return "must be 0 (every core) or a thread count from 1 to " +
+                 std::to_string(kMaxThreads) + ", got '" + text + "'";
+        return {};
+      },
+      "0-1024");
 }
 
 CLI::Validator shard_text() {

@@ -2,9 +2,11 @@
 // variable or a --config file; flags win, then the environment, then the file).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 
 #include "commands/commands.h"
+#include "commands/number_validators.h"
 #include "commands/stock_objects.h"
 #include "daemon/server.h"
 
@@ -74,7 +76,10 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--bind", c.bind_address, "TCP address; other than loopback needs --token")
       ->envname("GRASPD_BIND")
       ->capture_default_str();
-  cmd->add_flag("!--no-tcp", c.tcp, "serve the Unix socket only");
+  // A plain flag, not CLI11's negated form, so that GRASPD_NO_TCP=1 and `no_tcp = true` in a
+  // settings file mean what they say (a negated flag inverts a value it is given).
+  auto no_tcp = std::make_shared<bool>(false);
+  cmd->add_flag("--no-tcp", *no_tcp, "serve the Unix socket only");
   cmd->add_option("--unix-socket", c.unix_socket,
                   "socket path (default DATA_DIR/graspd.sock; none: off)")
       ->envname("GRASPD_UNIX_SOCKET");
@@ -84,6 +89,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->envname("GRASPD_OBJECTS_DIR");
   cmd->add_option("--workers", c.workers, "worker threads (0: one per core)")
+      ->check(thread_count())
       ->envname("GRASPD_WORKERS");
   cmd->add_option("--worker-nice", c.worker_nice, "nice increment of the worker threads (0…19)")
       ->capture_default_str();
@@ -119,9 +125,18 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--max-job-poses", l.max_poses_per_job, "start poses one sweep may plan")
       ->capture_default_str();
-  cmd->callback([config, config_file, cmd, &exit_code] {
+  // Every flag can come from the environment too: --max-points is GRASPD_MAX_POINTS.
+  for (CLI::Option* option : cmd->get_options()) {
+    if (!option->get_envname().empty() || option->get_lnames().empty()) continue;
+    std::string name = option->get_lnames().front();
+    if (name == "help") continue;
+    for (char& ch : name) ch = ch == '-' ? '_' : static_cast<char>(std::toupper(ch));
+    option->envname("GRASPD_" + name);
+  }
+  cmd->callback([config, config_file, no_tcp, cmd, &exit_code] {
     run_guarded("serve", exit_code, [&] {
       if (!config_file->empty()) apply_config_file(*cmd, *config_file);
+      config->tcp = !*no_tcp;
       return server::run_server(*config);
     });
   });

@@ -37,7 +37,9 @@ struct SweepOptions {
   std::string cache_dir;
   std::vector<std::vector<double>> poses;  // ROLL,PITCH,YAW (rad) per start pose
   int points = 5;
-  std::vector<double> angles_deg;  // empty: the paper's set of 4; {4} or {5}: that set
+  std::string angle_set = "4";              // --angle-set: the paper's set of 4 or of 5 rolls
+  std::vector<double> angles_deg;           // --angle-deg: these rolls instead (the set "custom")
+  std::vector<std::string> retired_angles;  // --angles, refused with a pointer to the two above
   std::uint64_t seed = 1;
   int threads = 0;
   bool paper = false;
@@ -107,22 +109,16 @@ void print_pose_table(const std::map<std::array<std::string, 3>, Counts>& table)
   }
 }
 
-// The roll angles of --angles and the name the summary gives them.
-PaperSweep angle_sweep(const std::vector<double>& angles_deg) {
-  const bool set_of_5 = angles_deg == std::vector<double>{5.0};
-  if (angles_deg.empty() || angles_deg == std::vector<double>{4.0} || set_of_5) {
-    const int set = set_of_5 ? 5 : 4;
-    PaperSweep job{std::to_string(set), {}};
-    job.config.angles_deg = angle_set(set);
+// The roll angles of --angle-set or --angle-deg and the set's name in the records and the
+// summary: "4", "5", or "custom" for a list, as the server names them.
+PaperSweep angle_sweep(const SweepOptions& o) {
+  if (o.angles_deg.empty()) {
+    PaperSweep job{o.angle_set, {}};
+    job.config.angles_deg = angle_set(std::stoi(o.angle_set));
     return job;
   }
-  PaperSweep job{"", {}};
-  for (const double a : angles_deg) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%s%g", job.angle_set_name.empty() ? "" : ",", a);
-    job.angle_set_name += text;
-  }
-  job.config.angles_deg = angles_deg;
+  PaperSweep job{"custom", {}};
+  job.config.angles_deg = o.angles_deg;
   return job;
 }
 
@@ -151,7 +147,7 @@ int run_sweep_command(const SweepOptions& o) {
   } else {
     if (o.objects.empty())
       throw std::invalid_argument("give --object NAME (repeatable), --paper or --scaled");
-    PaperSweep job = angle_sweep(o.angles_deg);
+    PaperSweep job = angle_sweep(o);
     if (o.sampler != "kmeans" && o.sampler != "labels")
       throw std::invalid_argument("--sampler takes kmeans or labels");
     job.config.sampler = o.sampler == "labels" ? GraspSampler::labels : GraspSampler::kmeans;
@@ -264,12 +260,18 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
       ->delimiter(',')
       ->check(finite_number());
   cmd->add_option("--points", o.points, "grasp points per pose")->check(CLI::Range(1, 1000));
-  cmd->add_option("--angles", o.angles_deg, "4, 5 (the paper's sets) or a list of degrees")
+  CLI::Option* set = cmd->add_option("--angle-set", o.angle_set,
+                                     "the paper's rolls: 4 (0,45,90,135) or 5 (0,36,72,108,144)")
+                         ->check(CLI::IsMember({"4", "5"}));
+  cmd->add_option("--angle-deg", o.angles_deg, "these rolls in degrees A,B,… instead of a set")
       ->delimiter(',')
-      ->check(finite_number());
+      ->check(finite_number())
+      ->default_str("none")
+      ->excludes(set);
+  // --angles meant a set (4) or a list of degrees (4,5): gone, with a pointer to its successors.
+  cmd->add_option("--angles", o.retired_angles)->group("");
   cmd->add_option("--seed", o.seed, "seed for grasp-point sampling and sensor noise");
-  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
   cmd->add_flag("--paper", o.paper, "the paper's data set (Tables 1 and 2)");
   cmd->add_flag("--scaled", o.scaled, "the paper's data set scaled up: every pose, finer sampling");
   cmd->add_option("--object-set", o.object_set,
@@ -290,6 +292,10 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
       ->needs(out);
   o.physics.add_to(*cmd);
   cmd->callback([options, &exit_code] {
+    if (!options->retired_angles.empty())
+      throw CLI::ValidationError("--angles",
+                                 "is gone: --angle-set 4|5 names one of the paper's "
+                                 "roll sets, --angle-deg A,B lists degrees");
     run_guarded("sweep", exit_code, [&] { return run_sweep_command(*options); });
   });
 }

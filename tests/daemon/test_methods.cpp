@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "proto/base64.h"
@@ -324,7 +325,7 @@ TEST_F(Methods, Graspctl) {
   std::tie(rc, out) = run_command(ctl + "--json capture " + id);
   ASSERT_EQ(rc, 0) << out;
   const std::string cloud = json::parse(out)["object"];
-  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angles 0,90");
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angle-deg 0,90");
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0 --points 1,2");
@@ -337,7 +338,7 @@ TEST_F(Methods, Graspctl) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("ROLL,PITCH,YAW"), std::string::npos) << out;
   std::tie(rc, out) = run_command(ctl + "--json sweep --object " + id +
-                                  " --points 2 --pose 0,0,0 --angles 0,90 --follow");
+                                  " --points 2 --pose 0,0,0 --angle-deg 0,90 --follow");
   ASSERT_EQ(rc, 0) << out;
   const json job = json::parse(out);
   EXPECT_EQ(job["state"], "succeeded");
@@ -372,6 +373,46 @@ TEST(Binaries, EveryOneHasVersionAndUsageExitCodes) {
     EXPECT_EQ(out.rfind(name + " ", 0), 0u) << out;
     EXPECT_EQ(run_command(binary + " --no-such-flag 2>/dev/null").first, 2) << name;
   }
+}
+
+// The command-line conventions every binary keeps: help lists the commands, an unknown command
+// is a usage error that lists them, --help shows defaults, graspctl's options also come after
+// the command, a thread count has a sane range, and every serve flag has its GRASPD_ variable.
+TEST(Binaries, HelpDefaultsAndEnvironmentFollowOneConvention) {
+  const std::string graspd = GRASPD_BINARY, graspctl = GRASPCTL_BINARY;
+  for (const std::string& binary : {graspd, graspctl}) {
+    const auto [rc, out] = run_command(binary + " help");
+    EXPECT_EQ(rc, 0) << binary;
+    EXPECT_NE(out.find("describe"), std::string::npos) << out;
+  }
+  auto [rc, out] = run_command(graspd + " frobnicate 2>&1");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("unknown command 'frobnicate'"), std::string::npos) << out;
+  EXPECT_NE(out.find("experiment"), std::string::npos) << out;
+  std::tie(rc, out) = run_command(graspd + " describe --help");
+  EXPECT_NE(out.find("--preset TEXT:{schulz2017-grasp,schulz2017-label}=schulz2017-grasp"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("--radius FLOAT:POSITIVE=the preset's"), std::string::npos) << out;
+  std::tie(rc, out) = run_command(graspd + " describe x.pcd --threads 5000 2>&1");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("must be 0 (every core) or a thread count from 1 to 1024, got '5000'"),
+            std::string::npos)
+      << out;
+  // After the command: reaches the (absent) server, so no usage error (exit 3, not 2).
+  EXPECT_EQ(run_command(graspctl + " info --json --connect 127.0.0.1:1 2>/dev/null").first, 3);
+  std::tie(rc, out) = run_command(graspd + " serve --help");
+  std::istringstream lines(out);
+  int flags = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const auto at = line.find("  --");
+    if (at != 0 || line.find("--help") != std::string::npos) continue;
+    ++flags;
+    EXPECT_NE(line.find("(Env:GRASPD_"), std::string::npos) << line;
+  }
+  EXPECT_GE(flags, 20);
+  EXPECT_NE(out.find("(Env:GRASPD_MAX_POINTS)"), std::string::npos) << out;
+  EXPECT_NE(out.find("(Env:GRASPD_NO_TCP)"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -289,7 +289,7 @@ namespace {
 TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
   const std::string out = testing::TempDir() + "/sweep_" + std::to_string(getpid()) + ".jsonl";
   const CommandResult r =
-      graspd("sweep --object can --points 2 --angles 0,90 --threads 2 --out " + out);
+      graspd("sweep --object can --points 2 --angle-deg 0,90 --threads 2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("success"), std::string::npos) << r.out;
   std::ifstream in(out);
@@ -305,9 +305,19 @@ TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
     EXPECT_EQ(record["physics"]["solver_iterations"], 50);
   }
   // Lists are CLI11 delimited options: a bad item is a usage error naming it.
-  const CommandResult bad = graspd("sweep --object can --angles 10,abc");
+  const CommandResult bad = graspd("sweep --object can --angle-deg 10,abc");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("'abc' is not a number"), std::string::npos) << bad.err;
+  // A set and a list of degrees have their own flags: --angles, which meant both, says so.
+  const CommandResult both = graspd("sweep --object can --angle-set 5 --angle-deg 4");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("--angle-set excludes --angle-deg"), std::string::npos) << both.err;
+  const CommandResult retired = graspd("sweep --object can --angles 4");
+  EXPECT_EQ(retired.exit_code, 2);
+  EXPECT_NE(retired.err.find("--angle-set 4|5 names one of the paper's roll sets, --angle-deg A,B "
+                             "lists degrees"),
+            std::string::npos)
+      << retired.err;
   const CommandResult nan_pose = graspd("sweep --object can --pose 0,nan,0");
   EXPECT_EQ(nan_pose.exit_code, 2);
   EXPECT_NE(nan_pose.err.find("must be finite"), std::string::npos) << nan_pose.err;

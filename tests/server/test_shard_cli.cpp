@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 using graspd::test::file_text;
 
 // Two objects so that every shard holds attempts of both; 2 × 3 points × 4 rolls = 24 attempts.
-const std::string kSweep = "sweep --object can --object hammer --points 3 --angles 4";
+const std::string kSweep = "sweep --object can --object hammer --points 3 --angle-set 4";
 
 class ShardCli : public testing::Test {
  protected:

@@ -90,7 +90,7 @@ fi
 echo "cluster up (${SECONDS} s): $(sinfo -h -o '%P %D %T %c CPUs')"
 
 submit="$source_dir/clients/slurm/graspd-slurm"
-sweep=(sweep --object can --object hammer --points 3 --angles 4 --cache-dir "$tmp/hulls")
+sweep=(sweep --object can --object hammer --points 3 --angle-set 4 --cache-dir "$tmp/hulls")
 "$graspd" "${sweep[@]}" --out "$tmp/whole.jsonl" 2>/dev/null >/dev/null
 "$submit" --shards 4 --cpus-per-task 1 --dir "$tmp/sweep" --graspd "$graspd" --wait -- "${sweep[@]}"
 cmp "$tmp/whole.jsonl" "$tmp/sweep/records.jsonl"

@@ -2,6 +2,9 @@
 // proto/README.md explains each method with an example; a test checks those examples.
 #include "proto/methods.h"
 
+#include <string>
+#include <string_view>
+
 #include "proto/jsonrpc.h"
 
 namespace graspd::proto {
@@ -46,10 +49,26 @@ ParamSpec with_default(ParamSpec p, json value) {
   return p;
 }
 
+// A result's schema from (name, type) pairs. A name ending in '?' is optional (sent only in some
+// cases); every other member is required. A type "integer|null" allows either.
 json object_schema(std::initializer_list<std::pair<const char*, const char*>> fields) {
-  json properties = json::object();
-  for (const auto& [name, type] : fields) properties[name] = {{"type", type}};
-  return {{"type", "object"}, {"properties", properties}};
+  json properties = json::object(), required = json::array();
+  for (const auto& [field, type_text] : fields) {
+    std::string name = field;
+    const bool optional = !name.empty() && name.back() == '?';
+    if (optional) name.pop_back();
+    json type = json::array();
+    for (std::size_t start = 0;;) {
+      const auto bar = std::string_view(type_text).find('|', start);
+      type.push_back(
+          std::string(type_text).substr(start, bar == std::string::npos ? bar : bar - start));
+      if (bar == std::string::npos) break;
+      start = bar + 1;
+    }
+    properties[name] = {{"type", type.size() == 1 ? type[0] : type}};
+    if (!optional) required.push_back(name);
+  }
+  return {{"type", "object"}, {"properties", properties}, {"required", required}};
 }
 
 constexpr int kNotFound = static_cast<int>(ErrorCode::not_found);
@@ -65,31 +84,43 @@ ParamSpec object_id(const char* what) {
   return param("object", T::string, what, true);
 }
 
-json job_status_schema() {
-  return object_schema({{"job", "string"},
-                        {"kind", "string"},
-                        {"state", "string"},
-                        {"name", "string"},
-                        {"total", "integer"},
-                        {"done", "integer"},
-                        {"outcomes", "object"},
-                        {"created_at", "number"},
-                        {"started_at", "number"},
-                        {"finished_at", "number"},
-                        {"error", "string"}});
+// A job's status; job.cancel adds whether the cancellation was new.
+json job_status_schema(bool with_cancel_requested = false) {
+  json schema = object_schema({{"job", "string"},
+                               {"kind", "string"},
+                               {"state", "string"},
+                               {"name", "string"},
+                               {"total", "integer|null"},
+                               {"done", "integer"},
+                               {"outcomes", "object"},
+                               {"created_at", "number"},
+                               {"started_at", "number|null"},
+                               {"finished_at", "number|null"},
+                               {"error?", "string"},
+                               {"client_key?", "string"},
+                               {"paused?", "string"}});
+  if (with_cancel_requested) {
+    schema["properties"]["cancel_requested"] = {{"type", "boolean"}};
+    schema["required"].push_back("cancel_requested");
+  }
+  return schema;
 }
 
+// A stored object: meshes (model, mesh, primitive) have the first optional group, clouds the
+// second.
 json object_summary_schema() {
   return object_schema({{"id", "string"},
                         {"name", "string"},
                         {"type", "string"},
-                        {"vertices", "integer"},
-                        {"triangles", "integer"},
-                        {"hulls", "integer"},
-                        {"points", "integer"},
-                        {"has_normals", "boolean"},
+                        {"created_at", "number"},
                         {"bounds_m", "object"},
-                        {"mass_kg", "number"}});
+                        {"vertices?", "integer"},
+                        {"triangles?", "integer"},
+                        {"hulls?", "integer"},
+                        {"mass_kg?", "number"},
+                        {"friction?", "number"},
+                        {"points?", "integer"},
+                        {"has_normals?", "boolean"}});
 }
 
 std::vector<MethodSpec> build() {
@@ -105,6 +136,7 @@ std::vector<MethodSpec> build() {
                               {"workers", "integer"},
                               {"uptime_s", "number"},
                               {"auth_required", "boolean"},
+                              {"endpoints", "object"},
                               {"limits", "object"}}),
                {},
                false});
@@ -119,8 +151,15 @@ std::vector<MethodSpec> build() {
                               {"storage", "string"}}),
                {},
                false});
-  m.push_back(
-      {"rpc.discover", "this API as an OpenRPC document", {}, {{"type", "object"}}, {}, false});
+  m.push_back({"rpc.discover",
+               "this API as an OpenRPC document",
+               {},
+               object_schema({{"openrpc", "string"},
+                              {"info", "object"},
+                              {"methods", "array"},
+                              {"components", "object"}}),
+               {},
+               false});
   m.push_back({"session.auth",
                "authenticate this connection with the server's access token",
                {param("token", T::string, "the token the server was started with", true)},
@@ -207,10 +246,11 @@ std::vector<MethodSpec> build() {
         choice(param("return_points", T::string, "send the points back"),
                {"none", "json", "base64"}, "none")},
        object_schema({{"points", "integer"},
-                      {"object", "string"},
                       {"sensor_origin", "array"},
-                      {"points_xyz", "array"},
-                      {"points_base64", "string"}}),
+                      {"object_pose", "object"},
+                      {"object?", "string"},
+                      {"points_xyz?", "array"},
+                      {"points_base64?", "string"}}),
        {kNotFound, kLimit},
        true});
 
@@ -248,14 +288,18 @@ std::vector<MethodSpec> build() {
         choice(param("format", T::string,
                      "values as JSON arrays or base64 float32; auto: JSON up to 4096 numbers"),
                {"auto", "json", "base64"}, "auto")},
-       object_schema({{"method", "string"},
+       object_schema({{"object", "string"},
+                      {"method", "string"},
                       {"dim", "integer"},
                       {"count", "integer"},
                       {"shape", "array"},
-                      {"queries", "array"},
-                      {"status", "array"},
-                      {"values", "array"},
-                      {"values_base64", "string"}}),
+                      {"status_counts", "object"},
+                      {"invalid", "array"},
+                      {"invalid_status", "array"},
+                      {"points?", "array"},
+                      {"output?", "string"},
+                      {"values?", "array"},
+                      {"values_base64?", "string"}}),
        {kNotFound, kLimit},
        true});
 
@@ -372,7 +416,7 @@ std::vector<MethodSpec> build() {
   m.push_back({"job.cancel",
                "cancel a job; attempts already running finish and are kept",
                {job_id()},
-               job_status_schema(),
+               job_status_schema(/*with_cancel_requested=*/true),
                {kNotFound},
                false});
   m.push_back(
@@ -381,10 +425,13 @@ std::vector<MethodSpec> build() {
        {job_id(), with_default(ranged(param("offset", T::integer, "first record"), 0, {}), 0),
         with_default(ranged(param("limit", T::integer, "records per page"), 1, 1000), 100)},
        object_schema({{"job", "string"},
+                      {"state", "string"},
                       {"offset", "integer"},
+                      {"count", "integer"},
+                      {"total", "integer|null"},
+                      {"done", "integer"},
                       {"records", "array"},
-                      {"next_offset", "integer"},
-                      {"total", "integer"}}),
+                      {"next_offset", "integer|null"}}),
        {kNotFound},
        false});
   m.push_back({"job.subscribe",

@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "../common/file_text.h"
+#include "proto/methods.h"
+#include "result_schema.h"
 #include "server_process.h"
 
 namespace graspd::testing {
@@ -43,6 +45,7 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   ASSERT_EQ(status["state"], "succeeded") << status.dump();
   EXPECT_NE(restarted.log().find("resuming job-1"), std::string::npos);
   const json outcome = c.call("experiment.results", {{"job", "job-1"}});
+  EXPECT_EQ(schema_mismatch(proto::find_method("experiment.results")->result_schema, outcome), "");
   EXPECT_EQ(outcome["report_dir"], "reports/experiment-paper-seed1");
   const fs::path report = fs::path(dir) / "reports" / "experiment-paper-seed1";
   for (const char* file : {"results.json", "report.md", "report.html", "attempts.csv",
@@ -73,6 +76,7 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   const json dch =
       c.call("grasp.plan",
              {{"model", "job-1/4_dch"}, {"object", cloud}, {"all_points", true}, {"top_k", 5}});
+  EXPECT_EQ(schema_mismatch(proto::find_method("grasp.plan")->result_schema, dch), "");
   const json points = dch["points"];  // the captured cloud's pixel indices, increasing
   ASSERT_GT(points.size(), 100u);
   ASSERT_EQ(dch["scores"].size(), 4 * points.size());  // every point × the 4 default rolls

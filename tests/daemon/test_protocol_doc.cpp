@@ -1,16 +1,19 @@
 // test_protocol_doc.cpp — proto/README.md cannot drift: every documented method and parameter
 // is in the method table and vice versa, and every example request, sent in order to a live
-// server, gets the documented answer (every member shown, with that value).
+// server, gets the documented answer (every member shown, with that value) and a result of the
+// shape its OpenRPC result schema gives.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "proto/methods.h"
+#include "result_schema.h"
 #include "server_process.h"
 
 namespace graspd::testing {
@@ -98,6 +101,7 @@ TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
 
   ServerProcess server(make_temp_dir("doc"), {"--token", kToken});
   auto c = server.connect();
+  std::map<std::string, int> checked;        // results compared with their schema, per method
   std::optional<client::RpcClient> watcher;  // opened late: it would show in server.health
   for (const auto& [request, response] : examples) {
     const json expected = json::parse(response);
@@ -121,7 +125,22 @@ TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
     } while (!actual.contains("id"));  // skip notifications
     EXPECT_EQ(difference(expected, actual, "answer"), "")
         << "request: " << request << "\nanswer:  " << actual.dump();
+    // The real result is what the OpenRPC document says it is.
+    if (const auto* method =
+            sent.is_discarded() ? nullptr : proto::find_method(sent.value("method", ""));
+        method && actual.contains("result")) {
+      EXPECT_EQ(schema_mismatch(method->result_schema, actual["result"]), "")
+          << method->name << ": " << actual["result"].dump().substr(0, 400);
+      ++checked[method->name];
+    }
   }
+  // Every method's result was checked, but for those whose examples answer with an error (a
+  // finished experiment's results and models are not part of the documented session; the
+  // experiment job's test checks those two).
+  for (const proto::MethodSpec& m : proto::method_specs())
+    if (m.name != "experiment.results" && m.name != "grasp.plan") {
+      EXPECT_GT(checked[m.name], 0) << m.name << ": no example result was checked";
+    }
 }
 
 }  // namespace

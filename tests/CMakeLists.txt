@@ -115,6 +115,28 @@ set_tests_properties(k8s_manifests PROPERTIES TIMEOUT 300 PROCESSORS 2)
 # The fuzzers, and the ASan+UBSan suite (a clang sub-build of this tree) that runs them.
 add_subdirectory(fuzz)
 
+# The vector paths change no bit: DCH digests from graspd_core (AVX2 clones, AVX-512 compaction
+# where the processor has them) equal those of the same sources built for baseline x86-64 only.
+set(graspd_dch_sources common/huge_pages.cpp common/parallel.cpp geometry/point_cloud.cpp
+  search/radius_grid.cpp features/descriptor.cpp features/reference_frame.cpp
+  features/dch_params.cpp features/dch.cpp features/dch_kernel.cpp)
+list(TRANSFORM graspd_dch_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
+add_library(graspd_dch_baseline STATIC ${graspd_dch_sources})
+target_compile_definitions(graspd_dch_baseline PRIVATE GRASPD_BASELINE_ONLY)
+target_include_directories(graspd_dch_baseline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(graspd_dch_baseline PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/core/features/dch_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # as in core/CMakeLists.txt
+add_executable(dch_digest core/dch_digest.cpp)
+target_link_libraries(dch_digest PRIVATE graspd_core)
+add_executable(dch_digest_baseline core/dch_digest.cpp)
+target_link_libraries(dch_digest_baseline PRIVATE graspd_dch_baseline)
+foreach(target dch_digest dch_digest_baseline)
+  target_compile_options(${target} PRIVATE ${GRASPD_WARNINGS})
+endforeach()
+add_test(NAME dch_vector_paths_bit_identical
+  COMMAND sh -c "test \"$($<TARGET_FILE:dch_digest>)\" = \"$($<TARGET_FILE:dch_digest_baseline>)\"")
+
 # `pip install clients/python` into a fresh virtual environment, and an example run from it.
 add_test(NAME python_install
   COMMAND ${PROJECT_SOURCE_DIR}/tests/python_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}

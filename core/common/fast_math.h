@@ -8,10 +8,17 @@
 
 #include <cmath>
 
+// The x86-64 vector paths (AVX2 clones here, AVX-512 neighbour compaction in dch_kernel.cpp).
+// GRASPD_BASELINE_ONLY leaves them out: the reference build that tests/core/dch_digest.cpp
+// compares the vector paths with, bit for bit.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRASPD_BASELINE_ONLY)
+#define GRASPD_X86_VECTOR_PATHS 1
+#endif
+
 // Marks a hot loop to be compiled twice, for AVX2 and for baseline x86-64, with the choice made
 // once at load time. No FMA is enabled, so both versions perform the same IEEE operations and
 // give bit-identical results. GCC only: clang 14 (the sanitizer build) cannot clone templates.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(GRASPD_X86_VECTOR_PATHS) && !defined(__clang__)
 #define GRASPD_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define GRASPD_VECTOR_CLONES

@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
 #include "core/common/fast_math.h"
+#if defined(GRASPD_X86_VECTOR_PATHS)
+#include <immintrin.h>
+#endif
 
 namespace graspd::dch_kernel {
 namespace {
@@ -68,7 +68,7 @@ GRASPD_VECTOR_CLONES void squared_distances(std::size_t m, const float* __restri
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(GRASPD_X86_VECTOR_PATHS)
 // AVX-512 version of the compaction below: 16 candidates per step, kept lanes packed with
 // vcompressps. Same arithmetic in the same order (no FMA), so the same neighbours and values.
 __attribute__((target("avx512f"))) std::size_t collect_avx512(const Block& block,
@@ -117,7 +117,7 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
   const std::size_t m = block.size;
   // +16: the vector path stores whole 16-lane registers past the last kept element.
   for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) grow_to(*v, m + 16);
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(GRASPD_X86_VECTOR_PATHS)
   if (have_avx512()) {
     nb.size = collect_avx512(block, p, radius_sq, nb);
     return;
@@ -127,7 +127,7 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
 }
 
 bool collect_neighbours_is_vectorised() {
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(GRASPD_X86_VECTOR_PATHS)
   return have_avx512();
 #else
   return false;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include "objects/gazebo_model.h"
 #include "objects/object_library.h"
 
 namespace graspd {
@@ -19,10 +20,7 @@ RestingCapture capture_resting_object(const TriangleMesh& object, const Triangle
     scene.push_back({*support, {}});
   }
   const Eigen::Matrix3f rotation =
-      (Eigen::AngleAxisf(placement.yaw_rad, Eigen::Vector3f::UnitZ()) *
-       Eigen::AngleAxisf(placement.pitch_rad, Eigen::Vector3f::UnitY()) *
-       Eigen::AngleAxisf(placement.roll_rad, Eigen::Vector3f::UnitX()))
-          .toRotationMatrix();
+      rpy_rotation(placement.roll_rad, placement.pitch_rad, placement.yaw_rad);
   RestingCapture out;
   out.object_pose = resting_pose(object, rotation, placement.x_m, placement.y_m, support_z,
                                  placement.clearance_m);

@@ -69,6 +69,10 @@ int dch_bin_count(const DchParams& params);
 int dch_length(const DchParams& params);
 // Throws std::invalid_argument naming the offending parameter.
 void validate(const DchParams& params);
+// Every field as text, floats by their exact bits: equal exactly when two DchParams give the
+// same descriptor. The key of caches of engines (a request's other members, such as its output
+// file, are no part of it).
+std::string dch_params_key(const DchParams& params);
 
 class RadiusGrid;
 

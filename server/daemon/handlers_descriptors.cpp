@@ -1,5 +1,7 @@
 // handlers_descriptors.cpp — descriptor.compute: DCH (engines cached per cloud and parameters)
-// and the PCL baselines at chosen points and roll angles. Runs on a worker, single-threaded.
+// and the PCL baselines at chosen points and roll angles. Runs on a worker; large DCH requests
+// spread over every worker. In order: the parameters, the queries, the descriptors, the
+// summary every answer has, then the values into a file or into the answer.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -85,37 +87,31 @@ DescriptorParams descriptor_params(const json& p) {
   return params;
 }
 
-json compute(Services& s, const json& p) {
-  const auto object = s.objects.get(p["object"]);
-  if (!object->cloud)
-    throw_invalid_params("'" + object->id +
-                         "' is a mesh; descriptors need a cloud object (cloud.capture makes one)");
-  const PointCloud& cloud = *object->cloud;
-  const DescriptorParams params = descriptor_params(p);
+// The queries of a request: every point at every roll angle, in that order.
+struct Queries {
+  std::vector<DescriptorQuery> list;
+  std::size_t angles = 0;  // per point
+};
+
+Queries build_queries(const PointCloud& cloud, const json& p, const DescriptorParams& params,
+                      const Limits& limits) {
   const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
   std::vector<float> angles_rad;
   for (const json& a : p.value("angles_deg", json::array({0.0})))  // in ±360: the table's rule
     angles_rad.push_back(static_cast<float>(a.get<double>() * kRadiansPerDegree));
   const std::size_t count = columns.size() * angles_rad.size();
-  // The output name is checked before any work: a refused name costs nothing.
-  std::optional<OutputTarget> output_target;
-  std::optional<DescriptorFormat> output_format;
-  if (p.contains("output")) {
-    output_target = check_output_path(s.config.data_dir, p["output"].get<std::string>());
-    output_format = descriptor_format_of_path(output_target->name);
-    if (!output_format) throw_invalid_params("'output' must end in .npy, .csv or .json");
-  }
-  if (count > s.config.limits.max_descriptor_queries)
+  if (count > limits.max_descriptor_queries)
     throw RpcError(ErrorCode::limit_exceeded,
                    std::to_string(count) + " queries (points × angles) exceed the limit of " +
-                       std::to_string(s.config.limits.max_descriptor_queries));
+                       std::to_string(limits.max_descriptor_queries));
   const bool effector =
       params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector;
   if (effector && (!p.contains("effector_axes") || p["effector_axes"].size() != 3 * columns.size()))
     throw_invalid_params(
         "frame effector needs 'effector_axes': the gripper's Z axis x,y,z for each point");
-  std::vector<DescriptorQuery> queries;
-  queries.reserve(count);
+  Queries queries;
+  queries.angles = angles_rad.size();
+  queries.list.reserve(count);
   for (std::size_t i = 0; i < columns.size(); ++i)
     for (const float angle : angles_rad) {
       DescriptorQuery q{columns[i], angle, {}};
@@ -124,30 +120,38 @@ json compute(Services& s, const json& p) {
         q.effector_axis = {a[3 * i].get<float>(), a[3 * i + 1].get<float>(),
                            a[3 * i + 2].get<float>()};
       }
-      queries.push_back(q);
+      queries.list.push_back(q);
     }
+  return queries;
+}
 
+// DCH through the object's cached engine (keyed by the parameters alone), on every worker for
+// large requests; the baselines in one PCL call.
+DescriptorSet compute_set(Services& s, const StoredObject& object, const DescriptorParams& params,
+                          const std::vector<DescriptorQuery>& queries) {
   DescriptorSet set;
   try {
     if (params.method == DescriptorMethod::dch) {
-      json key = p;
-      for (const char* k :
-           {"object", "points", "coordinates", "angles_deg", "effector_axes", "format"})
-        key.erase(k);
-      const auto engine = object->dch_engine(params.dch, key.dump());
+      const auto engine = object.dch_engine(params.dch, dch_params_key(params.dch));
       if (queries.size() >= 2 * kChunkQueries)
         compute_dch_parallel(s, *engine, dch_length(params.dch), queries, set);
       else
         engine->compute(queries, set, {1, {}});
     } else {
-      set = compute_descriptors(cloud, queries, params, {1, {}});
+      set = compute_descriptors(*object.cloud, queries, params, {1, {}});
     }
   } catch (const std::invalid_argument& e) {
     throw_invalid_params(e.what());
   }
+  return set;
+}
 
-  const auto dim = static_cast<std::size_t>(set.values.rows());
-  json out = {{"object", object->id},
+// What every answer says: the shape, the status of each query, and with `coordinates` the
+// point chosen for each.
+json summary_of(const StoredObject& object, const json& p, const Queries& queries,
+                const DescriptorSet& set) {
+  const std::size_t dim = static_cast<std::size_t>(set.values.rows()), count = queries.list.size();
+  json out = {{"object", object.id},
               {"method", p.value("method", "dch")},
               {"dim", dim},
               {"count", count},
@@ -161,42 +165,75 @@ json compute(Services& s, const json& p) {
       invalid.push_back(q);
       invalid_status.push_back(std::string(to_string(status)));
     }
-    if (p.contains("coordinates") && q % angles_rad.size() == 0)
-      point_of_query.push_back(cloud.original_index(queries[q].point));
+    if (p.contains("coordinates") && q % queries.angles == 0)
+      point_of_query.push_back(object.cloud->original_index(queries.list[q].point));
   }
   out["status_counts"] = counts;
   out["invalid"] = invalid;
   out["invalid_status"] = invalid_status;
   if (p.contains("coordinates")) out["points"] = point_of_query;
-  if (output_target) {
-    std::vector<std::uint32_t> indices;
-    std::vector<float> angles;
-    for (const DescriptorQuery& q : queries) {
-      indices.push_back(cloud.original_index(q.point));
-      angles.push_back(static_cast<float>(q.angle_rad / kRadiansPerDegree));
-    }
-    write_output_file(*output_target, [&](std::ostream& file) {
-      write_descriptors(file, *output_format, set, {indices, angles}, p.value("method", "dch"));
-    });
-    out["output"] = output_target->client_path;
-    return out;
+  return out;
+}
+
+void write_to_file(const OutputTarget& target, DescriptorFormat format, const PointCloud& cloud,
+                   const std::vector<DescriptorQuery>& queries, const DescriptorSet& set,
+                   const std::string& method) {
+  std::vector<std::uint32_t> indices;
+  std::vector<float> angles;
+  for (const DescriptorQuery& q : queries) {
+    indices.push_back(cloud.original_index(q.point));
+    angles.push_back(static_cast<float>(q.angle_rad / kRadiansPerDegree));
   }
-  const std::string format = p.value("format", "auto");
+  write_output_file(target, [&](std::ostream& file) {
+    write_descriptors(file, format, set, {indices, angles}, method);
+  });
+}
+
+// The values in the answer: JSON arrays (invalid rows null) or base64 float32.
+void add_values(json& out, const DescriptorSet& set, const std::string& format) {
+  const auto dim = static_cast<std::size_t>(set.values.rows());
+  const auto count = static_cast<std::size_t>(set.values.cols());
   const bool inline_json = format == "json" || (format == "auto" && dim * count <= kInlineLimit);
-  if (inline_json) {
-    json values = json::array();
-    for (std::size_t q = 0; q < count; ++q) {
-      json column = json::array();
-      for (std::size_t k = 0; k < dim; ++k) {
-        const float v = set.values(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(q));
-        column.push_back(std::isfinite(v) ? json(v) : json(nullptr));
-      }
-      values.push_back(std::move(column));
-    }
-    out["values"] = std::move(values);
-  } else {
+  if (!inline_json) {
     // Column-major dim × count is row-major count × dim: one descriptor after another.
     out["values_base64"] = proto::encode_float32({set.values.data(), dim * count});
+    return;
+  }
+  json values = json::array();
+  for (std::size_t q = 0; q < count; ++q) {
+    json column = json::array();
+    for (std::size_t k = 0; k < dim; ++k) {
+      const float v = set.values(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(q));
+      column.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+    }
+    values.push_back(std::move(column));
+  }
+  out["values"] = std::move(values);
+}
+
+json compute(Services& s, const json& p) {
+  const auto object = s.objects.get(p["object"]);
+  if (!object->cloud)
+    throw_invalid_params("'" + object->id +
+                         "' is a mesh; descriptors need a cloud object (cloud.capture makes one)");
+  const DescriptorParams params = descriptor_params(p);
+  const Queries queries = build_queries(*object->cloud, p, params, s.config.limits);
+  // The output name is checked before any work: a refused name costs nothing.
+  std::optional<OutputTarget> output_target;
+  std::optional<DescriptorFormat> output_format;
+  if (p.contains("output")) {
+    output_target = check_output_path(s.config.data_dir, p["output"].get<std::string>());
+    output_format = descriptor_format_of_path(output_target->name);
+    if (!output_format) throw_invalid_params("'output' must end in .npy, .csv or .json");
+  }
+  const DescriptorSet set = compute_set(s, *object, params, queries.list);
+  json out = summary_of(*object, p, queries, set);
+  if (output_target) {
+    write_to_file(*output_target, *output_format, *object->cloud, queries.list, set,
+                  p.value("method", "dch"));
+    out["output"] = output_target->client_path;
+  } else {
+    add_values(out, set, p.value("format", "auto"));
   }
   return out;
 }

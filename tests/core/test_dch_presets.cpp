@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <set>
 
 #include "core/features/dch.h"
 
@@ -117,6 +119,39 @@ TEST(DchPresets, UnknownPresetIsAClearError) {
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("schulz2017-grasp"), std::string::npos) << e.what();
+  }
+}
+
+// The engine cache's key: equal for equal parameters, different when any one field differs
+// (however little), and nothing else of a request in it.
+TEST(DchParamsKey, DiffersExactlyWhenTheParametersDo) {
+  const DchParams grasp = dch_preset("schulz2017-grasp");
+  EXPECT_EQ(dch_params_key(grasp), dch_params_key(DchParams{}));
+  EXPECT_NE(dch_params_key(grasp), dch_params_key(dch_preset("schulz2017-label")));
+  const std::vector<std::function<void(DchParams&)>> changes = {
+      [](DchParams& p) { p.radius_m = std::nextafter(p.radius_m, 1.0); },
+      [](DchParams& p) { p.band_count += 1; },
+      [](DchParams& p) { p.band_half_width_m *= 2.0; },
+      [](DchParams& p) { p.band_shape = BandShape::full_line; },
+      [](DchParams& p) { p.statistic = DchStatistic::mean_angle; },
+      [](DchParams& p) { p.bin_width_rad *= 0.5; },
+      [](DchParams& p) { p.angle_min_rad = -1.0; },
+      [](DchParams& p) { p.angle_max_rad = 1.0; },
+      [](DchParams& p) { p.truncate_toward_zero = false; },
+      [](DchParams& p) { p.normalize_bands = false; },
+      [](DchParams& p) { p.distance_bins = 5; },
+      [](DchParams& p) { p.empty_bin_value = 4.0f; },
+      [](DchParams& p) { p.frame.kind = FrameKind::lrf; },
+      [](DchParams& p) { p.frame.global_axis.x() = 1e-30f; },
+      [](DchParams& p) { p.frame.global_axis.z() = 1.0f; },
+      [](DchParams& p) { p.frame.lrf_distance_weighted = true; },
+      [](DchParams& p) { p.frame.lrf_min_anisotropy = 2e-3f; },
+  };
+  std::set<std::string> keys = {dch_params_key(grasp)};
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    DchParams changed = grasp;
+    changes[i](changed);
+    EXPECT_TRUE(keys.insert(dch_params_key(changed)).second) << "change " << i;
   }
 }
 

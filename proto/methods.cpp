@@ -296,6 +296,8 @@ std::vector<MethodSpec> build() {
                       {"status_counts", "object"},
                       {"invalid", "array"},
                       {"invalid_status", "array"},
+                      {"neighbours", "object"},
+                      {"warnings?", "array"},
                       {"points?", "array"},
                       {"output?", "string"},
                       {"values?", "array"},

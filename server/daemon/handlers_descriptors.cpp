@@ -228,6 +228,19 @@ json compute(Services& s, const json& p) {
   }
   const DescriptorSet set = compute_set(s, *object, params, queries.list);
   json out = summary_of(*object, p, queries, set);
+  // A radius that does not fit the cloud's scale (a cloud in millimetres) still gives `ok`
+  // descriptors: the counts are always sent, and a misfit is said plainly.
+  const auto radius = static_cast<float>(
+      params.method == DescriptorMethod::dch ? params.dch.radius_m : params.baseline.radius_m);
+  const NeighbourCounts neighbours = object->neighbour_counts(radius);
+  out["neighbours"] = {{"radius_m", neighbours.radius_m},
+                       {"median", neighbours.median},
+                       {"p5", neighbours.p5},
+                       {"p95", neighbours.p95},
+                       {"sampled", neighbours.sampled}};
+  if (const std::string warning = radius_scale_warning(*object->cloud, neighbours);
+      !warning.empty())
+    out["warnings"] = json::array({warning});
   if (output_target) {
     write_to_file(*output_target, *output_format, *object->cloud, queries.list, set,
                   p.value("method", "dch"));

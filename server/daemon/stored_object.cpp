@@ -239,6 +239,19 @@ std::shared_ptr<const DchEngine> StoredObject::dch_engine(const DchParams& param
   return engine;
 }
 
+NeighbourCounts StoredObject::neighbour_counts(float radius_m) const {
+  {
+    std::lock_guard lock(engines_mutex_);
+    if (const auto it = neighbour_counts_.find(radius_m); it != neighbour_counts_.end())
+      return it->second;
+  }
+  const NeighbourCounts counts = count_neighbours(*cloud, radius_m, 2000, /*threads=*/1);
+  std::lock_guard lock(engines_mutex_);
+  if (neighbour_counts_.size() >= kEnginesPerCloud) neighbour_counts_.clear();  // a few radii
+  neighbour_counts_.emplace(radius_m, counts);
+  return counts;
+}
+
 // Every parameter must belong to the object's type (and shape), and each thing comes from
 // exactly one source: `vertices` with `vertices_base64`, or a sphere with `size_m`, would
 // leave it to chance which one was meant.

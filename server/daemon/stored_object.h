@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <list>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 
 #include "core/features/dch.h"
 #include "core/geometry/point_cloud.h"
+#include "core/search/neighbour_counts.h"
 #include "objects/triangle_mesh.h"
 #include "simulation/grasp_attempt.h"
 
@@ -45,10 +47,14 @@ class StoredObject {
   // The engine for `params`, built on first use (throws std::invalid_argument on bad params).
   std::shared_ptr<const DchEngine> dch_engine(const DchParams& params,
                                               const std::string& key) const;
+  // How many points a support radius gathers on the cloud (2000 sampled points), measured once
+  // per radius: what descriptor.compute reports and warns about.
+  NeighbourCounts neighbour_counts(float radius_m) const;
 
  private:
   mutable std::mutex engines_mutex_;
   mutable std::list<std::pair<std::string, std::shared_ptr<const DchEngine>>> engines_;
+  mutable std::map<float, NeighbourCounts> neighbour_counts_;  // under engines_mutex_
 };
 
 // Builds an object from object.submit parameters (already schema-validated). Throws RpcError:

@@ -180,6 +180,54 @@ TEST_F(Methods, LargeDescriptorRequestsSplitAcrossWorkersGiveIdenticalValues) {
   }
 }
 
+// descriptor.compute says how many neighbours its radius gathers, and warns when a cloud's
+// scale does not fit it (millimetres read as metres); a NaN normal sent as base64 gives that
+// point's descriptor the status invalid_normal.
+TEST_F(Methods, DescriptorsReportNeighbourCountsScaleAndUnknownNormals) {
+  auto c = server->connect();
+  for (const double spacing : {0.002, 2.0}) {
+    std::vector<float> points, normals;
+    for (int i = 0; i < 225; ++i) {
+      points.insert(points.end(), {static_cast<float>(spacing * (i % 15)),
+                                   static_cast<float>(spacing * (i / 15)), 0.0f});
+      normals.insert(normals.end(), {0.0f, 0.0f, i == 3 ? std::nanf("") : 1.0f});
+    }
+    const json cloud =
+        c.call("object.submit", {{"type", "cloud"},
+                                 {"points_base64", proto::encode_float32(points)},
+                                 {"normals_base64", proto::encode_float32(normals)}});
+    const json r = c.call("descriptor.compute",
+                          {{"object", cloud["id"]}, {"points", {3, 112}}, {"radius_m", 0.005}});
+    EXPECT_EQ(r["status_counts"]["invalid_normal"], 1) << r.dump();
+    EXPECT_EQ(r["invalid"], json::array({0}));
+    EXPECT_EQ(r["neighbours"]["sampled"], 225);
+    if (spacing < 0.01) {
+      EXPECT_EQ(r["neighbours"]["median"], 21) << r.dump();
+      EXPECT_FALSE(r.contains("warnings")) << r.dump();
+    } else {
+      EXPECT_EQ(r["neighbours"]["median"], 1) << r.dump();
+      ASSERT_TRUE(r.contains("warnings")) << r.dump();
+      EXPECT_NE(r["warnings"][0].get<std::string>().find("is the file in millimetres?"),
+                std::string::npos);
+    }
+  }
+  // A broken normal is refused naming its point.
+  std::vector<float> points(27, 0.0f), normals(27, 0.0f);
+  for (int i = 0; i < 9; ++i)
+    points[3 * i] = 0.01f * static_cast<float>(i), normals[3 * i + 2] = 1.0f;
+  normals[3 * 4 + 2] = 2.0f;
+  try {
+    c.call("object.submit", {{"type", "cloud"},
+                             {"points_base64", proto::encode_float32(points)},
+                             {"normals_base64", proto::encode_float32(normals)}});
+    ADD_FAILURE() << "a normal of length 2 was accepted";
+  } catch (const proto::RpcError& e) {
+    EXPECT_NE(std::string(e.what()).find("the first point 4 (file index 4) with (0, 0, 2)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Methods, SweepJobLifecycle) {
   auto c = server->connect();
   const json can = c.call("object.submit", {{"type", "model"}, {"source", "can"}});

@@ -31,7 +31,7 @@ add_library(graspd_physics
   experiments/grasp_dataset.cpp
   experiments/search_shard.cpp
 )
-target_include_directories(graspd_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(graspd_physics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graspd_physics PUBLIC graspd_core graspd_learning Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(graspd_physics <Eigen/Core> <Eigen/Geometry> <vector> <string>)

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <string>
 
-#include "commands/commands.h"
+#include "server/commands/commands.h"
 
 namespace {
 bool has_subcommand(const CLI::App& app, const std::string& name) {

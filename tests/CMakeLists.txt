@@ -143,6 +143,10 @@ add_test(NAME python_install
     ${GRASPD_PYTHON})
 set_tests_properties(python_install PROPERTIES TIMEOUT 300)
 
+# Includes are project-rooted and point down the layers (core ← physics ← server; clients speak
+# only proto).
+add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/tests/layering.sh ${PROJECT_SOURCE_DIR})
+
 # Another project builds against the installed graspd with find_package(graspd).
 add_test(NAME cmake_consumer
   COMMAND ${PROJECT_SOURCE_DIR}/tests/cmake_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

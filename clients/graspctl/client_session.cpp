@@ -1,5 +1,5 @@
 // client_session.cpp — see client_session.h.
-#include "client_session.h"
+#include "clients/graspctl/client_session.h"
 
 #include <unistd.h>
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "rpc/rpc_client.h"
+#include "clients/rpc/rpc_client.h"
 
 namespace graspd::graspctl {
 

@@ -7,7 +7,7 @@
 
 #include <functional>
 
-#include "client_session.h"
+#include "clients/graspctl/client_session.h"
 
 namespace CLI {
 class App;

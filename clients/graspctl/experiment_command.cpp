@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "commands.h"
+#include "clients/graspctl/commands.h"
 
 namespace graspd::graspctl {
 

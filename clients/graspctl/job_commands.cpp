@@ -6,7 +6,7 @@
 #include <iostream>
 #include <memory>
 
-#include "commands.h"
+#include "clients/graspctl/commands.h"
 
 namespace graspd::graspctl {
 namespace {

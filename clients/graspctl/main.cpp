@@ -9,7 +9,7 @@
 #include <iostream>
 #include <string>
 
-#include "commands.h"
+#include "clients/graspctl/commands.h"
 
 using graspd::client::ConnectionError;
 using graspd::proto::RpcError;

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "commands.h"
+#include "clients/graspctl/commands.h"
 
 namespace graspd::graspctl {
 namespace {

@@ -25,8 +25,8 @@
 #include <sstream>
 #include <thread>
 
+#include "clients/rpc/rpc_client.h"
 #include "proto/jsonrpc.h"
-#include "rpc/rpc_client.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // rpc_client.cpp — POSIX sockets, line framing and request/response matching (rpc_client.h).
-#include "rpc/rpc_client.h"
+#include "clients/rpc/rpc_client.h"
 
 #include <netdb.h>
 #include <netinet/in.h>

@@ -1,5 +1,5 @@
 // attempt_features.cpp — per-pose descriptor batches scattered back into attempt order.
-#include "experiments/attempt_features.h"
+#include "physics/experiments/attempt_features.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -23,7 +23,7 @@
 
 #include "core/features/descriptor.h"
 #include "core/geometry/point_cloud.h"
-#include "sweeps/sweep.h"
+#include "physics/sweeps/sweep.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // grasp_dataset.cpp — plan once, run every angle set.
-#include "experiments/grasp_dataset.h"
+#include "physics/experiments/grasp_dataset.h"
 
 #include <stdexcept>
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/grasp_experiment.h"
-#include "sweeps/paper_sweeps.h"
+#include "physics/experiments/grasp_experiment.h"
+#include "physics/sweeps/paper_sweeps.h"
 
 namespace graspd {
 

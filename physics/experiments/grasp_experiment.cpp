@@ -1,11 +1,11 @@
 // grasp_experiment.cpp — selecting attempts, learning per feature row, scoring the held-out set.
-#include "experiments/grasp_experiment.h"
+#include "physics/experiments/grasp_experiment.h"
 
 #include <algorithm>
 #include <map>
 #include <stdexcept>
 
-#include "experiments/attempt_features.h"
+#include "physics/experiments/attempt_features.h"
 
 namespace graspd {
 namespace {

@@ -22,8 +22,8 @@
 #include "core/features/descriptor.h"
 #include "core/learning/grid_search.h"
 #include "core/learning/roc.h"
-#include "simulation/grasp_attempt.h"
-#include "sweeps/sweep.h"
+#include "physics/simulation/grasp_attempt.h"
+#include "physics/sweeps/sweep.h"
 
 namespace graspd {
 

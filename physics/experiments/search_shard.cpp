@@ -1,6 +1,6 @@
 // search_shard.cpp — numbering the experiments' trainings across searches, scoring a shard's,
 // and checking that the shards' scores are every training exactly once.
-#include "experiments/search_shard.h"
+#include "physics/experiments/search_shard.h"
 
 #include <algorithm>
 #include <map>

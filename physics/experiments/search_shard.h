@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/grasp_experiment.h"
-#include "sweeps/sweep_shard.h"
+#include "physics/experiments/grasp_experiment.h"
+#include "physics/sweeps/sweep_shard.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // convex_decomposition.cpp — convexity test with Bullet's hull computer, HACD, and the cache.
-#include "objects/convex_decomposition.h"
+#include "physics/objects/convex_decomposition.h"
 
 #include <HACD/hacdHACD.h>
 #include <LinearMath/btConvexHullComputer.h>
@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "core/common/fnv1a.h"
-#include "objects/mesh_cleaning.h"
+#include "physics/objects/mesh_cleaning.h"
 
 namespace graspd {
 namespace {

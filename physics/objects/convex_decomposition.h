@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "objects/triangle_mesh.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 
@@ -22,7 +22,7 @@ struct DecompositionParams {
   // pieces. 100 (Bullet's demo value) gives the Gazebo drill 10 pieces and the hammer 13.
   double concavity = 100.0;
   int min_clusters = 2;
-  int max_vertices_per_hull = 64;     // HACD pieces
+  int max_vertices_per_hull = 64;  // HACD pieces
   // A single hull keeps at most this many of its vertices (farthest-point sampling): a can's
   // 2,562 hull vertices make every contact query slow, 128 of them deviate by under a mm.
   int max_single_hull_vertices = 128;

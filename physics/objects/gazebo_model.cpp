@@ -1,5 +1,5 @@
 // gazebo_model.cpp — model.sdf parsing (tinyxml2), overrides, and the merged collision mesh.
-#include "objects/gazebo_model.h"
+#include "physics/objects/gazebo_model.h"
 
 #include <tinyxml2.h>
 
@@ -9,8 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "objects/mesh_io.h"
-#include "objects/primitives.h"
+#include "physics/objects/mesh_io.h"
+#include "physics/objects/primitives.h"
 
 namespace graspd {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "objects/triangle_mesh.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 

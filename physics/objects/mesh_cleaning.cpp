@@ -1,6 +1,6 @@
 // mesh_cleaning.cpp — weld, deduplicate, drop degenerate faces and slivers, compact.
-#include "objects/mesh_cleaning.h"
-#include "objects/union_find.h"
+#include "physics/objects/mesh_cleaning.h"
+#include "physics/objects/union_find.h"
 
 #include <Eigen/Geometry>
 

@@ -6,7 +6,7 @@
 
 #include <cstddef>
 
-#include "objects/triangle_mesh.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 

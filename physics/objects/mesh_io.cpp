@@ -1,5 +1,5 @@
 // mesh_io.cpp — assimp import into a TriangleMesh.
-#include "objects/mesh_io.h"
+#include "physics/objects/mesh_io.h"
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>

@@ -11,7 +11,7 @@
 
 #include <string>
 
-#include "objects/triangle_mesh.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 

@@ -1,13 +1,13 @@
 // object_library.cpp — stock-name lookup, loading and cleaning, resting poses.
-#include "objects/object_library.h"
+#include "physics/objects/object_library.h"
 
 #include <filesystem>
 #include <map>
 #include <stdexcept>
 
-#include "objects/mesh_cleaning.h"
-#include "objects/mesh_io.h"
-#include "objects/triangle_mesh.h"
+#include "physics/objects/mesh_cleaning.h"
+#include "physics/objects/mesh_io.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 namespace {

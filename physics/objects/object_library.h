@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "objects/gazebo_model.h"
-#include "objects/triangle_mesh.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // primitives.cpp — box, cylinder and icosphere meshes.
-#include "objects/primitives.h"
+#include "physics/objects/primitives.h"
 
 #include <cmath>
 #include <map>

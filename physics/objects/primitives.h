@@ -3,7 +3,7 @@
 // Dimensions in metres; each throws std::invalid_argument unless they are positive and finite.
 #pragma once
 
-#include "objects/triangle_mesh.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 

@@ -1,7 +1,7 @@
 // triangle_mesh.cpp — bounds, topology (components, open and non-manifold edges) and the
 // enclosed volume of a triangle mesh.
-#include "objects/triangle_mesh.h"
-#include "objects/union_find.h"
+#include "physics/objects/triangle_mesh.h"
+#include "physics/objects/union_find.h"
 
 #include <Eigen/Geometry>
 

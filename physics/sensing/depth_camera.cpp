@@ -3,7 +3,7 @@
 // Rays go through btCollisionWorld::rayTestSingle per mesh rather than through a world's
 // broadphase: Debian's Bullet is built without BT_THREADSAFE and its broadphase ray test
 // shares a traversal stack, while the BVH traversal below it is stateless.
-#include "sensing/depth_camera.h"
+#include "physics/sensing/depth_camera.h"
 
 #include <Eigen/Geometry>
 

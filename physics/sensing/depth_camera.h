@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "core/geometry/point_cloud.h"
-#include "objects/gazebo_model.h"
-#include "objects/triangle_mesh.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
 

@@ -1,10 +1,10 @@
 // resting_capture.cpp — see resting_capture.h.
-#include "sensing/resting_capture.h"
+#include "physics/sensing/resting_capture.h"
 
 #include <Eigen/Geometry>
 
-#include "objects/gazebo_model.h"
-#include "objects/object_library.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/objects/object_library.h"
 
 namespace graspd {
 

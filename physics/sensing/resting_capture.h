@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "core/geometry/point_cloud.h"
-#include "objects/triangle_mesh.h"
-#include "sensing/depth_camera.h"
+#include "physics/objects/triangle_mesh.h"
+#include "physics/sensing/depth_camera.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // bullet_world.cpp — world set-up, object compounds with principal axes, contact queries.
-#include "simulation/bullet_world.h"
+#include "physics/simulation/bullet_world.h"
 
 #include <Eigen/Geometry>
 

@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "objects/convex_decomposition.h"
-#include "objects/gazebo_model.h"
+#include "physics/objects/convex_decomposition.h"
+#include "physics/objects/gazebo_model.h"
 
 namespace graspd::bullet {
 

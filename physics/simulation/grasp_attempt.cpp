@@ -1,6 +1,6 @@
 // grasp_attempt.cpp — the scripted grasp: placement checks, then the approach / close / lift /
 // reorient / hold (/ shake) phases with their outcome.
-#include "simulation/grasp_attempt.h"
+#include "physics/simulation/grasp_attempt.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "core/geometry/angles.h"
-#include "simulation/bullet_world.h"
-#include "simulation/gripper.h"
+#include "physics/simulation/bullet_world.h"
+#include "physics/simulation/gripper.h"
 
 namespace graspd {
 namespace {

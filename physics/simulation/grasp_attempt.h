@@ -32,9 +32,9 @@
 #include <string>
 #include <vector>
 
-#include "objects/convex_decomposition.h"
-#include "objects/gazebo_model.h"
-#include "simulation/physics_params.h"
+#include "physics/objects/convex_decomposition.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/simulation/physics_params.h"
 
 namespace graspd {
 

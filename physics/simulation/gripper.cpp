@@ -1,5 +1,5 @@
 // gripper.cpp — see gripper.h.
-#include "simulation/gripper.h"
+#include "physics/simulation/gripper.h"
 
 #include <cmath>
 

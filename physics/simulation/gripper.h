@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "simulation/bullet_world.h"
-#include "simulation/physics_params.h"
+#include "physics/simulation/bullet_world.h"
+#include "physics/simulation/physics_params.h"
 
 namespace graspd::bullet {
 

@@ -1,5 +1,5 @@
 // physics_params.cpp — the parameter table and its accessors.
-#include "simulation/physics_params.h"
+#include "physics/simulation/physics_params.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,14 +1,14 @@
 // paper_objects.cpp — see paper_objects.h. The numbers are re-entered from the authors' model
 // and world files; SOURCES.md cites them.
-#include "sweeps/paper_objects.h"
+#include "physics/sweeps/paper_objects.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "objects/convex_decomposition.h"
-#include "objects/object_library.h"
-#include "objects/primitives.h"
-#include "sweeps/sweep.h"
+#include "physics/objects/convex_decomposition.h"
+#include "physics/objects/object_library.h"
+#include "physics/objects/primitives.h"
+#include "physics/sweeps/sweep.h"
 
 namespace graspd {
 namespace {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "objects/triangle_mesh.h"
-#include "simulation/grasp_attempt.h"
+#include "physics/objects/triangle_mesh.h"
+#include "physics/simulation/grasp_attempt.h"
 
 namespace graspd {
 

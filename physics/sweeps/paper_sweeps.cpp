@@ -1,7 +1,7 @@
 // paper_sweeps.cpp — see paper_sweeps.h.
-#include "sweeps/paper_sweeps.h"
+#include "physics/sweeps/paper_sweeps.h"
 
-#include "sweeps/paper_objects.h"
+#include "physics/sweeps/paper_objects.h"
 
 namespace graspd {
 

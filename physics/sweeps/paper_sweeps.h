@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "sweeps/paper_objects.h"
-#include "sweeps/sweep.h"
+#include "physics/sweeps/paper_objects.h"
+#include "physics/sweeps/sweep.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // sweep.cpp — planning (settle, sense, sample) and the parallel attempt loop.
-#include "sweeps/sweep.h"
+#include "physics/sweeps/sweep.h"
 
 #include <Eigen/Geometry>
 #include <exception>
@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "core/common/parallel.h"
-#include "objects/object_library.h"
-#include "objects/primitives.h"
+#include "physics/objects/object_library.h"
+#include "physics/objects/primitives.h"
 
 namespace graspd {
 

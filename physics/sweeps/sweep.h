@@ -22,10 +22,10 @@
 #include "core/filters/gaussian_smoothing.h"
 #include "core/sampling/grasp_point_sampling.h"
 #include "core/sampling/label_grasp_points.h"
-#include "objects/triangle_mesh.h"
-#include "sensing/depth_camera.h"
-#include "sensing/resting_capture.h"
-#include "simulation/grasp_attempt.h"
+#include "physics/objects/triangle_mesh.h"
+#include "physics/sensing/depth_camera.h"
+#include "physics/sensing/resting_capture.h"
+#include "physics/simulation/grasp_attempt.h"
 
 namespace graspd {
 

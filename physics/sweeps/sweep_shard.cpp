@@ -1,5 +1,5 @@
 // sweep_shard.cpp — shard parsing and the plan digest.
-#include "sweeps/sweep_shard.h"
+#include "physics/sweeps/sweep_shard.h"
 
 #include <charconv>
 #include <set>

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sweeps/sweep.h"
+#include "physics/sweeps/sweep.h"
 
 namespace graspd {
 

@@ -6,12 +6,12 @@
 #include <memory>
 #include <optional>
 
-#include "commands/commands.h"
-#include "commands/number_validators.h"
-#include "commands/stock_objects.h"
 #include "core/io/cloud_io.h"
-#include "objects/object_library.h"
-#include "sensing/resting_capture.h"
+#include "physics/objects/object_library.h"
+#include "physics/sensing/resting_capture.h"
+#include "server/commands/commands.h"
+#include "server/commands/number_validators.h"
+#include "server/commands/stock_objects.h"
 
 namespace graspd::commands {
 namespace {

@@ -1,5 +1,5 @@
 // cloud_preparation.cpp — load, smooth and give normals to a cloud for the offline commands.
-#include "commands/cloud_preparation.h"
+#include "server/commands/cloud_preparation.h"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "commands/number_validators.h"
+#include "server/commands/number_validators.h"
 
 namespace graspd::commands {
 namespace {

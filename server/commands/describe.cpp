@@ -17,14 +17,14 @@
 #include <span>
 #include <stdexcept>
 
-#include "commands/cloud_preparation.h"
-#include "commands/commands.h"
-#include "commands/number_validators.h"
-#include "commands/progress_bar.h"
 #include "core/features/compute_descriptors.h"
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
 #include "core/search/neighbour_counts.h"
+#include "server/commands/cloud_preparation.h"
+#include "server/commands/commands.h"
+#include "server/commands/number_validators.h"
+#include "server/commands/progress_bar.h"
 
 namespace graspd::commands {
 namespace {

@@ -18,20 +18,20 @@
 #include <memory>
 #include <optional>
 
-#include "commands/commands.h"
-#include "commands/number_validators.h"
-#include "commands/physics_flags.h"
-#include "commands/progress_bar.h"
-#include "commands/stock_objects.h"
-#include "common/experiment_report.h"
-#include "common/grid_shards.h"
-#include "common/records_file.h"
-#include "common/shard_files.h"
-#include "common/shard_records.h"
 #include "core/common/fnv1a.h"
-#include "experiments/attempt_features.h"
-#include "experiments/grasp_dataset.h"
-#include "experiments/search_shard.h"
+#include "physics/experiments/attempt_features.h"
+#include "physics/experiments/grasp_dataset.h"
+#include "physics/experiments/search_shard.h"
+#include "server/commands/commands.h"
+#include "server/commands/number_validators.h"
+#include "server/commands/physics_flags.h"
+#include "server/commands/progress_bar.h"
+#include "server/commands/stock_objects.h"
+#include "server/common/experiment_report.h"
+#include "server/common/grid_shards.h"
+#include "server/common/records_file.h"
+#include "server/common/shard_files.h"
+#include "server/common/shard_records.h"
 
 namespace graspd::commands {
 namespace {

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "commands/commands.h"
-#include "common/shard_records.h"
+#include "server/commands/commands.h"
+#include "server/common/shard_records.h"
 
 namespace graspd::commands {
 

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <memory>
 
-#include "commands/cloud_preparation.h"
-#include "commands/commands.h"
-#include "commands/number_validators.h"
+#include "server/commands/cloud_preparation.h"
+#include "server/commands/commands.h"
+#include "server/commands/number_validators.h"
 
 namespace graspd::commands {
 

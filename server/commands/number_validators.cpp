@@ -1,12 +1,12 @@
 // number_validators.cpp — see number_validators.h.
-#include "commands/number_validators.h"
+#include "server/commands/number_validators.h"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "sweeps/sweep_shard.h"
+#include "physics/sweeps/sweep_shard.h"
 
 namespace graspd::commands {
 

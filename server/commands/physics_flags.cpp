@@ -1,5 +1,5 @@
 // physics_flags.cpp — see physics_flags.h.
-#include "commands/physics_flags.h"
+#include "server/commands/physics_flags.h"
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "simulation/physics_params.h"
+#include "physics/simulation/physics_params.h"
 
 namespace CLI {
 class App;

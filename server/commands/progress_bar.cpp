@@ -1,5 +1,5 @@
 // progress_bar.cpp — carriage-return progress line on a terminal.
-#include "commands/progress_bar.h"
+#include "server/commands/progress_bar.h"
 
 namespace graspd::commands {
 

@@ -2,7 +2,7 @@
 #include <exception>
 #include <iostream>
 
-#include "commands/commands.h"
+#include "server/commands/commands.h"
 
 namespace graspd::commands {
 

@@ -5,10 +5,10 @@
 #include <cctype>
 #include <fstream>
 
-#include "commands/commands.h"
-#include "commands/number_validators.h"
-#include "commands/stock_objects.h"
-#include "daemon/server.h"
+#include "server/commands/commands.h"
+#include "server/commands/number_validators.h"
+#include "server/commands/stock_objects.h"
+#include "server/daemon/server.h"
 
 namespace graspd::commands {
 namespace {

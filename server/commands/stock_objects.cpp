@@ -1,5 +1,5 @@
 // stock_objects.cpp — the default of every --objects-dir flag.
-#include "commands/stock_objects.h"
+#include "server/commands/stock_objects.h"
 
 #include <filesystem>
 #include <system_error>

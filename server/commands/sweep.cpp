@@ -15,18 +15,18 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "commands/cloud_preparation.h"
-#include "commands/commands.h"
-#include "commands/number_validators.h"
-#include "commands/physics_flags.h"
-#include "commands/progress_bar.h"
-#include "commands/stock_objects.h"
-#include "common/grasp_record_json.h"
-#include "common/records_file.h"
-#include "common/shard_records.h"
 #include "core/common/fnv1a.h"
-#include "sweeps/paper_sweeps.h"
-#include "sweeps/sweep_shard.h"
+#include "physics/sweeps/paper_sweeps.h"
+#include "physics/sweeps/sweep_shard.h"
+#include "server/commands/cloud_preparation.h"
+#include "server/commands/commands.h"
+#include "server/commands/number_validators.h"
+#include "server/commands/physics_flags.h"
+#include "server/commands/progress_bar.h"
+#include "server/commands/stock_objects.h"
+#include "server/common/grasp_record_json.h"
+#include "server/common/records_file.h"
+#include "server/common/shard_records.h"
 
 namespace graspd::commands {
 namespace {

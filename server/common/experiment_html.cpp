@@ -1,13 +1,13 @@
 // experiment_html.cpp — report.html: tables, inline SVG plots, the scene data and its viewer.
-#include "common/experiment_html.h"
+#include "server/common/experiment_html.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
-#include "common/experiment_report.h"
-#include "common/roc_svg.h"
+#include "server/common/experiment_report.h"
+#include "server/common/roc_svg.h"
 
 namespace graspd {
 namespace {

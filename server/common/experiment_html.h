@@ -11,7 +11,7 @@
 
 #include <string>
 
-#include "common/experiment_json.h"
+#include "server/common/experiment_json.h"
 
 namespace graspd {
 

@@ -1,7 +1,7 @@
 // experiment_json.cpp — results.json from an experiment run.
-#include "common/experiment_json.h"
+#include "server/common/experiment_json.h"
 
-#include "common/grasp_record_json.h"
+#include "server/common/grasp_record_json.h"
 
 namespace graspd {
 

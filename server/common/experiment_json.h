@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/grasp_experiment.h"
-#include "simulation/physics_params.h"
+#include "physics/experiments/grasp_experiment.h"
+#include "physics/simulation/physics_params.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // experiment_report.cpp — report.md, attempts.csv, the libsvm files and the plots.
-#include "common/experiment_report.h"
+#include "server/common/experiment_report.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,11 +8,11 @@
 #include <set>
 #include <sstream>
 
-#include "common/experiment_html.h"
-#include "common/headless_browser.h"
-#include "common/roc_svg.h"
-#include "experiments/attempt_features.h"
-#include "sweeps/paper_sweeps.h"
+#include "physics/experiments/attempt_features.h"
+#include "physics/sweeps/paper_sweeps.h"
+#include "server/common/experiment_html.h"
+#include "server/common/headless_browser.h"
+#include "server/common/roc_svg.h"
 
 namespace graspd {
 namespace fs = std::filesystem;

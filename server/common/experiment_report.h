@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "common/experiment_json.h"
+#include "server/common/experiment_json.h"
 
 namespace graspd {
 

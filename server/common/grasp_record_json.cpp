@@ -1,5 +1,5 @@
 // grasp_record_json.cpp — see grasp_record_json.h.
-#include "common/grasp_record_json.h"
+#include "server/common/grasp_record_json.h"
 
 #include <stdexcept>
 

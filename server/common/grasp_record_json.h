@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "simulation/grasp_attempt.h"
-#include "sweeps/sweep.h"
+#include "physics/simulation/grasp_attempt.h"
+#include "physics/sweeps/sweep.h"
 
 namespace graspd {
 

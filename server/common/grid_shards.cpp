@@ -1,14 +1,14 @@
 // grid_shards.cpp — grid shard files: their JSON, their digest, and the check that they belong
 // together.
-#include "common/grid_shards.h"
+#include "server/common/grid_shards.h"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "common/shard_files.h"
 #include "core/common/fnv1a.h"
-#include "experiments/attempt_features.h"
+#include "physics/experiments/attempt_features.h"
+#include "server/common/shard_files.h"
 
 namespace graspd {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/search_shard.h"
-#include "sweeps/sweep_shard.h"
+#include "physics/experiments/search_shard.h"
+#include "physics/sweeps/sweep_shard.h"
 
 namespace graspd {
 

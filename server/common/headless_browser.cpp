@@ -1,5 +1,5 @@
 // headless_browser.cpp — posix_spawn of chromium with a deadline.
-#include "common/headless_browser.h"
+#include "server/common/headless_browser.h"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -1,5 +1,5 @@
 // records_file.cpp — see records_file.h.
-#include "common/records_file.h"
+#include "server/common/records_file.h"
 
 #include <stdexcept>
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "common/grasp_record_json.h"
-#include "sweeps/sweep_shard.h"
+#include "physics/sweeps/sweep_shard.h"
+#include "server/common/grasp_record_json.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // roc_svg.cpp — axes, grid, chance diagonal, a polyline per curve, and the legend.
-#include "common/roc_svg.h"
+#include "server/common/roc_svg.h"
 
 #include <cstdio>
 #include <sstream>

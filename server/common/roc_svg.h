@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "experiments/grasp_experiment.h"
+#include "physics/experiments/grasp_experiment.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // shard_files.cpp — whole-or-absent writes, folder inputs and shard completeness.
-#include "common/shard_files.h"
+#include "server/common/shard_files.h"
 
 #include <algorithm>
 #include <fstream>

@@ -1,5 +1,5 @@
 // shard_records.cpp — shard manifests and the merge of shard records files.
-#include "common/shard_records.h"
+#include "server/common/shard_records.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/shard_files.h"
 #include "core/common/fnv1a.h"
+#include "server/common/shard_files.h"
 
 namespace graspd {
 namespace {

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "common/records_file.h"
-#include "sweeps/sweep_shard.h"
+#include "physics/sweeps/sweep_shard.h"
+#include "server/common/records_file.h"
 
 namespace graspd {
 

@@ -1,5 +1,5 @@
 // auth_throttle.cpp — see auth_throttle.h.
-#include "daemon/auth_throttle.h"
+#include "server/daemon/auth_throttle.h"
 
 #include <algorithm>
 

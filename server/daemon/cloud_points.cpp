@@ -1,5 +1,5 @@
 // cloud_points.cpp — resolve_points (cloud_points.h): request point selections to cloud columns.
-#include "daemon/cloud_points.h"
+#include "server/daemon/cloud_points.h"
 
 #include <numeric>
 

@@ -1,5 +1,5 @@
 // config.cpp — validation of the server's settings.
-#include "daemon/config.h"
+#include "server/daemon/config.h"
 
 #include <stdexcept>
 

@@ -1,5 +1,5 @@
 // data_paths.cpp — see data_paths.h.
-#include "daemon/data_paths.h"
+#include "server/daemon/data_paths.h"
 
 #include "proto/jsonrpc.h"
 

@@ -1,7 +1,7 @@
 // database.cpp — SQLite persistence for objects, jobs and attempt records (see database.h).
-#include "daemon/database.h"
+#include "server/daemon/database.h"
 
-#include "daemon/ids.h"
+#include "server/daemon/ids.h"
 
 #include <sqlite3.h>
 

@@ -1,5 +1,5 @@
 // dispatcher.cpp — see dispatcher.h.
-#include "daemon/dispatcher.h"
+#include "server/daemon/dispatcher.h"
 
 #include <spdlog/spdlog.h>
 

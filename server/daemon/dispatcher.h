@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "daemon/connection.h"
-#include "daemon/services.h"
 #include "proto/jsonrpc.h"
+#include "server/daemon/connection.h"
+#include "server/daemon/services.h"
 
 namespace graspd::server {
 

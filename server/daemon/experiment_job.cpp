@@ -1,14 +1,14 @@
 // experiment_job.cpp — a sweep job's attempts, then a learning task over their records.
-#include "daemon/experiment_job.h"
+#include "server/daemon/experiment_job.h"
 
 #include <filesystem>
 #include <mutex>
 #include <regex>
 
-#include "common/experiment_report.h"
-#include "daemon/sweep_job.h"
-#include "experiments/attempt_features.h"
+#include "physics/experiments/attempt_features.h"
 #include "proto/jsonrpc.h"
+#include "server/common/experiment_report.h"
+#include "server/daemon/sweep_job.h"
 
 namespace graspd::server {
 namespace {

@@ -15,9 +15,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "daemon/config.h"
-#include "daemon/job_manager.h"
-#include "daemon/object_registry.h"
+#include "server/daemon/config.h"
+#include "server/daemon/job_manager.h"
+#include "server/daemon/object_registry.h"
 
 namespace graspd::server {
 

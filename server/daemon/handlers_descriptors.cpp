@@ -9,10 +9,10 @@
 #include "core/features/compute_descriptors.h"
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
-#include "daemon/cloud_points.h"
-#include "daemon/dispatcher.h"
-#include "daemon/output_file.h"
 #include "proto/base64.h"
+#include "server/daemon/cloud_points.h"
+#include "server/daemon/dispatcher.h"
+#include "server/daemon/output_file.h"
 
 namespace graspd::server {
 namespace {

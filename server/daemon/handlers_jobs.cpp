@@ -2,8 +2,8 @@
 // (job_manager.h does the work).
 #include <spdlog/spdlog.h>
 
-#include "daemon/dispatcher.h"
 #include "proto/jsonrpc.h"
+#include "server/daemon/dispatcher.h"
 
 namespace graspd::server {
 

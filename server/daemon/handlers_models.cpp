@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "core/learning/svm_classifier.h"
-#include "daemon/cloud_points.h"
-#include "daemon/dispatcher.h"
-#include "experiments/attempt_features.h"
+#include "physics/experiments/attempt_features.h"
+#include "server/daemon/cloud_points.h"
+#include "server/daemon/dispatcher.h"
 
 namespace graspd::server {
 namespace {

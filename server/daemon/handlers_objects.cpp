@@ -2,10 +2,10 @@
 #include <spdlog/spdlog.h>
 #include <mutex>
 
-#include "daemon/dispatcher.h"
-#include "objects/object_library.h"
+#include "physics/objects/object_library.h"
+#include "physics/sensing/resting_capture.h"
 #include "proto/base64.h"
-#include "sensing/resting_capture.h"
+#include "server/daemon/dispatcher.h"
 
 namespace graspd::server {
 namespace {

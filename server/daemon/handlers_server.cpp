@@ -5,8 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "daemon/dispatcher.h"
 #include "proto/methods.h"
+#include "server/daemon/dispatcher.h"
 
 namespace graspd::server {
 namespace {

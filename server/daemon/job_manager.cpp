@@ -1,11 +1,11 @@
 // job_manager.cpp — job states, scheduling over the worker pool, persistence and resumption
 // (see job_manager.h).
-#include "daemon/job_manager.h"
+#include "server/daemon/job_manager.h"
 
 #include <algorithm>
 
-#include "daemon/ids.h"
 #include "proto/jsonrpc.h"
+#include "server/daemon/ids.h"
 
 namespace graspd::server {
 namespace {

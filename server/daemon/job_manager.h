@@ -33,9 +33,9 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/connection.h"
-#include "daemon/database.h"
-#include "daemon/task_pool.h"
+#include "server/daemon/connection.h"
+#include "server/daemon/database.h"
+#include "server/daemon/task_pool.h"
 
 namespace graspd::server {
 

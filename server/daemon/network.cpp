@@ -1,5 +1,5 @@
 // network.cpp — Asio acceptors and sessions (see network.h).
-#include "daemon/network.h"
+#include "server/daemon/network.h"
 
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>

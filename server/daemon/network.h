@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "daemon/dispatcher.h"
-#include "daemon/services.h"
+#include "server/daemon/dispatcher.h"
+#include "server/daemon/services.h"
 
 namespace graspd::server {
 

@@ -1,8 +1,8 @@
 // object_registry.cpp — see object_registry.h.
-#include "daemon/object_registry.h"
+#include "server/daemon/object_registry.h"
 
-#include "daemon/ids.h"
 #include "proto/jsonrpc.h"
+#include "server/daemon/ids.h"
 
 namespace graspd::server {
 using proto::ErrorCode;

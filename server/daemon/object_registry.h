@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "daemon/database.h"
-#include "daemon/stored_object.h"
+#include "server/daemon/database.h"
+#include "server/daemon/stored_object.h"
 
 namespace graspd::server {
 

@@ -1,5 +1,5 @@
 // output_file.cpp — see output_file.h.
-#include "daemon/output_file.h"
+#include "server/daemon/output_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,5 +1,5 @@
 // server.cpp — start-up, serving and clean shutdown of the daemon (see server.h).
-#include "daemon/server.h"
+#include "server/daemon/server.h"
 
 #include <fcntl.h>
 #include <spdlog/sinks/basic_file_sink.h>
@@ -16,11 +16,11 @@
 #include <fstream>
 #include <thread>
 
-#include "daemon/dispatcher.h"
-#include "daemon/experiment_job.h"
-#include "daemon/network.h"
-#include "daemon/sweep_job.h"
 #include "proto/jsonrpc.h"
+#include "server/daemon/dispatcher.h"
+#include "server/daemon/experiment_job.h"
+#include "server/daemon/network.h"
+#include "server/daemon/sweep_job.h"
 
 namespace graspd::server {
 namespace {

@@ -4,7 +4,7 @@
 // tasks finish (their records are committed) and exits cleanly.
 #pragma once
 
-#include "daemon/config.h"
+#include "server/daemon/config.h"
 
 namespace graspd::server {
 

@@ -10,11 +10,11 @@
 #include <string>
 #include <thread>
 
-#include "daemon/auth_throttle.h"
-#include "daemon/config.h"
-#include "daemon/job_manager.h"
-#include "daemon/object_registry.h"
-#include "daemon/task_pool.h"
+#include "server/daemon/auth_throttle.h"
+#include "server/daemon/config.h"
+#include "server/daemon/job_manager.h"
+#include "server/daemon/object_registry.h"
+#include "server/daemon/task_pool.h"
 
 namespace spdlog {
 class logger;

@@ -1,19 +1,19 @@
 // stored_object.cpp — building objects from their specification (see stored_object.h).
-#include "daemon/stored_object.h"
+#include "server/daemon/stored_object.h"
 
 #include <cmath>
 #include <set>
 
 #include "core/features/normals.h"
 #include "core/io/cloud_io.h"
-#include "daemon/data_paths.h"
-#include "objects/gazebo_model.h"
-#include "objects/mesh_cleaning.h"
-#include "objects/object_library.h"
-#include "objects/primitives.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/objects/mesh_cleaning.h"
+#include "physics/objects/object_library.h"
+#include "physics/objects/primitives.h"
+#include "physics/sweeps/sweep.h"
 #include "proto/base64.h"
 #include "proto/jsonrpc.h"
-#include "sweeps/sweep.h"
+#include "server/daemon/data_paths.h"
 
 namespace graspd::server {
 namespace {

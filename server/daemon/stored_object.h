@@ -18,8 +18,8 @@
 #include "core/features/dch.h"
 #include "core/geometry/point_cloud.h"
 #include "core/search/neighbour_counts.h"
-#include "objects/triangle_mesh.h"
-#include "simulation/grasp_attempt.h"
+#include "physics/objects/triangle_mesh.h"
+#include "physics/simulation/grasp_attempt.h"
 
 namespace graspd::server {
 

@@ -1,13 +1,13 @@
 // sweep_job.cpp — see sweep_job.h.
-#include "daemon/sweep_job.h"
+#include "server/daemon/sweep_job.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <optional>
 
-#include "common/grasp_record_json.h"
+#include "physics/sweeps/paper_sweeps.h"
 #include "proto/jsonrpc.h"
-#include "sweeps/paper_sweeps.h"
+#include "server/common/grasp_record_json.h"
 
 namespace graspd::server {
 namespace {

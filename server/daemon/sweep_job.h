@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "daemon/config.h"
-#include "daemon/job_manager.h"
-#include "daemon/object_registry.h"
-#include "sweeps/paper_sweeps.h"
+#include "physics/sweeps/paper_sweeps.h"
+#include "server/daemon/config.h"
+#include "server/daemon/job_manager.h"
+#include "server/daemon/object_registry.h"
 
 namespace graspd::server {
 

@@ -1,5 +1,5 @@
 // task_pool.cpp — see task_pool.h.
-#include "daemon/task_pool.h"
+#include "server/daemon/task_pool.h"
 
 #include <atomic>
 #include <exception>

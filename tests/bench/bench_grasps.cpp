@@ -24,7 +24,7 @@
 #include <map>
 #include <variant>
 
-#include "sweeps/paper_sweeps.h"
+#include "physics/sweeps/paper_sweeps.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "rpc/rpc_client.h"
+#include "clients/rpc/rpc_client.h"
 
 namespace graspd::testing {
 

@@ -29,8 +29,7 @@ if(GRASPD_FUZZ)
     ${objects}/mesh_cleaning.cpp ${objects}/triangle_mesh.cpp ${cloud_decoders}
     ${core_io}/cloud_io.cpp ${PROJECT_SOURCE_DIR}/core/geometry/point_cloud.cpp
     ${PROJECT_SOURCE_DIR}/core/common/child_process.cpp)
-  target_include_directories(fuzz_mesh_reader PRIVATE ${PROJECT_SOURCE_DIR}
-    ${PROJECT_SOURCE_DIR}/physics)
+  target_include_directories(fuzz_mesh_reader PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_mesh_reader PRIVATE Eigen3::Eigen assimp::assimp)
   foreach(target fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${GRASPD_WARNINGS})

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <string>
 
-#include "objects/mesh_cleaning.h"
-#include "objects/mesh_io.h"
+#include "physics/objects/mesh_cleaning.h"
+#include "physics/objects/mesh_io.h"
 
 namespace {
 

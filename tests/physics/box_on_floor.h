@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "objects/primitives.h"
-#include "simulation/grasp_attempt.h"
+#include "physics/objects/primitives.h"
+#include "physics/simulation/grasp_attempt.h"
 
 namespace graspd::testing {
 

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "objects/convex_decomposition.h"
-#include "objects/object_library.h"
-#include "objects/primitives.h"
+#include "physics/objects/convex_decomposition.h"
+#include "physics/objects/object_library.h"
+#include "physics/objects/primitives.h"
 
 namespace graspd {
 namespace {

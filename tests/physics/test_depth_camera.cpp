@@ -7,10 +7,10 @@
 
 #include "core/features/dch.h"
 #include "core/features/normals.h"
-#include "objects/gazebo_model.h"
-#include "objects/mesh_cleaning.h"
-#include "objects/primitives.h"
-#include "sensing/depth_camera.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/objects/mesh_cleaning.h"
+#include "physics/objects/primitives.h"
+#include "physics/sensing/depth_camera.h"
 
 namespace graspd {
 namespace {

@@ -7,9 +7,9 @@
 
 #include "../core/synthetic_clouds.h"
 #include "core/features/dch.h"
-#include "experiments/attempt_features.h"
-#include "experiments/grasp_experiment.h"
-#include "experiments/search_shard.h"
+#include "physics/experiments/attempt_features.h"
+#include "physics/experiments/grasp_experiment.h"
+#include "physics/experiments/search_shard.h"
 
 namespace graspd {
 namespace {

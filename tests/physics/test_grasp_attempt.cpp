@@ -7,7 +7,7 @@
 #include <Eigen/Dense>
 
 #include "box_on_floor.h"
-#include "objects/object_library.h"
+#include "physics/objects/object_library.h"
 
 namespace graspd {
 namespace {

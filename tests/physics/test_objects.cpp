@@ -6,11 +6,11 @@
 #include <fstream>
 #include <iterator>
 
-#include "objects/gazebo_model.h"
-#include "objects/mesh_cleaning.h"
-#include "objects/mesh_io.h"
-#include "objects/object_library.h"
-#include "objects/primitives.h"
+#include "physics/objects/gazebo_model.h"
+#include "physics/objects/mesh_cleaning.h"
+#include "physics/objects/mesh_io.h"
+#include "physics/objects/object_library.h"
+#include "physics/objects/primitives.h"
 
 namespace graspd {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "sweeps/paper_sweeps.h"
+#include "physics/sweeps/paper_sweeps.h"
 
 namespace graspd {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "simulation/physics_params.h"
+#include "physics/simulation/physics_params.h"
 
 namespace graspd {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <Eigen/Geometry>
 
-#include "objects/object_library.h"
-#include "sweeps/sweep.h"
-#include "sweeps/sweep_shard.h"
+#include "physics/objects/object_library.h"
+#include "physics/sweeps/sweep.h"
+#include "physics/sweeps/sweep_shard.h"
 
 namespace graspd {
 namespace {

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "../common/file_text.h"
-#include "common/headless_browser.h"
 #include "graspd_command.h"
+#include "server/common/headless_browser.h"
 
 namespace {
 

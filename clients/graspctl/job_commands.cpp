@@ -39,7 +39,8 @@ json sweep_params(const SweepArgs& a) {
 void add_sweep(CLI::App& app, const Options& o, Action& action) {
   auto args = std::make_shared<SweepArgs>();
   auto* sweep = app.add_subcommand("sweep", "start a grasp sweep job");
-  sweep->add_option("--object", args->objects, "mesh object id (repeatable)");
+  sweep->add_option("--object", args->objects, "mesh object ids O1,O2,… (repeatable)")
+      ->delimiter(',');
   sweep->add_option("--points", args->points_per_pose, "grasp points per pose");
   sweep->add_flag("--paper", args->paper, "the paper's 231-attempt data set");
   sweep->add_option("--seed", args->seed, "sampling seed");

@@ -76,14 +76,16 @@ void add_capture_command(CLI::App& app, int& exit_code) {
                   "X,Y,CLEARANCE,ROLL,PITCH,YAW: position on the support (m), the lowest point's "
                   "height above it (m), orientation (rad, SDF convention)")
       ->expected(6)
-      ->delimiter(',');
-  cmd->add_option("--camera", o.camera,
-                  "camera position X,Y,Z (default: 0.8 m behind, 0.5 m above)")
+      ->delimiter(',')
+      ->default_str("0,0,0,0,0,0");
+  cmd->add_option("--camera", o.camera, "camera position X,Y,Z")
       ->expected(3)
-      ->delimiter(',');
-  cmd->add_option("--look-at", o.look_at, "point the camera aims at (default: the object's centre)")
+      ->delimiter(',')
+      ->default_str("0.8 m behind, 0.5 m above");
+  cmd->add_option("--look-at", o.look_at, "point the camera aims at")
       ->expected(3)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->default_str("the object's centre");
   cmd->add_option("--width", o.params.width, "image width (pixels)");
   cmd->add_option("--height", o.params.height, "image height (pixels)");
   cmd->add_flag("--noise", o.params.noise.enabled,

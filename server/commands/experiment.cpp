@@ -243,7 +243,8 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--smooth-radius", o.smooth_radius_m,
                   "smoothing neighbourhood in metres (default 2 x sigma)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--rows", o.rows, "feature rows (default all: dch shot spin fpfh shot+roll …)")
+  cmd->add_option("--rows", o.rows, "feature rows: dch shot spin fpfh shot+roll …")
+      ->default_str("all")
       ->delimiter(',');
   cmd->add_option("--grid", o.grid, "C and gamma grid: authors (6 x 5) or extended (10 x 10)")
       ->check(CLI::IsMember({"authors", "extended"}));

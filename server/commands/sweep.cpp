@@ -255,8 +255,11 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd =
       app.add_subcommand("sweep", "run grasp attempts: objects × poses × points × rolls");
   cmd->add_option("--object", o.objects,
-                  "drill, hammer, can, a model folder or a mesh (repeatable)");
+                  "drill, hammer, can, a model folder or a mesh: O1,O2,… (repeatable)")
+      ->delimiter(',')
+      ->default_str("none");
   cmd->add_option("--pose", o.poses, "start orientation ROLL,PITCH,YAW in radians (repeatable)")
+      ->default_str("upright")
       ->delimiter(',')
       ->check(finite_number());
   cmd->add_option("--points", o.points, "grasp points per pose")->check(CLI::Range(1, 1000));

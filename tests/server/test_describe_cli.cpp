@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -304,6 +305,16 @@ TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
                 record["outcome"] == "unfeasible");
     EXPECT_EQ(record["physics"]["solver_iterations"], 50);
   }
+  // Objects, like every list, are comma-separated, repeated, or both.
+  const std::string two = out + ".two";
+  const CommandResult listed =
+      graspd("sweep --object can,hammer --points 1 --angle-deg 0 --threads 2 --out " + two);
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  std::set<std::string> objects;
+  std::ifstream two_in(two);
+  for (std::string line; std::getline(two_in, line);)
+    objects.insert(nlohmann::json::parse(line)["object"].get<std::string>());
+  EXPECT_EQ(objects, (std::set<std::string>{"coke_can", "hammer"}));
   // Lists are CLI11 delimited options: a bad item is a usage error naming it.
   const CommandResult bad = graspd("sweep --object can --angle-deg 10,abc");
   EXPECT_EQ(bad.exit_code, 2);

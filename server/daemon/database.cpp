@@ -163,7 +163,10 @@ void Database::insert_job(const StoredJobRow& row) {
   Statement s(db_,
               "INSERT INTO jobs (id, seq, kind, state, client_key, params, total, error, "
               "created_at, started_at, finished_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  s.bind(1, row.id).bind(2, id_number(row.id, "job-")).bind(3, row.kind).bind(4, row.state);
+  s.bind(1, row.id)
+      .bind(2, id_number(row.id, "job-"))
+      .bind(3, row.kind)
+      .bind(4, to_string(row.state));
   if (!row.client_key.empty()) s.bind(5, row.client_key);  // unbound stays NULL
   s.bind(6, row.params.dump()).bind(7, row.total).bind(8, row.error);
   s.bind(9, row.created_at).bind(10, row.started_at).bind(11, row.finished_at).run();
@@ -174,7 +177,7 @@ void Database::update_job(const StoredJobRow& row) {
   Statement(db_,
             "UPDATE jobs SET state = ?, total = ?, error = ?, started_at = ?, finished_at = ? "
             "WHERE id = ?")
-      .bind(1, row.state)
+      .bind(1, to_string(row.state))
       .bind(2, row.total)
       .bind(3, row.error)
       .bind(4, row.started_at)
@@ -189,9 +192,14 @@ std::vector<StoredJobRow> Database::load_jobs() {
               "SELECT id, kind, state, COALESCE(client_key, ''), params, total, error, created_at, "
               "started_at, finished_at FROM jobs ORDER BY seq");
   std::vector<StoredJobRow> rows;
-  while (s.step())
-    rows.push_back({s.text(0), s.text(1), s.text(2), s.text(3), nlohmann::json::parse(s.text(4)),
+  while (s.step()) {
+    const auto state = parse_job_state(s.text(2));
+    if (!state)
+      throw std::runtime_error("the store holds job " + s.text(0) + " in an unknown state '" +
+                               s.text(2) + "'");
+    rows.push_back({s.text(0), s.text(1), *state, s.text(3), nlohmann::json::parse(s.text(4)),
                     s.integer(5), s.text(6), s.real(7), s.real(8), s.real(9)});
+  }
   return rows;
 }
 

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "server/daemon/job_state.h"
+
 struct sqlite3;
 
 namespace graspd::server {
@@ -33,7 +35,7 @@ struct StoredObjectRow {
 struct StoredJobRow {
   std::string id;
   std::string kind;
-  std::string state;
+  JobState state = JobState::queued;
   std::string client_key;  // "" when none
   nlohmann::json params;
   std::int64_t total = -1;  // -1 until planned

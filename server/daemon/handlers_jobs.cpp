@@ -23,8 +23,9 @@ void add_job_handlers(HandlerTable& table, Services& s) {
         s.log->info("{} ({}) queued by connection {}", submitted.job, kind, session.id);
       if (params.value("subscribe", false))
         s.jobs.subscribe(submitted.job, session.connection.lock());
-      return json{
-          {"job", submitted.job}, {"state", submitted.state}, {"created", submitted.created}};
+      return json{{"job", submitted.job},
+                  {"state", to_string(submitted.state)},
+                  {"created", submitted.created}};
     };
   };
   table["sweep.start"] = starter("sweep");
@@ -51,7 +52,9 @@ void add_job_handlers(HandlerTable& table, Services& s) {
   };
   table["job.status"] = [&s](const json& p, ClientSession&) { return s.jobs.status(p["job"]); };
   table["job.list"] = [&s](const json& p, ClientSession&) {
-    return s.jobs.list(p.value("state", ""));
+    // The method table allows only the five state names.
+    return s.jobs.list(p.contains("state") ? parse_job_state(p["state"].get<std::string>())
+                                           : std::nullopt);
   };
   table["job.cancel"] = [&s](const json& p, ClientSession& session) {
     json out = s.jobs.cancel(p["job"]);

@@ -22,7 +22,8 @@ using proto::throw_invalid_params;
 // The outcome record of every succeeded experiment job, oldest first.
 std::vector<std::pair<std::string, json>> experiment_outcomes(Services& s) {
   std::vector<std::pair<std::string, json>> out;
-  const json listed = s.jobs.list("succeeded");  // kept: a range over a temporary's member dangles
+  const json listed =
+      s.jobs.list(JobState::succeeded);  // kept: a range over a temporary's member dangles
   for (const json& job : listed["jobs"]) {
     if (job["kind"] != "experiment") continue;
     const std::string id = job["job"];

@@ -18,10 +18,6 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kProgressInterval = std::chrono::milliseconds(100);
 const char* const kOutcomes[] = {"success", "failed", "unfeasible"};
 
-bool finished_state(const std::string& state) {
-  return state == "succeeded" || state == "failed" || state == "cancelled";
-}
-
 }  // namespace
 
 struct JobManager::Job {
@@ -38,7 +34,7 @@ struct JobManager::Job {
   std::vector<std::weak_ptr<Connection>> subscribers;
   Clock::time_point last_notified{};
 
-  [[nodiscard]] bool finished() const { return finished_state(row.state); }
+  [[nodiscard]] bool finished() const { return is_finished(row.state); }
   void count_outcome(const json& record) {
     const std::string outcome = record.value("outcome", "");
     for (std::size_t k = 0; k < 3; ++k)
@@ -81,10 +77,10 @@ std::vector<std::string> JobManager::restore() {
       try {
         job->work = factory_(job->row.kind, job->row.params);
         job->objects = job->work->objects();
-        log.push_back("resuming " + job->row.id + " (" + job->row.state + ", " +
+        log.push_back("resuming " + job->row.id + " (" + to_string(job->row.state) + ", " +
                       std::to_string(job->done) + " tasks already recorded)");
       } catch (const std::exception& e) {
-        finish(*job, "failed", std::string("cannot resume after restart: ") + e.what());
+        finish(*job, JobState::failed, std::string("cannot resume after restart: ") + e.what());
         log.push_back(job->row.id + " failed on resume: " + job->row.error);
       }
     }
@@ -120,7 +116,7 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
   auto job = std::make_unique<Job>();
   job->row.id = "job-" + std::to_string(next_sequence_++);
   job->row.kind = kind;
-  job->row.state = "queued";
+  job->row.state = JobState::queued;
   job->row.client_key = client_key;
   job->row.params = params;
   job->row.created_at = unix_time_s();
@@ -165,8 +161,8 @@ void JobManager::start_plan(Job& job) {
   job.planning = true;
   ++job.in_flight;
   ++in_flight_;
-  if (job.row.state == "queued") {
-    job.row.state = "running";
+  if (job.row.state == JobState::queued) {
+    job.row.state = JobState::running;
     job.row.started_at = unix_time_s();
     persist(job);
     if (event_log_) event_log_(job.row.id + " running");
@@ -212,7 +208,7 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
       // Cancelled while planning, or planning cut short by a shutdown (planned again on the
       // next start): nothing to record.
     } else if (!error.empty()) {
-      finish(job, "failed", "planning failed: " + error);
+      finish(job, JobState::failed, "planning failed: " + error);
     } else {
       job.planned = true;
       job.total = total;
@@ -229,9 +225,9 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
           job.work->recorded(static_cast<std::size_t>(index), json::parse(text));
       persist(job);
       if (job.cancel_requested)
-        finish(job, "cancelled", "");
+        finish(job, JobState::cancelled, "");
       else if (job.done == job.total)
-        finish(job, "succeeded", "");
+        finish(job, JobState::succeeded, "");
       else
         notify(job, true);
     }
@@ -257,7 +253,8 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
     --job.in_flight;
     --in_flight_;
     if (!error.empty()) {
-      if (!job.finished()) finish(job, "failed", "task " + std::to_string(index) + ": " + error);
+      if (!job.finished())
+        finish(job, JobState::failed, "task " + std::to_string(index) + ": " + error);
     } else if (!refused.empty()) {
       job.held[index] = record.dump();
       storage_failed(refused);
@@ -276,9 +273,9 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
 void JobManager::settle(Job& job) {
   if (job.finished()) return;
   if (job.cancel_requested && job.in_flight == 0)
-    finish(job, "cancelled", "");
+    finish(job, JobState::cancelled, "");
   else if (job.done == job.total && job.held.empty())
-    finish(job, "succeeded", "");
+    finish(job, JobState::succeeded, "");
   else
     notify(job, false);
 }
@@ -342,13 +339,13 @@ void JobManager::retry_storage() {
   }
 }
 
-void JobManager::finish(Job& job, const std::string& state, const std::string& error) {
+void JobManager::finish(Job& job, JobState state, const std::string& error) {
   job.row.state = state;
   job.row.error = error;
   job.row.finished_at = unix_time_s();
   persist(job);
   if (event_log_)
-    event_log_(job.row.id + " " + state + " after " + std::to_string(job.done) + " of " +
+    event_log_(job.row.id + " " + to_string(state) + " after " + std::to_string(job.done) + " of " +
                (job.planned ? std::to_string(job.total) : std::string("?")) + " tasks" +
                (error.empty() ? "" : ": " + error));
   notify(job, true);
@@ -369,7 +366,7 @@ json JobManager::status_of(const Job& job) const {
   json out = {{"job", job.row.id},
               {"kind", job.row.kind},
               {"name", job.row.params.value("name", "")},
-              {"state", job.row.state},
+              {"state", to_string(job.row.state)},
               {"total", job.row.total >= 0 ? json(job.row.total) : json(nullptr)},
               {"done", job.done},
               {"outcomes", outcomes},
@@ -423,7 +420,7 @@ json JobManager::cancel(const std::string& id) {
       // attempts already running finish and are recorded.
       job.cancel_requested = true;
       if (job.work) job.work->stop_requested = true;
-      finish(job, "cancelled", "");
+      finish(job, JobState::cancelled, "");
     }
     out = status_of(job);
     out["cancel_requested"] = job.cancel_requested;  // false: it had ended already
@@ -475,11 +472,11 @@ void JobManager::unsubscribe(const std::string& id, std::uint64_t connection_id)
   });
 }
 
-json JobManager::list(const std::string& state_filter) const {
+json JobManager::list(std::optional<JobState> state) const {
   std::lock_guard lock(mutex_);
   json out = json::array();
   for (const auto& [_, job] : jobs_)
-    if (state_filter.empty() || job->row.state == state_filter) out.push_back(status_of(*job));
+    if (!state || job->row.state == *state) out.push_back(status_of(*job));
   return {{"jobs", out}};
 }
 
@@ -500,8 +497,8 @@ std::array<std::size_t, 2> JobManager::queued_and_running() const {
 std::array<std::size_t, 2> JobManager::counts_locked() const {
   std::size_t queued = 0, running = 0;
   for (const auto& [_, job] : jobs_) {
-    queued += job->row.state == "queued";
-    running += job->row.state == "running";
+    queued += job->row.state == JobState::queued;
+    running += job->row.state == JobState::running;
   }
   return {queued, running};
 }

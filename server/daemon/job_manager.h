@@ -28,6 +28,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -64,7 +65,7 @@ using JobFactory =
 
 struct JobSubmission {
   std::string job;
-  std::string state;
+  JobState state = JobState::queued;
   bool created = true;  // false when a client key matched an earlier identical submit
 };
 
@@ -86,7 +87,8 @@ class JobManager {
   nlohmann::json results(const std::string& job, std::int64_t offset, std::int64_t limit) const;
   nlohmann::json subscribe(const std::string& job, const std::shared_ptr<Connection>& connection);
   void unsubscribe(const std::string& job, std::uint64_t connection_id);
-  nlohmann::json list(const std::string& state_filter) const;
+  // Every job, or those in `state`.
+  nlohmann::json list(std::optional<JobState> state = std::nullopt) const;
 
   // The id of an unfinished job using `object`, or "".
   std::string job_using(const std::string& object) const;
@@ -109,7 +111,7 @@ class JobManager {
   void on_planned(const std::string& id, std::size_t total, const std::string& error);
   void on_task_done(const std::string& id, std::size_t index, const nlohmann::json& record,
                     const std::string& error);
-  void finish(Job& job, const std::string& state, const std::string& error);  // mutex_ held
+  void finish(Job& job, JobState state, const std::string& error);  // mutex_ held
   void settle(Job& job);         // mutex_ held: finish or notify after a task's result
   void persist(const Job& job);  // mutex_ held; on a storage error the row is kept for later
   void storage_failed(const std::string& why);  // mutex_ held

@@ -1,5 +1,6 @@
-// binary_number.cpp — decoding one binary scalar of a PCD or PLY file into a double.
+// binary_number.cpp — one binary scalar of a PCD or PLY file, to and from a double.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -42,6 +43,27 @@ double read_binary_number(const char* bytes, char kind, int size, bool swap) {
       return as<std::uint64_t>(b);
   }
   throw std::runtime_error("unsupported field type " + std::string(1, kind) + std::to_string(size));
+}
+
+void write_binary_number(double value, char kind, int size, char* out) {
+  if (kind == 'F' && size == 4) {
+    const auto v = static_cast<float>(value);
+    std::memcpy(out, &v, 4);
+    return;
+  }
+  if (kind == 'F' && size == 8) {
+    std::memcpy(out, &value, 8);
+    return;
+  }
+  if ((kind != 'I' && kind != 'U') || (size != 1 && size != 2 && size != 4 && size != 8))
+    throw std::runtime_error("unsupported field type " + std::string(1, kind) +
+                             std::to_string(size));
+  // Little-endian two's complement: the low `size` bytes of the 64-bit value.
+  const std::uint64_t bits = !std::isfinite(value) ? 0
+                             : kind == 'I'
+                                 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(value))
+                                 : static_cast<std::uint64_t>(value < 0 ? 0 : value);
+  for (int b = 0; b < size; ++b) out[b] = static_cast<char>((bits >> (8 * b)) & 0xffu);
 }
 
 }  // namespace graspd::cloud_formats

@@ -33,6 +33,9 @@ std::size_t other_record_bytes(const std::vector<CloudField>& fields);
 // One binary number of a file: kind 'F' (float), 'I' (signed) or 'U' (unsigned), size 1, 2,
 // 4 or 8 bytes, little-endian unless `swap`. Throws std::runtime_error on other kinds/sizes.
 double read_binary_number(const char* bytes, char kind, int size, bool swap = false);
+// The inverse: `value` stored little-endian as kind/size at `out` (integers truncated toward
+// zero and wrapped to the size). Throws std::runtime_error on other kinds/sizes.
+void write_binary_number(double value, char kind, int size, char* out);
 
 // Both decoders check the header's point count against `max_points` (PointLimitExceeded) and
 // against the least number of bytes that many points need before allocating any column.

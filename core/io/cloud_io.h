@@ -18,7 +18,8 @@
 
 namespace graspd {
 
-// A PCD field graspd does not use (rgb, intensity, labels…) but carries through unchanged.
+// A field graspd does not use (rgb, intensity, labels…) but carries through unchanged: a PCD
+// field, or a PLY vertex's scalar property (its type as the PCD type of the same size).
 struct CloudField {
   std::string name;
   char type = 'F';  // F float, I signed, U unsigned

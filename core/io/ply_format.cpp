@@ -1,5 +1,6 @@
 // ply_format.cpp — the PLY format's "vertex" element: ascii and binary (either byte order).
-// Elements before "vertex" are skipped; faces and other elements after it are ignored.
+// Elements before "vertex" are skipped; faces and other elements after it are ignored. The
+// vertex's other scalar properties are carried, little-endian, like a PCD's other fields.
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -133,6 +134,9 @@ DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
   for (const Element& e : elements) {
     const bool vertex = e.name == "vertex";
     std::vector<std::vector<float>*> target(e.properties.size(), nullptr);
+    std::vector<int> other(e.properties.size(), -1);  // index into out.other_fields
+    std::vector<std::size_t> other_offset(e.properties.size(), 0);
+    std::size_t other_record = 0;
     if (vertex) {
       out.points = e.count;
       bool has_n[3] = {false, false, false};
@@ -163,6 +167,13 @@ DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
       if (!normals)
         for (auto& t : target)
           if (t == &out.nx || t == &out.ny || t == &out.nz) t = nullptr;
+      // Every other scalar property (red, green, blue, intensity…) is carried as it is.
+      for (std::size_t i = 0; i < e.properties.size(); ++i)
+        if (!target[i] && !e.properties[i].is_list) {
+          other[i] = static_cast<int>(out.other_fields.size());
+          out.other_fields.push_back(
+              {e.properties[i].name, e.properties[i].kind, e.properties[i].size, 1});
+        }
       // The least a vertex takes: each scalar's bytes (one character and a separator in
       // ascii), each list's length field.
       std::size_t min_record = 0;
@@ -174,6 +185,14 @@ DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
       for (auto* c : {&out.x, &out.y, &out.z}) c->resize(e.count);
       if (normals)
         for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(e.count);
+      other_record = other_record_bytes(out.other_fields);
+      out.other_values.resize(e.count * other_record);
+      std::size_t offset = 0;
+      for (const int o : other)
+        if (o >= 0) {
+          other_offset[static_cast<std::size_t>(o)] = offset;
+          offset += static_cast<std::size_t>(out.other_fields[static_cast<std::size_t>(o)].size);
+        }
     }
     // An element without properties takes no bytes, whatever its count (a declared count near
     // 2^64 would otherwise spin here: found by tests/fuzz/fuzz_mesh_reader).
@@ -189,6 +208,10 @@ DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
         }
         const double v = next(prop.size, prop.kind);
         if (target[i]) (*target[i])[row] = static_cast<float>(v);
+        if (other[i] >= 0)
+          write_binary_number(v, prop.kind, prop.size,
+                              out.other_values.data() + row * other_record +
+                                  other_offset[static_cast<std::size_t>(other[i])]);
       }
     if (vertex) return out;  // everything after the vertices is of no use here
   }

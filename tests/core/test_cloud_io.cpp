@@ -218,5 +218,41 @@ TEST(CloudIo, OrganisedFramesKeepTheirShapeAndOtherFields) {
   }
 }
 
+// A coloured PLY, as PCL writes it (ascii and binary): its colour properties are carried to
+// the PCD graspd writes, value for value.
+TEST(CloudIo, PlyColoursAreCarriedToThePcd) {
+  pcl::PointCloud<pcl::PointXYZRGB> coloured;
+  for (int i = 0; i < 30; ++i) {
+    pcl::PointXYZRGB p;
+    p.x = 0.01f * static_cast<float>(i), p.y = 0.002f * static_cast<float>(i % 7), p.z = 0.5f;
+    p.r = static_cast<std::uint8_t>(8 * i), p.g = static_cast<std::uint8_t>(200 - i), p.b = 9;
+    coloured.push_back(p);
+  }
+  pcl::PLYWriter writer;
+  for (const bool binary : {false, true}) {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    const std::string ply = testing::TempDir() + (binary ? "/colours_b.ply" : "/colours_a.ply");
+    ASSERT_EQ(writer.write(ply, coloured, binary), 0);
+    CloudLoadReport report;
+    const PointCloud cloud = read_point_cloud(ply, &report);
+    std::string names;
+    for (const CloudField& f : report.layout.other_fields) names += f.name + " ";
+    ASSERT_NE(names.find("red green blue"), std::string::npos) << names;
+    const std::string pcd = testing::TempDir() + "/colours.pcd";
+    write_point_cloud_pcd(pcd, cloud, report.layout);
+    CloudLoadReport back;
+    read_point_cloud(pcd, &back);
+    EXPECT_EQ(back.layout.other_values, report.layout.other_values);
+    pcl::PCLPointCloud2 fields;
+    ASSERT_EQ(pcl::io::loadPCDFile(pcd, fields), 0);
+    ASSERT_EQ(fields.width, 30u);
+    // The red of point 3 as PCL reads it from our PCD.
+    int red = -1;
+    for (const auto& f : fields.fields)
+      if (f.name == "red") red = fields.data[3 * fields.point_step + f.offset];
+    EXPECT_EQ(red, 24);
+  }
+}
+
 }  // namespace
 }  // namespace graspd

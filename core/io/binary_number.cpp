@@ -58,11 +58,13 @@ void write_binary_number(double value, char kind, int size, char* out) {
   if ((kind != 'I' && kind != 'U') || (size != 1 && size != 2 && size != 4 && size != 8))
     throw std::runtime_error("unsupported field type " + std::string(1, kind) +
                              std::to_string(size));
-  // Little-endian two's complement: the low `size` bytes of the 64-bit value.
-  const std::uint64_t bits = !std::isfinite(value) ? 0
-                             : kind == 'I'
-                                 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(value))
-                                 : static_cast<std::uint64_t>(value < 0 ? 0 : value);
+  write_integer_bits(!std::isfinite(value) ? 0
+                     : kind == 'I' ? static_cast<std::uint64_t>(static_cast<std::int64_t>(value))
+                                   : static_cast<std::uint64_t>(value < 0 ? 0 : value),
+                     size, out);
+}
+
+void write_integer_bits(std::uint64_t bits, int size, char* out) {
   for (int b = 0; b < size; ++b) out[b] = static_cast<char>((bits >> (8 * b)) & 0xffu);
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -36,6 +37,8 @@ double read_binary_number(const char* bytes, char kind, int size, bool swap = fa
 // The inverse: `value` stored little-endian as kind/size at `out` (integers truncated toward
 // zero and wrapped to the size). Throws std::runtime_error on other kinds/sizes.
 void write_binary_number(double value, char kind, int size, char* out);
+// An integer's low `size` bytes, little-endian two's complement, at `out`.
+void write_integer_bits(std::uint64_t bits, int size, char* out);
 
 // Both decoders check the header's point count against `max_points` (PointLimitExceeded) and
 // against the least number of bytes that many points need before allocating any column.

@@ -164,10 +164,8 @@ bool remove_field(CloudFileLayout& layout, const std::string& name) {
   if (it == layout.other_fields.end()) return false;
   const std::size_t record = cloud_formats::other_record_bytes(layout.other_fields);
   std::size_t offset = 0;
-  for (auto f = layout.other_fields.begin(); f != it; ++f)
-    offset += static_cast<std::size_t>(f->size) * static_cast<std::size_t>(f->count);
-  const std::size_t width =
-      static_cast<std::size_t>(it->size) * static_cast<std::size_t>(it->count);
+  for (auto f = layout.other_fields.begin(); f != it; ++f) offset += f->bytes();
+  const std::size_t width = it->bytes();
   const std::size_t points = record == 0 ? 0 : layout.other_values.size() / record;
   std::string kept;
   kept.reserve(points * (record - width));

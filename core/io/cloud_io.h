@@ -22,9 +22,12 @@ namespace graspd {
 // field, or a PLY vertex's scalar property (its type as the PCD type of the same size).
 struct CloudField {
   std::string name;
-  char type = 'F';  // F float, I signed, U unsigned
-  int size = 4;     // bytes per element: 1, 2, 4 or 8
-  int count = 1;    // elements
+  char type = 'F';                           // F float, I signed, U unsigned
+  int size = 4;                              // bytes per element: 1, 2, 4 or 8
+  int count = 1;                             // elements
+  [[nodiscard]] std::size_t bytes() const {  // per point
+    return static_cast<std::size_t>(size) * static_cast<std::size_t>(count);
+  }
 };
 
 // The shape of the file a cloud was read from, so that a command can write the cloud back in

@@ -20,11 +20,7 @@
 namespace graspd::cloud_formats {
 namespace {
 
-struct Field {
-  std::string name;
-  char type = 'F';         // F float, I signed, U unsigned
-  int size = 4;            // bytes per element
-  int count = 1;           // elements
+struct Field : CloudField {
   std::size_t offset = 0;  // bytes from the start of a point record
 };
 
@@ -122,7 +118,7 @@ PcdHeader parse_header(const std::string& bytes) {
     if (key == "VERSION") continue;
     if (key == "FIELDS" || key == "COLUMNS") {
       h.fields.clear();
-      for (std::size_t i = 1; i < w.size(); ++i) h.fields.push_back({w[i]});
+      for (std::size_t i = 1; i < w.size(); ++i) h.fields.push_back({{w[i]}});
     } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
       if (w.size() != h.fields.size() + 1) fail(key + " does not list one value per field");
       for (std::size_t i = 0; i < h.fields.size(); ++i) {
@@ -162,7 +158,7 @@ PcdHeader parse_header(const std::string& bytes) {
     if (f.type == 'F' && f.size != 4 && f.size != 8)
       fail("field '" + f.name + "' is a float of " + std::to_string(f.size) + " bytes");
     f.offset = h.record;
-    h.record += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
+    h.record += f.bytes();
   }
   h.body = std::min(pos, bytes.size());
   return h;
@@ -216,7 +212,6 @@ void store_ascii_value(const char* begin, const char* end, const Field& f, char*
     }
     return;
   }
-  // Integers: little-endian two's complement, the low `size` bytes of a 64-bit value.
   std::uint64_t bits = 0;
   std::int64_t i = 0;
   std::uint64_t u = 0;
@@ -230,16 +225,17 @@ void store_ascii_value(const char* begin, const char* end, const Field& f, char*
                          : static_cast<std::uint64_t>(d);
   else
     fail("bad number '" + std::string(token) + "' in ascii data");
-  for (int b = 0; b < f.size; ++b) out[b] = static_cast<char>((bits >> (8 * b)) & 0xffu);
+  write_integer_bits(bits, f.size, out);
 }
 
-// The body as point-major records, whatever its encoding.
-std::string point_records(const std::string& bytes, const PcdHeader& h) {
+// The body as point-major records, decoded; a binary body already is, and is left where it is
+// in the file (the result is then empty).
+std::string decoded_records(const std::string& bytes, const PcdHeader& h) {
   const std::size_t body_size = bytes.size() - h.body;
   const char* body = bytes.data() + h.body;
   if (h.data_kind == "binary") {
     if (body_size < h.points * h.record) fail("binary data is shorter than POINTS × record size");
-    return std::string(body, h.points * h.record);
+    return {};
   }
   std::string records(h.points * h.record, '\0');
   if (h.data_kind == "ascii") {
@@ -271,8 +267,7 @@ std::string point_records(const std::string& bytes, const PcdHeader& h) {
   const std::string raw = lzf_decompress(body + 8, compressed, uncompressed);
   // Decompressed layout: each field's values for all points, one field after another.
   for (const Field& f : h.fields) {
-    const std::size_t element =
-        static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
+    const std::size_t element = f.bytes();
     const char* block = raw.data() + f.offset * h.points;
     for (std::size_t i = 0; i < h.points; ++i)
       std::memcpy(records.data() + i * h.record + f.offset, block + i * element, element);
@@ -300,7 +295,8 @@ DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
   const bool normals = nx >= 0 && ny >= 0 && nz >= 0;
   if (!normals) nx = ny = nz = -1;
   check_body_size(h, bytes.size() - h.body, max_points);
-  const std::string records = point_records(bytes, h);
+  const std::string decoded = decoded_records(bytes, h);
+  const char* records = h.data_kind == "binary" ? bytes.data() + h.body : decoded.data();
 
   DecodedColumns out;
   out.points = h.points;
@@ -316,7 +312,7 @@ DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
     if (field < 0) continue;
     const Field& f = h.fields[static_cast<std::size_t>(field)];
     for (std::size_t i = 0; i < h.points; ++i)
-      (*column)[i] = read_scalar(records.data() + i * h.record + f.offset, f.type, f.size);
+      (*column)[i] = read_scalar(records + i * h.record + f.offset, f.type, f.size);
   }
 
   // Every other field (rgb, intensity, labels…) is kept as it is, to be written back; PCL's
@@ -328,25 +324,21 @@ DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
         h.fields[i].name == "_")
       continue;
     other.push_back(&h.fields[i]);
-    out.other_fields.push_back(
-        {h.fields[i].name, h.fields[i].type, h.fields[i].size, h.fields[i].count});
+    out.other_fields.push_back(h.fields[i]);
   }
   const std::size_t other_record = other_record_bytes(out.other_fields);
   out.other_values.resize(h.points * other_record);
   for (std::size_t i = 0, o = 0; i < h.points; ++i)
     for (const Field* f : other) {
-      const std::size_t element =
-          static_cast<std::size_t>(f->size) * static_cast<std::size_t>(f->count);
-      std::memcpy(out.other_values.data() + o, records.data() + i * h.record + f->offset, element);
-      o += element;
+      std::memcpy(out.other_values.data() + o, records + i * h.record + f->offset, f->bytes());
+      o += f->bytes();
     }
   return out;
 }
 
 std::size_t other_record_bytes(const std::vector<CloudField>& fields) {
   std::size_t bytes = 0;
-  for (const CloudField& f : fields)
-    bytes += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
+  for (const CloudField& f : fields) bytes += f.bytes();
   return bytes;
 }
 

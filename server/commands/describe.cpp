@@ -297,20 +297,21 @@ int run_describe(const DescribeOptions& o) {
   return 0;
 }
 
+// The flags that only DCH reads; --help lists them under this heading.
+constexpr const char* kDchGroup = "DCH parameters (the baselines take only --radius)";
+
 // The baselines take only a radius: a DCH flag given with them would be silently ignored, so
 // it is a usage error (exit 2). Several roll angles are allowed (a table laid out like DCH's),
 // but their rows are identical, which is said.
 void check_baseline_flags(const CLI::App& cmd, const DescribeOptions& o) {
   const auto method = parse_descriptor_method(o.method);
   if (!method || *method == DescriptorMethod::dch) return;
-  for (const char* flag :
-       {"--preset", "--bands", "--band-half-width", "--band-shape", "--statistic",
-        "--bin-width-deg", "--angle-min-deg", "--angle-max-deg", "--strict-range", "--no-normalize",
-        "--distance-bins", "--frame", "--axis", "--effector-z", "--lrf-weighted"})
-    if (cmd.count(flag) > 0)
-      throw CLI::ValidationError(flag, std::string("is a DCH parameter, and --method ") + o.method +
-                                           " would ignore it: SHOT, Spin Images and FPFH are "
-                                           "rotation invariant and take only --radius");
+  for (const CLI::Option* option : cmd.get_options())
+    if (option->get_group() == kDchGroup && option->count() > 0)
+      throw CLI::ValidationError(option->get_name(),
+                                 std::string("is a DCH parameter, and --method ") + o.method +
+                                     " would ignore it: SHOT, Spin Images and FPFH are "
+                                     "rotation invariant and take only --radius");
   std::vector<double> angles = o.angles_deg;
   std::sort(angles.begin(), angles.end());
   const auto distinct = std::unique(angles.begin(), angles.end()) - angles.begin();
@@ -330,47 +331,62 @@ void add_describe_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"dch", "shot", "spin", "spin_image", "fpfh"}));
   cmd->add_option("--preset", o.preset,
                   "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
-      ->check(CLI::IsMember(dch_preset_names()));
+      ->check(CLI::IsMember(dch_preset_names()))
+      ->group(kDchGroup);
   cmd->add_option("--radius", o.radius_m, "support radius in metres (overrides the preset's)")
       ->check(positive_number())
       ->default_str("the preset's");
   cmd->add_option("--bands", o.bands, "number of bands")
       ->check(CLI::Range(1, 360))
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--band-half-width", o.band_half_width_m, "band half-width in metres")
       ->check(positive_number())
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--band-shape", o.band_shape, "half (half-line bands) or full (full-line)")
       ->check(CLI::IsMember({"half", "full"}))
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--statistic", o.statistic, "histogram, or mean (mean angle per distance bin)")
       ->check(CLI::IsMember({"histogram", "mean"}))
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--bin-width-deg", o.bin_width_deg, "histogram bin width in degrees")
       ->check(positive_number())
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--angle-min-deg", o.angle_min_deg, "lower edge of the histogram range")
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--angle-max-deg", o.angle_max_deg, "upper edge of the histogram range")
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_flag("--strict-range", o.strict_range,
-                "floor binning: angles below the range are not counted (the presets truncate)");
-  cmd->add_flag("--no-normalize", o.no_normalize, "histogram counts instead of per-band fractions");
+                "floor binning: angles below the range are not counted (the presets truncate)")
+      ->group(kDchGroup);
+  cmd->add_flag("--no-normalize", o.no_normalize, "histogram counts instead of per-band fractions")
+      ->group(kDchGroup);
   cmd->add_option("--distance-bins", o.distance_bins, "distance bins for --statistic mean")
       ->check(CLI::Range(1, 1000))
-      ->default_str("the preset's");
+      ->default_str("the preset's")
+      ->group(kDchGroup);
   cmd->add_option("--frame", o.frame, "reference frame: global, effector or lrf")
       ->check(CLI::IsMember({"global", "effector", "lrf"}))
-      ->default_str("global");
+      ->default_str("global")
+      ->group(kDchGroup);
   cmd->add_option("--axis", o.axis, "global frame axis X,Y,Z")
       ->expected(3)
       ->delimiter(',')
-      ->default_str("0,-1,0");
+      ->default_str("0,-1,0")
+      ->group(kDchGroup);
   cmd->add_option("--effector-z", o.effector_z, "effector frame: the gripper's Z axis X,Y,Z")
       ->expected(3)
       ->delimiter(',')
-      ->default_str("none");
-  cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf");
+      ->default_str("none")
+      ->group(kDchGroup);
+  cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf")
+      ->group(kDchGroup);
   cmd->add_option("--index", o.indices, "point indices in the file I,J,… (repeatable)")
       ->delimiter(',')
       ->default_str("all");

@@ -5,6 +5,7 @@
 # own PCD/PLY decoders for the same reason (pcl_io would also load VTK).
 add_library(graspd_core
   common/huge_pages.cpp
+  common/param_table.cpp
   common/child_process.cpp
   common/parallel.cpp
   geometry/point_cloud.cpp
@@ -16,6 +17,7 @@ add_library(graspd_core
   features/normals.cpp
   features/reference_frame.cpp
   features/dch_params.cpp
+  features/dch_fields.cpp
   features/dch.cpp
   features/dch_kernel.cpp
   features/compute_descriptors.cpp
@@ -30,6 +32,7 @@ add_library(graspd_core
   io/pcd_format.cpp
   io/ply_format.cpp
   io/descriptor_writer.cpp
+  io/npz_writer.cpp
 )
 target_include_directories(graspd_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/graspd>)

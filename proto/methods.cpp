@@ -254,6 +254,8 @@ std::vector<MethodSpec> build() {
        {kNotFound, kLimit},
        true});
 
+  // The DCH parameters (radius_m, band_count, …; core/features/dch_fields.h) are not listed
+  // here: the server adds them from the table that owns them (server/daemon/served_methods.h).
   m.push_back(
       {"descriptor.compute",
        "descriptors of a cloud object at chosen points and roll angles",
@@ -261,17 +263,6 @@ std::vector<MethodSpec> build() {
         choice(param("method", T::string, "descriptor"), {"dch", "shot", "spin", "fpfh"}, "dch"),
         choice(param("preset", T::string, "DCH parameter preset"),
                {"schulz2017-grasp", "schulz2017-label"}, "schulz2017-grasp"),
-        ranged(param("radius_m", T::number, "support radius (default: the preset's)"), 1e-4, 1.0),
-        ranged(param("band_count", T::integer, "DCH bands"), 1, 64),
-        ranged(param("band_half_width_m", T::number, "DCH band half width"), 1e-5, 1.0),
-        choice(param("band_shape", T::string, "DCH band shape"), {"half_line", "full_line"}),
-        choice(param("statistic", T::string, "DCH per-band statistic"),
-               {"histogram", "mean_angle"}),
-        ranged(param("bin_width_deg", T::number, "DCH histogram bin width"), 0.1, 360.0),
-        ranged(param("distance_bins", T::integer, "DCH mean_angle distance bins"), 1, 64),
-        choice(param("frame", T::string, "DCH reference frame"), {"global", "effector", "lrf"},
-               "global"),
-        array_of(param("axis", T::array, "global frame axis (default 0,-1,0)"), T::number, 3, 3),
         array_of(param("points", T::array, "point indices (original file indices)"), T::integer, 1),
         param("all_points", T::boolean, "every point of the cloud, in order"),
         array_of(param("coordinates", T::array, "x,y,z per query: the nearest cloud point"),
@@ -284,7 +275,8 @@ std::vector<MethodSpec> build() {
                        "frame effector: the gripper's Z axis x,y,z per point"),
                  T::number, 3),
         param("output", T::string,
-              "write the descriptors to this data-directory file instead (.npy, .csv or .json)"),
+              "write the descriptors to this data-directory file instead (.npy, .npz, .csv or "
+              ".json; .npy and .csv get FILE.json beside them)"),
         choice(param("format", T::string,
                      "values as JSON arrays or base64 float32; auto: JSON up to 4096 numbers"),
                {"auto", "json", "base64"}, "auto")},
@@ -297,9 +289,11 @@ std::vector<MethodSpec> build() {
                       {"invalid", "array"},
                       {"invalid_status", "array"},
                       {"neighbours", "object"},
+                      {"parameters", "object"},
                       {"warnings?", "array"},
                       {"points?", "array"},
                       {"output?", "string"},
+                      {"sidecar?", "string"},
                       {"values?", "array"},
                       {"values_base64?", "string"}}),
        {kNotFound, kLimit},

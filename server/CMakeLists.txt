@@ -27,7 +27,8 @@ if(NOT EXISTS ${GRASPD_THREE_JS})
   endif()
 endif()
 
-add_library(graspd_records common/grasp_record_json.cpp common/experiment_json.cpp
+add_library(graspd_records common/grasp_record_json.cpp common/param_json.cpp
+  common/descriptor_parameters.cpp common/experiment_json.cpp
   common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp
   common/shard_records.cpp common/records_file.cpp common/shard_files.cpp common/grid_shards.cpp)
 target_include_directories(graspd_records PUBLIC ${PROJECT_SOURCE_DIR})
@@ -53,6 +54,7 @@ add_library(graspd_daemon
   daemon/object_registry.cpp
   daemon/output_file.cpp
   daemon/auth_throttle.cpp
+  daemon/served_methods.cpp
   daemon/server.cpp
   daemon/stored_object.cpp
   daemon/sweep_job.cpp
@@ -73,7 +75,7 @@ add_library(graspd_commands
   commands/describe.cpp
   commands/normals.cpp
   commands/number_validators.cpp
-  commands/physics_flags.cpp
+  commands/param_flags.cpp
   commands/progress_bar.cpp
   commands/run_guarded.cpp
   commands/serve.cpp

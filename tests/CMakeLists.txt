@@ -17,6 +17,7 @@ add_executable(core_tests
   core/test_normals.cpp
   core/test_dch_geometry.cpp
   core/test_dch_presets.cpp
+  core/test_param_table.cpp
   core/test_dch_parallel.cpp
   core/test_baselines.cpp
   core/test_missing_normals.cpp
@@ -68,7 +69,7 @@ find_package(SQLite3 REQUIRED)
 add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp daemon/test_hostile.cpp
   daemon/test_output_files.cpp daemon/test_resume.cpp daemon/test_protocol_doc.cpp
   daemon/test_storage.cpp daemon/test_connections.cpp daemon/test_experiment_job.cpp)
-target_link_libraries(daemon_tests PRIVATE graspd_client GTest::gtest_main SQLite::SQLite3)
+target_link_libraries(daemon_tests PRIVATE graspd_client graspd_daemon GTest::gtest_main SQLite::SQLite3)
 target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPD_LOAD_BINARY="$<TARGET_FILE:graspd-load>"
   GRASPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -97,6 +98,8 @@ find_program(GRASPD_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT GRASPD_PYTHON)
   find_program(GRASPD_PYTHON python3 REQUIRED)
 endif()
+# The describe tests read .npz files back with NumPy, as a user does.
+target_compile_definitions(server_tests PRIVATE GRASPD_PYTHON="${GRASPD_PYTHON}")
 add_test(NAME python_client
   COMMAND ${GRASPD_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
 set_tests_properties(python_client PROPERTIES TIMEOUT ${graspd_python_test_timeout_s}

@@ -1,8 +1,11 @@
 // object_commands.cpp — graspctl object submit|list|get|delete, capture and describe: the
 // objects a server holds, the clouds it senses, and descriptors at their points.
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "clients/graspctl/commands.h"
 
@@ -125,12 +128,53 @@ void add_capture(CLI::App& app, const Options& o, Action& action) {
   });
 }
 
+// descriptor.compute's answer as rows labelled with their point and angle: CSV
+// ("index,angle_deg,v0,…", invalid rows nan) or the JSON document `graspd describe` writes.
+// `points` and `angles_deg` are the request's, in its order (every point at every angle).
+void write_descriptor_rows(std::FILE* out, const std::string& format, const json& r,
+                           const json& points, const json& angles_deg) {
+  const std::size_t dim = r["dim"], angles = angles_deg.size();
+  const json& values = r["values"];
+  if (format == "json") {
+    json doc = {{"method", r["method"]},        {"dim", dim},
+                {"count", r["count"]},          {"parameters", r["parameters"]},
+                {"descriptors", json::array()}, {"invalid", r["invalid"].size()}};
+    std::map<std::size_t, std::string> status;
+    for (std::size_t i = 0; i < r["invalid"].size(); ++i)
+      status[r["invalid"][i]] = r["invalid_status"][i];
+    for (std::size_t q = 0; q < values.size(); ++q)
+      doc["descriptors"].push_back({{"index", points[q / angles]},
+                                    {"angle_deg", angles_deg[q % angles]},
+                                    {"status", status.count(q) ? status[q] : "ok"},
+                                    {"values", status.count(q) ? json(nullptr) : values[q]}});
+    std::fprintf(out, "%s\n", doc.dump().c_str());
+    return;
+  }
+  // Shortest round-trip text, as graspd describe writes (the values are float32).
+  auto text = [](auto v) {
+    char buffer[64];
+    return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
+  };
+  std::fprintf(out, "index,angle_deg");
+  for (std::size_t d = 0; d < dim; ++d) std::fprintf(out, ",v%zu", d);
+  std::fprintf(out, "\n");
+  for (std::size_t q = 0; q < values.size(); ++q) {
+    std::fprintf(out, "%s,%s", points[q / angles].dump().c_str(),
+                 text(angles_deg[q % angles].get<double>()).c_str());
+    for (const json& x : values[q])
+      std::fprintf(out, ",%s", x.is_null() ? "nan" : text(x.get<float>()).c_str());
+    std::fprintf(out, "\n");
+  }
+}
+
 void add_describe(CLI::App& app, const Options& o, Action& action) {
   struct DescribeArgs {
     std::string object, method = "dch", preset = "schulz2017-grasp";
     std::vector<std::int64_t> points;
     std::vector<double> angles_deg{0.0};
     double radius_m = 0;
+    std::vector<std::string> params;
+    std::string out = "-", format, output;
   };
   auto args = std::make_shared<DescribeArgs>();
   auto* describe = app.add_subcommand("describe", "descriptors of a cloud object at points");
@@ -140,22 +184,65 @@ void add_describe(CLI::App& app, const Options& o, Action& action) {
       ->delimiter(',');
   describe->add_option("--method", args->method, "dch, shot, spin, fpfh");
   describe->add_option("--preset", args->preset, "DCH preset");
-  describe->add_option("--radius", args->radius_m, "support radius (m)");
+  describe->add_option("--radius-m,--radius", args->radius_m, "support radius (m)")
+      ->default_str("the preset's");
+  describe
+      ->add_option("--param", args->params,
+                   "NAME=VALUE: any descriptor.compute parameter by its protocol name "
+                   "(band_count=4, band_shape=full_line, axis=[0,0,1]; `graspctl discover` "
+                   "lists them); VALUE is JSON, or else a string")
+      ->default_str("none");
+  describe->add_option("--out", args->out,
+                       "write the rows here, labelled with point and angle (- for stdout)");
+  describe
+      ->add_option("--format", args->format, "csv or json (default: --out's extension, else csv)")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->default_str("from --out");
+  describe
+      ->add_option("--output", args->output,
+                   "let the server write NAME in its data directory instead (.npy, .npz, "
+                   ".csv, .json; .npy and .csv get NAME.json beside them)")
+      ->excludes("--out");
   describe->callback([&o, &action, args] {
-    action = [&o, args] {
-      json p = {{"object", args->object},
-                {"method", args->method},
-                {"points", args->points},
-                {"angles_deg", args->angles_deg},
-                {"format", "json"}};
-      if (args->method == "dch") p["preset"] = args->preset;
-      if (args->radius_m > 0) p["radius_m"] = args->radius_m;
-      emit(o, open(o)->call("descriptor.compute", p), [](const json& r) {
-        for (const json& v : r["values"]) {
-          for (const json& x : v) std::printf("%s ", x.is_null() ? "nan" : x.dump().c_str());
-          std::printf("\n");
-        }
-      });
+    json p = {{"object", args->object},
+              {"method", args->method},
+              {"points", args->points},
+              {"angles_deg", args->angles_deg}};
+    if (args->method == "dch") p["preset"] = args->preset;
+    if (args->radius_m > 0) p["radius_m"] = args->radius_m;
+    for (const std::string& given : args->params) {
+      const auto eq = given.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw CLI::ValidationError("--param", "'" + given + "' is not NAME=VALUE");
+      const json value = json::parse(given.substr(eq + 1), nullptr, false);
+      p[given.substr(0, eq)] = value.is_discarded() ? json(given.substr(eq + 1)) : value;
+    }
+    std::string format = args->format;
+    const auto dot = args->out.rfind('.');
+    const std::string extension = dot == std::string::npos ? "" : args->out.substr(dot + 1);
+    if (format.empty()) format = extension == "json" ? "json" : "csv";
+    if ((extension == "csv" || extension == "json") && extension != format)
+      throw CLI::ValidationError("--format", format + ", but --out '" + args->out + "' ends in ." +
+                                                 extension + ": drop one, or make them agree");
+    if (extension == "npy" || extension == "npz")
+      throw CLI::ValidationError("--out", "graspctl writes csv or json; for ." + extension +
+                                              " give --output NAME, which the server writes");
+    if (!args->output.empty())
+      p["output"] = args->output;
+    else
+      p["format"] = "json";
+    action = [&o, args, p, format] {
+      const json r = open(o)->call("descriptor.compute", p);
+      if (!args->output.empty() || o.json_output) {
+        emit(o, r,
+             [](const json& result) { std::printf("%s\n", result.value("output", "").c_str()); });
+        return 0;
+      }
+      std::FILE* out = args->out == "-" ? stdout : std::fopen(args->out.c_str(), "w");
+      if (!out) throw std::runtime_error("cannot open '" + args->out + "' for writing");
+      write_descriptor_rows(out, format, r, p["points"], p["angles_deg"]);
+      if (out != stdout && std::fclose(out) != 0)
+        throw std::runtime_error("writing '" + args->out + "' failed");
       return 0;
     };
   });

@@ -1,6 +1,5 @@
 // dch_params.cpp — DCH parameter validation, derived sizes and the published presets.
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -72,21 +71,6 @@ void validate(const DchParams& params) {
     fail("the global frame axis must be a finite non-zero vector");
   if (!(frame.lrf_min_anisotropy >= 0.0f) || !(frame.lrf_min_anisotropy < 1.0f))
     fail("the LRF anisotropy threshold must lie in [0, 1)");
-}
-
-std::string dch_params_key(const DchParams& p) {
-  // A field added to DchParams or FrameParams changes these sizes: add it to the key too.
-  static_assert(sizeof(FrameParams) == 24 && sizeof(DchParams) == 96,
-                "DchParams changed: give every new field a place in dch_params_key");
-  std::ostringstream s;
-  s << std::hexfloat << p.radius_m << ' ' << p.band_count << ' ' << p.band_half_width_m << ' '
-    << static_cast<int>(p.band_shape) << ' ' << static_cast<int>(p.statistic) << ' '
-    << p.bin_width_rad << ' ' << p.angle_min_rad << ' ' << p.angle_max_rad << ' '
-    << p.truncate_toward_zero << ' ' << p.normalize_bands << ' ' << p.distance_bins << ' '
-    << p.empty_bin_value << ' ' << static_cast<int>(p.frame.kind) << ' ' << p.frame.global_axis.x()
-    << ' ' << p.frame.global_axis.y() << ' ' << p.frame.global_axis.z() << ' '
-    << p.frame.lrf_distance_weighted << ' ' << p.frame.lrf_min_anisotropy;
-  return s.str();
 }
 
 }  // namespace graspd

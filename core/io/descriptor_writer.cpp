@@ -8,8 +8,14 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "core/io/npz_writer.h"
 
 namespace graspd {
 namespace {
@@ -102,25 +108,33 @@ void write_json_rows(BufferedWriter& w, const DescriptorSet& set, const Descript
   }
 }
 
-std::string npy_header(std::size_t rows, int dim) {
-  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
-                       std::to_string(rows) + ", " + std::to_string(dim) + "), }";
-  // Magic (6) + version (2) + length (2) + header + '\n' must be a multiple of 64 bytes.
-  const std::size_t unpadded = 10 + header.size() + 1;
-  header.append((64 - unpadded % 64) % 64, ' ');
-  header.push_back('\n');
-  const auto length = static_cast<std::uint16_t>(header.size());
-  const char preamble[10] = {'\x93',
-                             'N',
-                             'U',
-                             'M',
-                             'P',
-                             'Y',
-                             '\x01',
-                             '\x00',
-                             static_cast<char>(length & 0xff),
-                             static_cast<char>(length >> 8)};
-  return std::string(preamble, 10) + header;
+// A JSON string literal of `text` (quotes, backslashes and control characters escaped).
+void put_json_string(BufferedWriter& w, std::string_view text) {
+  w.put('"');
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      w.put('\\');
+      w.put(c);
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+      w.put(std::string_view(escaped));
+    } else {
+      w.put(c);
+    }
+  }
+  w.put('"');
+}
+
+// The status names as a fixed-width bytes array ("|S20"), in DescriptorStatus order.
+std::string status_names_bytes(std::size_t width) {
+  std::string bytes;
+  for (int s = 0; s < kDescriptorStatusCount; ++s) {
+    std::string name(to_string(static_cast<DescriptorStatus>(s)));
+    name.resize(width, '\0');
+    bytes += name;
+  }
+  return bytes;
 }
 
 }  // namespace
@@ -129,6 +143,7 @@ std::optional<DescriptorFormat> parse_descriptor_format(std::string_view name) {
   if (name == "csv") return DescriptorFormat::csv;
   if (name == "json") return DescriptorFormat::json;
   if (name == "npy") return DescriptorFormat::npy;
+  if (name == "npz") return DescriptorFormat::npz;
   return std::nullopt;
 }
 
@@ -140,22 +155,45 @@ std::optional<DescriptorFormat> descriptor_format_of_path(std::string_view path)
   return parse_descriptor_format(path.substr(dot + 1));
 }
 
+const char* to_string(DescriptorFormat format) {
+  switch (format) {
+    case DescriptorFormat::csv:
+      return "csv";
+    case DescriptorFormat::json:
+      return "json";
+    case DescriptorFormat::npy:
+      return "npy";
+    case DescriptorFormat::npz:
+      return "npz";
+  }
+  return "?";
+}
+
 struct DescriptorStreamWriter::State {
   std::ostream& out;
   BufferedWriter text;
   DescriptorFormat format;
+  std::string method, parameters_json;
   int dim;
   std::size_t total, written = 0, invalid = 0;
   bool finished = false;
-  State(std::ostream& o, DescriptorFormat f, int d, std::size_t t)
-      : out(o), text(o), format(f), dim(d), total(t) {}
+  // Every row's point, angle and status: the npz's arrays and the sidecar's.
+  std::vector<std::uint32_t> index;
+  std::vector<float> angle_deg;
+  std::vector<std::uint8_t> status;
+  std::optional<NpzWriter> npz;
+  State(std::ostream& o, DescriptorFormat f, std::string_view m, std::string_view p, int d,
+        std::size_t t)
+      : out(o), text(o), format(f), method(m), parameters_json(p), dim(d), total(t) {}
 };
 
 DescriptorStreamWriter::DescriptorStreamWriter(std::ostream& out, DescriptorFormat format,
                                                std::string_view method, int dim,
-                                               std::size_t total_rows)
-    : state_(std::make_unique<State>(out, format, dim, total_rows)) {
+                                               std::size_t total_rows,
+                                               std::string_view parameters_json)
+    : state_(std::make_unique<State>(out, format, method, parameters_json, dim, total_rows)) {
   BufferedWriter& w = state_->text;
+  const std::size_t shape[2] = {total_rows, static_cast<std::size_t>(dim)};
   switch (format) {
     case DescriptorFormat::csv:
       write_csv_header(w, dim);
@@ -167,10 +205,20 @@ DescriptorStreamWriter::DescriptorStreamWriter(std::ostream& out, DescriptorForm
       w.number(dim);
       w.put(",\"count\":");
       w.number(total_rows);
+      if (!parameters_json.empty()) {
+        w.put(",\"parameters\":");
+        w.put(parameters_json);
+      }
       w.put(",\"descriptors\":[");
       break;
     case DescriptorFormat::npy:
-      w.put(std::string_view(npy_header(total_rows, dim)));
+      w.put(std::string_view(npy_header("<f4", shape)));
+      break;
+    case DescriptorFormat::npz:
+      state_->npz.emplace(out);
+      state_->npz->begin(
+          "descriptors", npy_header("<f4", shape),
+          static_cast<std::uint64_t>(total_rows) * static_cast<std::uint64_t>(dim) * sizeof(float));
       break;
   }
 }
@@ -201,7 +249,14 @@ void DescriptorStreamWriter::write(const DescriptorSet& chunk, const DescriptorR
       if (!s.out)
         throw std::runtime_error("writing descriptors failed (disk full or closed pipe?)");
       break;
+    case DescriptorFormat::npz:
+      if (count > 0) s.npz->write(chunk.values.data(), chunk.values.size() * sizeof(float));
+      break;
   }
+  s.index.insert(s.index.end(), rows.index.begin(), rows.index.end());
+  s.angle_deg.insert(s.angle_deg.end(), rows.angle_deg.begin(), rows.angle_deg.end());
+  for (const DescriptorStatus status : chunk.status)
+    s.status.push_back(static_cast<std::uint8_t>(status));
   s.written += count;
   s.invalid += chunk.invalid_count();
 }
@@ -217,15 +272,72 @@ void DescriptorStreamWriter::finish() {
     s.text.number(s.invalid);
     s.text.put("}\n");
   }
+  if (s.format == DescriptorFormat::npz) {
+    const std::size_t rows[1] = {s.total};
+    s.npz->add("index", npy_header("<u4", rows), s.index.data(), s.index.size() * 4);
+    s.npz->add("angle_deg", npy_header("<f4", rows), s.angle_deg.data(), s.angle_deg.size() * 4);
+    s.npz->add("status", npy_header("|u1", rows), s.status.data(), s.status.size());
+    constexpr std::size_t kNameWidth = 20;
+    const std::string names = status_names_bytes(kNameWidth);
+    const std::size_t name_count[1] = {static_cast<std::size_t>(kDescriptorStatusCount)};
+    s.npz->add("status_names", npy_header("|S" + std::to_string(kNameWidth), name_count),
+               names.data(), names.size());
+    const std::string parameters = s.parameters_json.empty() ? "{}" : s.parameters_json;
+    s.npz->add("parameters", npy_header("|S" + std::to_string(parameters.size()), {}),
+               parameters.data(), parameters.size());
+    s.npz->finish();
+  }
   s.text.flush();
   s.out.flush();
   s.finished = true;
 }
 
+std::string DescriptorStreamWriter::sidecar_json(std::string_view file_name) const {
+  const State& s = *state_;
+  if (!s.finished) throw std::logic_error("descriptor writer: sidecar before finish()");
+  std::ostringstream text;
+  {
+    BufferedWriter w(text);
+    w.put("{\"file\":");
+    put_json_string(w, file_name);
+    w.put(",\"format\":\"");
+    w.put(to_string(s.format));
+    w.put("\",\"method\":");
+    put_json_string(w, s.method);
+    w.put(",\"shape\":[");
+    w.number(s.total);
+    w.put(',');
+    w.number(s.dim);
+    w.put("],\"parameters\":");
+    w.put(s.parameters_json.empty() ? std::string_view("{}") : std::string_view(s.parameters_json));
+    w.put(",\n\"index\":[");
+    for (std::size_t i = 0; i < s.index.size(); ++i) {
+      if (i) w.put(',');
+      w.number(s.index[i]);
+    }
+    w.put("],\n\"angle_deg\":[");
+    for (std::size_t i = 0; i < s.angle_deg.size(); ++i) {
+      if (i) w.put(',');
+      w.number(s.angle_deg[i]);
+    }
+    w.put("],\n\"status\":[");
+    for (std::size_t i = 0; i < s.status.size(); ++i) {
+      if (i) w.put(',');
+      w.put('"');
+      w.put(to_string(static_cast<DescriptorStatus>(s.status[i])));
+      w.put('"');
+    }
+    w.put("]}\n");
+    w.flush();
+  }
+  return text.str();
+}
+
 void write_descriptors(std::ostream& out, DescriptorFormat format, const DescriptorSet& set,
-                       const DescriptorRows& rows, std::string_view method) {
+                       const DescriptorRows& rows, std::string_view method,
+                       std::string_view parameters_json) {
   DescriptorStreamWriter writer(out, format, method, static_cast<int>(set.values.rows()),
-                                static_cast<std::size_t>(set.values.cols()));
+                                static_cast<std::size_t>(set.values.cols()), parameters_json);
   writer.write(set, rows);
   writer.finish();
 }

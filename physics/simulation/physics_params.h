@@ -3,15 +3,16 @@
 //
 // The table is the single source for everything that names a parameter: the command line's
 // flags (`graspd sweep --time-step-s …`), the server's `physics` overrides and their validation,
-// and the `physics` object of every record. A field of PhysicsParams without a row here is
-// invisible to all three: add the row with the field.
+// the `physics` object of every record and the sweep plan's digest. A field of PhysicsParams
+// without a row here is invisible to all of them: add the row with the field.
 //
 // Units: metres, kilograms, seconds, newtons, degrees where named. Plain data; thread-safe.
 #pragma once
 
 #include <string>
-#include <variant>
 #include <vector>
+
+#include "core/common/param_table.h"
 
 namespace graspd {
 
@@ -101,25 +102,12 @@ struct PhysicsParams {
   double wrist_offset_m = 0.18;     // from the point between the fingertips back to the wrist
 };
 
-// One row of the table. `member` says the type: real, integer, flag or the success model.
-struct PhysicsField {
-  using Member = std::variant<double PhysicsParams::*, int PhysicsParams::*, bool PhysicsParams::*,
-                              SuccessModel PhysicsParams::*>;
-  const char* name;  // snake_case: record key, server override key, flag --name-with-dashes
-  const char* unit;  // "s", "m", "kg", "N", "m/s", "deg", "Hz", "deg/s", "rad/s", "m/s^2", "1"
-  double min, max;   // inclusive range (flags 0…1; the model 0…1 as its index)
-  const char* help;
-  Member member;
-};
+// The table's rows (core/common/param_table.h): get_value, set_value and params_key apply.
+using PhysicsField = ParamField<PhysicsParams>;
 
 const std::vector<PhysicsField>& physics_fields();
 const PhysicsField* find_physics_field(const std::string& name);  // nullptr when unknown
 
-// A field's value as a double (flags 0/1, the success model as its index) and back; set_value
-// throws std::invalid_argument naming the field and its range when the value is outside it or
-// not an integer where one is needed.
-double get_value(const PhysicsParams& params, const PhysicsField& field);
-void set_value(PhysicsParams& params, const PhysicsField& field, double value);
 // The success model by name ("hold", "grasp_fix"); throws std::invalid_argument otherwise.
 SuccessModel parse_success_model(const std::string& name);
 

@@ -62,7 +62,7 @@ SweepShard parse_shard(const std::string& text) {
 std::uint64_t plan_digest(const SweepPlan& plan, std::uint64_t hash) {
   for (const PhysicsField& field : physics_fields()) {
     hash = fnv1a(std::string(field.name) + '\0', hash);
-    std::visit([&](auto member) { hash = hash_value(plan.physics.*member, hash); }, field.member);
+    hash = hash_value(field.get_raw(plan.physics, 0), hash);
   }
   std::set<const SimulatedObject*> objects;
   hash = hash_value(plan.attempts.size(), hash);

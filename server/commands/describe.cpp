@@ -10,21 +10,26 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
 
 #include "core/features/compute_descriptors.h"
+#include "core/features/dch_fields.h"
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
 #include "core/search/neighbour_counts.h"
 #include "server/commands/cloud_preparation.h"
 #include "server/commands/commands.h"
 #include "server/commands/number_validators.h"
+#include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
+#include "server/common/descriptor_parameters.h"
 
 namespace graspd::commands {
 namespace {
@@ -33,20 +38,8 @@ struct DescribeOptions {
   CloudPreparation cloud;
   std::string method = "dch";
   std::string preset = "schulz2017-grasp";
-  double radius_m = 0.0;  // 0: the preset's
-  int bands = 0;
-  double band_half_width_m = 0.0;
-  std::string band_shape;
-  std::string statistic;
-  double bin_width_deg = 0.0;
-  double angle_min_deg = NAN, angle_max_deg = NAN;
-  bool strict_range = false;
-  bool no_normalize = false;
-  int distance_bins = 0;
-  std::string frame;
-  std::vector<float> axis;
+  ParamFlags dch;  // one flag per DCH field (core/features/dch_fields.h)
   std::vector<float> effector_z;
-  bool lrf_weighted = false;
   std::vector<long long> indices;
   std::vector<double> angles_deg;
   std::string format;  // empty: --out's extension, else csv
@@ -61,26 +54,10 @@ DescriptorParams build_params(const DescribeOptions& o) {
   params.method = *method;
   DchParams& d = params.dch;
   d = dch_preset(o.preset);
-  if (o.radius_m != 0.0) d.radius_m = o.radius_m;
-  if (o.bands != 0) d.band_count = o.bands;
-  if (o.band_half_width_m != 0.0) d.band_half_width_m = o.band_half_width_m;
-  if (!o.band_shape.empty())
-    d.band_shape = o.band_shape == "full" ? BandShape::full_line : BandShape::half_line;
-  if (!o.statistic.empty())
-    d.statistic = o.statistic == "mean" ? DchStatistic::mean_angle : DchStatistic::histogram;
-  if (o.bin_width_deg != 0.0) d.bin_width_rad = o.bin_width_deg * kRadiansPerDegree;
-  if (!std::isnan(o.angle_min_deg)) d.angle_min_rad = o.angle_min_deg * kRadiansPerDegree;
-  if (!std::isnan(o.angle_max_deg)) d.angle_max_rad = o.angle_max_deg * kRadiansPerDegree;
-  if (o.strict_range) d.truncate_toward_zero = false;
-  if (o.no_normalize) d.normalize_bands = false;
-  if (o.distance_bins != 0) d.distance_bins = o.distance_bins;
-  if (o.frame == "effector") d.frame.kind = FrameKind::effector;
-  if (o.frame == "lrf") d.frame.kind = FrameKind::lrf;
-  if (!o.axis.empty()) d.frame.global_axis = Eigen::Vector3f(o.axis[0], o.axis[1], o.axis[2]);
-  d.frame.lrf_distance_weighted = o.lrf_weighted;
+  o.dch.apply(dch_fields(), d);
   if (d.frame.kind == FrameKind::effector && o.effector_z.empty())
     throw std::invalid_argument("--frame effector needs --effector-z X,Y,Z (the gripper's Z axis)");
-  params.baseline.radius_m = o.radius_m != 0.0 ? o.radius_m : d.radius_m;
+  params.baseline.radius_m = d.radius_m;
   if (params.method == DescriptorMethod::dch) validate(d);
   return params;
 }
@@ -210,14 +187,28 @@ int run_describe(const DescribeOptions& o) {
 
   std::ofstream file;
   std::ostream* out = &std::cout;
-  if (!o.summary_only && !o.out.empty() && o.out != "-") {
+  const bool file_output = !o.summary_only && !o.out.empty() && o.out != "-";
+  if (file_output) {
     file.open(o.out, std::ios::binary | std::ios::trunc);
     if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
     out = &file;
   }
   const int dim = descriptor_length(params);
   std::optional<DescriptorStreamWriter> writer;
-  if (!o.summary_only) writer.emplace(*out, *format, to_string(params.method), dim, queries.size());
+  nlohmann::json source = {{"cloud", o.cloud.path},
+                           {"normals", prepared.normals_estimated ? "estimated" : "file"}};
+  if (prepared.normals_estimated) {
+    if (o.cloud.normals.radius_m > 0.0f)
+      source["normal_radius_m"] = o.cloud.normals.radius_m;
+    else
+      source["normal_k"] = o.cloud.normals.k_neighbours;
+  }
+  if (o.cloud.smooth)
+    source["smoothing"] = {{"sigma_m", o.cloud.smoothing.sigma_m},
+                           {"radius_m", o.cloud.smoothing.radius_m}};
+  const std::string parameters = descriptor_parameters_json(params, o.preset, source).dump();
+  if (!o.summary_only)
+    writer.emplace(*out, *format, to_string(params.method), dim, queries.size(), parameters);
 
   ComputeOptions compute;
   compute.threads = o.cloud.threads;
@@ -270,6 +261,15 @@ int run_describe(const DescribeOptions& o) {
     file.close();
     if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
   }
+  // .csv and .npy cannot hold the parameters (nor .npy the rows' points): they go beside.
+  std::string sidecar;
+  if (file_output && (*format == DescriptorFormat::csv || *format == DescriptorFormat::npy)) {
+    sidecar = sidecar_path(o.out);
+    std::ofstream side(sidecar, std::ios::binary | std::ios::trunc);
+    side << writer->sidecar_json(std::filesystem::path(o.out).filename().string());
+    side.close();
+    if (!side) throw std::runtime_error("writing '" + sidecar + "' failed");
+  }
   const double total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress) progress->finish();
@@ -292,13 +292,17 @@ int run_describe(const DescribeOptions& o) {
   }
   if (o.summary_only)
     print_summary(std::cout, summary, params);
-  else if (!o.out.empty() && o.out != "-")
-    std::cerr << "wrote " << o.out << '\n';
+  else if (file_output)
+    std::cerr << "wrote " << o.out
+              << (sidecar.empty()
+                      ? ""
+                      : " and " + sidecar + " (each row's point, angle and status; the parameters)")
+              << '\n';
   return 0;
 }
 
 // The flags that only DCH reads; --help lists them under this heading.
-constexpr const char* kDchGroup = "DCH parameters (the baselines take only --radius)";
+constexpr const char* kDchGroup = "DCH parameters (the baselines take only --radius-m)";
 
 // The baselines take only a radius: a DCH flag given with them would be silently ignored, so
 // it is a usage error (exit 2). Several roll angles are allowed (a table laid out like DCH's),
@@ -311,13 +315,35 @@ void check_baseline_flags(const CLI::App& cmd, const DescribeOptions& o) {
       throw CLI::ValidationError(option->get_name(),
                                  std::string("is a DCH parameter, and --method ") + o.method +
                                      " would ignore it: SHOT, Spin Images and FPFH are "
-                                     "rotation invariant and take only --radius");
+                                     "rotation invariant and take only --radius-m");
   std::vector<double> angles = o.angles_deg;
   std::sort(angles.begin(), angles.end());
   const auto distinct = std::unique(angles.begin(), angles.end()) - angles.begin();
   if (distinct > 1)
     std::cerr << "note: " << o.method << " is rotation invariant, so the " << distinct
               << " roll angles give identical rows\n";
+}
+
+// One flag per DCH field, with the names and plain flags this command had before the table
+// (--radius, --bands, --strict-range, …) kept as aliases. The radius is not DCH-only.
+void add_dch_flags(CLI::App& cmd, ParamFlags& flags) {
+  const DchParams grasp = dch_preset("schulz2017-grasp");
+  const std::map<std::string, std::string> aliases = {{"radius_m", "--radius"},
+                                                      {"band_count", "--bands"},
+                                                      {"band_half_width_m", "--band-half-width"}};
+  for (const DchField& f : dch_fields()) {
+    const auto alias = aliases.find(f.name);
+    flags.add(cmd, f, "the preset's", f.name == "radius_m" ? "" : kDchGroup,
+              alias == aliases.end() ? "" : alias->second,
+              " (schulz2017-grasp: " + ParamFlags::text(f, grasp) + ")");
+  }
+  flags.add_switch(cmd, "--strict-range", "truncate_toward_zero", "false",
+                   "--truncate-toward-zero false: angles below the range are not counted",
+                   kDchGroup);
+  flags.add_switch(cmd, "--no-normalize", "normalize_bands", "false",
+                   "--normalize-bands false: histogram counts instead of fractions", kDchGroup);
+  flags.add_switch(cmd, "--lrf-weighted", "lrf_distance_weighted", "true",
+                   "--lrf-distance-weighted true", kDchGroup);
 }
 
 }  // namespace
@@ -333,59 +359,11 @@ void add_describe_command(CLI::App& app, int& exit_code) {
                   "DCH preset: schulz2017-grasp (72) or schulz2017-label (32)")
       ->check(CLI::IsMember(dch_preset_names()))
       ->group(kDchGroup);
-  cmd->add_option("--radius", o.radius_m, "support radius in metres (overrides the preset's)")
-      ->check(positive_number())
-      ->default_str("the preset's");
-  cmd->add_option("--bands", o.bands, "number of bands")
-      ->check(CLI::Range(1, 360))
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--band-half-width", o.band_half_width_m, "band half-width in metres")
-      ->check(positive_number())
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--band-shape", o.band_shape, "half (half-line bands) or full (full-line)")
-      ->check(CLI::IsMember({"half", "full"}))
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--statistic", o.statistic, "histogram, or mean (mean angle per distance bin)")
-      ->check(CLI::IsMember({"histogram", "mean"}))
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--bin-width-deg", o.bin_width_deg, "histogram bin width in degrees")
-      ->check(positive_number())
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--angle-min-deg", o.angle_min_deg, "lower edge of the histogram range")
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--angle-max-deg", o.angle_max_deg, "upper edge of the histogram range")
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_flag("--strict-range", o.strict_range,
-                "floor binning: angles below the range are not counted (the presets truncate)")
-      ->group(kDchGroup);
-  cmd->add_flag("--no-normalize", o.no_normalize, "histogram counts instead of per-band fractions")
-      ->group(kDchGroup);
-  cmd->add_option("--distance-bins", o.distance_bins, "distance bins for --statistic mean")
-      ->check(CLI::Range(1, 1000))
-      ->default_str("the preset's")
-      ->group(kDchGroup);
-  cmd->add_option("--frame", o.frame, "reference frame: global, effector or lrf")
-      ->check(CLI::IsMember({"global", "effector", "lrf"}))
-      ->default_str("global")
-      ->group(kDchGroup);
-  cmd->add_option("--axis", o.axis, "global frame axis X,Y,Z")
-      ->expected(3)
-      ->delimiter(',')
-      ->default_str("0,-1,0")
-      ->group(kDchGroup);
+  add_dch_flags(*cmd, o.dch);
   cmd->add_option("--effector-z", o.effector_z, "effector frame: the gripper's Z axis X,Y,Z")
       ->expected(3)
       ->delimiter(',')
       ->default_str("none")
-      ->group(kDchGroup);
-  cmd->add_flag("--lrf-weighted", o.lrf_weighted, "distance-weighted covariance for --frame lrf")
       ->group(kDchGroup);
   cmd->add_option("--index", o.indices, "point indices in the file I,J,… (repeatable)")
       ->delimiter(',')
@@ -396,8 +374,9 @@ void add_describe_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", o.cloud.threads, "worker threads (0 = all cores)")
       ->check(thread_count());
   cmd->add_option("--format", o.format,
-                  "csv, json or npy (from --out's extension when it is one of those, else csv)")
-      ->check(CLI::IsMember({"csv", "json", "npy"}))
+                  "csv, json, npy or npz (from --out's extension when it is one of those, else "
+                  "csv); csv and npy get a sidecar FILE.json with the parameters")
+      ->check(CLI::IsMember({"csv", "json", "npy", "npz"}))
       ->default_str("from --out");
   CLI::Option* out = cmd->add_option("--out", o.out, "output file")->default_str("stdout");
   cmd->add_flag("--summary", o.summary_only,

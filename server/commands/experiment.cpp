@@ -24,7 +24,8 @@
 #include "physics/experiments/search_shard.h"
 #include "server/commands/commands.h"
 #include "server/commands/number_validators.h"
-#include "server/commands/physics_flags.h"
+#include "physics/simulation/physics_params.h"
+#include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
 #include "server/commands/stock_objects.h"
 #include "server/common/experiment_report.h"
@@ -57,7 +58,7 @@ struct ExperimentCommandOptions {
   std::string grid_shard;   // "i/N": score only this shard of the learning stage's trainings
   std::string out_grid;     // … into this grid shard file
   std::vector<std::string> grid_results;  // combine these grid shards instead of training
-  PhysicsFlags physics;
+  ParamFlags physics;
 };
 
 // The data stage: plan, then run the attempts (all, or the shard's) into `data`, writing them to
@@ -176,7 +177,7 @@ int run_experiment_command(ExperimentCommandOptions& o) {
     sweep.config.camera.noise.enabled = o.noise;
     sweep.config.camera.noise.seed = o.seed;
     sweep.config.smoothing = run.smoothing;
-    o.physics.apply(sweep.config.physics);
+    o.physics.apply(physics_fields(), sweep.config.physics);
   }
   run.physics = sweeps.front().config.physics;
   std::unique_ptr<ProgressBar> bar;
@@ -283,7 +284,7 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
                   "training the grid again; with --records")
       ->needs(records)
       ->excludes(grid_shard);
-  o.physics.add_to(*cmd);
+  o.physics.add_all(*cmd, physics_fields(), PhysicsParams{}, "Physics");
   cmd->callback([options, &exit_code] {
     run_guarded("experiment", exit_code, [&] { return run_experiment_command(*options); });
   });

@@ -21,7 +21,8 @@
 #include "server/commands/cloud_preparation.h"
 #include "server/commands/commands.h"
 #include "server/commands/number_validators.h"
-#include "server/commands/physics_flags.h"
+#include "physics/simulation/physics_params.h"
+#include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
 #include "server/commands/stock_objects.h"
 #include "server/common/grasp_record_json.h"
@@ -50,7 +51,7 @@ struct SweepOptions {
   bool per_pose = false;
   std::string out;
   std::string shard;  // "i/N", empty for the whole sweep
-  PhysicsFlags physics;
+  ParamFlags physics;
 };
 
 using Counts = OutcomeCounts;  // success, failed, unfeasible
@@ -183,7 +184,7 @@ int run_sweep_command(const SweepOptions& o) {
     job.config.seed = o.seed;
     job.config.camera.noise.enabled = o.noise;
     job.config.camera.noise.seed = o.seed;
-    o.physics.apply(job.config.physics);
+    o.physics.apply(physics_fields(), job.config.physics);
     const auto planning_start = std::chrono::steady_clock::now();
     // The paper's angle sets share their poses and grasp points: plan them once.
     const bool replan = &job == &jobs.front() || !(o.paper || o.scaled);
@@ -293,7 +294,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
                   "beside it for `graspd merge`")
       ->check(shard_text())
       ->needs(out);
-  o.physics.add_to(*cmd);
+  o.physics.add_all(*cmd, physics_fields(), PhysicsParams{}, "Physics");
   cmd->callback([options, &exit_code] {
     if (!options->retired_angles.empty())
       throw CLI::ValidationError("--angles",

@@ -3,22 +3,12 @@
 
 #include <stdexcept>
 
+#include "server/common/param_json.h"
+
 namespace graspd {
 
 nlohmann::json physics_json(const PhysicsParams& params) {
-  nlohmann::json out = nlohmann::json::object();
-  for (const PhysicsField& field : physics_fields()) {
-    std::visit(
-        [&](auto member) {
-          const auto& v = params.*member;
-          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, SuccessModel>)
-            out[field.name] = to_string(v);
-          else
-            out[field.name] = v;
-        },
-        field.member);
-  }
-  return out;
+  return fields_json(physics_fields(), params);
 }
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include <chrono>
 
-#include "proto/methods.h"
+#include "server/daemon/served_methods.h"
 
 namespace graspd::server {
 
@@ -19,10 +19,10 @@ Dispatcher::Dispatcher(Services& services) : services_(services) {
   add_descriptor_handlers(handlers_, services);
   add_job_handlers(handlers_, services);
   add_model_handlers(handlers_, services);
-  for (const proto::MethodSpec& spec : proto::method_specs())
+  for (const proto::MethodSpec& spec : served_methods())
     if (!handlers_.count(spec.name)) throw std::logic_error("no handler for " + spec.name);
   for (const auto& [name, _] : handlers_)
-    if (!proto::find_method(name)) throw std::logic_error("handler without definition: " + name);
+    if (!find_served_method(name)) throw std::logic_error("handler without definition: " + name);
 }
 
 std::string Dispatcher::run(const Handler& handler, const json& id, bool notify, const json& params,
@@ -59,7 +59,7 @@ void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSes
   try {
     proto::Request request = proto::parse_request(line, id);
     notify = request.is_notification;
-    const proto::MethodSpec* spec = proto::find_method(request.method);
+    const proto::MethodSpec* spec = find_served_method(request.method);
     if (!spec)
       throw RpcError(ErrorCode::method_not_found,
                      "unknown method '" + request.method + "' (rpc.discover lists them)");

@@ -7,9 +7,12 @@
 #include <fstream>
 
 #include "core/features/compute_descriptors.h"
+#include "core/features/dch_fields.h"
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
 #include "proto/base64.h"
+#include "server/common/descriptor_parameters.h"
+#include "server/common/param_json.h"
 #include "server/daemon/cloud_points.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/output_file.h"
@@ -50,40 +53,24 @@ void compute_dch_parallel(Services& s, const DchEngine& engine, int dim,
 
 using proto::throw_invalid_params;
 
+// The preset, then every DCH field the request names (core/features/dch_fields.h).
 DescriptorParams descriptor_params(const json& p) {
   DescriptorParams params;
   params.method = *parse_descriptor_method(p.value("method", "dch"));
   DchParams& d = params.dch;
-  d = dch_preset(p.value("preset", "schulz2017-grasp"));
-  if (p.contains("radius_m")) d.radius_m = p["radius_m"];
-  if (p.contains("band_count")) d.band_count = p["band_count"];
-  if (p.contains("band_half_width_m")) d.band_half_width_m = p["band_half_width_m"];
-  if (p.contains("band_shape"))
-    d.band_shape = p["band_shape"] == "full_line" ? BandShape::full_line : BandShape::half_line;
-  if (p.contains("statistic"))
-    d.statistic =
-        p["statistic"] == "mean_angle" ? DchStatistic::mean_angle : DchStatistic::histogram;
-  if (p.contains("bin_width_deg"))
-    d.bin_width_rad = p["bin_width_deg"].get<double>() * kRadiansPerDegree;
-  if (p.contains("distance_bins")) d.distance_bins = p["distance_bins"];
-  const std::string frame = p.value("frame", "global");
-  d.frame.kind = frame == "effector" ? FrameKind::effector
-                 : frame == "lrf"    ? FrameKind::lrf
-                                     : FrameKind::global;
-  if (p.contains("axis")) {
-    const json& a = p["axis"];
-    d.frame.global_axis = {a[0].get<float>(), a[1].get<float>(), a[2].get<float>()};
-    if (d.frame.global_axis.norm() < 1e-6f)
-      throw_invalid_params("'axis' must not be the zero vector");
+  if (params.method != DescriptorMethod::dch)
+    for (const DchField& f : dch_fields())
+      if (f.name != "radius_m" && p.contains(f.name))
+        throw_invalid_params(f.name + " is a DCH parameter; method " +
+                             p["method"].get<std::string>() + " takes only radius_m");
+  try {
+    d = dch_preset(p.value("preset", "schulz2017-grasp"));
+    apply_named_fields(dch_fields(), p, d);
+    if (params.method == DescriptorMethod::dch) validate(d);
+  } catch (const std::invalid_argument& e) {
+    throw_invalid_params(e.what());
   }
   params.baseline.radius_m = d.radius_m;
-  if (params.method == DescriptorMethod::dch) {
-    try {
-      validate(d);
-    } catch (const std::invalid_argument& e) {
-      throw_invalid_params(e.what());
-    }
-  }
   return params;
 }
 
@@ -175,18 +162,28 @@ json summary_of(const StoredObject& object, const json& p, const Queries& querie
   return out;
 }
 
-void write_to_file(const OutputTarget& target, DescriptorFormat format, const PointCloud& cloud,
+// The descriptors into the client's file, and for .csv and .npy (which cannot hold them) the
+// rows and parameters into FILE.json beside it; each appears only when complete.
+void write_to_file(const OutputTarget& target, const std::optional<OutputTarget>& sidecar,
+                   DescriptorFormat format, const StoredObject& object,
                    const std::vector<DescriptorQuery>& queries, const DescriptorSet& set,
-                   const std::string& method) {
+                   const DescriptorParams& params, const std::string& parameters) {
   std::vector<std::uint32_t> indices;
   std::vector<float> angles;
   for (const DescriptorQuery& q : queries) {
-    indices.push_back(cloud.original_index(q.point));
+    indices.push_back(object.cloud->original_index(q.point));
     angles.push_back(static_cast<float>(q.angle_rad / kRadiansPerDegree));
   }
+  const auto method = std::string(to_string(params.method));
+  std::string sidecar_text;
   write_output_file(target, [&](std::ostream& file) {
-    write_descriptors(file, format, set, {indices, angles}, method);
+    DescriptorStreamWriter writer(file, format, method, static_cast<int>(set.values.rows()),
+                                  queries.size(), parameters);
+    writer.write(set, {indices, angles});
+    writer.finish();
+    if (sidecar) sidecar_text = writer.sidecar_json(target.name);
   });
+  if (sidecar) write_output_file(*sidecar, [&](std::ostream& file) { file << sidecar_text; });
 }
 
 // The values in the answer: JSON arrays (invalid rows null) or base64 float32.
@@ -221,13 +218,20 @@ json compute(Services& s, const json& p) {
   // The output name is checked before any work: a refused name costs nothing.
   std::optional<OutputTarget> output_target;
   std::optional<DescriptorFormat> output_format;
+  std::optional<OutputTarget> sidecar_target;
   if (p.contains("output")) {
-    output_target = check_output_path(s.config.data_dir, p["output"].get<std::string>());
+    const std::string name = p["output"].get<std::string>();
+    output_target = check_output_path(s.config.data_dir, name);
     output_format = descriptor_format_of_path(output_target->name);
-    if (!output_format) throw_invalid_params("'output' must end in .npy, .csv or .json");
+    if (!output_format) throw_invalid_params("'output' must end in .npy, .npz, .csv or .json");
+    if (*output_format == DescriptorFormat::csv || *output_format == DescriptorFormat::npy)
+      sidecar_target = check_output_path(s.config.data_dir, sidecar_path(name));
   }
   const DescriptorSet set = compute_set(s, *object, params, queries.list);
   json out = summary_of(*object, p, queries, set);
+  // What computed them, as descriptor files carry it: a client can label what it keeps.
+  out["parameters"] = descriptor_parameters_json(params, p.value("preset", "schulz2017-grasp"),
+                                                 {{"object", object->id}, {"name", object->name}});
   // A radius that does not fit the cloud's scale (a cloud in millimetres) still gives `ok`
   // descriptors: the counts are always sent, and a misfit is said plainly.
   const auto radius = static_cast<float>(
@@ -242,9 +246,10 @@ json compute(Services& s, const json& p) {
       !warning.empty())
     out["warnings"] = json::array({warning});
   if (output_target) {
-    write_to_file(*output_target, *output_format, *object->cloud, queries.list, set,
-                  p.value("method", "dch"));
+    write_to_file(*output_target, sidecar_target, *output_format, *object, queries.list, set,
+                  params, out["parameters"].dump());
     out["output"] = output_target->client_path;
+    if (sidecar_target) out["sidecar"] = sidecar_target->client_path;
   } else {
     add_values(out, set, p.value("format", "auto"));
   }

@@ -5,7 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "proto/methods.h"
+#include "server/daemon/served_methods.h"
 #include "server/daemon/dispatcher.h"
 
 namespace graspd::server {
@@ -67,7 +67,7 @@ void add_server_handlers(HandlerTable& table, Services& s) {
                  }()}};
   };
   table["rpc.discover"] = [](const json&, ClientSession&) {
-    static const json document = proto::openrpc_document(proto::method_specs(), GRASPD_VERSION);
+    static const json document = proto::openrpc_document(served_methods(), GRASPD_VERSION);
     return document;
   };
   table["session.auth"] = [&s](const json& params, ClientSession& session) {

@@ -8,6 +8,7 @@
 #include "physics/sweeps/paper_sweeps.h"
 #include "proto/jsonrpc.h"
 #include "server/common/grasp_record_json.h"
+#include "server/common/param_json.h"
 
 namespace graspd::server {
 namespace {
@@ -28,39 +29,10 @@ double number(const json& v, const std::string& what) {
 void apply_physics(const json& overrides, PhysicsParams& p) {
   if (!overrides.is_object())
     throw_invalid_params("'physics' must be an object of parameter overrides");
-  for (const auto& [key, value] : overrides.items()) {
-    const PhysicsField* field = find_physics_field(key);
-    if (!field) {
-      std::string known;
-      for (const PhysicsField& f : physics_fields())
-        known += (known.empty() ? "" : ", ") + std::string(f.name);
-      throw_invalid_params("physics." + key + " is not an adjustable parameter (known: " + known +
-                           ")");
-    }
-    double v = 0.0;
-    if (std::holds_alternative<SuccessModel PhysicsParams::*>(field->member)) {
-      if (!value.is_string())
-        throw_invalid_params("physics." + key + " must be \"hold\" or \"grasp_fix\"");
-      try {
-        v = static_cast<double>(parse_success_model(value.get<std::string>()));
-      } catch (const std::invalid_argument& e) {
-        throw_invalid_params(std::string("physics.") + e.what());
-      }
-    } else if (std::holds_alternative<bool PhysicsParams::*>(field->member)) {
-      if (!value.is_boolean()) throw_invalid_params("physics." + key + " must be true or false");
-      v = value.get<bool>() ? 1.0 : 0.0;
-    } else if (std::holds_alternative<int PhysicsParams::*>(field->member)) {
-      if (!value.is_number_integer())
-        throw_invalid_params("physics." + key + " must be an integer");
-      v = value.get<double>();
-    } else {
-      v = number(value, "physics." + key);
-    }
-    try {
-      set_value(p, *field, v);
-    } catch (const std::invalid_argument& e) {
-      throw_invalid_params(e.what());
-    }
+  try {
+    apply_overrides(physics_fields(), overrides, p);
+  } catch (const std::invalid_argument& e) {
+    throw_invalid_params(std::string("physics.") + e.what());
   }
 }
 

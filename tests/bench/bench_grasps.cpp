@@ -88,10 +88,7 @@ bool apply_override(const std::string& text, PhysicsParams& physics) {
     return false;
   }
   const std::string value = text.substr(eq + 1);
-  set_value(physics, *field,
-            std::holds_alternative<SuccessModel PhysicsParams::*>(field->member)
-                ? static_cast<double>(parse_success_model(value))
-                : std::stod(value));
+  set_value(physics, *field, parse_stated(*field, value, "--set " + field->name));
   return true;
 }
 

@@ -5,11 +5,15 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "core/features/dch.h"
+#include "core/features/dch_fields.h"
+#include "../common/file_text.h"
 #include "proto/base64.h"
 #include "proto/methods.h"
 #include "server_process.h"
@@ -33,6 +37,17 @@ json grid_cloud() {
           {"name", "plane"},
           {"points_base64", proto::encode_float32(points)},
           {"normals_base64", proto::encode_float32(normals)}};
+}
+
+// The message of the invalid-params error `method` answers `params` with ("" when it succeeds).
+std::string error_message(client::RpcClient& c, const std::string& method, const json& params) {
+  try {
+    c.call(method, params);
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::invalid_params) << e.what();
+    return e.what();
+  }
+  return "";
 }
 
 class Methods : public ::testing::Test {
@@ -128,6 +143,22 @@ TEST_F(Methods, ObjectsCaptureDescriptors) {
   const auto size = std::filesystem::file_size(server->data_dir() + "/results/plane.npy");
   EXPECT_GT(size, 441u * 72u * 4u);
   EXPECT_LT(size, 441u * 72u * 4u + 256u);
+  // Beside it, each row's point, angle and status, and what computed them.
+  EXPECT_EQ(written["sidecar"], "results/plane.npy.json");
+  std::ifstream sidecar_file(server->data_dir() + "/results/plane.npy.json");
+  const json sidecar = json::parse(sidecar_file);
+  EXPECT_EQ(sidecar["shape"], json({441, 72}));
+  EXPECT_EQ(sidecar["index"].size(), 441u);
+  EXPECT_EQ(sidecar["index"][440], 440);
+  EXPECT_EQ(sidecar["parameters"]["dch"]["radius_m"], 0.01);
+  EXPECT_EQ(sidecar["parameters"]["source"]["object"], plane["id"]);
+  // An .npz holds all of that itself.
+  const json npz = c.call("descriptor.compute", {{"object", plane["id"]},
+                                                 {"points", {220}},
+                                                 {"output", "results/plane.npz"}});
+  EXPECT_FALSE(npz.contains("sidecar"));
+  EXPECT_EQ(graspd::test::file_text(server->data_dir() + "/results/plane.npz").substr(0, 4),
+            std::string("PK\x03\x04"));
   // A PCL baseline through the same method.
   const json fpfh =
       c.call("descriptor.compute",
@@ -226,6 +257,80 @@ TEST_F(Methods, DescriptorsReportNeighbourCountsScaleAndUnknownNormals) {
               std::string::npos)
         << e.what();
   }
+}
+
+// descriptor.compute takes every DCH field of core's table under its name, with its range and
+// choices (rpc.discover says so), and computes what core computes with those parameters.
+TEST_F(Methods, DchParametersAreCoresTable) {
+  auto c = server->connect();
+  const json doc = c.call("rpc.discover");
+  json params;
+  for (const json& m : doc["methods"])
+    if (m["name"] == "descriptor.compute") params = m["params"];
+  for (const DchField& f : dch_fields()) {
+    json spec;
+    for (const json& p : params)
+      if (p["name"] == f.name) spec = p["schema"];
+    ASSERT_FALSE(spec.is_null()) << f.name << " is not a descriptor.compute parameter";
+    if (f.kind == ParamKind::real && f.components == 1) {
+      EXPECT_EQ(spec["type"], "number") << f.name;
+      EXPECT_EQ(spec["minimum"], f.min) << f.name;
+      EXPECT_EQ(spec["maximum"], f.max) << f.name;
+    }
+    if (f.kind == ParamKind::choice) {
+      EXPECT_EQ(spec["enum"], json(f.choices)) << f.name;
+    }
+  }
+
+  const json plane = c.call("object.submit", grid_cloud());
+  const json request = {{"object", plane["id"]},     {"radius_m", 0.01},
+                        {"points", {220, 0}},        {"angle_min_deg", -45.0},
+                        {"angle_max_deg", 45.0},     {"bin_width_deg", 15.0},
+                        {"normalize_bands", false},  {"truncate_toward_zero", false},
+                        {"band_shape", "full_line"}, {"band_count", 3}};
+  const json d = c.call("descriptor.compute", request);
+  DchParams expected = dch_preset("schulz2017-grasp");
+  expected.radius_m = 0.01;
+  expected.angle_min_rad = -45.0 * 0.017453292519943295;
+  expected.angle_max_rad = 45.0 * 0.017453292519943295;
+  expected.bin_width_rad = 15.0 * 0.017453292519943295;
+  expected.normalize_bands = false;
+  expected.truncate_toward_zero = false;
+  expected.band_shape = BandShape::full_line;
+  expected.band_count = 3;
+  ASSERT_EQ(d["dim"], dch_length(expected));  // 3 bands × 6 bins
+  PointCloud cloud;  // grid_cloud(), in process
+  cloud.points.resize(3, 441);
+  for (int i = 0; i < 21; ++i)
+    for (int j = 0; j < 21; ++j)
+      cloud.points.col(21 * i + j) =
+          Eigen::Vector3f(0.002f * static_cast<float>(i), 0.002f * static_cast<float>(j), 0.0f);
+  cloud.normals = Eigen::Matrix3Xf::Zero(3, 441);
+  cloud.normals.row(2).setOnes();
+  std::vector<DescriptorQuery> queries(2);
+  queries[0].point = 220;
+  const DescriptorSet local = compute_dch(cloud, queries, expected);
+  for (int q = 0; q < 2; ++q)
+    for (int v = 0; v < local.values.rows(); ++v)
+      EXPECT_EQ(d["values"][q][v].get<float>(), local.values(v, q)) << q << "," << v;
+  // Counts, not fractions: the centre's first band holds every neighbour on its line.
+  float band0 = 0.0f;
+  for (int v = 0; v < 6; ++v) band0 += d["values"][0][v].get<float>();
+  EXPECT_GT(band0, 1.0f);
+
+  // The wire takes the table's names only (the command line also takes "full").
+  for (const auto& [name, value] : std::vector<std::pair<std::string, json>>{
+           {"band_shape", "full"}, {"band_count", 0}, {"axis", {1, 0}}, {"normalize_bands", 1}}) {
+    json bad = request;
+    bad[name] = value;
+    const std::string message = error_message(c, "descriptor.compute", bad);
+    EXPECT_NE(message.find(name), std::string::npos) << name << ": " << message;
+  }
+  // A baseline refuses a DCH-only parameter instead of ignoring it.
+  const std::string message = error_message(
+      c, "descriptor.compute",
+      {{"object", plane["id"]}, {"method", "shot"}, {"points", {220}}, {"band_count", 4}});
+  EXPECT_NE(message.find("band_count is a DCH parameter"), std::string::npos) << message;
 }
 
 TEST_F(Methods, SweepJobLifecycle) {
@@ -373,12 +478,36 @@ TEST_F(Methods, Graspctl) {
   std::tie(rc, out) = run_command(ctl + "--json capture " + id);
   ASSERT_EQ(rc, 0) << out;
   const std::string cloud = json::parse(out)["object"];
+  // Rows labelled with their point and angle, as graspd describe writes them.
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,1 --angle-deg 0,90");
   EXPECT_EQ(rc, 0);
-  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 5) << out;
+  EXPECT_EQ(out.rfind("index,angle_deg,v0,v1,", 0), 0u) << out;
+  EXPECT_NE(out.find("\n1,90,"), std::string::npos) << out;
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0 --points 1,2");
   EXPECT_EQ(rc, 0) << out;
-  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3) << "one roll (0) by default";
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4) << "one roll (0) by default";
+  // A JSON file that says what it holds; any DCH parameter by its protocol name.
+  const std::string rows = server->data_dir() + "/../graspctl_rows.json";
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud +
+                                  " --points 3 --param band_count=4 --param band_shape=full_line "
+                                  "--param axis=[0,0,1] --out " + rows);
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream rows_file(rows);
+  const json doc = json::parse(rows_file);
+  EXPECT_EQ(doc["dim"], 36);
+  EXPECT_EQ(doc["descriptors"][0]["index"], 3);
+  EXPECT_EQ(doc["parameters"]["dch"]["band_shape"], "full_line");
+  EXPECT_EQ(doc["parameters"]["dch"]["axis"], json({0.0, 0.0, 1.0}));
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 3 --param bands=4 2>&1");
+  EXPECT_EQ(rc, 1) << out;  // the server names what it does not know
+  EXPECT_NE(out.find("bands"), std::string::npos) << out;
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 3 --out x.npz 2>&1");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("--output"), std::string::npos) << out;
+  std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 3 --output rows.npz");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_TRUE(std::filesystem::exists(server->data_dir() + "/rows.npz")) << out;
   // Bad lists are usage errors (2), before any connection.
   std::tie(rc, out) = run_command(ctl + "describe " + cloud + " --points 0,x 2>&1");
   EXPECT_EQ(rc, 2) << out;
@@ -441,7 +570,7 @@ TEST(Binaries, HelpDefaultsAndEnvironmentFollowOneConvention) {
   EXPECT_NE(out.find("--preset TEXT:{schulz2017-grasp,schulz2017-label}=schulz2017-grasp"),
             std::string::npos)
       << out;
-  EXPECT_NE(out.find("--radius FLOAT:POSITIVE=the preset's"), std::string::npos) << out;
+  EXPECT_NE(out.find("--radius-m,--radius FLOAT:0.0001…1=the preset's"), std::string::npos) << out;
   std::tie(rc, out) = run_command(graspd + " describe x.pcd --threads 5000 2>&1");
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("must be 0 (every core) or a thread count from 1 to 1024, got '5000'"),

@@ -14,6 +14,7 @@
 
 #include "proto/methods.h"
 #include "result_schema.h"
+#include "server/daemon/served_methods.h"
 #include "server_process.h"
 
 namespace graspd::testing {
@@ -71,7 +72,7 @@ std::string section_of(const std::string& doc, const std::string& method) {
 TEST(ProtocolDoc, EveryMethodAndParameterIsDocumented) {
   const std::string doc = read_doc();
   ASSERT_FALSE(doc.empty());
-  for (const proto::MethodSpec& m : proto::method_specs()) {
+  for (const proto::MethodSpec& m : server::served_methods()) {
     const std::string section = section_of(doc, m.name);
     ASSERT_FALSE(section.empty()) << m.name << " has no section";
     EXPECT_NE(section.find("\"method\":\"" + m.name + "\""), std::string::npos)
@@ -83,7 +84,51 @@ TEST(ProtocolDoc, EveryMethodAndParameterIsDocumented) {
   for (std::size_t at = doc.find("\n### "); at != std::string::npos;
        at = doc.find("\n### ", at + 1)) {
     const std::string name = doc.substr(at + 5, doc.find('\n', at + 5) - at - 5);
-    EXPECT_NE(proto::find_method(name), nullptr) << "documented but not served: " << name;
+    EXPECT_NE(server::find_served_method(name), nullptr) << "documented but not served: " << name;
+  }
+}
+
+std::string number_text(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+// A parameter's row of its method's table, as proto/README.md writes it.
+std::string table_row(const proto::ParamSpec& p) {
+  std::string rule;
+  auto add = [&](const std::string& part) { rule += (rule.empty() ? "" : ", ") + part; };
+  if (p.type == proto::ParamType::array) {
+    if (p.minimum) add("minItems " + number_text(*p.minimum));
+    if (p.maximum) add("maxItems " + number_text(*p.maximum));
+    std::string items = std::string("of ") + proto::to_string(p.items);
+    if (p.item_minimum && p.item_maximum)
+      items += " in " + number_text(*p.item_minimum) + "…" + number_text(*p.item_maximum);
+    add(items);
+  } else {
+    if (p.minimum) add("minimum " + number_text(*p.minimum));
+    if (p.maximum) add("maximum " + number_text(*p.maximum));
+  }
+  for (const std::string& c : p.choices) rule += (rule.empty() ? "" : " \\| ") + c;
+  return "| `" + p.name + "` | " + proto::to_string(p.type) + " | " + (p.required ? "yes" : "") +
+         " | " + (p.default_value.is_null() ? "" : p.default_value.dump()) + " | " + rule + " | " +
+         p.description + " |";
+}
+
+// Each method's parameter table is the served definition, row for row: names, types, defaults,
+// ranges and meanings (the DCH rows come from core's table), so the document cannot drift.
+TEST(ProtocolDoc, ParameterTablesAreTheServedDefinitions) {
+  const std::string doc = read_doc();
+  for (const proto::MethodSpec& m : server::served_methods()) {
+    if (m.params.empty()) continue;
+    const std::string section = section_of(doc, m.name);
+    std::string expected;
+    for (const proto::ParamSpec& p : m.params) expected += table_row(p) + "\n";
+    const auto start = section.find("|---|");
+    ASSERT_NE(start, std::string::npos) << m.name << " has no parameter table";
+    const auto first = section.find('\n', start) + 1;
+    const auto end = section.find("\n\n", first);
+    EXPECT_EQ(section.substr(first, end + 1 - first), expected) << m.name;
   }
 }
 
@@ -97,7 +142,7 @@ TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
     if (line.rfind("← ", 0) == 0)
       examples.emplace_back(pending, line.substr(std::string("← ").size()));
   }
-  ASSERT_GE(examples.size(), proto::method_specs().size());
+  ASSERT_GE(examples.size(), server::served_methods().size());
 
   ServerProcess server(make_temp_dir("doc"), {"--token", kToken});
   auto c = server.connect();
@@ -127,7 +172,7 @@ TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
         << "request: " << request << "\nanswer:  " << actual.dump();
     // The real result is what the OpenRPC document says it is.
     if (const auto* method =
-            sent.is_discarded() ? nullptr : proto::find_method(sent.value("method", ""));
+            sent.is_discarded() ? nullptr : server::find_served_method(sent.value("method", ""));
         method && actual.contains("result")) {
       EXPECT_EQ(schema_mismatch(method->result_schema, actual["result"]), "")
           << method->name << ": " << actual["result"].dump().substr(0, 400);
@@ -137,7 +182,7 @@ TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
   // Every method's result was checked, but for those whose examples answer with an error (a
   // finished experiment's results and models are not part of the documented session; the
   // experiment job's test checks those two).
-  for (const proto::MethodSpec& m : proto::method_specs())
+  for (const proto::MethodSpec& m : server::served_methods())
     if (m.name != "experiment.results" && m.name != "grasp.plan") {
       EXPECT_GT(checked[m.name], 0) << m.name << ": no example result was checked";
     }

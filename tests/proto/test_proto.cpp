@@ -100,9 +100,13 @@ TEST(Schema, ValidatesTypesRangesChoicesAndNames) {
             1);  // choice
   EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"points", {1, "2"}}}),
             1);  // items
-  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0}}}),
+  EXPECT_EQ(validation_error("object.submit",
+                             {{"type", "primitive"}, {"shape", "box"}, {"size_m", {0.1, 0.1}}}),
             1);  // length
-  EXPECT_EQ(validation_error("descriptor.compute", {{"object", "o"}, {"axis", {1, 0, 0}}}), 0);
+  EXPECT_EQ(
+      validation_error("object.submit",
+                       {{"type", "primitive"}, {"shape", "box"}, {"size_m", {0.1, 0.1, 0.1}}}),
+      0);
   // Element ranges: every roll within one turn either way.
   EXPECT_EQ(validation_error("sweep.start", {{"angles_deg", {0, -360, 360}}}), 0);
   EXPECT_EQ(validation_error("sweep.start", {{"angles_deg", {0, 360.5}}}), 1);

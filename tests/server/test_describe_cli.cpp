@@ -64,6 +64,80 @@ TEST(DescribeCli, JsonAndNpyOutputs) {
   EXPECT_EQ(static_cast<std::size_t>(file.tellg()), 128u + 13704u * 72u * 4u);
 }
 
+// stdout of `python3 SCRIPT ARG` (Debian's, with NumPy).
+std::string python_output(const std::string& script, const std::string& arg) {
+  const std::string path = testing::TempDir() + "/check_" + std::to_string(getpid()) + ".py";
+  std::ofstream(path) << script;
+  std::string out;
+  if (FILE* pipe = popen((std::string(GRASPD_PYTHON) + " " + path + " " + arg).c_str(), "r")) {
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+    pclose(pipe);
+  }
+  return out;
+}
+
+// A descriptor file says what it holds: .npz and .json carry the parameters (and .npz each
+// row's point, angle and status); .npy and .csv get them in FILE.json beside them. NumPy reads
+// the .npz, and its rows are those of the JSON output.
+TEST(DescribeCli, FilesSayWhatTheyHold) {
+  const std::string base = testing::TempDir() + "/holds_" + std::to_string(getpid());
+  const std::string args = "describe " + kMilk + " --index 3,9 --angle-deg 0,90 --bands 4";
+  const CommandResult json_run = graspd(args + " --format json");
+  ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
+  const auto doc = nlohmann::json::parse(json_run.out);
+  EXPECT_EQ(doc["parameters"]["preset"], "schulz2017-grasp");
+  EXPECT_EQ(doc["parameters"]["dch"]["band_count"], 4);
+  EXPECT_EQ(doc["parameters"]["dch"]["radius_m"], 0.03);
+  EXPECT_EQ(doc["parameters"]["dch"]["band_shape"], "half_line");
+  EXPECT_EQ(doc["parameters"]["source"]["cloud"], kMilk);
+  EXPECT_FALSE(doc["parameters"]["graspd_version"].get<std::string>().empty());
+
+  ASSERT_EQ(graspd(args + " --out " + base + ".npz").exit_code, 0);
+  const std::string read = R"(import json, sys, numpy as np
+z = np.load(sys.argv[1])
+p = json.loads(z["parameters"].item())
+print(json.dumps({"files": sorted(z.files), "shape": list(z["descriptors"].shape),
+                  "index": z["index"].tolist(), "angle_deg": z["angle_deg"].tolist(),
+                  "status": [z["status_names"][s].decode() for s in z["status"]],
+                  "values": z["descriptors"].tolist(), "parameters": p}))
+)";
+  const std::string printed = python_output(read, base + ".npz");
+  ASSERT_FALSE(printed.empty()) << "NumPy could not read the .npz";
+  const auto npz = nlohmann::json::parse(printed);
+  EXPECT_EQ(npz["files"], nlohmann::json({"angle_deg", "descriptors", "index", "parameters",
+                                          "status", "status_names"}));
+  EXPECT_EQ(npz["shape"], nlohmann::json({4, 36}));
+  EXPECT_EQ(npz["index"], nlohmann::json({3, 3, 9, 9}));
+  EXPECT_EQ(npz["angle_deg"], nlohmann::json({0.0, 90.0, 0.0, 90.0}));
+  EXPECT_EQ(npz["status"], nlohmann::json({"ok", "ok", "ok", "ok"}));
+  EXPECT_EQ(npz["parameters"], doc["parameters"]);
+  for (std::size_t q = 0; q < 4; ++q)
+    for (std::size_t v = 0; v < 36; ++v)
+      EXPECT_EQ(npz["values"][q][v].get<float>(), doc["descriptors"][q]["values"][v].get<float>())
+          << q << "," << v;
+  // The same run writes the same bytes.
+  const std::string first = graspd::test::file_text(base + ".npz");
+  ASSERT_EQ(graspd(args + " --out " + base + ".npz").exit_code, 0);
+  EXPECT_EQ(graspd::test::file_text(base + ".npz"), first);
+
+  for (const char* ext : {".npy", ".csv"}) {
+    const CommandResult r = graspd(args + " --out " + base + ext);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find(base + ext + ".json"), std::string::npos) << r.err;
+    const auto sidecar = nlohmann::json::parse(graspd::test::file_text(base + ext + ".json"));
+    EXPECT_EQ(sidecar["file"], "holds_" + std::to_string(getpid()) + ext);
+    EXPECT_EQ(sidecar["shape"], nlohmann::json({4, 36}));
+    EXPECT_EQ(sidecar["index"], npz["index"]);
+    EXPECT_EQ(sidecar["angle_deg"], npz["angle_deg"]);
+    EXPECT_EQ(sidecar["status"], npz["status"]);
+    EXPECT_EQ(sidecar["parameters"], doc["parameters"]);
+    std::filesystem::remove(base + ext);
+    std::filesystem::remove(base + ext + ".json");
+  }
+  std::filesystem::remove(base + ".npz");
+}
+
 // --out's extension names the format; --format may repeat it but not contradict it.
 TEST(DescribeCli, TheOutputFormatFollowsTheExtension) {
   const std::string base = testing::TempDir() + "/format_" + std::to_string(getpid());
@@ -85,8 +159,10 @@ TEST(DescribeCli, TheOutputFormatFollowsTheExtension) {
   EXPECT_EQ(wrong.exit_code, 1);
   EXPECT_NE(wrong.err.find("--format csv, but --out"), std::string::npos) << wrong.err;
   EXPECT_FALSE(std::filesystem::exists(base + "_wrong.npy"));
-  for (const char* ext : {".npy", ".json", ".csv", ".txt", ".dat"})
+  for (const char* ext : {".npy", ".json", ".csv", ".txt", ".dat"}) {
     std::filesystem::remove(base + ext);
+    std::filesystem::remove(base + ext + ".json");  // the sidecars of .npy and csv
+  }
 }
 
 TEST(DescribeCli, BaselinesThroughTheSameCommand) {

@@ -1,5 +1,7 @@
 // methods.h — every method graspd serves, defined once (schema.h). The server dispatches and
 // validates by these definitions, rpc.discover publishes them, graspctl and the tests read them.
+// Parameters whose vocabulary a lower layer owns (descriptor.compute's DCH fields, from core's
+// table) are added by the server (server/daemon/served_methods.h), since proto sees no other layer.
 #pragma once
 
 #include <string_view>

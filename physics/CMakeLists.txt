@@ -14,6 +14,8 @@ add_library(graspd_physics
   objects/mesh_cleaning.cpp
   objects/primitives.cpp
   objects/gazebo_model.cpp
+  objects/urdf_model.cpp
+  objects/obj_parts.cpp
   objects/object_library.cpp
   objects/convex_decomposition.cpp
   sensing/depth_camera.cpp

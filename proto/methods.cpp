@@ -176,7 +176,7 @@ std::vector<MethodSpec> build() {
         param("name", T::string, "a label (default: from the source)"),
         param("source", T::string,
               "type model: a stock name (drill, hammer, can) or a path under the data "
-              "directory (mesh file, Gazebo model folder or model.sdf)"),
+              "directory (mesh file, Gazebo model folder, model.sdf or a one-link .urdf)"),
         param("path", T::string, "type cloud: a .pcd or .ply file under the data directory"),
         array_of(param("vertices", T::array, "type mesh: x,y,z of every vertex, metres"), T::number,
                  9),

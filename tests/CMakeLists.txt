@@ -53,7 +53,7 @@ graspd_precompile_headers(server_tests <gtest/gtest.h> <nlohmann/json.hpp>)
 add_dependencies(server_tests graspd)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(physics_tests physics/test_objects.cpp physics/test_depth_camera.cpp
+add_executable(physics_tests physics/test_objects.cpp physics/test_urdf.cpp physics/test_depth_camera.cpp
   physics/test_convex_decomposition.cpp physics/test_grasp_attempt.cpp
   physics/test_grasp_outcomes.cpp physics/test_physics_params.cpp physics/test_paper_objects.cpp
   physics/test_sweep.cpp physics/test_experiment.cpp)

@@ -53,18 +53,41 @@ bool scalar_type(const std::string& t, int& size, char& kind) {
   return false;
 }
 
-}  // namespace
-
-DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
-  if (bytes.compare(0, 3, "ply") != 0) fail("not a PLY file (no 'ply' magic)");
-  std::string format;
+// The header: the body's format, its elements and properties, and where the body starts.
+struct PlyHeader {
+  bool ascii = false;
+  bool swap = false;  // binary numbers are in the other byte order
   std::vector<Element> elements;
-  std::size_t pos = 0;
-  for (bool header_done = false; !header_done;) {
-    const std::size_t end = bytes.find('\n', pos);
+  std::size_t body = 0;
+};
+
+Property parse_property(std::istringstream& in, const std::string& line) {
+  Property p;
+  std::string type;
+  in >> type;
+  if (type == "list") {
+    std::string count_type, item_type;
+    in >> count_type >> item_type >> p.name;
+    p.is_list = true;
+    if (!scalar_type(count_type, p.count_size, p.count_kind) ||
+        !scalar_type(item_type, p.size, p.kind))
+      fail("unknown list type in '" + line + "'");
+  } else {
+    in >> p.name;
+    if (!scalar_type(type, p.size, p.kind)) fail("unknown property type '" + type + "'");
+  }
+  return p;
+}
+
+PlyHeader parse_header(const std::string& bytes) {
+  if (bytes.compare(0, 3, "ply") != 0) fail("not a PLY file (no 'ply' magic)");
+  PlyHeader header;
+  std::string format;
+  for (bool done = false; !done;) {
+    const std::size_t end = bytes.find('\n', header.body);
     if (end == std::string::npos) fail("the header has no end_header line");
-    std::string line = bytes.substr(pos, end - pos);
-    pos = end + 1;
+    std::string line = bytes.substr(header.body, end - header.body);
+    header.body = end + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream in(line);
     std::string key;
@@ -77,143 +100,158 @@ DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
       in >> e.name >> count;
       if (count < 0) fail("bad element line '" + line + "'");
       e.count = static_cast<std::size_t>(count);
-      elements.push_back(e);
+      header.elements.push_back(e);
     } else if (key == "property") {
-      if (elements.empty()) fail("property before any element");
-      Property p;
-      std::string type;
-      in >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        in >> count_type >> item_type >> p.name;
-        p.is_list = true;
-        if (!scalar_type(count_type, p.count_size, p.count_kind) ||
-            !scalar_type(item_type, p.size, p.kind))
-          fail("unknown list type in '" + line + "'");
-      } else {
-        in >> p.name;
-        if (!scalar_type(type, p.size, p.kind)) fail("unknown property type '" + type + "'");
-      }
-      elements.back().properties.push_back(p);
+      if (header.elements.empty()) fail("property before any element");
+      header.elements.back().properties.push_back(parse_property(in, line));
     } else if (key == "end_header") {
-      header_done = true;
+      done = true;
     }  // ply, comment, obj_info: nothing to do
   }
-  const bool ascii = format == "ascii";
+  header.ascii = format == "ascii";
   const bool big = format == "binary_big_endian";
-  if (!ascii && !big && format != "binary_little_endian")
+  if (!header.ascii && !big && format != "binary_little_endian")
     fail("unknown PLY format '" + format + "'");
-  const bool swap = big == (std::endian::native == std::endian::little);
+  header.swap = big == (std::endian::native == std::endian::little);
+  return header;
+}
 
-  DecodedColumns out;
-  const char* p = bytes.data() + pos;
-  const char* const end = bytes.data() + bytes.size();
-  auto next_ascii = [&]() -> double {
-    while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
-    const char* token_end = p;
-    while (token_end < end && !std::isspace(static_cast<unsigned char>(*token_end))) ++token_end;
-    if (p == token_end) fail("ascii data ends early");
+// The body's numbers one after another: whitespace-separated text (nan allowed) or binary.
+class BodyReader {
+ public:
+  BodyReader(const std::string& bytes, const PlyHeader& header)
+      : p_(bytes.data() + header.body),
+        end_(bytes.data() + bytes.size()),
+        ascii_(header.ascii),
+        swap_(header.swap) {}
+  double next(int size, char kind) { return ascii_ ? next_ascii() : next_binary(size, kind); }
+  [[nodiscard]] std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
+
+ private:
+  double next_ascii() {
+    while (p_ < end_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+    const char* token_end = p_;
+    while (token_end < end_ && !std::isspace(static_cast<unsigned char>(*token_end))) ++token_end;
+    if (p_ == token_end) fail("ascii data ends early");
     double v = 0.0;
-    const auto r = std::from_chars(p, token_end, v);
+    const auto r = std::from_chars(p_, token_end, v);
     if (r.ec != std::errc() || r.ptr != token_end) {
-      const std::string token(p, token_end);
+      const std::string token(p_, token_end);
       if (token != "nan" && token != "NaN" && token != "-nan") fail("bad number '" + token + "'");
       v = std::numeric_limits<double>::quiet_NaN();
     }
-    p = token_end;
+    p_ = token_end;
     return v;
-  };
-  auto next_binary = [&](int size, char kind) -> double {
-    if (end - p < size) fail("binary data ends early");
-    const double v = read_binary_number(p, kind, size, swap);
-    p += size;
+  }
+  double next_binary(int size, char kind) {
+    if (end_ - p_ < size) fail("binary data ends early");
+    const double v = read_binary_number(p_, kind, size, swap_);
+    p_ += size;
     return v;
-  };
-  auto next = [&](int size, char kind) { return ascii ? next_ascii() : next_binary(size, kind); };
+  }
 
-  for (const Element& e : elements) {
-    const bool vertex = e.name == "vertex";
-    std::vector<std::vector<float>*> target(e.properties.size(), nullptr);
-    std::vector<int> other(e.properties.size(), -1);  // index into out.other_fields
-    std::vector<std::size_t> other_offset(e.properties.size(), 0);
-    std::size_t other_record = 0;
-    if (vertex) {
-      out.points = e.count;
-      bool has_n[3] = {false, false, false};
-      for (std::size_t i = 0; i < e.properties.size(); ++i) {
-        const std::string& n = e.properties[i].name;
-        if (n == "x") target[i] = &out.x;
-        if (n == "y") target[i] = &out.y;
-        if (n == "z") target[i] = &out.z;
-        if (n == "nx" || n == "normal_x") {
-          target[i] = &out.nx;
-          has_n[0] = true;
-        }
-        if (n == "ny" || n == "normal_y") {
-          target[i] = &out.ny;
-          has_n[1] = true;
-        }
-        if (n == "nz" || n == "normal_z") {
-          target[i] = &out.nz;
-          has_n[2] = true;
-        }
-        if (target[i] && e.properties[i].is_list) fail("vertex property '" + n + "' is a list");
-      }
-      if (std::count(target.begin(), target.end(), &out.x) == 0 ||
-          std::count(target.begin(), target.end(), &out.y) == 0 ||
-          std::count(target.begin(), target.end(), &out.z) == 0)
-        fail("the vertex element has no x/y/z properties");
-      const bool normals = has_n[0] && has_n[1] && has_n[2];
-      if (!normals)
-        for (auto& t : target)
-          if (t == &out.nx || t == &out.ny || t == &out.nz) t = nullptr;
-      // Every other scalar property (red, green, blue, intensity…) is carried as it is.
-      for (std::size_t i = 0; i < e.properties.size(); ++i)
-        if (!target[i] && !e.properties[i].is_list) {
-          other[i] = static_cast<int>(out.other_fields.size());
-          out.other_fields.push_back(
-              {e.properties[i].name, e.properties[i].kind, e.properties[i].size, 1});
-        }
-      // The least a vertex takes: each scalar's bytes (one character and a separator in
-      // ascii), each list's length field.
-      std::size_t min_record = 0;
-      for (const Property& prop : e.properties)
-        min_record +=
-            ascii ? 2 : static_cast<std::size_t>(prop.is_list ? prop.count_size : prop.size);
-      check_declared_points(e.count, max_points, min_record,
-                            static_cast<std::size_t>(end - p) + (ascii ? 1 : 0));
-      for (auto* c : {&out.x, &out.y, &out.z}) c->resize(e.count);
-      if (normals)
-        for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(e.count);
-      other_record = other_record_bytes(out.other_fields);
-      out.other_values.resize(e.count * other_record);
-      std::size_t offset = 0;
-      for (const int o : other)
-        if (o >= 0) {
-          other_offset[static_cast<std::size_t>(o)] = offset;
-          offset += static_cast<std::size_t>(out.other_fields[static_cast<std::size_t>(o)].size);
-        }
+  const char* p_;
+  const char* const end_;
+  bool ascii_, swap_;
+};
+
+// Where each of an element's properties goes: a column of the output, one of its other fields
+// (with the byte offset in a record), or nowhere.
+struct PropertyTargets {
+  std::vector<std::vector<float>*> column;
+  std::vector<int> other;  // index into DecodedColumns::other_fields, or -1
+  std::vector<std::size_t> other_offset;
+  std::size_t other_record = 0;
+  explicit PropertyTargets(std::size_t n) : column(n, nullptr), other(n, -1), other_offset(n, 0) {}
+};
+
+// The vertex element's targets: x, y, z, the normals when all three are there, and every other
+// scalar property (red, green, blue, intensity…) carried as it is. Sizes `out` for the count,
+// once that is checked against what the body can hold.
+PropertyTargets vertex_targets(const Element& e, const PlyHeader& header, std::size_t body_bytes,
+                               std::size_t max_points, DecodedColumns& out) {
+  PropertyTargets t(e.properties.size());
+  out.points = e.count;
+  bool has_n[3] = {false, false, false};
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    const std::string& n = e.properties[i].name;
+    if (n == "x") t.column[i] = &out.x;
+    if (n == "y") t.column[i] = &out.y;
+    if (n == "z") t.column[i] = &out.z;
+    if (n == "nx" || n == "normal_x") t.column[i] = &out.nx, has_n[0] = true;
+    if (n == "ny" || n == "normal_y") t.column[i] = &out.ny, has_n[1] = true;
+    if (n == "nz" || n == "normal_z") t.column[i] = &out.nz, has_n[2] = true;
+    if (t.column[i] && e.properties[i].is_list) fail("vertex property '" + n + "' is a list");
+  }
+  for (const auto* axis : {&out.x, &out.y, &out.z})
+    if (std::count(t.column.begin(), t.column.end(), axis) == 0)
+      fail("the vertex element has no x/y/z properties");
+  const bool normals = has_n[0] && has_n[1] && has_n[2];
+  if (!normals)
+    for (auto& c : t.column)
+      if (c == &out.nx || c == &out.ny || c == &out.nz) c = nullptr;
+  for (std::size_t i = 0; i < e.properties.size(); ++i)
+    if (!t.column[i] && !e.properties[i].is_list) {
+      t.other[i] = static_cast<int>(out.other_fields.size());
+      out.other_fields.push_back(
+          {e.properties[i].name, e.properties[i].kind, e.properties[i].size, 1});
     }
+  // The least a vertex takes: each scalar's bytes (one character and a separator in ascii),
+  // each list's length field.
+  std::size_t min_record = 0;
+  for (const Property& prop : e.properties)
+    min_record +=
+        header.ascii ? 2 : static_cast<std::size_t>(prop.is_list ? prop.count_size : prop.size);
+  check_declared_points(e.count, max_points, min_record, body_bytes + (header.ascii ? 1 : 0));
+  for (auto* c : {&out.x, &out.y, &out.z}) c->resize(e.count);
+  if (normals)
+    for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(e.count);
+  t.other_record = other_record_bytes(out.other_fields);
+  out.other_values.resize(e.count * t.other_record);
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < e.properties.size(); ++i)
+    if (t.other[i] >= 0) {
+      t.other_offset[i] = offset;
+      offset += static_cast<std::size_t>(e.properties[i].size);
+    }
+  return t;
+}
+
+// Every row of `e` through `body`, each value into its target (lists are read past).
+void read_rows(const Element& e, BodyReader& body, const PropertyTargets& t, DecodedColumns& out) {
+  for (std::size_t row = 0; row < e.count; ++row)
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const Property& prop = e.properties[i];
+      if (prop.is_list) {
+        const double length = body.next(prop.count_size, prop.count_kind);
+        if (!(length >= 0.0) || length > 1e6) fail("bad list length in element '" + e.name + "'");
+        for (int k = 0; k < static_cast<int>(length); ++k) body.next(prop.size, prop.kind);
+        continue;
+      }
+      const double v = body.next(prop.size, prop.kind);
+      if (t.column[i]) (*t.column[i])[row] = static_cast<float>(v);
+      if (t.other[i] >= 0)
+        write_binary_number(v, prop.kind, prop.size,
+                            out.other_values.data() + row * t.other_record + t.other_offset[i]);
+    }
+}
+
+}  // namespace
+
+DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
+  const PlyHeader header = parse_header(bytes);
+  BodyReader body(bytes, header);
+  DecodedColumns out;
+  for (const Element& e : header.elements) {
     // An element without properties takes no bytes, whatever its count (a declared count near
     // 2^64 would otherwise spin here: found by tests/fuzz/fuzz_mesh_reader).
-    if (e.properties.empty()) continue;
-    for (std::size_t row = 0; row < e.count; ++row)
-      for (std::size_t i = 0; i < e.properties.size(); ++i) {
-        const Property& prop = e.properties[i];
-        if (prop.is_list) {
-          const double length = next(prop.count_size, prop.count_kind);
-          if (!(length >= 0.0) || length > 1e6) fail("bad list length in element '" + e.name + "'");
-          for (int k = 0; k < static_cast<int>(length); ++k) next(prop.size, prop.kind);
-          continue;
-        }
-        const double v = next(prop.size, prop.kind);
-        if (target[i]) (*target[i])[row] = static_cast<float>(v);
-        if (other[i] >= 0)
-          write_binary_number(v, prop.kind, prop.size,
-                              out.other_values.data() + row * other_record +
-                                  other_offset[static_cast<std::size_t>(other[i])]);
-      }
-    if (vertex) return out;  // everything after the vertices is of no use here
+    if (e.name != "vertex") {
+      if (!e.properties.empty()) read_rows(e, body, PropertyTargets(e.properties.size()), out);
+      continue;
+    }
+    const PropertyTargets targets = vertex_targets(e, header, body.remaining(), max_points, out);
+    if (!e.properties.empty()) read_rows(e, body, targets, out);
+    return out;  // everything after the vertices is of no use here
   }
   fail("the file has no vertex element");
 }

@@ -186,6 +186,30 @@ Eigen::Matrix3Xf reduced_hull_vertices(const Eigen::Matrix3Xf& points, int max_v
   return vertices(Eigen::all, chosen);
 }
 
+ConvexDecomposition supplied_pieces(const std::vector<Eigen::Matrix3Xf>& parts,
+                                    const DecompositionParams& params) {
+  if (parts.empty()) throw std::invalid_argument("convex pieces: none were supplied");
+  ConvexDecomposition out;
+  out.supplied = true;
+  out.single_hull = parts.size() == 1;
+  Eigen::Index total = 0;
+  for (const Eigen::Matrix3Xf& part : parts) {
+    if (!(part.cols() >= 4 && convex_hull_volume(part) > 0.0))
+      throw std::invalid_argument("convex pieces: piece " + std::to_string(out.hulls.size()) +
+                                  " has no volume");
+    out.hulls.push_back(reduced_hull_vertices(part, params.max_single_hull_vertices));
+    total += part.cols();
+  }
+  Eigen::Matrix3Xf all(3, total);
+  Eigen::Index column = 0;
+  for (const Eigen::Matrix3Xf& part : parts) {
+    all.middleCols(column, part.cols()) = part;
+    column += part.cols();
+  }
+  out.hull_volume_m3 = convex_hull_volume(all);
+  return out;
+}
+
 ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParams& params,
                               const std::string& cache_dir) {
   if (!(params.convex_fill_ratio > 0.0 && params.convex_fill_ratio <= 1.0) ||

@@ -34,6 +34,7 @@ struct ConvexDecomposition {
   std::vector<Eigen::Matrix3Xf> hulls;  // vertices of each convex piece
   bool single_hull = false;             // the mesh was convex enough for one hull
   bool from_cache = false;
+  bool supplied = false;        // the pieces came with the object (a URDF's convex parts)
   double mesh_volume_m3 = 0.0;  // 0 for open meshes
   double hull_volume_m3 = 0.0;  // of the whole mesh's convex hull
 };
@@ -44,6 +45,12 @@ double convex_hull_volume(const Eigen::Matrix3Xf& points);
 // The vertices of the convex hull of `points`, reduced to at most `max_vertices` by
 // farthest-point sampling (deterministic: it starts from the vertex with the largest x).
 Eigen::Matrix3Xf reduced_hull_vertices(const Eigen::Matrix3Xf& points, int max_vertices);
+
+// The pieces an object file supplies (urdf_model.h), each the convex hull of its points,
+// reduced like a single hull: nothing is decomposed. Throws std::invalid_argument when there
+// are none or one has no volume.
+ConvexDecomposition supplied_pieces(const std::vector<Eigen::Matrix3Xf>& parts,
+                                    const DecompositionParams& params = {});
 
 // `cache_dir` empty: no caching. Throws std::invalid_argument on bad parameters and
 // std::runtime_error when HACD produces no piece.

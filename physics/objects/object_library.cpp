@@ -8,6 +8,7 @@
 #include "physics/objects/mesh_cleaning.h"
 #include "physics/objects/mesh_io.h"
 #include "physics/objects/triangle_mesh.h"
+#include "physics/objects/urdf_model.h"
 
 namespace graspd {
 namespace {
@@ -40,6 +41,11 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
   const std::string ext = path.extension().string();
   if (fs::is_directory(path) || ext == ".sdf") {
     out.model = read_gazebo_model(path.string());
+    out.name = out.model.name;
+  } else if (ext == ".urdf") {
+    UrdfObject urdf = read_urdf(path.string());
+    out.model = std::move(urdf.model);
+    out.convex_parts = std::move(urdf.convex_parts);
     out.name = out.model.name;
   } else {
     CollisionGeometry mesh;

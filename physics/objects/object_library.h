@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "physics/objects/gazebo_model.h"
 #include "physics/objects/triangle_mesh.h"
@@ -13,12 +14,15 @@ struct LoadedObject {
   std::string name;
   GazeboModel model;  // for a bare mesh file: one mesh collision, dynamic, no mass given
   TriangleMesh mesh;  // the cleaned collision mesh in the model frame
+  // The collision shape's convex pieces when the file supplies them (a URDF: urdf_model.h),
+  // model frame; empty when the mesh is to be decomposed.
+  std::vector<Eigen::Matrix3Xf> convex_parts;
 };
 
-// `name_or_path`: a stock name (resolved under objects_dir), a model folder, an .sdf file, or
-// a mesh file (.dae, .stl, .obj, .ply). Throws std::runtime_error with the known names when
-// nothing matches, for an absurd scale (under 2 mm or over 20 m across: a unit mistake) or a
-// flat object, and the loaders' errors otherwise.
+// `name_or_path`: a stock name (resolved under objects_dir), a model folder, an .sdf file, a
+// one-link .urdf file, or a mesh file (.dae, .stl, .obj, .ply). Throws std::runtime_error with the
+// known names when nothing matches, for an absurd scale (under 2 mm or over 20 m across: a unit
+// mistake) or a flat object, and the loaders' errors otherwise.
 LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir);
 
 // Throws std::runtime_error when `mesh` (metres) is under 2 mm or over 20 m across, a unit

@@ -39,7 +39,7 @@ btDefaultCollisionConstructionInfo small_world_pools() {
 
 }  // namespace
 
-World::World(double gravity_mps2, int solver_iterations)
+World::World(double gravity_mps2, int solver_iterations, double residual_threshold)
     : config_(std::make_unique<btDefaultCollisionConfiguration>(small_world_pools())),
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
@@ -48,6 +48,8 @@ World::World(double gravity_mps2, int solver_iterations)
                                                        solver_.get(), config_.get())) {
   world_->setGravity(btVector3(0, 0, static_cast<btScalar>(-gravity_mps2)));
   world_->getSolverInfo().m_numIterations = solver_iterations;
+  world_->getSolverInfo().m_leastSquaresResidualThreshold =
+      static_cast<btScalar>(residual_threshold);
   // Two friction directions with cached anchors: without them a squeezed object creeps
   // downward between the fingers (the robotics examples of Bullet enable the same).
   world_->getSolverInfo().m_solverMode |=

@@ -27,7 +27,9 @@ struct ScriptedMotionState : btMotionState {
 
 class World {
  public:
-  World(double gravity_mps2, int solver_iterations);
+  // `residual_threshold`: the solver stops iterating once the sum of squared impulse changes of
+  // an iteration is below it (0: always solver_iterations).
+  World(double gravity_mps2, int solver_iterations, double residual_threshold = 0.0);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;

@@ -181,7 +181,8 @@ Eigen::Matrix3f effector_axes(const Eigen::Vector3f& normal, double roll_deg) {
 
 RigidPose settle_object(const SimulatedObject& object, const RigidPose& pose,
                         double support_height_m, const PhysicsParams& params) {
-  bullet::World world(params.gravity_mps2, params.solver_iterations);
+  bullet::World world(params.gravity_mps2, params.solver_iterations,
+                      params.solver_residual_threshold);
   world.add_support(support_height_m, params.support_friction);
   btTransform principal;
   btRigidBody* body =
@@ -241,7 +242,7 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
       return finish(GraspOutcome::unfeasible, GraspReason::out_of_reach);
   }
 
-  bullet::World world(p.gravity_mps2, p.solver_iterations);
+  bullet::World world(p.gravity_mps2, p.solver_iterations, p.solver_residual_threshold);
   btRigidBody* support = world.add_support(in.support_height_m, p.support_friction);
   btTransform principal;
   btRigidBody* object = world.add_object(in.object->shape, in.object->mass_kg, in.object->friction,

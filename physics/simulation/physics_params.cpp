@@ -20,6 +20,9 @@ const std::vector<PhysicsField>& physics_fields() {
   static const std::vector<PhysicsField> fields = {
       field<&P::time_step_s>("time_step_s", "s", 1e-4, 0.02, "Bullet time step"),
       field<&P::solver_iterations>("solver_iterations", "1", 1, 1000, "Bullet solver iterations"),
+      field<&P::solver_residual_threshold>(
+          "solver_residual_threshold", "N^2 s^2", 0, 1,
+          "end a step's solver iterations once they change the impulses by less than this"),
       field<&P::gravity_mps2>("gravity_mps2", "m/s^2", 0, 100, "gravity"),
       field<&P::max_opening_m>("max_opening_m", "m", 0.01, 0.5,
                                "inner gap between the open fingers"),
@@ -73,9 +76,10 @@ const std::vector<PhysicsField>& physics_fields() {
       field<&P::shake_amplitude_deg>("shake_amplitude_deg", "deg", 0, 90, "shake amplitude"),
       field<&P::shake_frequency_hz>("shake_frequency_hz", "Hz", 0, 20, "shake frequency"),
       field<&P::shake_time_s>("shake_time_s", "s", 0, 10, "shake duration"),
-      field<&P::success_model>("success_model", "1", 0, 1,
-                               "how success is judged: the fingers alone, or attached on opposing contact",
-                               {"hold", "grasp_fix"}),
+      field<&P::success_model>(
+          "success_model", "1", 0, 1,
+          "how success is judged: the fingers alone, or attached on opposing contact",
+          {"hold", "grasp_fix"}),
       field<&P::grasp_fix_time_s>(
           "grasp_fix_time_s", "s", 0, 2,
           "grasp_fix: opposing contact time before attaching (time without counts back)"),

@@ -28,6 +28,9 @@ struct PhysicsParams {
   // Bullet.
   double time_step_s = 1.0 / 240.0;
   int solver_iterations = 50;
+  // The solver ends a step's iterations early once an iteration changes the impulses by less
+  // than this (sum of squares, N²s²); 0 always runs solver_iterations.
+  double solver_residual_threshold = 0.0;
   double gravity_mps2 = 9.81;
   // Gripper (PR2-like). Fingers are boxes: length along the approach, thickness along the
   // closing direction, width along Z_eff; the palm is a box behind them.

@@ -25,19 +25,21 @@ SweepObject sweep_object(const std::string& name_or_path, const std::string& obj
   const LoadedObject loaded = load_object(name_or_path, objects_dir);
   return {simulated_object(loaded.name, loaded.mesh, loaded.model.mass_kg,
                            loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu,
-                           cache_dir),
+                           cache_dir, loaded.convex_parts),
           loaded.mesh,
           std::move(orientations),
           std::move(points_per_pose),
           {}};
 }
 
-std::shared_ptr<SimulatedObject> simulated_object(const std::string& name, const TriangleMesh& mesh,
-                                                  std::optional<double> mass_kg, double friction,
-                                                  const std::string& cache_dir) {
+std::shared_ptr<SimulatedObject> simulated_object(
+    const std::string& name, const TriangleMesh& mesh, std::optional<double> mass_kg,
+    double friction, const std::string& cache_dir,
+    const std::vector<Eigen::Matrix3Xf>& convex_parts) {
   auto object = std::make_shared<SimulatedObject>();
   object->name = name;
-  object->shape = decompose(mesh, {}, cache_dir);
+  object->shape =
+      convex_parts.empty() ? decompose(mesh, {}, cache_dir) : supplied_pieces(convex_parts);
   object->mass_kg = mass_kg && *mass_kg > 0 ? *mass_kg : 0.7;
   object->friction = friction;
   return object;

@@ -117,10 +117,12 @@ std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int thr
 std::vector<double> angle_set(int count);  // 4 → {0,45,90,135}, 5 → {0,36,72,108,144}
 
 // The body a sweep simulates: `mesh` (cleaned, model frame) decomposed, cached in cache_dir
-// ("" for none), with `mass_kg` (0.7 kg when absent or not positive) and `friction`.
-std::shared_ptr<SimulatedObject> simulated_object(const std::string& name, const TriangleMesh& mesh,
-                                                  std::optional<double> mass_kg, double friction,
-                                                  const std::string& cache_dir);
+// ("" for none), or the `convex_parts` its file supplies (then nothing is decomposed), with
+// `mass_kg` (0.7 kg when absent or not positive) and `friction`.
+std::shared_ptr<SimulatedObject> simulated_object(
+    const std::string& name, const TriangleMesh& mesh, std::optional<double> mass_kg,
+    double friction, const std::string& cache_dir,
+    const std::vector<Eigen::Matrix3Xf>& convex_parts = {});
 
 // A stock or user object ready for sweeps: loaded, cleaned, decomposed (cached in cache_dir).
 SweepObject sweep_object(const std::string& name_or_path, const std::string& objects_dir,

@@ -10,6 +10,7 @@
 #include "physics/objects/mesh_cleaning.h"
 #include "physics/objects/object_library.h"
 #include "physics/objects/primitives.h"
+#include "physics/objects/urdf_model.h"
 #include "physics/sweeps/sweep.h"
 #include "proto/base64.h"
 #include "proto/jsonrpc.h"
@@ -61,8 +62,10 @@ Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::si
 // Rejects model folders whose meshes point outside the data directory.
 void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
                        const std::string& source) {
-  if (!fs::is_directory(path) && path.extension() != ".sdf") return;
-  const GazeboModel model = read_gazebo_model(path.string());
+  const bool urdf = path.extension() == ".urdf";
+  if (!fs::is_directory(path) && path.extension() != ".sdf" && !urdf) return;
+  const GazeboModel model =
+      urdf ? read_urdf(path.string()).model : read_gazebo_model(path.string());
   for (const CollisionGeometry& c : model.collisions) {
     if (c.kind != GeometryKind::mesh) continue;
     std::error_code ec;
@@ -78,11 +81,13 @@ void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
 
 // The submitted mass and friction override the model's.
 void build_mesh_body(StoredObject& object, TriangleMesh mesh, std::optional<double> model_mass,
-                     double model_friction, const json& spec, const ObjectBuildContext& context) {
+                     double model_friction, const json& spec, const ObjectBuildContext& context,
+                     const std::vector<Eigen::Matrix3Xf>& convex_parts = {}) {
   const std::optional<double> mass =
       spec.contains("mass_kg") ? std::optional<double>(spec["mass_kg"].get<double>()) : model_mass;
-  object.simulated = simulated_object(object.name, mesh, mass,
-                                      spec.value("friction", model_friction), context.cache_dir);
+  object.simulated =
+      simulated_object(object.name, mesh, mass, spec.value("friction", model_friction),
+                       context.cache_dir, convex_parts);
   object.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
 }
 
@@ -105,7 +110,7 @@ void build_model(StoredObject& object, const json& spec, const ObjectBuildContex
   if (object.name.empty()) object.name = loaded.name;
   build_mesh_body(object, std::move(loaded.mesh), loaded.model.mass_kg,
                   loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu, spec,
-                  context);
+                  context, loaded.convex_parts);
 }
 
 void build_inline_mesh(StoredObject& object, const json& spec, const ObjectBuildContext& context) {

@@ -6,11 +6,12 @@
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; about 340
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
 // included (every attempt builds its own Bullet world), and prints attempts per second and
-// the 2-thread speed-up (medians of --repeats timings of --passes passes each); (2) reruns the
-// whole data set with the time step halved and with the solver iterations doubled and prints
-// the fraction of attempts whose outcome changes, and the fraction that the other success
-// model labels differently. --scaled plans the scaled data set instead (about 2400 attempts:
-// a sampling error of about 0.5% on those fractions instead of 1.3%). --set overrides a
+// the 2-thread speed-up (medians of --repeats timings of --passes passes each), and the rate
+// of its full attempts alone (the executed ones, which run the whole script) on one thread;
+// (2) reruns the whole data set with the time step halved and with the solver iterations doubled
+// and prints the fraction of attempts whose outcome changes, and the fraction that the other
+// success model labels differently. --scaled plans the scaled data set instead (about 2400
+// attempts: a sampling error of about 0.5% on those fractions instead of 1.3%). --set overrides a
 // physics parameter (the table's names) for planning and attempts alike. --against times one
 // thread over all attempts with the planned physics and with those overrides, alternately
 // (--repeats rounds, medians), and prints the cost ratio and the outcomes that change: a
@@ -108,38 +109,52 @@ void print_label_mix(const std::vector<SweepPlan>& plans, const std::vector<Labe
   std::printf("\n");
 }
 
-// Each object's attempts with 1 and 2 threads, world set-up included.
-void time_attempts(const std::vector<SweepPlan>& plans, int repeats, int passes) {
-  std::map<std::string, SweepPlan> by_object;
+// Attempts per second of `plan` on `threads` threads (median of `repeats` sweeps).
+double attempt_rate(const SweepPlan& plan, int threads, int repeats) {
+  std::vector<double> rates;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    run_sweep(plan, threads);
+    rates.push_back(static_cast<double>(plan.attempts.size()) /
+                    std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  return median(rates);
+}
+
+// `passes` copies of the attempts in one sweep: long enough to time, and balanced across the
+// threads as a real sweep is (no idle tail after every short pass).
+SweepPlan repeated(SweepPlan plan, int passes) {
+  const std::vector<GraspInput> once = plan.attempts;
+  for (int pass = 1; pass < passes; ++pass)
+    plan.attempts.insert(plan.attempts.end(), once.begin(), once.end());
+  plan.attempt_pose.assign(plan.attempts.size(), 0);
+  return plan;
+}
+
+// Each object's attempts with 1 and 2 threads, world set-up included; then its full attempts
+// alone (those `labels` says were executed, to the end of the script) on 1 thread.
+void time_attempts(const std::vector<SweepPlan>& plans, const std::vector<Label>& labels,
+                   int repeats, int passes) {
+  std::map<std::string, SweepPlan> by_object, executed;
+  std::size_t k = 0;
   for (const SweepPlan& plan : plans)
     for (const GraspInput& attempt : plan.attempts) {
-      SweepPlan& p = by_object[attempt.object->name];
-      p.physics = plan.physics;
-      p.attempts.push_back(attempt);
+      const std::string& name = attempt.object->name;
+      by_object[name].physics = executed[name].physics = plan.physics;
+      by_object[name].attempts.push_back(attempt);
+      if (labels[k++].outcome != GraspOutcome::unfeasible)
+        executed[name].attempts.push_back(attempt);
     }
-  std::printf("%-10s %9s %13s %13s %9s  %s\n", "object", "attempts", "1 thread /s", "2 threads /s",
-              "speed-up", "pieces");
-  for (auto& [name, plan] : by_object) {
-    // One sweep of `passes` copies of the object's attempts: long enough to time, and balanced
-    // across the threads as a real sweep is (no idle tail after every short pass).
-    const std::size_t single = plan.attempts.size();
-    const std::vector<GraspInput> once = plan.attempts;
-    for (int pass = 1; pass < passes; ++pass)
-      plan.attempts.insert(plan.attempts.end(), once.begin(), once.end());
-    plan.attempt_pose.assign(plan.attempts.size(), 0);
-    double rate[2];
-    for (int t = 1; t <= 2; ++t) {
-      std::vector<double> rates;
-      for (int r = 0; r < repeats; ++r) {
-        const auto start = Clock::now();
-        run_sweep(plan, t);
-        rates.push_back(static_cast<double>(plan.attempts.size()) /
-                        std::chrono::duration<double>(Clock::now() - start).count());
-      }
-      rate[t - 1] = median(rates);
-    }
-    std::printf("%-10s %9zu %13.1f %13.1f %8.2fx  %zu\n", name.c_str(), single, rate[0], rate[1],
-                rate[1] / rate[0], plan.attempts[0].object->shape.hulls.size());
+  std::printf("%-10s %9s %13s %13s %9s %10s %17s\n", "object", "attempts", "1 thread /s",
+              "2 threads /s", "speed-up", "executed", "executed 1 th. /s");
+  for (const auto& [name, plan] : by_object) {
+    const SweepPlan all = repeated(plan, passes);
+    const double one = attempt_rate(all, 1, repeats), two = attempt_rate(all, 2, repeats);
+    const SweepPlan& full = executed.at(name);
+    const double full_rate =
+        full.attempts.empty() ? 0.0 : attempt_rate(repeated(full, passes), 1, repeats);
+    std::printf("%-10s %9zu %13.1f %13.1f %8.2fx %10zu %17.1f\n", name.c_str(),
+                plan.attempts.size(), one, two, two / one, full.attempts.size(), full_rate);
     std::fflush(stdout);
   }
 }
@@ -238,7 +253,7 @@ int main(int argc, char** argv) {
       if (!apply_override(text, candidate)) return 2;
     compare(plans, candidate, std::max(1, repeats));
   }
-  if (!no_throughput) time_attempts(plans, std::max(1, repeats), std::max(1, passes));
+  if (!no_throughput) time_attempts(plans, labels, std::max(1, repeats), std::max(1, passes));
   if (!no_stability) print_stability(plans, labels, breakdown);
   return 0;
 }

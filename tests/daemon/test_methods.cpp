@@ -259,6 +259,21 @@ TEST_F(Methods, DescriptorsReportNeighbourCountsScaleAndUnknownNormals) {
   }
 }
 
+// A PyBullet-style URDF in the data directory: its two convex parts are the body's hulls.
+TEST_F(Methods, UrdfObjectsKeepTheirConvexParts) {
+  const std::string folder = server->data_dir() + "/urdf_tee";
+  std::filesystem::create_directories(folder);
+  for (const char* file : {"tee.urdf", "tee_collision.obj", "tee_visual.obj"})
+    std::filesystem::copy_file(std::string(GRASPD_SOURCE_DIR) + "/data/objects/urdf_tee/" + file,
+                               folder + "/" + file,
+                               std::filesystem::copy_options::overwrite_existing);
+  auto c = server->connect();
+  const json tee = c.call("object.submit", {{"type", "model"}, {"source", "urdf_tee/tee.urdf"}});
+  EXPECT_EQ(tee["name"], "tee");
+  EXPECT_EQ(tee["hulls"], 2);
+  EXPECT_NEAR(tee["mass_kg"].get<double>(), 0.39, 1e-9);
+}
+
 // descriptor.compute takes every DCH field of core's table under its name, with its range and
 // choices (rpc.discover says so), and computes what core computes with those parameters.
 TEST_F(Methods, DchParametersAreCoresTable) {

@@ -1,0 +1,32 @@
+// urdf_model.h — reading a one-link URDF object, as PyBullet's object sets (YCB, for example)
+// ship them: a visual mesh, a collision mesh already split into convex parts (V-HACD output,
+// one OBJ with several objects), mass, inertia and friction.
+//
+// The link's collisions become the model's collision geometry (model frame = the link frame,
+// z up). Like PyBullet, each collision is convex: an OBJ mesh gives one convex part per object
+// or group in the file (obj_parts.h), any other mesh one part of all its vertices, a box,
+// cylinder or sphere itself; so the object needs no convex decomposition. Friction is the
+// link's <contact><lateral_friction value="…"/>, PyBullet's default 0.5 when absent. Mesh file
+// names are relative to the URDF's folder; "package://NAME/…" and "file://…" are resolved
+// against that folder (then its parent). Poses are URDF <origin xyz rpy>, with
+// R = Rz(yaw)·Ry(pitch)·Rx(roll). Throws std::runtime_error naming the file and element on
+// malformed or unsupported input (more than one link: graspd's objects are single bodies).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "physics/objects/gazebo_model.h"
+
+namespace graspd {
+
+struct UrdfObject {
+  GazeboModel model;                           // collisions, mass, inertia, friction
+  std::vector<Eigen::Matrix3Xf> convex_parts;  // model frame, metres: the collision shape
+  std::string visual_mesh;                     // resolved path; empty when the link has none
+};
+
+UrdfObject read_urdf(const std::string& path);
+
+}  // namespace graspd

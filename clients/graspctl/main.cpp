@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   app.add_option("--token", o.token, "access token (for servers bound beyond loopback)")
       ->envname("GRASPD_TOKEN");
   app.add_flag("--json", o.json_output, "print the server's JSON result");
-  app.add_option("--timeout", o.timeout_s, "seconds to wait for an answer (0: no limit)");
+  app.add_option("--timeout-s,--timeout", o.timeout_s,
+                 "seconds to wait for an answer (0: no limit)");
 
   Action action;
   add_server_commands(app, o, action);

@@ -68,7 +68,7 @@ void add_object_group(CLI::App& app, const Options& o, Action& action) {
       ->expected(2);
   submit->add_option("--sphere", args->sphere, "a sphere RADIUS (m)");
   submit->add_option("--name", args->name, "label");
-  submit->add_option("--mass", args->mass, "mass in kg");
+  submit->add_option("--mass-kg,--mass", args->mass, "mass in kg");
   submit->callback([&o, &action, args] {
     if (!args->cylinder.empty() && args->cylinder.size() != 2)
       throw CLI::ValidationError("--cylinder needs RADIUS,LENGTH");

@@ -23,18 +23,19 @@ void add_cloud_options(CLI::App& app, CloudPreparation& prep) {
       ->check(CLI::IsMember({"auto", "file", "estimate"}));
   app.add_option("--normal-k", prep.normals.k_neighbours, "neighbours for PCA normals")
       ->check(CLI::Range(3, 1000));
-  app.add_option("--normal-radius", prep.normals.radius_m,
+  app.add_option("--normal-radius-m,--normal-radius", prep.normals.radius_m,
                  "radius (m) for PCA normals instead of k nearest")
       ->check(positive_number())
       ->default_str("off");
   app.add_option("--normal-orientation", prep.orientation,
                  "auto (toward the sensor when the file has a viewpoint), sensor or outward")
       ->check(CLI::IsMember({"auto", "sensor", "outward"}));
-  app.add_option("--smooth-sigma", prep.smoothing.sigma_m,
+  app.add_option("--smooth-sigma-m,--smooth-sigma", prep.smoothing.sigma_m,
                  "Gaussian smoothing of positions before normals: sigma (m)")
       ->check(positive_number())
       ->each([&prep](const std::string&) { prep.smooth = true; });
-  app.add_option("--smooth-radius", prep.smoothing.radius_m, "smoothing radius (m)")
+  app.add_option("--smooth-radius-m,--smooth-radius", prep.smoothing.radius_m,
+                 "smoothing radius (m)")
       ->check(positive_number());
 }
 

@@ -22,9 +22,9 @@
 #include "physics/experiments/attempt_features.h"
 #include "physics/experiments/grasp_dataset.h"
 #include "physics/experiments/search_shard.h"
+#include "physics/simulation/physics_params.h"
 #include "server/commands/commands.h"
 #include "server/commands/number_validators.h"
-#include "physics/simulation/physics_params.h"
 #include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
 #include "server/commands/stock_objects.h"
@@ -238,10 +238,10 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o.seed, "seed for sampling, noise, folds and the bootstrap");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
   cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
-  cmd->add_option("--smooth-sigma", o.smooth_sigma_m,
+  cmd->add_option("--smooth-sigma-m,--smooth-sigma", o.smooth_sigma_m,
                   "Gaussian smoothing of the sensed clouds before normals, sigma in metres")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--smooth-radius", o.smooth_radius_m,
+  cmd->add_option("--smooth-radius-m,--smooth-radius", o.smooth_radius_m,
                   "smoothing neighbourhood in metres (default 2 x sigma)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--rows", o.rows, "feature rows: dch shot spin fpfh shot+roll …")

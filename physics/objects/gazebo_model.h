@@ -36,6 +36,13 @@ struct CollisionGeometry {
   double mu = 1.0, mu2 = 1.0;  // Coulomb friction, ODE's two directions
 };
 
+// A body's mass distribution as its file gives it: the centre of mass and the inertia about it
+// per kilogram (model frame), so that it scales with any mass the body is given.
+struct MassProperties {
+  Eigen::Vector3f centre_m = Eigen::Vector3f::Zero();
+  Eigen::Matrix3d inertia_per_kg_m2 = Eigen::Matrix3d::Zero();
+};
+
 struct GazeboModel {
   std::string name;
   std::string folder;

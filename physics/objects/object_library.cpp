@@ -46,6 +46,7 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     UrdfObject urdf = read_urdf(path.string());
     out.model = std::move(urdf.model);
     out.convex_parts = std::move(urdf.convex_parts);
+    out.mass_properties = urdf.mass_properties;
     out.name = out.model.name;
   } else {
     CollisionGeometry mesh;

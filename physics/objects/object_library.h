@@ -2,6 +2,7 @@
 // ("drill", "hammer", "can", "table", or their folder names) or any model folder / mesh file.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct LoadedObject {
   // The collision shape's convex pieces when the file supplies them (a URDF: urdf_model.h),
   // model frame; empty when the mesh is to be decomposed.
   std::vector<Eigen::Matrix3Xf> convex_parts;
+  std::optional<MassProperties> mass_properties;  // the file's (a URDF's), else from the shape
 };
 
 // `name_or_path`: a stock name (resolved under objects_dir), a model folder, an .sdf file, a

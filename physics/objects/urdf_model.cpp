@@ -3,6 +3,7 @@
 
 #include <tinyxml2.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -177,6 +178,13 @@ UrdfObject read_urdf(const std::string& path) {
   if (model.collisions.empty()) fail(file, "the link has no <collision>");
   if (const XMLElement* visual = link->FirstChildElement("visual"))
     out.visual_mesh = read_geometry(visual, folder, file).mesh_path;
+  if (model.mass_kg) {
+    const Eigen::Matrix3d axes = model.inertial_pose.rotation.cast<double>();
+    const Eigen::Matrix3d inertia = axes * model.inertia_kgm2 * axes.transpose();
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues().minCoeff() > 0.0)
+      out.mass_properties =
+          MassProperties{model.inertial_pose.translation, inertia / *model.mass_kg};
+  }
   return out;
 }
 

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct UrdfObject {
   GazeboModel model;                           // collisions, mass, inertia, friction
   std::vector<Eigen::Matrix3Xf> convex_parts;  // model frame, metres: the collision shape
   std::string visual_mesh;                     // resolved path; empty when the link has none
+  // The file's centre of mass and inertia, as PyBullet applies them; absent when the link
+  // gives no mass or an inertia that is not positive definite (then, as for every other
+  // object, they come from the convex parts with the mass spread by volume).
+  std::optional<MassProperties> mass_properties;
 };
 
 UrdfObject read_urdf(const std::string& path);

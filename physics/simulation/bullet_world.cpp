@@ -1,6 +1,7 @@
 // bullet_world.cpp — world set-up, object compounds with principal axes, contact queries.
 #include "physics/simulation/bullet_world.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace graspd::bullet {
@@ -100,7 +101,8 @@ btRigidBody* World::add_support(double height_m, double friction) {
 }
 
 btRigidBody* World::add_object(const ConvexDecomposition& decomposition, double mass_kg,
-                               double friction, const RigidPose& pose, btTransform& principal) {
+                               double friction, const RigidPose& pose, btTransform& principal,
+                               const MassProperties* given) {
   auto model_compound = std::make_unique<btCompoundShape>();
   std::vector<btScalar> masses;
   double total_volume = 0.0;
@@ -126,7 +128,20 @@ btRigidBody* World::add_object(const ConvexDecomposition& decomposition, double 
     pieces.push_back(std::move(piece));
   }
   btVector3 inertia;
-  model_compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+  if (given) {
+    // The file's inertia, diagonalised: its eigenvectors are the principal axes.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(given->inertia_per_kg_m2 * mass_kg);
+    Eigen::Matrix3d axes = solver.eigenvectors();
+    if (axes.determinant() < 0.0) axes.col(2) *= -1.0;
+    const Eigen::Matrix3f a = axes.cast<float>();
+    principal = btTransform(btMatrix3x3(a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2),
+                                        a(2, 0), a(2, 1), a(2, 2)),
+                            to_bt(given->centre_m));
+    const Eigen::Vector3f moments = solver.eigenvalues().cast<float>();
+    inertia = to_bt(moments);
+  } else {
+    model_compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+  }
   // Re-express every piece in the principal frame, so the body's frame is its centre of mass.
   auto compound = std::make_unique<btCompoundShape>();
   for (int i = 0; i < model_compound->getNumChildShapes(); ++i)

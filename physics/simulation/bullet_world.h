@@ -39,10 +39,12 @@ class World {
 
   // A static box whose top face is at z = height (large enough to be "the table").
   btRigidBody* add_support(double height_m, double friction);
-  // The object as a compound of its convex pieces, mass spread by piece volume; the body's
-  // frame is the principal-axis frame `principal` (model frame → body frame offset).
+  // The object as a compound of its convex pieces; the body's frame is the principal-axis frame
+  // `principal` (model frame → body frame offset). The centre of mass and inertia are
+  // `given`'s when there is one, else the pieces' with the mass spread by their volume.
   btRigidBody* add_object(const ConvexDecomposition& shape, double mass_kg, double friction,
-                          const RigidPose& pose, btTransform& principal);
+                          const RigidPose& pose, btTransform& principal,
+                          const MassProperties* given = nullptr);
   btRigidBody* add_box(const Eigen::Vector3d& half_extents_m, double mass_kg, double friction,
                        const btTransform& pose, ScriptedMotionState* kinematic = nullptr);
   template <class C, class... Args>

@@ -186,7 +186,8 @@ RigidPose settle_object(const SimulatedObject& object, const RigidPose& pose,
   world.add_support(support_height_m, params.support_friction);
   btTransform principal;
   btRigidBody* body =
-      world.add_object(object.shape, object.mass_kg, object.friction, pose, principal);
+      world.add_object(object.shape, object.mass_kg, object.friction, pose, principal,
+                       object.mass_properties ? &*object.mass_properties : nullptr);
   const int steps = steps_for(params.settle_time_s, params.time_step_s);
   const int still_steps = std::max(1, steps_for(0.1, params.time_step_s));
   int still = 0;
@@ -245,8 +246,9 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   bullet::World world(p.gravity_mps2, p.solver_iterations, p.solver_residual_threshold);
   btRigidBody* support = world.add_support(in.support_height_m, p.support_friction);
   btTransform principal;
-  btRigidBody* object = world.add_object(in.object->shape, in.object->mass_kg, in.object->friction,
-                                         in.object_pose, principal);
+  btRigidBody* object = world.add_object(
+      in.object->shape, in.object->mass_kg, in.object->friction, in.object_pose, principal,
+      in.object->mass_properties ? &*in.object->mass_properties : nullptr);
   record.object_width_m = width_between_fingers(*object, grasp_origin, axes, p);
 
   Gripper gripper(world, p, pre_origin, axes);

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ struct SimulatedObject {
   ConvexDecomposition shape;
   double mass_kg = 0.5;
   double friction = 1.0;
+  // The file's centre of mass and inertia (a URDF's); absent: from the pieces, mass spread by
+  // their volume.
+  std::optional<MassProperties> mass_properties;
 };
 
 struct GraspInput {

@@ -25,7 +25,7 @@ SweepObject sweep_object(const std::string& name_or_path, const std::string& obj
   const LoadedObject loaded = load_object(name_or_path, objects_dir);
   return {simulated_object(loaded.name, loaded.mesh, loaded.model.mass_kg,
                            loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu,
-                           cache_dir, loaded.convex_parts),
+                           cache_dir, loaded.convex_parts, loaded.mass_properties),
           loaded.mesh,
           std::move(orientations),
           std::move(points_per_pose),
@@ -35,13 +35,15 @@ SweepObject sweep_object(const std::string& name_or_path, const std::string& obj
 std::shared_ptr<SimulatedObject> simulated_object(
     const std::string& name, const TriangleMesh& mesh, std::optional<double> mass_kg,
     double friction, const std::string& cache_dir,
-    const std::vector<Eigen::Matrix3Xf>& convex_parts) {
+    const std::vector<Eigen::Matrix3Xf>& convex_parts,
+    const std::optional<MassProperties>& mass_properties) {
   auto object = std::make_shared<SimulatedObject>();
   object->name = name;
   object->shape =
       convex_parts.empty() ? decompose(mesh, {}, cache_dir) : supplied_pieces(convex_parts);
   object->mass_kg = mass_kg && *mass_kg > 0 ? *mass_kg : 0.7;
   object->friction = friction;
+  object->mass_properties = mass_properties;
   return object;
 }
 

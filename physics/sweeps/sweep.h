@@ -118,11 +118,13 @@ std::vector<double> angle_set(int count);  // 4 → {0,45,90,135}, 5 → {0,36,7
 
 // The body a sweep simulates: `mesh` (cleaned, model frame) decomposed, cached in cache_dir
 // ("" for none), or the `convex_parts` its file supplies (then nothing is decomposed), with
-// `mass_kg` (0.7 kg when absent or not positive) and `friction`.
+// `mass_kg` (0.7 kg when absent or not positive), `friction`, and the file's centre of mass and
+// inertia per kg when it gives them.
 std::shared_ptr<SimulatedObject> simulated_object(
     const std::string& name, const TriangleMesh& mesh, std::optional<double> mass_kg,
     double friction, const std::string& cache_dir,
-    const std::vector<Eigen::Matrix3Xf>& convex_parts = {});
+    const std::vector<Eigen::Matrix3Xf>& convex_parts = {},
+    const std::optional<MassProperties>& mass_properties = std::nullopt);
 
 // A stock or user object ready for sweeps: loaded, cleaned, decomposed (cached in cache_dir).
 SweepObject sweep_object(const std::string& name_or_path, const std::string& objects_dir,

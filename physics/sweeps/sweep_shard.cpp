@@ -27,6 +27,10 @@ std::uint64_t hash_object(const SimulatedObject& object, std::uint64_t hash) {
   hash = fnv1a(object.name + '\0', hash);
   hash = hash_value(object.mass_kg, hash);
   hash = hash_value(object.friction, hash);
+  if (object.mass_properties) {
+    hash = fnv1a(object.mass_properties->centre_m.data(), sizeof(float) * 3, hash);
+    hash = fnv1a(object.mass_properties->inertia_per_kg_m2.data(), sizeof(double) * 9, hash);
+  }
   for (const Eigen::Matrix3Xf& hull : object.shape.hulls) {
     hash = hash_value(hull.cols(), hash);
     hash = fnv1a(hull.data(), sizeof(float) * static_cast<std::size_t>(hull.size()), hash);

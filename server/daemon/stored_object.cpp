@@ -82,12 +82,13 @@ void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
 // The submitted mass and friction override the model's.
 void build_mesh_body(StoredObject& object, TriangleMesh mesh, std::optional<double> model_mass,
                      double model_friction, const json& spec, const ObjectBuildContext& context,
-                     const std::vector<Eigen::Matrix3Xf>& convex_parts = {}) {
+                     const std::vector<Eigen::Matrix3Xf>& convex_parts = {},
+                     const std::optional<MassProperties>& mass_properties = std::nullopt) {
   const std::optional<double> mass =
       spec.contains("mass_kg") ? std::optional<double>(spec["mass_kg"].get<double>()) : model_mass;
   object.simulated =
       simulated_object(object.name, mesh, mass, spec.value("friction", model_friction),
-                       context.cache_dir, convex_parts);
+                       context.cache_dir, convex_parts, mass_properties);
   object.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
 }
 
@@ -110,7 +111,7 @@ void build_model(StoredObject& object, const json& spec, const ObjectBuildContex
   if (object.name.empty()) object.name = loaded.name;
   build_mesh_body(object, std::move(loaded.mesh), loaded.model.mass_kg,
                   loaded.model.collisions.empty() ? 1.0 : loaded.model.collisions[0].mu, spec,
-                  context, loaded.convex_parts);
+                  context, loaded.convex_parts, loaded.mass_properties);
 }
 
 void build_inline_mesh(StoredObject& object, const json& spec, const ObjectBuildContext& context) {

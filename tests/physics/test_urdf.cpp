@@ -3,12 +3,14 @@
 // mass and friction are the file's, a sweep runs on the object, and bad files are clear errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "physics/objects/obj_parts.h"
 #include "physics/objects/object_library.h"
 #include "physics/objects/urdf_model.h"
+#include "physics/simulation/bullet_world.h"
 #include "physics/sweeps/sweep.h"
 
 namespace graspd {
@@ -48,6 +50,33 @@ TEST(Urdf, APyBulletObjectLoadsWithItsConvexParts) {
   EXPECT_DOUBLE_EQ(body->friction, 0.8);
   // Without supplied parts the same mesh goes through the decomposition.
   EXPECT_FALSE(simulated_object(tee.name, tee.mesh, 0.39, 0.8, "")->shape.supplied);
+}
+
+// The file's centre of mass and inertia are the body's (as PyBullet applies them), scaled with
+// the mass it is given; without them they come from the pieces.
+TEST(Urdf, TheFilesCentreOfMassAndInertiaAreTheBodys) {
+  const LoadedObject tee = load_object(kTee, kObjects);
+  ASSERT_TRUE(tee.mass_properties.has_value());
+  EXPECT_NEAR(tee.mass_properties->centre_m.z(), 0.02f, 1e-6f);
+  EXPECT_NEAR(tee.mass_properties->inertia_per_kg_m2(0, 0), 0.0012 / 0.39, 1e-12);
+  const auto body =
+      simulated_object(tee.name, tee.mesh, 0.78, 0.8, "", tee.convex_parts, tee.mass_properties);
+  bullet::World world(9.81, 50);
+  btTransform principal;
+  const btRigidBody* rigid = world.add_object(body->shape, body->mass_kg, body->friction, {},
+                                              principal, &*body->mass_properties);
+  EXPECT_NEAR(principal.getOrigin().z(), 0.02, 1e-6);
+  // Twice the mass, twice the moments: 2 × (0.0001, 0.0012, 0.0013) in some order.
+  const btVector3 inverse = rigid->getInvInertiaDiagLocal();
+  std::vector<double> moments = {1.0 / inverse.x(), 1.0 / inverse.y(), 1.0 / inverse.z()};
+  std::sort(moments.begin(), moments.end());
+  EXPECT_NEAR(moments[0], 0.0002, 1e-7);
+  EXPECT_NEAR(moments[1], 0.0024, 1e-7);
+  EXPECT_NEAR(moments[2], 0.0026, 1e-7);
+  // From the pieces instead: the T's centre of mass is above its middle, not at 2 cm.
+  btTransform from_pieces;
+  world.add_object(body->shape, body->mass_kg, body->friction, {}, from_pieces);
+  EXPECT_GT(std::abs(from_pieces.getOrigin().z() - 0.02), 0.001);
 }
 
 TEST(Urdf, ItsGraspsRunInASweep) {

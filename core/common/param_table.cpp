@@ -25,6 +25,15 @@ double shortest_float_decimal(double raw) {
   return std::strtod(text, nullptr);
 }
 
+std::string choice_names(const ParamInfo& info, const std::string& separator) {
+  std::string names;
+  for (const std::string& c : info.choices) {
+    if (!names.empty()) names += separator;
+    names += c;
+  }
+  return names;
+}
+
 std::string range_text(const ParamInfo& info) {
   return number_text(info.min) + "…" + number_text(info.max);
 }
@@ -44,13 +53,10 @@ std::string value_text(const ParamInfo& info, double stated) {
 
 void check_stated(const ParamInfo& info, double stated) {
   if (!std::isfinite(stated) || stated < info.min || stated > info.max) {
-    std::string allowed = range_text(info) + (info.unit == "1" ? "" : " " + info.unit);
-    if (info.kind == ParamKind::choice) {
-      allowed.clear();
-      for (const std::string& c : info.choices) allowed += (allowed.empty() ? "" : ", ") + c;
-      throw std::invalid_argument(info.name + " must be one of " + allowed);
-    }
-    throw std::invalid_argument(info.name + " must be in " + allowed);
+    if (info.kind == ParamKind::choice)
+      throw std::invalid_argument(info.name + " must be one of " + choice_names(info));
+    throw std::invalid_argument(info.name + " must be in " + range_text(info) +
+                                (info.unit == "1" ? "" : " " + info.unit));
   }
   if (info.kind != ParamKind::real && stated != std::floor(stated))
     throw std::invalid_argument(info.name + " must be a whole number");
@@ -64,16 +70,14 @@ double parse_stated(const ParamInfo& info, const std::string& text, const std::s
   }
   if (info.kind == ParamKind::choice) {
     int match = -1, matches = 0;
-    std::string names;
     for (std::size_t i = 0; i < info.choices.size(); ++i) {
       const std::string& c = info.choices[i];
-      names += (names.empty() ? "" : ", ") + c;
       if (c == text) return static_cast<double>(i);
       if (!text.empty() && c.compare(0, text.size(), text) == 0)
         match = static_cast<int>(i), ++matches;
     }
     if (matches == 1) return match;
-    throw std::invalid_argument(what + ": '" + text + "' is not one of " + names);
+    throw std::invalid_argument(what + ": '" + text + "' is not one of " + choice_names(info));
   }
   std::size_t used = 0;
   double v = 0.0;

@@ -46,6 +46,8 @@ struct ParamField : ParamInfo {
 
 // "0.0001…0.02", the range as the errors and the help print it.
 std::string range_text(const ParamInfo& info);
+// A choice field's names joined by `separator` ("half_line, full_line").
+std::string choice_names(const ParamInfo& info, const std::string& separator = ", ");
 // A stated value as a person writes it: a choice's name, true/false, or the number.
 std::string value_text(const ParamInfo& info, double stated);
 // Throws std::invalid_argument("NAME must be in MIN…MAX UNIT", or "… a whole number") unless

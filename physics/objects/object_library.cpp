@@ -44,8 +44,8 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     out.name = out.model.name;
   } else if (ext == ".urdf") {
     UrdfObject urdf = read_urdf(path.string());
+    out.convex_parts = urdf_convex_parts(urdf);
     out.model = std::move(urdf.model);
-    out.convex_parts = std::move(urdf.convex_parts);
     out.mass_properties = urdf.mass_properties;
     out.name = out.model.name;
   } else {

@@ -126,6 +126,13 @@ std::vector<Eigen::Matrix3Xf> parts_of(const CollisionGeometry& g) {
 
 }  // namespace
 
+std::vector<Eigen::Matrix3Xf> urdf_convex_parts(const UrdfObject& urdf) {
+  std::vector<Eigen::Matrix3Xf> parts;
+  for (const CollisionGeometry& g : urdf.model.collisions)
+    for (Eigen::Matrix3Xf& part : parts_of(g)) parts.push_back(std::move(part));
+  return parts;
+}
+
 UrdfObject read_urdf(const std::string& path) {
   const std::string file = path;
   if (!fs::is_regular_file(path)) throw std::runtime_error("URDF '" + file + "': no such file");
@@ -172,7 +179,6 @@ UrdfObject read_urdf(const std::string& path) {
     CollisionGeometry g = read_geometry(c, folder, file);
     g.name = c->Attribute("name") ? c->Attribute("name") : "collision";
     g.mu = g.mu2 = friction;
-    for (Eigen::Matrix3Xf& part : parts_of(g)) out.convex_parts.push_back(std::move(part));
     model.collisions.push_back(std::move(g));
   }
   if (model.collisions.empty()) fail(file, "the link has no <collision>");

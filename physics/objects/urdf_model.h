@@ -23,15 +23,18 @@
 namespace graspd {
 
 struct UrdfObject {
-  GazeboModel model;                           // collisions, mass, inertia, friction
-  std::vector<Eigen::Matrix3Xf> convex_parts;  // model frame, metres: the collision shape
-  std::string visual_mesh;                     // resolved path; empty when the link has none
+  GazeboModel model;        // collisions (mesh paths resolved), mass, inertia, friction
+  std::string visual_mesh;  // resolved path; empty when the link has none
   // The file's centre of mass and inertia, as PyBullet applies them; absent when the link
   // gives no mass or an inertia that is not positive definite (then, as for every other
   // object, they come from the convex parts with the mass spread by volume).
   std::optional<MassProperties> mass_properties;
 };
 
+// Reads the URDF file alone: no mesh is opened, so a caller can check the mesh paths first.
 UrdfObject read_urdf(const std::string& path);
+
+// The collision shape's convex parts (model frame, metres), read from the collisions' meshes.
+std::vector<Eigen::Matrix3Xf> urdf_convex_parts(const UrdfObject& urdf);
 
 }  // namespace graspd

@@ -108,9 +108,7 @@ const std::vector<PhysicsField>& physics_fields() {
 }
 
 const PhysicsField* find_physics_field(const std::string& name) {
-  for (const PhysicsField& f : physics_fields())
-    if (name == f.name) return &f;
-  return nullptr;
+  return find_field(physics_fields(), name);
 }
 
 void validate(const PhysicsParams& params) {

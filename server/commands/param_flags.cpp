@@ -10,12 +10,7 @@ CLI::Option* ParamFlags::add(CLI::App& command, const ParamInfo& info,
                              const std::string& aliases, const std::string& note) {
   std::string type = info.components > 1 ? "X,Y,Z" : "FLOAT";
   if (info.kind == ParamKind::choice) {
-    type.clear();
-    for (const std::string& c : info.choices) {
-      type += type.empty() ? '{' : ',';
-      type += c;
-    }
-    type += '}';
+    type = "{" + choice_names(info, ",") + "}";
   } else if (info.kind == ParamKind::flag) {
     type = "BOOLEAN";
   } else {

@@ -33,8 +33,7 @@ std::vector<double> stated_of_json(const ParamInfo& info, const nlohmann::json& 
           throw std::invalid_argument(info.name + " must be one of its names, as a string");
         for (std::size_t i = 0; i < info.choices.size(); ++i)
           if (info.choices[i] == v.get<std::string>()) return static_cast<double>(i);
-        check_stated(info, -1.0);  // throws, listing the names
-        return 0.0;
+        throw std::invalid_argument(info.name + " must be one of " + choice_names(info));
       case ParamKind::integer:
         if (!v.is_number_integer()) throw std::invalid_argument(info.name + " must be an integer");
         return v.get<double>();

@@ -140,10 +140,11 @@ TEST(Urdf, BadFilesAreClearErrors) {
          "filename='package://pkg/meshes/tee.obj' scale='2 2 2'/></geometry></collision>" +
              box + "</link></robot>";
   const UrdfObject parsed = read_urdf(dir + "/x.urdf");
-  ASSERT_EQ(parsed.convex_parts.size(), 3u);
-  EXPECT_NEAR(parsed.convex_parts[1].row(0).maxCoeff(), 0.10f, 1e-5f);  // the head, doubled
-  EXPECT_NEAR(parsed.convex_parts[2].row(2).maxCoeff(), 0.05f, 1e-5f);  // the box
-  EXPECT_DOUBLE_EQ(parsed.model.collisions[0].mu, 0.5);                 // PyBullet's default
+  const std::vector<Eigen::Matrix3Xf> parts = urdf_convex_parts(parsed);
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_NEAR(parts[1].row(0).maxCoeff(), 0.10f, 1e-5f);  // the head, doubled
+  EXPECT_NEAR(parts[2].row(2).maxCoeff(), 0.05f, 1e-5f);  // the box
+  EXPECT_DOUBLE_EQ(parsed.model.collisions[0].mu, 0.5);   // PyBullet's default
   std::filesystem::remove_all(dir);
 }
 

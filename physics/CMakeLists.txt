@@ -21,6 +21,7 @@ add_library(graspd_physics
   sensing/depth_camera.cpp
   sensing/resting_capture.cpp
   simulation/bullet_world.cpp
+  simulation/hull_shape.cpp
   simulation/grasp_attempt.cpp
   simulation/gripper.cpp
   simulation/physics_params.cpp
@@ -36,4 +37,6 @@ add_library(graspd_physics
 target_include_directories(graspd_physics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graspd_physics PUBLIC graspd_core graspd_learning Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})
+# HullShape must round its dot products as Bullet's loop does (hull_shape.cpp).
+set_source_files_properties(simulation/hull_shape.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 graspd_precompile_headers(graspd_physics <Eigen/Core> <Eigen/Geometry> <vector> <string>)

@@ -186,6 +186,12 @@ Eigen::Matrix3Xf reduced_hull_vertices(const Eigen::Matrix3Xf& points, int max_v
   return vertices(Eigen::all, chosen);
 }
 
+void measure_pieces(ConvexDecomposition& d) {
+  d.piece_volumes_m3.clear();
+  for (const Eigen::Matrix3Xf& hull : d.hulls)
+    d.piece_volumes_m3.push_back(convex_hull_volume(hull));
+}
+
 ConvexDecomposition supplied_pieces(const std::vector<Eigen::Matrix3Xf>& parts,
                                     const DecompositionParams& params) {
   if (parts.empty()) throw std::invalid_argument("convex pieces: none were supplied");
@@ -207,6 +213,7 @@ ConvexDecomposition supplied_pieces(const std::vector<Eigen::Matrix3Xf>& parts,
     column += part.cols();
   }
   out.hull_volume_m3 = convex_hull_volume(all);
+  measure_pieces(out);
   return out;
 }
 
@@ -220,7 +227,10 @@ ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParam
   if (!cache_dir.empty()) {
     file = fs::path(cache_dir) / (cache_key(mesh, params) + ".hulls");
     ConvexDecomposition cached;
-    if (read_cache(file, cached)) return cached;
+    if (read_cache(file, cached)) {
+      measure_pieces(cached);
+      return cached;
+    }
   }
   const MeshMeasurements m = measure(mesh);
   const double hull_volume = convex_hull_volume(mesh.vertices);
@@ -236,6 +246,7 @@ ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParam
   out.mesh_volume_m3 = m.closed ? std::fabs(m.volume_m3) : 0.0;
   out.hull_volume_m3 = hull_volume;
   if (!file.empty()) write_cache(file, out);
+  measure_pieces(out);
   return out;
 }
 

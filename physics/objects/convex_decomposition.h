@@ -37,7 +37,13 @@ struct ConvexDecomposition {
   bool supplied = false;        // the pieces came with the object (a URDF's convex parts)
   double mesh_volume_m3 = 0.0;  // 0 for open meshes
   double hull_volume_m3 = 0.0;  // of the whole mesh's convex hull
+  // The volume of each piece's hull (they spread the object's mass), measured once by
+  // measure_pieces: every attempt builds a world from them. Empty: not measured yet.
+  std::vector<double> piece_volumes_m3;
 };
+
+// Fills `d.piece_volumes_m3` from its hulls (decompose and supplied_pieces already do).
+void measure_pieces(ConvexDecomposition& d);
 
 // Volume of the convex hull of `points` (3 × n, metres).
 double convex_hull_volume(const Eigen::Matrix3Xf& points);

@@ -1,6 +1,8 @@
 // bullet_world.cpp — world set-up, object compounds with principal axes, contact queries.
 #include "physics/simulation/bullet_world.h"
 
+#include "physics/simulation/hull_shape.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -105,11 +107,15 @@ btRigidBody* World::add_object(const ConvexDecomposition& decomposition, double 
                                const MassProperties* given) {
   auto model_compound = std::make_unique<btCompoundShape>();
   std::vector<btScalar> masses;
+  std::vector<double> volumes = decomposition.piece_volumes_m3;
+  if (volumes.size() != decomposition.hulls.size()) {
+    volumes.clear();
+    for (const auto& hull : decomposition.hulls) volumes.push_back(convex_hull_volume(hull));
+  }
   double total_volume = 0.0;
-  std::vector<double> volumes;
-  for (const auto& hull : decomposition.hulls) {
-    volumes.push_back(std::max(convex_hull_volume(hull), 1e-12));
-    total_volume += volumes.back();
+  for (double& v : volumes) {
+    v = std::max(v, 1e-12);
+    total_volume += v;
   }
   std::vector<std::unique_ptr<btCollisionShape>> pieces;
   for (std::size_t i = 0; i < decomposition.hulls.size(); ++i) {
@@ -117,10 +123,7 @@ btRigidBody* World::add_object(const ConvexDecomposition& decomposition, double 
     // child's transform origin as its centre of mass.
     const Eigen::Matrix3Xf& hull = decomposition.hulls[i];
     const Eigen::Vector3f centre = hull.rowwise().mean();
-    auto piece = std::make_unique<btConvexHullShape>();
-    for (Eigen::Index k = 0; k < hull.cols(); ++k)
-      piece->addPoint(to_bt(Eigen::Vector3f(hull.col(k) - centre)), false);
-    piece->recalcLocalAabb();
+    auto piece = std::make_unique<HullShape>(Eigen::Matrix3Xf(hull.colwise() - centre));
     piece->setMargin(0.001f);
     model_compound->addChildShape(btTransform(btQuaternion::getIdentity(), to_bt(centre)),
                                   piece.get());

@@ -320,7 +320,12 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   const Eigen::Vector3f lift_rise = Eigen::Vector3f::UnitZ() * static_cast<float>(p.lift_height_m);
 
   gripper.close();
-  for (int s = 0; s < steps_for(p.close_time_s, dt) && !gripper.attached(); ++s) step_and_watch();
+  // Fingers shut past the object hold nothing (min_closed_gap_m), and their motor keeps them
+  // shut: as in the lift below, the outcome is decided there, the rest of the close not run.
+  for (int s = 0; s < steps_for(p.close_time_s, dt) && !gripper.attached(); ++s) {
+    step_and_watch();
+    if (gripper.gap_m() < p.min_closed_gap_m) break;
+  }
   if (gripper.attached()) return finish_welded(origin + lift_rise, p.lift_height_m);
   if (gripper.gap_m() < p.min_closed_gap_m || !gripper.pinches(object))
     return finish(GraspOutcome::failed, GraspReason::nothing_grasped);

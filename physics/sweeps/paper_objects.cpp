@@ -25,6 +25,7 @@ std::shared_ptr<SimulatedObject> body_of_hulls(const std::string& name,
   body->name = name;
   for (const TriangleMesh& part : parts) body->shape.hulls.push_back(part.vertices);
   body->shape.single_hull = parts.size() == 1;
+  measure_pieces(body->shape);
   body->mass_kg = mass_kg;
   body->friction = 1.0;  // their SDFs set no <surface>: Gazebo's default μ = 1
   return body;

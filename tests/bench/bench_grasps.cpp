@@ -1,7 +1,8 @@
 // bench_grasps.cpp — grasp-attempt throughput and label stability on the paper's data set.
 //
 //   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--scaled] [--set NAME=VALUE]...
-//                [--against NAME=VALUE]... [--no-throughput] [--no-stability] [--breakdown]
+//                [--against NAME=VALUE]... [--object NAME] [--no-throughput] [--no-stability]
+//                [--breakdown]
 //
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; about 340
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
@@ -134,12 +135,16 @@ SweepPlan repeated(SweepPlan plan, int passes) {
 // Each object's attempts with 1 and 2 threads, world set-up included; then its full attempts
 // alone (those `labels` says were executed, to the end of the script) on 1 thread.
 void time_attempts(const std::vector<SweepPlan>& plans, const std::vector<Label>& labels,
-                   int repeats, int passes) {
+                   int repeats, int passes, const std::string& only) {
   std::map<std::string, SweepPlan> by_object, executed;
   std::size_t k = 0;
   for (const SweepPlan& plan : plans)
     for (const GraspInput& attempt : plan.attempts) {
       const std::string& name = attempt.object->name;
+      if (!only.empty() && name != only) {
+        ++k;
+        continue;
+      }
       by_object[name].physics = executed[name].physics = plan.physics;
       by_object[name].attempts.push_back(attempt);
       if (labels[k++].outcome != GraspOutcome::unfeasible)
@@ -222,6 +227,7 @@ int main(int argc, char** argv) {
   bool no_stability = false;
   bool scaled = false;
   bool breakdown = false;
+  std::string only;
   app.add_option("--cache-dir", cache, "convex decomposition cache");
   app.add_option("--repeats", repeats, "timings per figure (median reported)");
   app.add_option("--passes", passes,
@@ -229,6 +235,7 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "NAME=VALUE: a physics parameter for this run (repeatable)");
   app.add_option("--against", against,
                  "NAME=VALUE: compare the planned physics with these overrides (repeatable)");
+  app.add_option("--object", only, "time only this object's attempts (can, drill, hammer)");
   app.add_flag("--scaled", scaled, "the scaled data set instead of the paper's");
   app.add_flag("--no-throughput", no_throughput, "skip the timings");
   app.add_flag("--no-stability", no_stability, "skip the label-stability reruns");
@@ -253,7 +260,7 @@ int main(int argc, char** argv) {
       if (!apply_override(text, candidate)) return 2;
     compare(plans, candidate, std::max(1, repeats));
   }
-  if (!no_throughput) time_attempts(plans, labels, std::max(1, repeats), std::max(1, passes));
+  if (!no_throughput) time_attempts(plans, labels, std::max(1, repeats), std::max(1, passes), only);
   if (!no_stability) print_stability(plans, labels, breakdown);
   return 0;
 }

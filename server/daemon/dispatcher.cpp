@@ -6,12 +6,39 @@
 #include <chrono>
 
 #include "server/daemon/served_methods.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 
 using nlohmann::json;
 using proto::ErrorCode;
 using proto::RpcError;
+
+namespace {
+
+// A service's refusal as the protocol's error: the code of the same name, the subjects as data.
+json error_for(const json& id, const ServiceError& e) {
+  ErrorCode code = ErrorCode::internal_error;
+  switch (e.refusal()) {
+    case Refusal::not_found:
+      code = ErrorCode::not_found;
+      break;
+    case Refusal::conflict:
+      code = ErrorCode::conflict;
+      break;
+    case Refusal::limit_exceeded:
+      code = ErrorCode::limit_exceeded;
+      break;
+    case Refusal::shutting_down:
+      code = ErrorCode::shutting_down;
+      break;
+  }
+  json data = json::object();
+  for (const auto& [kind, subject] : e.subjects()) data[kind] = subject;
+  return proto::make_error(id, code, e.what(), data.empty() ? json() : data);
+}
+
+}  // namespace
 
 Dispatcher::Dispatcher(Services& services) : services_(services) {
   add_server_handlers(handlers_, services);
@@ -33,6 +60,8 @@ std::string Dispatcher::run(const Handler& handler, const json& id, bool notify,
     response = proto::make_result(id, handler(params, session));
   } catch (const RpcError& e) {
     response = proto::make_error(id, e.code(), e.what(), e.data());
+  } catch (const ServiceError& e) {
+    response = error_for(id, e);
   } catch (const StorageError& e) {  // the disk refused the write; nothing was stored
     services_.log->warn("{}: {}", method, e.what());
     response = proto::make_error(id, ErrorCode::storage_error,

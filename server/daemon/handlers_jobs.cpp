@@ -1,15 +1,90 @@
-// handlers_jobs.cpp — sweep.start, experiment.start and .results, and the job.* methods
-// (job_manager.h does the work).
+// handlers_jobs.cpp — sweep.start, experiment.start and .results, and the job.* methods: the
+// wire form of jobs (job_manager.h does the work and knows nothing of it), including the
+// job.progress notification its subscribers are sent.
 #include <spdlog/spdlog.h>
 
 #include "proto/jsonrpc.h"
 #include "server/daemon/dispatcher.h"
 
 namespace graspd::server {
+namespace {
 
 using nlohmann::json;
+using proto::ErrorCode;
+using proto::RpcError;
+
+template <class T>
+json optional_json(const std::optional<T>& value) {
+  return value ? json(*value) : json(nullptr);
+}
+
+// job.status's result; job.list, job.subscribe and job.progress send the same.
+json status_json(const JobStatus& s) {
+  json out = {{"job", s.job},
+              {"kind", s.kind},
+              {"name", s.name},
+              {"state", to_string(s.state)},
+              {"total", optional_json(s.total)},
+              {"done", s.done},
+              {"outcomes",
+               {{"success", s.outcomes.success},
+                {"failed", s.outcomes.failed},
+                {"unfeasible", s.outcomes.unfeasible}}},
+              {"created_at", s.created_at_s},
+              {"started_at", optional_json(s.started_at_s)},
+              {"finished_at", optional_json(s.finished_at_s)}};
+  if (!s.error.empty()) out["error"] = s.error;
+  if (!s.client_key.empty()) out["client_key"] = s.client_key;
+  if (!s.paused.empty()) out["paused"] = s.paused;
+  return out;
+}
+
+// job.results' result: a page of records, each with its task index as "attempt".
+json results_json(JobRecords page) {
+  json records = json::array();
+  std::int64_t last = page.offset - 1;
+  for (auto& [index, record] : page.records) {
+    record["attempt"] = index;
+    records.push_back(std::move(record));
+    last = index;
+  }
+  const bool more = static_cast<std::int64_t>(records.size()) == page.limit;
+  return {{"job", page.status.job},
+          {"state", to_string(page.status.state)},
+          {"offset", page.offset},
+          {"count", records.size()},
+          {"total", optional_json(page.status.total)},
+          {"done", page.status.done},
+          {"records", std::move(records)},
+          {"next_offset", more ? json(last + 1) : json(nullptr)}};
+}
+
+// An experiment's outcome is its last record (experiment_job.h).
+json experiment_outcome(Services& s, const std::string& id) {
+  const JobStatus status = s.jobs.status(id);
+  if (status.kind != "experiment")
+    throw RpcError(ErrorCode::invalid_params,
+                   id + " is a " + status.kind + " job, not an experiment");
+  if (status.state != JobState::succeeded)
+    throw RpcError(
+        ErrorCode::conflict,
+        id + " is " + to_string(status.state) +
+            (status.state == JobState::running
+                 ? " (" + std::to_string(status.done) + " of " +
+                       (status.total ? std::to_string(*status.total) : "?") + " tasks done)"
+                 : std::string()));
+  JobRecords last = s.jobs.results(id, *status.total - 1, 1);
+  json record = std::move(last.records.at(0).second);
+  record["job"] = id;
+  return record;
+}
+
+}  // namespace
 
 void add_job_handlers(HandlerTable& table, Services& s) {
+  s.jobs.set_progress_encoder([](const JobStatus& status) {
+    return proto::to_line(proto::make_notification("job.progress", status_json(status)));
+  });
   // sweep.start and experiment.start: the job's parameters are the request's, less its
   // transport options.
   const auto starter = [&s](const std::string& kind) {
@@ -30,43 +105,33 @@ void add_job_handlers(HandlerTable& table, Services& s) {
   };
   table["sweep.start"] = starter("sweep");
   table["experiment.start"] = starter("experiment");
-  // An experiment's outcome is its last record (experiment_job.h).
   table["experiment.results"] = [&s](const json& p, ClientSession&) {
-    const json status = s.jobs.status(p["job"]);
-    if (status["kind"] != "experiment")
-      throw proto::RpcError(proto::ErrorCode::invalid_params,
-                            p["job"].get<std::string>() + " is a " +
-                                status["kind"].get<std::string>() + " job, not an experiment");
-    if (status["state"] != "succeeded")
-      throw proto::RpcError(
-          proto::ErrorCode::conflict,
-          p["job"].get<std::string>() + " is " + status["state"].get<std::string>() +
-              (status["state"] == "running"
-                   ? " (" + status["done"].dump() + " of " + status["total"].dump() + " tasks done)"
-                   : std::string()));
-    const std::int64_t last = status["total"].get<std::int64_t>() - 1;
-    json record = s.jobs.results(p["job"], last, 1)["records"].at(0);
-    record.erase("attempt");
-    record["job"] = p["job"];
-    return record;
+    return experiment_outcome(s, p["job"]);
   };
-  table["job.status"] = [&s](const json& p, ClientSession&) { return s.jobs.status(p["job"]); };
+  table["job.status"] = [&s](const json& p, ClientSession&) {
+    return status_json(s.jobs.status(p["job"]));
+  };
   table["job.list"] = [&s](const json& p, ClientSession&) {
     // The method table allows only the five state names.
-    return s.jobs.list(p.contains("state") ? parse_job_state(p["state"].get<std::string>())
-                                           : std::nullopt);
+    json jobs = json::array();
+    for (const JobStatus& status : s.jobs.list(
+             p.contains("state") ? parse_job_state(p["state"].get<std::string>()) : std::nullopt))
+      jobs.push_back(status_json(status));
+    return json{{"jobs", std::move(jobs)}};
   };
   table["job.cancel"] = [&s](const json& p, ClientSession& session) {
-    json out = s.jobs.cancel(p["job"]);
-    s.log->info("{} cancel requested by connection {}", p["job"].get<std::string>(), session.id);
+    const JobStatus status = s.jobs.cancel(p["job"]);
+    s.log->info("{} cancel requested by connection {}", status.job, session.id);
+    json out = status_json(status);
+    out["cancel_requested"] = status.cancel_requested;  // false: it had ended already
     return out;
   };
   table["job.results"] = [&s](const json& p, ClientSession&) {
-    return s.jobs.results(p["job"], p.value("offset", std::int64_t{0}),
-                          p.value("limit", std::int64_t{100}));
+    return results_json(s.jobs.results(p["job"], p.value("offset", std::int64_t{0}),
+                                       p.value("limit", std::int64_t{100})));
   };
   table["job.subscribe"] = [&s](const json& p, ClientSession& session) {
-    return s.jobs.subscribe(p["job"], session.connection.lock());
+    return status_json(s.jobs.subscribe(p["job"], session.connection.lock()));
   };
   table["job.unsubscribe"] = [&s](const json& p, ClientSession& session) {
     s.jobs.unsubscribe(p["job"], session.id);

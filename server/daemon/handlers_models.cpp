@@ -22,13 +22,10 @@ using proto::throw_invalid_params;
 // The outcome record of every succeeded experiment job, oldest first.
 std::vector<std::pair<std::string, json>> experiment_outcomes(Services& s) {
   std::vector<std::pair<std::string, json>> out;
-  const json listed =
-      s.jobs.list(JobState::succeeded);  // kept: a range over a temporary's member dangles
-  for (const json& job : listed["jobs"]) {
-    if (job["kind"] != "experiment") continue;
-    const std::string id = job["job"];
-    const std::int64_t last = job["total"].get<std::int64_t>() - 1;
-    out.emplace_back(id, s.jobs.results(id, last, 1)["records"].at(0));
+  for (const JobStatus& job : s.jobs.list(JobState::succeeded)) {
+    if (job.kind != "experiment" || !job.total) continue;
+    JobRecords last = s.jobs.results(job.job, *job.total - 1, 1);
+    out.emplace_back(job.job, std::move(last.records.at(0).second));
   }
   return out;
 }

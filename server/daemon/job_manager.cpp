@@ -4,19 +4,16 @@
 
 #include <algorithm>
 
-#include "proto/jsonrpc.h"
 #include "server/daemon/ids.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 namespace {
 
 using nlohmann::json;
-using proto::ErrorCode;
-using proto::RpcError;
 using Clock = std::chrono::steady_clock;
 
 constexpr auto kProgressInterval = std::chrono::milliseconds(100);
-const char* const kOutcomes[] = {"success", "failed", "unfeasible"};
 
 }  // namespace
 
@@ -28,7 +25,7 @@ struct JobManager::Job {
   std::size_t total = 0;
   std::vector<bool> done_mask;
   std::size_t done = 0, next = 0, in_flight = 0;
-  std::array<std::size_t, 3> outcomes{0, 0, 0};
+  JobStatus::Outcomes outcomes;
   bool cancel_requested = false;
   std::map<std::size_t, std::string> held;  // finished records the store refused, by index
   std::vector<std::weak_ptr<Connection>> subscribers;
@@ -37,8 +34,9 @@ struct JobManager::Job {
   [[nodiscard]] bool finished() const { return is_finished(row.state); }
   void count_outcome(const json& record) {
     const std::string outcome = record.value("outcome", "");
-    for (std::size_t k = 0; k < 3; ++k)
-      if (outcome == kOutcomes[k]) ++outcomes[k];
+    outcomes.success += outcome == "success";
+    outcomes.failed += outcome == "failed";
+    outcomes.unfeasible += outcome == "unfeasible";
   }
 };
 
@@ -94,22 +92,22 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
                                  const std::string& client_key) {
   {
     std::lock_guard lock(mutex_);
-    if (stopping_) throw RpcError(ErrorCode::shutting_down, "the server is shutting down");
+    if (stopping_) throw ServiceError(Refusal::shutting_down, "the server is shutting down");
     if (!client_key.empty())
       for (const auto& [_, job] : jobs_)
         if (job->row.client_key == client_key) {
           if (job->row.kind != kind || job->row.params != params)
-            throw RpcError(ErrorCode::conflict,
-                           "client_key '" + client_key + "' was used by " + job->row.id +
-                               " with different parameters",
-                           {{"job", job->row.id}});
+            throw ServiceError(Refusal::conflict,
+                               "client_key '" + client_key + "' was used by " + job->row.id +
+                                   " with different parameters",
+                               {{"job", job->row.id}});
           return {job->row.id, job->row.state, false};
         }
     const auto [queued, running] = counts_locked();
     if (queued + running >= max_queued_jobs_)
-      throw RpcError(ErrorCode::limit_exceeded, std::to_string(queued + running) +
-                                                    " jobs are queued or running, the limit; "
-                                                    "wait or cancel some");
+      throw ServiceError(Refusal::limit_exceeded, std::to_string(queued + running) +
+                                                      " jobs are queued or running, the limit; "
+                                                      "wait or cancel some");
   }
   std::unique_ptr<JobWork> work = factory_(kind, params);  // may throw invalid_params
   std::lock_guard lock(mutex_);
@@ -360,31 +358,38 @@ void JobManager::persist(const Job& job) {
   }
 }
 
-json JobManager::status_of(const Job& job) const {
-  json outcomes = json::object();
-  for (std::size_t k = 0; k < 3; ++k) outcomes[kOutcomes[k]] = job.outcomes[k];
-  json out = {{"job", job.row.id},
-              {"kind", job.row.kind},
-              {"name", job.row.params.value("name", "")},
-              {"state", to_string(job.row.state)},
-              {"total", job.row.total >= 0 ? json(job.row.total) : json(nullptr)},
-              {"done", job.done},
-              {"outcomes", outcomes},
-              {"created_at", job.row.created_at},
-              {"started_at", job.row.started_at > 0 ? json(job.row.started_at) : json(nullptr)},
-              {"finished_at", job.row.finished_at > 0 ? json(job.row.finished_at) : json(nullptr)}};
-  if (!job.row.error.empty()) out["error"] = job.row.error;
-  if (!job.row.client_key.empty()) out["client_key"] = job.row.client_key;
+JobStatus JobManager::status_of(const Job& job) const {
+  JobStatus out;
+  out.job = job.row.id;
+  out.kind = job.row.kind;
+  out.name = job.row.params.value("name", "");
+  out.state = job.row.state;
+  if (job.row.total >= 0) out.total = job.row.total;
+  out.done = job.done;
+  out.outcomes = job.outcomes;
+  out.created_at_s = job.row.created_at;
+  if (job.row.started_at > 0) out.started_at_s = job.row.started_at;
+  if (job.row.finished_at > 0) out.finished_at_s = job.row.finished_at;
+  out.error = job.row.error;
+  out.client_key = job.row.client_key;
   if (!storage_problem_.empty() && !job.finished())
-    out["paused"] = "the store refuses writes: " + storage_problem_ + " (retrying every second)";
+    out.paused = "the store refuses writes: " + storage_problem_ + " (retrying every second)";
+  out.cancel_requested = job.cancel_requested;
   return out;
+}
+
+void JobManager::set_progress_encoder(ProgressEncoder encoder) {
+  std::lock_guard lock(mutex_);
+  progress_encoder_ = std::move(encoder);
 }
 
 void JobManager::notify(Job& job, bool force) {
   const auto now = Clock::now();
-  if (job.subscribers.empty() || (!force && now - job.last_notified < kProgressInterval)) return;
+  if (job.subscribers.empty() || !progress_encoder_ ||
+      (!force && now - job.last_notified < kProgressInterval))
+    return;
   job.last_notified = now;
-  const std::string line = proto::to_line(proto::make_notification("job.progress", status_of(job)));
+  const std::string line = progress_encoder_(status_of(job));
   std::erase_if(job.subscribers, [](const std::weak_ptr<Connection>& c) { return c.expired(); });
   for (const auto& subscriber : job.subscribers) outbox_.emplace_back(subscriber, line);
 }
@@ -401,17 +406,18 @@ void JobManager::flush_notifications() {
 
 JobManager::Job& JobManager::find(const std::string& id) const {
   const auto it = jobs_.find(id_number(id, "job-"));
-  if (it == jobs_.end()) throw RpcError(ErrorCode::not_found, "no job '" + id + "'", {{"job", id}});
+  if (it == jobs_.end())
+    throw ServiceError(Refusal::not_found, "no job '" + id + "'", {{"job", id}});
   return *it->second;
 }
 
-json JobManager::status(const std::string& id) const {
+JobStatus JobManager::status(const std::string& id) const {
   std::lock_guard lock(mutex_);
   return status_of(find(id));
 }
 
-json JobManager::cancel(const std::string& id) {
-  json out;
+JobStatus JobManager::cancel(const std::string& id) {
+  JobStatus out;
   {
     std::lock_guard lock(mutex_);
     Job& job = find(id);
@@ -422,39 +428,28 @@ json JobManager::cancel(const std::string& id) {
       if (job.work) job.work->stop_requested = true;
       finish(job, JobState::cancelled, "");
     }
-    out = status_of(job);
-    out["cancel_requested"] = job.cancel_requested;  // false: it had ended already
+    out = status_of(job);  // cancel_requested false: it had ended already
   }
   flush_notifications();
   return out;
 }
 
-json JobManager::results(const std::string& id, std::int64_t offset, std::int64_t limit) const {
-  json status;
+JobRecords JobManager::results(const std::string& id, std::int64_t offset,
+                               std::int64_t limit) const {
+  JobRecords out;
   {
     std::lock_guard lock(mutex_);
-    status = status_of(find(id));
+    out.status = status_of(find(id));
   }
-  json records = json::array();
-  std::int64_t last = offset - 1;
-  for (const auto& [index, text] : database_.attempts(id, offset, limit)) {
-    json record = json::parse(text);
-    record["attempt"] = index;
-    records.push_back(std::move(record));
-    last = index;
-  }
-  const bool more = static_cast<std::int64_t>(records.size()) == limit;
-  return {{"job", id},
-          {"state", status["state"]},
-          {"offset", offset},
-          {"count", records.size()},
-          {"total", status["total"]},
-          {"done", status["done"]},
-          {"records", std::move(records)},
-          {"next_offset", more ? json(last + 1) : json(nullptr)}};
+  out.offset = offset;
+  out.limit = limit;
+  for (const auto& [index, text] : database_.attempts(id, offset, limit))
+    out.records.emplace_back(index, json::parse(text));
+  return out;
 }
 
-json JobManager::subscribe(const std::string& id, const std::shared_ptr<Connection>& connection) {
+JobStatus JobManager::subscribe(const std::string& id,
+                                const std::shared_ptr<Connection>& connection) {
   std::lock_guard lock(mutex_);
   Job& job = find(id);
   const bool present = std::any_of(job.subscribers.begin(), job.subscribers.end(),
@@ -472,12 +467,12 @@ void JobManager::unsubscribe(const std::string& id, std::uint64_t connection_id)
   });
 }
 
-json JobManager::list(std::optional<JobState> state) const {
+std::vector<JobStatus> JobManager::list(std::optional<JobState> state) const {
   std::lock_guard lock(mutex_);
-  json out = json::array();
+  std::vector<JobStatus> out;
   for (const auto& [_, job] : jobs_)
     if (!state || job->row.state == *state) out.push_back(status_of(*job));
-  return {{"jobs", out}};
+  return out;
 }
 
 std::string JobManager::job_using(const std::string& object) const {

@@ -7,8 +7,10 @@
 // a job found unfinished at start-up is planned again (planning is deterministic) and runs
 // only the tasks without a record, so its results equal an uninterrupted run's. A cancel is
 // persisted at once (a restart does not resume the job); planning stops at its next pose, and
-// attempts already running finish and are recorded. Subscribed connections get job.progress
-// notifications (at most every 100 ms per job, and on every state change).
+// attempts already running finish and are recorded. Subscribed connections are sent a progress
+// line (at most every 100 ms per job, and on every state change), made by the ProgressEncoder
+// the handlers set: the manager answers in domain terms (JobStatus, JobRecords, ServiceError)
+// and knows nothing of the wire.
 //
 // When the disk refuses a write (Database::StorageError) nothing is lost and nothing stops:
 // the finished record stays in memory, no new task starts, job.status says "paused" with the
@@ -58,8 +60,9 @@ class JobWork {
   virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
 };
 
-// Creates the work for (kind, params); throws RpcError for params that cannot work (an unknown
-// or unsuitable object). Cheap: the expensive part is plan().
+// Creates the work for (kind, params); throws (the protocol's invalid_params, or a
+// ServiceError) for params that cannot work: an unknown or unsuitable object. Cheap: the
+// expensive part is plan().
 using JobFactory =
     std::function<std::unique_ptr<JobWork>(const std::string& kind, const nlohmann::json& params)>;
 
@@ -69,6 +72,35 @@ struct JobSubmission {
   bool created = true;  // false when a client key matched an earlier identical submit
 };
 
+// A job as the manager knows it now (the handlers give it its wire form).
+struct JobStatus {
+  std::string job, kind;
+  std::string name;  // the parameters' "name", "" when there is none
+  JobState state = JobState::queued;
+  std::optional<std::int64_t> total;  // tasks, once planned
+  std::size_t done = 0;               // tasks with a stored record
+  struct Outcomes {
+    std::size_t success = 0, failed = 0, unfeasible = 0;  // stored records by their "outcome"
+  } outcomes;
+  double created_at_s = 0.0;  // unix time
+  std::optional<double> started_at_s, finished_at_s;
+  std::string error;       // why it failed or could not resume; ""
+  std::string client_key;  // "" when the submit gave none
+  std::string paused;      // why it waits for the store; "" while the store takes writes
+  bool cancel_requested = false;
+};
+
+// One page of a job's stored records, in task order.
+struct JobRecords {
+  JobStatus status;
+  std::int64_t offset = 0, limit = 0;
+  std::vector<std::pair<std::int64_t, nlohmann::json>> records;  // (task index, record)
+};
+
+// The line a job's subscribers are sent when it progresses (the handlers make it: the
+// protocol's job.progress notification).
+using ProgressEncoder = std::function<std::string(const JobStatus&)>;
+
 class JobManager {
  public:
   JobManager(Database& database, TaskPool& pool, JobFactory factory, std::size_t max_queued_jobs);
@@ -77,18 +109,21 @@ class JobManager {
   // Loads every job; resumes unfinished ones. Returns log lines about what was resumed.
   std::vector<std::string> restore();
 
-  // Throws RpcError(limit_exceeded / conflict / shutting_down / invalid_params).
+  // Throws ServiceError (limit_exceeded, conflict, shutting_down), or what the factory throws.
   JobSubmission submit(const std::string& kind, const nlohmann::json& params,
                        const std::string& client_key);
 
-  // Each throws RpcError(not_found) for an unknown id.
-  nlohmann::json status(const std::string& job) const;
-  nlohmann::json cancel(const std::string& job);
-  nlohmann::json results(const std::string& job, std::int64_t offset, std::int64_t limit) const;
-  nlohmann::json subscribe(const std::string& job, const std::shared_ptr<Connection>& connection);
+  // Each throws ServiceError(not_found) for an unknown id.
+  JobStatus status(const std::string& job) const;
+  JobStatus cancel(const std::string& job);  // the status after the cancel
+  JobRecords results(const std::string& job, std::int64_t offset, std::int64_t limit) const;
+  JobStatus subscribe(const std::string& job, const std::shared_ptr<Connection>& connection);
   void unsubscribe(const std::string& job, std::uint64_t connection_id);
-  // Every job, or those in `state`.
-  nlohmann::json list(std::optional<JobState> state = std::nullopt) const;
+  // Every job, or those in `state`, oldest first.
+  std::vector<JobStatus> list(std::optional<JobState> state = std::nullopt) const;
+
+  // Subscribers are sent nothing until this is set.
+  void set_progress_encoder(ProgressEncoder encoder);
 
   // The id of an unfinished job using `object`, or "".
   std::string job_using(const std::string& object) const;
@@ -117,7 +152,7 @@ class JobManager {
   void storage_failed(const std::string& why);  // mutex_ held
   void retry_storage();                         // the retry thread's loop
   void store_held_locked();  // mutex_ held; throws (keeping the rest) when the store refuses
-  nlohmann::json status_of(const Job& job) const;
+  JobStatus status_of(const Job& job) const;
   void notify(Job& job, bool force);  // mutex_ held; sends outside via queue
   void flush_notifications();
   Job& find(const std::string& id) const;  // mutex_ held; throws not_found
@@ -135,6 +170,7 @@ class JobManager {
   bool stopping_ = false;
   std::vector<std::pair<std::weak_ptr<Connection>, std::string>> outbox_;  // guarded by mutex_
   std::function<void(const std::string&)> event_log_;
+  ProgressEncoder progress_encoder_;    // guarded by mutex_
   std::string storage_problem_;         // guarded by mutex_; "" when the store takes writes
   std::set<std::string> unsaved_rows_;  // jobs whose row could not be persisted
   std::condition_variable storage_wake_;

@@ -1,12 +1,10 @@
 // object_registry.cpp — see object_registry.h.
 #include "server/daemon/object_registry.h"
 
-#include "proto/jsonrpc.h"
 #include "server/daemon/ids.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
-using proto::ErrorCode;
-using proto::RpcError;
 
 ObjectRegistry::ObjectRegistry(Database& database, ObjectBuildContext context,
                                std::size_t max_objects)
@@ -32,8 +30,9 @@ std::vector<std::string> ObjectRegistry::restore() {
 
 std::shared_ptr<const StoredObject> ObjectRegistry::submit(const nlohmann::json& spec) {
   auto full = [&] {
-    return RpcError(ErrorCode::limit_exceeded, "the server holds " + std::to_string(max_objects_) +
-                                                   " objects, its limit: delete some first");
+    return ServiceError(Refusal::limit_exceeded, "the server holds " +
+                                                     std::to_string(max_objects_) +
+                                                     " objects, its limit: delete some first");
   };
   {
     std::lock_guard lock(mutex_);
@@ -54,7 +53,7 @@ std::shared_ptr<const StoredObject> ObjectRegistry::get(const std::string& id) c
   std::lock_guard lock(mutex_);
   const auto it = objects_.find(id_number(id, "obj-"));
   if (it == objects_.end())
-    throw RpcError(ErrorCode::not_found, "no object '" + id + "'", {{"object", id}});
+    throw ServiceError(Refusal::not_found, "no object '" + id + "'", {{"object", id}});
   return it->second;
 }
 
@@ -75,10 +74,10 @@ void ObjectRegistry::remove(const std::string& id,
   std::lock_guard lock(mutex_);
   const auto it = objects_.find(id_number(id, "obj-"));
   if (it == objects_.end())
-    throw RpcError(ErrorCode::not_found, "no object '" + id + "'", {{"object", id}});
+    throw ServiceError(Refusal::not_found, "no object '" + id + "'", {{"object", id}});
   if (const std::string job = in_use(id); !job.empty())
-    throw RpcError(ErrorCode::conflict, "object '" + id + "' is used by unfinished job " + job,
-                   {{"object", id}, {"job", job}});
+    throw ServiceError(Refusal::conflict, "object '" + id + "' is used by unfinished job " + job,
+                       {{"object", id}, {"job", job}});
   database_.delete_object(id);
   objects_.erase(it);
 }

@@ -25,17 +25,17 @@ class ObjectRegistry {
   // which are kept in the database but not served.
   std::vector<std::string> restore();
 
-  // Builds, assigns the next id, persists. Throws RpcError (see build_object; limit_exceeded
-  // when max_objects are held).
+  // Builds, assigns the next id, persists. Throws what build_object throws, or
+  // ServiceError(limit_exceeded) when max_objects are held.
   std::shared_ptr<const StoredObject> submit(const nlohmann::json& spec);
 
-  // Throws RpcError(not_found).
+  // Throws ServiceError(not_found).
   std::shared_ptr<const StoredObject> get(const std::string& id) const;
   std::vector<std::shared_ptr<const StoredObject>> list() const;
   std::size_t size() const;
 
   // `in_use` returns the id of an unfinished job that uses the object, or "".
-  // Throws RpcError(not_found) or RpcError(conflict).
+  // Throws ServiceError(not_found or conflict).
   void remove(const std::string& id, const std::function<std::string(const std::string&)>& in_use);
 
   const ObjectBuildContext& context() const { return context_; }

@@ -404,6 +404,8 @@ TEST_F(Methods, CancelStopsBetweenAttempts) {
     ADD_FAILURE() << "deleting an object in use succeeded";
   } catch (const proto::RpcError& e) {
     EXPECT_EQ(e.code(), proto::ErrorCode::conflict);
+    // The error's data names both: the object and the job that holds it.
+    EXPECT_EQ(e.data(), json({{"object", can["id"]}, {"job", started["job"]}})) << e.data().dump();
   }
   c.call("job.cancel", {{"job", started["job"]}});
   const json status = wait_for_job(c, started["job"]);

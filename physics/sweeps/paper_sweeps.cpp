@@ -15,7 +15,9 @@ const std::map<std::pair<std::string, std::string>, OutcomeCounts>& paper_table2
 
 LabelGraspPointParams scaled_label_sampling() {
   LabelGraspPointParams params;
-  params.label_classes = 16;
+  // 17 classes: seeds 1–3 each plan at least 10× the paper's 231 attempts (16 gave 2286 on
+  // seed 3).
+  params.label_classes = 17;
   params.min_class_fraction = 0.02;
   params.min_cluster_fraction = 0.05;
   params.dbscan_min_points = 20;

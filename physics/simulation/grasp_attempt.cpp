@@ -319,15 +319,19 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   };
   const Eigen::Vector3f lift_rise = Eigen::Vector3f::UnitZ() * static_cast<float>(p.lift_height_m);
 
+  // Fingers that have closed past the object hold nothing, and they stay closed (their motor
+  // drives them shut), so the final check is already decided: from the close on, simulating
+  // stops there. The label is the same as after the full script; lifted_m is then measured at
+  // that moment.
+  auto fingers_shut = [&] { return gripper.gap_m() < p.min_closed_gap_m; };
+
   gripper.close();
-  // Fingers shut past the object hold nothing (min_closed_gap_m), and their motor keeps them
-  // shut: as in the lift below, the outcome is decided there, the rest of the close not run.
   for (int s = 0; s < steps_for(p.close_time_s, dt) && !gripper.attached(); ++s) {
     step_and_watch();
-    if (gripper.gap_m() < p.min_closed_gap_m) break;
+    if (fingers_shut()) break;
   }
   if (gripper.attached()) return finish_welded(origin + lift_rise, p.lift_height_m);
-  if (gripper.gap_m() < p.min_closed_gap_m || !gripper.pinches(object))
+  if (fingers_shut() || !gripper.pinches(object))
     return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
 
   // "Still held", as the authors' camera check judged it: the object is still at the gripper
@@ -336,16 +340,11 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   // the table (the carry lifts it clear); from the evaluation pose on, it must not. (A welded
   // object never gets here: finish_welded decides it.)
   auto at_gripper = [&] {
-    return gripper.gap_m() >= p.min_closed_gap_m &&
-           (world.within(gripper.finger(0), object, p.hold_tolerance_m) ||
-            world.within(gripper.finger(1), object, p.hold_tolerance_m) ||
-            world.within(gripper.palm(), object, p.hold_tolerance_m));
+    return !fingers_shut() && (world.within(gripper.finger(0), object, p.hold_tolerance_m) ||
+                               world.within(gripper.finger(1), object, p.hold_tolerance_m) ||
+                               world.within(gripper.palm(), object, p.hold_tolerance_m));
   };
   auto held = [&] { return at_gripper() && !world.within(object, support, 0.001); };
-  // Fingers that have closed past the object stay closed (their motor drives them shut), so
-  // the final check is already decided: stop simulating there. The label is the same as after
-  // the full script; lifted_m is then measured at that moment.
-  auto fingers_shut = [&] { return gripper.gap_m() < p.min_closed_gap_m; };
 
   const float start_z = object->getCenterOfMassPosition().z();
   const int lift_steps = std::max(1, steps_for(p.lift_height_m / p.lift_speed_mps, dt));

@@ -35,11 +35,11 @@ ATTRIBUTE_ALIGNED16(class) HullShape final : public btConvexHullShape {
     return "graspd HullShape";
   }
 
+ private:
   // The index of the vertex farthest along `direction` (unscaled points, scaled direction):
   // what btVector3::maxDot returns for the same inputs.
   [[nodiscard]] int farthest_vertex(const btVector3& direction) const;
 
- private:
   // x, y, z of every vertex, padded to a multiple of 8 with copies of vertex 0 (which can
   // never win: vertex 0 comes first).
   std::vector<float> xs_, ys_, zs_;

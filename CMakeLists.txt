@@ -48,6 +48,19 @@ function(graspd_precompile_headers target)
   endif()
 endfunction()
 
+# Include roots that show the layer. Every include of graspd's own code is project-rooted
+# ("physics/objects/mesh_io.h"). A layer's targets do not get the source tree as their include
+# directory but a folder of the build tree that holds one link, <layer> -> the layer's source
+# folder (Bazel's include_prefix works the same way). A target thus sees its own layer and the
+# layers it links, and nothing else: an include that runs back up a layer does not compile.
+# (The ctest `layering` checks the same on the sources, with the rules spelled out.)
+function(graspd_layer_includes target layer)
+  set(root ${PROJECT_BINARY_DIR}/include_roots/${layer})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${root}/${layer} SYMBOLIC)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
+endfunction()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)

@@ -2,7 +2,7 @@
 # graspctl (command line), graspd-load (load generator). The Python client is in python/;
 # slurm/ runs graspd's sharded commands on a Slurm cluster (graspd-slurm and its job scripts).
 add_library(graspd_client rpc/rpc_client.cpp)
-target_include_directories(graspd_client PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_client clients)
 target_link_libraries(graspd_client PUBLIC graspd_proto)
 target_compile_options(graspd_client PRIVATE ${GRASPD_WARNINGS})
 

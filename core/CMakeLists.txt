@@ -34,8 +34,8 @@ add_library(graspd_core
   io/descriptor_writer.cpp
   io/npz_writer.cpp
 )
-target_include_directories(graspd_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/graspd>)
+graspd_layer_includes(graspd_core core)
+target_include_directories(graspd_core PUBLIC $<INSTALL_INTERFACE:include/graspd>)
 target_link_libraries(graspd_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(graspd_core PRIVATE ${GRASPD_WARNINGS})
 # Linked into the plug-in module too, so it must be position independent.
@@ -48,7 +48,6 @@ set_source_files_properties(features/dch_kernel.cpp PROPERTIES
 graspd_precompile_headers(graspd_core <Eigen/Core> <vector> <string>)
 
 add_library(graspd_pcl MODULE features/pcl_baselines.cpp)
-target_include_directories(graspd_pcl PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(graspd_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(graspd_pcl PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(graspd_pcl PRIVATE graspd_core ${PCL_LIBRARIES})
@@ -70,8 +69,8 @@ add_library(graspd_learning
   learning/grid_search.cpp
   learning/roc.cpp
 )
-target_include_directories(graspd_learning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/graspd>)
+graspd_layer_includes(graspd_learning core)
+target_include_directories(graspd_learning PUBLIC $<INSTALL_INTERFACE:include/graspd>)
 target_include_directories(graspd_learning SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
 target_link_libraries(graspd_learning PUBLIC graspd_core PRIVATE ${LIBSVM_LIBRARY})
 target_compile_options(graspd_learning PRIVATE ${GRASPD_WARNINGS})

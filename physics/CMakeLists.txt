@@ -34,7 +34,7 @@ add_library(graspd_physics
   experiments/grasp_dataset.cpp
   experiments/search_shard.cpp
 )
-target_include_directories(graspd_physics PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_physics physics)
 target_link_libraries(graspd_physics PUBLIC graspd_core graspd_learning Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})
 # HullShape must round its dot products as Bullet's loop does (hull_shape.cpp).

@@ -1,7 +1,7 @@
 # proto — the wire protocol shared by the server and the clients: JSON-RPC framing, error codes,
 # the method table (validation and OpenRPC), base64 float32. Depends on nlohmann::json only.
 add_library(graspd_proto jsonrpc.cpp schema.cpp methods.cpp base64.cpp)
-target_include_directories(graspd_proto PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_proto proto)
 target_link_libraries(graspd_proto PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(graspd_proto PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(graspd_proto <nlohmann/json.hpp>)

@@ -31,7 +31,7 @@ add_library(graspd_records common/grasp_record_json.cpp common/param_json.cpp
   common/descriptor_parameters.cpp common/experiment_json.cpp
   common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp
   common/shard_records.cpp common/records_file.cpp common/shard_files.cpp common/grid_shards.cpp)
-target_include_directories(graspd_records PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_records server)
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
 target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
   GRASPD_THREE_JS="${GRASPD_THREE_JS}")
@@ -61,7 +61,7 @@ add_library(graspd_daemon
   daemon/experiment_job.cpp
   daemon/task_pool.cpp
 )
-target_include_directories(graspd_daemon PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_daemon server)
 target_link_libraries(graspd_daemon PUBLIC graspd_core graspd_physics graspd_proto graspd_records
   spdlog::spdlog SQLite::SQLite3 Threads::Threads)
 target_compile_definitions(graspd_daemon PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
@@ -84,7 +84,7 @@ add_library(graspd_commands
   commands/merge.cpp
   commands/experiment.cpp
 )
-target_include_directories(graspd_commands PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_commands server)
 target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11
   PRIVATE graspd_daemon graspd_records nlohmann_json::nlohmann_json)
 # Stock models when --objects-dir is not given: the installed copy, else this source tree's

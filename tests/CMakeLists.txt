@@ -5,7 +5,7 @@ include(GoogleTest)
 # translation unit that sees PCL headers (and the only place pcl_io is linked).
 find_package(PCL 1.12 REQUIRED COMPONENTS common io)
 add_library(core_tests_pcl OBJECT core/test_cloud_io.cpp)
-target_include_directories(core_tests_pcl PRIVATE ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(core_tests_pcl core)
 target_include_directories(core_tests_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(core_tests_pcl PRIVATE ${PCL_DEFINITIONS}
   GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -126,7 +126,7 @@ set(graspd_dch_sources common/huge_pages.cpp common/parallel.cpp geometry/point_
 list(TRANSFORM graspd_dch_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
 add_library(graspd_dch_baseline STATIC ${graspd_dch_sources})
 target_compile_definitions(graspd_dch_baseline PRIVATE GRASPD_BASELINE_ONLY)
-target_include_directories(graspd_dch_baseline PUBLIC ${PROJECT_SOURCE_DIR})
+graspd_layer_includes(graspd_dch_baseline core)
 target_link_libraries(graspd_dch_baseline PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/core/features/dch_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # as in core/CMakeLists.txt
@@ -159,3 +159,19 @@ set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 300)
 add_test(NAME install_layout
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install_layout.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_layout PROPERTIES TIMEOUT 300)
+
+# The build itself refuses an include that runs back up a layer (graspd_layer_includes in the
+# top-level CMakeLists.txt): the same file does not compile with the core layer's include root
+# and compiles with the server's. Built on demand, not with the rest.
+add_library(layering_probe_core OBJECT EXCLUDE_FROM_ALL layering/upward_include.cpp)
+target_link_libraries(layering_probe_core PRIVATE graspd_core)
+add_library(layering_probe_server OBJECT EXCLUDE_FROM_ALL layering/upward_include.cpp)
+target_link_libraries(layering_probe_server PRIVATE graspd_daemon)
+add_test(NAME build_refuses_upward_include
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_probe_core)
+set_tests_properties(build_refuses_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "server/daemon/config.h: No such file or directory"
+  RESOURCE_LOCK build_tree)
+add_test(NAME build_allows_downward_include
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_probe_server)
+set_tests_properties(build_allows_downward_include PROPERTIES RESOURCE_LOCK build_tree)

@@ -276,9 +276,10 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
       stop = ApproachStop::finger_blocked;
     if (stop == ApproachStop::full_depth) continue;
     record.approach_stop = stop;
-    // Back off from the table so the fingers do not drag on it while closing.
-    const float at =
-        std::max(0.0f, done - (on_support ? static_cast<float>(p.support_backoff_m) : 0.0f));
+    // Back off: from the table so the fingers do not drag on it while closing, from the object
+    // so the close does not start pressed into it by a step's travel.
+    const double backoff_m = on_support ? p.support_backoff_m : p.object_backoff_m;
+    const float at = std::max(0.0f, done - static_cast<float>(backoff_m));
     origin = pre_origin + approach * at;
     gripper.move_to(origin, axes);
     for (int b = 0; b < steps_for(p.stop_settle_s, dt); ++b) world.step(dt);

@@ -55,6 +55,8 @@ const std::vector<PhysicsField>& physics_fields() {
                                     "a fingertip contact this aligned with the approach stops it"),
       field<&P::support_backoff_m>("support_backoff_m", "m", 0, 0.05,
                                    "retreat after touching the support"),
+      field<&P::object_backoff_m>("object_backoff_m", "m", 0, 0.05,
+                                  "retreat after the object stops the approach"),
       field<&P::stop_settle_s>("stop_settle_s", "s", 0, 1, "wait after the approach stops"),
       field<&P::close_time_s>("close_time_s", "s", 0.05, 5, "time given to the fingers to close"),
       field<&P::min_closed_gap_m>("min_closed_gap_m", "m", 0, 0.05,

@@ -60,7 +60,12 @@ struct PhysicsParams {
   double finger_blocked_cos = 0.7;   // a finger contact whose normal is this close to the
                                      // approach axis (|cos|) blocks the approach
   double support_backoff_m = 0.005;  // retreat after touching the support, before closing
-  double stop_settle_s = 0.05;       // wait after the approach stops, before closing
+  // Retreat after the object stops the approach (palm contact or a blocked fingertip). The
+  // stop is seen a step late, pressed up to a step's travel into the object, a depth that grows
+  // with the time step; backed off, the close starts clear of it whatever the step (halving the
+  // step changed 6.8% of the paper set's labels without it, 5.4% with it; bench_grasps).
+  double object_backoff_m = 0.002;
+  double stop_settle_s = 0.05;  // wait after the approach stops, before closing
   // Close, lift, reorient, hold.
   double close_time_s = 0.6;
   double min_closed_gap_m = 0.002;  // fingers closer than this hold nothing

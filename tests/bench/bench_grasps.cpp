@@ -2,7 +2,7 @@
 //
 //   bench_grasps [--cache-dir DIR] [--repeats N] [--passes P] [--scaled] [--set NAME=VALUE]...
 //                [--against NAME=VALUE]... [--object NAME] [--no-throughput] [--no-stability]
-//                [--breakdown]
+//                [--seed N] [--breakdown]
 //
 // Plans the paper's sweeps (the can, the drill, the hammer; 4- and 5-angle sets; about 340
 // attempts), then (1) times the attempts of each object with 1 and 2 threads, world set-up
@@ -10,9 +10,11 @@
 // the 2-thread speed-up (medians of --repeats timings of --passes passes each), and the rate
 // of its full attempts alone (the executed ones, which run the whole script) on one thread;
 // (2) reruns the whole data set with the time step halved and with the solver iterations doubled
-// and prints the fraction of attempts whose outcome changes, and the fraction that the other
-// success model labels differently. --scaled plans the scaled data set instead (about 2400
-// attempts: a sampling error of about 0.5% on those fractions instead of 1.3%). --set overrides a
+// and prints the fraction of attempts whose outcome changes, the fraction that the other
+// success model labels differently, and the fraction that changes when the whole scene moves
+// by 1 µm (physically the same attempts: the floor of changes that rounding alone makes).
+// --scaled plans the scaled data set instead (about 2400 attempts: a sampling error of about
+// 0.5% on those fractions instead of 1.3%), --seed another seed's. --set overrides a
 // physics parameter (the table's names) for planning and attempts alike. --against times one
 // thread over all attempts with the planned physics and with those overrides, alternately
 // (--repeats rounds, medians), and prints the cost ratio and the outcomes that change: a
@@ -164,8 +166,21 @@ void time_attempts(const std::vector<SweepPlan>& plans, const std::vector<Label>
   }
 }
 
-// Outcome changes when the time step is halved, the solver iterations doubled, and with the
-// other success model, on the same plans.
+// The same attempts with the whole scene (object and grasp point) moved by `shift_m` along
+// world X: physically the same attempts, only the rounding differs (the support is a slab
+// 2 m wide, far larger than the shift, and gravity is along Z).
+std::vector<SweepPlan> shifted(std::vector<SweepPlan> plans, float shift_m) {
+  for (SweepPlan& plan : plans)
+    for (GraspInput& attempt : plan.attempts) {
+      attempt.object_pose.translation.x() += shift_m;
+      attempt.point.x() += shift_m;
+    }
+  return plans;
+}
+
+// Outcome changes when the time step is halved, the solver iterations doubled, with the other
+// success model, and (the floor the others are to be read against) when the scene moves by a
+// micrometre, on the same plans.
 void print_stability(const std::vector<SweepPlan>& plans, const std::vector<Label>& reference,
                      bool breakdown) {
   const PhysicsParams base = plans[0].physics;
@@ -188,6 +203,9 @@ void print_stability(const std::vector<SweepPlan>& plans, const std::vector<Labe
   std::printf("  success model %s -> %s:\n", to_string(base.success_model),
               to_string(other_model.success_model));
   std::printf("    %.1f%%\n", changed(other_model));
+  std::printf("  scene moved 1 um along x (rounding alone):\n");
+  std::printf("    %.1f%%\n",
+              changed_share(reference, outcomes(shifted(plans, 1e-6f), base), breakdown));
 }
 
 // The planned physics against `candidate` on one thread, alternating, on the same plans.
@@ -228,6 +246,7 @@ int main(int argc, char** argv) {
   bool scaled = false;
   bool breakdown = false;
   std::string only;
+  std::uint64_t seed = 1;
   app.add_option("--cache-dir", cache, "convex decomposition cache");
   app.add_option("--repeats", repeats, "timings per figure (median reported)");
   app.add_option("--passes", passes,
@@ -236,6 +255,7 @@ int main(int argc, char** argv) {
   app.add_option("--against", against,
                  "NAME=VALUE: compare the planned physics with these overrides (repeatable)");
   app.add_option("--object", only, "time only this object's attempts (can, drill, hammer)");
+  app.add_option("--seed", seed, "the sweeps' seed (poses' noise, label sampling)");
   app.add_flag("--scaled", scaled, "the scaled data set instead of the paper's");
   app.add_flag("--no-throughput", no_throughput, "skip the timings");
   app.add_flag("--no-stability", no_stability, "skip the label-stability reruns");
@@ -246,6 +266,7 @@ int main(int argc, char** argv) {
   std::vector<SweepPlan> plans;
   for (PaperSweep& sweep :
        paper_sweeps({ObjectSet::schulz2017, scaled, GRASPD_DATA_DIR "/objects", cache})) {
+    sweep.config.seed = seed;
     for (const std::string& text : overrides)
       if (!apply_override(text, sweep.config.physics)) return 2;
     // The angle sets share poses and grasp points (with_angles).

@@ -1,6 +1,7 @@
 // One grasp attempt: the canonical cases (a box held and lifted, closing on air, a pre-grasp
 // inside the table, a grasp from below the support, an object wider than the opening, which
-// the same gripper takes when rolled by 90°), orientation on the upright can, the hammer made
+// the same gripper takes when rolled by 90°), the back-off from an object that stops the
+// approach, orientation on the upright can, the hammer made
 // dynamic, determinism and bad input.
 #include <gtest/gtest.h>
 
@@ -75,6 +76,23 @@ TEST(GraspAttempt, AnObjectWiderThanTheOpeningIsTriedAndFails) {
   in.roll_deg = 90.0;  // close across the 5 cm side instead
   r = run_grasp_attempt(in);
   EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
+}
+
+TEST(GraspAttempt, AnApproachTheObjectStopsClosesBackedOffFromIt) {
+  const Eigen::Vector3f size(0.05f, 0.12f, 0.05f);  // a fingertip lands on the top, as above
+  GraspInput in = on_floor(box_object(size, 0.3), size);
+  in.point = Eigen::Vector3f(0, 0, 0.05f);
+  in.normal = Eigen::Vector3f::UnitZ();
+  PhysicsParams p;
+  p.object_backoff_m = 0.0;
+  const GraspRecord pressed = run_grasp_attempt(in, p);
+  p.object_backoff_m = 0.004;
+  const GraspRecord backed_off = run_grasp_attempt(in, p);
+  ASSERT_EQ(pressed.approach_stop, ApproachStop::finger_blocked);
+  ASSERT_EQ(backed_off.approach_stop, ApproachStop::finger_blocked);
+  // The stop is found at the same step; the close then starts 4 mm further out.
+  EXPECT_NEAR(pressed.grasp_depth_m - backed_off.grasp_depth_m, 0.004, 1e-5);
+  EXPECT_EQ(backed_off.physics.object_backoff_m, 0.004);
 }
 
 TEST(GraspAttempt, SameInputsGiveIdenticalRecords) {

@@ -83,6 +83,7 @@ add_library(graspd_commands
   commands/sweep.cpp
   commands/merge.cpp
   commands/experiment.cpp
+  commands/graspd_cli.cpp
 )
 graspd_layer_includes(graspd_commands server)
 target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11
@@ -97,7 +98,6 @@ graspd_precompile_headers(graspd_commands <CLI/CLI.hpp> <nlohmann/json.hpp> <Eig
 add_executable(graspd main.cpp)
 add_dependencies(graspd graspd_pcl)  # loaded at run time for the baselines
 target_link_libraries(graspd PRIVATE graspd_commands)
-target_compile_definitions(graspd PRIVATE GRASPD_VERSION="${PROJECT_VERSION}")
 target_compile_options(graspd PRIVATE ${GRASPD_WARNINGS})
 
 # `cmake --install build --prefix PREFIX`: the binaries in PREFIX/bin, the PCL baselines module

@@ -1,50 +1,11 @@
 // main.cpp — the graspd binary: the offline commands (describe, normals, capture, sweep, merge,
-// experiment) and the experiment server (`graspd serve`).
+// experiment) and the experiment server (`graspd serve`); commands/graspd_cli.cpp parses the
+// command line.
 //
 // Exit codes: 0 success; 1 the command failed (its error on stderr); 2 usage error (an unknown
 // or missing command prints the list of commands).
-#include <CLI/CLI.hpp>
-#include <iostream>
-#include <string>
-
 #include "server/commands/commands.h"
 
-namespace {
-bool has_subcommand(const CLI::App& app, const std::string& name) {
-  for (const CLI::App* sub : app.get_subcommands({}))
-    if (sub->check_name(name)) return true;
-  return false;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  CLI::App app{"graspd — grasp experiments with Directed Curvature Histograms", "graspd"};
-  app.set_version_flag("--version", std::string("graspd ") + GRASPD_VERSION);
-  app.require_subcommand(1);
-  app.option_defaults()->always_capture_default();  // --help shows every default
-  int exit_code = 0;
-  graspd::commands::add_describe_command(app, exit_code);
-  graspd::commands::add_normals_command(app, exit_code);
-  graspd::commands::add_capture_command(app, exit_code);
-  graspd::commands::add_sweep_command(app, exit_code);
-  graspd::commands::add_merge_command(app, exit_code);
-  graspd::commands::add_experiment_command(app, exit_code);
-  graspd::commands::add_serve_command(app, exit_code);
-  // `graspd help`, no command or an unknown one: the list of commands.
-  const std::string first = argc > 1 ? argv[1] : "";
-  if (first == "help") {
-    std::cout << app.help();
-    return 0;
-  }
-  if (first.empty() || (first[0] != '-' && !has_subcommand(app, first))) {
-    if (!first.empty()) std::cerr << "graspd: unknown command '" << first << "'\n\n";
-    std::cerr << app.help();
-    return 2;
-  }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // CLI11's own codes differ by error; --help is not one
-  }
-  return exit_code;
+  return graspd::commands::run_graspd(argc, argv);
 }

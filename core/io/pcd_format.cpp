@@ -228,6 +228,48 @@ void store_ascii_value(const char* begin, const char* end, const Field& f, char*
   write_integer_bits(bits, f.size, out);
 }
 
+// An ascii body: whitespace-separated values, point after point, field after field.
+std::string ascii_records(const char* body, const char* end, const PcdHeader& h) {
+  std::string records(h.points * h.record, '\0');
+  const char* p = body;
+  for (std::size_t i = 0; i < h.points; ++i)
+    for (const Field& f : h.fields)
+      for (int e = 0; e < f.count; ++e) {
+        while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
+        if (p >= end)
+          fail("ascii data ends after " + std::to_string(i) + " of " + std::to_string(h.points) +
+               " points");
+        const char* token_end = p;
+        while (token_end < end && !std::isspace(static_cast<unsigned char>(*token_end)))
+          ++token_end;
+        store_ascii_value(p, token_end, f,
+                          records.data() + i * h.record + f.offset +
+                              static_cast<std::size_t>(e) * static_cast<std::size_t>(f.size));
+        p = token_end;
+      }
+  return records;
+}
+
+// A binary_compressed body: compressed and uncompressed sizes, then LZF data that holds each
+// field's values for all points, one field after another.
+std::string compressed_records(const char* body, std::size_t body_size, const PcdHeader& h) {
+  if (body_size < 8) fail("binary_compressed data has no size header");
+  std::uint32_t compressed = 0, uncompressed = 0;
+  std::memcpy(&compressed, body, 4);
+  std::memcpy(&uncompressed, body + 4, 4);
+  if (compressed > body_size - 8) fail("binary_compressed data is truncated");
+  if (uncompressed != h.points * h.record) fail("binary_compressed size does not match the header");
+  const std::string raw = lzf_decompress(body + 8, compressed, uncompressed);
+  std::string records(h.points * h.record, '\0');
+  for (const Field& f : h.fields) {
+    const std::size_t element = f.bytes();
+    const char* block = raw.data() + f.offset * h.points;
+    for (std::size_t i = 0; i < h.points; ++i)
+      std::memcpy(records.data() + i * h.record + f.offset, block + i * element, element);
+  }
+  return records;
+}
+
 // The body as point-major records, decoded; a binary body already is, and is left where it is
 // in the file (the result is then empty).
 std::string decoded_records(const std::string& bytes, const PcdHeader& h) {
@@ -237,42 +279,8 @@ std::string decoded_records(const std::string& bytes, const PcdHeader& h) {
     if (body_size < h.points * h.record) fail("binary data is shorter than POINTS × record size");
     return {};
   }
-  std::string records(h.points * h.record, '\0');
-  if (h.data_kind == "ascii") {
-    const char* p = body;
-    const char* const end = bytes.data() + bytes.size();
-    for (std::size_t i = 0; i < h.points; ++i)
-      for (const Field& f : h.fields)
-        for (int e = 0; e < f.count; ++e) {
-          while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
-          if (p >= end)
-            fail("ascii data ends after " + std::to_string(i) + " of " + std::to_string(h.points) +
-                 " points");
-          const char* token_end = p;
-          while (token_end < end && !std::isspace(static_cast<unsigned char>(*token_end)))
-            ++token_end;
-          store_ascii_value(p, token_end, f,
-                            records.data() + i * h.record + f.offset +
-                                static_cast<std::size_t>(e) * static_cast<std::size_t>(f.size));
-          p = token_end;
-        }
-    return records;
-  }
-  if (body_size < 8) fail("binary_compressed data has no size header");
-  std::uint32_t compressed = 0, uncompressed = 0;
-  std::memcpy(&compressed, body, 4);
-  std::memcpy(&uncompressed, body + 4, 4);
-  if (compressed > body_size - 8) fail("binary_compressed data is truncated");
-  if (uncompressed != h.points * h.record) fail("binary_compressed size does not match the header");
-  const std::string raw = lzf_decompress(body + 8, compressed, uncompressed);
-  // Decompressed layout: each field's values for all points, one field after another.
-  for (const Field& f : h.fields) {
-    const std::size_t element = f.bytes();
-    const char* block = raw.data() + f.offset * h.points;
-    for (std::size_t i = 0; i < h.points; ++i)
-      std::memcpy(records.data() + i * h.record + f.offset, block + i * element, element);
-  }
-  return records;
+  if (h.data_kind == "ascii") return ascii_records(body, bytes.data() + bytes.size(), h);
+  return compressed_records(body, body_size, h);
 }
 
 int field_index(const std::vector<Field>& fields, const char* name) {

@@ -6,6 +6,7 @@
 #include "physics/sensing/resting_capture.h"
 #include "proto/base64.h"
 #include "server/daemon/dispatcher.h"
+#include "server/daemon/stored_object.h"
 
 namespace graspd::server {
 namespace {
@@ -84,7 +85,7 @@ json capture(Services& s, const json& params) {
                  {"name", params.value("name", object->name + "-capture")},
                  {"points_base64", proto::encode_float32(xyz)},
                  {"sensor_origin", out["sensor_origin"]}};
-    out["object"] = s.objects.submit(spec)->id;
+    out["object"] = s.objects.submit([&] { return build_object(spec, s.objects.context()); })->id;
   }
   return out;
 }
@@ -93,7 +94,7 @@ json capture(Services& s, const json& params) {
 
 void add_object_handlers(HandlerTable& table, Services& s) {
   table["object.submit"] = [&s](const json& params, ClientSession&) {
-    const auto object = s.objects.submit(params);
+    const auto object = s.objects.submit([&] { return build_object(params, s.objects.context()); });
     s.log->info("object {} ({}, {}) added", object->id, object->type, object->name);
     return object->summary();
   };

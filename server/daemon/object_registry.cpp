@@ -28,7 +28,7 @@ std::vector<std::string> ObjectRegistry::restore() {
   return failed;
 }
 
-std::shared_ptr<const StoredObject> ObjectRegistry::submit(const nlohmann::json& spec) {
+std::shared_ptr<const StoredObject> ObjectRegistry::submit(const Builder& build) {
   auto full = [&] {
     return ServiceError(Refusal::limit_exceeded, "the server holds " +
                                                      std::to_string(max_objects_) +
@@ -38,13 +38,13 @@ std::shared_ptr<const StoredObject> ObjectRegistry::submit(const nlohmann::json&
     std::lock_guard lock(mutex_);
     if (objects_.size() >= max_objects_) throw full();
   }
-  auto object = build_object(spec, context_);
+  auto object = build();
   object->created_at = unix_time_s();
   std::lock_guard lock(mutex_);
   if (objects_.size() >= max_objects_) throw full();
   const std::int64_t sequence = next_sequence_++;
   object->id = "obj-" + std::to_string(sequence);
-  database_.insert_object({object->id, spec, object->created_at});
+  database_.insert_object({object->id, object->spec, object->created_at});
   objects_[sequence] = object;
   return object;
 }

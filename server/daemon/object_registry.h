@@ -21,13 +21,16 @@ class ObjectRegistry {
  public:
   ObjectRegistry(Database& database, ObjectBuildContext context, std::size_t max_objects);
 
-  // Rebuilds every stored object; returns the ids that could not be rebuilt (with reasons),
-  // which are kept in the database but not served.
+  // Rebuilds every stored object (build_object on its stored spec); returns the ids that could not
+  // be rebuilt (with reasons), which are kept in the database but not served.
   std::vector<std::string> restore();
 
-  // Builds, assigns the next id, persists. Throws what build_object throws, or
-  // ServiceError(limit_exceeded) when max_objects are held.
-  std::shared_ptr<const StoredObject> submit(const nlohmann::json& spec);
+  // Adds the object that `build` makes (its spec is what the database keeps): assigns the next
+  // id, persists. Throws ServiceError(limit_exceeded) when max_objects are held, checked before
+  // `build` runs (building is expensive) and again after; what `build` throws passes through
+  // (the handler parses the wire and builds: build_object in stored_object.h).
+  using Builder = std::function<std::shared_ptr<StoredObject>()>;
+  std::shared_ptr<const StoredObject> submit(const Builder& build);
 
   // Throws ServiceError(not_found).
   std::shared_ptr<const StoredObject> get(const std::string& id) const;

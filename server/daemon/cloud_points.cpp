@@ -4,17 +4,16 @@
 #include <numeric>
 
 #include "core/search/knn_index.h"
-#include "proto/jsonrpc.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 
 using nlohmann::json;
-using proto::throw_invalid_params;
 
 std::vector<std::uint32_t> resolve_points(const PointCloud& cloud, const json& p) {
   const bool all = p.value("all_points", false);
   if (int(p.contains("points")) + int(p.contains("coordinates")) + int(all) != 1)
-    throw_invalid_params(
+    refuse_params(
         "give one of 'points' (indices), 'coordinates' (x,y,z triples) or 'all_points': true");
   std::vector<std::uint32_t> columns;
   if (all) {
@@ -29,25 +28,25 @@ std::vector<std::uint32_t> resolve_points(const PointCloud& cloud, const json& p
                               ? std::nullopt
                               : find_by_original_index(cloud, static_cast<std::uint32_t>(original));
       if (!column)
-        throw_invalid_params("point " + std::to_string(original) + " is not in the cloud (" +
-                             std::to_string(cloud.size()) + " valid points)");
+        refuse_params("point " + std::to_string(original) + " is not in the cloud (" +
+                      std::to_string(cloud.size()) + " valid points)");
       columns.push_back(static_cast<std::uint32_t>(*column));
     }
     return columns;
   }
   const json& c = p["coordinates"];
-  if (c.size() % 3 != 0) throw_invalid_params("'coordinates' needs x,y,z triples");
+  if (c.size() % 3 != 0) refuse_params("'coordinates' needs x,y,z triples");
   const KnnIndex index(cloud.points);
   std::vector<std::uint32_t> found;
   std::vector<float> distances;
   for (std::size_t i = 0; i < c.size(); i += 3) {
     const Eigen::Vector3f at(c[i].get<float>(), c[i + 1].get<float>(), c[i + 2].get<float>());
     if (!at.allFinite())
-      throw_invalid_params("'coordinates' entry " + std::to_string(i / 3) +
-                           " is not a finite position in metres");
+      refuse_params("'coordinates' entry " + std::to_string(i / 3) +
+                    " is not a finite position in metres");
     index.knn_search(at, 1, found, distances);
     if (found.empty())
-      throw_invalid_params("no cloud point near 'coordinates' entry " + std::to_string(i / 3));
+      refuse_params("no cloud point near 'coordinates' entry " + std::to_string(i / 3));
     columns.push_back(found[0]);
   }
   return columns;

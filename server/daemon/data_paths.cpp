@@ -1,18 +1,16 @@
 // data_paths.cpp — see data_paths.h.
 #include "server/daemon/data_paths.h"
 
-#include "proto/jsonrpc.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 
 namespace fs = std::filesystem;
-using proto::ErrorCode;
-using proto::RpcError;
 
 fs::path confine_to_data_dir(const fs::path& data_dir, const std::string& client_path) {
-  auto refuse = [&](const std::string& why) -> RpcError {
-    return RpcError(ErrorCode::path_forbidden, "path '" + client_path + "': " + why,
-                    {{"path", client_path}});
+  auto refuse = [&](const std::string& why) -> ServiceError {
+    return ServiceError(Refusal::path_forbidden, "path '" + client_path + "': " + why,
+                        {{"path", client_path}});
   };
   if (client_path.empty()) throw refuse("empty");
   if (client_path.find('\0') != std::string::npos) throw refuse("contains a NUL byte");

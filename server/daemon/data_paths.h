@@ -10,7 +10,7 @@
 
 namespace graspd::server {
 
-// The canonical path inside `data_dir` (itself canonical). Throws RpcError(path_forbidden)
+// The canonical path inside `data_dir` (itself canonical). Throws ServiceError(path_forbidden)
 // with a message naming the rule that was broken.
 std::filesystem::path confine_to_data_dir(const std::filesystem::path& data_dir,
                                           const std::string& client_path);

@@ -16,26 +16,33 @@ using proto::RpcError;
 
 namespace {
 
-// A service's refusal as the protocol's error: the code of the same name, the subjects as data.
-json error_for(const json& id, const ServiceError& e) {
-  ErrorCode code = ErrorCode::internal_error;
-  switch (e.refusal()) {
+// The protocol's error code of the same name as the refusal.
+ErrorCode code_of(Refusal refusal) {
+  switch (refusal) {
+    case Refusal::invalid_params:
+      return ErrorCode::invalid_params;
     case Refusal::not_found:
-      code = ErrorCode::not_found;
-      break;
+      return ErrorCode::not_found;
     case Refusal::conflict:
-      code = ErrorCode::conflict;
-      break;
+      return ErrorCode::conflict;
     case Refusal::limit_exceeded:
-      code = ErrorCode::limit_exceeded;
-      break;
+      return ErrorCode::limit_exceeded;
     case Refusal::shutting_down:
-      code = ErrorCode::shutting_down;
-      break;
+      return ErrorCode::shutting_down;
+    case Refusal::path_forbidden:
+      return ErrorCode::path_forbidden;
+    case Refusal::storage_error:
+      return ErrorCode::storage_error;
   }
+  return ErrorCode::internal_error;
+}
+
+// A service's refusal as the protocol's error, its subjects (and the errno) as data.
+json error_for(const json& id, const ServiceError& e) {
   json data = json::object();
   for (const auto& [kind, subject] : e.subjects()) data[kind] = subject;
-  return proto::make_error(id, code, e.what(), data.empty() ? json() : data);
+  if (e.os_error() != 0) data["errno"] = e.os_error();
+  return proto::make_error(id, code_of(e.refusal()), e.what(), data.empty() ? json() : data);
 }
 
 }  // namespace

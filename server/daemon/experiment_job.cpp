@@ -6,15 +6,14 @@
 #include <regex>
 
 #include "physics/experiments/attempt_features.h"
-#include "proto/jsonrpc.h"
 #include "server/common/experiment_report.h"
+#include "server/daemon/service_error.h"
 #include "server/daemon/sweep_job.h"
 
 namespace graspd::server {
 namespace {
 
 using nlohmann::json;
-using proto::throw_invalid_params;
 
 GraspOutcome parse_outcome(const std::string& text) {
   for (const GraspOutcome o :
@@ -108,7 +107,7 @@ T value_of(const json& params, const char* key, T fallback) {
   try {
     return params.value(key, fallback);
   } catch (const json::exception&) {
-    throw_invalid_params(std::string("'") + key + "' has the wrong type");
+    refuse_params(std::string("'") + key + "' has the wrong type");
   }
 }
 
@@ -125,8 +124,7 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
                                            "physics",   "rows",       "folds", "grid",
                                            "bootstrap", "report",     "name",  "smoothing"};
   for (const auto& [key, _] : params.items())
-    if (!known.count(key))
-      throw_invalid_params("'" + key + "' is not an experiment.start parameter");
+    if (!known.count(key)) refuse_params("'" + key + "' is not an experiment.start parameter");
   json sweep_params{{"paper", true}};
   for (const char* key : {"scaled", "object_set", "seed", "noise", "physics", "smoothing"})
     if (params.contains(key)) sweep_params[key] = params[key];
@@ -142,12 +140,12 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   s.smoothing = smoothing_of(params);
   if (params.contains("rows")) {
     if (!params["rows"].is_array() || params["rows"].empty())
-      throw_invalid_params("'rows' must be a list of feature rows");
+      refuse_params("'rows' must be a list of feature rows");
     for (const json& row : params["rows"]) {
       if (!row.is_string() || !is_feature_row(row.get<std::string>()))
-        throw_invalid_params("'rows': " + row.dump() +
-                             " is not a feature row (dch, shot, spin, fpfh, shot+roll, "
-                             "spin+roll, fpfh+roll, roll)");
+        refuse_params("'rows': " + row.dump() +
+                      " is not a feature row (dch, shot, spin, fpfh, shot+roll, "
+                      "spin+roll, fpfh+roll, roll)");
       s.options.rows.push_back(row.get<std::string>());
     }
   }
@@ -157,17 +155,16 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   s.options.bootstrap_resamples = value_of(params, "bootstrap", 2000);
   const std::string grid = value_of(params, "grid", std::string("authors"));
   if (grid != "authors" && grid != "extended")
-    throw_invalid_params("'grid' must be \"authors\" or \"extended\"");
+    refuse_params("'grid' must be \"authors\" or \"extended\"");
   s.options.search.grid = grid == "extended" ? SvmGrid::extended() : SvmGrid::authors();
   if (s.options.search.folds < 2 || s.options.search.folds > 100)
-    throw_invalid_params("'folds' must be 2…100");
+    refuse_params("'folds' must be 2…100");
   if (s.options.bootstrap_resamples < 1 || s.options.bootstrap_resamples > 100000)
-    throw_invalid_params("'bootstrap' must be 1…100000");
+    refuse_params("'bootstrap' must be 1…100000");
 
   work->report_name = value_of(params, "report", default_report_name(params));
   if (!std::regex_match(work->report_name, std::regex("[A-Za-z0-9_-][A-Za-z0-9_.-]{0,63}")))
-    throw_invalid_params(
-        "'report' must be a directory name of 1…64 letters, digits, '.', '_' or '-'");
+    refuse_params("'report' must be a directory name of 1…64 letters, digits, '.', '_' or '-'");
   work->report_dir = registry.context().data_dir / "reports" / work->report_name;
   return work;
 }

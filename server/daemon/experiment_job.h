@@ -21,7 +21,7 @@
 
 namespace graspd::server {
 
-// Throws RpcError(invalid_params) for parameters that cannot run.
+// Throws ServiceError(invalid_params or not_found) for parameters that cannot run.
 std::unique_ptr<JobWork> make_experiment_job(const nlohmann::json& params,
                                              const ObjectRegistry& objects, TaskPool& pool,
                                              const Limits& limits);

@@ -5,8 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "server/daemon/served_methods.h"
 #include "server/daemon/dispatcher.h"
+#include "server/daemon/served_methods.h"
 
 namespace graspd::server {
 namespace {

@@ -109,7 +109,7 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
                                                       " jobs are queued or running, the limit; "
                                                       "wait or cancel some");
   }
-  std::unique_ptr<JobWork> work = factory_(kind, params);  // may throw invalid_params
+  std::unique_ptr<JobWork> work = factory_(kind, params);  // may throw ServiceError
   std::lock_guard lock(mutex_);
   auto job = std::make_unique<Job>();
   job->row.id = "job-" + std::to_string(next_sequence_++);

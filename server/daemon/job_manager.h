@@ -60,9 +60,9 @@ class JobWork {
   virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
 };
 
-// Creates the work for (kind, params); throws (the protocol's invalid_params, or a
-// ServiceError) for params that cannot work: an unknown or unsuitable object. Cheap: the
-// expensive part is plan().
+// Creates the work for (kind, params); throws ServiceError (invalid_params, not_found,
+// limit_exceeded) for params that cannot work: an unknown kind, an unknown or unsuitable object.
+// Cheap: the expensive part is plan().
 using JobFactory =
     std::function<std::unique_ptr<JobWork>(const std::string& kind, const nlohmann::json& params)>;
 

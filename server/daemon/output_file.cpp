@@ -9,29 +9,27 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <stdexcept>
 #include <streambuf>
 
-#include "proto/jsonrpc.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 namespace {
-
-using proto::ErrorCode;
-using proto::RpcError;
 
 constexpr std::size_t kMaxComponentBytes = 255;  // NAME_MAX on Linux file systems
 constexpr std::size_t kMaxPathBytes = 1024;
 
 [[noreturn]] void refuse(const std::string& client_path, const std::string& why) {
-  throw RpcError(ErrorCode::path_forbidden, "output '" + client_path + "': " + why,
-                 {{"path", client_path}});
+  throw ServiceError(Refusal::path_forbidden, "output '" + client_path + "': " + why,
+                     {{"path", client_path}});
 }
 
 [[noreturn]] void storage_failure(const std::string& client_path, const std::string& doing,
                                   int error) {
-  throw RpcError(ErrorCode::storage_error,
-                 "output '" + client_path + "': " + doing + ": " + std::strerror(error),
-                 {{"path", client_path}, {"errno", error}});
+  throw ServiceError(Refusal::storage_error,
+                     "output '" + client_path + "': " + doing + ": " + std::strerror(error),
+                     {{"path", client_path}}, error);
 }
 
 bool is_storage_errno(int error) {
@@ -184,8 +182,14 @@ void write_output_file(const OutputTarget& target,
   try {
     FdStreamBuffer buffer(file.get());
     std::ostream stream(&buffer);
-    write(stream);
-    stream.flush();
+    try {
+      write(stream);
+      stream.flush();
+    } catch (const std::exception&) {
+      // A writer that finds its stream failed says so in its own words; the errno behind it
+      // (a full disk is the common case) is what the client needs to hear.
+      if (buffer.error() == 0) throw;
+    }
     const int error = buffer.error() != 0 ? buffer.error() : file.close_checked();
     if (error != 0) {
       if (is_storage_errno(error)) storage_failure(shown, "writing", error);

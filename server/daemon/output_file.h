@@ -14,8 +14,8 @@
 //   or not a regular file is refused (and one swapped in later is replaced by the rename, not
 //   followed). On any failure the temporary file is removed.
 //
-// Errors are RpcError: path_forbidden for a refused name, storage_error (with the errno text)
-// when the disk is full, read-only or failing. Thread-safe: no shared state.
+// Errors are ServiceError (service_error.h): path_forbidden for a refused name, storage_error
+// (with the errno) when the disk is full, read-only or failing. Thread-safe: no shared state.
 #pragma once
 
 #include <filesystem>

@@ -16,10 +16,10 @@
 #include <fstream>
 #include <thread>
 
-#include "proto/jsonrpc.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/experiment_job.h"
 #include "server/daemon/network.h"
+#include "server/daemon/service_error.h"
 #include "server/daemon/sweep_job.h"
 
 namespace graspd::server {
@@ -118,7 +118,7 @@ int run_server(ServerConfig config) {
           const std::string& kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
         if (kind == "sweep") return make_sweep_job(params, objects, pool, limits);
         if (kind == "experiment") return make_experiment_job(params, objects, pool, limits);
-        throw proto::RpcError(proto::ErrorCode::invalid_params, "unknown job kind '" + kind + "'");
+        throw ServiceError(Refusal::invalid_params, "unknown job kind '" + kind + "'");
       },
       config.limits.max_queued_jobs);
   Services services{config, objects, jobs, pool, log};

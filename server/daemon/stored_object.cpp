@@ -13,21 +13,17 @@
 #include "physics/objects/urdf_model.h"
 #include "physics/sweeps/sweep.h"
 #include "proto/base64.h"
-#include "proto/jsonrpc.h"
 #include "server/daemon/data_paths.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 namespace {
 
 using nlohmann::json;
-using proto::ErrorCode;
-using proto::RpcError;
 namespace fs = std::filesystem;
 
 constexpr std::size_t kEnginesPerCloud = 4;
 const std::set<std::string> kStockNames = {"drill", "hammer", "can", "table"};
-
-using proto::throw_invalid_params;
 
 // x,y,z triples from a JSON array or a base64 float32 string (whichever is given).
 // With `nan_allowed` (normals), a NaN (only base64 can carry one) marks an unknown value.
@@ -40,20 +36,20 @@ Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::si
     try {
       values = proto::decode_float32(spec[name + "_base64"].get<std::string>());
     } catch (const std::invalid_argument& e) {
-      throw_invalid_params("'" + name + "_base64': " + e.what());
+      refuse_params("'" + name + "_base64': " + e.what());
     }
   } else {
     return {};
   }
   if (values.size() % 3 != 0)
-    throw_invalid_params("'" + name + "' needs x,y,z triples (length divisible by 3)");
+    refuse_params("'" + name + "' needs x,y,z triples (length divisible by 3)");
   if (values.size() / 3 > max_count)
-    throw RpcError(ErrorCode::limit_exceeded,
-                   "'" + name + "' has " + std::to_string(values.size() / 3) +
-                       " entries; the limit is " + std::to_string(max_count));
+    throw ServiceError(Refusal::limit_exceeded,
+                       "'" + name + "' has " + std::to_string(values.size() / 3) +
+                           " entries; the limit is " + std::to_string(max_count));
   for (const float v : values)
     if (!std::isfinite(v) && !(nan_allowed && std::isnan(v)))
-      throw_invalid_params("'" + name + "' contains a non-finite number");
+      refuse_params("'" + name + "' contains a non-finite number");
   Eigen::Matrix3Xf out(3, static_cast<Eigen::Index>(values.size() / 3));
   std::copy(values.begin(), values.end(), out.data());
   return out;
@@ -73,8 +69,8 @@ void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
     const auto [end, _] =
         std::mismatch(context.data_dir.begin(), context.data_dir.end(), mesh.begin(), mesh.end());
     if (ec || end != context.data_dir.end())
-      throw RpcError(
-          ErrorCode::path_forbidden,
+      throw ServiceError(
+          Refusal::path_forbidden,
           "model '" + source + "' uses a mesh outside the data directory: " + c.mesh_path);
   }
 }
@@ -94,7 +90,7 @@ void build_mesh_body(StoredObject& object, TriangleMesh mesh, std::optional<doub
 
 void build_model(StoredObject& object, const json& spec, const ObjectBuildContext& context) {
   if (!spec.contains("source"))
-    throw_invalid_params("type model needs 'source': a stock name or a data-directory path");
+    refuse_params("type model needs 'source': a stock name or a data-directory path");
   const std::string source = spec["source"];
   std::string resolved = source;
   if (!kStockNames.count(source)) {
@@ -106,7 +102,7 @@ void build_model(StoredObject& object, const json& spec, const ObjectBuildContex
   try {
     loaded = load_object(resolved, context.objects_dir);
   } catch (const std::exception& e) {
-    throw_invalid_params(std::string("cannot load model '") + source + "': " + e.what());
+    refuse_params(std::string("cannot load model '") + source + "': " + e.what());
   }
   if (object.name.empty()) object.name = loaded.name;
   build_mesh_body(object, std::move(loaded.mesh), loaded.model.mass_kg,
@@ -118,16 +114,16 @@ void build_inline_mesh(StoredObject& object, const json& spec, const ObjectBuild
   TriangleMesh mesh;
   mesh.vertices = read_triples(spec, "vertices", context.max_points_per_cloud);
   if (mesh.vertices.cols() < 4)
-    throw_invalid_params("type mesh needs 'vertices' (or 'vertices_base64'), at least 4");
-  if (!spec.contains("triangles")) throw_invalid_params("type mesh needs 'triangles'");
+    refuse_params("type mesh needs 'vertices' (or 'vertices_base64'), at least 4");
+  if (!spec.contains("triangles")) refuse_params("type mesh needs 'triangles'");
   const json& t = spec["triangles"];
-  if (t.size() % 3 != 0) throw_invalid_params("'triangles' needs three indices per triangle");
+  if (t.size() % 3 != 0) refuse_params("'triangles' needs three indices per triangle");
   mesh.triangles.resize(3, static_cast<Eigen::Index>(t.size() / 3));
   for (std::size_t i = 0; i < t.size(); ++i) {
     const std::int64_t v = t[i].get<std::int64_t>();
     if (v < 0 || v >= mesh.vertices.cols())
-      throw_invalid_params("'triangles' element " + std::to_string(i) + " (" + std::to_string(v) +
-                           ") is not a vertex index");
+      refuse_params("'triangles' element " + std::to_string(i) + " (" + std::to_string(v) +
+                    ") is not a vertex index");
     mesh.triangles.data()[i] = static_cast<std::uint32_t>(v);
   }
   if (object.name.empty()) object.name = "mesh";
@@ -140,21 +136,20 @@ void build_primitive(StoredObject& object, const json& spec, const ObjectBuildCo
   const std::string shape = spec.value("shape", "");
   TriangleMesh mesh;
   if (shape == "box") {
-    if (!spec.contains("size_m")) throw_invalid_params("a box needs 'size_m' [x, y, z]");
+    if (!spec.contains("size_m")) refuse_params("a box needs 'size_m' [x, y, z]");
     const json& s = spec["size_m"];
     for (const json& v : s)
-      if (!(v.get<double>() > 0.0))
-        throw_invalid_params("'size_m' entries must be positive lengths");
+      if (!(v.get<double>() > 0.0)) refuse_params("'size_m' entries must be positive lengths");
     mesh = box_mesh({s[0].get<float>(), s[1].get<float>(), s[2].get<float>()});
   } else if (shape == "cylinder") {
     if (!spec.contains("radius_m") || !spec.contains("length_m"))
-      throw_invalid_params("a cylinder needs 'radius_m' and 'length_m'");
+      refuse_params("a cylinder needs 'radius_m' and 'length_m'");
     mesh = cylinder_mesh(spec["radius_m"].get<float>(), spec["length_m"].get<float>());
   } else if (shape == "sphere") {
-    if (!spec.contains("radius_m")) throw_invalid_params("a sphere needs 'radius_m'");
+    if (!spec.contains("radius_m")) refuse_params("a sphere needs 'radius_m'");
     mesh = sphere_mesh(spec["radius_m"].get<float>());
   } else {
-    throw_invalid_params("type primitive needs 'shape': box, cylinder or sphere");
+    refuse_params("type primitive needs 'shape': box, cylinder or sphere");
   }
   if (object.name.empty()) object.name = shape;
   check_graspable_size(mesh, object.name);
@@ -168,22 +163,22 @@ void build_cloud(StoredObject& object, const json& spec, const ObjectBuildContex
     try {
       cloud = read_point_cloud(path.string(), nullptr, context.max_points_per_cloud);
     } catch (const PointLimitExceeded& e) {
-      throw RpcError(ErrorCode::limit_exceeded, e.what());
+      throw ServiceError(Refusal::limit_exceeded, e.what());
     } catch (const std::exception& e) {
-      throw_invalid_params(std::string("cannot read cloud: ") + e.what());
+      refuse_params(std::string("cannot read cloud: ") + e.what());
     }
     if (cloud.size() > context.max_points_per_cloud)
-      throw RpcError(ErrorCode::limit_exceeded, "the cloud has " + std::to_string(cloud.size()) +
-                                                    " points; the limit is " +
-                                                    std::to_string(context.max_points_per_cloud));
+      throw ServiceError(Refusal::limit_exceeded, "the cloud has " + std::to_string(cloud.size()) +
+                                                      " points; the limit is " +
+                                                      std::to_string(context.max_points_per_cloud));
     if (object.name.empty()) object.name = path.stem().string();
   } else {
     cloud.points = read_triples(spec, "points", context.max_points_per_cloud);
     if (cloud.points.cols() == 0)
-      throw_invalid_params("type cloud needs 'points', 'points_base64' or 'path'");
+      refuse_params("type cloud needs 'points', 'points_base64' or 'path'");
     cloud.normals = read_triples(spec, "normals", context.max_points_per_cloud, true);
     if (cloud.normals.cols() != 0 && cloud.normals.cols() != cloud.points.cols())
-      throw_invalid_params("'normals' must have one entry per point");
+      refuse_params("'normals' must have one entry per point");
     if (spec.contains("sensor_origin")) {
       const json& o = spec["sensor_origin"];
       cloud.sensor_origin =
@@ -191,9 +186,9 @@ void build_cloud(StoredObject& object, const json& spec, const ObjectBuildContex
     }
     if (object.name.empty()) object.name = "cloud";
   }
-  if (cloud.size() < 3) throw_invalid_params("a cloud needs at least 3 points");
+  if (cloud.size() < 3) refuse_params("a cloud needs at least 3 points");
   if (const auto first = cloud.has_normals() ? first_invalid_normal(cloud) : std::nullopt)
-    throw_invalid_params(invalid_normals_message("the cloud", cloud, *first));
+    refuse_params(invalid_normals_message("the cloud", cloud, *first));
   if (!cloud.has_normals()) {
     NormalParams params;
     params.k_neighbours = spec.value("normal_k", 10);
@@ -277,8 +272,8 @@ void check_fields(const json& spec) {
         given += (given.empty() ? "'" : " and '") + std::string(k) + "'";
       }
     }
-    if (count > 1) throw_invalid_params("give only one of " + all + ", not " + given);
-    if (required && count == 0) throw_invalid_params("type " + type + " needs one of " + all);
+    if (count > 1) refuse_params("give only one of " + all + ", not " + given);
+    if (required && count == 0) refuse_params("type " + type + " needs one of " + all);
   };
   if (type == "model") {
     allow({"source", "mass_kg", "friction"});
@@ -299,7 +294,7 @@ void check_fields(const json& spec) {
   }
   for (const auto& [key, _] : spec.items())
     if (!allowed.count(key))
-      throw_invalid_params(
+      refuse_params(
           "'" + key + "' does not apply to type " + type +
           (type == "primitive" ? " (shape " + spec.value("shape", std::string("?")) + ")" : ""));
 }
@@ -320,13 +315,13 @@ std::shared_ptr<StoredObject> build_object(const json& spec, const ObjectBuildCo
     else if (object->type == "cloud")
       build_cloud(*object, spec, context);
     else
-      throw_invalid_params("unknown object type '" + object->type + "'");
-  } catch (const RpcError&) {
+      refuse_params("unknown object type '" + object->type + "'");
+  } catch (const ServiceError&) {
     throw;
   } catch (const std::invalid_argument& e) {
-    throw_invalid_params(e.what());
+    refuse_params(e.what());
   } catch (const std::runtime_error& e) {
-    throw_invalid_params(e.what());
+    refuse_params(e.what());
   }
   // Summaries are listed often and objects never change: the bounds are computed once.
   object->bounds_m = bounds_of(object->mesh ? object->mesh->vertices : object->cloud->points);

@@ -57,7 +57,7 @@ class StoredObject {
   mutable std::map<float, NeighbourCounts> neighbour_counts_;  // under engines_mutex_
 };
 
-// Builds an object from object.submit parameters (already schema-validated). Throws RpcError:
+// Builds an object from object.submit parameters (already schema-validated). Throws ServiceError:
 // invalid_params for inconsistent or unusable input, path_forbidden for paths outside the data
 // directory, limit_exceeded for too many points. Expensive (mesh loading, decomposition,
 // normal estimation): runs on a worker.

@@ -6,39 +6,34 @@
 #include <optional>
 
 #include "physics/sweeps/paper_sweeps.h"
-#include "proto/jsonrpc.h"
 #include "server/common/grasp_record_json.h"
 #include "server/common/param_json.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 namespace {
 
 using nlohmann::json;
-using proto::ErrorCode;
-using proto::RpcError;
-
-using proto::throw_invalid_params;
 
 double number(const json& v, const std::string& what) {
-  if (!v.is_number()) throw_invalid_params(what + " must be a number");
+  if (!v.is_number()) refuse_params(what + " must be a number");
   return v.get<double>();
 }
 
 // Overrides by the parameter table: numbers for real fields, integers for integer fields,
 // booleans for flags, a name for the success model; each in its documented range.
 void apply_physics(const json& overrides, PhysicsParams& p) {
-  if (!overrides.is_object())
-    throw_invalid_params("'physics' must be an object of parameter overrides");
+  if (!overrides.is_object()) refuse_params("'physics' must be an object of parameter overrides");
   try {
     apply_overrides(physics_fields(), overrides, p);
   } catch (const std::invalid_argument& e) {
-    throw_invalid_params(std::string("physics.") + e.what());
+    refuse_params(std::string("physics.") + e.what());
   }
 }
 
 Eigen::Matrix3f rpy(const json& pose, const std::string& what) {
   if (!pose.is_array() || pose.size() != 3)
-    throw_invalid_params(what + " must be [roll, pitch, yaw] in radians");
+    refuse_params(what + " must be [roll, pitch, yaw] in radians");
   return rpy_rotation(number(pose[0], what), number(pose[1], what), number(pose[2], what));
 }
 
@@ -48,16 +43,15 @@ std::optional<SmoothingParams> smoothing_of(const json& params) {
   if (!params.contains("smoothing")) return std::nullopt;
   const json& p = params["smoothing"];
   if (!p.is_object() || !p.contains("sigma_m"))
-    throw_invalid_params(
+    refuse_params(
         "'smoothing' must be {sigma_m, radius_m} in metres (radius_m defaults to 2 sigma_m)");
   for (const auto& [key, _] : p.items())
-    if (key != "sigma_m" && key != "radius_m")
-      throw_invalid_params("smoothing." + key + " is not known");
+    if (key != "sigma_m" && key != "radius_m") refuse_params("smoothing." + key + " is not known");
   const double sigma = number(p["sigma_m"], "smoothing.sigma_m");
   const double radius =
       p.contains("radius_m") ? number(p["radius_m"], "smoothing.radius_m") : 2.0 * sigma;
   if (!(sigma > 0.0 && sigma <= 0.1) || !(radius > 0.0 && radius <= 0.2))
-    throw_invalid_params("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
+    refuse_params("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
   return SmoothingParams{static_cast<float>(sigma), static_cast<float>(radius)};
 }
 
@@ -87,15 +81,15 @@ void check_size(const std::vector<PaperSweep>& parts, const Limits& limits) {
           attempts += static_cast<std::size_t>(points) * part.config.angles_deg.size();
     }
   if (poses > limits.max_poses_per_job)
-    throw RpcError(ErrorCode::limit_exceeded,
-                   "the sweep has " + std::to_string(poses) + " start poses; the limit is " +
-                       std::to_string(limits.max_poses_per_job) + " (--max-job-poses)");
+    throw ServiceError(Refusal::limit_exceeded,
+                       "the sweep has " + std::to_string(poses) + " start poses; the limit is " +
+                           std::to_string(limits.max_poses_per_job) + " (--max-job-poses)");
   if (attempts > limits.max_attempts_per_job)
-    throw RpcError(ErrorCode::limit_exceeded,
-                   "the sweep would plan " + std::to_string(attempts) +
-                       " attempts (objects × poses × points × angles); the limit is " +
-                       std::to_string(limits.max_attempts_per_job) +
-                       " (--max-job-attempts): split it into several jobs");
+    throw ServiceError(Refusal::limit_exceeded,
+                       "the sweep would plan " + std::to_string(attempts) +
+                           " attempts (objects × poses × points × angles); the limit is " +
+                           std::to_string(limits.max_attempts_per_job) +
+                           " (--max-job-attempts): split it into several jobs");
 }
 
 }  // namespace
@@ -164,19 +158,18 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
   job->pool = &pool;
   job->params = params;
   const bool paper = params.value("paper", false);
-  if (paper == params.contains("objects"))
-    throw_invalid_params("give either 'objects' or 'paper': true");
+  if (paper == params.contains("objects")) refuse_params("give either 'objects' or 'paper': true");
   if (paper && params.contains("angles_deg"))
-    throw_invalid_params(
+    refuse_params(
         "'angles_deg' cannot be combined with 'paper': the paper uses its 4- and 5-angle sets");
   if (!paper && (params.contains("object_set") || params.contains("scaled")))
-    throw_invalid_params("'object_set' and 'scaled' go with 'paper': true");
+    refuse_params("'object_set' and 'scaled' go with 'paper': true");
   if (paper) {
     PaperSweepOptions options;
     try {
       options.object_set = parse_object_set(params.value("object_set", "schulz2017"));
     } catch (const std::invalid_argument& e) {
-      throw_invalid_params(e.what());
+      refuse_params(e.what());
     }
     options.scaled = params.value("scaled", false);
     options.objects_dir = registry.context().objects_dir;
@@ -201,18 +194,17 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
       const std::string where = "objects[" + std::to_string(i) + "]";
       for (const auto& [key, _] : entry.items())
         if (key != "object" && key != "poses" && key != "points_per_pose")
-          throw_invalid_params(where + "." + key +
-                               " is not known (object, poses, points_per_pose)");
+          refuse_params(where + "." + key + " is not known (object, poses, points_per_pose)");
       if (!entry.contains("object") || !entry["object"].is_string())
-        throw_invalid_params(where + ".object must be an object id");
+        refuse_params(where + ".object must be an object id");
       auto object = registry.get(entry["object"].get<std::string>());
       if (!object->is_mesh())
-        throw_invalid_params(where + ": '" + object->id +
-                             "' is a cloud; sweeps need a mesh object (model, mesh, primitive)");
+        refuse_params(where + ": '" + object->id +
+                      "' is a cloud; sweeps need a mesh object (model, mesh, primitive)");
       std::vector<Eigen::Matrix3f> poses;
       if (entry.contains("poses")) {
         if (!entry["poses"].is_array() || entry["poses"].empty() || entry["poses"].size() > 64)
-          throw_invalid_params(where + ".poses must be a list of 1…64 [roll, pitch, yaw]");
+          refuse_params(where + ".poses must be a list of 1…64 [roll, pitch, yaw]");
         for (std::size_t k = 0; k < entry["poses"].size(); ++k)
           poses.push_back(rpy(entry["poses"][k], where + ".poses[" + std::to_string(k) + "]"));
       } else {
@@ -221,7 +213,7 @@ std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegist
       const json points = entry.value("points_per_pose", json(5));
       if (!points.is_number_integer() || points.get<std::int64_t>() < 1 ||
           points.get<std::int64_t>() > 1000)
-        throw_invalid_params(where + ".points_per_pose must be an integer in 1…1000");
+        refuse_params(where + ".points_per_pose must be an integer in 1…1000");
       SweepObject sweep_object{object->simulated,
                                *object->mesh,
                                poses,

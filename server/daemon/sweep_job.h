@@ -41,11 +41,11 @@ class SweepWork : public JobWork {
 };
 
 // The `smoothing` parameter ({sigma_m, radius_m}) of a sweep or experiment request, checked;
-// nullopt when absent. Throws RpcError(invalid_params).
+// nullopt when absent. Throws ServiceError(invalid_params).
 std::optional<SmoothingParams> smoothing_of(const nlohmann::json& params);
 
-// Throws RpcError(invalid_params / not_found) for parameters that cannot run, and
-// RpcError(limit_exceeded) when the sweep would plan more poses or attempts than `limits`
+// Throws ServiceError: invalid_params or not_found for parameters that cannot run, and
+// limit_exceeded when the sweep would plan more poses or attempts than `limits`
 // allow (counted before anything is planned). Planning spreads the poses over `pool`'s workers
 // (the plan is the same for any number) and stops early once JobWork::stop_requested is set.
 std::unique_ptr<SweepWork> make_sweep_job(const nlohmann::json& params,

@@ -108,6 +108,17 @@ TEST_F(OutputFiles, PlantedSymlinksAreReplacedOrRefusedNeverFollowed) {
   EXPECT_EQ(left, std::vector<std::string>{});
 }
 
+TEST_F(OutputFiles, ARefusedNameIsNamedInTheErrorsData) {
+  auto c = server->connect();
+  try {
+    c.call("descriptor.compute", {{"object", cloud}, {"points", {0}}, {"output", "graspd.db"}});
+    ADD_FAILURE() << "the store's own file was accepted as an output";
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::path_forbidden) << e.what();
+    EXPECT_EQ(e.data(), json({{"path", "graspd.db"}})) << e.data().dump();
+  }
+}
+
 TEST_F(OutputFiles, MalformedNamesAreRefusedWithoutAnInternalError) {
   EXPECT_EQ(write(std::string(300, 'a') + ".npy"), -32005);
   EXPECT_EQ(write("results//x.npy"), -32005);

@@ -1,10 +1,12 @@
 // test_storage.cpp — the store when the disk says no, and across restarts: a sweep on a full
 // file system pauses instead of killing the server, keeps every finished record, and goes on
 // by itself when space returns, with records identical to an uninterrupted run's and a store
-// that passes integrity_check; a read-only store is a clear error at start-up and loses
+// that passes integrity_check; an output file that meets the full disk is a storage_error that
+// names the path and the errno; a read-only store is a clear error at start-up and loses
 // nothing; object ids never come back after the newest object is deleted.
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -114,6 +116,32 @@ TEST(Storage, AFullDiskPausesTheSweepAndSpaceReturningFinishesIt) {
   EXPECT_NE(server.log().find("takes writes again"), std::string::npos);
   EXPECT_EQ(server.terminate(), 0);
   EXPECT_EQ(integrity_check(dir + "/graspd.db"), "ok");
+}
+
+TEST(Storage, AnOutputFileOnAFullDiskIsAStorageErrorThatNamesThePathAndErrno) {
+  const std::string root = make_temp_dir("fulloutput");
+  SmallFilesystem small(root + "/mnt");
+  if (!small.mounted())
+    GTEST_SKIP() << "mounting a tmpfs needs root; the full-disk case is skipped";
+  const std::string dir = root + "/mnt/data";
+  ServerProcess server(dir, {"--workers", "1"});
+  auto c = server.connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const std::string cloud =
+      c.call("cloud.capture", {{"object", can}, {"width", 80}, {"height", 60}})["object"];
+  const json request = {{"object", cloud}, {"all_points", true}, {"output", "d.npy"}};
+  ASSERT_GT(small.fill(), 0u);
+  try {
+    c.call("descriptor.compute", request);
+    ADD_FAILURE() << "a descriptor file was written to a full disk";
+  } catch (const proto::RpcError& e) {
+    EXPECT_EQ(e.code(), proto::ErrorCode::storage_error) << e.what();
+    EXPECT_EQ(e.data(), json({{"path", "d.npy"}, {"errno", ENOSPC}})) << e.data().dump();
+  }
+  EXPECT_FALSE(fs::exists(dir + "/d.npy"));
+  small.free_space();
+  EXPECT_EQ(c.call("descriptor.compute", request)["output"], "d.npy");
+  EXPECT_TRUE(fs::is_regular_file(dir + "/d.npy"));
 }
 
 TEST(Storage, ARemountedReadOnlyStoreIsAClearErrorAndLosesNothing) {

@@ -30,6 +30,10 @@ Gripper::Gripper(World& world, const PhysicsParams& p, const Eigen::Vector3f& or
     // Bullet applies spinning friction only on contacts that also have rolling friction.
     fingers_[side]->setSpinningFriction(static_cast<btScalar>(p.finger_spinning_friction_m));
     fingers_[side]->setRollingFriction(static_cast<btScalar>(p.finger_rolling_friction_m));
+    if (p.finger_pad_stiffness_npm > 0)
+      fingers_[side]->setContactStiffnessAndDamping(
+          static_cast<btScalar>(p.finger_pad_stiffness_npm),
+          static_cast<btScalar>(p.finger_pad_damping_nspm));
     // Slider frames: X along the finger's outward direction (palm-local ±Y).
     const btMatrix3x3 outward = side == 0 ? btMatrix3x3(0, -1, 0, 1, 0, 0, 0, 0, 1)
                                           : btMatrix3x3(0, 1, 0, -1, 0, 0, 0, 0, 1);

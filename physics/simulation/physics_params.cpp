@@ -42,6 +42,10 @@ const std::vector<PhysicsField>& physics_fields() {
       field<&P::finger_rolling_friction_m>(
           "finger_rolling_friction_m", "m", 0, 0.1,
           "pads' rolling friction: lever arm about the contact tangents"),
+      field<&P::finger_pad_stiffness_npm>("finger_pad_stiffness_npm", "N/m", 0, 1e8,
+                                          "pads' contact stiffness (0: rigid contacts)"),
+      field<&P::finger_pad_damping_nspm>("finger_pad_damping_nspm", "N s/m", 0, 1e5,
+                                         "pads' contact damping (with a stiffness)"),
       field<&P::palm_depth_m>("palm_depth_m", "m", 0.005, 0.5, "palm size along the approach"),
       field<&P::palm_width_m>("palm_width_m", "m", 0.005, 0.5,
                               "palm size along the closing direction"),

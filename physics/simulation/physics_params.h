@@ -47,6 +47,14 @@ struct PhysicsParams {
   // (times the object's friction). Without them a point contact lets the object pivot out.
   double finger_spinning_friction_m = 0.01;
   double finger_rolling_friction_m = 0.01;
+  // Rubber pads: the fingers' contacts are soft (Bullet's contact stiffness and damping)
+  // instead of rigid; 0 keeps them rigid. With Bullet's split-impulse penetration recovery
+  // the give is less than the nominal spring's: about 1.7 mm per pad at the 40 N force limit
+  // (tests/physics/test_gripper.cpp). Rigid pads let rounding decide more marginal grasps:
+  // the labels changed about 1.6 times as often when the time step was halved (README,
+  // Performance).
+  double finger_pad_stiffness_npm = 1.0e4;
+  double finger_pad_damping_nspm = 100.0;
   double palm_depth_m = 0.04;   // along X_eff
   double palm_width_m = 0.12;   // along Y_eff
   double palm_height_m = 0.04;  // along Z_eff

@@ -51,7 +51,7 @@ struct PhysicsParams {
   // instead of rigid; 0 keeps them rigid. With Bullet's split-impulse penetration recovery
   // the give is less than the nominal spring's: about 1.7 mm per pad at the 40 N force limit
   // (tests/physics/test_gripper.cpp). Rigid pads let rounding decide more marginal grasps:
-  // the labels changed about 1.6 times as often when the time step was halved (README,
+  // the labels changed about 1.4 times as often when the time step was halved (README,
   // Performance).
   double finger_pad_stiffness_npm = 1.0e4;
   double finger_pad_damping_nspm = 100.0;

@@ -71,7 +71,8 @@ struct PhysicsParams {
   // Retreat after the object stops the approach (palm contact or a blocked fingertip). The
   // stop is seen a step late, pressed up to a step's travel into the object, a depth that grows
   // with the time step; backed off, the close starts clear of it whatever the step (halving the
-  // step changed 6.8% of the paper set's labels without it, 5.4% with it; bench_grasps).
+  // step changed 6.8% of the paper set's labels without it, 5.4% with it, with rigid pads;
+  // bench_grasps).
   double object_backoff_m = 0.002;
   double stop_settle_s = 0.05;  // wait after the approach stops, before closing
   // Close, lift, reorient, hold.

@@ -7,6 +7,8 @@ add_library(graspd_core
   common/huge_pages.cpp
   common/param_table.cpp
   common/child_process.cpp
+  common/confined_dir.cpp
+  common/sha256.cpp
   common/parallel.cpp
   geometry/point_cloud.cpp
   search/radius_grid.cpp

@@ -363,15 +363,18 @@ std::vector<MethodSpec> build() {
                               {"results", "object"},
                               {"report_dir", "string"},
                               {"models", "array"},
+                              {"model_sha256", "object"},
                               {"notes", "array"}}),
                {kNotFound, kConflict},
                false});
+  // On a worker: it reads every model file to check it against its job's digest.
   m.push_back({"model.list",
-               "the classifiers finished experiment jobs trained",
+               "the classifiers finished experiment jobs trained, each file checked against "
+               "the digest its job recorded",
                {},
                object_schema({{"models", "array"}}),
                {},
-               false});
+               true});
   m.push_back(
       {"grasp.plan",
        "rank candidate grasps (cloud points × rolls) on a cloud object with a trained model",

@@ -30,7 +30,7 @@ endif()
 add_library(graspd_records common/grasp_record_json.cpp common/param_json.cpp
   common/descriptor_parameters.cpp common/experiment_json.cpp
   common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp
-  common/shard_records.cpp common/records_file.cpp common/shard_files.cpp common/grid_shards.cpp)
+  common/shard_records.cpp common/shard_manifest.cpp common/records_file.cpp common/shard_files.cpp common/grid_shards.cpp)
 graspd_layer_includes(graspd_records server)
 target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
 target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
@@ -53,6 +53,7 @@ add_library(graspd_daemon
   daemon/network.cpp
   daemon/object_registry.cpp
   daemon/output_file.cpp
+  daemon/report_folders.cpp
   daemon/auth_throttle.cpp
   daemon/served_methods.cpp
   daemon/server.cpp

@@ -26,6 +26,7 @@ add_executable(core_tests
   core/test_descriptor_writer.cpp
   core/test_grasp_point_sampling.cpp core/test_label_grasp_points.cpp
   core/test_learning.cpp
+  core/test_confined_dir.cpp
   $<TARGET_OBJECTS:core_tests_pcl>
 )
 target_link_libraries(core_tests PRIVATE graspd_core graspd_learning GTest::gtest_main ${PCL_IO_LIBRARIES}
@@ -69,7 +70,8 @@ gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
 find_package(SQLite3 REQUIRED)
 add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp daemon/test_hostile.cpp
   daemon/test_output_files.cpp daemon/test_resume.cpp daemon/test_protocol_doc.cpp
-  daemon/test_storage.cpp daemon/test_connections.cpp daemon/test_experiment_job.cpp)
+  daemon/test_storage.cpp daemon/test_connections.cpp daemon/test_experiment_job.cpp
+  daemon/test_reports.cpp)
 target_link_libraries(daemon_tests PRIVATE graspd_client graspd_daemon GTest::gtest_main SQLite::SQLite3)
 target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPD_LOAD_BINARY="$<TARGET_FILE:graspd-load>"

@@ -4,12 +4,15 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <new>
 #include <stdexcept>
 
 namespace graspd {
@@ -24,9 +27,38 @@ void write_all(int fd, const std::string& bytes) {
   }
 }
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// In the child: its address space may grow by `budget` beyond what it has now (the parent's,
+// inherited: thread stacks, libraries, heap).
+void limit_memory(std::size_t budget) {
+  if (budget == 0 || kSanitized) return;
+  unsigned long long pages = 0;
+  if (FILE* statm = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(statm, "%llu", &pages) != 1) pages = 0;
+    std::fclose(statm);
+  }
+  if (pages == 0) return;
+  const auto now = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE));
+  const rlimit limit{now + budget, now + budget};
+  ::setrlimit(RLIMIT_AS, &limit);
+}
+
 }  // namespace
 
-std::string run_in_child(const std::function<std::string()>& work, double timeout_s) {
+std::string run_in_child(const std::function<std::string()>& work, double timeout_s,
+                         std::size_t memory_budget_bytes) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("cannot create a pipe: ") + std::strerror(errno));
@@ -38,11 +70,15 @@ std::string run_in_child(const std::function<std::string()>& work, double timeou
   }
   if (child == 0) {
     ::close(fds[0]);
+    limit_memory(memory_budget_bytes);
     // First byte: '+' the result follows, '-' an error message follows.
     std::string reply;
     try {
       reply = work();
       reply.insert(reply.begin(), '+');
+    } catch (const std::bad_alloc&) {
+      reply = "-it needs more than " + std::to_string(memory_budget_bytes >> 20) +
+              " MB of memory to read";
     } catch (const std::exception& e) {
       reply = e.what();
       reply.insert(reply.begin(), '-');

@@ -81,6 +81,7 @@ std::vector<std::optional<double>> score_grid_tasks(const LabelledSet& set,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(resolve_thread_count(params.threads))
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const std::size_t fold = tasks[k] % n_folds;
+    if (stop_requested(params.stop)) continue;  // thrown after the loop
     try {
       const LabelledSet& validation = validate_of[fold];
       const std::size_t successes = validation.positives();
@@ -91,6 +92,7 @@ std::vector<std::optional<double>> score_grid_tasks(const LabelledSet& set,
       errors[k] = e.what();
     }
   }
+  throw_if_stopped(params.stop);
   for (const std::string& error : errors)
     if (!error.empty()) throw std::invalid_argument("grid search: " + error);
   return auc;
@@ -124,6 +126,7 @@ GridSearchResult finish_grid_search(const LabelledSet& set, const GridSearchPara
   }
   if (result.best.folds_scored == 0)
     throw std::invalid_argument("grid search: no validation fold had both classes");
+  throw_if_stopped(params.stop);
   SvmParams best = params.base;
   best.c = result.best.c;
   best.gamma = result.best.gamma;

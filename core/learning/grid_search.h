@@ -21,6 +21,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/common/cancellation.h"
 #include "core/learning/labelled_set.h"
 #include "core/learning/svm_classifier.h"
 
@@ -43,6 +44,9 @@ struct GridSearchParams {
   std::uint64_t seed = 1;  // of the fold assignment
   int threads = 0;         // ≤ 0: all cores
   SvmParams base;          // tolerance, cache and class balancing; C and γ come from the grid
+  // Read before each training: once set, no new training starts and the search throws
+  // Cancelled (cancellation.h). Not part of the result.
+  StopFlag stop = nullptr;
 };
 
 struct GridCell {

@@ -70,12 +70,14 @@ DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQue
   return out;
 }
 
-DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads) {
+DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads,
+                               StopFlag stop) {
   if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
   DescriptorSet out;
   out.status.assign(plan.attempts.size(), DescriptorStatus::ok);
   // Pose by pose on the pose's own cloud, scattered back into attempt order.
   for (std::size_t pose = 0; pose < plan.poses.size(); ++pose) {
+    throw_if_stopped(stop);
     std::vector<std::size_t> attempts;
     std::vector<GraspQuery> queries;
     for (std::size_t a = 0; a < plan.attempts.size(); ++a) {

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/cancellation.h"
 #include "core/features/descriptor.h"
 #include "core/geometry/point_cloud.h"
 #include "physics/sweeps/sweep.h"
@@ -31,8 +32,10 @@ namespace graspd {
 const std::vector<std::string>& feature_row_names();  // dch, shot, spin, fpfh, shot+roll, …
 bool is_feature_row(const std::string& name);
 
-// Throws std::invalid_argument for an unknown row name.
-DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads = 0);
+// Throws std::invalid_argument for an unknown row name, and Cancelled (core/common/
+// cancellation.h) between poses once `stop` is set.
+DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads = 0,
+                               StopFlag stop = nullptr);
 
 // One candidate grasp on a cloud: the point (a column of the cloud), the approach normal the
 // effector frame is built from (grasp_attempt.h's effector_axes), and the roll.

@@ -157,7 +157,8 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
 const DescriptorSet& ExperimentCache::features(const AngleSetData& set, const std::string& row) {
   auto it = features_.find({set.name, row});
   if (it == features_.end())
-    it = features_.emplace(std::pair(set.name, row), attempt_features(set.plan, row, threads_))
+    it = features_
+             .emplace(std::pair(set.name, row), attempt_features(set.plan, row, threads_, stop_))
              .first;
   return it->second;
 }
@@ -169,9 +170,11 @@ const GridSearchResult& ExperimentCache::search(const std::string& train_angles,
   auto it = searches_.find(key);
   if (it != searches_.end()) return it->second;
   const auto scores = scores_.find(key);
+  GridSearchParams stoppable = params;
+  stoppable.stop = stop_;
   return searches_
-      .emplace(key, scores == scores_.end() ? train_with_grid_search(train, params)
-                                            : finish_grid_search(train, params, scores->second))
+      .emplace(key, scores == scores_.end() ? train_with_grid_search(train, stoppable)
+                                            : finish_grid_search(train, stoppable, scores->second))
       .first->second;
 }
 

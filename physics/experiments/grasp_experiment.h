@@ -81,11 +81,14 @@ struct ExperimentResult {
 };
 
 // What the four experiments share, computed once on first use: each feature row of each angle
-// set, and each training set's grid search (4→4 and 4→5 train the same model). Not
-// thread-safe; the data must outlive it.
+// set, and each training set's grid search (4→4 and 4→5 train the same model). With a `stop`
+// flag, the feature computation (between poses) and the grid searches (between trainings)
+// throw Cancelled once it is set. Not thread-safe; the data must outlive it.
 class ExperimentCache {
  public:
-  explicit ExperimentCache(int threads = 0) : threads_(threads) {}
+  explicit ExperimentCache(int threads = 0, StopFlag stop = nullptr)
+      : threads_(threads), stop_(stop) {}
+  [[nodiscard]] StopFlag stop() const { return stop_; }
   const DescriptorSet& features(const AngleSetData& set, const std::string& row);
   // The grid search of (train_angles, row) on `train`: from the scores given to use_scores when
   // there are some (search_shard.h), else by train_with_grid_search.
@@ -98,6 +101,7 @@ class ExperimentCache {
  private:
   using Key = std::pair<std::string, std::string>;
   int threads_;
+  StopFlag stop_;
   std::map<Key, DescriptorSet> features_;
   std::map<Key, GridSearchResult> searches_;
   std::map<Key, std::vector<std::optional<double>>> scores_;

@@ -32,9 +32,6 @@ namespace graspd {
 
 namespace {
 
-// How long one import may take before its child is stopped (the stock models take < 1 s).
-constexpr double kImportTimeoutS = 120.0;
-
 TriangleMesh import_with_assimp(const std::string& path) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
@@ -135,8 +132,8 @@ TriangleMesh load_mesh(const std::string& path) {
   // assimp runs in a child process: it has crashed (SIGBUS, found by tests/fuzz) and looped
   // on malformed files, and a model file must not be able to take the server down.
   try {
-    return from_bytes(
-        run_in_child([&] { return to_bytes(import_with_assimp(path)); }, kImportTimeoutS));
+    return from_bytes(run_in_child([&] { return to_bytes(import_with_assimp(path)); },
+                                   kMeshImportTimeoutS, kMeshImportMemoryBytes));
   } catch (const ChildProcessFailed& e) {
     throw std::runtime_error("cannot load mesh '" + path + "': " + e.what());
   }

@@ -9,11 +9,17 @@
 // too, and a PLY file must first pass graspd's own PLY reader (core/io). Thread-safe.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "physics/objects/triangle_mesh.h"
 
 namespace graspd {
+
+// What one mesh import (assimp's, or obj_parts.h's reader) may cost in its child process: the
+// stock models take under a second and a few tens of MB.
+inline constexpr double kMeshImportTimeoutS = 120.0;
+inline constexpr std::size_t kMeshImportMemoryBytes = std::size_t{2} << 30;
 
 TriangleMesh load_mesh(const std::string& path);
 

@@ -3,15 +3,21 @@
 #include "physics/objects/obj_parts.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
-namespace graspd {
+#include "core/common/child_process.h"
+#include "physics/objects/mesh_io.h"
 
-std::vector<Eigen::Matrix3Xf> read_obj_parts(const std::string& path,
-                                             const Eigen::Vector3f& scale) {
+namespace graspd {
+namespace {
+
+std::vector<Eigen::Matrix3Xf> parse_obj_parts(const std::string& path,
+                                              const Eigen::Vector3f& scale) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read '" + path + "'");
   std::vector<Eigen::Vector3f> vertices;
@@ -59,6 +65,58 @@ std::vector<Eigen::Matrix3Xf> read_obj_parts(const std::string& path,
   }
   if (out.empty()) throw std::runtime_error("'" + path + "' has no faces");
   return out;
+}
+
+// The parts through the child's pipe: a count, then each part's column count and floats.
+std::string to_bytes(const std::vector<Eigen::Matrix3Xf>& parts) {
+  std::string bytes;
+  const auto append = [&](const void* data, std::size_t size) {
+    bytes.append(static_cast<const char*>(data), size);
+  };
+  const std::uint64_t count = parts.size();
+  append(&count, sizeof count);
+  for (const Eigen::Matrix3Xf& part : parts) {
+    const std::uint64_t columns = static_cast<std::uint64_t>(part.cols());
+    append(&columns, sizeof columns);
+    append(part.data(), sizeof(float) * static_cast<std::size_t>(part.size()));
+  }
+  return bytes;
+}
+
+std::vector<Eigen::Matrix3Xf> from_bytes(const std::string& bytes) {
+  std::size_t at = 0;
+  const auto take = [&](void* data, std::size_t size) {
+    if (bytes.size() - at < size) throw std::runtime_error("malformed reply from the OBJ reader");
+    std::memcpy(data, bytes.data() + at, size);
+    at += size;
+  };
+  std::uint64_t count = 0;
+  take(&count, sizeof count);
+  if (count > bytes.size()) throw std::runtime_error("malformed reply from the OBJ reader");
+  std::vector<Eigen::Matrix3Xf> parts;
+  for (std::uint64_t p = 0; p < count; ++p) {
+    std::uint64_t columns = 0;
+    take(&columns, sizeof columns);
+    if (columns > bytes.size() / (3 * sizeof(float)))
+      throw std::runtime_error("malformed reply from the OBJ reader");
+    Eigen::Matrix3Xf part(3, static_cast<Eigen::Index>(columns));
+    take(part.data(), sizeof(float) * static_cast<std::size_t>(part.size()));
+    parts.push_back(std::move(part));
+  }
+  if (at != bytes.size()) throw std::runtime_error("malformed reply from the OBJ reader");
+  return parts;
+}
+
+}  // namespace
+
+std::vector<Eigen::Matrix3Xf> read_obj_parts(const std::string& path,
+                                             const Eigen::Vector3f& scale) {
+  try {
+    return from_bytes(run_in_child([&] { return to_bytes(parse_obj_parts(path, scale)); },
+                                   kMeshImportTimeoutS, kMeshImportMemoryBytes));
+  } catch (const ChildProcessFailed& e) {
+    throw std::runtime_error("cannot read '" + path + "': " + e.what());
+  }
 }
 
 }  // namespace graspd

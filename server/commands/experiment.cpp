@@ -213,9 +213,12 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   run.results = run_experiments(run.data, paper_experiments(), run.options, features);
   const double learning_s = since(learning_start);
   print_auc_table(run.results);
-  if (!o.out.empty())
-    for (const std::string& note : write_experiment_report(run, features, o.out))
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    const ConfinedDir out = ConfinedDir::open_root(o.out, o.out);
+    for (const std::string& note : write_experiment_report(run, features, out).notes)
       std::fprintf(stderr, "note: %s\n", note.c_str());
+  }
   std::fprintf(stderr, "data %.1f s, learning %.1f s%s\n", data_s, learning_s,
                o.out.empty() ? "" : ("; report in " + o.out + "/report.md").c_str());
   return 0;

@@ -1,13 +1,16 @@
 // experiment_report.cpp — report.md, attempts.csv, the libsvm files and the plots.
 #include "server/common/experiment_report.h"
 
+#include <stdlib.h>  // mkdtemp
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
+#include <iterator>
 #include <sstream>
 
+#include "core/common/sha256.h"
 #include "physics/experiments/attempt_features.h"
 #include "physics/sweeps/paper_sweeps.h"
 #include "server/common/experiment_html.h"
@@ -25,15 +28,32 @@ std::string format(const char* pattern, auto... values) {
   return text;
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-  const fs::path part = path.string() + ".part";
-  {
-    std::ofstream out(part, std::ios::trunc | std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write '" + part.string() + "'");
+// The PNG copy of an SVG plot, drawn by the browser in a private temporary folder (the browser
+// writes by path; the report folder is written only by descriptor). "" with `error` set when
+// there is no browser or it failed.
+std::string png_of_svg(const std::string& svg, std::string& error) {
+  std::string folder = (fs::temp_directory_path() / "graspd-plot-XXXXXX").string();
+  if (!mkdtemp(folder.data())) {
+    error = "cannot create a temporary folder for the plots";
+    return "";
   }
-  fs::rename(part, path);
+  const fs::path svg_path = fs::path(folder) / "plot.svg", png_path = fs::path(folder) / "plot.png";
+  std::string png;
+  {
+    std::ofstream(svg_path, std::ios::binary) << svg;
+    const BrowserResult drawn =
+        screenshot(svg_path.string(), png_path.string(), kRocSvgWidth, kRocSvgHeight);
+    if (!drawn.ok) {
+      error = drawn.error;
+    } else {
+      std::ifstream in(png_path, std::ios::binary);
+      png.assign(std::istreambuf_iterator<char>(in), {});
+      if (png.empty()) error = "the browser wrote no PNG";
+    }
+  }
+  std::error_code ignored;
+  fs::remove_all(folder, ignored);
+  return png;
 }
 
 void data_tables(std::ostringstream& md, const ExperimentRun& run) {
@@ -240,37 +260,46 @@ std::string experiment_markdown(const ExperimentRun& run) {
   return md.str();
 }
 
-std::vector<std::string> write_experiment_report(const ExperimentRun& run,
-                                                 ExperimentCache& features,
-                                                 const std::string& dir) {
-  std::vector<std::string> notes;
-  const fs::path root(dir);
-  fs::create_directories(root / "features");
-  fs::create_directories(root / "models");
-  std::set<std::string> written;  // 4→4 and 4→5 share their models
+WrittenReport write_experiment_report(const ExperimentRun& run, ExperimentCache& features,
+                                      const ConfinedDir& dir) {
+  WrittenReport written;
+  const ConfinedDir models = dir.make_subdir("models");
   for (const ExperimentResult& result : run.results)
     for (const RowResult& row : result.rows) {
       const std::string name = result.spec.train_angles + "_" + row.row;
-      if (written.insert(name).second)
-        write_file(root / "models" / (name + ".model"), serialize_svm_model(row.search.model));
+      if (written.model_sha256.count(name)) continue;  // 4→4 and 4→5 share their models
+      const std::string text = serialize_svm_model(row.search.model);
+      models.write_file(name + ".model", text);
+      written.model_sha256[name] = sha256_hex(text);
     }
-  write_file(root / "results.json", experiment_results_json(run).dump(2) + "\n");
-  write_file(root / "report.md", experiment_markdown(run));
-  write_file(root / "report.html", experiment_html(run));
+  dir.write_file("results.json", experiment_results_json(run).dump(2) + "\n");
+  dir.write_file("report.md", experiment_markdown(run));
+  dir.write_file("report.html", experiment_html(run));
   const std::vector<std::string>& rows =
       run.options.rows.empty() ? feature_row_names() : run.options.rows;
-  write_file(root / "attempts.csv", attempts_csv(run, features, rows));
+  throw_if_stopped(features.stop());
+  dir.write_file("attempts.csv", attempts_csv(run, features, rows));
+  bool drawing = true;  // until the first plot fails: said once
   for (const ExperimentResult& result : run.results) {
-    const fs::path svg = root / (roc_file_stem(result.spec) + ".svg");
-    write_file(svg, roc_svg(result, plotted_rows()));
-    const fs::path png = root / (roc_file_stem(result.spec) + ".png");
-    if (!notes.empty()) continue;  // no browser: said once
-    const BrowserResult drawn = screenshot(svg, png, kRocSvgWidth, kRocSvgHeight);
-    if (!drawn.ok) notes.push_back("no PNG plots: " + drawn.error);
+    const std::string svg = roc_svg(result, plotted_rows());
+    dir.write_file(roc_file_stem(result.spec) + ".svg", svg);
+    if (!drawing) continue;
+    throw_if_stopped(features.stop());
+    std::string error;
+    const std::string png = png_of_svg(svg, error);
+    if (png.empty()) {
+      written.notes.push_back("no PNG plots: " + error);
+      drawing = false;
+      continue;
+    }
+    dir.write_file(roc_file_stem(result.spec) + ".png", png);
   }
-  for (const std::string& row : rows)
-    write_file(root / "features" / (row + ".libsvm"), libsvm_text(run, features, row));
-  return notes;
+  const ConfinedDir feature_files = dir.make_subdir("features");
+  for (const std::string& row : rows) {
+    throw_if_stopped(features.stop());
+    feature_files.write_file(row + ".libsvm", libsvm_text(run, features, row));
+  }
+  return written;
 }
 
 }  // namespace graspd

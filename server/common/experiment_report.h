@@ -9,13 +9,17 @@
 //   attempts.csv          every attempt of every angle set: where, what roll, what happened
 //   features/<row>.libsvm each feature row in libsvm's text format, rows as in attempts.csv
 //   models/<name>.model   each trained classifier (svm_classifier.h's text form)
-// so that any other tool can redo the learning. Written to DIR (created if needed); files of
-// the same names are replaced, each through a temporary file and a rename.
+// so that any other tool can redo the learning. Written into a ConfinedDir (core/common/
+// confined_dir.h): no symlink inside it is followed, each file appears whole through a temporary
+// file and a rename, and files of the same names are replaced. The PNG plots are drawn in a
+// private temporary folder and copied in.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
+#include "core/common/confined_dir.h"
 #include "server/common/experiment_json.h"
 
 namespace graspd {
@@ -30,10 +34,15 @@ std::vector<std::string> model_names(const ExperimentRun& run);
 // The file name of an experiment's plot without its extension: "roc_4to5".
 std::string roc_file_stem(const ExperimentSpec& spec);
 
-// Throws std::runtime_error naming the file that could not be written. Returns notes on what
-// could not be made (the PNG plots without a browser).
-std::vector<std::string> write_experiment_report(const ExperimentRun& run,
-                                                 ExperimentCache& features, const std::string& dir);
+struct WrittenReport {
+  std::vector<std::string> notes;  // what could not be made (the PNG plots without a browser)
+  std::map<std::string, std::string> model_sha256;  // model name → SHA-256 of its file's bytes
+};
+
+// Throws ConfinedFileError naming the file that could not be written (its kind says whether the
+// disk is full), and Cancelled once features.stop() is set.
+WrittenReport write_experiment_report(const ExperimentRun& run, ExperimentCache& features,
+                                      const ConfinedDir& dir);
 
 // report.md's text, for printing.
 std::string experiment_markdown(const ExperimentRun& run);

@@ -35,6 +35,16 @@ RecordContext sweep_record_context(const SweepConfig& config, const std::string&
           config.object_set, to_string(config.sampler)};
 }
 
+std::pair<GraspOutcome, GraspReason> outcome_of(const nlohmann::json& j) {
+  if (!j.contains("outcome") || !j["outcome"].is_string() || !j.contains("reason") ||
+      !j["reason"].is_string())
+    throw std::invalid_argument("a grasp record needs the strings 'outcome' and 'reason'");
+  return {enum_named(j["outcome"].get<std::string>(), GraspOutcome::success,
+                     GraspOutcome::unfeasible, "outcome"),
+          enum_named(j["reason"].get<std::string>(), GraspReason::none, GraspReason::out_of_reach,
+                     "reason")};
+}
+
 GraspRecord record_from_json(const nlohmann::json& j) {
   GraspRecord r;
   r.object = j.at("object").get<std::string>();
@@ -47,10 +57,7 @@ GraspRecord record_from_json(const nlohmann::json& j) {
   r.point = vector3(j.at("point"));
   r.normal = vector3(j.at("normal"));
   r.roll_deg = j.at("roll_deg").get<double>();
-  r.outcome = enum_named(j.at("outcome").get<std::string>(), GraspOutcome::success,
-                         GraspOutcome::unfeasible, "outcome");
-  r.reason = enum_named(j.at("reason").get<std::string>(), GraspReason::none,
-                        GraspReason::out_of_reach, "reason");
+  std::tie(r.outcome, r.reason) = outcome_of(j);
   r.approach_stop = enum_named(j.at("approach_stop").get<std::string>(), ApproachStop::full_depth,
                                ApproachStop::support_contact, "approach stop");
   r.grasp_depth_m = j.at("grasp_depth_m").get<double>();

@@ -33,6 +33,10 @@ RecordContext sweep_record_context(const SweepConfig& config, const std::string&
 
 nlohmann::json to_json(const GraspRecord& record, const RecordContext& context);
 
+// A record's outcome and reason, strictly: std::invalid_argument when either is missing, not a
+// string, or not a name to_json writes.
+std::pair<GraspOutcome, GraspReason> outcome_of(const nlohmann::json& record);
+
 // The record's own fields back from to_json's shape (its `physics` is left at the defaults: the
 // caller compares physics_json). Throws nlohmann::json::exception on a missing or ill-typed
 // field and std::invalid_argument on an unknown outcome, reason or approach stop.

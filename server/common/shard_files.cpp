@@ -1,20 +1,49 @@
 // shard_files.cpp — whole-or-absent writes, folder inputs and shard completeness.
 #include "server/common/shard_files.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <stdexcept>
+
+#include "core/common/confined_dir.h"
 
 namespace graspd {
 
 namespace fs = std::filesystem;
 
-std::string read_file_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read '" + path.string() + "'");
-  return {std::istreambuf_iterator<char>(in), {}};
+namespace {
+
+// The folder `path` is in, as a path open_root takes ("." for a bare file name).
+fs::path folder_of(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+}  // namespace
+
+std::string read_file_bytes(const fs::path& path, std::size_t max_bytes) {
+  // The user's own link is followed: resolve it, then read the file itself without a link.
+  std::error_code ec;
+  const fs::path target = fs::canonical(path, ec);
+  if (ec) throw std::runtime_error("cannot read '" + path.string() + "': " + ec.message());
+  return read_named_file(target.parent_path(), target.filename().string(), max_bytes);
+}
+
+std::string read_named_file(const fs::path& folder, const std::string& name,
+                            std::size_t max_bytes) {
+  try {
+    return ConfinedDir::open_root(folder, folder.string()).read_file(name, max_bytes);
+  } catch (const ConfinedFileError& e) {
+    throw std::runtime_error(std::string("cannot read ") + e.what());
+  }
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  struct stat sa {
+  }, sb{};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
 }
 
 void write_file_atomically(const fs::path& path, const std::string& text) {
@@ -22,18 +51,12 @@ void write_file_atomically(const fs::path& path, const std::string& text) {
 }
 
 void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& write) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open '" + temporary.string() + "' for writing");
-    write(out);
-    if (!out) throw std::runtime_error("writing '" + temporary.string() + "' failed");
+  const fs::path folder = folder_of(path);
+  try {
+    ConfinedDir::open_root(folder, folder.string()).write_file(path.filename().string(), write);
+  } catch (const ConfinedFileError& e) {
+    throw std::runtime_error(std::string("cannot write ") + e.what());
   }
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec)
-    throw std::runtime_error("cannot rename '" + temporary.string() + "' to '" + path.string() +
-                             "': " + ec.message());
 }
 
 bool ends_with(const std::string& text, const std::string& suffix) {

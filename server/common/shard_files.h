@@ -1,6 +1,12 @@
 // shard_files.h — what the two kinds of shard files (a sweep's records, shard_records.h; the
 // learning stage's grid scores, grid_shards.h) share on disk: files written whole or not at
 // all, inputs given as files or folders, and the check that shards 0 … N-1 are each there once.
+//
+// Shard files come from other machines, so they are data, not instructions: every read is of
+// a regular file and bounded in size (a named /dev/zero or FIFO is refused, not read for ever);
+// a file a manifest names is one plain name read from the manifest's own folder without
+// following a link; and every write goes to a fresh O_EXCL temporary file renamed into place
+// (core/common/confined_dir.h), so nothing planted at a temporary name redirects it.
 #pragma once
 
 #include <cstddef>
@@ -12,11 +18,26 @@
 
 namespace graspd {
 
-// Throws std::runtime_error naming the file when it cannot be read.
-std::string read_file_bytes(const std::filesystem::path& path);
+// The largest shard file read: a records file of 500,000 attempts is about 1 GB.
+inline constexpr std::size_t kMaxShardFileBytes = std::size_t{4} << 30;
 
-// Writes `text` to a temporary file beside `path` and renames it into place, so `path` is whole
-// or absent. Throws std::runtime_error naming the file when either step fails.
+// A file the user named (a link to a regular file is followed: the user chose it). Throws
+// std::runtime_error naming the file when it cannot be read, is not a regular file, or holds
+// more than max_bytes.
+std::string read_file_bytes(const std::filesystem::path& path,
+                            std::size_t max_bytes = kMaxShardFileBytes);
+
+// The file `name` that another file in `folder` names: one plain component (no '/', '.' or
+// '..'), read without following a link. Throws std::runtime_error as read_file_bytes does.
+std::string read_named_file(const std::filesystem::path& folder, const std::string& name,
+                            std::size_t max_bytes = kMaxShardFileBytes);
+
+// True when both paths name the same existing file (device and inode).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+// Writes `text` to a fresh temporary file beside `path` and renames it into place, so `path` is
+// whole or absent; an existing `path` that is a symlink or not a regular file is refused.
+// Throws std::runtime_error naming the file when any step fails.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 // The same, with `write` streaming the contents.
 void write_file_atomically(const std::filesystem::path& path,

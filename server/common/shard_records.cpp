@@ -1,4 +1,4 @@
-// shard_records.cpp — shard manifests and the merge of shard records files.
+// shard_records.cpp — a finished shard's manifest, and the merge of shard records files.
 #include "server/common/shard_records.h"
 
 #include <algorithm>
@@ -19,8 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr const char* kManifestSuffix = ".shard.json";
-constexpr int kManifestFormat = 1;
+constexpr const char* kManifestSuffix = kShardManifestSuffix;
 
 std::runtime_error error(const std::string& what) {
   return std::runtime_error(what);
@@ -63,10 +62,6 @@ void check_same_sweep(const ShardManifest& a, const fs::path& a_path, const Shar
 
 }  // namespace
 
-std::string shard_manifest_path(const std::string& records_path) {
-  return records_path + kManifestSuffix;
-}
-
 ShardManifest shard_manifest(const std::string& command, const SweepShard& shard,
                              std::size_t attempts_total, std::uint64_t plan_hash,
                              const RecordsWriter& writer, const std::string& records_path,
@@ -84,59 +79,55 @@ ShardManifest shard_manifest(const std::string& command, const SweepShard& shard
   return m;
 }
 
-void write_shard_manifest(const ShardManifest& m, const std::string& records_path) {
-  const json doc = {{"graspd_shard_manifest", kManifestFormat},
-                    {"command", m.command},
-                    {"shard", m.shard.index},
-                    {"shards", m.shard.count},
-                    {"attempts_total", m.attempts_total},
-                    {"attempts", m.attempts},
-                    {"plan_digest", m.plan_digest},
-                    {"records_file", m.records_file},
-                    {"records_digest", m.records_digest},
-                    {"graspd_version", m.graspd_version},
-                    {"configuration", m.configuration}};
-  write_file_atomically(shard_manifest_path(records_path), doc.dump(2) + '\n');
+namespace {
+
+// The attempt numbers and lines of one shard's records, checked against its manifest.
+std::vector<std::pair<std::size_t, std::string>> shard_lines(const ShardManifest& m,
+                                                             const std::string& bytes,
+                                                             const std::string& shown) {
+  if (hex_digest(fnv1a(bytes)) != m.records_digest)
+    throw error("'" + shown + "' changed after shard " + m.shard.text() +
+                " finished (its digest is not the manifest's): run that shard again");
+  std::vector<std::pair<std::size_t, std::string>> out;
+  std::istringstream in(bytes);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line); ++n) {
+    if (n >= m.attempts)
+      throw error("'" + shown + "' has more records than its manifest's " +
+                  std::to_string(m.attempts));
+    json attempt;
+    try {
+      attempt = json::parse(line).at("attempt");
+    } catch (const json::exception& e) {
+      throw error("'" + shown + "' line " + std::to_string(n + 1) + " is not a grasp record (" +
+                  e.what() + ")");
+    }
+    // Whole, in range, this shard's, and after the line before (a shard writes in order).
+    const bool whole =
+        attempt.is_number_unsigned() && attempt.get<std::uint64_t>() < m.attempts_total;
+    const auto index = whole ? static_cast<std::size_t>(attempt.get<std::uint64_t>()) : 0;
+    if (!whole || !m.shard.holds(index) || (!out.empty() && index <= out.back().first))
+      throw error("'" + shown + "' line " + std::to_string(n + 1) + " holds attempt " +
+                  attempt.dump() + ", which is not shard " + m.shard.text() + "'s next to hold");
+    out.emplace_back(index, std::move(line));
+  }
+  if (n != m.attempts)
+    throw error("'" + shown + "' has " + std::to_string(n) + " records, its manifest " +
+                std::to_string(m.attempts));
+  return out;
 }
 
-ShardManifest read_shard_manifest(const std::string& path) {
-  json doc;
-  try {
-    doc = json::parse(read_file_bytes(path));
-  } catch (const json::exception& e) {
-    throw error("'" + path + "' is not a shard manifest (" + e.what() + ")");
-  }
-  try {
-    if (doc.at("graspd_shard_manifest").get<int>() != kManifestFormat)
-      throw error("'" + path + "' has manifest format " + doc.at("graspd_shard_manifest").dump() +
-                  ", this graspd reads " + std::to_string(kManifestFormat));
-    ShardManifest m;
-    m.command = doc.at("command").get<std::string>();
-    m.shard.index = doc.at("shard").get<std::size_t>();
-    m.shard.count = doc.at("shards").get<std::size_t>();
-    m.attempts_total = doc.at("attempts_total").get<std::size_t>();
-    m.attempts = doc.at("attempts").get<std::size_t>();
-    m.plan_digest = doc.at("plan_digest").get<std::string>();
-    m.records_file = doc.at("records_file").get<std::string>();
-    m.records_digest = doc.at("records_digest").get<std::string>();
-    m.graspd_version = doc.at("graspd_version").get<std::string>();
-    m.configuration = doc.value("configuration", json::object());
-    if (m.shard.count == 0 || m.shard.index >= m.shard.count ||
-        m.attempts != m.shard.attempts_of(m.attempts_total))
-      throw error("'" + path + "' is inconsistent: shard " + m.shard.text() + " of " +
-                  std::to_string(m.attempts_total) + " attempts cannot hold " +
-                  std::to_string(m.attempts));
-    return m;
-  } catch (const json::exception& e) {
-    throw error("'" + path + "' is not a shard manifest (" + e.what() + ")");
-  }
-}
+}  // namespace
 
 MergeSummary merge_shard_records(const std::vector<std::string>& inputs,
                                  const std::string& out_path) {
   const std::vector<fs::path> paths = manifest_paths(inputs);
   std::vector<ShardManifest> manifests;
-  for (const fs::path& path : paths) manifests.push_back(read_shard_manifest(path.string()));
+  for (const fs::path& path : paths) {
+    if (same_file(path, out_path))
+      throw error("the output '" + out_path + "' is the shard manifest '" + path.string() + "'");
+    manifests.push_back(read_shard_manifest(path.string()));
+  }
 
   std::vector<std::size_t> indices;
   for (std::size_t k = 0; k < manifests.size(); ++k) {
@@ -146,40 +137,27 @@ MergeSummary merge_shard_records(const std::vector<std::string>& inputs,
   const std::size_t count = manifests.front().shard.count;
   check_every_shard_once(indices, paths, count, "shard");
 
-  const std::size_t total = manifests.front().attempts_total;
-  std::vector<std::optional<std::string>> lines(total);
+  // Every shard is there once and each holds its share, so the lines read are the whole sweep:
+  // what is allocated follows what was read, not what a manifest claims.
+  std::vector<std::pair<std::size_t, std::string>> lines;
   for (std::size_t k = 0; k < manifests.size(); ++k) {
     const ShardManifest& m = manifests[k];
-    const fs::path records = paths[k].parent_path() / m.records_file;
-    if (fs::weakly_canonical(records) == fs::weakly_canonical(out_path))
+    const fs::path folder = paths[k].has_parent_path() ? paths[k].parent_path() : fs::path(".");
+    const fs::path records = folder / m.records_file;
+    if (same_file(records, out_path))
       throw error("the output '" + out_path + "' is one of the shards' records files");
-    const std::string bytes = read_file_bytes(records);
-    if (hex_digest(fnv1a(bytes)) != m.records_digest)
-      throw error("'" + records.string() + "' changed after shard " + m.shard.text() +
-                  " finished (its digest is not the manifest's): run that shard again");
-    std::istringstream in(bytes);
-    std::size_t n = 0;
-    for (std::string line; std::getline(in, line); ++n) {
-      std::size_t attempt = 0;
-      try {
-        attempt = json::parse(line).at("attempt").get<std::size_t>();
-      } catch (const json::exception& e) {
-        throw error("'" + records.string() + "' line " + std::to_string(n + 1) +
-                    " is not a grasp record (" + e.what() + ")");
-      }
-      if (attempt >= total || !m.shard.holds(attempt) || lines[attempt])
-        throw error("'" + records.string() + "' line " + std::to_string(n + 1) + " holds attempt " +
-                    std::to_string(attempt) + ", which is not shard " + m.shard.text() +
-                    "'s to hold");
-      lines[attempt] = std::move(line);
-    }
-    if (n != m.attempts)
-      throw error("'" + records.string() + "' has " + std::to_string(n) +
-                  " records, its manifest " + std::to_string(m.attempts));
+    for (auto& line : shard_lines(m, read_named_file(folder, m.records_file), records.string()))
+      lines.push_back(std::move(line));
   }
+  std::sort(lines.begin(), lines.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  const std::size_t total = manifests.front().attempts_total;
+  if (lines.size() != total)
+    throw error("the shards hold " + std::to_string(lines.size()) + " records of " +
+                std::to_string(total));
 
   write_file_atomically(out_path, [&](std::ostream& out) {
-    for (const std::optional<std::string>& line : lines) out << *line << '\n';
+    for (const auto& [attempt, line] : lines) out << line << '\n';
   });
   return {count, total, manifests.front().plan_digest};
 }

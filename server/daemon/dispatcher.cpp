@@ -90,22 +90,46 @@ std::string Dispatcher::run(const Handler& handler, const json& id, bool notify,
 }
 
 void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSession>& session) {
-  json id;
-  bool notify = false;
+  if (std::optional<PreparedRequest> request = prepare(line, session))
+    dispatch(std::move(*request), session);
+}
+
+std::optional<PreparedRequest> Dispatcher::prepare(const std::string& line,
+                                                   const std::shared_ptr<ClientSession>& session) {
+  PreparedRequest out;
   try {
-    proto::Request request = proto::parse_request(line, id);
-    notify = request.is_notification;
-    const proto::MethodSpec* spec = find_served_method(request.method);
-    if (!spec)
+    proto::Request request = proto::parse_request(line, out.id);
+    out.notify = request.is_notification;
+    out.spec = find_served_method(request.method);
+    if (!out.spec)
       throw RpcError(ErrorCode::method_not_found,
                      "unknown method '" + request.method + "' (rpc.discover lists them)");
     if (!session->authenticated && request.method != "session.auth")
       throw RpcError(ErrorCode::unauthorized,
                      "this server needs an access token: call session.auth first");
-    proto::validate_params(*spec, request.params);
-    const Handler& handler = handlers_.at(spec->name);
-    if (!spec->runs_on_worker) {
-      if (std::string reply = run(handler, id, notify, request.params, *session, spec->name);
+    proto::validate_params(*out.spec, request.params);
+    out.params = std::move(request.params);
+    return out;
+  } catch (const RpcError& e) {
+    if (!out.notify)
+      session->reply(proto::to_line(proto::make_error(out.id, e.code(), e.what(), e.data())));
+  } catch (const std::exception& e) {
+    services_.log->error("request failed: {}", e.what());
+    if (!out.notify)
+      session->reply(
+          proto::to_line(proto::make_error(out.id, ErrorCode::internal_error, e.what())));
+  }
+  return std::nullopt;
+}
+
+void Dispatcher::dispatch(PreparedRequest request, const std::shared_ptr<ClientSession>& session) {
+  const json& id = request.id;
+  const bool notify = request.notify;
+  try {
+    const proto::MethodSpec& spec = *request.spec;
+    const Handler& handler = handlers_.at(spec.name);
+    if (!spec.runs_on_worker) {
+      if (std::string reply = run(handler, id, notify, request.params, *session, spec.name);
           !reply.empty())
         session->reply(std::move(reply));
       return;
@@ -118,7 +142,7 @@ void Dispatcher::handle(const std::string& line, const std::shared_ptr<ClientSes
     ++session->pending;
     ++services_.pending_requests;
     services_.pool.submit_interactive([this, &handler, id, notify, session,
-                                       params = std::move(request.params), method = spec->name] {
+                                       params = std::move(request.params), method = spec.name] {
       std::string reply = run(handler, id, notify, params, *session, method);
       // Counted down before the answer leaves: a client that reads it sees the request done.
       --session->pending;

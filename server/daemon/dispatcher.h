@@ -4,7 +4,12 @@
 // queue for expensive ones. Every failure becomes a JSON-RPC error; nothing a client sends can
 // throw past the dispatcher.
 //
-// Thread safety: handle() is called from the network thread; handlers may run on workers.
+// The two halves are separate so that a long line can be parsed off the network thread
+// (network.cpp): prepare() (parse, look up, check, validate) may run on any thread; dispatch()
+// runs on the network thread, where cheap handlers run.
+//
+// Thread safety: handle() and dispatch() are called from the network thread, prepare() from
+// any thread; handlers may run on workers.
 #pragma once
 
 #include <atomic>
@@ -12,9 +17,11 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "proto/jsonrpc.h"
+#include "proto/schema.h"
 #include "server/daemon/connection.h"
 #include "server/daemon/services.h"
 
@@ -45,11 +52,26 @@ void add_descriptor_handlers(HandlerTable& table, Services& services);
 void add_job_handlers(HandlerTable& table, Services& services);
 void add_model_handlers(HandlerTable& table, Services& services);
 
+// A request that parsed and passed its method's checks, ready to run.
+struct PreparedRequest {
+  nlohmann::json id;
+  bool notify = false;
+  const proto::MethodSpec* spec = nullptr;
+  nlohmann::json params;
+};
+
 class Dispatcher {
  public:
   // Throws std::logic_error when the handlers and proto's method table disagree.
   explicit Dispatcher(Services& services);
+  // prepare() then dispatch().
   void handle(const std::string& line, const std::shared_ptr<ClientSession>& session);
+  // The request, or nullopt once its error has been sent (malformed, unknown method, not
+  // authenticated, invalid parameters).
+  std::optional<PreparedRequest> prepare(const std::string& line,
+                                         const std::shared_ptr<ClientSession>& session);
+  // Runs a cheap method here and queues an expensive one on the worker pool.
+  void dispatch(PreparedRequest request, const std::shared_ptr<ClientSession>& session);
 
  private:
   // The answer line ("" for a notification).

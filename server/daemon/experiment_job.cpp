@@ -3,10 +3,12 @@
 
 #include <filesystem>
 #include <mutex>
-#include <regex>
 
+#include "core/common/cancellation.h"
 #include "physics/experiments/attempt_features.h"
 #include "server/common/experiment_report.h"
+#include "server/common/grasp_record_json.h"
+#include "server/daemon/report_folders.h"
 #include "server/daemon/service_error.h"
 #include "server/daemon/sweep_job.h"
 
@@ -15,26 +17,24 @@ namespace {
 
 using nlohmann::json;
 
-GraspOutcome parse_outcome(const std::string& text) {
-  for (const GraspOutcome o :
-       {GraspOutcome::success, GraspOutcome::failed, GraspOutcome::unfeasible})
-    if (text == to_string(o)) return o;
-  throw std::runtime_error("a stored record has the unknown outcome '" + text + "'");
-}
-
-GraspReason parse_reason(const std::string& text) {
-  for (int r = 0; r <= static_cast<int>(GraspReason::out_of_reach); ++r)
-    if (text == to_string(static_cast<GraspReason>(r))) return static_cast<GraspReason>(r);
-  return GraspReason::none;
-}
-
 class ExperimentWork : public JobWork {
  public:
   std::unique_ptr<SweepWork> sweep;
   ExperimentRun settings;  // everything but data and results
-  std::filesystem::path report_dir;
-  std::string report_name;
+  std::filesystem::path data_dir;
+  std::string report_name;  // "" until bind() gives the default
+  bool named_by_client = false;
+  nlohmann::json params;
   int threads = 0;
+
+  void bind(const std::string& job) override {
+    job_ = job;
+    if (report_name.empty()) report_name = default_report_name(job, params);
+  }
+  [[nodiscard]] std::vector<std::string> claims() const override {
+    if (report_name.empty()) return {};
+    return {"reports/" + report_name};
+  }
 
   std::size_t plan() override {
     const std::size_t attempts = sweep->plan();
@@ -45,7 +45,8 @@ class ExperimentWork : public JobWork {
 
   json run(std::size_t task) override {
     if (task < sweep->index.size()) return sweep->run(task);
-    return learn();
+    if (!learned_) learned_ = learn();
+    return publish(*learned_);
   }
 
   [[nodiscard]] std::vector<std::string> objects() const override { return sweep->objects(); }
@@ -56,15 +57,27 @@ class ExperimentWork : public JobWork {
   void recorded(std::size_t task, const json& record) override {
     std::lock_guard lock(mutex_);
     if (task >= outcomes_.size()) return;  // the learning task's own record
-    outcomes_[task] = {parse_outcome(record.value("outcome", "")),
-                       parse_reason(record.value("reason", "none"))};
+    try {
+      outcomes_[task] = outcome_of(record);
+    } catch (const std::invalid_argument& e) {  // said by the learning, which then fails
+      if (bad_record_.empty()) bad_record_ = "record " + std::to_string(task) + ": " + e.what();
+    }
   }
 
  private:
-  json learn() {
-    ExperimentRun run = settings;
+  // What the learning computed, kept so that a report the disk refused is written again
+  // without learning again.
+  struct Learned {
+    ExperimentRun run;
+    std::unique_ptr<ExperimentCache> features;
+  };
+
+  Learned learn() {
+    Learned out{settings, std::make_unique<ExperimentCache>(threads, &stop_requested)};
+    ExperimentRun& run = out.run;
     {
       std::lock_guard lock(mutex_);
+      if (!bad_record_.empty()) throw std::runtime_error(bad_record_);
       std::size_t task = 0;
       for (std::size_t part = 0; part < sweep->plans.size(); ++part) {
         AngleSetData set{sweep->parts[part].angle_set_name, sweep->plans[part], {}};
@@ -87,19 +100,35 @@ class ExperimentWork : public JobWork {
       }
     }
     run.physics = run.data.front().plan.physics;
-    ExperimentCache features(threads);
-    run.results = run_experiments(run.data, paper_experiments(), run.options, features);
-    const std::vector<std::string> notes = write_experiment_report(run, features, report_dir);
-    json models = json::array();
-    for (const std::string& model : model_names(run)) models.push_back(model);
-    return {{"results", experiment_results_json(run)},
-            {"report_dir", "reports/" + report_name},
-            {"models", models},
-            {"notes", notes}};
+    run.results = run_experiments(run.data, paper_experiments(), run.options, *out.features);
+    return out;
   }
 
+  json publish(Learned& learned) {
+    WrittenReport written;
+    const std::string folder = publish_report(
+        data_dir, job_, report_name, !named_by_client,
+        [&](const ConfinedDir& dir) {
+          written = write_experiment_report(learned.run, *learned.features, dir);
+        },
+        [&] { throw_if_stopped(&stop_requested); });
+    json models = json::array(), digests = json::object();
+    for (const std::string& model : model_names(learned.run)) {
+      models.push_back(model);
+      digests[model] = written.model_sha256.at(model);
+    }
+    return {{"results", experiment_results_json(learned.run)},
+            {"report_dir", "reports/" + folder},
+            {"models", models},
+            {"model_sha256", digests},
+            {"notes", written.notes}};
+  }
+
+  std::string job_;
+  std::optional<Learned> learned_;  // only the learning task touches it
   std::mutex mutex_;
   std::vector<std::optional<std::pair<GraspOutcome, GraspReason>>> outcomes_;
+  std::string bad_record_;  // the first record whose outcome could not be read
 };
 
 template <typename T>
@@ -113,9 +142,9 @@ T value_of(const json& params, const char* key, T fallback) {
 
 }  // namespace
 
-std::string default_report_name(const json& params) {
-  return std::string("experiment-") + (value_of(params, "scaled", false) ? "scaled" : "paper") +
-         "-seed" + std::to_string(value_of(params, "seed", std::uint64_t{1}));
+std::string default_report_name(const std::string& job, const json& params) {
+  return job + "-" + (value_of(params, "scaled", false) ? "scaled" : "paper") + "-seed" +
+         std::to_string(value_of(params, "seed", std::uint64_t{1}));
 }
 
 std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectRegistry& registry,
@@ -162,10 +191,18 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   if (s.options.bootstrap_resamples < 1 || s.options.bootstrap_resamples > 100000)
     refuse_params("'bootstrap' must be 1…100000");
 
-  work->report_name = value_of(params, "report", default_report_name(params));
-  if (!std::regex_match(work->report_name, std::regex("[A-Za-z0-9_-][A-Za-z0-9_.-]{0,63}")))
-    refuse_params("'report' must be a directory name of 1…64 letters, digits, '.', '_' or '-'");
-  work->report_dir = registry.context().data_dir / "reports" / work->report_name;
+  work->params = params;
+  work->data_dir = registry.context().data_dir;
+  if (params.contains("report")) {
+    work->report_name = value_of(params, "report", std::string());
+    work->named_by_client = true;
+    if (!is_report_name(work->report_name))
+      refuse_params(
+          "'report' must be a directory name of 1…64 letters, digits, '.', '_' or '-' that does "
+          "not start with '.'");
+    check_report_name_free(work->data_dir, work->report_name);
+  }
+  value_of(params, "seed", std::uint64_t{1});  // checked now: the default name uses it
   return work;
 }
 

@@ -5,8 +5,17 @@
 // of a sweep job with `paper: true` (sweep_job.h), and one last task that learns: it starts
 // once every attempt has its record, rebuilds the data set from the plan and the records
 // (after a restart, from the stored ones), runs the four experiments and writes the report
-// directory (common/experiment_report.h) to DATA_DIR/reports/<report>, models included. Its
-// record is {"results": results.json, "report_dir", "models": [ids]}.
+// directory (common/experiment_report.h) to DATA_DIR/reports/<report>, models included
+// (report_folders.h: whole or absent, never over another folder, no link followed). Its record
+// is {"results": results.json, "report_dir", "models": [names], "model_sha256": {name: hex},
+// "notes"}: the digests let model.list and grasp.plan refuse a model file replaced since.
+//
+// The report folder belongs to the job: by default "<job>-<paper|scaled>-seed<N>" (a job id
+// never repeats; a taken name gets a "-2" suffix), or the `report` name given, which is refused
+// at submit when the folder exists or an unfinished job claims it. A cancel or a shutdown stops
+// the learning at its next training; a cancelled job writes nothing more. A full disk while the
+// report is written pauses the jobs (job_manager.h) and the writing is retried, not the
+// learning.
 //
 // Parameters: scaled, object_set, seed, noise, physics (as sweep.start's), rows, folds, grid
 // ("authors" or "extended"), bootstrap, report (a directory name).
@@ -26,7 +35,8 @@ std::unique_ptr<JobWork> make_experiment_job(const nlohmann::json& params,
                                              const ObjectRegistry& objects, TaskPool& pool,
                                              const Limits& limits);
 
-// The default report directory name for these parameters: experiment-<paper|scaled>-seed<N>.
-std::string default_report_name(const nlohmann::json& params);
+// The default report directory name of job `job` with these parameters:
+// <job>-<paper|scaled>-seed<N>.
+std::string default_report_name(const std::string& job, const nlohmann::json& params);
 
 }  // namespace graspd::server

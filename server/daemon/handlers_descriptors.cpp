@@ -176,14 +176,17 @@ void write_to_file(const OutputTarget& target, const std::optional<OutputTarget>
   }
   const auto method = std::string(to_string(params.method));
   std::string sidecar_text;
-  write_output_file(target, [&](std::ostream& file) {
-    DescriptorStreamWriter writer(file, format, method, static_cast<int>(set.values.rows()),
-                                  queries.size(), parameters);
-    writer.write(set, {indices, angles});
-    writer.finish();
-    if (sidecar) sidecar_text = writer.sidecar_json(target.name);
-  });
-  if (sidecar) write_output_file(*sidecar, [&](std::ostream& file) { file << sidecar_text; });
+  std::vector<OutputContents> files{
+      {&target, [&](std::ostream& file) {
+         DescriptorStreamWriter writer(file, format, method, static_cast<int>(set.values.rows()),
+                                       queries.size(), parameters);
+         writer.write(set, {indices, angles});
+         writer.finish();
+         if (sidecar) sidecar_text = writer.sidecar_json(target.name);
+       }}};
+  // Written second, after the descriptors gave its text; neither file appears without the other.
+  if (sidecar) files.push_back({&*sidecar, [&](std::ostream& file) { file << sidecar_text; }});
+  write_output_files(files);
 }
 
 // The values in the answer: JSON arrays (invalid rows null) or base64 float32.

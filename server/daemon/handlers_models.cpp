@@ -1,15 +1,21 @@
 // handlers_models.cpp — model.list and grasp.plan: the classifiers a finished experiment job
 // trained (experiment_job.h) and kept in its report directory, and the model as a grasp planner:
 // scoring candidate grasps (cloud points × rolls) on a cloud object and returning the best.
+//
+// A model is read from its job's report folder through report_folders.h (no link followed)
+// and checked against the SHA-256 the job's record kept: a file replaced since is an error
+// (model.list says "changed"), never a silent other model.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <optional>
 
+#include "core/common/sha256.h"
 #include "core/learning/svm_classifier.h"
 #include "physics/experiments/attempt_features.h"
 #include "server/daemon/cloud_points.h"
 #include "server/daemon/dispatcher.h"
+#include "server/daemon/report_folders.h"
+#include "server/daemon/service_error.h"
 
 namespace graspd::server {
 namespace {
@@ -30,15 +36,18 @@ std::vector<std::pair<std::string, json>> experiment_outcomes(Services& s) {
   return out;
 }
 
-// {model, job, train_angles, row, dim, c, gamma, cv_auc, file} of one stored model.
+// {model, job, train_angles, row, dim, c, gamma, cv_auc, file, sha256} of one stored model.
 json model_entry(const std::string& job, const json& outcome, const std::string& name) {
   const std::size_t cut = name.find('_');
   const std::string train = name.substr(0, cut), row = name.substr(cut + 1);
+  const json digests = outcome.value("model_sha256", json::object());
   json entry = {{"model", job + "/" + name},
                 {"job", job},
                 {"train_angles", train},
                 {"row", row},
-                {"file", outcome.value("report_dir", "") + "/models/" + name + ".model"}};
+                {"report_dir", outcome.value("report_dir", "")},
+                {"file", outcome.value("report_dir", "") + "/models/" + name + ".model"},
+                {"sha256", digests.value(name, "")}};
   for (const json& e : outcome["results"]["experiments"])
     if (e["train_angles"] == train && e["descriptors"].contains(row)) {
       const json& d = e["descriptors"][row];
@@ -60,15 +69,46 @@ json find_model(Services& s, const std::string& id) {
                  {{"model", id}});
 }
 
+// The model file's text, as its job wrote it. Throws ServiceError: not_found when it is gone,
+// conflict when its bytes are not those the job recorded (or the job kept no digest: a graspd
+// before 0.1 of the report folders), path_forbidden for a planted link.
+std::string verified_model_text(Services& s, const json& entry) {
+  const std::string file = entry["file"];
+  const std::string text = read_report_file(
+      s.config.data_dir, entry["report_dir"],
+      "models/" +
+          entry["model"].get<std::string>().substr(entry["job"].get<std::string>().size() + 1) +
+          ".model");
+  const std::string expected = entry["sha256"];
+  if (expected.empty())
+    throw ServiceError(Refusal::conflict,
+                       "model '" + entry["model"].get<std::string>() +
+                           "' was written without a digest, so its file cannot be verified; run "
+                           "the experiment again",
+                       {{"model", entry["model"]}});
+  if (sha256_hex(text) != expected)
+    throw ServiceError(Refusal::conflict,
+                       "the model file " + file + " is not the one " +
+                           entry["job"].get<std::string>() +
+                           " wrote (its SHA-256 differs from the job's record); it is not used",
+                       {{"model", entry["model"]}, {"path", file}});
+  return text;
+}
+
+// model.list's word on the file: "ok", "missing", "changed" or "unverified".
+std::string file_state(Services& s, const json& entry) {
+  try {
+    verified_model_text(s, entry);
+    return "ok";
+  } catch (const ServiceError& e) {
+    if (e.refusal() == Refusal::not_found) return "missing";
+    if (entry["sha256"].get<std::string>().empty()) return "unverified";
+    return "changed";
+  }
+}
+
 SvmModel load_model(Services& s, const json& entry) {
-  std::ifstream in(std::filesystem::path(s.config.data_dir) / entry["file"].get<std::string>(),
-                   std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && text.str().empty())
-    throw std::runtime_error("the model file " + entry["file"].get<std::string>() +
-                             " is missing from the data directory");
-  return parse_svm_model(text.str());
+  return parse_svm_model(verified_model_text(s, entry));
 }
 
 json triple(const Eigen::Vector3f& v) {
@@ -95,24 +135,35 @@ json plan(Services& s, const json& p) {
     for (const json& a : angles)  // in ±360: the method table's rule
       queries.push_back({column, cloud.normals.col(column), a.get<double>()});
   const SvmModel model = load_model(s, entry);
-  const DescriptorSet features = grasp_features(cloud, queries, entry["row"], 1);
-  if (features.values.rows() != model.dim())
+  // A point without a normal (NaN: PCL's mark, and ours for a degenerate neighbourhood) has no
+  // direction to approach along: it is scored null, and its neighbours are not held up by it.
+  std::vector<GraspQuery> scorable;
+  std::vector<std::size_t> scorable_index;  // candidate of each scorable query
+  for (std::size_t q = 0; q < queries.size(); ++q)
+    if (!normal_is_missing(queries[q].normal.data())) {
+      scorable.push_back(queries[q]);
+      scorable_index.push_back(q);
+    }
+  const DescriptorSet features = grasp_features(cloud, scorable, entry["row"], 1);
+  if (!scorable.empty() && features.values.rows() != model.dim())
     throw std::runtime_error("the model expects " + std::to_string(model.dim()) +
                              " features, the row gives " + std::to_string(features.values.rows()));
+  std::vector<std::optional<double>> score_of(queries.size());
+  for (std::size_t k = 0; k < scorable.size(); ++k) {
+    const auto column = features.values.col(static_cast<Eigen::Index>(k));
+    // The descriptor failed here (its status in descriptor.compute): no score either.
+    if (column.allFinite()) score_of[scorable_index[k]] = model.decision_values(column)[0];
+  }
   json scores = json::array(), ranked = json::array(), points = json::array();
   for (const std::uint32_t column : columns) points.push_back(cloud.original_index(column));
   std::vector<std::pair<double, std::size_t>> order;  // (−score, candidate): best first, stable
   for (std::size_t q = 0; q < queries.size(); ++q) {
-    const auto column = features.values.col(static_cast<Eigen::Index>(q));
-    // The descriptor failed here (status in descriptor.compute), or the point has no normal
-    // to approach along (a roll-only row would still score it).
-    if (!column.allFinite() || normal_is_missing(queries[q].normal.data())) {
+    if (!score_of[q]) {
       scores.push_back(nullptr);
       continue;
     }
-    const double score = model.decision_values(column)[0];
-    scores.push_back(score);
-    order.emplace_back(-score, q);
+    scores.push_back(*score_of[q]);
+    order.emplace_back(-*score_of[q], q);
   }
   std::sort(order.begin(), order.end());
   const std::size_t k = std::min<std::size_t>(p.value("top_k", 3), order.size());
@@ -135,8 +186,11 @@ void add_model_handlers(HandlerTable& table, Services& s) {
   table["model.list"] = [&s](const json&, ClientSession&) {
     json models = json::array();
     for (const auto& [job, outcome] : experiment_outcomes(s))
-      for (const json& name : outcome.value("models", json::array()))
-        models.push_back(model_entry(job, outcome, name));
+      for (const json& name : outcome.value("models", json::array())) {
+        json entry = model_entry(job, outcome, name);
+        entry["file_state"] = file_state(s, entry);
+        models.push_back(std::move(entry));
+      }
     return json{{"models", models}};
   };
   table["grasp.plan"] = [&s](const json& p, ClientSession&) { return plan(s, p); };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "core/common/cancellation.h"
 #include "server/daemon/ids.h"
 #include "server/daemon/service_error.h"
 
@@ -28,6 +29,7 @@ struct JobManager::Job {
   JobStatus::Outcomes outcomes;
   bool cancel_requested = false;
   std::map<std::size_t, std::string> held;  // finished records the store refused, by index
+  std::map<std::size_t, bool> blocked;      // tasks a full disk refused → running again now
   std::vector<std::weak_ptr<Connection>> subscribers;
   Clock::time_point last_notified{};
 
@@ -74,6 +76,7 @@ std::vector<std::string> JobManager::restore() {
     if (!job->finished()) {
       try {
         job->work = factory_(job->row.kind, job->row.params);
+        job->work->bind(job->row.id);
         job->objects = job->work->objects();
         log.push_back("resuming " + job->row.id + " (" + to_string(job->row.state) + ", " +
                       std::to_string(job->done) + " tasks already recorded)");
@@ -111,8 +114,19 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
   }
   std::unique_ptr<JobWork> work = factory_(kind, params);  // may throw ServiceError
   std::lock_guard lock(mutex_);
+  for (const std::string& claim : work->claims())
+    for (const auto& [_, other] : jobs_) {
+      if (other->finished() || !other->work) continue;
+      const std::vector<std::string> held = other->work->claims();
+      if (std::find(held.begin(), held.end(), claim) != held.end())
+        throw ServiceError(Refusal::conflict,
+                           "'" + claim + "' belongs to " + other->row.id + ", which is " +
+                               to_string(other->row.state) + "; choose another name",
+                           {{"job", other->row.id}, {"path", claim}});
+    }
   auto job = std::make_unique<Job>();
   job->row.id = "job-" + std::to_string(next_sequence_++);
+  work->bind(job->row.id);
   job->row.kind = kind;
   job->row.state = JobState::queued;
   job->row.client_key = client_key;
@@ -186,12 +200,19 @@ void JobManager::start_task(Job& job, std::size_t index) {
   pool_.submit_batch([this, id = job.row.id, work, index] {
     json record;
     std::string error;
+    TaskEnd end = TaskEnd::finished;
     try {
       record = work->run(index);
+    } catch (const Cancelled&) {
+      end = TaskEnd::stopped;
+    } catch (const ServiceError& e) {
+      end = e.refusal() == Refusal::storage_error ? TaskEnd::storage : TaskEnd::failed;
+      error = e.what();
     } catch (const std::exception& e) {
+      end = TaskEnd::failed;
       error = e.what();
     }
-    on_task_done(id, index, record, error);
+    on_task_done(id, index, record, end, error);
   });
 }
 
@@ -235,10 +256,10 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
 }
 
 void JobManager::on_task_done(const std::string& id, std::size_t index, const json& record,
-                              const std::string& error) {
+                              TaskEnd end, const std::string& error) {
   // Committed before anything else: a finished attempt survives any crash after this line.
   std::string refused;
-  if (error.empty()) {
+  if (end == TaskEnd::finished) {
     try {
       database_.insert_attempt(id, static_cast<std::int64_t>(index), record.dump());
     } catch (const std::exception& e) {  // StorageError, or any other failure to store it
@@ -250,7 +271,19 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
     Job& job = find(id);
     --job.in_flight;
     --in_flight_;
-    if (!error.empty()) {
+    const bool was_blocked = job.blocked.erase(index) > 0;
+    if (end == TaskEnd::stopped) {
+      // Cancelled (the job has ended) or shutting down (it runs again on resume): nothing to
+      // record. Anything else that stops a task is a failure.
+      if (!job.finished() && !stopping_)
+        finish(job, JobState::failed, "task " + std::to_string(index) + " stopped unasked");
+    } else if (end == TaskEnd::storage) {
+      if (!job.finished()) {
+        job.blocked[index] = false;
+        job.next = std::min(job.next, index);
+        storage_failed(error);
+      }
+    } else if (end == TaskEnd::failed) {
       if (!job.finished())
         finish(job, JobState::failed, "task " + std::to_string(index) + ": " + error);
     } else if (!refused.empty()) {
@@ -262,10 +295,38 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
       job.count_outcome(record);
       if (job.work->wants_records()) job.work->recorded(index, record);
     }
+    if (was_blocked && end != TaskEnd::storage) storage_recovered_locked();
     settle(job);
     pump();
   }
   flush_notifications();
+}
+
+bool JobManager::any_blocked_locked() {
+  bool any = false;
+  for (auto& [_, job] : jobs_) {
+    if (job->finished()) job->blocked.clear();  // a cancel ended it: nothing to retry
+    any = any || !job->blocked.empty();
+  }
+  return any;
+}
+
+void JobManager::storage_recovered_locked() {
+  if (storage_problem_.empty() || any_blocked_locked()) return;
+  for (const auto& [_, job] : jobs_)
+    if (!job->held.empty() || !unsaved_rows_.empty()) return;  // the retry thread ends it
+  if (event_log_) event_log_("the store takes writes again; jobs go on");
+  storage_problem_.clear();
+  for (auto& [_, job] : jobs_) settle(*job);
+}
+
+void JobManager::retry_blocked_tasks_locked() {
+  for (auto& [_, job] : jobs_)
+    for (auto& [index, running] : job->blocked)
+      if (!running && job->work && !job->cancel_requested) {
+        running = true;
+        start_task(*job, index);
+      }
 }
 
 void JobManager::settle(Job& job) {
@@ -325,6 +386,12 @@ void JobManager::retry_storage() {
       store_held_locked();
     } catch (const std::exception& e) {
       storage_problem_ = e.what();
+      continue;
+    }
+    // The store takes writes; tasks whose own files the disk refused must succeed too before
+    // the pause ends (on_task_done ends it then).
+    if (any_blocked_locked()) {
+      retry_blocked_tasks_locked();
       continue;
     }
     if (event_log_) event_log_("the store takes writes again; jobs go on");
@@ -501,8 +568,10 @@ std::array<std::size_t, 2> JobManager::counts_locked() const {
 void JobManager::stop() {
   std::lock_guard lock(mutex_);
   stopping_ = true;
-  for (auto& [_, job] : jobs_)  // planning in progress ends at its next pose
-    if (job->work && job->planning) job->work->stop_requested = true;
+  // Planning ends at its next pose, an experiment's learning at its next training; attempts
+  // already running finish and are recorded.
+  for (auto& [_, job] : jobs_)
+    if (job->work) job->work->stop_requested = true;
 }
 
 }  // namespace graspd::server

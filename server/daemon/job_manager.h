@@ -16,7 +16,14 @@
 // the finished record stays in memory, no new task starts, job.status says "paused" with the
 // reason, and a retry thread tries the store every second; once a write succeeds the held
 // records and job rows are stored and the jobs go on. A crash while paused loses only the held
-// records, and their attempts run again on restart (planning is deterministic).
+// records, and their attempts run again on restart (planning is deterministic). A task whose own
+// files meet a full disk (an experiment's report) throws ServiceError(storage_error): the jobs
+// pause the same way, the retry thread runs that task again every second (its work keeps what
+// it computed), and the pause ends once it succeeds.
+//
+// A cancel or a shutdown sets the work's stop_requested; a task that then throws Cancelled
+// (core/common/cancellation.h) records nothing: after a cancel the job stays cancelled, after a
+// shutdown the task runs again when the job resumes.
 //
 // Thread safety: every public method may be called from any thread.
 #pragma once
@@ -58,6 +65,11 @@ class JobWork {
   // (once planned) and each new one as it is committed, always before a runs_last task starts.
   [[nodiscard]] virtual bool wants_records() const { return false; }
   virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
+  // The job's id, given once it has one (at submit, and when a stored job is resumed).
+  virtual void bind(const std::string& /*job*/) {}
+  // Names of what the job will own (an experiment's report folder): no two unfinished jobs
+  // may claim the same name; submit refuses the second with a conflict naming the holder.
+  [[nodiscard]] virtual std::vector<std::string> claims() const { return {}; }
 };
 
 // Creates the work for (kind, params); throws ServiceError (invalid_params, not_found,
@@ -144,8 +156,14 @@ class JobManager {
   void start_plan(Job& job);
   void start_task(Job& job, std::size_t index);
   void on_planned(const std::string& id, std::size_t total, const std::string& error);
+  // How a task ended besides its record: failed (`error`), stopped (it threw Cancelled), or
+  // refused by a full disk (retried once the disk takes writes again).
+  enum class TaskEnd { finished, failed, stopped, storage };
   void on_task_done(const std::string& id, std::size_t index, const nlohmann::json& record,
-                    const std::string& error);
+                    TaskEnd end, const std::string& error);
+  void retry_blocked_tasks_locked();  // mutex_ held: restarts tasks a full disk refused
+  bool any_blocked_locked();          // mutex_ held: such tasks wait (finished jobs' dropped)
+  void storage_recovered_locked();    // mutex_ held: ends the pause once nothing waits
   void finish(Job& job, JobState state, const std::string& error);  // mutex_ held
   void settle(Job& job);         // mutex_ held: finish or notify after a task's result
   void persist(const Job& job);  // mutex_ held; on a storage error the row is kept for later

@@ -7,6 +7,7 @@
 #include <malloc.h>
 
 #include <asio.hpp>
+#include <condition_variable>
 #include <csignal>
 #include <deque>
 #include <filesystem>
@@ -26,20 +27,69 @@ constexpr std::size_t kMaxQueuedOutputBytes = 64u << 20;
 // Before session.auth a line is at most this long: a token request is tiny, and a stranger's
 // 40 MB line must not be parsed at all.
 constexpr std::size_t kUnauthenticatedLineBytes = 64u << 10;
+// From this length on a line is parsed by the LineParser, off the network thread (a 256 KiB
+// line parses in about 2 ms).
+constexpr std::size_t kOffThreadLineBytes = 256u << 10;
 
 class SessionBase : public Connection {
  public:
   virtual void close() = 0;
 };
 
+// One thread that parses long lines, in arrival order, one at a time.
+class LineParser {
+ public:
+  LineParser() : thread_([this] { loop(); }) {}
+  ~LineParser() {
+    {
+      std::lock_guard lock(mutex_);
+      exit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  LineParser(const LineParser&) = delete;
+  LineParser& operator=(const LineParser&) = delete;
+
+  void submit(std::function<void()> work) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(work));
+    }
+    wake_.notify_one();
+  }
+
+ private:
+  void loop() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return exit_ || !queue_.empty(); });
+      if (exit_) return;  // what is queued is dropped: the server is going away
+      std::function<void()> work = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      work();
+      work = nullptr;  // its line and session are released here, not under the lock
+      lock.lock();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> queue_;
+  bool exit_ = false;
+  std::thread thread_;  // last: started after everything it uses
+};
+
 template <class Socket>
 class Session : public SessionBase, public std::enable_shared_from_this<Session<Socket>> {
  public:
-  Session(Socket socket, Services& services, Dispatcher& dispatcher, std::uint64_t id, bool tcp,
-          std::string peer, std::function<void(std::uint64_t)> on_close)
+  Session(Socket socket, Services& services, Dispatcher& dispatcher, LineParser& parser,
+          std::uint64_t id, bool tcp, std::string peer, std::function<void(std::uint64_t)> on_close)
       : socket_(std::move(socket)),
         services_(services),
         dispatcher_(dispatcher),
+        parser_(parser),
         timer_(socket_.get_executor()),
         id_(id),
         on_close_(std::move(on_close)) {
@@ -120,7 +170,7 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
         why = "no session.auth within " + std::to_string(static_cast<int>(l.auth_timeout_s)) +
               " s (auth_timeout_s)";
       else if (l.idle_timeout_s > 0 && idle_s > l.idle_timeout_s && self->client_->pending == 0 &&
-               !self->writing_)
+               !self->parsing_ && !self->writing_)
         why = "idle for " + std::to_string(static_cast<int>(l.idle_timeout_s)) +
               " s (idle_timeout_s)";
       if (why.empty()) {
@@ -152,11 +202,24 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
       close();
       return;
     }
-    std::string line = input_.substr(0, n - 1);
-    input_.erase(0, n);
+    // The line is taken out of the buffer without copying it (it may be tens of megabytes).
+    std::string line, rest = input_.substr(n);
+    input_.resize(n - 1);
+    line.swap(input_);
+    input_ = std::move(rest);
     last_activity_ = std::chrono::steady_clock::now();
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.size() >= kOffThreadLineBytes) {
+      parse_elsewhere(std::move(line));
+      return;
+    }
     if (line.find_first_not_of(" \t") != std::string::npos) dispatcher_.handle(line, client_);
+    read_on();
+  }
+
+  // Reads the next line unless the connection is closing or its answers are piling up.
+  void read_on() {
+    if (closed_) return;
     if (close_after_write_) {
       if (!writing_ && out_.empty()) close();
       return;
@@ -165,7 +228,24 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
       reading_paused_ = true;  // the write handler reads on once the answers have drained
       return;
     }
+    reading_paused_ = false;
     read();
+  }
+
+  // A long line: parsed and checked on the parser thread while this connection is not read,
+  // then dispatched here, on the network thread, as any other request.
+  void parse_elsewhere(std::string line) {
+    parsing_ = true;
+    parser_.submit([self = this->shared_from_this(), line = std::move(line)]() mutable {
+      std::optional<PreparedRequest> request = self->dispatcher_.prepare(line, self->client_);
+      line = std::string();  // the text goes as soon as it is parsed
+      asio::post(self->socket_.get_executor(), [self, request = std::move(request)]() mutable {
+        self->parsing_ = false;
+        if (self->closed_) return;
+        if (request) self->dispatcher_.dispatch(std::move(*request), self->client_);
+        self->read_on();
+      });
+    });
   }
 
   void write() {
@@ -188,7 +268,7 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
                           self->write();
                         else if (self->close_after_write_)
                           self->close();
-                        if (self->reading_paused_ && !self->closed_ &&
+                        if (self->reading_paused_ && !self->closed_ && !self->parsing_ &&
                             self->queued_bytes_ <= kPauseReadingBytes / 2) {
                           self->reading_paused_ = false;
                           self->read();
@@ -199,6 +279,7 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
   Socket socket_;
   Services& services_;
   Dispatcher& dispatcher_;
+  LineParser& parser_;
   std::string input_;  // bytes read, up to and past the next newline
   asio::steady_timer timer_;
   std::chrono::steady_clock::time_point opened_ = std::chrono::steady_clock::now();
@@ -210,6 +291,7 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
   std::string batch_;
   std::size_t queued_bytes_ = 0, peak_queued_bytes_ = 0;
   bool writing_ = false, closed_ = false, close_after_write_ = false, reading_paused_ = false;
+  bool parsing_ = false;  // a long line of this connection is with the LineParser
 };
 
 }  // namespace
@@ -225,6 +307,7 @@ struct Network::Impl {
   std::set<std::uint64_t> unix_sessions;  // the Unix socket has max_connections slots of its own
   std::uint64_t next_id = 1;
   std::chrono::steady_clock::time_point last_accept_warning{};
+  LineParser parser;  // after io: stopped (its thread joined) before io goes away
 
   Impl(Services& s, Dispatcher& d) : services(s), dispatcher(d) {}
 
@@ -254,7 +337,7 @@ struct Network::Impl {
     }
     ++services.connections;
     auto session = std::make_shared<Session<Socket>>(
-        std::move(socket), services, dispatcher, id, is_tcp, address,
+        std::move(socket), services, dispatcher, parser, id, is_tcp, address,
         [this](std::uint64_t closed) { on_close(closed); });
     sessions[id] = session;
     if (!is_tcp) unix_sessions.insert(id);

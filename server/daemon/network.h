@@ -5,7 +5,11 @@
 //
 // A line longer than the configured maximum gets a message_too_large error and the connection
 // is closed; a connection beyond the limit gets limit_exceeded and is closed; both leave every
-// other connection untouched. SIGINT / SIGTERM make run() return after the acceptors closed.
+// other connection untouched. A long line (256 KiB or more: a cloud or mesh as JSON numbers,
+// up to seconds and a gigabyte to parse) is parsed on a thread of its own, one line at a time,
+// while its connection is not read: the network thread goes on answering everyone else, and
+// the memory that parses take is one line's. SIGINT / SIGTERM make run() return after the
+// acceptors closed.
 #pragma once
 
 #include <functional>

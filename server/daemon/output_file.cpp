@@ -1,17 +1,12 @@
 // output_file.cpp — see output_file.h.
 #include "server/daemon/output_file.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <array>
-#include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
-#include <streambuf>
 
+#include "core/common/confined_dir.h"
 #include "server/daemon/service_error.h"
 
 namespace graspd::server {
@@ -25,82 +20,31 @@ constexpr std::size_t kMaxPathBytes = 1024;
                      {{"path", client_path}});
 }
 
-[[noreturn]] void storage_failure(const std::string& client_path, const std::string& doing,
-                                  int error) {
-  throw ServiceError(Refusal::storage_error,
-                     "output '" + client_path + "': " + doing + ": " + std::strerror(error),
-                     {{"path", client_path}}, error);
+// The confined folder's refusal in the server's terms, naming the client's path.
+[[noreturn]] void refuse_confined(const std::string& client_path, const ConfinedFileError& e) {
+  using Kind = ConfinedFileError::Kind;
+  if (e.kind() == Kind::storage)
+    throw ServiceError(Refusal::storage_error, "output '" + client_path + "': " + e.what(),
+                       {{"path", client_path}}, e.os_error());
+  if (e.kind() == Kind::other)
+    throw std::runtime_error("writing output '" + client_path + "': " + e.what());
+  refuse(client_path, e.what());
 }
 
-bool is_storage_errno(int error) {
-  return error == ENOSPC || error == EDQUOT || error == EROFS || error == EIO || error == EFBIG;
+// The folder the target goes into, each component opened without following a link.
+ConfinedDir target_folder(const OutputTarget& target) {
+  ConfinedDir dir = ConfinedDir::open_root(target.data_dir, "the data directory");
+  for (const std::string& folder : target.folders) {
+    try {
+      dir = dir.subdir(folder);
+    } catch (const ConfinedFileError& e) {
+      if (e.kind() == ConfinedFileError::Kind::missing)
+        refuse(target.client_path, "folder '" + folder + "' does not exist");
+      throw;
+    }
+  }
+  return dir;
 }
-
-// Owns a file descriptor.
-class Fd {
- public:
-  explicit Fd(int fd = -1) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  Fd(Fd&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
-  Fd& operator=(Fd&& other) noexcept {
-    std::swap(fd_, other.fd_);
-    return *this;
-  }
-  [[nodiscard]] int get() const { return fd_; }
-  // close(2) can report a deferred write error (NFS, quotas): callers of a written file check it.
-  int close_checked() {
-    const int rc = ::close(fd_);
-    fd_ = -1;
-    return rc == 0 ? 0 : errno;
-  }
-
- private:
-  int fd_;
-};
-
-// A stream buffer over a descriptor that remembers the first write error.
-class FdStreamBuffer : public std::streambuf {
- public:
-  explicit FdStreamBuffer(int fd) : fd_(fd) {
-    setp(buffer_.data(), buffer_.data() + buffer_.size());
-  }
-  [[nodiscard]] int error() const { return error_; }
-
- protected:
-  int_type overflow(int_type c) override {
-    if (!drain()) return traits_type::eof();
-    if (!traits_type::eq_int_type(c, traits_type::eof())) {
-      *pptr() = traits_type::to_char_type(c);
-      pbump(1);
-    }
-    return traits_type::not_eof(c);
-  }
-  int sync() override { return drain() ? 0 : -1; }
-
- private:
-  bool drain() {
-    const char* p = pbase();
-    while (p < pptr()) {
-      const ssize_t n = ::write(fd_, p, static_cast<std::size_t>(pptr() - p));
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        if (error_ == 0) error_ = errno;
-        return false;
-      }
-      p += n;
-    }
-    setp(buffer_.data(), buffer_.data() + buffer_.size());
-    return true;
-  }
-
-  int fd_;
-  int error_ = 0;
-  std::array<char, 1 << 16> buffer_{};
-};
 
 }  // namespace
 
@@ -138,72 +82,26 @@ OutputTarget check_output_path(const std::filesystem::path& data_dir,
   return target;
 }
 
-void write_output_file(const OutputTarget& target,
-                       const std::function<void(std::ostream&)>& write) {
-  const std::string& shown = target.client_path;
-  Fd dir(::open(target.data_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (dir.get() < 0) storage_failure(shown, "opening the data directory", errno);
-  for (const std::string& folder : target.folders) {
-    Fd next(::openat(dir.get(), folder.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-    if (next.get() < 0) {
-      const int error = errno;
-      if (error == ELOOP) refuse(shown, "folder '" + folder + "' is a symlink");
-      if (error == ENOENT) refuse(shown, "folder '" + folder + "' does not exist");
-      if (error == ENOTDIR) refuse(shown, "'" + folder + "' is not a folder");
-      storage_failure(shown, "opening folder '" + folder + "'", error);
-    }
-    dir = std::move(next);
-  }
-  struct stat existing {};
-  if (::fstatat(dir.get(), target.name.c_str(), &existing, AT_SYMLINK_NOFOLLOW) == 0) {
-    if (S_ISLNK(existing.st_mode)) refuse(shown, "is a symlink");
-    if (!S_ISREG(existing.st_mode)) refuse(shown, "exists and is not a regular file");
-  }
-
-  // A fresh name each time: O_EXCL refuses anything already there, symlinks included.
-  static std::atomic<std::uint64_t> counter{0};
-  std::string temp;
-  Fd file;
-  for (int tries = 0; tries < 16 && file.get() < 0; ++tries) {
-    temp.assign(1, '.');
-    temp.append(target.name, 0, 200)
-        .append(".")
-        .append(std::to_string(::getpid()))
-        .append("-")
-        .append(std::to_string(counter.fetch_add(1)))
-        .append(".part");
-    file = Fd(::openat(dir.get(), temp.c_str(),
-                       O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644));
-    if (file.get() < 0 && errno != EEXIST) storage_failure(shown, "creating the file", errno);
-  }
-  if (file.get() < 0) refuse(shown, "cannot create a temporary file beside it");
-
-  auto discard = [&] { ::unlinkat(dir.get(), temp.c_str(), 0); };
-  try {
-    FdStreamBuffer buffer(file.get());
-    std::ostream stream(&buffer);
+void write_output_files(const std::vector<OutputContents>& files) {
+  // Folders and pending files live until every file is renamed into place; a throw before that
+  // removes every temporary file.
+  std::vector<std::unique_ptr<ConfinedDir>> folders;
+  std::vector<std::pair<ConfinedDir::PendingFile, const OutputTarget*>> pending;
+  for (const OutputContents& file : files) {
     try {
-      write(stream);
-      stream.flush();
-    } catch (const std::exception&) {
-      // A writer that finds its stream failed says so in its own words; the errno behind it
-      // (a full disk is the common case) is what the client needs to hear.
-      if (buffer.error() == 0) throw;
+      folders.push_back(std::make_unique<ConfinedDir>(target_folder(*file.target)));
+      pending.emplace_back(folders.back()->prepare_file(file.target->name, file.write),
+                           file.target);
+    } catch (const ConfinedFileError& e) {
+      refuse_confined(file.target->client_path, e);
     }
-    const int error = buffer.error() != 0 ? buffer.error() : file.close_checked();
-    if (error != 0) {
-      if (is_storage_errno(error)) storage_failure(shown, "writing", error);
-      throw std::runtime_error("writing output '" + shown + "': " + std::strerror(error));
+  }
+  for (auto& [file, target] : pending) {
+    try {
+      file.commit();
+    } catch (const ConfinedFileError& e) {
+      refuse_confined(target->client_path, e);
     }
-    if (!stream) throw std::runtime_error("writing output '" + shown + "' failed");
-    if (::renameat(dir.get(), temp.c_str(), dir.get(), target.name.c_str()) != 0) {
-      const int rename_error = errno;
-      if (rename_error == EISDIR) refuse(shown, "is a folder");
-      storage_failure(shown, "renaming into place", rename_error);
-    }
-  } catch (...) {
-    discard();
-    throw;
   }
 }
 

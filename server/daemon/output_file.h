@@ -12,7 +12,10 @@
 //   is renamed over the target (renameat) only when complete: a reader never sees half a file,
 //   nothing planted at the temporary name is ever opened, an existing target that is a symlink
 //   or not a regular file is refused (and one swapped in later is replaced by the rename, not
-//   followed). On any failure the temporary file is removed.
+//   followed). On any failure the temporary file is removed. All of this is
+//   core/common/confined_dir.h; this file adds the client-name rules and the server's errors.
+// - several files (descriptors and their sidecar) appear together or not at all: each is
+//   written to its temporary name first, and renamed only once all of them were written.
 //
 // Errors are ServiceError (service_error.h): path_forbidden for a refused name, storage_error
 // (with the errno) when the disk is full, read-only or failing. Thread-safe: no shared state.
@@ -41,8 +44,14 @@ bool is_server_file(const std::string& top_level_name);
 OutputTarget check_output_path(const std::filesystem::path& data_dir,
                                const std::string& client_path);
 
-// Creates the file: `write` fills the stream; the target appears only once everything is
-// written and flushed.
-void write_output_file(const OutputTarget& target, const std::function<void(std::ostream&)>& write);
+// One file of write_output_files: where, and what `write` streams into it.
+struct OutputContents {
+  const OutputTarget* target;
+  std::function<void(std::ostream&)> write;
+};
+
+// Creates the files in order; each target appears only once every one of them is written and
+// flushed, and none does when any of them is refused or fails.
+void write_output_files(const std::vector<OutputContents>& files);
 
 }  // namespace graspd::server

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "../common/file_text.h"
+#include "proto/base64.h"
 #include "proto/methods.h"
 #include "result_schema.h"
 #include "server_process.h"
@@ -46,8 +47,8 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   EXPECT_NE(restarted.log().find("resuming job-1"), std::string::npos);
   const json outcome = c.call("experiment.results", {{"job", "job-1"}});
   EXPECT_EQ(schema_mismatch(proto::find_method("experiment.results")->result_schema, outcome), "");
-  EXPECT_EQ(outcome["report_dir"], "reports/experiment-paper-seed1");
-  const fs::path report = fs::path(dir) / "reports" / "experiment-paper-seed1";
+  EXPECT_EQ(outcome["report_dir"], "reports/job-1-paper-seed1");  // the job's own folder
+  const fs::path report = fs::path(dir) / "reports" / "job-1-paper-seed1";
   for (const char* file : {"results.json", "report.md", "report.html", "attempts.csv",
                            "roc_4to5.svg", "models/4_dch.model", "models/5_roll.model"})
     EXPECT_TRUE(fs::exists(report / file)) << file;
@@ -120,6 +121,24 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   EXPECT_NE(roll["scores"][0], roll["scores"][2]);  // 0° and 90° differ
   EXPECT_THROW(c.call("grasp.plan", {{"model", "job-1/4_dch"}, {"object", can}, {"points", {0}}}),
                proto::RpcError);  // a mesh, not a cloud
+
+  // A point without a normal (NaN, PCL's mark) scores null; every other candidate is scored.
+  std::vector<float> grid_points, grid_normals;
+  for (float i = 0; i < 15; ++i)
+    for (float k = 0; k < 15; ++k) {
+      grid_points.insert(grid_points.end(), {0.004f * i, 0.004f * k, 0.0f});
+      grid_normals.insert(grid_normals.end(), {0.0f, 0.0f, 1.0f});
+    }
+  for (int axis = 0; axis < 3; ++axis) grid_normals[3 * 7 + axis] = std::nanf("");
+  const std::string plate =
+      c.call("object.submit", {{"type", "cloud"},
+                               {"points_base64", proto::encode_float32(grid_points)},
+                               {"normals_base64", proto::encode_float32(grid_normals)}})["id"];
+  const json nan_plan =
+      c.call("grasp.plan", {{"model", "job-1/4_dch"}, {"object", plate}, {"all_points", true}});
+  ASSERT_EQ(nan_plan["scores"].size(), 4u * 225u);
+  for (std::size_t k = 0; k < nan_plan["scores"].size(); ++k)
+    EXPECT_EQ(nan_plan["scores"][k].is_null(), k / 4 == 7) << k;
 
   // graspctl shows it as a user would see it.
   const auto [ctl_code, ctl_out] =

@@ -1,5 +1,6 @@
 # tests/fuzz — libFuzzer targets for what a client or a file controls (one request line; PCD and
-# PLY bytes; mesh files), and the sanitizer suite that runs them with the unit tests.
+# PLY bytes; mesh files; URDF and SDF model files; shard manifests from other machines), and the
+# sanitizer suite that runs them with the unit tests.
 #
 # Two roles. In a clang build with GRASPD_FUZZ (the sub-build below), the fuzz targets are
 # defined, each compiled from the sources it exercises. In the normal build, the sanitizer suite
@@ -31,7 +32,21 @@ if(GRASPD_FUZZ)
     ${PROJECT_SOURCE_DIR}/core/common/child_process.cpp)
   target_include_directories(fuzz_mesh_reader PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_mesh_reader PRIVATE Eigen3::Eigen assimp::assimp)
-  foreach(target fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader)
+  find_package(tinyxml2 REQUIRED)
+  add_executable(fuzz_model_files fuzz_model_files.cpp ${objects}/gazebo_model.cpp
+    ${objects}/urdf_model.cpp ${objects}/obj_parts.cpp ${objects}/primitives.cpp
+    ${objects}/mesh_io.cpp ${objects}/mesh_cleaning.cpp ${objects}/triangle_mesh.cpp
+    ${cloud_decoders} ${core_io}/cloud_io.cpp ${PROJECT_SOURCE_DIR}/core/geometry/point_cloud.cpp
+    ${PROJECT_SOURCE_DIR}/core/common/child_process.cpp)
+  target_include_directories(fuzz_model_files PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_model_files PRIVATE Eigen3::Eigen assimp::assimp tinyxml2::tinyxml2)
+  set(common ${PROJECT_SOURCE_DIR}/server/common)
+  add_executable(fuzz_shard_manifest fuzz_shard_manifest.cpp ${common}/shard_manifest.cpp
+    ${common}/shard_files.cpp ${PROJECT_SOURCE_DIR}/core/common/confined_dir.cpp)
+  target_include_directories(fuzz_shard_manifest PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_shard_manifest PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+  foreach(target fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_files
+      fuzz_shard_manifest)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${GRASPD_WARNINGS})
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
@@ -52,7 +67,8 @@ find_program(GRASPD_CLANG clang REQUIRED)
 
 include(ExternalProject)
 set(sanitize_dir ${CMAKE_BINARY_DIR}/sanitize)
-set(sanitized_targets fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader core_tests proto_tests)
+set(sanitized_targets fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_files
+  fuzz_shard_manifest core_tests proto_tests)
 set(build_targets)
 foreach(target ${sanitized_targets})
   list(APPEND build_targets --target ${target})
@@ -78,7 +94,10 @@ set(sanitizer_env "ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1"
 set(fuzz_runs_fuzz_request_line 30000)
 set(fuzz_runs_fuzz_cloud_readers 30000)
 set(fuzz_runs_fuzz_mesh_reader 2500)
-foreach(fuzzer fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader)
+set(fuzz_runs_fuzz_model_files 30000)
+set(fuzz_runs_fuzz_shard_manifest 30000)
+foreach(fuzzer fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_files
+    fuzz_shard_manifest)
   add_test(NAME fuzz.${fuzzer}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh ${sanitize_dir}/tests/fuzz/${fuzzer}
       ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/artifacts ${fuzz_runs_${fuzzer}})

@@ -109,6 +109,27 @@ def meshes():
     write("fuzz_mesh_reader", "tetrahedron.dae", b"\x03" + dae.encode())
 
 
+def model_files():
+    """The repository's own URDF and SDF files (first byte 0: URDF, 1: SDF)."""
+    for name, prefix, path in (("tee.urdf", b"\x00", "data/objects/urdf_tee/tee.urdf"),
+                               ("can.sdf", b"\x01", "data/objects/coke_can/model.sdf"),
+                               ("drill.sdf", b"\x01", "data/objects/cordless_drill/model.sdf")):
+        with open(os.path.join(ROOT, path), "rb") as f:
+            write("fuzz_model_files", name, prefix + f.read())
+
+
+def shard_manifests():
+    """A manifest as `graspd sweep --shard` writes one, and one of a single shard."""
+    manifest = ('{"attempts": 6, "attempts_total": 24, "command": "sweep", "configuration": '
+                '{"objects": ["can", "hammer"], "seed": 1}, "graspd_shard_manifest": 1, '
+                '"graspd_version": "0.1.0", "plan_digest": "0123456789abcdef", '
+                '"records_digest": "fedcba9876543210", "records_file": "shard-0.jsonl", '
+                '"shard": 0, "shards": 4}\n')
+    write("fuzz_shard_manifest", "shard-0-of-4.shard.json", manifest)
+    write("fuzz_shard_manifest", "whole.shard.json",
+          manifest.replace('"attempts": 6', '"attempts": 24').replace('"shards": 4', '"shards": 1'))
+
+
 def requests():
     with open(os.path.join(ROOT, "proto", "README.md"), encoding="utf-8") as f:
         lines = [l[2:].strip() for l in f if l.startswith("→ ")]
@@ -119,5 +140,7 @@ def requests():
 if __name__ == "__main__":
     clouds()
     meshes()
+    model_files()
+    shard_manifests()
     requests()
     sys.exit(0)

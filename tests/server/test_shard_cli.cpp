@@ -4,10 +4,16 @@
 // finished, or from another configuration.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "../common/file_text.h"
+#include "core/common/fnv1a.h"
 #include "graspd_command.h"
 
 namespace {
@@ -113,6 +119,81 @@ TEST_F(ShardCli, MergeRefusesShardsThatDoNotBelongTogetherAndWritesNothing) {
   // Another shard count.
   ASSERT_EQ(shard(1, 2).exit_code, 0);
   refused(shards({0, 1}), "different shard counts");
+}
+
+TEST_F(ShardCli, MergeTreatsShardFilesAsDataFromAnotherMachine) {
+  for (int i = 0; i < 2; ++i) ASSERT_EQ(shard(i, 2).exit_code, 0);
+  const std::string out = path("m.jsonl");
+  const std::string victim = path("victim.txt");
+  std::ofstream(victim) << "precious";
+  // Runs the merge on both shards' manifests edited by `edit` (shard 0's is read first).
+  const auto merge_edited = [&](const std::function<void(nlohmann::json&)>& edit) {
+    std::string inputs;
+    for (const int i : {0, 1}) {
+      const std::string name = "shard-" + std::to_string(i) + ".jsonl";
+      nlohmann::json manifest = nlohmann::json::parse(file_text(path(name + ".shard.json")));
+      edit(manifest);
+      const std::string edited = path("edited-" + std::to_string(i) + ".shard.json");
+      std::ofstream(edited, std::ios::trunc) << manifest.dump();
+      inputs += " " + edited;
+    }
+    return graspd("merge" + inputs + " --out " + out);
+  };
+  const auto refused = [&](const CommandResult& r, const std::string& message) {
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  };
+  // Numbers that are not whole, or out of range; a claim of 3e7 attempts allocates nothing.
+  refused(merge_edited([](auto& m) { m["attempts_total"] = 1e12; }), "\"attempts_total\" must be");
+  refused(merge_edited([](auto& m) { m["shard"] = -1; }), "\"shard\" must be a whole number");
+  refused(merge_edited([](auto& m) { m["shards"] = 2.5; }), "\"shards\" must be");
+  refused(merge_edited([](auto& m) {
+            m["attempts_total"] = 30'000'000;
+            m["attempts"] = 15'000'000;
+          }),
+          "records, its manifest 15000000");
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  EXPECT_LT(usage.ru_maxrss, 800L << 10) << "KiB: a merge allocated by a manifest's claim";
+  // A records file outside the manifest's folder, or not a plain file.
+  refused(merge_edited([](auto& m) { m["records_file"] = "/dev/zero"; }), "plain file name");
+  refused(merge_edited([](auto& m) { m["records_file"] = "../shard-0.jsonl"; }), "plain file name");
+  fs::create_symlink(victim, path("link.jsonl"));
+  refused(merge_edited([](auto& m) { m["records_file"] = "link.jsonl"; }), "symlink");
+  ASSERT_EQ(::mkfifo(path("fifo.jsonl").c_str(), 0600), 0);
+  refused(merge_edited([](auto& m) { m["records_file"] = "fifo.jsonl"; }), "not a regular file");
+  // A record whose attempt is not a whole number, its digest made to match.
+  std::string records = file_text(path("shard-0.jsonl"));
+  const std::size_t at = records.find("\"attempt\":0,");
+  ASSERT_NE(at, std::string::npos) << records.substr(0, 300);
+  records.replace(at, 12, "\"attempt\":1.5,");
+  std::ofstream(path("edited.jsonl"), std::ios::trunc) << records;
+  refused(merge_edited([&](auto& m) {
+            m["records_file"] = "edited.jsonl";
+            m["records_digest"] = graspd::hex_digest(graspd::fnv1a(records));
+          }),
+          "holds attempt 1.5");
+
+  // --out naming a shard's own manifest or records: refused, the shard unchanged.
+  const std::string manifest = file_text(path("shard-0.jsonl.shard.json"));
+  const CommandResult onto =
+      graspd("merge" + shards({0, 1}) + " --out " + path("shard-0.jsonl.shard.json"));
+  EXPECT_EQ(onto.exit_code, 1) << onto.err;
+  EXPECT_NE(onto.err.find("is the shard manifest"), std::string::npos) << onto.err;
+  EXPECT_EQ(file_text(path("shard-0.jsonl.shard.json")), manifest);
+  // Links planted at the old temporary name and at the output are replaced, never followed.
+  fs::create_symlink(victim, out + ".tmp");
+  const CommandResult merged = graspd("merge" + shards({0, 1}) + " --out " + out);
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(file_text(victim), "precious");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(out)));
+  fs::remove(out);
+  fs::create_symlink(victim, out);
+  const CommandResult onto_link = graspd("merge" + shards({0, 1}) + " --out " + out);
+  EXPECT_EQ(onto_link.exit_code, 1) << onto_link.err;
+  EXPECT_NE(onto_link.err.find("symlink"), std::string::npos) << onto_link.err;
+  EXPECT_EQ(file_text(victim), "precious");
 }
 
 TEST_F(ShardCli, ABadShardIsAUsageError) {

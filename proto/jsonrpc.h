@@ -31,15 +31,18 @@ enum class ErrorCode : int {
 };
 
 // An error to send back; handlers throw it, the dispatcher turns it into a response.
+// message() is the whole message: what() would end it at a NUL byte a client's text carried.
 class RpcError : public std::runtime_error {
  public:
   RpcError(ErrorCode code, const std::string& message, nlohmann::json data = nullptr)
-      : std::runtime_error(message), code_(code), data_(std::move(data)) {}
+      : std::runtime_error(message), code_(code), message_(message), data_(std::move(data)) {}
   [[nodiscard]] ErrorCode code() const { return code_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
   [[nodiscard]] const nlohmann::json& data() const { return data_; }
 
  private:
   ErrorCode code_;
+  std::string message_;
   nlohmann::json data_;
 };
 

@@ -51,7 +51,12 @@ int main(int argc, char** argv) {
     if (code != 0 && app.get_subcommands().empty()) std::cerr << '\n' << app.help();
     return code == 0 ? 0 : 2;
   } catch (const RpcError& e) {
-    std::fprintf(stderr, "graspctl: server error %d: %s\n", static_cast<int>(e.code()), e.what());
+    // A NUL the message carries (from a name the user gave) is shown, not taken as its end.
+    std::string message = e.message();
+    for (std::size_t at = message.find('\0'); at != std::string::npos; at = message.find('\0', at))
+      message.replace(at, 1, "\\u0000");
+    std::fprintf(stderr, "graspctl: server error %d: %s\n", static_cast<int>(e.code()),
+                 message.c_str());
     return 1;
   } catch (const ConnectionError& e) {
     std::fprintf(stderr, "graspctl: %s\n", e.what());

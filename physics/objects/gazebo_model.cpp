@@ -4,6 +4,7 @@
 #include <tinyxml2.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -52,7 +53,8 @@ RigidPose pose_of(const XMLElement* parent, const std::string& file) {
   }
 }
 
-std::string resolve_uri(const std::string& uri, const fs::path& folder, const std::string& file) {
+std::string resolve_uri(const std::string& uri, const fs::path& folder, const fs::path& confine,
+                        const std::string& file) {
   const std::string model_prefix = "model://", file_prefix = "file://";
   fs::path path;
   if (uri.rfind(model_prefix, 0) == 0)
@@ -63,12 +65,13 @@ std::string resolve_uri(const std::string& uri, const fs::path& folder, const st
     path = uri;
   else
     path = folder / uri;
-  if (!fs::is_regular_file(path)) fail(file, "mesh '" + uri + "' not found at " + path.string());
-  return path.string();
+  const std::string found = first_mesh_candidate({path}, confine, file, uri);
+  if (found.empty()) fail(file, "mesh '" + uri + "' not found at " + path.string());
+  return found;
 }
 
 CollisionGeometry read_collision(const XMLElement* collision, const fs::path& folder,
-                                 const std::string& file) {
+                                 const fs::path& confine, const std::string& file) {
   CollisionGeometry g;
   g.name = collision->Attribute("name") ? collision->Attribute("name") : "";
   g.pose = pose_of(collision, file);
@@ -78,7 +81,7 @@ CollisionGeometry read_collision(const XMLElement* collision, const fs::path& fo
     g.kind = GeometryKind::mesh;
     const XMLElement* uri = mesh->FirstChildElement("uri");
     if (!uri || !uri->GetText()) fail(file, "collision '" + g.name + "' mesh has no <uri>");
-    g.mesh_path = resolve_uri(uri->GetText(), folder, file);
+    g.mesh_path = resolve_uri(uri->GetText(), folder, confine, file);
     if (const XMLElement* scale = mesh->FirstChildElement("scale")) {
       const auto s = numbers(scale->GetText(), 3, file, "<scale>");
       g.mesh_scale = Eigen::Vector3d(s[0], s[1], s[2]).cast<float>();
@@ -129,7 +132,31 @@ Eigen::Matrix3f rpy_rotation(double roll, double pitch, double yaw) {
       .cast<float>();
 }
 
-GazeboModel read_gazebo_model(const std::string& path) {
+std::string first_mesh_candidate(const std::vector<fs::path>& candidates,
+                                 const fs::path& confine_to, const std::string& file,
+                                 const std::string& name) {
+  bool outside = false;
+  for (const fs::path& candidate : candidates) {
+    if (!confine_to.empty()) {
+      std::error_code ec;
+      const fs::path resolved = fs::weakly_canonical(fs::absolute(candidate), ec);
+      const auto [end, _] =
+          std::mismatch(confine_to.begin(), confine_to.end(), resolved.begin(), resolved.end());
+      if (ec || end != confine_to.end()) {
+        outside = true;
+        continue;
+      }
+    }
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return candidate.string();
+  }
+  if (outside)
+    throw MeshOutsideFolder("'" + file + "' names a mesh outside the folder it may use: '" + name +
+                            "'");
+  return "";
+}
+
+GazeboModel read_gazebo_model(const std::string& path, const fs::path& confine_to) {
   fs::path sdf = path;
   if (fs::is_directory(sdf)) sdf /= "model.sdf";
   const std::string file = sdf.string();
@@ -169,7 +196,7 @@ GazeboModel read_gazebo_model(const std::string& path) {
   }
   for (const XMLElement* c = link->FirstChildElement("collision"); c;
        c = c->NextSiblingElement("collision")) {
-    CollisionGeometry g = read_collision(c, sdf.parent_path(), file);
+    CollisionGeometry g = read_collision(c, sdf.parent_path(), confine_to, file);
     g.pose = {link_pose.rotation * g.pose.rotation,
               link_pose.rotation * g.pose.translation + link_pose.translation};
     out.collisions.push_back(std::move(g));

@@ -9,7 +9,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -53,8 +55,24 @@ struct GazeboModel {
   std::vector<CollisionGeometry> collisions;
 };
 
-// `path` is a model folder (its model.sdf is read) or an .sdf file.
-GazeboModel read_gazebo_model(const std::string& path);
+// A reader given a folder to keep meshes in (`confine_to`, canonical) throws this for a mesh
+// named outside it, in the same words whether or not that file exists, and before looking:
+// a file that is not the reader's to open is never probed.
+struct MeshOutsideFolder : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The first of `candidates` that is a regular file inside `confine_to` (anywhere when it is
+// empty), links resolved as far as each path exists; "" when none inside exists. Throws
+// MeshOutsideFolder (naming `file` and `name`) when every candidate lies outside.
+std::string first_mesh_candidate(const std::vector<std::filesystem::path>& candidates,
+                                 const std::filesystem::path& confine_to, const std::string& file,
+                                 const std::string& name);
+
+// `path` is a model folder (its model.sdf is read) or an .sdf file. With `confine_to`, every
+// mesh must lie inside that folder (MeshOutsideFolder).
+GazeboModel read_gazebo_model(const std::string& path,
+                              const std::filesystem::path& confine_to = {});
 
 // Changes applied on top of a model, e.g. to make the stock (static, massless) hammer graspable.
 struct ModelOverrides {

@@ -112,8 +112,16 @@ std::vector<Eigen::Matrix3Xf> from_bytes(const std::string& bytes) {
 std::vector<Eigen::Matrix3Xf> read_obj_parts(const std::string& path,
                                              const Eigen::Vector3f& scale) {
   try {
-    return from_bytes(run_in_child([&] { return to_bytes(parse_obj_parts(path, scale)); },
-                                   kMeshImportTimeoutS, kMeshImportMemoryBytes));
+    return from_bytes(run_in_child(
+        [&] {
+          try {
+            return to_bytes(parse_obj_parts(path, scale));
+          } catch (const std::bad_alloc&) {
+            throw std::runtime_error("cannot read '" + path + "': it needs more than " +
+                                     std::to_string(kMeshImportMemoryBytes >> 20) + " MB");
+          }
+        },
+        kMeshImportTimeoutS, kMeshImportMemoryBytes));
   } catch (const ChildProcessFailed& e) {
     throw std::runtime_error("cannot read '" + path + "': " + e.what());
   }

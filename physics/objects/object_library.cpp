@@ -20,7 +20,8 @@ const std::map<std::string, std::string> kStockNames{
     {"drill", "cordless_drill"}, {"hammer", "hammer"}, {"can", "coke_can"}, {"table", "table"}};
 }  // namespace
 
-LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir) {
+LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir,
+                         const fs::path& confine_to) {
   LoadedObject out;
   fs::path path = name_or_path;
   if (const auto it = kStockNames.find(name_or_path); it != kStockNames.end())
@@ -40,10 +41,10 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
   }
   const std::string ext = path.extension().string();
   if (fs::is_directory(path) || ext == ".sdf") {
-    out.model = read_gazebo_model(path.string());
+    out.model = read_gazebo_model(path.string(), confine_to);
     out.name = out.model.name;
   } else if (ext == ".urdf") {
-    UrdfObject urdf = read_urdf(path.string());
+    UrdfObject urdf = read_urdf(path.string(), confine_to);
     out.convex_parts = urdf_convex_parts(urdf);
     out.model = std::move(urdf.model);
     out.mass_properties = urdf.mass_properties;

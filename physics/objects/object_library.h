@@ -24,8 +24,10 @@ struct LoadedObject {
 // `name_or_path`: a stock name (resolved under objects_dir), a model folder, an .sdf file, a
 // one-link .urdf file, or a mesh file (.dae, .stl, .obj, .ply). Throws std::runtime_error with the
 // known names when nothing matches, for an absurd scale (under 2 mm or over 20 m across: a unit
-// mistake) or a flat object, and the loaders' errors otherwise.
-LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir);
+// mistake) or a flat object, and the loaders' errors otherwise. With `confine_to`, a model's
+// meshes must lie inside that folder (MeshOutsideFolder, gazebo_model.h).
+LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir,
+                         const std::filesystem::path& confine_to = {});
 
 // Throws std::runtime_error when `mesh` (metres) is under 2 mm or over 20 m across, a unit
 // mistake, or flat; `what` names the object in the message. load_object applies it.

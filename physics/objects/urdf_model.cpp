@@ -59,7 +59,7 @@ RigidPose origin_of(const XMLElement* parent, const std::string& file) {
 // A mesh file name as a URDF gives it: relative to the URDF's folder, or "package://NAME/…"
 // (NAME/… beside the URDF, or …/ inside it) or "file://…".
 std::string resolve_filename(const std::string& name, const fs::path& folder,
-                             const std::string& file) {
+                             const fs::path& confine, const std::string& file) {
   const std::string package = "package://", scheme_file = "file://";
   std::vector<fs::path> candidates;
   if (name.rfind(package, 0) == 0) {
@@ -71,13 +71,14 @@ std::string resolve_filename(const std::string& name, const fs::path& folder,
     const fs::path plain = name.rfind(scheme_file, 0) == 0 ? name.substr(scheme_file.size()) : name;
     candidates = {plain.is_absolute() ? plain : folder / plain};
   }
-  for (const fs::path& candidate : candidates)
-    if (fs::is_regular_file(candidate)) return candidate.string();
-  fail(file, "mesh '" + name + "' not found (looked for " + candidates.front().string() + ")");
+  const std::string found = first_mesh_candidate(candidates, confine, file, name);
+  if (found.empty())
+    fail(file, "mesh '" + name + "' not found (looked for " + candidates.front().string() + ")");
+  return found;
 }
 
 CollisionGeometry read_geometry(const XMLElement* holder, const fs::path& folder,
-                                const std::string& file) {
+                                const fs::path& confine, const std::string& file) {
   const XMLElement* geometry = holder->FirstChildElement("geometry");
   if (!geometry) fail(file, std::string("<") + holder->Name() + "> has no <geometry>");
   CollisionGeometry g;
@@ -85,7 +86,7 @@ CollisionGeometry read_geometry(const XMLElement* holder, const fs::path& folder
   if (const XMLElement* mesh = geometry->FirstChildElement("mesh")) {
     g.kind = GeometryKind::mesh;
     if (!mesh->Attribute("filename")) fail(file, "<mesh> needs filename=\"…\"");
-    g.mesh_path = resolve_filename(mesh->Attribute("filename"), folder, file);
+    g.mesh_path = resolve_filename(mesh->Attribute("filename"), folder, confine, file);
     const auto scale = attribute_numbers(mesh, "scale", 3, {1, 1, 1}, file);
     g.mesh_scale = Eigen::Vector3d(scale[0], scale[1], scale[2]).cast<float>();
   } else if (const XMLElement* box = geometry->FirstChildElement("box")) {
@@ -133,7 +134,7 @@ std::vector<Eigen::Matrix3Xf> urdf_convex_parts(const UrdfObject& urdf) {
   return parts;
 }
 
-UrdfObject read_urdf(const std::string& path) {
+UrdfObject read_urdf(const std::string& path, const fs::path& confine_to) {
   const std::string file = path;
   if (!fs::is_regular_file(path)) throw std::runtime_error("URDF '" + file + "': no such file");
   tinyxml2::XMLDocument doc;
@@ -176,14 +177,14 @@ UrdfObject read_urdf(const std::string& path) {
     }
   for (const XMLElement* c = link->FirstChildElement("collision"); c;
        c = c->NextSiblingElement("collision")) {
-    CollisionGeometry g = read_geometry(c, folder, file);
+    CollisionGeometry g = read_geometry(c, folder, confine_to, file);
     g.name = c->Attribute("name") ? c->Attribute("name") : "collision";
     g.mu = g.mu2 = friction;
     model.collisions.push_back(std::move(g));
   }
   if (model.collisions.empty()) fail(file, "the link has no <collision>");
   if (const XMLElement* visual = link->FirstChildElement("visual"))
-    out.visual_mesh = read_geometry(visual, folder, file).mesh_path;
+    out.visual_mesh = read_geometry(visual, folder, confine_to, file).mesh_path;
   if (model.mass_kg) {
     const Eigen::Matrix3d axes = model.inertial_pose.rotation.cast<double>();
     const Eigen::Matrix3d inertia = axes * model.inertia_kgm2 * axes.transpose();

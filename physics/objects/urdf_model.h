@@ -32,7 +32,9 @@ struct UrdfObject {
 };
 
 // Reads the URDF file alone: no mesh is opened, so a caller can check the mesh paths first.
-UrdfObject read_urdf(const std::string& path);
+// With `confine_to` (canonical), every mesh must lie inside it (MeshOutsideFolder,
+// gazebo_model.h), and none outside is even looked for.
+UrdfObject read_urdf(const std::string& path, const std::filesystem::path& confine_to = {});
 
 // The collision shape's convex parts (model frame, metres), read from the collisions' meshes.
 std::vector<Eigen::Matrix3Xf> urdf_convex_parts(const UrdfObject& urdf);

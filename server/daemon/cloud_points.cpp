@@ -28,7 +28,7 @@ std::vector<std::uint32_t> resolve_points(const PointCloud& cloud, const json& p
                               ? std::nullopt
                               : find_by_original_index(cloud, static_cast<std::uint32_t>(original));
       if (!column)
-        refuse_params("point " + std::to_string(original) + " is not in the cloud (" +
+        refuse_params("point " + v.dump() + " is not in the cloud (" +
                       std::to_string(cloud.size()) + " valid points)");
       columns.push_back(static_cast<std::uint32_t>(*column));
     }

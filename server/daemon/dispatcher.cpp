@@ -42,7 +42,7 @@ json error_for(const json& id, const ServiceError& e) {
   json data = json::object();
   for (const auto& [kind, subject] : e.subjects()) data[kind] = subject;
   if (e.os_error() != 0) data["errno"] = e.os_error();
-  return proto::make_error(id, code_of(e.refusal()), e.what(), data.empty() ? json() : data);
+  return proto::make_error(id, code_of(e.refusal()), e.message(), data.empty() ? json() : data);
 }
 
 }  // namespace
@@ -66,7 +66,7 @@ std::string Dispatcher::run(const Handler& handler, const json& id, bool notify,
   try {
     response = proto::make_result(id, handler(params, session));
   } catch (const RpcError& e) {
-    response = proto::make_error(id, e.code(), e.what(), e.data());
+    response = proto::make_error(id, e.code(), e.message(), e.data());
   } catch (const ServiceError& e) {
     response = error_for(id, e);
   } catch (const StorageError& e) {  // the disk refused the write; nothing was stored
@@ -112,7 +112,7 @@ std::optional<PreparedRequest> Dispatcher::prepare(const std::string& line,
     return out;
   } catch (const RpcError& e) {
     if (!out.notify)
-      session->reply(proto::to_line(proto::make_error(out.id, e.code(), e.what(), e.data())));
+      session->reply(proto::to_line(proto::make_error(out.id, e.code(), e.message(), e.data())));
   } catch (const std::exception& e) {
     services_.log->error("request failed: {}", e.what());
     if (!out.notify)
@@ -151,7 +151,7 @@ void Dispatcher::dispatch(PreparedRequest request, const std::shared_ptr<ClientS
     });
   } catch (const RpcError& e) {
     if (!notify)
-      session->reply(proto::to_line(proto::make_error(id, e.code(), e.what(), e.data())));
+      session->reply(proto::to_line(proto::make_error(id, e.code(), e.message(), e.data())));
   } catch (const std::exception& e) {
     services_.log->error("request failed: {}", e.what());
     if (!notify)

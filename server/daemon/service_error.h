@@ -23,6 +23,7 @@ enum class Refusal {
   storage_error,   // the disk refused a write (full, read-only, I/O error); os_error() says how
 };
 
+// message() is the whole message (what() would end it at a NUL byte from a client's text).
 class ServiceError : public std::runtime_error {
  public:
   // `subjects`: what the refusal concerns, as (kind, id): {"job", "job-3"}, {"object", "obj-2"},
@@ -32,14 +33,17 @@ class ServiceError : public std::runtime_error {
                int os_error = 0)
       : std::runtime_error(message),
         refusal_(refusal),
+        message_(message),
         subjects_(std::move(subjects)),
         os_error_(os_error) {}
   [[nodiscard]] Refusal refusal() const { return refusal_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
   [[nodiscard]] const Subjects& subjects() const { return subjects_; }
   [[nodiscard]] int os_error() const { return os_error_; }
 
  private:
   Refusal refusal_;
+  std::string message_;
   Subjects subjects_;
   int os_error_;
 };

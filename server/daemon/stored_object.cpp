@@ -55,23 +55,28 @@ Eigen::Matrix3Xf read_triples(const json& spec, const std::string& name, std::si
   return out;
 }
 
-// Rejects model folders whose meshes point outside the data directory.
+// The refusal of a model whose meshes (collision and visual) lie outside the data directory:
+// the same words whether or not such a file exists (the readers do not look outside it), so it
+// tells a client nothing about what lies there.
+[[noreturn]] void refuse_outside_mesh(const std::string& source) {
+  throw ServiceError(Refusal::path_forbidden,
+                     "model '" + source + "' names a mesh outside the data directory",
+                     {{"path", source}});
+}
+
+// Reads a model folder's or file's own text, with every mesh confined to the data directory,
+// before any mesh is opened.
 void check_model_paths(const fs::path& path, const ObjectBuildContext& context,
                        const std::string& source) {
   const bool urdf = path.extension() == ".urdf";
   if (!fs::is_directory(path) && path.extension() != ".sdf" && !urdf) return;
-  const GazeboModel model =
-      urdf ? read_urdf(path.string()).model : read_gazebo_model(path.string());
-  for (const CollisionGeometry& c : model.collisions) {
-    if (c.kind != GeometryKind::mesh) continue;
-    std::error_code ec;
-    const fs::path mesh = fs::canonical(c.mesh_path, ec);
-    const auto [end, _] =
-        std::mismatch(context.data_dir.begin(), context.data_dir.end(), mesh.begin(), mesh.end());
-    if (ec || end != context.data_dir.end())
-      throw ServiceError(
-          Refusal::path_forbidden,
-          "model '" + source + "' uses a mesh outside the data directory: " + c.mesh_path);
+  try {
+    if (urdf)
+      (void)read_urdf(path.string(), context.data_dir);
+    else
+      (void)read_gazebo_model(path.string(), context.data_dir);
+  } catch (const MeshOutsideFolder&) {
+    refuse_outside_mesh(source);
   }
 }
 
@@ -100,7 +105,11 @@ void build_model(StoredObject& object, const json& spec, const ObjectBuildContex
   }
   LoadedObject loaded;
   try {
-    loaded = load_object(resolved, context.objects_dir);
+    // Confined again: a link swapped in since the check still cannot take a mesh from outside.
+    loaded = load_object(resolved, context.objects_dir,
+                         kStockNames.count(source) ? fs::path() : context.data_dir);
+  } catch (const MeshOutsideFolder&) {
+    refuse_outside_mesh(source);
   } catch (const std::exception& e) {
     refuse_params(std::string("cannot load model '") + source + "': " + e.what());
   }
@@ -122,7 +131,7 @@ void build_inline_mesh(StoredObject& object, const json& spec, const ObjectBuild
   for (std::size_t i = 0; i < t.size(); ++i) {
     const std::int64_t v = t[i].get<std::int64_t>();
     if (v < 0 || v >= mesh.vertices.cols())
-      refuse_params("'triangles' element " + std::to_string(i) + " (" + std::to_string(v) +
+      refuse_params("'triangles' element " + std::to_string(i) + " (" + t[i].dump() +
                     ") is not a vertex index");
     mesh.triangles.data()[i] = static_cast<std::uint32_t>(v);
   }

@@ -3,16 +3,14 @@
 
 #include <HACD/hacdHACD.h>
 #include <LinearMath/btConvexHullComputer.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "core/common/confined_dir.h"
 #include "core/common/fnv1a.h"
 #include "physics/objects/mesh_cleaning.h"
 
@@ -36,9 +34,21 @@ std::string cache_key(const TriangleMesh& mesh, const DecompositionParams& p) {
 
 constexpr char kMagic[8] = {'g', 'r', 's', 'p', 'h', 'u', 'l', '1'};
 
-bool read_cache(const fs::path& file, ConvexDecomposition& out) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
+// The largest cache file read (the drill's ten pieces take 12 KB).
+constexpr std::size_t kMaxCacheBytes = 64u << 20;
+
+// The cache file's bytes, read without following a link (confined_dir.h): a link planted in
+// the cache folder cannot make it read another file. Empty when there is none or it is unusable.
+std::string cache_bytes(const fs::path& folder, const std::string& name) {
+  try {
+    return ConfinedDir::open_root(folder, folder.string()).read_file(name, kMaxCacheBytes);
+  } catch (const ConfinedFileError&) {
+    return "";
+  }
+}
+
+bool read_cache(const fs::path& folder, const std::string& name, ConvexDecomposition& out) {
+  std::istringstream in(cache_bytes(folder, name));
   char magic[8];
   std::uint32_t count = 0;
   std::uint8_t single = 0;
@@ -67,34 +77,31 @@ bool read_cache(const fs::path& file, ConvexDecomposition& out) {
   return true;
 }
 
-void write_cache(const fs::path& file, const ConvexDecomposition& d) {
-  std::error_code ec;
-  fs::create_directories(file.parent_path(), ec);
-  // Unique across threads, processes and the machines sharing a cache folder (cluster shards).
-  char host[256] = "host";
-  gethostname(host, sizeof host - 1);
-  std::ostringstream name;
-  name << file.string() << ".tmp." << host << '.' << getpid() << '.' << std::this_thread::get_id();
-  const fs::path temporary = name.str();
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return;  // a cache that cannot be written is only a missed speed-up
-    const std::uint8_t single = d.single_hull ? 1 : 0;
-    const double volumes[2] = {d.mesh_volume_m3, d.hull_volume_m3};
-    const auto count = static_cast<std::uint32_t>(d.hulls.size());
-    out.write(kMagic, 8);
-    out.write(reinterpret_cast<const char*>(&single), 1);
-    out.write(reinterpret_cast<const char*>(volumes), sizeof volumes);
-    out.write(reinterpret_cast<const char*>(&count), 4);
-    for (const auto& hull : d.hulls) {
-      const auto points = static_cast<std::uint32_t>(hull.cols());
-      out.write(reinterpret_cast<const char*>(&points), 4);
-      out.write(reinterpret_cast<const char*>(hull.data()),
-                static_cast<std::streamsize>(sizeof(float) * 3 * points));
-    }
-    if (!out) return;
+// Through a fresh O_EXCL temporary file renamed into place (confined_dir.h): concurrent
+// writers of one key (threads, processes, cluster shards sharing the folder) each write a
+// whole file, and nothing planted at a temporary name is opened.
+void write_cache(const fs::path& folder, const std::string& name, const ConvexDecomposition& d) {
+  try {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    ConfinedDir::open_root(folder, folder.string()).write_file(name, [&](std::ostream& out) {
+      const std::uint8_t single = d.single_hull ? 1 : 0;
+      const double volumes[2] = {d.mesh_volume_m3, d.hull_volume_m3};
+      const auto count = static_cast<std::uint32_t>(d.hulls.size());
+      out.write(kMagic, 8);
+      out.write(reinterpret_cast<const char*>(&single), 1);
+      out.write(reinterpret_cast<const char*>(volumes), sizeof volumes);
+      out.write(reinterpret_cast<const char*>(&count), 4);
+      for (const auto& hull : d.hulls) {
+        const auto points = static_cast<std::uint32_t>(hull.cols());
+        out.write(reinterpret_cast<const char*>(&points), 4);
+        out.write(reinterpret_cast<const char*>(hull.data()),
+                  static_cast<std::streamsize>(sizeof(float) * 3 * points));
+      }
+    });
+  } catch (const ConfinedFileError&) {
+    // A cache that cannot be written is only a missed speed-up.
   }
-  fs::rename(temporary, file, ec);
 }
 
 ConvexDecomposition run_hacd(const TriangleMesh& mesh, const DecompositionParams& p) {
@@ -223,11 +230,10 @@ ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParam
       !(params.concavity > 0.0) || params.min_clusters < 1 || params.max_vertices_per_hull < 4)
     throw std::invalid_argument("convex decomposition: parameters out of range");
   if (mesh.triangle_count() == 0) throw std::invalid_argument("convex decomposition: empty mesh");
-  fs::path file;
+  const std::string file = cache_key(mesh, params) + ".hulls";
   if (!cache_dir.empty()) {
-    file = fs::path(cache_dir) / (cache_key(mesh, params) + ".hulls");
     ConvexDecomposition cached;
-    if (read_cache(file, cached)) {
+    if (read_cache(cache_dir, file, cached)) {
       measure_pieces(cached);
       return cached;
     }
@@ -245,7 +251,7 @@ ConvexDecomposition decompose(const TriangleMesh& mesh, const DecompositionParam
   }
   out.mesh_volume_m3 = m.closed ? std::fabs(m.volume_m3) : 0.0;
   out.hull_volume_m3 = hull_volume;
-  if (!file.empty()) write_cache(file, out);
+  if (!cache_dir.empty()) write_cache(cache_dir, file, out);
   measure_pieces(out);
   return out;
 }

@@ -13,9 +13,9 @@
 #include <cstring>
 
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
+#include "core/common/confined_dir.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/experiment_job.h"
 #include "server/daemon/network.h"
@@ -48,17 +48,28 @@ void write_server_json(const fs::path& data_dir, const Services& s) {
                   : nlohmann::json(nullptr)},
       {"unix", s.unix_socket.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.unix_socket)},
       {"version", GRASPD_VERSION}};
-  const fs::path tmp = data_dir / "server.json.tmp";
-  std::ofstream out(tmp, std::ios::trunc);
-  out << info.dump(2) << '\n';
-  out.close();
-  if (!out) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error("cannot write " + (data_dir / "server.json").string() +
-                             " (is the disk full?)");
+  try {
+    ConfinedDir::open_root(data_dir, data_dir.string())
+        .write_file("server.json", info.dump(2) + "\n");
+  } catch (const ConfinedFileError& e) {
+    throw std::runtime_error(
+        std::string("cannot write server.json: ") + e.what() +
+        (e.kind() == ConfinedFileError::Kind::storage ? " (is the disk full?)" : ""));
   }
-  fs::rename(tmp, data_dir / "server.json");
+}
+
+// The names the server keeps in its data directory must not be links: it would write through
+// them (the store's files are opened by name, the folders are its own). A plant is refused at
+// start, naming it; later ones are never followed (confined_dir.h opens everything else).
+void refuse_links_in(const fs::path& data_dir) {
+  for (const char* name : {"graspd.db", "graspd.db-wal", "graspd.db-shm", "graspd.db-journal",
+                           "graspd.lock", "graspd.sock", "server.json", "cache", "reports"}) {
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(data_dir / name, ec)))
+      throw std::runtime_error((data_dir / name).string() +
+                               " is a symlink: graspd does not follow links in its data "
+                               "directory; remove it");
+  }
 }
 
 // One server per data directory: a second one would resume the same jobs and take over the
@@ -67,7 +78,7 @@ class DataDirLock {
  public:
   explicit DataDirLock(const fs::path& data_dir) {
     const std::string path = (data_dir / "graspd.lock").string();
-    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
     if (fd_ < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
     if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       char pid[32] = {};
@@ -100,6 +111,7 @@ int run_server(ServerConfig config) {
   fs::create_directories(config.data_dir);
   const fs::path data_dir = fs::canonical(config.data_dir);
   config.data_dir = data_dir.string();
+  refuse_links_in(data_dir);
   fs::create_directories(data_dir / "cache");
   const DataDirLock lock(data_dir);
   const auto log = make_logger(config);

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <thread>
 
+#include "../common/file_text.h"
 #include "server_process.h"
 
 namespace graspd::testing {
@@ -128,6 +129,52 @@ TEST(HostileFiles, ARefusedOutputLeavesNothingAndMessagesKeepWhatTheClientSent) 
                {{"object", cloud}, {"points", {std::numeric_limits<std::uint64_t>::max()}}});
   EXPECT_EQ(big_code, -32602);
   EXPECT_NE(big_message.find("18446744073709551615"), std::string::npos) << big_message;
+}
+
+TEST(HostileFiles, LinksAtTheServersOwnNamesAreRefusedAndInItsCacheNeverFollowed) {
+  const std::string outside = make_temp_dir("plant_target");
+  const fs::path victim = fs::path(outside) / "victim";
+  std::ofstream(victim) << "precious";
+  // A link at any name the server keeps in its data directory: it refuses to start, naming it.
+  for (const char* name : {"graspd.db", "graspd.db-wal", "graspd.db-shm", "graspd.lock",
+                           "server.json", "graspd.sock", "cache", "reports"}) {
+    const std::string dir = make_temp_dir(std::string("plant_") + name);
+    fs::create_symlink(
+        std::string(name) == std::string("cache") || std::string(name) == std::string("reports")
+            ? fs::path(outside)
+            : victim,
+        fs::path(dir) / name);
+    try {
+      ServerProcess server(dir, {"--workers", "1"});
+      ADD_FAILURE() << "started with a link at " << name;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(name) + " is a symlink"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(std::distance(fs::directory_iterator(outside), fs::directory_iterator()), 1) << name;
+  }
+  // A cached decomposition swapped for a link: neither read nor written through.
+  const std::string dir = make_temp_dir("plant_cache");
+  {
+    ServerProcess server(dir, {"--workers", "1"});
+    auto c = server.connect(60.0);
+    c.call("object.submit", {{"type", "model"}, {"source", "drill"}});
+  }
+  std::vector<fs::path> cached;
+  for (const auto& entry : fs::directory_iterator(fs::path(dir) / "cache"))
+    cached.push_back(entry.path());
+  ASSERT_FALSE(cached.empty());
+  for (const fs::path& file : cached) {
+    fs::remove(file);
+    fs::create_symlink(victim, file);
+  }
+  ServerProcess server(dir, {"--workers", "1"});
+  auto c = server.connect(60.0);
+  EXPECT_GT(c.call("object.submit", {{"type", "model"}, {"source", "drill"}})["hulls"], 1);
+  EXPECT_EQ(test::file_text(victim), "precious");
+  for (const fs::path& file : cached) EXPECT_TRUE(fs::is_symlink(file)) << file;
+  for (const auto& entry : fs::directory_iterator(fs::path(dir) / "cache"))
+    EXPECT_EQ(entry.path().filename().string().find(".part"), std::string::npos) << entry.path();
 }
 
 TEST(HostileFiles, LongLinesAreParsedOffTheNetworkThread) {

@@ -354,7 +354,7 @@ std::vector<MethodSpec> build() {
         with_default(param("subscribe", T::boolean, "send job.progress notifications here"),
                      false)},
        object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
-       {kLimit, kConflict, kStopping},
+       {kLimit, kConflict, kPath, kStopping},
        false});
   m.push_back({"experiment.results",
                "a finished experiment's results.json, report directory and model ids",
@@ -397,7 +397,7 @@ std::vector<MethodSpec> build() {
                       {"points", "array"},
                       {"scores", "array"},
                       {"best", "array"}}),
-       {kNotFound, kLimit},
+       {kNotFound, kLimit, kConflict, kPath},
        true});
   m.push_back({"job.status",
                "a job's state and progress",

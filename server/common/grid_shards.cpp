@@ -13,6 +13,10 @@
 namespace graspd {
 namespace {
 
+// Bounds on what a grid shard file may claim (the extended grid is 100 cells × 10 folds).
+constexpr std::size_t kMaxGridShards = 1'000'000;
+constexpr std::size_t kMaxGridTasks = 100'000'000;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -77,8 +81,8 @@ GridShardFile read_grid_shard(const std::string& path) {
                                doc.at("graspd_grid_shard").dump() + ", this graspd reads " +
                                std::to_string(kGridShardFormat));
     GridShardFile file;
-    file.shard.index = doc.at("shard").get<std::size_t>();
-    file.shard.count = doc.at("shards").get<std::size_t>();
+    file.shard.count = whole_number(doc, "shards", kMaxGridShards, path);
+    file.shard.index = whole_number(doc, "shard", kMaxGridShards, path);
     if (file.shard.count == 0 || file.shard.index >= file.shard.count)
       throw not_a_grid_shard(path, "shard " + file.shard.text() + " does not exist");
     file.learning_digest = doc.at("learning_digest").get<std::string>();
@@ -87,13 +91,26 @@ GridShardFile read_grid_shard(const std::string& path) {
       SearchScores scores;
       scores.train_angles = s.at("train_angles").get<std::string>();
       scores.row = s.at("row").get<std::string>();
-      scores.size.cells = s.at("cells").get<std::size_t>();
-      scores.size.folds = s.at("folds").get<int>();
-      scores.size.requested_folds = s.at("requested_folds").get<int>();
-      scores.tasks = s.at("tasks").get<std::vector<std::size_t>>();
-      for (const json& value : s.at("auc"))
+      scores.size.cells = whole_number(s, "cells", kMaxGridTasks, path);
+      scores.size.folds = static_cast<int>(whole_number(s, "folds", 1000, path));
+      scores.size.requested_folds =
+          static_cast<int>(whole_number(s, "requested_folds", 1000, path));
+      if (!s.at("tasks").is_array() || !s.at("auc").is_array())
+        throw not_a_grid_shard(path, "a search's tasks and auc must be lists");
+      for (const json& task : s.at("tasks")) {
+        if (!task.is_number_unsigned() || task.get<std::uint64_t>() >= kMaxGridTasks)
+          throw not_a_grid_shard(path,
+                                 "a training number must be a whole number, not " + task.dump());
+        scores.tasks.push_back(static_cast<std::size_t>(task.get<std::uint64_t>()));
+      }
+      for (const json& value : s.at("auc")) {
+        if (!value.is_null() &&
+            !(value.is_number() && value.get<double>() >= 0.0 && value.get<double>() <= 1.0))
+          throw not_a_grid_shard(path,
+                                 "an AUC must be a number in 0…1 or null, not " + value.dump());
         scores.auc.push_back(value.is_null() ? std::nullopt
                                              : std::optional<double>(value.get<double>()));
+      }
       if (scores.auc.size() != scores.tasks.size())
         throw not_a_grid_shard(path, "a search has " + std::to_string(scores.tasks.size()) +
                                          " trainings and " + std::to_string(scores.auc.size()) +

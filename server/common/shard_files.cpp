@@ -59,6 +59,15 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
   }
 }
 
+std::size_t whole_number(const nlohmann::json& doc, const char* key, std::size_t max,
+                         const std::string& shown) {
+  const nlohmann::json& v = doc.at(key);
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > max)
+    throw std::runtime_error("'" + shown + "': \"" + key + "\" must be a whole number in 0…" +
+                             std::to_string(max) + ", not " + v.dump());
+  return static_cast<std::size_t>(v.get<std::uint64_t>());
+}
+
 bool ends_with(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -94,17 +103,17 @@ void check_every_shard_once(const std::vector<std::size_t>& indices,
                                std::to_string(count) + " is given twice: '" +
                                paths[it->second].string() + "' and '" + paths[k].string() + "'");
   }
-  std::vector<std::size_t> missing;
-  for (std::size_t i = 0; i < count; ++i)
-    if (!by_index.count(i)) missing.push_back(i);
-  if (missing.empty()) return;
+  // Every index is below count (the readers check it), so count - given are missing; only the
+  // first 20 are listed (a count from a file can be huge).
+  const std::size_t missing = count - by_index.size();
+  if (missing == 0) return;
   std::string list;
-  for (std::size_t k = 0; k < missing.size() && k < 20; ++k)
-    list += (k ? ", " : "") + std::to_string(missing[k]);
-  if (missing.size() > 20) list += ", … (" + std::to_string(missing.size()) + " in all)";
-  throw std::runtime_error(what + (missing.size() == 1 ? " " : "s ") + list + " of " +
-                           std::to_string(count) + (missing.size() == 1 ? " is" : " are") +
-                           " missing");
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < count && listed < 20; ++i)
+    if (!by_index.count(i)) list += (listed++ ? ", " : "") + std::to_string(i);
+  if (missing > 20) list += ", … (" + std::to_string(missing) + " in all)";
+  throw std::runtime_error(what + (missing == 1 ? " " : "s ") + list + " of " +
+                           std::to_string(count) + (missing == 1 ? " is" : " are") + " missing");
 }
 
 }  // namespace graspd

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write);
 
 bool ends_with(const std::string& text, const std::string& suffix);
+
+// doc[key] as a whole number in 0 … max (not 1.5, -1 or "3"). Throws std::runtime_error naming
+// `shown` and the key, or nlohmann::json's out_of_range when the key is missing.
+std::size_t whole_number(const nlohmann::json& doc, const char* key, std::size_t max,
+                         const std::string& shown);
 
 // `inputs` with every folder replaced by its regular files whose names end in `suffix`, sorted
 // by name. Throws std::runtime_error for a folder without one, naming `what` ("shard

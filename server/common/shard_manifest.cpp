@@ -42,16 +42,6 @@ namespace {
 
 constexpr std::size_t kMaxManifestBytes = 1 << 20;
 
-// A whole number in 0 … max, not 1.5, -1 or "3".
-std::size_t whole_number(const json& doc, const char* key, std::size_t max,
-                         const std::string& shown) {
-  const json& v = doc.at(key);
-  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > max)
-    throw error("'" + shown + "': \"" + key + "\" must be a whole number in 0…" +
-                std::to_string(max) + ", not " + v.dump());
-  return static_cast<std::size_t>(v.get<std::uint64_t>());
-}
-
 std::string text_field(const json& doc, const char* key, const std::string& shown) {
   const json& v = doc.at(key);
   if (!v.is_string()) throw error("'" + shown + "': \"" + key + "\" must be a string");

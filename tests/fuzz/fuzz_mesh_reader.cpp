@@ -11,40 +11,25 @@
 #include <fstream>
 #include <string>
 
+#include "fuzz_support.h"
+
 #include "physics/objects/mesh_cleaning.h"
 #include "physics/objects/mesh_io.h"
-
-namespace {
-
-const std::string& scratch_dir() {
-  static const std::string dir = [] {
-    char name[] = "/tmp/graspd_fuzz_mesh_XXXXXX";
-    if (mkdtemp(name) == nullptr) std::abort();
-    return std::string(name);
-  }();
-  return dir;
-}
-
-[[noreturn]] void fail(const char* what) {
-  std::fprintf(stderr, "%s\n", what);
-  std::abort();
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   static const char* const kExtensions[] = {".stl", ".obj", ".ply", ".dae"};
-  const std::string path = scratch_dir() + "/mesh" + kExtensions[data[0] % 4];
+  const std::string path =
+      graspd::fuzz::scratch_dir("graspd_fuzz_mesh") + "/mesh" + kExtensions[data[0] % 4];
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
   try {
     const graspd::TriangleMesh mesh = graspd::load_mesh(path);
-    if (!mesh.vertices.allFinite()) fail("a non-finite vertex came through");
+    if (!mesh.vertices.allFinite()) graspd::fuzz::fail("a non-finite vertex came through");
     if (mesh.triangles.size() > 0 && mesh.triangles.maxCoeff() >= mesh.vertices.cols())
-      fail("a triangle indexes past the vertex list");
+      graspd::fuzz::fail("a triangle indexes past the vertex list");
     (void)graspd::clean_mesh(mesh);
   } catch (const std::runtime_error&) {  // a malformed or empty file: the documented answer
   } catch (const std::exception& e) {

@@ -12,34 +12,22 @@
 #include <fstream>
 #include <string>
 
+#include "fuzz_support.h"
+
 #include "physics/objects/gazebo_model.h"
 #include "physics/objects/urdf_model.h"
 
 namespace {
 
-const std::string& scratch_dir() {
-  static const std::string dir = [] {
-    char name[] = "/tmp/graspd_fuzz_model_XXXXXX";
-    if (mkdtemp(name) == nullptr) std::abort();
-    return std::string(name);
-  }();
-  return dir;
-}
-
-[[noreturn]] void fail(const char* what) {
-  std::fprintf(stderr, "%s\n", what);
-  std::abort();
-}
-
 void check(const graspd::GazeboModel& model) {
   for (const graspd::CollisionGeometry& c : model.collisions) {
     if (!c.pose.rotation.allFinite() || !c.pose.translation.allFinite())
-      fail("a collision pose is not finite");
+      graspd::fuzz::fail("a collision pose is not finite");
     if (c.kind == graspd::GeometryKind::mesh && c.mesh_path.empty())
-      fail("a mesh collision without a path");
+      graspd::fuzz::fail("a mesh collision without a path");
   }
   if (!model.is_static && model.mass_kg && !(std::isfinite(*model.mass_kg) && *model.mass_kg > 0.0))
-    fail("a dynamic body whose mass is not a positive number");
+    graspd::fuzz::fail("a dynamic body whose mass is not a positive number");
 }
 
 }  // namespace
@@ -47,7 +35,8 @@ void check(const graspd::GazeboModel& model) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   const bool urdf = data[0] % 2 == 0;
-  const std::string path = scratch_dir() + (urdf ? "/object.urdf" : "/model.sdf");
+  const std::string path =
+      graspd::fuzz::scratch_dir("graspd_fuzz_model") + (urdf ? "/object.urdf" : "/model.sdf");
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));

@@ -8,28 +8,23 @@
 #include <stdexcept>
 #include <string>
 
+#include "fuzz_support.h"
+
 #include "server/common/shard_manifest.h"
-
-namespace {
-
-[[noreturn]] void fail(const char* what) {
-  std::fprintf(stderr, "%s\n", what);
-  std::abort();
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const graspd::ShardManifest m = graspd::parse_shard_manifest(text, "fuzz.shard.json");
-    if (m.shard.count == 0 || m.shard.index >= m.shard.count) fail("a shard outside its count");
-    if (m.attempts_total > graspd::kMaxShardAttempts) fail("a total over the bound");
-    if (m.attempts != m.shard.attempts_of(m.attempts_total)) fail("attempts not the shard's share");
+    if (m.shard.count == 0 || m.shard.index >= m.shard.count)
+      graspd::fuzz::fail("a shard outside its count");
+    if (m.attempts_total > graspd::kMaxShardAttempts) graspd::fuzz::fail("a total over the bound");
+    if (m.attempts != m.shard.attempts_of(m.attempts_total))
+      graspd::fuzz::fail("attempts not the shard's share");
     const std::string& name = m.records_file;
     if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
         name.find('\0') != std::string::npos)
-      fail("a records file that is not a plain name");
+      graspd::fuzz::fail("a records file that is not a plain name");
   } catch (const std::runtime_error&) {  // the documented answer to a bad manifest
   } catch (const std::exception& e) {
     std::fprintf(stderr, "not a runtime_error: %s\n", e.what());

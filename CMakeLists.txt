@@ -53,10 +53,14 @@ endfunction()
 # directory but a folder of the build tree that holds one link, <layer> -> the layer's source
 # folder (Bazel's include_prefix works the same way). A target thus sees its own layer and the
 # layers it links, and nothing else: an include that runs back up a layer does not compile.
-# (The ctest `layering` checks the same on the sources, with the rules spelled out.)
+# A layer inside another one's folder ("server/experiment", below the daemon and the commands)
+# gets a root of its own that holds only that folder. (The ctest `layering` checks the same on
+# the sources, with the rules spelled out.)
 function(graspd_layer_includes target layer)
-  set(root ${PROJECT_BINARY_DIR}/include_roots/${layer})
-  file(MAKE_DIRECTORY ${root})
+  string(REPLACE "/" "_" root_name ${layer})
+  set(root ${PROJECT_BINARY_DIR}/include_roots/${root_name})
+  get_filename_component(parent ${root}/${layer} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${root}/${layer} SYMBOLIC)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
 endfunction()

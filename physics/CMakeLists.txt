@@ -1,5 +1,6 @@
-# physics — objects, Bullet worlds, the gripper, grasp trials, the depth sensor, sweeps and the
-# learning experiment built on them. Depends on core; nothing here knows about sockets.
+# physics — objects, Bullet worlds, the gripper, grasp trials, the depth sensor and sweeps.
+# Depends on core; nothing here knows about sockets or learning (server/experiment/ builds the
+# learning experiment on it).
 find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 # Debian's Bullet (single precision, built without BT_THREADSAFE: one world per thread).
@@ -29,13 +30,9 @@ add_library(graspd_physics
   sweeps/sweep_shard.cpp
   sweeps/paper_objects.cpp
   sweeps/paper_sweeps.cpp
-  experiments/attempt_features.cpp
-  experiments/grasp_experiment.cpp
-  experiments/grasp_dataset.cpp
-  experiments/search_shard.cpp
 )
 graspd_layer_includes(graspd_physics physics)
-target_link_libraries(graspd_physics PUBLIC graspd_core graspd_learning Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
+target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})
 # HullShape must round its dot products as Bullet's loop does (hull_shape.cpp).
 set_source_files_properties(simulation/hull_shape.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

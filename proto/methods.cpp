@@ -6,48 +6,14 @@
 #include <string_view>
 
 #include "proto/jsonrpc.h"
+#include "proto/param_specs.h"
+#include "proto/requests.h"
 
 namespace graspd::proto {
 namespace {
 
 using nlohmann::json;
 using T = ParamType;
-
-ParamSpec param(std::string name, T type, std::string description, bool required = false) {
-  ParamSpec p;
-  p.name = std::move(name);
-  p.type = type;
-  p.description = std::move(description);
-  p.required = required;
-  return p;
-}
-ParamSpec ranged(ParamSpec p, std::optional<double> min, std::optional<double> max) {
-  p.minimum = min;
-  p.maximum = max;
-  return p;
-}
-ParamSpec choice(ParamSpec p, std::vector<std::string> choices, json default_value = nullptr) {
-  p.choices = std::move(choices);
-  p.default_value = std::move(default_value);
-  return p;
-}
-ParamSpec array_of(ParamSpec p, T items, std::optional<double> min_len = {},
-                   std::optional<double> max_len = {}) {
-  p.items = items;
-  p.minimum = min_len;
-  p.maximum = max_len;
-  return p;
-}
-// Every element of an array of numbers in [min, max].
-ParamSpec items_in(ParamSpec p, double min, double max) {
-  p.item_minimum = min;
-  p.item_maximum = max;
-  return p;
-}
-ParamSpec with_default(ParamSpec p, json value) {
-  p.default_value = std::move(value);
-  return p;
-}
 
 // A result's schema from (name, type) pairs. A name ending in '?' is optional (sent only in some
 // cases); every other member is required. A type "integer|null" allows either.
@@ -77,8 +43,16 @@ constexpr int kConflict = static_cast<int>(ErrorCode::conflict);
 constexpr int kPath = static_cast<int>(ErrorCode::path_forbidden);
 constexpr int kStopping = static_cast<int>(ErrorCode::shutting_down);
 
+// A job request's own parameters, then those of submitting it.
+std::vector<ParamSpec> with_submit_params(std::vector<ParamSpec> params) {
+  params.push_back(param("client_key", T::string, "makes a retried submit idempotent"));
+  params.push_back(
+      with_default(param("subscribe", T::boolean, "send job.progress notifications here"), false));
+  return params;
+}
+
 ParamSpec job_id() {
-  return param("job", T::string, "job id, as sweep.start returned it", true);
+  return param("job", T::string, "job id, as sweep.start or experiment.start returned it", true);
 }
 ParamSpec object_id(const char* what) {
   return param("object", T::string, what, true);
@@ -238,7 +212,7 @@ std::vector<MethodSpec> build() {
         with_default(ranged(param("width", T::integer, "image width, pixels"), 8, 2048), 640),
         with_default(ranged(param("height", T::integer, "image height, pixels"), 8, 2048), 480),
         with_default(param("noise", T::boolean, "Kinect-like depth noise"), false),
-        with_default(ranged(param("seed", T::integer, "noise seed"), 0, 9.007199254740992e15), 1),
+        with_default(ranged(param("seed", T::integer, "noise seed"), 0, kMaxExactInteger), 1),
         with_default(param("table", T::boolean, "on the Gazebo table (else on z = 0)"), true),
         with_default(param("store", T::boolean, "keep the cloud as a new object, with normals"),
                      true),
@@ -299,60 +273,16 @@ std::vector<MethodSpec> build() {
        {kNotFound, kLimit},
        true});
 
-  m.push_back(
-      {"sweep.start",
-       "start a grasp sweep job; returns its id at once",
-       {array_of(param("objects", T::array,
-                       "[{object, poses: [[roll,pitch,yaw],…], points_per_pose}] (radians)"),
-                 T::object, 1, 16),
-        with_default(param("paper", T::boolean, "the paper's data set (4- and 5-angle sweeps)"),
-                     false),
-        with_default(choice(param("object_set", T::string, "paper: whose objects"),
-                            {"schulz2017", "gazebo"}),
-                     "schulz2017"),
-        with_default(param("scaled", T::boolean, "paper: every pose, finer sampling (>= 10x)"),
-                     false),
-        items_in(array_of(param("angles_deg", T::array, "roll angles (default 0,45,90,135)"),
-                          T::number, 1, 36),
-                 -360, 360),
-        with_default(ranged(param("seed", T::integer, "grasp-point sampling and noise seed"), 0,
-                            9.007199254740992e15),
-                     1),
-        with_default(param("noise", T::boolean, "sense with depth noise"), false),
-        param("physics", T::object, "overrides of the simulation parameters (see README)"),
-        param("name", T::string, "a label"),
-        param("client_key", T::string, "makes a retried submit idempotent"),
-        with_default(param("subscribe", T::boolean, "send job.progress notifications here"),
-                     false)},
-       object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
-       {kNotFound, kLimit, kConflict, kStopping},
-       false});
+  m.push_back({"sweep.start",
+               "start a grasp sweep job; returns its id at once",
+               with_submit_params(request_params(sweep_request_table())),
+               object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
+               {kNotFound, kLimit, kConflict, kStopping},
+               false});
   m.push_back(
       {"experiment.start",
        "start the paper's learning experiment as a job: its attempts, then the SVMs and ROC",
-       {with_default(param("scaled", T::boolean, "the scaled configuration (>= 10x attempts)"),
-                     false),
-        with_default(
-            choice(param("object_set", T::string, "whose objects"), {"schulz2017", "gazebo"}),
-            "schulz2017"),
-        with_default(ranged(param("seed", T::integer, "sampling, noise, folds and bootstrap seed"),
-                            0, 9.007199254740992e15),
-                     1),
-        with_default(param("noise", T::boolean, "sense with depth noise"), false),
-        param("smoothing", T::object, "{sigma_m, radius_m}: smooth the sensed clouds"),
-        param("physics", T::object, "overrides of the simulation parameters (see README)"),
-        array_of(param("rows", T::array, "feature rows (default all: dch, shot, spin, fpfh, …)"),
-                 T::string, 1, 8),
-        with_default(ranged(param("folds", T::integer, "cross-validation folds"), 2, 100), 10),
-        with_default(choice(param("grid", T::string, "C and gamma grid"), {"authors", "extended"}),
-                     "authors"),
-        with_default(ranged(param("bootstrap", T::integer, "bootstrap resamples"), 1, 100000),
-                     2000),
-        param("report", T::string, "report directory name under DATA_DIR/reports"),
-        param("name", T::string, "a label"),
-        param("client_key", T::string, "makes a retried submit idempotent"),
-        with_default(param("subscribe", T::boolean, "send job.progress notifications here"),
-                     false)},
+       with_submit_params(request_params(experiment_request_table())),
        object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
        {kLimit, kConflict, kPath, kStopping},
        false});

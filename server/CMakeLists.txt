@@ -1,5 +1,6 @@
-# server — the graspd binary: the offline subcommands (commands/) and the experiment server
-# (daemon/: sockets, sessions, dispatch, jobs, stores). Asio appears only in daemon/network.cpp.
+# server — the graspd binary: the offline subcommands (commands/), the experiment server
+# (daemon/: sockets, sessions, dispatch, jobs, stores) and the experiment layer both build on
+# (experiment/). Asio appears only in daemon/network.cpp.
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 
@@ -27,16 +28,36 @@ if(NOT EXISTS ${GRASPD_THREE_JS})
   endif()
 endif()
 
-add_library(graspd_records common/grasp_record_json.cpp common/param_json.cpp
-  common/descriptor_parameters.cpp common/experiment_json.cpp
-  common/experiment_report.cpp common/experiment_html.cpp common/roc_svg.cpp common/headless_browser.cpp
-  common/shard_records.cpp common/shard_manifest.cpp common/records_file.cpp common/shard_files.cpp common/grid_shards.cpp)
-graspd_layer_includes(graspd_records server)
-target_link_libraries(graspd_records PUBLIC graspd_physics nlohmann_json::nlohmann_json)
-target_compile_definitions(graspd_records PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
+# server/experiment — the experiment layer: the learning experiment on the simulated grasps
+# (features per attempt, the SVM searches, the experiments), its report, the grasp records and
+# the files of sharded runs. Below the daemon and the commands, above physics and core: its own
+# include root shows it core, physics and itself only (graspd_layer_includes).
+add_library(graspd_experiment
+  experiment/attempt_features.cpp
+  experiment/grasp_experiment.cpp
+  experiment/grasp_dataset.cpp
+  experiment/search_shard.cpp
+  experiment/experiment_setup.cpp
+  experiment/grasp_record_json.cpp
+  experiment/param_json.cpp
+  experiment/descriptor_parameters.cpp
+  experiment/experiment_json.cpp
+  experiment/experiment_report.cpp
+  experiment/experiment_html.cpp
+  experiment/roc_svg.cpp
+  experiment/headless_browser.cpp
+  experiment/shard_records.cpp
+  experiment/shard_manifest.cpp
+  experiment/records_file.cpp
+  experiment/shard_files.cpp
+  experiment/grid_shards.cpp)
+graspd_layer_includes(graspd_experiment server/experiment)
+target_link_libraries(graspd_experiment PUBLIC graspd_physics graspd_learning graspd_proto
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(graspd_experiment PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
   GRASPD_THREE_JS="${GRASPD_THREE_JS}")
-target_compile_options(graspd_records PRIVATE ${GRASPD_WARNINGS})
-graspd_precompile_headers(graspd_records <nlohmann/json.hpp> <Eigen/Core>)
+target_compile_options(graspd_experiment PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(graspd_experiment <nlohmann/json.hpp> <Eigen/Core>)
 
 add_library(graspd_daemon
   daemon/cloud_points.cpp
@@ -63,7 +84,7 @@ add_library(graspd_daemon
   daemon/task_pool.cpp
 )
 graspd_layer_includes(graspd_daemon server)
-target_link_libraries(graspd_daemon PUBLIC graspd_core graspd_physics graspd_proto graspd_records
+target_link_libraries(graspd_daemon PUBLIC graspd_core graspd_physics graspd_proto graspd_experiment
   spdlog::spdlog SQLite::SQLite3 Threads::Threads)
 target_compile_definitions(graspd_daemon PRIVATE GRASPD_VERSION="${PROJECT_VERSION}"
   ASIO_STANDALONE ASIO_NO_DEPRECATED)
@@ -88,7 +109,7 @@ add_library(graspd_commands
 )
 graspd_layer_includes(graspd_commands server)
 target_link_libraries(graspd_commands PUBLIC graspd_core graspd_physics CLI11::CLI11
-  PRIVATE graspd_daemon graspd_records nlohmann_json::nlohmann_json)
+  PRIVATE graspd_daemon graspd_experiment graspd_proto_flags nlohmann_json::nlohmann_json)
 # Stock models when --objects-dir is not given: the installed copy, else this source tree's
 # (stock_objects.h).
 target_compile_definitions(graspd_commands PRIVATE GRASPD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

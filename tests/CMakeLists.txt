@@ -46,7 +46,7 @@ endif()
 add_executable(server_tests server/test_describe_cli.cpp server/test_experiment_cli.cpp
   server/test_shard_cli.cpp)
 target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-  graspd_records)
+  graspd_experiment)
 target_compile_definitions(server_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
   GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data" GRASPD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_options(server_tests PRIVATE ${GRASPD_WARNINGS})
@@ -57,13 +57,20 @@ gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
 add_executable(physics_tests physics/test_objects.cpp physics/test_urdf.cpp physics/test_depth_camera.cpp
   physics/test_convex_decomposition.cpp physics/test_grasp_attempt.cpp
   physics/test_grasp_outcomes.cpp physics/test_physics_params.cpp physics/test_paper_objects.cpp
-  physics/test_sweep.cpp physics/test_experiment.cpp physics/test_hull_shape.cpp
+  physics/test_sweep.cpp physics/test_hull_shape.cpp
   physics/test_gripper.cpp)
 target_link_libraries(physics_tests PRIVATE graspd_physics graspd_bullet GTest::gtest_main)
 target_compile_definitions(physics_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(physics_tests PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(physics_tests <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
 gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
+
+# The experiment layer: features per attempt, the experiments, the sharded searches.
+add_executable(experiment_tests experiment/test_experiment.cpp)
+target_link_libraries(experiment_tests PRIVATE graspd_experiment GTest::gtest_main)
+target_compile_options(experiment_tests PRIVATE ${GRASPD_WARNINGS})
+graspd_precompile_headers(experiment_tests <gtest/gtest.h> <Eigen/Core>)
+gtest_discover_tests(experiment_tests DISCOVERY_TIMEOUT 60)
 
 # The daemon driven over its sockets: every method, hostile input, crash and restart, load, a
 # full disk (the store is opened directly for its integrity check).
@@ -149,6 +156,11 @@ add_test(NAME python_install
     ${GRASPD_PYTHON})
 set_tests_properties(python_install PROPERTIES TIMEOUT 300)
 
+# Every graspd and graspctl command line in the READMEs parses (GRASPD_CHECK_ONLY=1).
+add_test(NAME readme_commands COMMAND ${GRASPD_PYTHON} ${PROJECT_SOURCE_DIR}/tests/readme_commands.py
+  $<TARGET_FILE:graspd> $<TARGET_FILE:graspctl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 300)
+
 # Includes are project-rooted and point down the layers (core ← physics ← server; clients speak
 # only proto).
 add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/tests/layering.sh ${PROJECT_SOURCE_DIR})
@@ -168,11 +180,19 @@ set_tests_properties(install_layout PROPERTIES TIMEOUT 300)
 # and compiles with the server's. Built on demand, not with the rest.
 add_library(layering_probe_core OBJECT EXCLUDE_FROM_ALL layering/upward_include.cpp)
 target_link_libraries(layering_probe_core PRIVATE graspd_core)
+add_library(layering_probe_experiment OBJECT EXCLUDE_FROM_ALL layering/upward_include.cpp)
+target_link_libraries(layering_probe_experiment PRIVATE graspd_experiment)
 add_library(layering_probe_server OBJECT EXCLUDE_FROM_ALL layering/upward_include.cpp)
 target_link_libraries(layering_probe_server PRIVATE graspd_daemon)
 add_test(NAME build_refuses_upward_include
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_probe_core)
 set_tests_properties(build_refuses_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "server/daemon/config.h: No such file or directory"
+  RESOURCE_LOCK build_tree)
+# The experiment layer sits below the daemon inside server/: it does not see the daemon either.
+add_test(NAME build_refuses_daemon_include_in_experiment
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_probe_experiment)
+set_tests_properties(build_refuses_daemon_include_in_experiment PROPERTIES
   PASS_REGULAR_EXPRESSION "server/daemon/config.h: No such file or directory"
   RESOURCE_LOCK build_tree)
 add_test(NAME build_allows_downward_include

@@ -76,4 +76,37 @@ void emit(const Options& o, const json& result, const std::function<void(const j
     human(result);
 }
 
+// "time_step_s=0.002" as {"time_step_s": 0.002} (a number when it reads as one, else the
+// text: the server checks the name and the value against its physics table).
+nlohmann::json physics_overrides(const std::vector<std::string>& assignments) {
+  using nlohmann::json;
+  json out = json::object();
+  for (const std::string& a : assignments) {
+    const std::size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--physics takes NAME=VALUE, not '" + a + "'");
+    const std::string name = a.substr(0, eq), value = a.substr(eq + 1);
+    if (value == "true" || value == "false") {
+      out[name] = value == "true";
+      continue;
+    }
+    try {  // a whole number stays one: integer parameters take only those
+      std::size_t used = 0;
+      const long long whole = std::stoll(value, &used);
+      if (used == value.size()) {
+        out[name] = whole;
+        continue;
+      }
+      const double number = std::stod(value, &used);
+      if (used == value.size()) {
+        out[name] = number;
+        continue;
+      }
+    } catch (const std::exception&) {
+    }
+    out[name] = value;
+  }
+  return out;
+}
+
 }  // namespace graspd::graspctl

@@ -23,6 +23,11 @@ std::unique_ptr<client::RpcClient> open(const Options& o);
 
 void print_job(const nlohmann::json& status);
 
+// --physics NAME=VALUE flags as a request's `physics` overrides: a whole number, a number,
+// true/false or else the text (the server checks the names and values against its table).
+// Throws std::invalid_argument for an assignment without a name.
+nlohmann::json physics_overrides(const std::vector<std::string>& assignments);
+
 // Prints a progress bar (on a terminal, unless quiet) until the job ends; returns its final
 // status.
 nlohmann::json follow(client::RpcClient& client, const std::string& job, bool quiet);

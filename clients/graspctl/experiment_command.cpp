@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "clients/graspctl/commands.h"
+#include "proto/request_flags.h"
+#include "proto/requests.h"
 
 namespace graspd::graspctl {
 
@@ -38,11 +40,13 @@ void print_auc_table(const json& results) {
   }
 }
 
+// The request's flags come from its table (proto/requests.h): exactly experiment.start's.
 struct ExperimentArgs {
-  bool scaled = false, noise = false, no_wait = false;
-  std::int64_t seed = 1;
-  std::vector<std::string> rows;
-  std::string report, key;
+  proto::RequestFlags request;
+  std::vector<std::string> physics;  // NAME=VALUE overrides
+  double smooth_sigma_m = 0.0, smooth_radius_m = 0.0;
+  bool no_wait = false;
+  std::string key;
 };
 
 }  // namespace
@@ -51,18 +55,25 @@ void add_experiment_command(CLI::App& app, const Options& o, Action& action) {
   auto args = std::make_shared<ExperimentArgs>();
   auto* cmd = app.add_subcommand("experiment",
                                  "run the paper's experiment on the server; print the AUC table");
-  cmd->add_flag("--scaled", args->scaled, "the scaled configuration (about 10x the attempts)");
-  cmd->add_option("--seed", args->seed, "sampling, noise, folds and bootstrap seed");
-  cmd->add_flag("--noise", args->noise, "sense with depth noise");
-  cmd->add_option("--rows", args->rows, "feature rows (default all)")->delimiter(',');
-  cmd->add_option("--report", args->report, "report directory name under DATA_DIR/reports");
+  args->request.add(*cmd, proto::experiment_request_table(), /*server_fields=*/true);
+  cmd->add_option("--smooth-sigma-m", args->smooth_sigma_m,
+                  "smooth the sensed clouds: Gaussian sigma in metres")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--smooth-radius-m", args->smooth_radius_m,
+                  "smoothing neighbourhood in metres (default 2 x sigma)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--physics", args->physics,
+                  "a simulation parameter override NAME=VALUE (success_model=hold, …; repeatable)");
   cmd->add_option("--key", args->key, "client key: retrying with it does not start a second job");
   cmd->add_flag("--no-wait", args->no_wait, "print the job id and return");
   cmd->callback([&o, &action, args] {
     action = [&o, args] {
-      json p = {{"seed", args->seed}, {"scaled", args->scaled}, {"noise", args->noise}};
-      if (!args->rows.empty()) p["rows"] = args->rows;
-      if (!args->report.empty()) p["report"] = args->report;
+      json p = args->request.given();
+      if (args->smooth_sigma_m > 0.0) {
+        p["smoothing"] = {{"sigma_m", args->smooth_sigma_m}};
+        if (args->smooth_radius_m > 0.0) p["smoothing"]["radius_m"] = args->smooth_radius_m;
+      }
+      if (!args->physics.empty()) p["physics"] = physics_overrides(args->physics);
       if (!args->key.empty()) p["client_key"] = args->key;
       auto client = open(o);
       const auto start = std::chrono::steady_clock::now();

@@ -7,25 +7,30 @@
 #include <memory>
 
 #include "clients/graspctl/commands.h"
+#include "proto/request_flags.h"
+#include "proto/requests.h"
 
 namespace graspd::graspctl {
 namespace {
 
 using nlohmann::json;
 
+// --paper, --object-set, --scaled, --seed, --noise and --name come from the request table
+// (proto/requests.h); the objects, their poses and the rolls take flags of their own form.
 struct SweepArgs {
+  proto::RequestFlags request;
   std::vector<std::string> objects;
-  int points_per_pose = 5;
-  bool paper = false, follow = false;
+  int points_per_pose = proto::SweepObjectRequest{}.points_per_pose;
+  bool follow = false;
   std::string key;
-  std::int64_t seed = 1;
   std::vector<std::vector<double>> poses;  // ROLL,PITCH,YAW per --pose
   std::vector<double> angles_deg;
+  std::vector<std::string> physics;  // NAME=VALUE overrides
 };
 
 json sweep_params(const SweepArgs& a) {
-  json p = {{"seed", a.seed}};
-  if (a.paper) p["paper"] = true;
+  json p = a.request.given();
+  if (!a.physics.empty()) p["physics"] = physics_overrides(a.physics);
   for (const std::string& x : a.objects) {
     json entry = {{"object", x}, {"points_per_pose", a.points_per_pose}};
     if (!a.poses.empty()) entry["poses"] = a.poses;
@@ -41,9 +46,13 @@ void add_sweep(CLI::App& app, const Options& o, Action& action) {
   auto* sweep = app.add_subcommand("sweep", "start a grasp sweep job");
   sweep->add_option("--object", args->objects, "mesh object ids O1,O2,… (repeatable)")
       ->delimiter(',');
-  sweep->add_option("--points", args->points_per_pose, "grasp points per pose");
-  sweep->add_flag("--paper", args->paper, "the paper's 231-attempt data set");
-  sweep->add_option("--seed", args->seed, "sampling seed");
+  sweep->add_option("--points", args->points_per_pose, "grasp points per pose")
+      ->check(CLI::Range(1, 1000));
+  args->request.add(*sweep, proto::sweep_request_table(), /*server_fields=*/true,
+                    {"objects", "angles_deg", "physics"});
+  sweep->add_option("--physics", args->physics,
+                    "a simulation parameter override NAME=VALUE (success_model=hold, "
+                    "time_step_s=0.002, …; repeatable)");
   sweep
       ->add_option("--pose", args->poses,
                    "start orientation ROLL,PITCH,YAW in radians (repeatable)")

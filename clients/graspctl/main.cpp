@@ -6,6 +6,7 @@
 // unknown one print the list of commands.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -42,9 +43,13 @@ int main(int argc, char** argv) {
     std::cout << app.help();
     return 0;
   }
+  // GRASPD_CHECK_ONLY=1: the command line is parsed and checked, and nothing is sent (how
+  // tests/readme_commands.py checks every command the READMEs show).
+  const char* check = std::getenv("GRASPD_CHECK_ONLY");
+  const bool check_only = check && std::string(check) == "1";
   try {
     app.parse(argc, argv);
-    return action ? action() : 0;
+    return action && !check_only ? action() : 0;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // --help is not an error
     // No command, or an unknown one: the list of commands after CLI11's message.

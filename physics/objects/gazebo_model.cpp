@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/geometry/rotations.h"
 #include "physics/objects/mesh_io.h"
 #include "physics/objects/primitives.h"
 
@@ -122,14 +123,6 @@ RigidPose parse_sdf_pose(const std::string& text) {
   pose.translation = Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
   pose.rotation = rpy_rotation(v[3], v[4], v[5]);
   return pose;
-}
-
-Eigen::Matrix3f rpy_rotation(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix()
-      .cast<float>();
 }
 
 std::string first_mesh_candidate(const std::vector<fs::path>& candidates,

@@ -86,10 +86,7 @@ void apply_overrides(GazeboModel& model, const ModelOverrides& overrides);
 // All collision geometry of the model as one mesh in the model frame (primitives tessellated).
 TriangleMesh collision_mesh(const GazeboModel& model);
 
+// An SDF <pose> "x y z roll pitch yaw" (rpy_rotation, core/geometry/rotations.h).
 RigidPose parse_sdf_pose(const std::string& text);  // throws std::runtime_error
-
-// SDF's roll-pitch-yaw (radians): R = Rz(yaw) · Ry(pitch) · Rx(roll). The one place graspd
-// composes them.
-Eigen::Matrix3f rpy_rotation(double roll, double pitch, double yaw);
 
 }  // namespace graspd

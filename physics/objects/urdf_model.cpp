@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/geometry/rotations.h"
 #include "physics/objects/mesh_io.h"
 #include "physics/objects/obj_parts.h"
 #include "physics/objects/primitives.h"

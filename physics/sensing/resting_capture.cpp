@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/geometry/rotations.h"
 #include "physics/objects/gazebo_model.h"
 #include "physics/objects/object_library.h"
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/geometry/rotations.h"
 #include "physics/objects/convex_decomposition.h"
 #include "physics/objects/object_library.h"
 #include "physics/objects/primitives.h"

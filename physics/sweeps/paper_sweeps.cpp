@@ -1,6 +1,7 @@
 // paper_sweeps.cpp — see paper_sweeps.h.
 #include "physics/sweeps/paper_sweeps.h"
 
+#include "core/geometry/rotations.h"
 #include "physics/sweeps/paper_objects.h"
 
 namespace graspd {

@@ -29,7 +29,7 @@
 #include "server/commands/number_validators.h"
 #include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
-#include "server/common/descriptor_parameters.h"
+#include "server/experiment/descriptor_parameters.h"
 
 namespace graspd::commands {
 namespace {

@@ -1,7 +1,7 @@
 // experiment.cpp — `graspd experiment`: the paper's learning experiment in-process. Runs the
 // grasp data (the paper's or the scaled configuration), the four train/test experiments for
 // every feature row, prints the AUC table and writes the report directory
-// (common/experiment_report.h).
+// (server/experiment/experiment_report.h).
 //
 // On a cluster the data stage runs as shards (`--shard i/N --out-records F`, sweep_shard.h), the
 // shards are merged (`graspd merge`), and `--records` runs the learning stage on the merged
@@ -19,39 +19,39 @@
 #include <optional>
 
 #include "core/common/fnv1a.h"
-#include "physics/experiments/attempt_features.h"
-#include "physics/experiments/grasp_dataset.h"
-#include "physics/experiments/search_shard.h"
 #include "physics/simulation/physics_params.h"
+#include "proto/jsonrpc.h"
+#include "proto/request_flags.h"
+#include "proto/requests.h"
 #include "server/commands/commands.h"
 #include "server/commands/number_validators.h"
 #include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
 #include "server/commands/stock_objects.h"
-#include "server/common/experiment_report.h"
-#include "server/common/grid_shards.h"
-#include "server/common/records_file.h"
-#include "server/common/shard_files.h"
-#include "server/common/shard_records.h"
+#include "server/experiment/attempt_features.h"
+#include "server/experiment/experiment_report.h"
+#include "server/experiment/experiment_setup.h"
+#include "server/experiment/grasp_dataset.h"
+#include "server/experiment/grid_shards.h"
+#include "server/experiment/records_file.h"
+#include "server/experiment/search_shard.h"
+#include "server/experiment/shard_files.h"
+#include "server/experiment/shard_records.h"
 
 namespace graspd::commands {
 namespace {
 
+// The command line: the experiment's request (its flags from the request table, as
+// experiment.start takes it), and what only the in-process command has.
 struct ExperimentCommandOptions {
+  proto::RequestFlags request_flags;  // --scaled, --object-set, --seed, --noise, --rows, …
+  proto::ExperimentRequest request;   // built from them once parsed
   bool paper = false;  // the default; the flag is accepted for symmetry with --scaled
-  bool scaled = false;
   std::string out;
-  std::string object_set = "schulz2017";
   std::string objects_dir = stock_objects_dir();
   std::string cache_dir;
-  std::uint64_t seed = 1;
   int threads = 0;
-  bool noise = false;
-  float smooth_sigma_m = 0.0f, smooth_radius_m = 0.0f;
-  std::vector<std::string> rows;
-  std::string grid = "authors";
-  int folds = 10;
-  int bootstrap = 2000;
+  double smooth_sigma_m = 0.0, smooth_radius_m = 0.0;
   std::string shard;        // "i/N": run this shard of the data stage only
   std::string out_records;  // the data stage's records (JSON lines)
   std::string records;      // learn from these records instead of running the data stage
@@ -91,13 +91,10 @@ void run_data_stage(const ExperimentCommandOptions& o, const std::vector<PaperSw
     total += data[s].plan.attempts.size();
     angle_sets.push_back(data[s].name);
   }
-  const nlohmann::json configuration = {{"data_set", o.scaled ? "scaled" : "paper"},
-                                        {"object_set", o.object_set},
-                                        {"seed", o.seed},
-                                        {"noise", o.noise},
-                                        {"smooth_sigma_m", o.smooth_sigma_m},
-                                        {"smooth_radius_m", o.smooth_radius_m},
-                                        {"angle_sets", angle_sets}};
+  nlohmann::json configuration =
+      proto::request_json(proto::experiment_request_table(), o.request, /*all=*/true);
+  configuration["data_set"] = o.request.scaled ? "scaled" : "paper";
+  configuration["angle_sets"] = angle_sets;
   write_shard_manifest(
       shard_manifest("experiment", *shard, total, plan_hash, *writer, o.out_records, configuration),
       o.out_records);
@@ -141,27 +138,32 @@ void print_auc_table(const std::vector<ExperimentResult>& results) {
   }
 }
 
+// The request the flags give, checked as the server checks experiment.start's params.
+proto::ExperimentRequest request_of_flags(const ExperimentCommandOptions& o) {
+  nlohmann::json params = o.request_flags.given();
+  if (o.smooth_sigma_m > 0.0) {
+    params["smoothing"] = {{"sigma_m", o.smooth_sigma_m}};
+    if (o.smooth_radius_m > 0.0) params["smoothing"]["radius_m"] = o.smooth_radius_m;
+  }
+  params["physics"] = o.physics.overrides(physics_fields());
+  proto::MethodSpec method;
+  method.name = "experiment";
+  method.params = proto::request_params(proto::experiment_request_table());
+  try {
+    proto::validate_params(method, params);
+    return proto::request_from_json(proto::experiment_request_table(), params);
+  } catch (const proto::RpcError& e) {
+    throw std::invalid_argument(e.message());
+  }
+}
+
 int run_experiment_command(ExperimentCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const auto since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
-  for (const std::string& row : o.rows)
-    if (!is_feature_row(row)) throw std::invalid_argument("--rows: unknown row '" + row + "'");
-  ExperimentRun run;
-  run.configuration = o.scaled ? "scaled" : "paper";
-  run.object_set = o.object_set;
-  run.seed = o.seed;
-  run.noise = o.noise;
-  if (o.smooth_sigma_m > 0.0f)
-    run.smoothing = SmoothingParams{
-        o.smooth_sigma_m, o.smooth_radius_m > 0.0f ? o.smooth_radius_m : 2.0f * o.smooth_sigma_m};
-  run.options.rows = o.rows;
-  run.options.seed = o.seed;
-  run.options.threads = o.threads;
-  run.options.bootstrap_resamples = o.bootstrap;
-  run.options.search.folds = o.folds;
-  run.options.search.grid = o.grid == "extended" ? SvmGrid::extended() : SvmGrid::authors();
+  o.request = request_of_flags(o);
+  ExperimentRun run = experiment_settings(o.request, o.threads);
 
   // The grid shards are checked before the data are planned again.
   std::string grid_digest;
@@ -170,15 +172,10 @@ int run_experiment_command(ExperimentCommandOptions& o) {
     grid_digest = learning_digest(read_file_bytes(o.records), run.options);
   if (!o.grid_results.empty()) grid_scores = read_grid_shards(o.grid_results, grid_digest);
 
+  const proto::SweepRequest sweep = proto::experiment_sweep(o.request);
   std::vector<PaperSweep> sweeps =
-      paper_sweeps({parse_object_set(o.object_set), o.scaled, o.objects_dir, o.cache_dir});
-  for (PaperSweep& sweep : sweeps) {
-    sweep.config.seed = o.seed;
-    sweep.config.camera.noise.enabled = o.noise;
-    sweep.config.camera.noise.seed = o.seed;
-    sweep.config.smoothing = run.smoothing;
-    o.physics.apply(physics_fields(), sweep.config.physics);
-  }
+      paper_sweeps(paper_sweep_options(sweep, o.objects_dir, o.cache_dir));
+  configure_sweeps(sweeps, sweep);
   run.physics = sweeps.front().config.physics;
   std::unique_ptr<ProgressBar> bar;
   GraspDataCallbacks callbacks;
@@ -231,30 +228,18 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   ExperimentCommandOptions& o = *options;
   CLI::App* cmd = app.add_subcommand(
       "experiment", "the paper's experiment: grasp data, SVMs per descriptor, ROC on the hammer");
-  auto* paper = cmd->add_flag("--paper", o.paper, "the paper's configuration (the default)");
-  cmd->add_flag("--scaled", o.scaled, "the scaled configuration (about 10x the attempts)")
-      ->excludes(paper);
+  o.request_flags.add(*cmd, proto::experiment_request_table(), /*server_fields=*/false);
+  cmd->add_flag("--paper", o.paper, "the paper's configuration (the default)")
+      ->excludes("--scaled");
   CLI::Option* out =
       cmd->add_option("--out", o.out, "report directory (results.json, report.md, plots, data)");
-  cmd->add_option("--object-set", o.object_set, "schulz2017 (the authors') or gazebo (stock)")
-      ->check(CLI::IsMember({"schulz2017", "gazebo"}));
-  cmd->add_option("--seed", o.seed, "seed for sampling, noise, folds and the bootstrap");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
-  cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
   cmd->add_option("--smooth-sigma-m,--smooth-sigma", o.smooth_sigma_m,
                   "Gaussian smoothing of the sensed clouds before normals, sigma in metres")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--smooth-radius-m,--smooth-radius", o.smooth_radius_m,
                   "smoothing neighbourhood in metres (default 2 x sigma)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--rows", o.rows, "feature rows: dch shot spin fpfh shot+roll …")
-      ->default_str("all")
-      ->delimiter(',');
-  cmd->add_option("--grid", o.grid, "C and gamma grid: authors (6 x 5) or extended (10 x 10)")
-      ->check(CLI::IsMember({"authors", "extended"}));
-  cmd->add_option("--folds", o.folds, "cross-validation folds")->check(CLI::Range(2, 100));
-  cmd->add_option("--bootstrap", o.bootstrap, "bootstrap resamples for the AUC interval")
-      ->check(CLI::Range(1, 100000));
   cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
   CLI::Option* out_records = cmd->add_option(

@@ -2,6 +2,7 @@
 // commands for no or an unknown command, and the exit codes (commands.h). Here rather than in
 // main.cpp so that it compiles with this library's precompiled CLI11.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -40,6 +41,10 @@ int run_graspd(int argc, char** argv) {
     std::cerr << app.help();
     return 2;
   }
+  // GRASPD_CHECK_ONLY=1: the command line is parsed and checked as always, then nothing runs
+  // (how tests/readme_commands.py checks every command the READMEs show).
+  if (const char* check = std::getenv("GRASPD_CHECK_ONLY"); check && std::string(check) == "1")
+    for (CLI::App* sub : app.get_subcommands({})) sub->callback([] {});
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,11 +1,11 @@
 // merge.cpp — `graspd merge`: the records of a sharded sweep's shards (`graspd sweep --shard`)
-// as one file, byte for byte the unsharded run's (common/shard_records.h).
+// as one file, byte for byte the unsharded run's (server/experiment/shard_records.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 
 #include "server/commands/commands.h"
-#include "server/common/shard_records.h"
+#include "server/experiment/shard_records.h"
 
 namespace graspd::commands {
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/common/param_table.h"
+#include "server/experiment/param_json.h"
 
 namespace CLI {
 class App;
@@ -57,6 +58,17 @@ class ParamFlags {
   }
 
   bool given(const std::string& field_name) const { return given_->count(field_name) > 0; }
+
+  // The flags that were given as overrides by name ({"time_step_s": 0.002}), as a request's
+  // `physics` member carries them. Throws std::invalid_argument naming the flag.
+  template <class Params>
+  nlohmann::json overrides(const std::vector<ParamField<Params>>& table) const {
+    nlohmann::json out = nlohmann::json::object();
+    for (const ParamField<Params>& f : table)
+      if (const auto it = given_->find(f.name); it != given_->end())
+        out[f.name] = value_json(f, parse(f, it->second));
+    return out;
+  }
 
   template <class Params>
   static std::string text(const ParamField<Params>& f, const Params& params) {

@@ -16,18 +16,19 @@
 #include <optional>
 
 #include "core/common/fnv1a.h"
+#include "core/geometry/rotations.h"
+#include "physics/simulation/physics_params.h"
 #include "physics/sweeps/paper_sweeps.h"
 #include "physics/sweeps/sweep_shard.h"
 #include "server/commands/cloud_preparation.h"
 #include "server/commands/commands.h"
 #include "server/commands/number_validators.h"
-#include "physics/simulation/physics_params.h"
 #include "server/commands/param_flags.h"
 #include "server/commands/progress_bar.h"
 #include "server/commands/stock_objects.h"
-#include "server/common/grasp_record_json.h"
-#include "server/common/records_file.h"
-#include "server/common/shard_records.h"
+#include "server/experiment/grasp_record_json.h"
+#include "server/experiment/records_file.h"
+#include "server/experiment/shard_records.h"
 
 namespace graspd::commands {
 namespace {

@@ -5,12 +5,13 @@
 #include <mutex>
 
 #include "core/common/cancellation.h"
-#include "physics/experiments/attempt_features.h"
-#include "server/common/experiment_report.h"
-#include "server/common/grasp_record_json.h"
 #include "server/daemon/report_folders.h"
 #include "server/daemon/service_error.h"
 #include "server/daemon/sweep_job.h"
+#include "server/experiment/attempt_features.h"
+#include "server/experiment/experiment_report.h"
+#include "server/experiment/experiment_setup.h"
+#include "server/experiment/grasp_record_json.h"
 
 namespace graspd::server {
 namespace {
@@ -20,20 +21,25 @@ using nlohmann::json;
 class ExperimentWork : public JobWork {
  public:
   std::unique_ptr<SweepWork> sweep;
+  proto::ExperimentRequest request;
   ExperimentRun settings;  // everything but data and results
   std::filesystem::path data_dir;
   std::string report_name;  // "" until bind() gives the default
   bool named_by_client = false;
-  nlohmann::json params;
   int threads = 0;
 
   void bind(const std::string& job) override {
     job_ = job;
-    if (report_name.empty()) report_name = default_report_name(job, params);
+    if (report_name.empty()) report_name = default_report_name(job, request);
   }
   [[nodiscard]] std::vector<std::string> claims() const override {
     if (report_name.empty()) return {};
     return {"reports/" + report_name};
+  }
+  // A resumed job may find its own folder, published just before a crash: publish_report
+  // replaces that one (its job.json names this job). Only a new job is refused a taken name.
+  void admit() const override {
+    if (named_by_client) check_report_name_free(data_dir, report_name);
   }
 
   std::size_t plan() override {
@@ -131,78 +137,32 @@ class ExperimentWork : public JobWork {
   std::string bad_record_;  // the first record whose outcome could not be read
 };
 
-template <typename T>
-T value_of(const json& params, const char* key, T fallback) {
-  try {
-    return params.value(key, fallback);
-  } catch (const json::exception&) {
-    refuse_params(std::string("'") + key + "' has the wrong type");
-  }
-}
-
 }  // namespace
 
-std::string default_report_name(const std::string& job, const json& params) {
-  return job + "-" + (value_of(params, "scaled", false) ? "scaled" : "paper") + "-seed" +
-         std::to_string(value_of(params, "seed", std::uint64_t{1}));
+std::string default_report_name(const std::string& job, const proto::ExperimentRequest& request) {
+  return job + "-" + (request.scaled ? "scaled" : "paper") + "-seed" + std::to_string(request.seed);
 }
 
 std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectRegistry& registry,
                                              TaskPool& pool, const Limits& limits) {
-  static const std::set<std::string> known{"scaled",    "object_set", "seed",  "noise",
-                                           "physics",   "rows",       "folds", "grid",
-                                           "bootstrap", "report",     "name",  "smoothing"};
-  for (const auto& [key, _] : params.items())
-    if (!known.count(key)) refuse_params("'" + key + "' is not an experiment.start parameter");
-  json sweep_params{{"paper", true}};
-  for (const char* key : {"scaled", "object_set", "seed", "noise", "physics", "smoothing"})
-    if (params.contains(key)) sweep_params[key] = params[key];
   auto work = std::make_unique<ExperimentWork>();
-  work->sweep = make_sweep_job(sweep_params, registry, pool, limits);
-  work->threads = pool.workers();
-
-  ExperimentRun& s = work->settings;
-  s.configuration = value_of(params, "scaled", false) ? "scaled" : "paper";
-  s.object_set = value_of(params, "object_set", std::string("schulz2017"));
-  s.seed = value_of(params, "seed", std::uint64_t{1});
-  s.noise = value_of(params, "noise", false);
-  s.smoothing = smoothing_of(params);
-  if (params.contains("rows")) {
-    if (!params["rows"].is_array() || params["rows"].empty())
-      refuse_params("'rows' must be a list of feature rows");
-    for (const json& row : params["rows"]) {
-      if (!row.is_string() || !is_feature_row(row.get<std::string>()))
-        refuse_params("'rows': " + row.dump() +
-                      " is not a feature row (dch, shot, spin, fpfh, shot+roll, "
-                      "spin+roll, fpfh+roll, roll)");
-      s.options.rows.push_back(row.get<std::string>());
-    }
+  try {
+    work->request = proto::request_from_json(proto::experiment_request_table(), params);
+    work->threads = pool.workers();
+    work->settings = experiment_settings(work->request, work->threads);
+  } catch (const std::invalid_argument& e) {
+    refuse_params(e.what());
+  } catch (const json::exception& e) {
+    refuse_params(std::string("an experiment parameter has the wrong type: ") + e.what());
   }
-  s.options.seed = s.seed;
-  s.options.threads = work->threads;
-  s.options.search.folds = value_of(params, "folds", 10);
-  s.options.bootstrap_resamples = value_of(params, "bootstrap", 2000);
-  const std::string grid = value_of(params, "grid", std::string("authors"));
-  if (grid != "authors" && grid != "extended")
-    refuse_params("'grid' must be \"authors\" or \"extended\"");
-  s.options.search.grid = grid == "extended" ? SvmGrid::extended() : SvmGrid::authors();
-  if (s.options.search.folds < 2 || s.options.search.folds > 100)
-    refuse_params("'folds' must be 2…100");
-  if (s.options.bootstrap_resamples < 1 || s.options.bootstrap_resamples > 100000)
-    refuse_params("'bootstrap' must be 1…100000");
-
-  work->params = params;
+  work->sweep = make_sweep_job(proto::experiment_sweep(work->request), registry, pool, limits);
   work->data_dir = registry.context().data_dir;
-  if (params.contains("report")) {
-    work->report_name = value_of(params, "report", std::string());
-    work->named_by_client = true;
-    if (!is_report_name(work->report_name))
-      refuse_params(
-          "'report' must be a directory name of 1…64 letters, digits, '.', '_' or '-' that does "
-          "not start with '.'");
-    check_report_name_free(work->data_dir, work->report_name);
-  }
-  value_of(params, "seed", std::uint64_t{1});  // checked now: the default name uses it
+  work->report_name = work->request.report;
+  work->named_by_client = !work->request.report.empty();
+  if (work->named_by_client && !is_report_name(work->report_name))
+    refuse_params(
+        "'report' must be a directory name of 1…64 letters, digits, '.', '_' or '-' that does "
+        "not start with '.'");
   return work;
 }
 

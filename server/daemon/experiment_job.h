@@ -5,7 +5,7 @@
 // of a sweep job with `paper: true` (sweep_job.h), and one last task that learns: it starts
 // once every attempt has its record, rebuilds the data set from the plan and the records
 // (after a restart, from the stored ones), runs the four experiments and writes the report
-// directory (common/experiment_report.h) to DATA_DIR/reports/<report>, models included
+// directory (server/experiment/experiment_report.h) to DATA_DIR/reports/<report>, models included
 // (report_folders.h: whole or absent, never over another folder, no link followed). Its record
 // is {"results": results.json, "report_dir", "models": [names], "model_sha256": {name: hex},
 // "notes"}: the digests let model.list and grasp.plan refuse a model file replaced since.
@@ -24,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "proto/requests.h"
 #include "server/daemon/config.h"
 #include "server/daemon/job_manager.h"
 #include "server/daemon/object_registry.h"
@@ -37,6 +38,6 @@ std::unique_ptr<JobWork> make_experiment_job(const nlohmann::json& params,
 
 // The default report directory name of job `job` with these parameters:
 // <job>-<paper|scaled>-seed<N>.
-std::string default_report_name(const std::string& job, const nlohmann::json& params);
+std::string default_report_name(const std::string& job, const proto::ExperimentRequest& request);
 
 }  // namespace graspd::server

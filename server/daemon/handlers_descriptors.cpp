@@ -11,11 +11,11 @@
 #include "core/geometry/angles.h"
 #include "core/io/descriptor_writer.h"
 #include "proto/base64.h"
-#include "server/common/descriptor_parameters.h"
-#include "server/common/param_json.h"
 #include "server/daemon/cloud_points.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/output_file.h"
+#include "server/experiment/descriptor_parameters.h"
+#include "server/experiment/param_json.h"
 
 namespace graspd::server {
 namespace {

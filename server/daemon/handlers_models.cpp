@@ -11,11 +11,11 @@
 
 #include "core/common/sha256.h"
 #include "core/learning/svm_classifier.h"
-#include "physics/experiments/attempt_features.h"
 #include "server/daemon/cloud_points.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/report_folders.h"
 #include "server/daemon/service_error.h"
+#include "server/experiment/attempt_features.h"
 
 namespace graspd::server {
 namespace {

@@ -113,6 +113,7 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
                                                       "wait or cancel some");
   }
   std::unique_ptr<JobWork> work = factory_(kind, params);  // may throw ServiceError
+  work->admit();
   std::lock_guard lock(mutex_);
   for (const std::string& claim : work->claims())
     for (const auto& [_, other] : jobs_) {

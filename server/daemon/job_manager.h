@@ -67,6 +67,9 @@ class JobWork {
   virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
   // The job's id, given once it has one (at submit, and when a stored job is resumed).
   virtual void bind(const std::string& /*job*/) {}
+  // Checks that only a new job must pass (an experiment's report name is not taken yet); called
+  // by submit, not when a stored job resumes. Throws ServiceError.
+  virtual void admit() const {}
   // Names of what the job will own (an experiment's report folder): no two unfinished jobs
   // may claim the same name; submit refuses the second with a conflict naming the holder.
   [[nodiscard]] virtual std::vector<std::string> claims() const { return {}; }

@@ -6,7 +6,7 @@
 
 #include "core/features/dch_fields.h"
 #include "proto/methods.h"
-#include "server/common/param_json.h"
+#include "server/experiment/param_json.h"
 
 namespace graspd::server {
 namespace {

@@ -5,67 +5,24 @@
 #include <cmath>
 #include <optional>
 
+#include "core/geometry/rotations.h"
 #include "physics/sweeps/paper_sweeps.h"
-#include "server/common/grasp_record_json.h"
-#include "server/common/param_json.h"
 #include "server/daemon/service_error.h"
+#include "server/experiment/experiment_setup.h"
+#include "server/experiment/grasp_record_json.h"
 
 namespace graspd::server {
 namespace {
 
 using nlohmann::json;
 
-double number(const json& v, const std::string& what) {
-  if (!v.is_number()) refuse_params(what + " must be a number");
-  return v.get<double>();
-}
-
-// Overrides by the parameter table: numbers for real fields, integers for integer fields,
-// booleans for flags, a name for the success model; each in its documented range.
-void apply_physics(const json& overrides, PhysicsParams& p) {
-  if (!overrides.is_object()) refuse_params("'physics' must be an object of parameter overrides");
+// The request's seed, noise, smoothing and physics overrides on every part (its refusals as
+// the service's).
+void configure(std::vector<PaperSweep>& parts, const proto::SweepRequest& request) {
   try {
-    apply_overrides(physics_fields(), overrides, p);
+    configure_sweeps(parts, request);
   } catch (const std::invalid_argument& e) {
-    refuse_params(std::string("physics.") + e.what());
-  }
-}
-
-Eigen::Matrix3f rpy(const json& pose, const std::string& what) {
-  if (!pose.is_array() || pose.size() != 3)
-    refuse_params(what + " must be [roll, pitch, yaw] in radians");
-  return rpy_rotation(number(pose[0], what), number(pose[1], what), number(pose[2], what));
-}
-
-}  // namespace
-
-std::optional<SmoothingParams> smoothing_of(const json& params) {
-  if (!params.contains("smoothing")) return std::nullopt;
-  const json& p = params["smoothing"];
-  if (!p.is_object() || !p.contains("sigma_m"))
-    refuse_params(
-        "'smoothing' must be {sigma_m, radius_m} in metres (radius_m defaults to 2 sigma_m)");
-  for (const auto& [key, _] : p.items())
-    if (key != "sigma_m" && key != "radius_m") refuse_params("smoothing." + key + " is not known");
-  const double sigma = number(p["sigma_m"], "smoothing.sigma_m");
-  const double radius =
-      p.contains("radius_m") ? number(p["radius_m"], "smoothing.radius_m") : 2.0 * sigma;
-  if (!(sigma > 0.0 && sigma <= 0.1) || !(radius > 0.0 && radius <= 0.2))
-    refuse_params("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
-  return SmoothingParams{static_cast<float>(sigma), static_cast<float>(radius)};
-}
-
-namespace {
-
-// Applies seed, noise, smoothing and physics overrides to every part.
-void configure(std::vector<PaperSweep>& parts, const json& params) {
-  for (PaperSweep& part : parts) {
-    SweepConfig& config = part.config;
-    config.seed = params.value("seed", std::uint64_t{1});
-    config.camera.noise.enabled = params.value("noise", false);
-    config.camera.noise.seed = config.seed;
-    if (params.contains("physics")) apply_physics(params["physics"], config.physics);
-    config.smoothing = smoothing_of(params);
+    refuse_params(e.what());
   }
 }
 
@@ -101,7 +58,7 @@ std::size_t SweepWork::plan() {
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("the stock objects cannot be loaded: ") + e.what());
     }
-    configure(parts, params);
+    configure(parts, request);
   }
   // Every pose of every part is one piece of planning; they run on all workers.
   std::vector<std::vector<PoseSlot>> slots;
@@ -152,81 +109,68 @@ std::vector<std::string> SweepWork::objects() const {
   return ids;
 }
 
-std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegistry& registry,
-                                          TaskPool& pool, const Limits& limits) {
+std::unique_ptr<SweepWork> make_sweep_job(const proto::SweepRequest& request,
+                                          const ObjectRegistry& registry, TaskPool& pool,
+                                          const Limits& limits) {
   auto job = std::make_unique<SweepWork>();
   job->pool = &pool;
-  job->params = params;
-  const bool paper = params.value("paper", false);
-  if (paper == params.contains("objects")) refuse_params("give either 'objects' or 'paper': true");
-  if (paper && params.contains("angles_deg"))
+  job->request = request;
+  if (request.paper == !request.objects.empty())
+    refuse_params("give either 'objects' or 'paper': true");
+  if (request.paper && !request.angles_deg.empty())
     refuse_params(
         "'angles_deg' cannot be combined with 'paper': the paper uses its 4- and 5-angle sets");
-  if (!paper && (params.contains("object_set") || params.contains("scaled")))
+  if (!request.paper && (request.object_set != proto::SweepRequest{}.object_set || request.scaled))
     refuse_params("'object_set' and 'scaled' go with 'paper': true");
-  if (paper) {
-    PaperSweepOptions options;
+  if (request.paper) {
     try {
-      options.object_set = parse_object_set(params.value("object_set", "schulz2017"));
+      job->paper = paper_sweep_options(request, registry.context().objects_dir,
+                                       registry.context().cache_dir);
     } catch (const std::invalid_argument& e) {
       refuse_params(e.what());
     }
-    options.scaled = params.value("scaled", false);
-    options.objects_dir = registry.context().objects_dir;
-    options.cache_dir = registry.context().cache_dir;
-    job->paper = options;
     std::vector<PaperSweep> probe(1);
-    configure(probe, params);  // the overrides are checked now, applied in plan()
-    return job;                // its size is fixed by the paper's objects: at most 10 poses
-  } else {
-    PaperSweep part;
-    part.angle_set_name = "custom";
-    if (params.contains("angles_deg")) {
-      part.config.angles_deg.clear();
-      for (const json& a : params["angles_deg"])  // in ±360: the method table's rule
-        part.config.angles_deg.push_back(a.get<double>());
-    } else {
-      part.angle_set_name = "4";
-    }
-    const json& entries = params["objects"];
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-      const json& entry = entries[i];
-      const std::string where = "objects[" + std::to_string(i) + "]";
-      for (const auto& [key, _] : entry.items())
-        if (key != "object" && key != "poses" && key != "points_per_pose")
-          refuse_params(where + "." + key + " is not known (object, poses, points_per_pose)");
-      if (!entry.contains("object") || !entry["object"].is_string())
-        refuse_params(where + ".object must be an object id");
-      auto object = registry.get(entry["object"].get<std::string>());
-      if (!object->is_mesh())
-        refuse_params(where + ": '" + object->id +
-                      "' is a cloud; sweeps need a mesh object (model, mesh, primitive)");
-      std::vector<Eigen::Matrix3f> poses;
-      if (entry.contains("poses")) {
-        if (!entry["poses"].is_array() || entry["poses"].empty() || entry["poses"].size() > 64)
-          refuse_params(where + ".poses must be a list of 1…64 [roll, pitch, yaw]");
-        for (std::size_t k = 0; k < entry["poses"].size(); ++k)
-          poses.push_back(rpy(entry["poses"][k], where + ".poses[" + std::to_string(k) + "]"));
-      } else {
-        poses.push_back(Eigen::Matrix3f::Identity());
-      }
-      const json points = entry.value("points_per_pose", json(5));
-      if (!points.is_number_integer() || points.get<std::int64_t>() < 1 ||
-          points.get<std::int64_t>() > 1000)
-        refuse_params(where + ".points_per_pose must be an integer in 1…1000");
-      SweepObject sweep_object{object->simulated,
-                               *object->mesh,
-                               poses,
-                               std::vector<int>(poses.size(), points.get<int>()),
-                               {}};
-      part.config.objects.push_back(std::move(sweep_object));
-      job->held.push_back(std::move(object));
-    }
-    job->parts.push_back(std::move(part));
+    configure(probe, request);  // the overrides are checked now, applied in plan()
+    return job;                 // its size is fixed by the paper's objects: at most 10 poses
   }
-  configure(job->parts, params);
+  PaperSweep part;
+  part.angle_set_name = request.angles_deg.empty() ? "4" : "custom";
+  if (!request.angles_deg.empty()) part.config.angles_deg = request.angles_deg;
+  for (std::size_t i = 0; i < request.objects.size(); ++i) {
+    const proto::SweepObjectRequest& entry = request.objects[i];
+    auto object = registry.get(entry.object);
+    if (!object->is_mesh())
+      refuse_params("objects[" + std::to_string(i) + "]: '" + object->id +
+                    "' is a cloud; sweeps need a mesh object (model, mesh, primitive)");
+    std::vector<Eigen::Matrix3f> poses;
+    for (const auto& [roll, pitch, yaw] : entry.poses_rpy)
+      poses.push_back(rpy_rotation(roll, pitch, yaw));
+    if (poses.empty()) poses.push_back(Eigen::Matrix3f::Identity());
+    SweepObject sweep_object{object->simulated,
+                             *object->mesh,
+                             poses,
+                             std::vector<int>(poses.size(), entry.points_per_pose),
+                             {}};
+    part.config.objects.push_back(std::move(sweep_object));
+    job->held.push_back(std::move(object));
+  }
+  job->parts.push_back(std::move(part));
+  configure(job->parts, request);
   check_size(job->parts, limits);
   return job;
+}
+
+std::unique_ptr<SweepWork> make_sweep_job(const json& params, const ObjectRegistry& registry,
+                                          TaskPool& pool, const Limits& limits) {
+  proto::SweepRequest request;
+  try {
+    request = proto::request_from_json(proto::sweep_request_table(), params);
+  } catch (const std::invalid_argument& e) {
+    refuse_params(e.what());
+  } catch (const json::exception& e) {
+    refuse_params(std::string("a sweep parameter has the wrong type: ") + e.what());
+  }
+  return make_sweep_job(request, registry, pool, limits);
 }
 
 }  // namespace graspd::server

@@ -1,10 +1,11 @@
-// sweep_job.h — the "sweep" job kind: sweep.start's parameters turned into sweep plans (physics/
-// sweeps) whose attempts are the job's tasks, one grasp attempt each.
+// sweep_job.h — the "sweep" job kind: a sweep request (proto/requests.h) turned into sweep plans
+// (physics/sweeps) whose attempts are the job's tasks, one grasp attempt each.
 //
-// Parameters: either `paper: true` (the paper's 231-attempt data set on the stock objects) or
-// `objects: [{object, poses, points_per_pose}]` naming mesh objects held by the server, with
-// `angles_deg`, `seed`, `noise` and `physics` overrides. Planning (settling, sensing, grasp
-// point sampling) is deterministic, so a resumed job plans the same attempts again.
+// The request: either `paper: true` (the paper's data set on the stock objects, both angle
+// sets) or `objects: [{object, poses, points_per_pose}]` naming mesh objects held by the
+// server, with `angles_deg`, `seed`, `noise` and `physics` overrides. Planning (settling,
+// sensing, grasp point sampling) is deterministic, so a resumed job plans the same attempts
+// again.
 #pragma once
 
 #include <memory>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "physics/sweeps/paper_sweeps.h"
+#include "proto/requests.h"
 #include "server/daemon/config.h"
 #include "server/daemon/job_manager.h"
 #include "server/daemon/object_registry.h"
@@ -29,7 +31,7 @@ class SweepWork : public JobWork {
   nlohmann::json run(std::size_t task) override;
   [[nodiscard]] std::vector<std::string> objects() const override;
 
-  nlohmann::json params;
+  proto::SweepRequest request;
   TaskPool* pool = nullptr;
   std::vector<PaperSweep> parts;
   // The paper's data set: its stock objects are loaded (and decomposed) by plan(), on a
@@ -40,14 +42,15 @@ class SweepWork : public JobWork {
   std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
 };
 
-// The `smoothing` parameter ({sigma_m, radius_m}) of a sweep or experiment request, checked;
-// nullopt when absent. Throws ServiceError(invalid_params).
-std::optional<SmoothingParams> smoothing_of(const nlohmann::json& params);
-
-// Throws ServiceError: invalid_params or not_found for parameters that cannot run, and
+// Throws ServiceError: invalid_params or not_found for a request that cannot run, and
 // limit_exceeded when the sweep would plan more poses or attempts than `limits`
 // allow (counted before anything is planned). Planning spreads the poses over `pool`'s workers
 // (the plan is the same for any number) and stops early once JobWork::stop_requested is set.
+std::unique_ptr<SweepWork> make_sweep_job(const proto::SweepRequest& request,
+                                          const ObjectRegistry& objects, TaskPool& pool,
+                                          const Limits& limits);
+// The same from sweep.start's params (as stored for the job): request_from_json, its refusals
+// as ServiceError(invalid_params).
 std::unique_ptr<SweepWork> make_sweep_job(const nlohmann::json& params,
                                           const ObjectRegistry& objects, TaskPool& pool,
                                           const Limits& limits);

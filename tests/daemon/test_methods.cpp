@@ -11,9 +11,9 @@
 #include <sstream>
 #include <thread>
 
+#include "../common/file_text.h"
 #include "core/features/dch.h"
 #include "core/features/dch_fields.h"
-#include "../common/file_text.h"
 #include "proto/base64.h"
 #include "proto/methods.h"
 #include "server_process.h"
@@ -153,9 +153,9 @@ TEST_F(Methods, ObjectsCaptureDescriptors) {
   EXPECT_EQ(sidecar["parameters"]["dch"]["radius_m"], 0.01);
   EXPECT_EQ(sidecar["parameters"]["source"]["object"], plane["id"]);
   // An .npz holds all of that itself.
-  const json npz = c.call("descriptor.compute", {{"object", plane["id"]},
-                                                 {"points", {220}},
-                                                 {"output", "results/plane.npz"}});
+  const json npz =
+      c.call("descriptor.compute",
+             {{"object", plane["id"]}, {"points", {220}}, {"output", "results/plane.npz"}});
   EXPECT_FALSE(npz.contains("sidecar"));
   EXPECT_EQ(graspd::test::file_text(server->data_dir() + "/results/plane.npz").substr(0, 4),
             std::string("PK\x03\x04"));
@@ -314,7 +314,7 @@ TEST_F(Methods, DchParametersAreCoresTable) {
   expected.band_shape = BandShape::full_line;
   expected.band_count = 3;
   ASSERT_EQ(d["dim"], dch_length(expected));  // 3 bands × 6 bins
-  PointCloud cloud;  // grid_cloud(), in process
+  PointCloud cloud;                           // grid_cloud(), in process
   cloud.points.resize(3, 441);
   for (int i = 0; i < 21; ++i)
     for (int j = 0; j < 21; ++j)
@@ -508,7 +508,8 @@ TEST_F(Methods, Graspctl) {
   const std::string rows = server->data_dir() + "/../graspctl_rows.json";
   std::tie(rc, out) = run_command(ctl + "describe " + cloud +
                                   " --points 3 --param band_count=4 --param band_shape=full_line "
-                                  "--param axis=[0,0,1] --out " + rows);
+                                  "--param axis=[0,0,1] --out " +
+                                  rows);
   ASSERT_EQ(rc, 0) << out;
   std::ifstream rows_file(rows);
   const json doc = json::parse(rows_file);

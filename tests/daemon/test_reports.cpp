@@ -166,6 +166,29 @@ TEST(Reports, ANamedFolderIsOneJobsAndAReplacedModelIsRefused) {
   EXPECT_EQ(code_of(c, "grasp.plan", plan), 0);
 }
 
+TEST(Reports, AJobKilledAfterPublishingResumesIntoItsOwnFolder) {
+  const std::string dir = make_temp_dir("reports_resume");
+  {
+    ServerProcess server(dir, {"--workers", "2"});
+    auto c = server.connect(300.0);
+    const std::string job = c.call("experiment.start", quick({{"report", "mine"}}))["job"];
+    ASSERT_GE(wait_for_done(c, job, 40)["done"].get<int>(), 40);
+    server.kill_hard();
+  }
+  // As if the learning had published its folder just before the kill, its record unwritten.
+  const fs::path mine = fs::path(dir) / "reports" / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "job.json") << R"({"job": "job-1", "kind": "experiment"})";
+  std::ofstream(mine / "results.json") << "stale";
+  ServerProcess restarted(dir, {"--workers", "2"});
+  auto c = restarted.connect(300.0);
+  ASSERT_EQ(wait_for_job(c, "job-1")["state"], "succeeded") << restarted.log();
+  EXPECT_EQ(c.call("experiment.results", {{"job", "job-1"}})["report_dir"], "reports/mine");
+  EXPECT_NE(test::file_text(mine / "results.json"), "stale");
+  EXPECT_EQ(json::parse(test::file_text(mine / "job.json"))["job"], "job-1");
+  EXPECT_EQ(leftovers(fs::path(dir) / "reports"), std::vector<std::string>{});
+}
+
 TEST(Reports, LinksPlantedInReportsAreNeverFollowed) {
   const std::string dir = make_temp_dir("reports_links");
   const std::string outside = make_temp_dir("reports_outside");

@@ -20,7 +20,7 @@ if(GRASPD_FUZZ)
   # Sources are compiled into each target (not linked from the libraries) so that the code
   # under test carries libFuzzer's coverage instrumentation.
   add_executable(fuzz_request_line fuzz_request_line.cpp ${proto}/jsonrpc.cpp ${proto}/schema.cpp
-    ${proto}/methods.cpp ${proto}/base64.cpp)
+    ${proto}/methods.cpp ${proto}/requests.cpp ${proto}/base64.cpp)
   target_include_directories(fuzz_request_line PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_request_line PRIVATE nlohmann_json::nlohmann_json)
   add_executable(fuzz_cloud_readers fuzz_cloud_readers.cpp ${cloud_decoders})
@@ -40,9 +40,9 @@ if(GRASPD_FUZZ)
     ${PROJECT_SOURCE_DIR}/core/common/child_process.cpp)
   target_include_directories(fuzz_model_files PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_model_files PRIVATE Eigen3::Eigen assimp::assimp tinyxml2::tinyxml2)
-  set(common ${PROJECT_SOURCE_DIR}/server/common)
-  add_executable(fuzz_shard_manifest fuzz_shard_manifest.cpp ${common}/shard_manifest.cpp
-    ${common}/shard_files.cpp ${PROJECT_SOURCE_DIR}/core/common/confined_dir.cpp)
+  set(experiment ${PROJECT_SOURCE_DIR}/server/experiment)
+  add_executable(fuzz_shard_manifest fuzz_shard_manifest.cpp ${experiment}/shard_manifest.cpp
+    ${experiment}/shard_files.cpp ${PROJECT_SOURCE_DIR}/core/common/confined_dir.cpp)
   target_include_directories(fuzz_shard_manifest PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_shard_manifest PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
   foreach(target fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_files
@@ -84,7 +84,8 @@ ExternalProject_Add(sanitizer_suite
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON
   # After the main build, so the two never compete for the cores.
-  DEPENDS core_tests physics_tests daemon_tests server_tests proto_tests graspd graspctl)
+  DEPENDS core_tests physics_tests experiment_tests daemon_tests server_tests proto_tests graspd
+    graspctl)
 
 set(sanitizer_env "ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1"
   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"

@@ -10,7 +10,7 @@
 
 #include "fuzz_support.h"
 
-#include "server/common/shard_manifest.h"
+#include "server/experiment/shard_manifest.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

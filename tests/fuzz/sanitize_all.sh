@@ -44,5 +44,5 @@ else
   cmake --build "$dir" --parallel "$(nproc)" --target graspd graspctl graspd-load daemon_tests \
     core_tests
   ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" --timeout 1800 \
-    -R '^(Methods|Hostile|Resume|Connections|Storage|ExperimentJob|ProtocolDoc|Load|OutputFiles|Config|GridSearch|DchDeterminism)\.'
+    -R '^(Methods|Hostile|HostileFiles|Reports|Resume|Connections|Storage|ExperimentJob|ProtocolDoc|Load|OutputFiles|Config|GridSearch|DchDeterminism)\.'
 fi

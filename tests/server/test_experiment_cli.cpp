@@ -10,7 +10,7 @@
 
 #include "../common/file_text.h"
 #include "graspd_command.h"
-#include "server/common/headless_browser.h"
+#include "server/experiment/headless_browser.h"
 
 namespace {
 

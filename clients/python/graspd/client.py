@@ -182,6 +182,24 @@ class Client:
     def discover(self):
         return self.call("rpc.discover")
 
+    def parameters(self, method):
+        """The parameters `method` takes, as the server defines them (rpc.discover): a dict from
+        each name to {"description", "schema", "default" (when it has one), "required"}. The
+        request tables that define them are the ones graspd's and graspctl's flags come from,
+        so a script can show or check the same names, ranges and defaults."""
+        if not hasattr(self, "_methods"):
+            self._methods = {m["name"]: m for m in self.discover()["methods"]}
+        if method not in self._methods:
+            raise KeyError(f"the server has no method {method!r}")
+        out = {}
+        for p in self._methods[method].get("params", []):
+            entry = {"description": p.get("description", ""), "schema": p.get("schema", {}),
+                     "required": p.get("required", False)}
+            if "default" in p.get("schema", {}):
+                entry["default"] = p["schema"]["default"]
+            out[p["name"]] = entry
+        return out
+
     # --- objects --------------------------------------------------------------------------
     def submit_object(self, **spec):
         """object.submit: type="model" (source=…), "mesh", "primitive" or "cloud"."""
@@ -233,11 +251,13 @@ class Client:
 
     # --- jobs -----------------------------------------------------------------------------
     def start_sweep(self, **params):
-        """sweep.start; returns the job id (a retry with the same client_key returns the same)."""
+        """sweep.start; returns the job id (a retry with the same client_key returns the same).
+        parameters("sweep.start") lists what it takes, with the defaults the server applies."""
         return self.call("sweep.start", **params)["job"]
 
     def start_experiment(self, **params):
-        """experiment.start (the paper's experiment as a job); returns the job id."""
+        """experiment.start (the paper's experiment as a job); returns the job id.
+        parameters("experiment.start") lists what it takes, with the server's defaults."""
         return self.call("experiment.start", **params)["job"]
 
     def experiment_results(self, job):

@@ -85,6 +85,19 @@ class ClientTest(unittest.TestCase):
             names = [m["name"] for m in c.discover()["methods"]]
             self.assertIn("sweep.start", names)
 
+    def test_parameters_come_from_the_servers_request_tables(self):
+        with self.client() as c:
+            experiment = c.parameters("experiment.start")
+            self.assertEqual(experiment["folds"]["default"], 10)
+            self.assertEqual(experiment["bootstrap"]["default"], 2000)
+            self.assertEqual(experiment["grid"]["schema"]["enum"], ["authors", "extended"])
+            self.assertNotIn("default", experiment["report"])
+            sweep = c.parameters("sweep.start")
+            self.assertEqual(sweep["seed"]["default"], 1)
+            self.assertIn("client_key", sweep)
+            with self.assertRaises(KeyError):
+                c.parameters("no.such.method")
+
     def test_unix_socket(self):
         with Client("unix:" + os.path.join(self.server.dir, "graspd.sock")) as c:
             self.assertEqual(c.health()["status"], "ok")

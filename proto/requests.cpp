@@ -1,0 +1,170 @@
+// requests.cpp — the request tables (requests.h): every job parameter's name, type, range and
+// help, once.
+#include "proto/requests.h"
+
+#include <stdexcept>
+
+#include "proto/param_specs.h"
+
+namespace graspd::proto {
+namespace {
+
+using nlohmann::json;
+using T = ParamType;
+
+[[noreturn]] void refuse(const std::string& what) {
+  throw std::invalid_argument(what);
+}
+
+double number(const json& v, const std::string& what) {
+  if (!v.is_number()) refuse(what + " must be a number");
+  return v.get<double>();
+}
+
+// sweep.start's objects: [{object, poses: [[roll, pitch, yaw], …], points_per_pose}].
+std::vector<SweepObjectRequest> sweep_objects(const json& entries) {
+  std::vector<SweepObjectRequest> out;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const json& entry = entries[i];
+    const std::string where = "objects[" + std::to_string(i) + "]";
+    if (!entry.is_object()) refuse(where + " must be {object, poses, points_per_pose}");
+    for (const auto& [key, _] : entry.items())
+      if (key != "object" && key != "poses" && key != "points_per_pose")
+        refuse(where + "." + key + " is not known (object, poses, points_per_pose)");
+    if (!entry.contains("object") || !entry["object"].is_string())
+      refuse(where + ".object must be an object id");
+    SweepObjectRequest object;
+    object.object = entry["object"].get<std::string>();
+    if (entry.contains("poses")) {
+      const json& poses = entry["poses"];
+      if (!poses.is_array() || poses.empty() || poses.size() > 64)
+        refuse(where + ".poses must be a list of 1…64 [roll, pitch, yaw]");
+      for (std::size_t k = 0; k < poses.size(); ++k) {
+        const std::string what = where + ".poses[" + std::to_string(k) + "]";
+        if (!poses[k].is_array() || poses[k].size() != 3)
+          refuse(what + " must be [roll, pitch, yaw] in radians");
+        object.poses_rpy.push_back(
+            {number(poses[k][0], what), number(poses[k][1], what), number(poses[k][2], what)});
+      }
+    }
+    const json points = entry.value("points_per_pose", json(object.points_per_pose));
+    if (!points.is_number_integer() || points.get<std::int64_t>() < 1 ||
+        points.get<std::int64_t>() > 1000)
+      refuse(where + ".points_per_pose must be an integer in 1…1000");
+    object.points_per_pose = points.get<int>();
+    out.push_back(std::move(object));
+  }
+  return out;
+}
+
+json sweep_objects_json(const std::vector<SweepObjectRequest>& objects) {
+  if (objects.empty()) return nullptr;
+  json out = json::array();
+  for (const SweepObjectRequest& o : objects) {
+    json entry = {{"object", o.object}, {"points_per_pose", o.points_per_pose}};
+    if (!o.poses_rpy.empty()) entry["poses"] = o.poses_rpy;
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+json smoothing_json(const std::optional<SmoothingRequest>& s) {
+  if (!s) return nullptr;
+  return {{"sigma_m", s->sigma_m}, {"radius_m", s->radius_m}};
+}
+
+ParamSpec seed_spec(const char* help) {
+  return ranged(param("seed", T::integer, help), 0, kMaxExactInteger);
+}
+ParamSpec object_set_spec(const char* help) {
+  return choice(param("object_set", T::string, help), {"schulz2017", "gazebo"});
+}
+ParamSpec physics_spec() {
+  return param("physics", T::object, "overrides of the simulation parameters (see README)");
+}
+
+}  // namespace
+
+SmoothingRequest smoothing_from_json(const json& p) {
+  if (!p.is_object() || !p.contains("sigma_m"))
+    refuse("'smoothing' must be {sigma_m, radius_m} in metres (radius_m defaults to 2 sigma_m)");
+  for (const auto& [key, _] : p.items())
+    if (key != "sigma_m" && key != "radius_m") refuse("smoothing." + key + " is not known");
+  SmoothingRequest s;
+  s.sigma_m = number(p["sigma_m"], "smoothing.sigma_m");
+  s.radius_m =
+      p.contains("radius_m") ? number(p["radius_m"], "smoothing.radius_m") : 2.0 * s.sigma_m;
+  if (!(s.sigma_m > 0.0 && s.sigma_m <= 0.1) || !(s.radius_m > 0.0 && s.radius_m <= 0.2))
+    refuse("smoothing.sigma_m must be in (0, 0.1] and radius_m in (0, 0.2] metres");
+  return s;
+}
+
+const RequestTable<SweepRequest>& sweep_request_table() {
+  using R = SweepRequest;
+  static const RequestTable<R> table = {
+      request_field<R>(
+          array_of(param("objects", T::array,
+                         "[{object, poses: [[roll,pitch,yaw],…], points_per_pose}] (radians)"),
+                   T::object, 1, 16),
+          [](R& r, const json& v) { r.objects = sweep_objects(v); },
+          [](const R& r) { return sweep_objects_json(r.objects); }),
+      request_field<&R::paper>(
+          param("paper", T::boolean, "the paper's data set (4- and 5-angle sweeps)")),
+      request_field<&R::object_set>(object_set_spec("paper: whose objects")),
+      request_field<&R::scaled>(
+          param("scaled", T::boolean, "paper: every pose, finer sampling (>= 10x)")),
+      request_field<&R::angles_deg>(
+          items_in(array_of(param("angles_deg", T::array, "roll angles (default 0,45,90,135)"),
+                            T::number, 1, 36),
+                   -360, 360)),
+      request_field<&R::seed>(seed_spec("grasp-point sampling and noise seed")),
+      request_field<&R::noise>(param("noise", T::boolean, "sense with depth noise")),
+      request_field<&R::physics>(physics_spec()),
+      request_field<&R::name>(param("name", T::string, "a label"), FieldUse::server_only),
+  };
+  return table;
+}
+
+const RequestTable<ExperimentRequest>& experiment_request_table() {
+  using R = ExperimentRequest;
+  static const RequestTable<R> table = {
+      request_field<&R::scaled>(
+          param("scaled", T::boolean, "the scaled configuration (>= 10x attempts)")),
+      request_field<&R::object_set>(object_set_spec("whose objects")),
+      request_field<&R::seed>(seed_spec("sampling, noise, folds and bootstrap seed")),
+      request_field<&R::noise>(param("noise", T::boolean, "sense with depth noise")),
+      request_field<R>(
+          param("smoothing", T::object, "{sigma_m, radius_m}: smooth the sensed clouds"),
+          [](R& r, const json& v) { r.smoothing = smoothing_from_json(v); },
+          [](const R& r) { return smoothing_json(r.smoothing); }),
+      request_field<&R::physics>(physics_spec()),
+      request_field<&R::rows>(
+          array_of(param("rows", T::array, "feature rows (default all: dch, shot, spin, fpfh, …)"),
+                   T::string, 1, 8)),
+      request_field<&R::folds>(
+          ranged(param("folds", T::integer, "cross-validation folds"), 2, 100)),
+      request_field<&R::grid>(
+          choice(param("grid", T::string, "C and gamma grid"), {"authors", "extended"})),
+      request_field<&R::bootstrap>(
+          ranged(param("bootstrap", T::integer, "bootstrap resamples"), 1, 100000)),
+      request_field<&R::report>(
+          param("report", T::string, "report directory name under DATA_DIR/reports"),
+          FieldUse::server_only),
+      request_field<&R::name>(param("name", T::string, "a label"), FieldUse::server_only),
+  };
+  return table;
+}
+
+SweepRequest experiment_sweep(const ExperimentRequest& e) {
+  SweepRequest s;
+  s.paper = true;
+  s.object_set = e.object_set;
+  s.scaled = e.scaled;
+  s.seed = e.seed;
+  s.noise = e.noise;
+  s.physics = e.physics;
+  s.smoothing = e.smoothing;
+  return s;
+}
+
+}  // namespace graspd::proto

@@ -1,0 +1,76 @@
+// requests.h — the job requests, one struct each, described once by their tables
+// (request_table.h): what sweep.start and experiment.start take, with every default stated as
+// a member initialiser below and every range in requests.cpp's table. The server reads them
+// with request_from_json, graspd and graspctl make their flags from the same tables
+// (request_flags.h), and the method table publishes them (methods.cpp).
+//
+// The structs hold wire values (names, lists, JSON overrides); the layers below turn them into
+// their own types (physics parameters by the physics table, feature rows, grids). Plain data.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "proto/request_table.h"
+
+namespace graspd::proto {
+
+// Gaussian smoothing of sensed clouds before their normals: sigma and the neighbourhood radius.
+struct SmoothingRequest {
+  double sigma_m = 0.0;
+  double radius_m = 0.0;  // on the wire, 2 sigma when left out
+};
+
+// One object of a sweep: a mesh object the server holds, its start orientations and how many
+// grasp points to sample on each.
+struct SweepObjectRequest {
+  std::string object;
+  std::vector<std::array<double, 3>> poses_rpy;  // [roll, pitch, yaw] radians; empty: upright
+  int points_per_pose = 5;
+};
+
+struct SweepRequest {
+  std::vector<SweepObjectRequest> objects;  // or `paper`
+  bool paper = false;                       // the paper's data set (its 4- and 5-angle sweeps)
+  std::string object_set = "schulz2017";    // paper: whose objects
+  bool scaled = false;                      // paper: every pose, finer sampling (>= 10x)
+  std::vector<double> angles_deg;           // empty: 0, 45, 90, 135
+  std::uint64_t seed = 1;
+  bool noise = false;
+  nlohmann::json physics = nlohmann::json::object();  // overrides, by the physics table's names
+  std::string name;
+  // Not a sweep.start parameter: set by an experiment, whose sensed clouds it smooths.
+  std::optional<SmoothingRequest> smoothing;
+};
+
+struct ExperimentRequest {
+  bool scaled = false;
+  std::string object_set = "schulz2017";
+  std::uint64_t seed = 1;
+  bool noise = false;
+  std::optional<SmoothingRequest> smoothing;
+  nlohmann::json physics = nlohmann::json::object();
+  std::vector<std::string> rows;  // feature rows; empty: every one
+  int folds = 10;
+  std::string grid = "authors";
+  int bootstrap = 2000;
+  std::string report;  // its report folder's name; empty: the job's own default
+  std::string name;
+};
+
+const RequestTable<SweepRequest>& sweep_request_table();
+const RequestTable<ExperimentRequest>& experiment_request_table();
+
+// The grasp sweep an experiment runs: the paper's configuration under its settings.
+SweepRequest experiment_sweep(const ExperimentRequest& request);
+
+// The smoothing member as its parameter reads it ({sigma_m, radius_m}, radius default 2 sigma):
+// throws std::invalid_argument naming the member when it is not an object of those two in
+// range (sigma in (0, 0.1], radius in (0, 0.2] metres).
+SmoothingRequest smoothing_from_json(const nlohmann::json& value);
+
+}  // namespace graspd::proto

@@ -1,0 +1,102 @@
+// attempt_features.cpp — per-pose descriptor batches scattered back into attempt order.
+#include "server/experiment/attempt_features.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/features/compute_descriptors.h"
+#include "core/geometry/angles.h"
+
+namespace graspd {
+namespace {
+
+DescriptorParams descriptor_params(const std::string& method) {
+  DescriptorParams params;
+  params.method = *parse_descriptor_method(method);
+  params.dch = dch_preset("schulz2017-grasp");
+  params.dch.frame.kind = FrameKind::effector;
+  params.baseline.radius_m = params.dch.radius_m;
+  return params;
+}
+
+Eigen::MatrixXf roll_features(const std::vector<GraspQuery>& queries) {
+  Eigen::MatrixXf roll(2, static_cast<Eigen::Index>(queries.size()));
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const double twice = 2.0 * queries[q].roll_deg * kRadiansPerDegree;
+    roll(0, static_cast<Eigen::Index>(q)) = static_cast<float>(std::sin(twice));
+    roll(1, static_cast<Eigen::Index>(q)) = static_cast<float>(std::cos(twice));
+  }
+  return roll;
+}
+
+}  // namespace
+
+const std::vector<std::string>& feature_row_names() {
+  static const std::vector<std::string> names{"dch",       "shot",      "spin",      "fpfh",
+                                              "shot+roll", "spin+roll", "fpfh+roll", "roll"};
+  return names;
+}
+
+bool is_feature_row(const std::string& name) {
+  for (const std::string& row : feature_row_names())
+    if (row == name) return true;
+  return false;
+}
+
+Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double roll_deg) {
+  return effector_axes(normal, roll_deg).col(2);
+}
+
+DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
+                             const std::string& row, int threads) {
+  if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
+  const Eigen::MatrixXf roll = roll_features(queries);
+  if (row == "roll") {
+    DescriptorSet out;
+    out.values = roll;
+    out.status.assign(queries.size(), DescriptorStatus::ok);
+    return out;
+  }
+  const std::size_t plus = row.find("+roll");
+  std::vector<DescriptorQuery> descriptor_queries;
+  for (const GraspQuery& q : queries)
+    descriptor_queries.push_back({q.point, 0.0f, effector_reference_axis(q.normal, q.roll_deg)});
+  DescriptorSet out = compute_descriptors(cloud, descriptor_queries,
+                                          descriptor_params(row.substr(0, plus)), {threads, {}});
+  if (plus == std::string::npos) return out;
+  Eigen::MatrixXf joined(out.values.rows() + 2, out.values.cols());
+  joined << out.values, roll;
+  out.values = std::move(joined);
+  return out;
+}
+
+DescriptorSet attempt_features(const SweepPlan& plan, const std::string& row, int threads,
+                               StopFlag stop) {
+  if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
+  DescriptorSet out;
+  out.status.assign(plan.attempts.size(), DescriptorStatus::ok);
+  // Pose by pose on the pose's own cloud, scattered back into attempt order.
+  for (std::size_t pose = 0; pose < plan.poses.size(); ++pose) {
+    throw_if_stopped(stop);
+    std::vector<std::size_t> attempts;
+    std::vector<GraspQuery> queries;
+    for (std::size_t a = 0; a < plan.attempts.size(); ++a) {
+      if (plan.attempt_pose[a] != pose) continue;
+      const GraspInput& in = plan.attempts[a];
+      attempts.push_back(a);
+      queries.push_back({in.cloud_index, in.normal, in.roll_deg});
+    }
+    if (queries.empty()) continue;
+    const DescriptorSet batch = grasp_features(*plan.poses[pose].cloud, queries, row, threads);
+    if (out.values.size() == 0)
+      out.values.resize(batch.values.rows(), static_cast<Eigen::Index>(plan.attempts.size()));
+    for (std::size_t k = 0; k < attempts.size(); ++k) {
+      out.values.col(static_cast<Eigen::Index>(attempts[k])) =
+          batch.values.col(static_cast<Eigen::Index>(k));
+      out.status[attempts[k]] = batch.status[k];
+    }
+  }
+  return out;
+}
+
+}  // namespace graspd

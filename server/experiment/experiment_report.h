@@ -1,0 +1,50 @@
+// experiment_report.h — the directory a person opens after an experiment:
+//   results.json          every number (experiment_json.h)
+//   report.md             the data tables beside the paper's, one AUC table per experiment,
+//                         the conventions, and warnings (reduced folds, constant scores)
+//   report.html           the tables, the plots and a 3D view of the clouds and grasps
+//                         (experiment_html.h), offline
+//   roc_<train>to<test>.svg  one ROC plot per experiment with the four descriptors, and a PNG
+//                         copy drawn by headless Chromium (headless_browser.h) when present
+//   attempts.csv          every attempt of every angle set: where, what roll, what happened
+//   features/<row>.libsvm each feature row in libsvm's text format, rows as in attempts.csv
+//   models/<name>.model   each trained classifier (svm_classifier.h's text form)
+// so that any other tool can redo the learning. Written into a ConfinedDir (core/common/
+// confined_dir.h): no symlink inside it is followed, each file appears whole through a temporary
+// file and a rename, and files of the same names are replaced. The PNG plots are drawn in a
+// private temporary folder and copied in.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/common/confined_dir.h"
+#include "server/experiment/experiment_json.h"
+
+namespace graspd {
+
+// The four descriptors the paper compares, the rows the ROC plots show.
+const std::vector<std::string>& plotted_rows();
+
+// One model per training angle set and feature row, named "<train angles>_<row>" (the
+// experiments 4→4 and 4→5 train the same model).
+std::vector<std::string> model_names(const ExperimentRun& run);
+
+// The file name of an experiment's plot without its extension: "roc_4to5".
+std::string roc_file_stem(const ExperimentSpec& spec);
+
+struct WrittenReport {
+  std::vector<std::string> notes;  // what could not be made (the PNG plots without a browser)
+  std::map<std::string, std::string> model_sha256;  // model name → SHA-256 of its file's bytes
+};
+
+// Throws ConfinedFileError naming the file that could not be written (its kind says whether the
+// disk is full), and Cancelled once features.stop() is set.
+WrittenReport write_experiment_report(const ExperimentRun& run, ExperimentCache& features,
+                                      const ConfinedDir& dir);
+
+// report.md's text, for printing.
+std::string experiment_markdown(const ExperimentRun& run);
+
+}  // namespace graspd

@@ -1,0 +1,40 @@
+// experiment_setup.h — an experiment request (proto/requests.h) as the run it describes: the
+// one place the experiment is put together, for `graspd experiment` and the server's
+// experiment job alike.
+//
+// experiment_settings gives the run before its data (configuration, objects, seed, noise,
+// smoothing, and the learning options: rows, folds, grid, bootstrap, seed, threads);
+// paper_sweep_options and configure_sweeps give its grasp sweeps (the paper's configuration,
+// with the request's seed, noise, smoothing and physics overrides). The data stage runs those
+// sweeps (grasp_dataset.h, or the server's tasks), then run_experiments learns
+// (grasp_experiment.h). Pure apart from what they are given; thread-safe.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "physics/sweeps/paper_sweeps.h"
+#include "proto/requests.h"
+#include "server/experiment/experiment_json.h"
+
+namespace graspd {
+
+// Throws std::invalid_argument naming the parameter for a row, grid or object set that is not
+// one.
+ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads);
+
+// The request's smoothing as the sensor pipeline's; nullopt when it has none.
+std::optional<SmoothingParams> smoothing_params(const std::optional<proto::SmoothingRequest>& s);
+
+// The paper's sweeps a paper request names (its object set, scaled or not), to be planned by
+// paper_sweeps. Throws std::invalid_argument for an unknown object set.
+PaperSweepOptions paper_sweep_options(const proto::SweepRequest& request,
+                                      const std::string& objects_dir, const std::string& cache_dir);
+
+// Applies the request's seed (sampling and noise), noise, smoothing and physics overrides to
+// every sweep. Throws std::invalid_argument ("physics.NAME …") for an override that is not a
+// parameter or out of its range.
+void configure_sweeps(std::vector<PaperSweep>& sweeps, const proto::SweepRequest& request);
+
+}  // namespace graspd

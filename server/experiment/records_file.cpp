@@ -1,0 +1,117 @@
+// records_file.cpp — see records_file.h.
+#include "server/experiment/records_file.h"
+
+#include <stdexcept>
+
+#include "core/common/fnv1a.h"
+
+namespace graspd {
+namespace {
+
+using nlohmann::json;
+
+std::string number_text(double v) {
+  return json(v).dump();
+}
+
+std::string vector_text(const Eigen::Vector3f& v) {
+  return json::array({v.x(), v.y(), v.z()}).dump();
+}
+
+}  // namespace
+
+RecordsWriter::RecordsWriter(const std::string& path, SweepShard shard)
+    : path_(path), shard_(shard), next_(shard.index), digest_(kFnv1aOffset) {
+  file_.open(path, std::ios::binary | std::ios::trunc);
+  if (!file_) throw std::runtime_error("cannot open '" + path + "' for writing");
+}
+
+void RecordsWriter::add(std::size_t attempt, const std::string& json_line) {
+  pending_[attempt] = json_line + '\n';
+  for (auto it = pending_.find(next_); it != pending_.end(); it = pending_.find(next_)) {
+    file_ << it->second;
+    digest_ = fnv1a(it->second, digest_);
+    ++written_;
+    pending_.erase(it);
+    next_ += shard_.count;
+  }
+}
+
+void RecordsWriter::finish() {
+  file_.close();
+  if (!file_) throw std::runtime_error("writing '" + path_ + "' failed");
+  if (!pending_.empty())
+    throw std::runtime_error("'" + path_ + "': attempt " + std::to_string(next_) +
+                             " never finished, so " + std::to_string(pending_.size()) +
+                             " later records were not written");
+}
+
+std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& path,
+                                                           const std::vector<PlannedSet>& sets) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read records '" + path + "'");
+  std::vector<std::vector<GraspRecord>> out;
+  std::size_t attempt = 0;
+  std::string line;
+  const auto fail = [&](const std::string& why) {
+    return std::runtime_error("records '" + path + "' line " + std::to_string(attempt + 1) + ": " +
+                              why);
+  };
+  for (const PlannedSet& set : sets) {
+    const json physics = physics_json(set.plan->physics);
+    out.emplace_back();
+    for (std::size_t i = 0; i < set.plan->attempts.size(); ++i, ++attempt) {
+      if (!std::getline(in, line))
+        throw fail("the file ends after " + std::to_string(attempt) +
+                   " records, but the run has more attempts (a shard's or a cut-off file?)");
+      json j;
+      GraspRecord record;
+      try {
+        j = json::parse(line);
+        record = record_from_json(j);
+      } catch (const std::exception& e) {
+        throw fail(std::string("not a grasp record: ") + e.what());
+      }
+      const GraspInput& planned = set.plan->attempts[i];
+      const RecordContext context = sweep_record_context(
+          *set.config, set.angle_set, set.plan->poses[set.plan->attempt_pose[i]], attempt);
+      const auto differ = [&](const std::string& field, const std::string& found,
+                              const std::string& expected) {
+        return fail(field + " is " + found + ", the plan's " + expected +
+                    ": records of another configuration, object file or graspd build");
+      };
+      const std::string found_attempt = j.value("attempt", json()).dump();
+      if (found_attempt != json(attempt).dump())
+        throw differ("the attempt number", found_attempt, std::to_string(attempt));
+      if (record.object != planned.object->name)
+        throw differ("the object", record.object, planned.object->name);
+      if (j.value("angle_set", "") != context.angle_set)
+        throw differ("the angle set", j.value("angle_set", ""), context.angle_set);
+      if (record.point != planned.point)
+        throw differ("the point", vector_text(record.point), vector_text(planned.point));
+      if (record.normal != planned.normal)
+        throw differ("the normal", vector_text(record.normal), vector_text(planned.normal));
+      if (record.roll_deg != planned.roll_deg)
+        throw differ("the roll", number_text(record.roll_deg), number_text(planned.roll_deg));
+      if (j.value("seed", json()).dump() != json(context.seed).dump())
+        throw differ("the seed", j.value("seed", json()).dump(), json(context.seed).dump());
+      if (j.value("noise", json()) != json(context.noise))
+        throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
+      if (j.value("graspd_version", "") != GRASPD_VERSION)
+        throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
+      const json& found_physics = j.value("physics", json::object());
+      for (const auto& [name, value] : physics.items())
+        if (!found_physics.contains(name) || found_physics[name] != value)
+          throw differ("physics parameter " + name,
+                       found_physics.contains(name) ? found_physics[name].dump() : "missing",
+                       value.dump());
+      record.physics = set.plan->physics;
+      out.back().push_back(std::move(record));
+    }
+  }
+  if (std::getline(in, line))
+    throw fail("the run has " + std::to_string(attempt) + " attempts, the file has more records");
+  return out;
+}
+
+}  // namespace graspd

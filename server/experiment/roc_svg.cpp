@@ -1,0 +1,85 @@
+// roc_svg.cpp — axes, grid, chance diagonal, a polyline per curve, and the legend.
+#include "server/experiment/roc_svg.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace graspd {
+namespace {
+
+constexpr double kSize = 400, kLeft = 60, kTop = 40;
+const char* const kColours[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd",
+                                "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f"};
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", value);
+  return text;
+}
+
+double x_of(double fpr) {
+  return kLeft + fpr * kSize;
+}
+double y_of(double tpr) {
+  return kTop + (1.0 - tpr) * kSize;
+}
+
+}  // namespace
+
+std::string roc_svg(const ExperimentResult& result, const std::vector<std::string>& rows) {
+  std::ostringstream svg;
+  const double width = kRocSvgWidth,
+               height = kRocSvgHeight;  // kLeft + kSize + 200, kTop + kSize + 60
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << width << ' ' << height
+      << "\" font-family=\"sans-serif\" font-size=\"13\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << kLeft + kSize / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">"
+      << "ROC, train " << result.spec.train_angles << " angles, test " << result.spec.test_angles
+      << " angles (held-out object)</text>\n";
+  for (int i = 0; i <= 10; ++i) {
+    const double t = i / 10.0;
+    svg << "<line x1=\"" << number(x_of(t)) << "\" y1=\"" << number(y_of(0)) << "\" x2=\""
+        << number(x_of(t)) << "\" y2=\"" << number(y_of(1)) << "\" stroke=\"#eee\"/>\n"
+        << "<line x1=\"" << number(x_of(0)) << "\" y1=\"" << number(y_of(t)) << "\" x2=\""
+        << number(x_of(1)) << "\" y2=\"" << number(y_of(t)) << "\" stroke=\"#eee\"/>\n";
+    if (i % 2 == 0) {
+      const std::string label = number(t);
+      svg << "<text x=\"" << number(x_of(t)) << "\" y=\"" << number(y_of(0) + 18)
+          << "\" text-anchor=\"middle\">" << label << "</text>\n"
+          << "<text x=\"" << number(x_of(0) - 8) << "\" y=\"" << number(y_of(t) + 4)
+          << "\" text-anchor=\"end\">" << label << "</text>\n";
+    }
+  }
+  svg << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << kSize << "\" height=\""
+      << kSize << "\" fill=\"none\" stroke=\"black\"/>\n"
+      << "<line x1=\"" << number(x_of(0)) << "\" y1=\"" << number(y_of(0)) << "\" x2=\""
+      << number(x_of(1)) << "\" y2=\"" << number(y_of(1))
+      << "\" stroke=\"#999\" stroke-dasharray=\"4 4\"/>\n"
+      << "<text x=\"" << kLeft + kSize / 2 << "\" y=\"" << number(y_of(0) + 40)
+      << "\" text-anchor=\"middle\">false positive rate</text>\n"
+      << "<text transform=\"translate(18 " << kTop + kSize / 2
+      << ") rotate(-90)\" text-anchor=\"middle\">true positive rate</text>\n";
+  int k = 0;
+  for (const std::string& name : rows)
+    for (const RowResult& row : result.rows) {
+      if (row.row != name) continue;
+      const char* colour = kColours[k % 8];
+      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"";
+      for (const RocPoint& p : row.roc.points)
+        svg << number(x_of(p.false_positive_rate)) << ',' << number(y_of(p.true_positive_rate))
+            << ' ';
+      char legend[96];
+      std::snprintf(legend, sizeof legend, "%s  AUC %.3f", row.row.c_str(), row.roc.auc);
+      const double ly = kTop + 20 + 22 * k;
+      svg << "\"/>\n<line x1=\"" << kLeft + kSize + 16 << "\" y1=\"" << ly << "\" x2=\""
+          << kLeft + kSize + 40 << "\" y2=\"" << ly << "\" stroke=\"" << colour
+          << "\" stroke-width=\"3\"/>\n<text x=\"" << kLeft + kSize + 46 << "\" y=\"" << ly + 4
+          << "\">" << legend << "</text>\n";
+      ++k;
+    }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+}  // namespace graspd

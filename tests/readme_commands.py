@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""readme_commands.py GRASPD GRASPCTL SOURCE_DIR — every graspd and graspctl command line the
+READMEs show still parses: a renamed or removed flag fails here, not for a reader.
+
+Each ```sh block of README.md and of every README.md under the tree is read; a command is a
+line (continued with a trailing backslash) that starts with graspd or graspctl (by path, or
+through an `alias graspctl=...` the block defines). Each runs with GRASPD_CHECK_ONLY=1, which
+parses and checks the command line and runs nothing, and must exit 0; `--help` of every
+subcommand named must succeed too. Lines that hand the command to the shell (pipes,
+redirections, `&&`) are checked only up to the first such operator."""
+import os
+import re
+import shlex
+import subprocess
+import sys
+
+OPERATORS = {"|", "||", "&&", ";", ">", ">>", "<", "2>", "2>&1", "&"}
+
+
+def fenced_lines(path):
+    """(line number, command text) of every command line in the file's sh blocks."""
+    out, block, pending, start = [], False, "", 0
+    with open(path, encoding="utf-8") as f:
+        for number, raw in enumerate(f, 1):
+            line = raw.rstrip("\n")
+            if line.startswith("```"):
+                block = line.strip() in ("```sh", "```bash", "```shell") if not block else False
+                continue
+            if not block:
+                continue
+            text = line.strip()
+            if not pending:
+                start = number
+            if text.endswith("\\"):
+                pending += text[:-1] + " "
+                continue
+            text = (pending + text).strip()
+            pending = ""
+            if text and not text.startswith("#"):
+                out.append((start, text))
+    return out
+
+
+def words_of(text):
+    try:
+        words = shlex.split(text, comments=True)
+    except ValueError:
+        return []
+    for i, w in enumerate(words):
+        if w in OPERATORS or w.startswith(">") or w.startswith("2>"):
+            return words[:i]
+    return words
+
+
+# The global options that take a value (graspctl's connection flags).
+VALUE_OPTIONS = {"--data-dir", "--connect", "--timeout-s", "--timeout", "--token"}
+
+
+def subcommand_of(words):
+    skip = False
+    for w in words:
+        if skip:
+            skip = False
+        elif w in VALUE_OPTIONS:
+            skip = True
+        elif not w.startswith("-"):
+            return w
+    return None
+
+
+def main():
+    graspd, graspctl, source = sys.argv[1:4]
+    programs = {"graspd": graspd, "graspctl": graspctl}
+    readmes = []
+    for root, dirs, files in os.walk(source):
+        dirs[:] = [d for d in dirs if not d.startswith(".") and not d.startswith("build")
+                   and d != "node_modules"]
+        if "README.md" in files:
+            readmes.append(os.path.join(root, "README.md"))
+    failures, checked, subcommands = [], 0, set()
+    for readme in sorted(readmes):
+        aliases = {}
+        for number, text in fenced_lines(readme):
+            alias = re.match(r'alias (\w+)="([^"]+)"', text)
+            if alias:
+                aliases[alias.group(1)] = shlex.split(alias.group(2))
+                continue
+            words = words_of(text)
+            if not words:
+                continue
+            if words[0] in aliases:
+                words = aliases[words[0]] + words[1:]
+            name = os.path.basename(words[0])
+            if name not in programs:
+                continue
+            command = [programs[name]] + words[1:]
+            env = dict(os.environ, GRASPD_CHECK_ONLY="1")
+            result = subprocess.run(command, cwd=source, env=env, capture_output=True, text=True,
+                                    timeout=60)
+            checked += 1
+            where = f"{os.path.relpath(readme, source)}:{number}"
+            if result.returncode != 0:
+                failures.append(f"{where}: {text}\n    exit {result.returncode}: "
+                                f"{(result.stderr or result.stdout).strip()[:400]}")
+            sub = subcommand_of(words[1:])
+            if sub:
+                subcommands.add((name, sub))
+    for name, sub in sorted(subcommands):
+        result = subprocess.run([programs[name], sub, "--help"], cwd=source, capture_output=True,
+                                text=True, timeout=60)
+        if result.returncode != 0:
+            failures.append(f"{name} {sub} --help: exit {result.returncode}: "
+                            f"{result.stderr.strip()[:400]}")
+    for failure in failures:
+        print("readme_commands:", failure, file=sys.stderr)
+    print(f"readme_commands: {checked} command lines in {len(readmes)} READMEs, "
+          f"{len(subcommands)} subcommands' --help; {len(failures)} failed")
+    return 1 if failures or checked == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -7,7 +7,8 @@ line (continued with a trailing backslash) that starts with graspd or graspctl (
 through an `alias graspctl=...` the block defines). Each runs with GRASPD_CHECK_ONLY=1, which
 parses and checks the command line and runs nothing, and must exit 0; `--help` of every
 subcommand named must succeed too. Lines that hand the command to the shell (pipes,
-redirections, `&&`) are checked only up to the first such operator."""
+redirections, `&&`) are checked only up to the first such operator; a `for VAR in A …` loop's
+variable stands for its first value."""
 import os
 import re
 import shlex
@@ -79,12 +80,18 @@ def main():
             readmes.append(os.path.join(root, "README.md"))
     failures, checked, subcommands = [], 0, set()
     for readme in sorted(readmes):
-        aliases = {}
+        aliases, variables = {}, {}
         for number, text in fenced_lines(readme):
             alias = re.match(r'alias (\w+)="([^"]+)"', text)
             if alias:
                 aliases[alias.group(1)] = shlex.split(alias.group(2))
                 continue
+            loop = re.match(r"for (\w+) in (\S+)", text)
+            if loop:  # the loop's first value stands for its variable
+                variables[loop.group(1)] = loop.group(2)
+                continue
+            for name, value in variables.items():
+                text = re.sub(r"\$\{?" + name + r"\}?\b", value, text)
             words = words_of(text)
             if not words:
                 continue

@@ -48,6 +48,12 @@ SvmGrid SvmGrid::extended() {
   return {progression(0.1, 5.0, 10), progression(1e-5, 15.0, 10)};
 }
 
+std::optional<SvmGrid> svm_grid_named(std::string_view name) {
+  if (name == "authors") return SvmGrid::authors();
+  if (name == "extended") return SvmGrid::extended();
+  return std::nullopt;
+}
+
 GridSearchSize grid_search_size(const LabelledSet& set, const GridSearchParams& params) {
   const GroupFolds folds = folds_of(set, params);
   return {params.grid.c_values.size() * params.grid.gamma_values.size(), folds.folds,

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "core/common/cancellation.h"
@@ -37,6 +38,10 @@ struct SvmGrid {
   // vanish away from a support vector, which cross-validation then rejects).
   static SvmGrid extended();
 };
+
+// The grids by the names requests and flags give them ("authors", "extended"); nullopt for
+// another name.
+std::optional<SvmGrid> svm_grid_named(std::string_view name);
 
 struct GridSearchParams {
   SvmGrid grid = SvmGrid::authors();

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "core/geometry/angles.h"
@@ -200,8 +201,261 @@ RigidPose settle_object(const SimulatedObject& object, const RigidPose& pose,
   return bullet::from_bt(body->getWorldTransform() * principal.inverse());
 }
 
-GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
-  validate_input(in, p);
+namespace {
+
+// One attempt's script, phase by phase. Each phase either hands on to the next or ends the
+// attempt with its record (std::optional holds it). The world is built only once the gripper
+// can be placed, so an unfeasible attempt costs no Bullet world.
+class GraspTrial {
+ public:
+  GraspTrial(const GraspInput& in, const PhysicsParams& p)
+      : in_(in),
+        p_(p),
+        dt_(p.time_step_s),
+        axes_(effector_axes(in.normal, in.roll_deg)),
+        approach_(axes_.col(0)),
+        finger_(static_cast<float>(p.finger_length_m)),
+        // Gripper origin (palm front face) at the end of the approach and before it.
+        grasp_origin_(in.point +
+                      approach_ * static_cast<float>(p.grasp_depth_m - p.finger_length_m)),
+        travel_(static_cast<float>(p.pre_grasp_clearance_m + p.grasp_depth_m)),
+        pre_origin_(grasp_origin_ - approach_ * travel_),
+        origin_(grasp_origin_),
+        grasp_fix_(p.success_model == SuccessModel::grasp_fix),
+        lift_rise_(Eigen::Vector3f::UnitZ() * static_cast<float>(p.lift_height_m)),
+        record_(planned_record(in, p)) {}
+
+  GraspRecord run() {
+    if (const auto refused = placement_refusal()) return finish(GraspOutcome::unfeasible, *refused);
+    build_scene();
+    world_->dynamics().performDiscreteCollisionDetection();
+    if (gripper_->touches(object_, 0.0) || gripper_->touches(support_, 0.0))
+      return finish(GraspOutcome::unfeasible, GraspReason::pre_grasp_in_collision);
+    approach();
+    if (auto ended = close()) return *ended;
+    if (auto ended = lift()) return *ended;
+    if (auto ended = carry_and_hold()) return *ended;
+    if (p_.shake)
+      if (auto ended = shake()) return *ended;
+    return finish(GraspOutcome::success, GraspReason::none);
+  }
+
+ private:
+  GraspRecord finish(GraspOutcome outcome, GraspReason reason) {
+    record_.outcome = outcome;
+    record_.reason = reason;
+    return record_;
+  }
+
+  // Placement: below the support, out of reach.
+  std::optional<GraspReason> placement_refusal() const {
+    const Eigen::Vector3f pre_palm =
+        pre_origin_ - approach_ * static_cast<float>(p_.palm_depth_m / 2);
+    if (pre_palm.z() < in_.support_height_m ||
+        (pre_origin_ + approach_ * finger_).z() < in_.support_height_m)
+      return GraspReason::approach_from_below;
+    if (p_.reach_check) {
+      const Eigen::Vector3f shoulder =
+          in_.object_pose.translation + Eigen::Vector3f(static_cast<float>(p_.shoulder_x_m),
+                                                        static_cast<float>(p_.shoulder_y_m), 0.0f);
+      const Eigen::Vector3f shoulder_at(
+          shoulder.x(), shoulder.y(),
+          static_cast<float>(in_.support_height_m + p_.shoulder_height_m));
+      const Eigen::Vector3f wrist =
+          pre_origin_ + approach_ * (finger_ - static_cast<float>(p_.wrist_offset_m));
+      if ((wrist - shoulder_at).norm() > p_.reach_m) return GraspReason::out_of_reach;
+    }
+    return std::nullopt;
+  }
+
+  void build_scene() {
+    world_.emplace(p_.gravity_mps2, p_.solver_iterations, p_.solver_residual_threshold);
+    support_ = world_->add_support(in_.support_height_m, p_.support_friction);
+    btTransform principal;
+    object_ = world_->add_object(
+        in_.object->shape, in_.object->mass_kg, in_.object->friction, in_.object_pose, principal,
+        in_.object->mass_properties ? &*in_.object->mass_properties : nullptr);
+    record_.object_width_m = width_between_fingers(*object_, grasp_origin_, axes_, p_);
+    gripper_.emplace(*world_, p_, pre_origin_, axes_);
+  }
+
+  // Along X_eff at constant speed until the fingertips are grasp_depth_m past the point, or
+  // contact stops it: the palm meeting the object, a fingertip meeting it head-on, or anything
+  // meeting the support. The fingers close wherever it stopped.
+  void approach() {
+    const int approach_steps = std::max(1, steps_for(travel_ / p_.approach_speed_mps, dt_));
+    for (int s = 1; s <= approach_steps; ++s) {
+      const float done = travel_ * static_cast<float>(s) / static_cast<float>(approach_steps);
+      gripper_->move_to(pre_origin_ + approach_ * done, axes_);
+      world_->step(dt_);
+      const bool on_support = gripper_->touches(support_);
+      ApproachStop stop = ApproachStop::full_depth;
+      if (on_support)
+        stop = ApproachStop::support_contact;
+      else if (world_->touching(gripper_->palm(), object_))
+        stop = ApproachStop::palm_contact;
+      else if (gripper_->finger_blocked(object_, approach_, p_.finger_blocked_cos))
+        stop = ApproachStop::finger_blocked;
+      if (stop == ApproachStop::full_depth) continue;
+      record_.approach_stop = stop;
+      // Back off: from the table so the fingers do not drag on it while closing, from the
+      // object so the close does not start pressed into it by a step's travel.
+      const double backoff_m = on_support ? p_.support_backoff_m : p_.object_backoff_m;
+      const float at = std::max(0.0f, done - static_cast<float>(backoff_m));
+      origin_ = pre_origin_ + approach_ * at;
+      gripper_->move_to(origin_, axes_);
+      for (int b = 0; b < steps_for(p_.stop_settle_s, dt_); ++b) world_->step(dt_);
+      break;
+    }
+    record_.grasp_depth_m = (origin_ - in_.point).dot(approach_) + finger_;
+  }
+
+  // The grasp-fix model attaches the object once both fingers have pressed on it from opposite
+  // sides for grasp_fix_time_s; it keeps watching through the lift. Like the Gazebo plug-in's
+  // grip count, the time is a leaky count: a step in opposing contact adds dt, a step without
+  // takes dt away. A contact point that drops out for one step (they come and go as a finger
+  // slides over a hull's edges) then delays the fix instead of restarting it, so whether it
+  // happens depends less on how many steps the close takes (halving the time step flipped 6.3%
+  // of the scaled set's labels with a count that restarted, 4.9% with this one).
+  void step_and_watch() {
+    world_->step(dt_);
+    if (!grasp_fix_) return;  // (after attaching, the script ends: finish_welded)
+    const bool opposing =
+        gripper_->pinches_from_opposite_sides(object_, p_.grasp_fix_min_angle_deg);
+    opposing_s_ = opposing ? opposing_s_ + dt_ : std::max(0.0, opposing_s_ - dt_);
+    if (opposing && opposing_s_ >= p_.grasp_fix_time_s - 1e-9) gripper_->attach(object_);
+  }
+
+  // Once attached, the object moves rigidly with the palm, and its being held is certain: the
+  // only thing the rest of the script can still decide is whether the object, carried where
+  // the weld takes it, is off the support at the evaluation pose (held()). That is decided
+  // here at once, without simulating the remaining steps (most of a successful attempt's).
+  GraspRecord finish_welded(const Eigen::Vector3f& lifted_origin, double lifted_m) {
+    record_.attached = true;
+    record_.lifted_m = lifted_m;
+    Eigen::Vector3f at;
+    Eigen::Matrix3f axes_at;
+    carry_motion(lifted_origin, axes_, record_.grasp_depth_m, in_, p_).at(1.0f, axes_, at, axes_at);
+    object_->setWorldTransform(gripper_->welded_object_pose(at, axes_at));
+    if (world_->within(object_, support_, 0.001))
+      return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+    return finish(GraspOutcome::success, GraspReason::none);
+  }
+
+  // Fingers that have closed past the object hold nothing, and they stay closed (their motor
+  // drives them shut), so the final check is already decided: from the close on, simulating
+  // stops there. The label is the same as after the full script; lifted_m is then measured at
+  // that moment.
+  bool fingers_shut() { return gripper_->gap_m() < p_.min_closed_gap_m; }
+
+  // "Still held", as the authors' camera check judged it: the object is still at the gripper
+  // (within hold_tolerance_m of a finger or the palm) and the fingers have not closed past it.
+  // An object that pivots in the grip is still held. After the lift a part may still rest on
+  // the table (the carry lifts it clear); from the evaluation pose on, it must not. (A welded
+  // object never gets here: finish_welded decides it.)
+  bool at_gripper() {
+    return !fingers_shut() && (world_->within(gripper_->finger(0), object_, p_.hold_tolerance_m) ||
+                               world_->within(gripper_->finger(1), object_, p_.hold_tolerance_m) ||
+                               world_->within(gripper_->palm(), object_, p_.hold_tolerance_m));
+  }
+  bool held() { return at_gripper() && !world_->within(object_, support_, 0.001); }
+
+  std::optional<GraspRecord> close() {
+    gripper_->close();
+    for (int s = 0; s < steps_for(p_.close_time_s, dt_) && !gripper_->attached(); ++s) {
+      step_and_watch();
+      if (fingers_shut()) break;
+    }
+    if (gripper_->attached()) return finish_welded(origin_ + lift_rise_, p_.lift_height_m);
+    if (fingers_shut() || !gripper_->pinches(object_))
+      return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
+    return std::nullopt;
+  }
+
+  std::optional<GraspRecord> lift() {
+    const float start_z = object_->getCenterOfMassPosition().z();
+    const int lift_steps = std::max(1, steps_for(p_.lift_height_m / p_.lift_speed_mps, dt_));
+    const Eigen::Vector3f closed_origin = origin_;
+    for (int s = 1; s <= lift_steps + steps_for(p_.lift_tail_s, dt_); ++s) {
+      const float rise = static_cast<float>(p_.lift_height_m) *
+                         std::min(1.0f, static_cast<float>(s) / static_cast<float>(lift_steps));
+      origin_ = closed_origin + Eigen::Vector3f::UnitZ() * rise;
+      gripper_->move_to(origin_, axes_);
+      step_and_watch();
+      if (gripper_->attached())
+        return finish_welded(closed_origin + lift_rise_, object_->getCenterOfMassPosition().z() -
+                                                             start_z + p_.lift_height_m - rise);
+      if (fingers_shut()) break;
+    }
+    record_.lifted_m = object_->getCenterOfMassPosition().z() - start_z;
+    if (!at_gripper()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
+    return std::nullopt;
+  }
+
+  // Move to the evaluation pose (CarryMotion), then hold.
+  std::optional<GraspRecord> carry_and_hold() {
+    const CarryMotion carry = carry_motion(origin_, axes_, record_.grasp_depth_m, in_, p_);
+    current_ = axes_;
+    for (int s = 1; s <= carry.steps; ++s) {
+      carry.at(static_cast<float>(s) / static_cast<float>(carry.steps), axes_, origin_, current_);
+      gripper_->move_to(origin_, current_);
+      world_->step(dt_);
+      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+    }
+    for (int s = 0; s < steps_for(p_.hold_time_s, dt_); ++s) {
+      world_->step(dt_);
+      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+    }
+    if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
+    return std::nullopt;
+  }
+
+  // Rotate about Z_eff through the point between the fingertips, then hold again.
+  std::optional<GraspRecord> shake() {
+    const Eigen::Vector3f centre =
+        origin_ + current_.col(0) * static_cast<float>(p_.finger_length_m - record_.grasp_depth_m);
+    for (int s = 1; s <= steps_for(p_.shake_time_s, dt_); ++s) {
+      const double angle = p_.shake_amplitude_deg * kRadiansPerDegree *
+                           std::sin(2.0 * M_PI * p_.shake_frequency_hz * s * dt_);
+      const Eigen::Matrix3f swing =
+          Eigen::AngleAxisf(static_cast<float>(angle), current_.col(2)).toRotationMatrix();
+      gripper_->move_to(centre + swing * (origin_ - centre), swing * current_);
+      world_->step(dt_);
+      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
+    }
+    gripper_->move_to(origin_, current_);
+    for (int s = 0; s < steps_for(p_.hold_time_s, dt_); ++s) {
+      world_->step(dt_);
+      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
+    }
+    if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
+    return std::nullopt;
+  }
+
+  const GraspInput& in_;
+  const PhysicsParams& p_;
+  const double dt_;
+  const Eigen::Matrix3f axes_;  // the effector frame at the grasp: approach, closing, Z_eff
+  const Eigen::Vector3f approach_;
+  const float finger_;
+  const Eigen::Vector3f grasp_origin_;
+  const float travel_;
+  const Eigen::Vector3f pre_origin_;
+  Eigen::Vector3f origin_;   // the gripper's origin now
+  Eigen::Matrix3f current_;  // its axes from the carry on
+  const bool grasp_fix_;
+  const Eigen::Vector3f lift_rise_;
+  double opposing_s_ = 0.0;  // the grasp-fix model's leaky count of opposing contact
+  GraspRecord record_;
+  std::optional<bullet::World> world_;
+  btRigidBody* support_ = nullptr;
+  btRigidBody* object_ = nullptr;
+  std::optional<Gripper> gripper_;
+};
+
+}  // namespace
+
+GraspRecord planned_record(const GraspInput& in, const PhysicsParams& p) {
   GraspRecord record;
   record.object = in.object->name;
   record.object_pose = in.object_pose;
@@ -211,195 +465,12 @@ GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
   record.grasp_point = in.grasp_point;
   record.cloud_index = in.cloud_index;
   record.physics = p;
-  auto finish = [&](GraspOutcome outcome, GraspReason reason) {
-    record.outcome = outcome;
-    record.reason = reason;
-    return record;
-  };
+  return record;
+}
 
-  const Eigen::Matrix3f axes = effector_axes(in.normal, in.roll_deg);
-  const Eigen::Vector3f approach = axes.col(0);
-  const auto finger = static_cast<float>(p.finger_length_m);
-  // Gripper origin (palm front face) at the end of the approach and before it.
-  const Eigen::Vector3f grasp_origin =
-      in.point + approach * static_cast<float>(p.grasp_depth_m - p.finger_length_m);
-  const float travel = static_cast<float>(p.pre_grasp_clearance_m + p.grasp_depth_m);
-  const Eigen::Vector3f pre_origin = grasp_origin - approach * travel;
-
-  // Placement: below the support, out of reach.
-  const Eigen::Vector3f pre_palm = pre_origin - approach * static_cast<float>(p.palm_depth_m / 2);
-  if (pre_palm.z() < in.support_height_m ||
-      (pre_origin + approach * finger).z() < in.support_height_m)
-    return finish(GraspOutcome::unfeasible, GraspReason::approach_from_below);
-  if (p.reach_check) {
-    const Eigen::Vector3f shoulder =
-        in.object_pose.translation + Eigen::Vector3f(static_cast<float>(p.shoulder_x_m),
-                                                     static_cast<float>(p.shoulder_y_m), 0.0f);
-    const Eigen::Vector3f shoulder_at(
-        shoulder.x(), shoulder.y(), static_cast<float>(in.support_height_m + p.shoulder_height_m));
-    const Eigen::Vector3f wrist =
-        pre_origin + approach * (finger - static_cast<float>(p.wrist_offset_m));
-    if ((wrist - shoulder_at).norm() > p.reach_m)
-      return finish(GraspOutcome::unfeasible, GraspReason::out_of_reach);
-  }
-
-  bullet::World world(p.gravity_mps2, p.solver_iterations, p.solver_residual_threshold);
-  btRigidBody* support = world.add_support(in.support_height_m, p.support_friction);
-  btTransform principal;
-  btRigidBody* object = world.add_object(
-      in.object->shape, in.object->mass_kg, in.object->friction, in.object_pose, principal,
-      in.object->mass_properties ? &*in.object->mass_properties : nullptr);
-  record.object_width_m = width_between_fingers(*object, grasp_origin, axes, p);
-
-  Gripper gripper(world, p, pre_origin, axes);
-  world.dynamics().performDiscreteCollisionDetection();
-  if (gripper.touches(object, 0.0) || gripper.touches(support, 0.0))
-    return finish(GraspOutcome::unfeasible, GraspReason::pre_grasp_in_collision);
-
-  const double dt = p.time_step_s;
-  // Approach along X_eff at constant speed until the fingertips are grasp_depth_m past the
-  // point, or contact stops it: the palm meeting the object, a fingertip meeting it head-on,
-  // or anything meeting the support. The fingers close wherever it stopped.
-  const int approach_steps = std::max(1, steps_for(travel / p.approach_speed_mps, dt));
-  Eigen::Vector3f origin = grasp_origin;
-  for (int s = 1; s <= approach_steps; ++s) {
-    const float done = travel * static_cast<float>(s) / static_cast<float>(approach_steps);
-    gripper.move_to(pre_origin + approach * done, axes);
-    world.step(dt);
-    const bool on_support = gripper.touches(support);
-    ApproachStop stop = ApproachStop::full_depth;
-    if (on_support)
-      stop = ApproachStop::support_contact;
-    else if (world.touching(gripper.palm(), object))
-      stop = ApproachStop::palm_contact;
-    else if (gripper.finger_blocked(object, approach, p.finger_blocked_cos))
-      stop = ApproachStop::finger_blocked;
-    if (stop == ApproachStop::full_depth) continue;
-    record.approach_stop = stop;
-    // Back off: from the table so the fingers do not drag on it while closing, from the object
-    // so the close does not start pressed into it by a step's travel.
-    const double backoff_m = on_support ? p.support_backoff_m : p.object_backoff_m;
-    const float at = std::max(0.0f, done - static_cast<float>(backoff_m));
-    origin = pre_origin + approach * at;
-    gripper.move_to(origin, axes);
-    for (int b = 0; b < steps_for(p.stop_settle_s, dt); ++b) world.step(dt);
-    break;
-  }
-  record.grasp_depth_m = (origin - in.point).dot(approach) + finger;
-
-  // Close. The grasp-fix model attaches the object once both fingers have pressed on it from
-  // opposite sides for grasp_fix_time_s; it keeps watching through the lift. Like the Gazebo
-  // plug-in's grip count, the time is a leaky count: a step in opposing contact adds dt, a step
-  // without takes dt away. A contact point that drops out for one step (they come and go as a
-  // finger slides over a hull's edges) then delays the fix instead of restarting it, so whether
-  // it happens depends less on how many steps the close takes (halving the time step flipped
-  // 6.3% of the scaled set's labels with a count that restarted, 4.9% with this one).
-  const bool grasp_fix = p.success_model == SuccessModel::grasp_fix;
-  double opposing_s = 0.0;
-  auto step_and_watch = [&] {
-    world.step(dt);
-    if (!grasp_fix) return;  // (after attaching, the script ends: finish_welded)
-    const bool opposing = gripper.pinches_from_opposite_sides(object, p.grasp_fix_min_angle_deg);
-    opposing_s = opposing ? opposing_s + dt : std::max(0.0, opposing_s - dt);
-    if (opposing && opposing_s >= p.grasp_fix_time_s - 1e-9) gripper.attach(object);
-  };
-  // Once attached, the object moves rigidly with the palm, and its being held is certain: the
-  // only thing the rest of the script can still decide is whether the object, carried where the
-  // weld takes it, is off the support at the evaluation pose (held()). That is decided here at
-  // once, without simulating the remaining steps (most of a successful attempt's).
-  auto finish_welded = [&](const Eigen::Vector3f& lifted_origin, double lifted_m) {
-    record.attached = true;
-    record.lifted_m = lifted_m;
-    Eigen::Vector3f at;
-    Eigen::Matrix3f axes_at;
-    carry_motion(lifted_origin, axes, record.grasp_depth_m, in, p).at(1.0f, axes, at, axes_at);
-    object->setWorldTransform(gripper.welded_object_pose(at, axes_at));
-    if (world.within(object, support, 0.001))
-      return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
-    return finish(GraspOutcome::success, GraspReason::none);
-  };
-  const Eigen::Vector3f lift_rise = Eigen::Vector3f::UnitZ() * static_cast<float>(p.lift_height_m);
-
-  // Fingers that have closed past the object hold nothing, and they stay closed (their motor
-  // drives them shut), so the final check is already decided: from the close on, simulating
-  // stops there. The label is the same as after the full script; lifted_m is then measured at
-  // that moment.
-  auto fingers_shut = [&] { return gripper.gap_m() < p.min_closed_gap_m; };
-
-  gripper.close();
-  for (int s = 0; s < steps_for(p.close_time_s, dt) && !gripper.attached(); ++s) {
-    step_and_watch();
-    if (fingers_shut()) break;
-  }
-  if (gripper.attached()) return finish_welded(origin + lift_rise, p.lift_height_m);
-  if (fingers_shut() || !gripper.pinches(object))
-    return finish(GraspOutcome::failed, GraspReason::nothing_grasped);
-
-  // "Still held", as the authors' camera check judged it: the object is still at the gripper
-  // (within hold_tolerance_m of a finger or the palm) and the fingers have not closed past it.
-  // An object that pivots in the grip is still held. After the lift a part may still rest on
-  // the table (the carry lifts it clear); from the evaluation pose on, it must not. (A welded
-  // object never gets here: finish_welded decides it.)
-  auto at_gripper = [&] {
-    return !fingers_shut() && (world.within(gripper.finger(0), object, p.hold_tolerance_m) ||
-                               world.within(gripper.finger(1), object, p.hold_tolerance_m) ||
-                               world.within(gripper.palm(), object, p.hold_tolerance_m));
-  };
-  auto held = [&] { return at_gripper() && !world.within(object, support, 0.001); };
-
-  const float start_z = object->getCenterOfMassPosition().z();
-  const int lift_steps = std::max(1, steps_for(p.lift_height_m / p.lift_speed_mps, dt));
-  const Eigen::Vector3f closed_origin = origin;
-  for (int s = 1; s <= lift_steps + steps_for(p.lift_tail_s, dt); ++s) {
-    const float rise = static_cast<float>(p.lift_height_m) *
-                       std::min(1.0f, static_cast<float>(s) / static_cast<float>(lift_steps));
-    origin = closed_origin + Eigen::Vector3f::UnitZ() * rise;
-    gripper.move_to(origin, axes);
-    step_and_watch();
-    if (gripper.attached())
-      return finish_welded(closed_origin + lift_rise, object->getCenterOfMassPosition().z() -
-                                                          start_z + p.lift_height_m - rise);
-    if (fingers_shut()) break;
-  }
-  record.lifted_m = object->getCenterOfMassPosition().z() - start_z;
-  if (!at_gripper()) return finish(GraspOutcome::failed, GraspReason::slipped_on_lift);
-
-  // Move to the evaluation pose (CarryMotion), then hold.
-  const CarryMotion carry = carry_motion(origin, axes, record.grasp_depth_m, in, p);
-  Eigen::Matrix3f current = axes;
-  for (int s = 1; s <= carry.steps; ++s) {
-    carry.at(static_cast<float>(s) / static_cast<float>(carry.steps), axes, origin, current);
-    gripper.move_to(origin, current);
-    world.step(dt);
-    if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
-  }
-  for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) {
-    world.step(dt);
-    if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
-  }
-  if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_reorient);
-
-  if (p.shake) {
-    // Rotate about Z_eff through the point between the fingertips.
-    const Eigen::Vector3f centre =
-        origin + current.col(0) * static_cast<float>(p.finger_length_m - record.grasp_depth_m);
-    for (int s = 1; s <= steps_for(p.shake_time_s, dt); ++s) {
-      const double angle = p.shake_amplitude_deg * kRadiansPerDegree *
-                           std::sin(2.0 * M_PI * p.shake_frequency_hz * s * dt);
-      const Eigen::Matrix3f swing =
-          Eigen::AngleAxisf(static_cast<float>(angle), current.col(2)).toRotationMatrix();
-      gripper.move_to(centre + swing * (origin - centre), swing * current);
-      world.step(dt);
-      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
-    }
-    gripper.move_to(origin, current);
-    for (int s = 0; s < steps_for(p.hold_time_s, dt); ++s) {
-      world.step(dt);
-      if (fingers_shut()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
-    }
-    if (!held()) return finish(GraspOutcome::failed, GraspReason::dropped_on_shake);
-  }
-  return finish(GraspOutcome::success, GraspReason::none);
+GraspRecord run_grasp_attempt(const GraspInput& in, const PhysicsParams& p) {
+  validate_input(in, p);
+  return GraspTrial(in, p).run();
 }
 
 }  // namespace graspd

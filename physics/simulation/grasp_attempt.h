@@ -99,6 +99,12 @@ struct GraspRecord {
 // parameters out of range (validate(PhysicsParams)).
 GraspRecord run_grasp_attempt(const GraspInput& input, const PhysicsParams& params = {});
 
+// The record of an attempt before it runs: what is tried (object, pose, point, roll, grasp
+// point) and under which parameters; the outcome and the measured fields are left at their
+// defaults. run_grasp_attempt starts from it; so does rebuilding a data set from stored
+// outcomes.
+GraspRecord planned_record(const GraspInput& input, const PhysicsParams& params);
+
 // The object dropped onto the support from `pose` and simulated until still (at most
 // settle_time_s): the pose grasps start from.
 RigidPose settle_object(const SimulatedObject& object, const RigidPose& pose,

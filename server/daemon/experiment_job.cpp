@@ -90,16 +90,8 @@ class ExperimentWork : public JobWork {
         for (const GraspInput& in : set.plan.attempts) {
           if (!outcomes_.at(task))
             throw std::runtime_error("attempt " + std::to_string(task) + " has no record");
-          GraspRecord r;
-          r.object = in.object->name;
-          r.object_pose = in.object_pose;
-          r.point = in.point;
-          r.normal = in.normal;
-          r.roll_deg = in.roll_deg;
-          r.grasp_point = in.grasp_point;
-          r.cloud_index = in.cloud_index;
+          GraspRecord r = planned_record(in, set.plan.physics);
           std::tie(r.outcome, r.reason) = *outcomes_[task++];
-          r.physics = set.plan.physics;
           set.records.push_back(std::move(r));
         }
         run.data.push_back(std::move(set));

@@ -21,7 +21,7 @@ json optional_json(const std::optional<T>& value) {
 // job.status's result; job.list, job.subscribe and job.progress send the same.
 json status_json(const JobStatus& s) {
   json out = {{"job", s.job},
-              {"kind", s.kind},
+              {"kind", to_string(s.kind)},
               {"name", s.name},
               {"state", to_string(s.state)},
               {"total", optional_json(s.total)},
@@ -62,9 +62,9 @@ json results_json(JobRecords page) {
 // An experiment's outcome is its last record (experiment_job.h).
 json experiment_outcome(Services& s, const std::string& id) {
   const JobStatus status = s.jobs.status(id);
-  if (status.kind != "experiment")
+  if (status.kind != JobKind::experiment)
     throw RpcError(ErrorCode::invalid_params,
-                   id + " is a " + status.kind + " job, not an experiment");
+                   id + " is a " + to_string(status.kind) + " job, not an experiment");
   if (status.state != JobState::succeeded)
     throw RpcError(
         ErrorCode::conflict,
@@ -87,7 +87,7 @@ void add_job_handlers(HandlerTable& table, Services& s) {
   });
   // sweep.start and experiment.start: the job's parameters are the request's, less its
   // transport options.
-  const auto starter = [&s](const std::string& kind) {
+  const auto starter = [&s](JobKind kind) {
     return [&s, kind](const json& params, ClientSession& session) {
       json job_params = params;
       job_params.erase("client_key");
@@ -95,7 +95,7 @@ void add_job_handlers(HandlerTable& table, Services& s) {
       const JobSubmission submitted =
           s.jobs.submit(kind, job_params, params.value("client_key", ""));
       if (submitted.created)
-        s.log->info("{} ({}) queued by connection {}", submitted.job, kind, session.id);
+        s.log->info("{} ({}) queued by connection {}", submitted.job, to_string(kind), session.id);
       if (params.value("subscribe", false))
         s.jobs.subscribe(submitted.job, session.connection.lock());
       return json{{"job", submitted.job},
@@ -103,8 +103,8 @@ void add_job_handlers(HandlerTable& table, Services& s) {
                   {"created", submitted.created}};
     };
   };
-  table["sweep.start"] = starter("sweep");
-  table["experiment.start"] = starter("experiment");
+  table["sweep.start"] = starter(JobKind::sweep);
+  table["experiment.start"] = starter(JobKind::experiment);
   table["experiment.results"] = [&s](const json& p, ClientSession&) {
     return experiment_outcome(s, p["job"]);
   };

@@ -29,7 +29,7 @@ using proto::throw_invalid_params;
 std::vector<std::pair<std::string, json>> experiment_outcomes(Services& s) {
   std::vector<std::pair<std::string, json>> out;
   for (const JobStatus& job : s.jobs.list(JobState::succeeded)) {
-    if (job.kind != "experiment" || !job.total) continue;
+    if (job.kind != JobKind::experiment || !job.total) continue;
     JobRecords last = s.jobs.results(job.job, *job.total - 1, 1);
     out.emplace_back(job.job, std::move(last.records.at(0).second));
   }

@@ -19,7 +19,8 @@ constexpr auto kProgressInterval = std::chrono::milliseconds(100);
 }  // namespace
 
 struct JobManager::Job {
-  StoredJobRow row;
+  StoredJobRow row;  // its kind by name, as stored
+  JobKind kind = JobKind::sweep;
   std::unique_ptr<JobWork> work;  // null for finished jobs loaded from the database
   std::vector<std::string> objects;
   bool planning = false, planned = false;
@@ -68,6 +69,11 @@ std::vector<std::string> JobManager::restore() {
   for (StoredJobRow& row : database_.load_jobs()) {
     auto job = std::make_unique<Job>();
     job->row = std::move(row);
+    const std::optional<JobKind> kind = parse_job_kind(job->row.kind);
+    if (!kind)  // as for an unknown state: a store this graspd did not write
+      throw std::runtime_error("the store holds " + job->row.id + " of unknown kind '" +
+                               job->row.kind + "'");
+    job->kind = *kind;
     if (job->row.total >= 0) job->total = static_cast<std::size_t>(job->row.total);
     for (const auto& [index, text] : database_.attempts(job->row.id, 0, INT64_MAX)) {
       job->count_outcome(json::parse(text));
@@ -75,7 +81,7 @@ std::vector<std::string> JobManager::restore() {
     }
     if (!job->finished()) {
       try {
-        job->work = factory_(job->row.kind, job->row.params);
+        job->work = factory_(job->kind, job->row.params);
         job->work->bind(job->row.id);
         job->objects = job->work->objects();
         log.push_back("resuming " + job->row.id + " (" + to_string(job->row.state) + ", " +
@@ -91,15 +97,14 @@ std::vector<std::string> JobManager::restore() {
   return log;
 }
 
-JobSubmission JobManager::submit(const std::string& kind, const json& params,
-                                 const std::string& client_key) {
+JobSubmission JobManager::submit(JobKind kind, const json& params, const std::string& client_key) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_) throw ServiceError(Refusal::shutting_down, "the server is shutting down");
     if (!client_key.empty())
       for (const auto& [_, job] : jobs_)
         if (job->row.client_key == client_key) {
-          if (job->row.kind != kind || job->row.params != params)
+          if (job->kind != kind || job->row.params != params)
             throw ServiceError(Refusal::conflict,
                                "client_key '" + client_key + "' was used by " + job->row.id +
                                    " with different parameters",
@@ -128,7 +133,8 @@ JobSubmission JobManager::submit(const std::string& kind, const json& params,
   auto job = std::make_unique<Job>();
   job->row.id = "job-" + std::to_string(next_sequence_++);
   work->bind(job->row.id);
-  job->row.kind = kind;
+  job->kind = kind;
+  job->row.kind = to_string(kind);
   job->row.state = JobState::queued;
   job->row.client_key = client_key;
   job->row.params = params;
@@ -429,7 +435,7 @@ void JobManager::persist(const Job& job) {
 JobStatus JobManager::status_of(const Job& job) const {
   JobStatus out;
   out.job = job.row.id;
-  out.kind = job.row.kind;
+  out.kind = job.kind;
   out.name = job.row.params.value("name", "");
   out.state = job.row.state;
   if (job.row.total >= 0) out.total = job.row.total;

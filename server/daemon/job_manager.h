@@ -45,6 +45,7 @@
 
 #include "server/daemon/connection.h"
 #include "server/daemon/database.h"
+#include "server/daemon/job_kind.h"
 #include "server/daemon/task_pool.h"
 
 namespace graspd::server {
@@ -79,7 +80,7 @@ class JobWork {
 // limit_exceeded) for params that cannot work: an unknown kind, an unknown or unsuitable object.
 // Cheap: the expensive part is plan().
 using JobFactory =
-    std::function<std::unique_ptr<JobWork>(const std::string& kind, const nlohmann::json& params)>;
+    std::function<std::unique_ptr<JobWork>(JobKind kind, const nlohmann::json& params)>;
 
 struct JobSubmission {
   std::string job;
@@ -89,7 +90,8 @@ struct JobSubmission {
 
 // A job as the manager knows it now (the handlers give it its wire form).
 struct JobStatus {
-  std::string job, kind;
+  std::string job;
+  JobKind kind = JobKind::sweep;
   std::string name;  // the parameters' "name", "" when there is none
   JobState state = JobState::queued;
   std::optional<std::int64_t> total;  // tasks, once planned
@@ -125,8 +127,7 @@ class JobManager {
   std::vector<std::string> restore();
 
   // Throws ServiceError (limit_exceeded, conflict, shutting_down), or what the factory throws.
-  JobSubmission submit(const std::string& kind, const nlohmann::json& params,
-                       const std::string& client_key);
+  JobSubmission submit(JobKind kind, const nlohmann::json& params, const std::string& client_key);
 
   // Each throws ServiceError(not_found) for an unknown id.
   JobStatus status(const std::string& job) const;

@@ -127,10 +127,9 @@ int run_server(ServerConfig config) {
   JobManager jobs(
       database, pool,
       [&objects, &pool, limits = config.limits](
-          const std::string& kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
-        if (kind == "sweep") return make_sweep_job(params, objects, pool, limits);
-        if (kind == "experiment") return make_experiment_job(params, objects, pool, limits);
-        throw ServiceError(Refusal::invalid_params, "unknown job kind '" + kind + "'");
+          JobKind kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
+        if (kind == JobKind::sweep) return make_sweep_job(params, objects, pool, limits);
+        return make_experiment_job(params, objects, pool, limits);
       },
       config.limits.max_queued_jobs);
   Services services{config, objects, jobs, pool, log};

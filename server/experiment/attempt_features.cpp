@@ -10,9 +10,9 @@
 namespace graspd {
 namespace {
 
-DescriptorParams descriptor_params(const std::string& method) {
+DescriptorParams descriptor_params(DescriptorMethod method) {
   DescriptorParams params;
-  params.method = *parse_descriptor_method(method);
+  params.method = method;
   params.dch = dch_preset("schulz2017-grasp");
   params.dch.frame.kind = FrameKind::effector;
   params.baseline.radius_m = params.dch.radius_m;
@@ -31,16 +31,41 @@ Eigen::MatrixXf roll_features(const std::vector<GraspQuery>& queries) {
 
 }  // namespace
 
+const std::vector<FeatureRowInfo>& feature_rows() {
+  using M = DescriptorMethod;
+  static const std::vector<FeatureRowInfo> rows{
+      {FeatureRow::dch, "dch", M::dch, false},
+      {FeatureRow::shot, "shot", M::shot, false},
+      {FeatureRow::spin, "spin", M::spin_image, false},
+      {FeatureRow::fpfh, "fpfh", M::fpfh, false},
+      {FeatureRow::shot_roll, "shot+roll", M::shot, true},
+      {FeatureRow::spin_roll, "spin+roll", M::spin_image, true},
+      {FeatureRow::fpfh_roll, "fpfh+roll", M::fpfh, true},
+      {FeatureRow::roll, "roll", std::nullopt, true}};
+  return rows;
+}
+
+const FeatureRowInfo& feature_row_info(FeatureRow row) {
+  return feature_rows().at(static_cast<std::size_t>(row));
+}
+
+std::optional<FeatureRow> parse_feature_row(std::string_view name) {
+  for (const FeatureRowInfo& info : feature_rows())
+    if (name == info.name) return info.row;
+  return std::nullopt;
+}
+
 const std::vector<std::string>& feature_row_names() {
-  static const std::vector<std::string> names{"dch",       "shot",      "spin",      "fpfh",
-                                              "shot+roll", "spin+roll", "fpfh+roll", "roll"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const FeatureRowInfo& info : feature_rows()) out.emplace_back(info.name);
+    return out;
+  }();
   return names;
 }
 
 bool is_feature_row(const std::string& name) {
-  for (const std::string& row : feature_row_names())
-    if (row == name) return true;
-  return false;
+  return parse_feature_row(name).has_value();
 }
 
 Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double roll_deg) {
@@ -49,21 +74,22 @@ Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double ro
 
 DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
                              const std::string& row, int threads) {
-  if (!is_feature_row(row)) throw std::invalid_argument("unknown feature row '" + row + "'");
+  const std::optional<FeatureRow> parsed = parse_feature_row(row);
+  if (!parsed) throw std::invalid_argument("unknown feature row '" + row + "'");
+  const FeatureRowInfo& info = feature_row_info(*parsed);
   const Eigen::MatrixXf roll = roll_features(queries);
-  if (row == "roll") {
+  if (!info.descriptor) {
     DescriptorSet out;
     out.values = roll;
     out.status.assign(queries.size(), DescriptorStatus::ok);
     return out;
   }
-  const std::size_t plus = row.find("+roll");
   std::vector<DescriptorQuery> descriptor_queries;
   for (const GraspQuery& q : queries)
     descriptor_queries.push_back({q.point, 0.0f, effector_reference_axis(q.normal, q.roll_deg)});
   DescriptorSet out = compute_descriptors(cloud, descriptor_queries,
-                                          descriptor_params(row.substr(0, plus)), {threads, {}});
-  if (plus == std::string::npos) return out;
+                                          descriptor_params(*info.descriptor), {threads, {}});
+  if (!info.roll) return out;
   Eigen::MatrixXf joined(out.values.rows() + 2, out.values.cols());
   joined << out.values, roll;
   out.values = std::move(joined);

@@ -18,17 +18,33 @@
 // status says why. Deterministic for any thread count (the descriptors are).
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/common/cancellation.h"
+#include "core/features/compute_descriptors.h"
 #include "core/features/descriptor.h"
 #include "core/geometry/point_cloud.h"
 #include "physics/sweeps/sweep.h"
 
 namespace graspd {
 
-// The feature rows of the experiment, in report order.
+// The feature rows of the experiment, in report order, and what each is made of: a descriptor,
+// the roll, or both. Their names (the one table of them) are what results, reports, models
+// and requests call them.
+enum class FeatureRow { dch, shot, spin, fpfh, shot_roll, spin_roll, fpfh_roll, roll };
+struct FeatureRowInfo {
+  FeatureRow row;
+  const char* name;                            // "shot+roll"
+  std::optional<DescriptorMethod> descriptor;  // none for the roll alone
+  bool roll;                                   // (sin 2α, cos 2α) appended
+};
+const std::vector<FeatureRowInfo>& feature_rows();
+const FeatureRowInfo& feature_row_info(FeatureRow row);
+std::optional<FeatureRow> parse_feature_row(std::string_view name);
+
 const std::vector<std::string>& feature_row_names();  // dch, shot, spin, fpfh, shot+roll, …
 bool is_feature_row(const std::string& name);
 

@@ -31,9 +31,9 @@ ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int t
   run.options.threads = threads;
   run.options.bootstrap_resamples = request.bootstrap;
   run.options.search.folds = request.folds;
-  if (request.grid != "authors" && request.grid != "extended")
-    throw std::invalid_argument("'grid' must be \"authors\" or \"extended\"");
-  run.options.search.grid = request.grid == "extended" ? SvmGrid::extended() : SvmGrid::authors();
+  const std::optional<SvmGrid> grid = svm_grid_named(request.grid);
+  if (!grid) throw std::invalid_argument("'grid' must be \"authors\" or \"extended\"");
+  run.options.search.grid = *grid;
   return run;
 }
 

@@ -20,7 +20,9 @@ if(GRASPD_FUZZ)
   # Sources are compiled into each target (not linked from the libraries) so that the code
   # under test carries libFuzzer's coverage instrumentation.
   add_executable(fuzz_request_line fuzz_request_line.cpp ${proto}/jsonrpc.cpp ${proto}/schema.cpp
-    ${proto}/methods.cpp ${proto}/requests.cpp ${proto}/base64.cpp)
+    ${proto}/methods.cpp ${proto}/methods_server.cpp ${proto}/methods_objects.cpp
+    ${proto}/methods_descriptors.cpp ${proto}/methods_jobs.cpp ${proto}/methods_models.cpp
+    ${proto}/requests.cpp ${proto}/base64.cpp)
   target_include_directories(fuzz_request_line PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_request_line PRIVATE nlohmann_json::nlohmann_json)
   add_executable(fuzz_cloud_readers fuzz_cloud_readers.cpp ${cloud_decoders})

@@ -1,0 +1,46 @@
+// methods_models.cpp — the method table's entries for model.list and grasp.plan.
+#include <string>
+
+#include "proto/method_groups.h"
+
+namespace graspd::proto::method_groups {
+
+using nlohmann::json;
+using T = ParamType;
+
+void model_methods(std::vector<MethodSpec>& m) {
+  // On a worker: it reads every model file to check it against its job's digest.
+  m.push_back({"model.list",
+               "the classifiers finished experiment jobs trained, each file checked against "
+               "the digest its job recorded",
+               {},
+               object_schema({{"models", "array"}}),
+               {},
+               true});
+  m.push_back(
+      {"grasp.plan",
+       "rank candidate grasps (cloud points × rolls) on a cloud object with a trained model",
+       {param("model", T::string, "model id, as model.list gives it (job-N/4_dch)", true),
+        object_id("cloud object id"),
+        array_of(param("points", T::array, "point indices (original file indices)"), T::integer, 1,
+                 100000),
+        param("all_points", T::boolean, "every point of the cloud, in order"),
+        array_of(param("coordinates", T::array, "x,y,z per candidate: the nearest cloud point"),
+                 T::number, 3),
+        items_in(array_of(param("angles_deg", T::array, "rolls (default 0,45,90,135)"), T::number,
+                          1, 36),
+                 -360, 360),
+        with_default(
+            ranged(param("top_k", T::integer, "how many best candidates to return"), 1, 1000), 3)},
+       object_schema({{"model", "string"},
+                      {"object", "string"},
+                      {"row", "string"},
+                      {"count", "integer"},
+                      {"points", "array"},
+                      {"scores", "array"},
+                      {"best", "array"}}),
+       {kNotFound, kLimit, kConflict, kPath},
+       true});
+}
+
+}  // namespace graspd::proto::method_groups

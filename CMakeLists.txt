@@ -20,8 +20,17 @@ option(GRASPD_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 # The normal build leaves it empty and builds the ASan+UBSan suite as a clang sub-build.
 set(GRASPD_SANITIZE "" CACHE STRING "-fsanitize list for the whole build: address,undefined or thread")
 option(GRASPD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+# With the fuzz targets, everything carries libFuzzer's coverage instrumentation, so that the
+# fuzzers link the same libraries the sanitized tests do instead of compiling their sources again.
+if(GRASPD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# CI's sub-build asks for line tables only: enough for the sanitizers' stack traces, and much
+# quicker to compile than full debug information.
+set(GRASPD_SANITIZE_DEBUG_INFO "-g" CACHE STRING "debug-information flag of a sanitizer build")
 if(GRASPD_SANITIZE)
-  add_compile_options(-fsanitize=${GRASPD_SANITIZE} -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${GRASPD_SANITIZE} -fno-omit-frame-pointer
+    ${GRASPD_SANITIZE_DEBUG_INFO})
   add_link_options(-fsanitize=${GRASPD_SANITIZE})
   if(GRASPD_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)

@@ -26,6 +26,7 @@ add_library(graspd_physics
   simulation/grasp_attempt.cpp
   simulation/gripper.cpp
   simulation/physics_params.cpp
+  simulation/resting_poses.cpp
   sweeps/sweep.cpp
   sweeps/sweep_shard.cpp
   sweeps/paper_objects.cpp

@@ -3,7 +3,7 @@
 # sanitizer suite that runs them with the unit tests.
 #
 # Two roles. In a clang build with GRASPD_FUZZ (the sub-build below), the fuzz targets are
-# defined, each compiled from the sources it exercises. In the normal build, the sanitizer suite
+# defined, linking the instrumented libraries they exercise. In the normal build, the sanitizer suite
 # is a sub-build of this same tree with clang, -fsanitize=address,undefined and GRASPD_FUZZ, in
 # build/sanitize, built after everything else; ctest then runs each fuzzer for a bounded time on
 # its seed corpus and regressions, and core_tests and proto_tests as built there.
@@ -12,43 +12,31 @@ if(GRASPD_FUZZ)
     message(FATAL_ERROR "GRASPD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
   find_package(assimp REQUIRED)
-  set(core_io ${PROJECT_SOURCE_DIR}/core/io)
-  set(objects ${PROJECT_SOURCE_DIR}/physics/objects)
-  set(proto ${PROJECT_SOURCE_DIR}/proto)
-  set(cloud_decoders ${core_io}/pcd_format.cpp ${core_io}/ply_format.cpp
-    ${core_io}/binary_number.cpp ${core_io}/declared_points.cpp)
-  # Sources are compiled into each target (not linked from the libraries) so that the code
-  # under test carries libFuzzer's coverage instrumentation.
-  add_executable(fuzz_request_line fuzz_request_line.cpp ${proto}/jsonrpc.cpp ${proto}/schema.cpp
-    ${proto}/methods.cpp ${proto}/methods_server.cpp ${proto}/methods_objects.cpp
-    ${proto}/methods_descriptors.cpp ${proto}/methods_jobs.cpp ${proto}/methods_models.cpp
-    ${proto}/requests.cpp ${proto}/base64.cpp)
-  target_include_directories(fuzz_request_line PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_request_line PRIVATE nlohmann_json::nlohmann_json)
-  add_executable(fuzz_cloud_readers fuzz_cloud_readers.cpp ${cloud_decoders})
-  target_include_directories(fuzz_cloud_readers PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_cloud_readers PRIVATE Eigen3::Eigen)
-  add_executable(fuzz_mesh_reader fuzz_mesh_reader.cpp ${objects}/mesh_io.cpp
-    ${objects}/mesh_cleaning.cpp ${objects}/triangle_mesh.cpp ${cloud_decoders}
-    ${core_io}/cloud_io.cpp ${PROJECT_SOURCE_DIR}/core/geometry/point_cloud.cpp
-    ${PROJECT_SOURCE_DIR}/core/common/child_process.cpp)
-  target_include_directories(fuzz_mesh_reader PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_mesh_reader PRIVATE Eigen3::Eigen assimp::assimp)
   find_package(tinyxml2 REQUIRED)
-  add_executable(fuzz_model_files fuzz_model_files.cpp ${objects}/gazebo_model.cpp
-    ${objects}/urdf_model.cpp ${objects}/obj_parts.cpp ${objects}/primitives.cpp
-    ${objects}/mesh_io.cpp ${objects}/mesh_cleaning.cpp ${objects}/triangle_mesh.cpp
-    ${cloud_decoders} ${core_io}/cloud_io.cpp ${PROJECT_SOURCE_DIR}/core/geometry/point_cloud.cpp
-    ${PROJECT_SOURCE_DIR}/core/common/child_process.cpp)
-  target_include_directories(fuzz_model_files PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_model_files PRIVATE Eigen3::Eigen assimp::assimp tinyxml2::tinyxml2)
+  set(objects ${PROJECT_SOURCE_DIR}/physics/objects)
   set(experiment ${PROJECT_SOURCE_DIR}/server/experiment)
+  # The whole sub-build is instrumented (-fsanitize=fuzzer-no-link, top-level CMakeLists.txt), so
+  # each fuzzer links the libraries under test; the few physics and experiment files it needs
+  # (their libraries pull in Bullet and PCL) are compiled once, here.
+  add_library(fuzz_model_readers OBJECT ${objects}/mesh_io.cpp ${objects}/mesh_cleaning.cpp
+    ${objects}/triangle_mesh.cpp ${objects}/gazebo_model.cpp ${objects}/urdf_model.cpp
+    ${objects}/obj_parts.cpp ${objects}/primitives.cpp)
+  target_include_directories(fuzz_model_readers PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_model_readers PUBLIC graspd_core assimp::assimp tinyxml2::tinyxml2)
+  add_executable(fuzz_request_line fuzz_request_line.cpp)
+  target_link_libraries(fuzz_request_line PRIVATE graspd_proto)
+  add_executable(fuzz_cloud_readers fuzz_cloud_readers.cpp)
+  target_link_libraries(fuzz_cloud_readers PRIVATE graspd_core)
+  add_executable(fuzz_mesh_reader fuzz_mesh_reader.cpp)
+  target_link_libraries(fuzz_mesh_reader PRIVATE fuzz_model_readers)
+  add_executable(fuzz_model_files fuzz_model_files.cpp)
+  target_link_libraries(fuzz_model_files PRIVATE fuzz_model_readers)
   add_executable(fuzz_shard_manifest fuzz_shard_manifest.cpp ${experiment}/shard_manifest.cpp
-    ${experiment}/shard_files.cpp ${PROJECT_SOURCE_DIR}/core/common/confined_dir.cpp)
-  target_include_directories(fuzz_shard_manifest PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_shard_manifest PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+    ${experiment}/shard_files.cpp)
+  target_link_libraries(fuzz_shard_manifest PRIVATE graspd_core nlohmann_json::nlohmann_json)
   foreach(target fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_files
       fuzz_shard_manifest)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${GRASPD_WARNINGS})
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
@@ -80,6 +68,7 @@ ExternalProject_Add(sanitizer_suite
   BINARY_DIR ${sanitize_dir}
   CMAKE_GENERATOR ${CMAKE_GENERATOR}
   CMAKE_ARGS -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=${GRASPD_CLANG}
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DNDEBUG" -DGRASPD_SANITIZE_DEBUG_INFO=-gline-tables-only
     -DCMAKE_CXX_COMPILER=${GRASPD_CLANGXX} -DGRASPD_SANITIZE=address,undefined -DGRASPD_FUZZ=ON
     -DGRASPD_BUILD_BENCHMARKS=OFF -DGRASPD_THREE_DIR=${GRASPD_THREE_DIR}
   BUILD_COMMAND ${CMAKE_COMMAND} --build ${sanitize_dir} ${build_targets}

@@ -2,6 +2,7 @@
 // help, once.
 #include "proto/requests.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "proto/param_specs.h"
@@ -79,6 +80,19 @@ ParamSpec seed_spec(const char* help) {
 ParamSpec object_set_spec(const char* help) {
   return choice(param("object_set", T::string, help), {"schulz2017", "gazebo"});
 }
+ParamSpec object_list_spec(const char* name, const char* help) {
+  return array_of(
+      param(name, T::array,
+            std::string(help) + ": stock names, or model folders, URDFs and object sets (folders "
+                                "of model folders) under the objects folder"),
+      T::string, 1, 64);
+}
+ParamSpec rest_poses_spec() {
+  return ranged(param("rest_poses", T::integer,
+                      "resting poses swept per object other than can, drill, hammer (found by "
+                      "dropping it 32 times)"),
+                1, 16);
+}
 ParamSpec physics_spec() {
   return param("physics", T::object, "overrides of the simulation parameters (see README)");
 }
@@ -113,6 +127,9 @@ const RequestTable<SweepRequest>& sweep_request_table() {
       request_field<&R::object_set>(object_set_spec("paper: whose objects")),
       request_field<&R::scaled>(
           param("scaled", T::boolean, "paper: every pose, finer sampling (>= 10x)")),
+      request_field<&R::paper_objects>(
+          object_list_spec("paper_objects", "paper: these objects instead of can, drill, hammer")),
+      request_field<&R::rest_poses>(rest_poses_spec()),
       request_field<&R::angles_deg>(
           items_in(array_of(param("angles_deg", T::array, "roll angles (default 0,45,90,135)"),
                             T::number, 1, 36),
@@ -131,6 +148,11 @@ const RequestTable<ExperimentRequest>& experiment_request_table() {
       request_field<&R::scaled>(
           param("scaled", T::boolean, "the scaled configuration (>= 10x attempts)")),
       request_field<&R::object_set>(object_set_spec("whose objects")),
+      request_field<&R::train>(
+          object_list_spec("train", "objects trained on (default: the paper's can, drill)")),
+      request_field<&R::test>(
+          object_list_spec("test", "unseen objects tested on (default: the paper's hammer)")),
+      request_field<&R::rest_poses>(rest_poses_spec()),
       request_field<&R::seed>(seed_spec("sampling, noise, folds and bootstrap seed")),
       request_field<&R::noise>(param("noise", T::boolean, "sense with depth noise")),
       request_field<R>(
@@ -160,6 +182,11 @@ SweepRequest experiment_sweep(const ExperimentRequest& e) {
   s.paper = true;
   s.object_set = e.object_set;
   s.scaled = e.scaled;
+  s.paper_objects = e.train;
+  for (const std::string& object : e.test)
+    if (std::find(s.paper_objects.begin(), s.paper_objects.end(), object) == s.paper_objects.end())
+      s.paper_objects.push_back(object);
+  s.rest_poses = e.rest_poses;
   s.seed = e.seed;
   s.noise = e.noise;
   s.physics = e.physics;

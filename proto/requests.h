@@ -38,7 +38,11 @@ struct SweepRequest {
   bool paper = false;                       // the paper's data set (its 4- and 5-angle sweeps)
   std::string object_set = "schulz2017";    // paper: whose objects
   bool scaled = false;                      // paper: every pose, finer sampling (>= 10x)
-  std::vector<double> angles_deg;           // empty: 0, 45, 90, 135
+  // paper: these objects (stock names, model folders, URDFs, object sets) instead of the set's
+  // can, drill and hammer; others than those three are swept in up to rest_poses resting poses.
+  std::vector<std::string> paper_objects;
+  int rest_poses = 3;
+  std::vector<double> angles_deg;  // empty: 0, 45, 90, 135
   std::uint64_t seed = 1;
   bool noise = false;
   nlohmann::json physics = nlohmann::json::object();  // overrides, by the physics table's names
@@ -50,6 +54,10 @@ struct SweepRequest {
 struct ExperimentRequest {
   bool scaled = false;
   std::string object_set = "schulz2017";
+  // The objects trained on and tested on (empty: the paper's can and drill → hammer); each a
+  // stock name, a model folder, a URDF or an object set. The test objects must be unseen.
+  std::vector<std::string> train, test;
+  int rest_poses = 3;  // resting poses swept per object other than the paper's three
   std::uint64_t seed = 1;
   bool noise = false;
   std::optional<SmoothingRequest> smoothing;

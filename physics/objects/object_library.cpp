@@ -1,9 +1,14 @@
-// object_library.cpp — stock-name lookup, loading and cleaning, resting poses.
+// object_library.cpp — stock-name lookup, object sets, loading and cleaning, resting poses.
 #include "physics/objects/object_library.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
+
+#include <Eigen/Eigenvalues>
 
 #include "physics/objects/mesh_cleaning.h"
 #include "physics/objects/mesh_io.h"
@@ -18,7 +23,77 @@ constexpr float kMinExtent_m = 0.002f, kMaxExtent_m = 20.0f;
 
 const std::map<std::string, std::string> kStockNames{
     {"drill", "cordless_drill"}, {"hammer", "hammer"}, {"can", "coke_can"}, {"table", "table"}};
+// The one .urdf file directly in `folder`, if there is exactly one.
+std::optional<fs::path> only_urdf_in(const fs::path& folder) {
+  std::optional<fs::path> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (entry.path().extension() != ".urdf" || !entry.is_regular_file(ec)) continue;
+    if (found) return std::nullopt;
+    found = entry.path();
+  }
+  return found;
+}
+
+// Why a file's inertia cannot be the body's, if it cannot: no mass within distance r of the
+// centre of mass has a principal moment above m·r² (per kg: r²), and PyBullet object sets
+// often carry a placeholder (1e-3 kg·m² for a 28 g brick) that would keep the body rocking.
+std::optional<std::string> impossible_inertia(const std::optional<MassProperties>& given,
+                                              const std::vector<Eigen::Matrix3Xf>& parts) {
+  if (!given || parts.empty()) return std::nullopt;
+  float reach_m = 0.0f;
+  for (const Eigen::Matrix3Xf& part : parts)
+    reach_m = std::max(reach_m, (part.colwise() - given->centre_m).colwise().norm().maxCoeff());
+  const double largest_per_kg =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(given->inertia_per_kg_m2)
+          .eigenvalues()
+          .maxCoeff();
+  const double bound = static_cast<double>(reach_m) * reach_m;
+  if (largest_per_kg <= bound) return std::nullopt;
+  std::ostringstream why;
+  why << "its inertia (" << largest_per_kg << " m² per kg) is impossible for a body within "
+      << reach_m << " m of its centre of mass (at most " << bound << ")";
+  return why.str();
+}
+
+bool is_model_folder(const fs::path& folder) {
+  return fs::exists(folder / "model.sdf") || only_urdf_in(folder).has_value();
+}
+
 }  // namespace
+
+std::vector<std::string> expand_object_set(const std::string& name_or_path,
+                                           const std::string& objects_dir) {
+  fs::path path = name_or_path;
+  if (kStockNames.count(name_or_path)) return {name_or_path};
+  if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
+    path = fs::path(objects_dir) / name_or_path;
+  std::error_code ec;
+  if (!fs::is_directory(path, ec) || is_model_folder(path)) return {name_or_path};
+  std::vector<std::string> members;
+  for (const auto& entry : fs::directory_iterator(path, ec))
+    if (entry.is_directory(ec) && is_model_folder(entry.path()))
+      members.push_back((fs::path(name_or_path) / entry.path().filename()).string());
+  if (members.empty())
+    throw std::runtime_error(
+        "'" + name_or_path +
+        "' is a folder with no model.sdf or .urdf in it or in its sub-folders");
+  std::sort(members.begin(), members.end());
+  return members;
+}
+
+std::string object_name_of(const std::string& name_or_path, const std::string& objects_dir) {
+  if (kStockNames.count(name_or_path)) return name_or_path;
+  fs::path path = name_or_path;
+  if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
+    path = fs::path(objects_dir) / name_or_path;
+  if (fs::is_directory(path) && !fs::exists(path / "model.sdf"))
+    if (const std::optional<fs::path> urdf = only_urdf_in(path)) return urdf_object_name(*urdf);
+  if (path.extension() == ".urdf") return urdf_object_name(path);
+  if (fs::is_directory(path) || path.extension() == ".sdf")
+    return read_gazebo_model(path.string()).name;
+  return path.stem().string();
+}
 
 LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir,
                          const fs::path& confine_to) {
@@ -39,6 +114,8 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     throw std::runtime_error("unknown object '" + name_or_path +
                              "': not a file or folder, and not one of " + known);
   }
+  if (fs::is_directory(path) && !fs::exists(path / "model.sdf"))
+    if (const std::optional<fs::path> urdf = only_urdf_in(path)) path = *urdf;
   const std::string ext = path.extension().string();
   if (fs::is_directory(path) || ext == ".sdf") {
     out.model = read_gazebo_model(path.string(), confine_to);
@@ -49,6 +126,19 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     out.model = std::move(urdf.model);
     out.mass_properties = urdf.mass_properties;
     out.name = out.model.name;
+    out.warnings = std::move(urdf.warnings);
+    if (const std::optional<std::string> why =
+            impossible_inertia(out.mass_properties, out.convex_parts)) {
+      out.warnings.push_back("'" + path.string() + "': " + *why +
+                             "; the centre of mass and inertia come from the collision parts");
+      out.mass_properties.reset();
+    }
+    // A camera sees the visual mesh; the simulation uses the convex parts.
+    if (urdf.visual) {
+      GazeboModel visual;
+      visual.collisions.push_back(*urdf.visual);
+      out.mesh = clean_mesh(collision_mesh(visual));
+    }
   } else {
     CollisionGeometry mesh;
     mesh.name = "mesh";
@@ -58,7 +148,7 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     out.model.folder = path.parent_path().string();
     out.model.collisions.push_back(mesh);
   }
-  out.mesh = clean_mesh(collision_mesh(out.model));
+  if (out.mesh.vertices.cols() == 0) out.mesh = clean_mesh(collision_mesh(out.model));
   check_graspable_size(out.mesh, name_or_path);
   return out;
 }

@@ -59,10 +59,10 @@ RigidPose origin_of(const XMLElement* parent, const std::string& file) {
 
 // A mesh file name as a URDF gives it: relative to the URDF's folder, or "package://NAME/…"
 // (NAME/… beside the URDF, or …/ inside it) or "file://…".
-std::string resolve_filename(const std::string& name, const fs::path& folder,
-                             const fs::path& confine, const std::string& file) {
+// Empty when no candidate exists (a mesh outside `confine` is still refused).
+std::string find_filename(const std::string& name, const fs::path& folder, const fs::path& confine,
+                          const std::string& file, std::vector<fs::path>& candidates) {
   const std::string package = "package://", scheme_file = "file://";
-  std::vector<fs::path> candidates;
   if (name.rfind(package, 0) == 0) {
     const std::string rest = name.substr(package.size());
     candidates = {folder.parent_path() / rest, folder / rest};
@@ -72,14 +72,23 @@ std::string resolve_filename(const std::string& name, const fs::path& folder,
     const fs::path plain = name.rfind(scheme_file, 0) == 0 ? name.substr(scheme_file.size()) : name;
     candidates = {plain.is_absolute() ? plain : folder / plain};
   }
-  const std::string found = first_mesh_candidate(candidates, confine, file, name);
+  return first_mesh_candidate(candidates, confine, file, name);
+}
+
+std::string resolve_filename(const std::string& name, const fs::path& folder,
+                             const fs::path& confine, const std::string& file) {
+  std::vector<fs::path> candidates;
+  const std::string found = find_filename(name, folder, confine, file, candidates);
   if (found.empty())
     fail(file, "mesh '" + name + "' not found (looked for " + candidates.front().string() + ")");
   return found;
 }
 
+// A missing mesh is an error, or with `missing` set, a geometry without a mesh path and the
+// name it gave in *missing.
 CollisionGeometry read_geometry(const XMLElement* holder, const fs::path& folder,
-                                const fs::path& confine, const std::string& file) {
+                                const fs::path& confine, const std::string& file,
+                                std::string* missing = nullptr) {
   const XMLElement* geometry = holder->FirstChildElement("geometry");
   if (!geometry) fail(file, std::string("<") + holder->Name() + "> has no <geometry>");
   CollisionGeometry g;
@@ -87,7 +96,11 @@ CollisionGeometry read_geometry(const XMLElement* holder, const fs::path& folder
   if (const XMLElement* mesh = geometry->FirstChildElement("mesh")) {
     g.kind = GeometryKind::mesh;
     if (!mesh->Attribute("filename")) fail(file, "<mesh> needs filename=\"…\"");
-    g.mesh_path = resolve_filename(mesh->Attribute("filename"), folder, confine, file);
+    const std::string name = mesh->Attribute("filename");
+    std::vector<fs::path> candidates;
+    g.mesh_path = missing ? find_filename(name, folder, confine, file, candidates)
+                          : resolve_filename(name, folder, confine, file);
+    if (g.mesh_path.empty()) *missing = name;
     const auto scale = attribute_numbers(mesh, "scale", 3, {1, 1, 1}, file);
     g.mesh_scale = Eigen::Vector3d(scale[0], scale[1], scale[2]).cast<float>();
   } else if (const XMLElement* box = geometry->FirstChildElement("box")) {
@@ -128,6 +141,13 @@ std::vector<Eigen::Matrix3Xf> parts_of(const CollisionGeometry& g) {
 
 }  // namespace
 
+std::string urdf_object_name(const fs::path& path) {
+  const std::string stem = path.stem().string();
+  if (stem != "model") return stem;
+  const std::string folder = fs::absolute(path).parent_path().filename().string();
+  return folder.empty() ? stem : folder;
+}
+
 std::vector<Eigen::Matrix3Xf> urdf_convex_parts(const UrdfObject& urdf) {
   std::vector<Eigen::Matrix3Xf> parts;
   for (const CollisionGeometry& g : urdf.model.collisions)
@@ -151,7 +171,7 @@ UrdfObject read_urdf(const std::string& path, const fs::path& confine_to) {
   UrdfObject out;
   GazeboModel& model = out.model;
   model.folder = folder.string();
-  model.name = robot->Attribute("name") ? robot->Attribute("name") : fs::path(path).stem().string();
+  model.name = urdf_object_name(path);
   if (const XMLElement* inertial = link->FirstChildElement("inertial")) {
     if (const XMLElement* mass = inertial->FirstChildElement("mass"))
       model.mass_kg = attribute_numbers(mass, "value", 1, {}, file)[0];
@@ -184,8 +204,15 @@ UrdfObject read_urdf(const std::string& path, const fs::path& confine_to) {
     model.collisions.push_back(std::move(g));
   }
   if (model.collisions.empty()) fail(file, "the link has no <collision>");
-  if (const XMLElement* visual = link->FirstChildElement("visual"))
-    out.visual_mesh = read_geometry(visual, folder, confine_to, file).mesh_path;
+  if (const XMLElement* visual = link->FirstChildElement("visual")) {
+    std::string missing;
+    CollisionGeometry g = read_geometry(visual, folder, confine_to, file, &missing);
+    if (missing.empty())
+      out.visual = std::move(g);
+    else
+      out.warnings.push_back("'" + file + "': its visual mesh '" + missing +
+                             "' is missing; the object is sensed through its collision parts");
+  }
   if (model.mass_kg) {
     const Eigen::Matrix3d axes = model.inertial_pose.rotation.cast<double>();
     const Eigen::Matrix3d inertia = axes * model.inertia_kgm2 * axes.transpose();

@@ -23,13 +23,21 @@
 namespace graspd {
 
 struct UrdfObject {
-  GazeboModel model;        // collisions (mesh paths resolved), mass, inertia, friction
-  std::string visual_mesh;  // resolved path; empty when the link has none
+  GazeboModel model;  // collisions (mesh paths resolved), mass, inertia, friction
+  // The link's visual geometry (what a camera sees), path resolved; absent when the link has
+  // none or its mesh file is missing (then `warnings` says so, as PyBullet still loads it).
+  std::optional<CollisionGeometry> visual;
+  std::vector<std::string> warnings;
   // The file's centre of mass and inertia, as PyBullet applies them; absent when the link
   // gives no mass or an inertia that is not positive definite (then, as for every other
   // object, they come from the convex parts with the mass spread by volume).
   std::optional<MassProperties> mass_properties;
 };
+
+// The object's name: the file's stem, or for PyBullet's `<Name>/model.urdf` layout the folder's
+// name (YcbBanana), so that records name the object and not the file. (The robot's name
+// attribute is often the file name, "model.urdf".)
+std::string urdf_object_name(const std::filesystem::path& path);
 
 // Reads the URDF file alone: no mesh is opened, so a caller can check the mesh paths first.
 // With `confine_to` (canonical), every mesh must lie inside it (MeshOutsideFolder,

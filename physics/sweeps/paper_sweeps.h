@@ -11,10 +11,12 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "physics/simulation/resting_poses.h"
 #include "physics/sweeps/paper_objects.h"
 #include "physics/sweeps/sweep.h"
 
@@ -30,14 +32,26 @@ struct PaperSweepOptions {
   bool scaled = false;
   std::string objects_dir;
   std::string cache_dir;  // convex decompositions ("" for none)
+  // Objects by name or path instead of the set's can, drill and hammer; an object set (a folder
+  // of model folders) stands for its members (expand_object_set). "can", "drill" and "hammer"
+  // keep their listed poses; any other object is swept in its resting poses (resting_poses.h,
+  // found once for both angle sets, with the default physics and `resting`).
+  std::vector<std::string> objects;
+  RestingPoseParams resting;
+  // Non-empty (canonical): every object must lie in this folder, its meshes too.
+  std::filesystem::path confine_to;
 };
 
 // The PR2 head Kinect relative to the object's centre: 0.82 m back (the robot stands on −X),
 // 0.71 m up: 40.9° above the horizontal.
 inline const Eigen::Vector3f kPr2HeadCameraOffset{-0.82f, 0.0f, 0.71f};
 
-// One configuration per angle set, in the order 4, 5. Throws what loading the objects throws.
-std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options);
+// One configuration per angle set, in the order 4, 5. Throws what loading the objects throws,
+// and std::invalid_argument when two objects have the same name. `notes` (optional) receives a
+// line per object that was loaded differently than its file says (load_object's warnings) and
+// per resting-pose survey.
+std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options,
+                                     std::vector<std::string>* notes = nullptr);
 
 // The paper's Table 2: (success, failed, unfeasible) per (object, angle set).
 using OutcomeCounts = std::array<int, 3>;

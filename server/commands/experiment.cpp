@@ -163,7 +163,7 @@ int run_experiment_command(ExperimentCommandOptions& o) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   o.request = request_of_flags(o);
-  ExperimentRun run = experiment_settings(o.request, o.threads);
+  ExperimentRun run = experiment_settings(o.request, o.threads, o.objects_dir);
 
   // The grid shards are checked before the data are planned again.
   std::string grid_digest;
@@ -173,8 +173,10 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   if (!o.grid_results.empty()) grid_scores = read_grid_shards(o.grid_results, grid_digest);
 
   const proto::SweepRequest sweep = proto::experiment_sweep(o.request);
+  std::vector<std::string> notes;
   std::vector<PaperSweep> sweeps =
-      paper_sweeps(paper_sweep_options(sweep, o.objects_dir, o.cache_dir));
+      paper_sweeps(paper_sweep_options(sweep, o.objects_dir, o.cache_dir), &notes);
+  for (const std::string& note : notes) std::fprintf(stderr, "%s\n", note.c_str());
   configure_sweeps(sweeps, sweep);
   run.physics = sweeps.front().config.physics;
   std::unique_ptr<ProgressBar> bar;

@@ -46,6 +46,7 @@ struct SweepOptions {
   int threads = 0;
   bool paper = false;
   bool scaled = false;
+  int rest_poses = 3;  // --paper with --object: resting poses per object
   std::string object_set = "schulz2017";
   std::string sampler = "kmeans";
   bool noise = false;
@@ -145,7 +146,17 @@ int run_sweep_command(const SweepOptions& o) {
   if (!o.shard.empty()) shard = parse_shard(o.shard);  // (checked, with --out, by the parser)
   std::vector<PaperSweep> jobs;
   if (o.paper || o.scaled) {
-    jobs = paper_sweeps({parse_object_set(o.object_set), o.scaled, o.objects_dir, o.cache_dir});
+    PaperSweepOptions paper;
+    paper.object_set = parse_object_set(o.object_set);
+    paper.scaled = o.scaled;
+    paper.objects_dir = o.objects_dir;
+    paper.cache_dir = o.cache_dir;
+    paper.objects = o.objects;  // none: the paper's three
+    paper.resting.max_poses = o.rest_poses;
+    paper.resting.seed = o.seed;
+    std::vector<std::string> notes;
+    jobs = paper_sweeps(paper, &notes);
+    for (const std::string& note : notes) std::fprintf(stderr, "%s\n", note.c_str());
   } else {
     if (o.objects.empty())
       throw std::invalid_argument("give --object NAME (repeatable), --paper or --scaled");
@@ -257,7 +268,9 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd =
       app.add_subcommand("sweep", "run grasp attempts: objects × poses × points × rolls");
   cmd->add_option("--object", o.objects,
-                  "drill, hammer, can, a model folder or a mesh: O1,O2,… (repeatable)")
+                  "drill, hammer, can, a model folder, a URDF or a mesh: O1,O2,… (repeatable); "
+                  "with --paper or --scaled, these objects in their resting poses (an object "
+                  "set, a folder of model folders, stands for its members)")
       ->delimiter(',')
       ->default_str("none");
   cmd->add_option("--pose", o.poses, "start orientation ROLL,PITCH,YAW in radians (repeatable)")
@@ -278,6 +291,9 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o.seed, "seed for grasp-point sampling and sensor noise");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
   cmd->add_flag("--paper", o.paper, "the paper's data set (Tables 1 and 2)");
+  cmd->add_option("--rest-poses", o.rest_poses,
+                  "--paper/--scaled with --object: resting poses swept per object")
+      ->check(CLI::Range(1, 16));
   cmd->add_flag("--scaled", o.scaled, "the paper's data set scaled up: every pose, finer sampling");
   cmd->add_option("--object-set", o.object_set,
                   "--paper/--scaled objects: schulz2017 (the authors') or gazebo (stock)")

@@ -141,7 +141,10 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   try {
     work->request = proto::request_from_json(proto::experiment_request_table(), params);
     work->threads = pool.workers();
-    work->settings = experiment_settings(work->request, work->threads);
+    check_object_names(work->request.train);
+    check_object_names(work->request.test);
+    work->settings =
+        experiment_settings(work->request, work->threads, registry.context().objects_dir);
   } catch (const std::invalid_argument& e) {
     refuse_params(e.what());
   } catch (const json::exception& e) {

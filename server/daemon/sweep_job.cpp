@@ -5,6 +5,8 @@
 #include <cmath>
 #include <optional>
 
+#include <spdlog/spdlog.h>
+
 #include "core/geometry/rotations.h"
 #include "physics/sweeps/paper_sweeps.h"
 #include "server/daemon/service_error.h"
@@ -54,7 +56,9 @@ void check_size(const std::vector<PaperSweep>& parts, const Limits& limits) {
 std::size_t SweepWork::plan() {
   if (paper && parts.empty()) {
     try {
-      parts = paper_sweeps(*paper);
+      std::vector<std::string> notes;
+      parts = paper_sweeps(*paper, &notes);
+      for (const std::string& note : notes) spdlog::info("{}", note);
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("the stock objects cannot be loaded: ") + e.what());
     }
@@ -120,12 +124,13 @@ std::unique_ptr<SweepWork> make_sweep_job(const proto::SweepRequest& request,
   if (request.paper && !request.angles_deg.empty())
     refuse_params(
         "'angles_deg' cannot be combined with 'paper': the paper uses its 4- and 5-angle sets");
-  if (!request.paper && (request.object_set != proto::SweepRequest{}.object_set || request.scaled))
-    refuse_params("'object_set' and 'scaled' go with 'paper': true");
+  if (!request.paper && (request.object_set != proto::SweepRequest{}.object_set || request.scaled ||
+                         !request.paper_objects.empty()))
+    refuse_params("'object_set', 'scaled' and 'paper_objects' go with 'paper': true");
   if (request.paper) {
     try {
       job->paper = paper_sweep_options(request, registry.context().objects_dir,
-                                       registry.context().cache_dir);
+                                       registry.context().cache_dir, /*confined=*/true);
     } catch (const std::invalid_argument& e) {
       refuse_params(e.what());
     }

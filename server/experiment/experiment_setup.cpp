@@ -1,7 +1,11 @@
 // experiment_setup.cpp — see experiment_setup.h.
 #include "server/experiment/experiment_setup.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <stdexcept>
+
+#include "physics/objects/object_library.h"
 
 #include "server/experiment/attempt_features.h"
 #include "server/experiment/param_json.h"
@@ -13,8 +17,49 @@ std::optional<SmoothingParams> smoothing_params(const std::optional<proto::Smoot
   return SmoothingParams{static_cast<float>(s->sigma_m), static_cast<float>(s->radius_m)};
 }
 
-ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads) {
+namespace {
+
+// The names of the objects a train or test list stands for (object sets expanded).
+std::vector<std::string> object_names(const std::vector<std::string>& specs,
+                                      const std::string& objects_dir, const char* what) {
+  std::vector<std::string> names;
+  for (const std::string& set : specs) {
+    try {
+      for (const std::string& spec : expand_object_set(set, objects_dir))
+        names.push_back(object_name_of(spec, objects_dir));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("'") + what + "': " + e.what());
+    }
+  }
+  return names;
+}
+
+}  // namespace
+
+void check_object_names(const std::vector<std::string>& specs) {
+  for (const std::string& spec : specs) {
+    const std::filesystem::path path(spec);
+    const bool climbs = std::any_of(path.begin(), path.end(),
+                                    [](const std::filesystem::path& part) { return part == ".."; });
+    if (spec.empty() || path.is_absolute() || climbs)
+      throw std::invalid_argument("object '" + spec +
+                                  "' must be a stock name or a path inside the objects folder");
+  }
+}
+
+ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads,
+                                  const std::string& objects_dir) {
   ExperimentRun run;
+  if (request.train.empty() != request.test.empty())
+    throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
+  if (!request.train.empty()) {
+    run.options.train_objects = object_names(request.train, objects_dir, "train");
+    run.options.test_objects = object_names(request.test, objects_dir, "test");
+    for (const std::string& name : run.options.test_objects)
+      if (std::count(run.options.train_objects.begin(), run.options.train_objects.end(), name))
+        throw std::invalid_argument("'test' names " + name +
+                                    ", which 'train' names too: test objects must be unseen");
+  }
   run.configuration = request.scaled ? "scaled" : "paper";
   run.object_set = request.object_set;
   (void)parse_object_set(request.object_set);  // throws for an unknown one
@@ -38,13 +83,24 @@ ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int t
 }
 
 PaperSweepOptions paper_sweep_options(const proto::SweepRequest& request,
-                                      const std::string& objects_dir,
-                                      const std::string& cache_dir) {
+                                      const std::string& objects_dir, const std::string& cache_dir,
+                                      bool confined) {
   PaperSweepOptions options;
   options.object_set = parse_object_set(request.object_set);
   options.scaled = request.scaled;
   options.objects_dir = objects_dir;
   options.cache_dir = cache_dir;
+  options.objects = request.paper_objects;
+  options.resting.max_poses = request.rest_poses;
+  options.resting.seed = request.seed;
+  if (confined && !options.objects.empty()) {
+    check_object_names(options.objects);
+    options.confine_to = std::filesystem::canonical(objects_dir);
+    // Resolved in the objects folder, never against the server's working directory.
+    for (std::string& object : options.objects)
+      if (object != "can" && object != "drill" && object != "hammer")
+        object = (options.confine_to / object).string();
+  }
   return options;
 }
 

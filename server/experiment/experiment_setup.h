@@ -21,16 +21,25 @@
 namespace graspd {
 
 // Throws std::invalid_argument naming the parameter for a row, grid or object set that is not
-// one.
-ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads);
+// one, for train without test (or the reverse), and for a test object also trained on. Object
+// sets are expanded in objects_dir to name the objects.
+ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads,
+                                  const std::string& objects_dir);
+
+// Throws std::invalid_argument unless every entry is a stock name or a relative path that does
+// not climb out of the objects folder (what a server's client may name).
+void check_object_names(const std::vector<std::string>& specs);
 
 // The request's smoothing as the sensor pipeline's; nullopt when it has none.
 std::optional<SmoothingParams> smoothing_params(const std::optional<proto::SmoothingRequest>& s);
 
-// The paper's sweeps a paper request names (its object set, scaled or not), to be planned by
-// paper_sweeps. Throws std::invalid_argument for an unknown object set.
+// The paper's sweeps a paper request names (its object set, scaled or not, or its own
+// objects), to be planned by paper_sweeps. `confined` (the server): the objects must lie in
+// objects_dir (check_object_names), meshes included. Throws std::invalid_argument for an
+// unknown object set or an object name a server refuses.
 PaperSweepOptions paper_sweep_options(const proto::SweepRequest& request,
-                                      const std::string& objects_dir, const std::string& cache_dir);
+                                      const std::string& objects_dir, const std::string& cache_dir,
+                                      bool confined = false);
 
 // Applies the request's seed (sampling and noise), noise, smoothing and physics overrides to
 // every sweep. Throws std::invalid_argument ("physics.NAME …") for an override that is not a

@@ -264,8 +264,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<SweepPlan> plans;
-  for (PaperSweep& sweep :
-       paper_sweeps({ObjectSet::schulz2017, scaled, GRASPD_DATA_DIR "/objects", cache})) {
+  for (PaperSweep& sweep : paper_sweeps(PaperSweepOptions{
+           ObjectSet::schulz2017, scaled, GRASPD_DATA_DIR "/objects", cache, {}, {}, {}})) {
     sweep.config.seed = seed;
     for (const std::string& text : overrides)
       if (!apply_override(text, sweep.config.physics)) return 2;

@@ -223,6 +223,21 @@ TEST(ExperimentJob, WrongRequestsGetClearErrors) {
   EXPECT_NE(error_of("experiment.start", {{"learning_rate", 1}}).find("learning_rate"),
             std::string::npos)
       << error_of("experiment.start", {{"learning_rate", 1}});
+  // Objects are named inside the server's objects folder, never by a path out of it.
+  for (const char* outside : {"/etc", "../objects/hammer", "ycb/../../x"})
+    EXPECT_NE(error_of("experiment.start", {{"train", {outside}}, {"test", {"hammer"}}})
+                  .find("a path inside the objects folder"),
+              std::string::npos)
+        << outside;
+  EXPECT_NE(error_of("experiment.start", {{"train", {"can"}}}).find("go together"),
+            std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"train", {"ycb"}}, {"test", {"ycb/YcbPear"}}})
+                .find("must be unseen"),
+            std::string::npos);
+  EXPECT_NE(error_of("sweep.start",
+                     {{"paper_objects", {"ycb/YcbPear"}}, {"objects", {{{"object", "obj-1"}}}}})
+                .find("go with 'paper'"),
+            std::string::npos);
   EXPECT_NE(error_of("experiment.results", {{"job", "job-99"}}).find("-32002"), std::string::npos)
       << error_of("experiment.results", {{"job", "job-99"}});
   const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
@@ -231,6 +246,29 @@ TEST(ExperimentJob, WrongRequestsGetClearErrors) {
   EXPECT_NE(error_of("experiment.results", {{"job", sweep}}).find("not an experiment"),
             std::string::npos);
   EXPECT_EQ(c.call("server.health")["status"], "ok");
+}
+
+TEST(ExperimentJob, AnObjectSetFromTheObjectsFolderTrainsAndAnUnseenObjectTests) {
+  ServerProcess server(make_temp_dir("experiment_ycb"), {"--workers", "2"});
+  auto c = server.connect();
+  const std::string job =
+      c.call("experiment.start", {{"train", {"ycb/YcbFoamBrick", "ycb/YcbGelatinBox"}},
+                                  {"test", {"ycb/YcbPottedMeatCan"}},
+                                  {"rest_poses", 2},
+                                  {"rows", {"dch"}},
+                                  {"folds", 3},
+                                  {"bootstrap", 50}})["job"];
+  const json status = wait_for_job(c, job);
+  ASSERT_EQ(status["state"], "succeeded") << status.dump();
+  const json outcome = c.call("experiment.results", {{"job", job}});
+  const json& results = outcome["results"];
+  EXPECT_EQ(results["configuration"]["test_objects"], json::parse(R"(["YcbPottedMeatCan"])"));
+  for (const auto& [set, objects] : results["data"].items()) {
+    EXPECT_EQ(objects.size(), 3u) << set;
+    EXPECT_TRUE(objects.contains("YcbGelatinBox")) << objects.dump();
+  }
+  EXPECT_GT(results["experiments"][0]["descriptors"]["dch"]["n_test"].get<int>(), 0);
+  EXPECT_NE(server.log().find("YcbPottedMeatCan: "), std::string::npos) << "resting poses logged";
 }
 
 }  // namespace

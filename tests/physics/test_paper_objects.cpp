@@ -14,6 +14,15 @@ const std::string kObjects = GRASPD_DATA_DIR "/objects";
 // The drill's decomposition takes seconds: one cache for the whole suite.
 const std::string kCache = (std::filesystem::temp_directory_path() / "graspd_test_hulls").string();
 
+PaperSweepOptions paper_options(ObjectSet set, bool scaled) {
+  PaperSweepOptions options;
+  options.object_set = set;
+  options.scaled = scaled;
+  options.objects_dir = kObjects;
+  options.cache_dir = kCache;
+  return options;
+}
+
 Eigen::Vector3f extent(const TriangleMesh& mesh) {
   return mesh.vertices.rowwise().maxCoeff() - mesh.vertices.rowwise().minCoeff();
 }
@@ -45,8 +54,7 @@ TEST(PaperObjects, TheAuthorsObjectsHaveTheirDocumentedSizesAndMasses) {
 }
 
 TEST(PaperObjects, ThePaperConfigurationSweepsBothAngleSetsFromThePr2Head) {
-  const std::vector<PaperSweep> sweeps =
-      paper_sweeps({ObjectSet::schulz2017, false, kObjects, kCache});
+  const std::vector<PaperSweep> sweeps = paper_sweeps(paper_options(ObjectSet::schulz2017, false));
   ASSERT_EQ(sweeps.size(), 2u);
   EXPECT_EQ(sweeps[0].config.angles_deg, angle_set(4));
   EXPECT_EQ(sweeps[1].config.angles_deg, angle_set(5));
@@ -63,14 +71,13 @@ TEST(PaperObjects, ThePaperConfigurationSweepsBothAngleSetsFromThePr2Head) {
     EXPECT_TRUE(sweep.config.physics.reorient);
     EXPECT_FALSE(sweep.config.physics.shake);
   }
-  const std::vector<PaperSweep> scaled =
-      paper_sweeps({ObjectSet::schulz2017, true, kObjects, kCache});
+  const std::vector<PaperSweep> scaled = paper_sweeps(paper_options(ObjectSet::schulz2017, true));
   std::size_t paper_poses = 0, scaled_poses = 0;
   for (const SweepObject& o : sweeps[0].config.objects) paper_poses += o.start_orientations.size();
   for (const SweepObject& o : scaled[0].config.objects) scaled_poses += o.start_orientations.size();
   EXPECT_EQ(paper_poses, 7u);
   EXPECT_EQ(scaled_poses, 10u);
-  const std::vector<PaperSweep> stock = paper_sweeps({ObjectSet::gazebo, false, kObjects, kCache});
+  const std::vector<PaperSweep> stock = paper_sweeps(paper_options(ObjectSet::gazebo, false));
   EXPECT_EQ(stock[0].config.object_set, "gazebo");
   EXPECT_EQ(stock[0].config.objects[0].object->name, "can");
 }

@@ -148,5 +148,52 @@ TEST(Urdf, BadFilesAreClearErrors) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Urdf, TheYcbSetLoadsAsTenObjectsNamedByTheirFolders) {
+  const std::vector<std::string> set = expand_object_set("ycb", kObjects);
+  ASSERT_EQ(set.size(), 10u);
+  EXPECT_EQ(set.front(), "ycb/YcbBanana");
+  EXPECT_EQ(set.back(), "ycb/YcbTennisBall");
+  int sensed_through_parts = 0;
+  for (const std::string& spec : set) {
+    const LoadedObject object = load_object(spec, kObjects);
+    const std::string folder = std::filesystem::path(spec).filename().string();
+    EXPECT_EQ(object.name, folder);
+    EXPECT_EQ(object_name_of(spec, kObjects), folder);
+    EXPECT_FALSE(object.convex_parts.empty()) << spec;
+    // Five ship without their visual mesh: sensed through the collision parts, and told so.
+    const bool has_visual = std::filesystem::exists(std::filesystem::path(kObjects) / spec /
+                                                    "textured_simple_reoriented.obj");
+    int visual_warnings = 0, inertia_warnings = 0;
+    for (const std::string& warning : object.warnings) {
+      visual_warnings += warning.find("sensed through its collision parts") != std::string::npos;
+      inertia_warnings += warning.find("inertia") != std::string::npos;
+    }
+    EXPECT_EQ(visual_warnings, has_visual ? 0 : 1) << spec;
+    sensed_through_parts += visual_warnings;
+    // Every one gives 1e-3 kg·m² whatever its size: for the small ones (a 28 g brick as if a
+    // 19 cm ring) a placeholder no such body can have, so their inertia comes from the parts.
+    EXPECT_EQ(object.mass_properties.has_value(), inertia_warnings == 0) << spec;
+    if (folder == "YcbFoamBrick" || folder == "YcbStrawberry") {
+      EXPECT_EQ(inertia_warnings, 1);
+    }
+    if (folder == "YcbCrackerBox" || folder == "YcbChipsCan") {
+      EXPECT_EQ(inertia_warnings, 0);
+    }
+  }
+  EXPECT_EQ(sensed_through_parts, 5);
+  // The visual mesh is what is sensed: the banana's scan has far more vertices than its hulls.
+  const LoadedObject banana = load_object("ycb/YcbBanana", kObjects);
+  std::size_t hull_vertices = 0;
+  for (const Eigen::Matrix3Xf& part : banana.convex_parts) hull_vertices += part.cols();
+  EXPECT_GT(static_cast<std::size_t>(banana.mesh.vertices.cols()), hull_vertices);
+  // A model folder is itself; a folder without models is an error naming it.
+  EXPECT_EQ(expand_object_set("ycb/YcbPear", kObjects), std::vector<std::string>{"ycb/YcbPear"});
+  EXPECT_EQ(expand_object_set("hammer", kObjects), std::vector<std::string>{"hammer"});
+  const std::string empty = ::testing::TempDir() + "/no_models";
+  std::filesystem::create_directories(empty + "/sub");
+  EXPECT_THROW(expand_object_set(empty, kObjects), std::runtime_error);
+  std::filesystem::remove_all(empty);
+}
+
 }  // namespace
 }  // namespace graspd

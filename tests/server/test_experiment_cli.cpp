@@ -160,6 +160,50 @@ TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
   fs::remove_all(dir);
 }
 
+TEST(ExperimentCli, TrainsOnChosenObjectsAndTestsOnAnUnseenOne) {
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("experiment_ycb_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const CommandResult r = graspd(
+      "experiment --train ycb/YcbFoamBrick,ycb/YcbGelatinBox --test ycb/YcbPottedMeatCan "
+      "--rest-poses 2 --rows dch,roll --folds 3 --bootstrap 50 --out " +
+      dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Each object's resting poses are reported as they are found.
+  EXPECT_NE(r.err.find("YcbGelatinBox: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("distinct poses; swept: rest1"), std::string::npos) << r.err;
+  const json results = json::parse(graspd::test::file_text(dir / "results.json"));
+  EXPECT_EQ(results["configuration"]["train_objects"],
+            json::parse(R"(["YcbFoamBrick","YcbGelatinBox"])"));
+  EXPECT_EQ(results["configuration"]["test_objects"], json::parse(R"(["YcbPottedMeatCan"])"));
+  for (const auto& [set, objects] : results["data"].items()) {
+    EXPECT_EQ(objects.size(), 3u) << set;
+    EXPECT_TRUE(objects.contains("YcbPottedMeatCan")) << objects.dump();
+  }
+  for (const json& experiment : results["experiments"]) {
+    const json& dch = experiment["descriptors"]["dch"];
+    EXPECT_GT(dch["n_test"].get<int>(), 0);
+    EXPECT_GE(dch["auc"].get<double>(), 0.0);
+  }
+  // The attempts name objects by folder and poses by rest.
+  const std::string attempts = graspd::test::file_text(dir / "attempts.csv");
+  EXPECT_NE(attempts.find("YcbFoamBrick,rest1"), std::string::npos) << attempts.substr(0, 300);
+  EXPECT_EQ(attempts.find("model.urdf"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ExperimentCli, ATestObjectMustBeUnseenAndTrainGoesWithTest) {
+  CommandResult r = graspd("experiment --train can,ycb/YcbPear --test ycb/YcbPear");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("test objects must be unseen"), std::string::npos) << r.err;
+  r = graspd("experiment --train can,drill");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("'train' and 'test' go together"), std::string::npos) << r.err;
+  r = graspd("experiment --train can --test no/such/object");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no/such/object"), std::string::npos) << r.err;
+}
+
 TEST(ExperimentCli, BadOptionsAreRefusedClearly) {
   CommandResult r = graspd("experiment --rows dch,sift");
   EXPECT_EQ(r.exit_code, 1);

@@ -77,6 +77,7 @@ void RequestFlags::add_flag(CLI::App& command, const ParamSpec& spec, const std:
             return out_of_range(v, spec.minimum, spec.maximum);
           },
           "", "in range"));
+      if (whole) option->type_name("INT");
       break;
     }
     case ParamType::string:

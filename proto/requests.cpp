@@ -177,6 +177,48 @@ const RequestTable<ExperimentRequest>& experiment_request_table() {
   return table;
 }
 
+const RequestTable<BenchmarkRequest>& benchmark_request_table() {
+  using R = BenchmarkRequest;
+  static const RequestTable<R> table = {
+      request_field<&R::train>(
+          object_list_spec("train", "objects the models train on (default: can, drill)")),
+      request_field<&R::test>(
+          object_list_spec("test", "unseen objects the planners pick on (default: hammer)")),
+      request_field<&R::object_set>(object_set_spec("whose can, drill and hammer")),
+      request_field<&R::scaled>(
+          param("scaled", T::boolean, "train on the scaled configuration's grasp points")),
+      request_field<&R::rest_poses>(rest_poses_spec()),
+      request_field<&R::rows>(
+          array_of(param("rows", T::array, "feature rows of the model planners (default dch)"),
+                   T::string, 1, 8)),
+      request_field<&R::k>(ranged(param("k", T::integer, "picks per pose"), 1, 100)),
+      request_field<&R::candidate_points>(ranged(
+          param("candidate_points", T::integer, "grasp points per pose (k-means), x 4 rolls"), 1,
+          1000)),
+      request_field<&R::friction_cone_deg>(ranged(
+          param("friction_cone_deg", T::number, "antipodal: friction cone half-angle"), 1, 89)),
+      request_field<&R::seed>(seed_spec("sampling, random planner and folds seed")),
+      request_field<&R::folds>(
+          ranged(param("folds", T::integer, "cross-validation folds"), 2, 100)),
+      request_field<&R::grid>(
+          choice(param("grid", T::string, "C and gamma grid"), {"authors", "extended"})),
+      request_field<&R::physics>(physics_spec()),
+  };
+  return table;
+}
+
+SweepRequest benchmark_training_sweep(const BenchmarkRequest& b) {
+  SweepRequest s;
+  s.paper = true;
+  s.object_set = b.object_set;
+  s.scaled = b.scaled;
+  s.paper_objects = b.train;
+  s.rest_poses = b.rest_poses;
+  s.seed = b.seed;
+  s.physics = b.physics;
+  return s;
+}
+
 SweepRequest experiment_sweep(const ExperimentRequest& e) {
   SweepRequest s;
   s.paper = true;

@@ -70,11 +70,33 @@ struct ExperimentRequest {
   std::string name;
 };
 
+// The closed-loop benchmark: models trained on `train`, then on every resting pose of every
+// `test` object, each planner picks its k best candidates (candidate_points grasp points × the
+// 4 rolls) and every pick is executed (server/experiment/benchmark.h).
+struct BenchmarkRequest {
+  std::vector<std::string> train, test;  // empty: the paper's can and drill → hammer
+  std::string object_set = "schulz2017";
+  bool scaled = false;  // the training data's configuration
+  int rest_poses = 3;
+  std::vector<std::string> rows{"dch"};  // a model planner (and antipodal+model) per row
+  int k = 3;
+  int candidate_points = 32;
+  double friction_cone_deg = 20.0;
+  std::uint64_t seed = 1;
+  int folds = 10;
+  std::string grid = "authors";
+  nlohmann::json physics = nlohmann::json::object();
+};
+
 const RequestTable<SweepRequest>& sweep_request_table();
+const RequestTable<BenchmarkRequest>& benchmark_request_table();
 const RequestTable<ExperimentRequest>& experiment_request_table();
 
 // The grasp sweep an experiment runs: the paper's configuration under its settings.
 SweepRequest experiment_sweep(const ExperimentRequest& request);
+
+// The grasp sweep a benchmark trains on: the paper's protocol on its training objects.
+SweepRequest benchmark_training_sweep(const BenchmarkRequest& request);
 
 // The smoothing member as its parameter reads it ({sigma_m, radius_m}, radius default 2 sigma):
 // throws std::invalid_argument naming the member when it is not an object of those two in

@@ -50,7 +50,9 @@ add_library(graspd_experiment
   experiment/shard_manifest.cpp
   experiment/records_file.cpp
   experiment/shard_files.cpp
-  experiment/grid_shards.cpp)
+  experiment/grid_shards.cpp
+  experiment/grasp_planners.cpp
+  experiment/benchmark.cpp)
 graspd_layer_includes(graspd_experiment server/experiment)
 target_link_libraries(graspd_experiment PUBLIC graspd_physics graspd_learning graspd_proto
   nlohmann_json::nlohmann_json)
@@ -105,6 +107,7 @@ add_library(graspd_commands
   commands/sweep.cpp
   commands/merge.cpp
   commands/experiment.cpp
+  commands/benchmark.cpp
   commands/graspd_cli.cpp
 )
 graspd_layer_includes(graspd_commands server)

@@ -44,7 +44,7 @@ endif()
 
 # The graspd binary driven as a user drives it.
 add_executable(server_tests server/test_describe_cli.cpp server/test_experiment_cli.cpp
-  server/test_shard_cli.cpp)
+  server/test_shard_cli.cpp server/test_benchmark_cli.cpp)
 target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
   graspd_experiment)
 target_compile_definitions(server_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
@@ -66,7 +66,7 @@ graspd_precompile_headers(physics_tests <gtest/gtest.h> <Eigen/Core> <Eigen/Geom
 gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
 
 # The experiment layer: features per attempt, the experiments, the sharded searches.
-add_executable(experiment_tests experiment/test_experiment.cpp)
+add_executable(experiment_tests experiment/test_experiment.cpp experiment/test_grasp_planners.cpp)
 target_link_libraries(experiment_tests PRIVATE graspd_experiment GTest::gtest_main)
 target_compile_options(experiment_tests PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(experiment_tests <gtest/gtest.h> <Eigen/Core>)

@@ -17,8 +17,6 @@ std::optional<SmoothingParams> smoothing_params(const std::optional<proto::Smoot
   return SmoothingParams{static_cast<float>(s->sigma_m), static_cast<float>(s->radius_m)};
 }
 
-namespace {
-
 // The names of the objects a train or test list stands for (object sets expanded).
 std::vector<std::string> object_names(const std::vector<std::string>& specs,
                                       const std::string& objects_dir, const char* what) {
@@ -34,7 +32,13 @@ std::vector<std::string> object_names(const std::vector<std::string>& specs,
   return names;
 }
 
-}  // namespace
+void check_unseen(const std::vector<std::string>& train_names,
+                  const std::vector<std::string>& test_names) {
+  for (const std::string& name : test_names)
+    if (std::count(train_names.begin(), train_names.end(), name))
+      throw std::invalid_argument("'test' names " + name +
+                                  ", which 'train' names too: test objects must be unseen");
+}
 
 void check_object_names(const std::vector<std::string>& specs) {
   for (const std::string& spec : specs) {
@@ -55,10 +59,7 @@ ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int t
   if (!request.train.empty()) {
     run.options.train_objects = object_names(request.train, objects_dir, "train");
     run.options.test_objects = object_names(request.test, objects_dir, "test");
-    for (const std::string& name : run.options.test_objects)
-      if (std::count(run.options.train_objects.begin(), run.options.train_objects.end(), name))
-        throw std::invalid_argument("'test' names " + name +
-                                    ", which 'train' names too: test objects must be unseen");
+    check_unseen(run.options.train_objects, run.options.test_objects);
   }
   run.configuration = request.scaled ? "scaled" : "paper";
   run.object_set = request.object_set;

@@ -26,6 +26,15 @@ namespace graspd {
 ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads,
                                   const std::string& objects_dir);
 
+// The names of the objects a train or test list stands for (object sets expanded in
+// objects_dir). Throws std::invalid_argument naming `what` ("train") for one that is not there.
+std::vector<std::string> object_names(const std::vector<std::string>& specs,
+                                      const std::string& objects_dir, const char* what);
+
+// Throws std::invalid_argument naming the first test object that is also trained on.
+void check_unseen(const std::vector<std::string>& train_names,
+                  const std::vector<std::string>& test_names);
+
 // Throws std::invalid_argument unless every entry is a stock name or a relative path that does
 // not climb out of the objects folder (what a server's client may name).
 void check_object_names(const std::vector<std::string>& specs);

@@ -152,6 +152,10 @@ const RequestTable<ExperimentRequest>& experiment_request_table() {
           object_list_spec("train", "objects trained on (default: the paper's can, drill)")),
       request_field<&R::test>(
           object_list_spec("test", "unseen objects tested on (default: the paper's hammer)")),
+      request_field<&R::leave_one_out>(
+          object_list_spec("leave_one_out",
+                           "instead of train and test: each held out in turn, trained on the "
+                           "others (graspd experiment only, not yet a server job)")),
       request_field<&R::rest_poses>(rest_poses_spec()),
       request_field<&R::seed>(seed_spec("sampling, noise, folds and bootstrap seed")),
       request_field<&R::noise>(param("noise", T::boolean, "sense with depth noise")),
@@ -184,6 +188,8 @@ const RequestTable<BenchmarkRequest>& benchmark_request_table() {
           object_list_spec("train", "objects the models train on (default: can, drill)")),
       request_field<&R::test>(
           object_list_spec("test", "unseen objects the planners pick on (default: hammer)")),
+      request_field<&R::leave_one_out>(object_list_spec(
+          "leave_one_out", "instead of train and test: each tested on, trained on the others")),
       request_field<&R::object_set>(object_set_spec("whose can, drill and hammer")),
       request_field<&R::scaled>(
           param("scaled", T::boolean, "train on the scaled configuration's grasp points")),
@@ -224,7 +230,7 @@ SweepRequest experiment_sweep(const ExperimentRequest& e) {
   s.paper = true;
   s.object_set = e.object_set;
   s.scaled = e.scaled;
-  s.paper_objects = e.train;
+  s.paper_objects = e.leave_one_out.empty() ? e.train : e.leave_one_out;
   for (const std::string& object : e.test)
     if (std::find(s.paper_objects.begin(), s.paper_objects.end(), object) == s.paper_objects.end())
       s.paper_objects.push_back(object);

@@ -57,6 +57,8 @@ struct ExperimentRequest {
   // The objects trained on and tested on (empty: the paper's can and drill → hammer); each a
   // stock name, a model folder, a URDF or an object set. The test objects must be unseen.
   std::vector<std::string> train, test;
+  // Instead of train and test: each of these objects held out in turn (`graspd experiment`).
+  std::vector<std::string> leave_one_out;
   int rest_poses = 3;  // resting poses swept per object other than the paper's three
   std::uint64_t seed = 1;
   bool noise = false;
@@ -75,6 +77,8 @@ struct ExperimentRequest {
 // 4 rolls) and every pick is executed (server/experiment/benchmark.h).
 struct BenchmarkRequest {
   std::vector<std::string> train, test;  // empty: the paper's can and drill → hammer
+  // Instead of train and test: each of these objects tested on in turn, trained on the others.
+  std::vector<std::string> leave_one_out;
   std::string object_set = "schulz2017";
   bool scaled = false;  // the training data's configuration
   int rest_poses = 3;

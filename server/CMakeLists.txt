@@ -52,7 +52,8 @@ add_library(graspd_experiment
   experiment/shard_files.cpp
   experiment/grid_shards.cpp
   experiment/grasp_planners.cpp
-  experiment/benchmark.cpp)
+  experiment/benchmark.cpp
+  experiment/leave_one_out.cpp)
 graspd_layer_includes(graspd_experiment server/experiment)
 target_link_libraries(graspd_experiment PUBLIC graspd_physics graspd_learning graspd_proto
   nlohmann_json::nlohmann_json)

@@ -33,6 +33,7 @@
 #include "server/experiment/experiment_setup.h"
 #include "server/experiment/grasp_dataset.h"
 #include "server/experiment/grid_shards.h"
+#include "server/experiment/leave_one_out.h"
 #include "server/experiment/records_file.h"
 #include "server/experiment/search_shard.h"
 #include "server/experiment/shard_files.h"
@@ -157,6 +158,29 @@ proto::ExperimentRequest request_of_flags(const ExperimentCommandOptions& o) {
   }
 }
 
+// Every object held out in turn (leave_one_out.h): the pooled table on stdout with the
+// per-object tables, the report folder with --out.
+int run_leave_one_out_command(const ExperimentCommandOptions& o, ExperimentRun& run,
+                              ExperimentCache& features, double data_s) {
+  const auto start = std::chrono::steady_clock::now();
+  const LeaveOneOutResult loo = run_leave_one_out(run.data, paper_experiments(), run.options,
+                                                  run.options.train_objects, features);
+  const double learning_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("pooled over %zu held-out objects\n", loo.folds.size());
+  print_auc_table(loo.pooled);
+  std::printf("%s", leave_one_out_markdown(loo).c_str());
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    const ConfinedDir out = ConfinedDir::open_root(o.out, o.out);
+    for (const std::string& note : write_leave_one_out_report(run, loo, out))
+      std::fprintf(stderr, "note: %s\n", note.c_str());
+  }
+  std::fprintf(stderr, "data %.1f s, learning %.1f s%s\n", data_s, learning_s,
+               o.out.empty() ? "" : ("; report in " + o.out + "/report.md").c_str());
+  return 0;
+}
+
 int run_experiment_command(ExperimentCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const auto since = [](std::chrono::steady_clock::time_point t) {
@@ -206,6 +230,11 @@ int run_experiment_command(ExperimentCommandOptions& o) {
 
   const auto learning_start = std::chrono::steady_clock::now();
   ExperimentCache features(o.threads);
+  if (!o.request.leave_one_out.empty()) {
+    if (!o.grid_shard.empty() || grid_scores)
+      throw std::invalid_argument("--leave-one-out does not take grid shards");
+    return run_leave_one_out_command(o, run, features, data_s);
+  }
   if (!o.grid_shard.empty()) return run_grid_shard(o, run, features, grid_digest);
   if (grid_scores)
     use_search_scores(run.data, paper_experiments(), run.options, features, *grid_scores);

@@ -141,6 +141,9 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   try {
     work->request = proto::request_from_json(proto::experiment_request_table(), params);
     work->threads = pool.workers();
+    if (!work->request.leave_one_out.empty())
+      throw std::invalid_argument(
+          "'leave_one_out' is not served yet: run `graspd experiment --leave-one-out` instead");
     check_object_names(work->request.train);
     check_object_names(work->request.test);
     work->settings =

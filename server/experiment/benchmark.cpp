@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/learning/grid_search.h"
+#include "physics/objects/object_library.h"
 #include "server/experiment/attempt_features.h"
 #include "server/experiment/experiment_setup.h"
 #include "server/experiment/grasp_dataset.h"
@@ -103,9 +104,55 @@ PlannerResult& planner_named(std::vector<PlannerResult>& planners, const std::st
 
 }  // namespace
 
+namespace {
+
+// One fold's result added to the whole: its poses, tallies, times and picks.
+void add_fold(BenchmarkResult& whole, BenchmarkResult fold) {
+  whole.k = fold.k;
+  for (const std::string& name : fold.test_objects) whole.test_objects.push_back(name);
+  whole.training_attempts += fold.training_attempts;
+  whole.training_executed += fold.training_executed;
+  whole.training_s += fold.training_s;
+  whole.test_s += fold.test_s;
+  for (BenchmarkPose& pose : fold.poses) whole.poses.push_back(std::move(pose));
+  for (PlannerResult& part : fold.planners) {
+    PlannerResult& into = planner_named(whole.planners, part.planner);
+    for (const auto& [object, t] : part.by_object) into.by_object[object] = t;
+    into.pooled.poses += part.pooled.poses;
+    into.pooled.top_successes += part.pooled.top_successes;
+    into.pooled.picks += part.pooled.picks;
+    into.pooled.pick_successes += part.pooled.pick_successes;
+    into.planning_s.insert(into.planning_s.end(), part.planning_s.begin(), part.planning_s.end());
+    for (auto& picks : part.picks) into.picks.push_back(std::move(picks));
+  }
+}
+
+}  // namespace
+
 BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
                               const std::string& objects_dir, const std::string& cache_dir,
                               int threads, std::vector<std::string>* notes) {
+  if (!request.leave_one_out.empty()) {
+    if (!request.train.empty() || !request.test.empty())
+      throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
+    std::vector<std::string> members;
+    for (const std::string& set : request.leave_one_out)
+      for (const std::string& member : expand_object_set(set, objects_dir))
+        members.push_back(member);
+    if (members.size() < 2)
+      throw std::invalid_argument("'leave_one_out' needs at least two objects");
+    BenchmarkResult whole;
+    for (const std::string& held_out : members) {
+      proto::BenchmarkRequest fold = request;
+      fold.leave_one_out.clear();
+      fold.test = {held_out};
+      for (const std::string& other : members)
+        if (other != held_out) fold.train.push_back(other);
+      add_fold(whole, run_benchmark(fold, objects_dir, cache_dir, threads, notes));
+    }
+    whole.train_objects = whole.test_objects;  // each trained on all the others
+    return whole;
+  }
   if (request.train.empty() != request.test.empty())
     throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
   for (const std::string& row : request.rows)

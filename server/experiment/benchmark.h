@@ -20,6 +20,9 @@
 // unfeasible picks count as failures. Planning time per pose (features and scoring; the
 // sensing and the candidates are shared) as median and p95.
 //
+// With leave_one_out, each object of the set is tested on in turn by models trained on all the
+// others, and the folds' poses and tallies are pooled.
+//
 // Deterministic: the same request and seed give the same picks and counts for any thread count
 // (timings aside).
 #pragma once

@@ -28,34 +28,6 @@ std::string format(const char* pattern, auto... values) {
   return text;
 }
 
-// The PNG copy of an SVG plot, drawn by the browser in a private temporary folder (the browser
-// writes by path; the report folder is written only by descriptor). "" with `error` set when
-// there is no browser or it failed.
-std::string png_of_svg(const std::string& svg, std::string& error) {
-  std::string folder = (fs::temp_directory_path() / "graspd-plot-XXXXXX").string();
-  if (!mkdtemp(folder.data())) {
-    error = "cannot create a temporary folder for the plots";
-    return "";
-  }
-  const fs::path svg_path = fs::path(folder) / "plot.svg", png_path = fs::path(folder) / "plot.png";
-  std::string png;
-  {
-    std::ofstream(svg_path, std::ios::binary) << svg;
-    const BrowserResult drawn =
-        screenshot(svg_path.string(), png_path.string(), kRocSvgWidth, kRocSvgHeight);
-    if (!drawn.ok) {
-      error = drawn.error;
-    } else {
-      std::ifstream in(png_path, std::ios::binary);
-      png.assign(std::istreambuf_iterator<char>(in), {});
-      if (png.empty()) error = "the browser wrote no PNG";
-    }
-  }
-  std::error_code ignored;
-  fs::remove_all(folder, ignored);
-  return png;
-}
-
 void data_tables(std::ostringstream& md, const ExperimentRun& run) {
   const bool paper = run.configuration == "paper" && run.object_set == "schulz2017";
   md << "## The grasp data\n\n"
@@ -201,6 +173,34 @@ std::string libsvm_text(const ExperimentRun& run, ExperimentCache& features,
 }
 
 }  // namespace
+
+// The PNG copy of an SVG plot, drawn by the browser in a private temporary folder (the browser
+// writes by path; the report folder is written only by descriptor). "" with `error` set when
+// there is no browser or it failed.
+std::string png_of_svg(const std::string& svg, std::string& error) {
+  std::string folder = (fs::temp_directory_path() / "graspd-plot-XXXXXX").string();
+  if (!mkdtemp(folder.data())) {
+    error = "cannot create a temporary folder for the plots";
+    return "";
+  }
+  const fs::path svg_path = fs::path(folder) / "plot.svg", png_path = fs::path(folder) / "plot.png";
+  std::string png;
+  {
+    std::ofstream(svg_path, std::ios::binary) << svg;
+    const BrowserResult drawn =
+        screenshot(svg_path.string(), png_path.string(), kRocSvgWidth, kRocSvgHeight);
+    if (!drawn.ok) {
+      error = drawn.error;
+    } else {
+      std::ifstream in(png_path, std::ios::binary);
+      png.assign(std::istreambuf_iterator<char>(in), {});
+      if (png.empty()) error = "the browser wrote no PNG";
+    }
+  }
+  std::error_code ignored;
+  fs::remove_all(folder, ignored);
+  return png;
+}
 
 const std::vector<std::string>& plotted_rows() {
   static const std::vector<std::string> rows{"dch", "shot", "spin", "fpfh"};

@@ -44,6 +44,10 @@ struct WrittenReport {
 WrittenReport write_experiment_report(const ExperimentRun& run, ExperimentCache& features,
                                       const ConfinedDir& dir);
 
+// The PNG copy of an SVG plot (kRocSvgWidth × kRocSvgHeight), drawn by headless Chromium in a
+// private temporary folder; "" with `error` set when there is no browser or it failed.
+std::string png_of_svg(const std::string& svg, std::string& error);
+
 // report.md's text, for printing.
 std::string experiment_markdown(const ExperimentRun& run);
 

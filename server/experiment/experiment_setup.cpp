@@ -54,6 +54,15 @@ void check_object_names(const std::vector<std::string>& specs) {
 ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads,
                                   const std::string& objects_dir) {
   ExperimentRun run;
+  if (!request.leave_one_out.empty()) {
+    if (!request.train.empty() || !request.test.empty())
+      throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
+    // Every object is trained on and tested on, in different folds (leave_one_out.h).
+    run.options.train_objects = object_names(request.leave_one_out, objects_dir, "leave_one_out");
+    run.options.test_objects = run.options.train_objects;
+    if (run.options.train_objects.size() < 2)
+      throw std::invalid_argument("'leave_one_out' needs at least two objects");
+  }
   if (request.train.empty() != request.test.empty())
     throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
   if (!request.train.empty()) {

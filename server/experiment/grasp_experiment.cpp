@@ -147,6 +147,7 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
         bootstrap_auc_interval(scores, test.set.labels, options.bootstrap_resamples, options.seed);
     row.at_threshold = metrics_at_threshold(scores, test.set.labels, 0.0);
     row.test_scores.assign(scores.data(), scores.data() + scores.size());
+    row.test_labels = test.set.labels;
     row.top = top_picks(test_set, cache.features(test_set, name), row.search.model,
                         options.test_objects, options.top_k);
     result.rows.push_back(std::move(row));

@@ -72,6 +72,7 @@ struct RowResult {
   AucInterval auc_ci;
   ThresholdMetrics at_threshold;    // decision value 0
   std::vector<double> test_scores;  // decision values of the test attempts used, in plan order
+  std::vector<std::uint8_t> test_labels;  // their outcomes (1 success), in the same order
   TopPicks top;
 };
 
@@ -94,6 +95,11 @@ class ExperimentCache {
   // there are some (search_shard.h), else by train_with_grid_search.
   const GridSearchResult& search(const std::string& train_angles, const std::string& row,
                                  const LabelledSet& train, const GridSearchParams& params);
+  // Forgets the grid searches (not the features): for another choice of training objects.
+  void forget_searches() {
+    searches_.clear();
+    scores_.clear();
+  }
   // Every training's score of the search of (train_angles, row), computed elsewhere.
   void use_scores(const std::string& train_angles, const std::string& row,
                   std::vector<std::optional<double>> task_auc);

@@ -231,6 +231,8 @@ TEST(ExperimentJob, WrongRequestsGetClearErrors) {
         << outside;
   EXPECT_NE(error_of("experiment.start", {{"train", {"can"}}}).find("go together"),
             std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"leave_one_out", {"ycb"}}}).find("not served yet"),
+            std::string::npos);
   EXPECT_NE(error_of("experiment.start", {{"train", {"ycb"}}, {"test", {"ycb/YcbPear"}}})
                 .find("must be unseen"),
             std::string::npos);

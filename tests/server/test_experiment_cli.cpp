@@ -192,6 +192,42 @@ TEST(ExperimentCli, TrainsOnChosenObjectsAndTestsOnAnUnseenOne) {
   fs::remove_all(dir);
 }
 
+TEST(ExperimentCli, LeaveOneOutHoldsOutEachObjectAndPoolsTheFolds) {
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("experiment_loo_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const CommandResult r = graspd(
+      "experiment --leave-one-out ycb/YcbFoamBrick,ycb/YcbGelatinBox,ycb/YcbPottedMeatCan "
+      "--rest-poses 2 --rows dch,roll --folds 3 --bootstrap 50 --out " +
+      dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| **pooled** |"), std::string::npos) << r.out;
+  const json results = json::parse(graspd::test::file_text(dir / "results.json"));
+  const json& loo = results["leave_one_out"];
+  ASSERT_EQ(loo["objects"].size(), 3u) << loo.dump();
+  for (const char* experiment : {"4→4", "5→5", "4→5", "5→4"})
+    for (const char* row : {"dch", "roll"}) {
+      // The pool is every fold's test attempts: the held-out objects' counts add up.
+      std::size_t n = 0, successes = 0;
+      for (const auto& [object, folds] : loo["objects"].items()) {
+        ASSERT_TRUE(folds.contains(experiment)) << object << ": " << folds.dump();
+        n += folds[experiment][row]["n_test"].get<std::size_t>();
+        successes += folds[experiment][row]["test_successes"].get<std::size_t>();
+      }
+      const json& pooled = loo["pooled"][experiment][row];
+      EXPECT_EQ(pooled["n_test"].get<std::size_t>(), n) << experiment << " " << row;
+      EXPECT_EQ(pooled["test_successes"].get<std::size_t>(), successes);
+      EXPECT_LE(pooled["auc_ci"][0].get<double>(), pooled["auc"].get<double>());
+      EXPECT_GE(pooled["auc_ci"][1].get<double>(), pooled["auc"].get<double>());
+    }
+  // The experiments of results.json are the pooled ones.
+  EXPECT_EQ(results["experiments"][0]["descriptors"]["dch"]["n_test"],
+            loo["pooled"]["4→4"]["dch"]["n_test"]);
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "roc_4to5.svg"));
+  fs::remove_all(dir);
+}
+
 TEST(ExperimentCli, ATestObjectMustBeUnseenAndTrainGoesWithTest) {
   CommandResult r = graspd("experiment --train can,ycb/YcbPear --test ycb/YcbPear");
   EXPECT_EQ(r.exit_code, 1);
@@ -199,6 +235,12 @@ TEST(ExperimentCli, ATestObjectMustBeUnseenAndTrainGoesWithTest) {
   r = graspd("experiment --train can,drill");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("'train' and 'test' go together"), std::string::npos) << r.err;
+  r = graspd("experiment --leave-one-out ycb --train can --test hammer");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("replaces 'train' and 'test'"), std::string::npos) << r.err;
+  r = graspd("experiment --leave-one-out ycb/YcbPear");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("at least two objects"), std::string::npos) << r.err;
   r = graspd("experiment --train can --test no/such/object");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("no/such/object"), std::string::npos) << r.err;

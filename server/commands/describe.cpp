@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -152,49 +153,36 @@ std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
 // full Kinect frame's 70 MB of descriptors never exists in memory at once.
 constexpr std::size_t kChunk = 32768;
 
-int run_describe(const DescribeOptions& o) {
-  // The format follows --out's extension unless --format names it; the two must agree.
+// The output format: --out's extension unless --format names it; the two must agree.
+DescriptorFormat output_format(const DescribeOptions& o) {
+  const bool to_file = !o.out.empty() && o.out != "-";
   const std::optional<DescriptorFormat> named =
-      o.out.empty() || o.out == "-" ? std::nullopt : descriptor_format_of_path(o.out);
-  const auto format = o.format.empty() ? std::optional(named.value_or(DescriptorFormat::csv))
-                                       : parse_descriptor_format(o.format);
-  if (!format) throw std::invalid_argument("unknown format '" + o.format + "'");
-  if (named && *named != *format)
+      to_file ? descriptor_format_of_path(o.out) : std::nullopt;
+  if (o.format.empty()) return named.value_or(DescriptorFormat::csv);
+  const std::optional<DescriptorFormat> given = parse_descriptor_format(o.format);
+  if (!given) throw std::invalid_argument("unknown format '" + o.format + "'");
+  if (named.value_or(*given) != *given)
     throw std::invalid_argument("--format " + o.format + ", but --out '" + o.out + "' ends in " +
                                 o.out.substr(o.out.rfind('.')) +
                                 ": drop one of them, or make them agree");
-  const DescriptorParams params = build_params(o);
-  PreparedCloud prepared = load_cloud(o.cloud);
-  std::vector<DescriptorQuery> queries = build_queries(o, prepared);
-  // Indices were checked against the loaded cloud; now the (possibly slow) normals. Smoothing
-  // moves points but keeps their order, so the queries stay valid.
-  complete_normals(o.cloud, prepared);
-  const PointCloud& cloud = prepared.cloud;
-  std::cerr << describe_preparation(prepared);
-  // A radius that does not fit the cloud's scale (a file in millimetres) still gives `ok`
-  // descriptors, so the counts are always shown and a misfit is said plainly.
+  return *given;
+}
+
+// A radius that does not fit the cloud's scale (a file in millimetres) still gives `ok`
+// descriptors, so the neighbour counts are always shown and a misfit is said plainly.
+void report_neighbours(const PointCloud& cloud, const DescriptorParams& params, int threads) {
   const NeighbourCounts neighbours = count_neighbours(
       cloud,
       static_cast<float>(params.method == DescriptorMethod::dch ? params.dch.radius_m
                                                                 : params.baseline.radius_m),
-      2000, o.cloud.threads);
+      2000, threads);
   std::cerr << to_string(neighbours) << '\n';
   if (const std::string warning = radius_scale_warning(cloud, neighbours); !warning.empty())
     std::cerr << "warning: " << warning << '\n';
-  if (params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector)
-    for (auto& q : queries)
-      q.effector_axis = Eigen::Vector3f(o.effector_z[0], o.effector_z[1], o.effector_z[2]);
+}
 
-  std::ofstream file;
-  std::ostream* out = &std::cout;
-  const bool file_output = !o.summary_only && !o.out.empty() && o.out != "-";
-  if (file_output) {
-    file.open(o.out, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
-    out = &file;
-  }
-  const int dim = descriptor_length(params);
-  std::optional<DescriptorStreamWriter> writer;
+// Where the descriptors came from, for the output's parameters record.
+nlohmann::json source_json(const DescribeOptions& o, const PreparedCloud& prepared) {
   nlohmann::json source = {{"cloud", o.cloud.path},
                            {"normals", prepared.normals_estimated ? "estimated" : "file"}};
   if (prepared.normals_estimated) {
@@ -206,12 +194,18 @@ int run_describe(const DescribeOptions& o) {
   if (o.cloud.smooth)
     source["smoothing"] = {{"sigma_m", o.cloud.smoothing.sigma_m},
                            {"radius_m", o.cloud.smoothing.radius_m}};
-  const std::string parameters = descriptor_parameters_json(params, o.preset, source).dump();
-  if (!o.summary_only)
-    writer.emplace(*out, *format, to_string(params.method), dim, queries.size(), parameters);
+  return source;
+}
 
+// Computes the descriptors of `queries` and hands each computed part to `emit`: DCH in chunks
+// through one engine, the PCL baselines in one call (their estimators rebuild their state per
+// call). Returns the seconds spent computing.
+double compute_in_parts(
+    const PointCloud& cloud, const std::vector<DescriptorQuery>& queries,
+    const DescriptorParams& params, int threads,
+    const std::function<void(std::span<const DescriptorQuery>, const DescriptorSet&)>& emit) {
   ComputeOptions compute;
-  compute.threads = o.cloud.threads;
+  compute.threads = threads;
   std::unique_ptr<ProgressBar> progress;
   std::size_t done_before = 0;
   if (isatty(STDERR_FILENO) && queries.size() > 20000) {
@@ -220,22 +214,7 @@ int run_describe(const DescribeOptions& o) {
       progress->update(done_before + done, queries.size());
     };
   }
-  Summary summary(dim);
   double compute_seconds = 0.0;
-  std::vector<std::uint32_t> row_index;
-  std::vector<float> row_angle;
-  auto emit = [&](std::span<const DescriptorQuery> part, const DescriptorSet& set) {
-    summary.add(set);
-    if (!writer) return;
-    row_index.resize(part.size());
-    row_angle.resize(part.size());
-    for (std::size_t q = 0; q < part.size(); ++q) {
-      row_index[q] = cloud.original_index(part[q].point);
-      row_angle[q] = static_cast<float>(part[q].angle_rad / kRadiansPerDegree);
-    }
-    writer->write(set, {row_index, row_angle});
-  };
-  const auto start = std::chrono::steady_clock::now();
   DescriptorSet set;
   if (params.method == DescriptorMethod::dch) {
     const DchEngine engine(cloud, params.dch);
@@ -250,12 +229,84 @@ int run_describe(const DescribeOptions& o) {
       done_before += part.size();
     }
   } else {
-    // PCL's estimators rebuild their state per call: one call for all queries.
+    const auto start = std::chrono::steady_clock::now();
     set = compute_descriptors(cloud, queries, params, compute);
     compute_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     emit(queries, set);
   }
+  if (progress) progress->finish();
+  return compute_seconds;
+}
+
+// What was computed and how fast, and the invalid descriptors by status.
+void report_computation(const DescribeOptions& o, const DescriptorParams& params,
+                        std::size_t queries, int dim, const Summary& summary,
+                        double compute_seconds, std::optional<double> write_seconds) {
+  std::cerr << "descriptors: " << queries << " × " << dim << " (" << to_string(params.method)
+            << (params.method == DescriptorMethod::dch ? ", preset " + o.preset : std::string())
+            << ", radius " << params.baseline.radius_m << " m) computed in " << compute_seconds
+            << " s = "
+            << static_cast<long long>(static_cast<double>(queries) /
+                                      std::max(compute_seconds, 1e-9))
+            << " per second";
+  if (write_seconds) std::cerr << "; written in " << *write_seconds << " s";
+  std::cerr << '\n';
+  if (const std::size_t invalid = queries - summary.valid; invalid > 0) {
+    std::cerr << "invalid: " << invalid << " of " << queries;
+    for (int s = 1; s < kDescriptorStatusCount; ++s)
+      if (const std::size_t c = summary.by_status[s])
+        std::cerr << ", " << c << ' ' << to_string(static_cast<DescriptorStatus>(s));
+    std::cerr << " (written as NaN / null)\n";
+  }
+}
+
+int run_describe(const DescribeOptions& o) {
+  const DescriptorFormat format = output_format(o);
+  const DescriptorParams params = build_params(o);
+  PreparedCloud prepared = load_cloud(o.cloud);
+  std::vector<DescriptorQuery> queries = build_queries(o, prepared);
+  // Indices were checked against the loaded cloud; now the (possibly slow) normals. Smoothing
+  // moves points but keeps their order, so the queries stay valid.
+  complete_normals(o.cloud, prepared);
+  const PointCloud& cloud = prepared.cloud;
+  std::cerr << describe_preparation(prepared);
+  report_neighbours(cloud, params, o.cloud.threads);
+  if (params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector)
+    for (auto& q : queries)
+      q.effector_axis = Eigen::Vector3f(o.effector_z[0], o.effector_z[1], o.effector_z[2]);
+
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  const bool file_output = !o.summary_only && !o.out.empty() && o.out != "-";
+  if (file_output) {
+    file.open(o.out, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot open '" + o.out + "' for writing");
+    out = &file;
+  }
+  const int dim = descriptor_length(params);
+  std::optional<DescriptorStreamWriter> writer;
+  if (!o.summary_only)
+    writer.emplace(*out, format, to_string(params.method), dim, queries.size(),
+                   descriptor_parameters_json(params, o.preset, source_json(o, prepared)).dump());
+
+  Summary summary(dim);
+  std::vector<std::uint32_t> row_index;
+  std::vector<float> row_angle;
+  const auto start = std::chrono::steady_clock::now();
+  const double compute_seconds =
+      compute_in_parts(cloud, queries, params, o.cloud.threads,
+                       [&](std::span<const DescriptorQuery> part, const DescriptorSet& set) {
+                         summary.add(set);
+                         if (!writer) return;
+                         row_index.resize(part.size());
+                         row_angle.resize(part.size());
+                         for (std::size_t q = 0; q < part.size(); ++q) {
+                           row_index[q] = cloud.original_index(part[q].point);
+                           row_angle[q] = static_cast<float>(part[q].angle_rad / kRadiansPerDegree);
+                         }
+                         writer->write(set, {row_index, row_angle});
+                       });
   if (writer) writer->finish();
   if (file.is_open()) {
     file.close();
@@ -263,7 +314,7 @@ int run_describe(const DescribeOptions& o) {
   }
   // .csv and .npy cannot hold the parameters (nor .npy the rows' points): they go beside.
   std::string sidecar;
-  if (file_output && (*format == DescriptorFormat::csv || *format == DescriptorFormat::npy)) {
+  if (file_output && (format == DescriptorFormat::csv || format == DescriptorFormat::npy)) {
     sidecar = sidecar_path(o.out);
     std::ofstream side(sidecar, std::ios::binary | std::ios::trunc);
     side << writer->sidecar_json(std::filesystem::path(o.out).filename().string());
@@ -272,24 +323,8 @@ int run_describe(const DescribeOptions& o) {
   }
   const double total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (progress) progress->finish();
-
-  std::cerr << "descriptors: " << queries.size() << " × " << dim << " (" << to_string(params.method)
-            << (params.method == DescriptorMethod::dch ? ", preset " + o.preset : std::string())
-            << ", radius " << params.baseline.radius_m << " m) computed in " << compute_seconds
-            << " s = "
-            << static_cast<long long>(static_cast<double>(queries.size()) /
-                                      std::max(compute_seconds, 1e-9))
-            << " per second";
-  if (writer) std::cerr << "; written in " << total_seconds - compute_seconds << " s";
-  std::cerr << '\n';
-  if (const std::size_t invalid = queries.size() - summary.valid; invalid > 0) {
-    std::cerr << "invalid: " << invalid << " of " << queries.size();
-    for (int s = 1; s < kDescriptorStatusCount; ++s)
-      if (const std::size_t c = summary.by_status[s])
-        std::cerr << ", " << c << ' ' << to_string(static_cast<DescriptorStatus>(s));
-    std::cerr << " (written as NaN / null)\n";
-  }
+  report_computation(o, params, queries.size(), dim, summary, compute_seconds,
+                     writer ? std::optional(total_seconds - compute_seconds) : std::nullopt);
   if (o.summary_only)
     print_summary(std::cout, summary, params);
   else if (file_output)

@@ -140,10 +140,9 @@ nlohmann::json shard_configuration(const SweepOptions& o, const std::vector<Pape
           {"angle_sets", angle_sets}};
 }
 
-int run_sweep_command(const SweepOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
-  std::optional<SweepShard> shard;
-  if (!o.shard.empty()) shard = parse_shard(o.shard);  // (checked, with --out, by the parser)
+// The sweeps the options ask for: the paper's (both angle sets; its objects or --object's in
+// their resting poses), or --object's in --pose's orientations with one angle set.
+std::vector<PaperSweep> sweep_jobs(const SweepOptions& o) {
   std::vector<PaperSweep> jobs;
   if (o.paper || o.scaled) {
     PaperSweepOptions paper;
@@ -177,6 +176,26 @@ int run_sweep_command(const SweepOptions& o) {
                                                 std::vector<int>(poses.size(), o.points)));
     jobs.push_back(std::move(job));
   }
+  return jobs;
+}
+
+// One angle set's plan on stderr: its attempts, and each pose's points and coverage.
+void print_plan(const std::string& angle_set, const SweepPlan& plan) {
+  std::cerr << "angle set " << angle_set << ": " << plan.attempts.size() << " attempts on "
+            << plan.poses.size() << " poses";
+  for (const PlannedPose& pose : plan.poses)
+    std::fprintf(stderr,
+                 "\n  %s %s: %zu points seen, %zu grasp points, coverage max %.3f m, p95 %.3f m",
+                 pose.object.c_str(), pose.pose_name.c_str(), pose.cloud_points, pose.grasp_points,
+                 pose.coverage.max_m, pose.coverage.p95_m);
+  std::cerr << '\n';
+}
+
+int run_sweep_command(const SweepOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<SweepShard> shard;
+  if (!o.shard.empty()) shard = parse_shard(o.shard);  // (checked, with --out, by the parser)
+  std::vector<PaperSweep> jobs = sweep_jobs(o);
 
   // A manifest left by an earlier run of this shard would vouch for the records being replaced.
   if (shard) std::filesystem::remove(shard_manifest_path(o.out));
@@ -205,14 +224,7 @@ int run_sweep_command(const SweepOptions& o) {
     if (&job == &jobs.front()) first_plan = plan;
     planning_s += since(planning_start);
     if (shard) plan_hash = sweep_digest(job.config, job.angle_set_name, plan, plan_hash);
-    std::cerr << "angle set " << job.angle_set_name << ": " << plan.attempts.size()
-              << " attempts on " << plan.poses.size() << " poses";
-    for (const PlannedPose& pose : plan.poses)
-      std::fprintf(stderr,
-                   "\n  %s %s: %zu points seen, %zu grasp points, coverage max %.3f m, p95 %.3f m",
-                   pose.object.c_str(), pose.pose_name.c_str(), pose.cloud_points,
-                   pose.grasp_points, pose.coverage.max_m, pose.coverage.p95_m);
-    std::cerr << '\n';
+    print_plan(job.angle_set_name, plan);
     std::unique_ptr<ProgressBar> bar;
     SweepCallbacks callbacks;
     if (isatty(STDERR_FILENO)) {

@@ -93,6 +93,28 @@ ParamSpec rest_poses_spec() {
                       "dropping it 32 times)"),
                 1, 16);
 }
+ParamSpec folds_spec() {
+  return ranged(param("folds", T::integer, "cross-validation folds"), 2, 100);
+}
+ParamSpec grid_spec() {
+  return choice(param("grid", T::string, "C and gamma grid"), {"authors", "extended"});
+}
+
+// A paper sweep.start request: the protocol of the paper's data set on these objects.
+SweepRequest paper_sweep(const std::string& object_set, bool scaled,
+                         std::vector<std::string> objects, int rest_poses, std::uint64_t seed,
+                         const json& physics) {
+  SweepRequest s;
+  s.paper = true;
+  s.object_set = object_set;
+  s.scaled = scaled;
+  s.paper_objects = std::move(objects);
+  s.rest_poses = rest_poses;
+  s.seed = seed;
+  s.physics = physics;
+  return s;
+}
+
 ParamSpec physics_spec() {
   return param("physics", T::object, "overrides of the simulation parameters (see README)");
 }
@@ -167,10 +189,8 @@ const RequestTable<ExperimentRequest>& experiment_request_table() {
       request_field<&R::rows>(
           array_of(param("rows", T::array, "feature rows (default all: dch, shot, spin, fpfh, …)"),
                    T::string, 1, 8)),
-      request_field<&R::folds>(
-          ranged(param("folds", T::integer, "cross-validation folds"), 2, 100)),
-      request_field<&R::grid>(
-          choice(param("grid", T::string, "C and gamma grid"), {"authors", "extended"})),
+      request_field<&R::folds>(folds_spec()),
+      request_field<&R::grid>(grid_spec()),
       request_field<&R::bootstrap>(
           ranged(param("bootstrap", T::integer, "bootstrap resamples"), 1, 100000)),
       request_field<&R::report>(
@@ -204,40 +224,24 @@ const RequestTable<BenchmarkRequest>& benchmark_request_table() {
       request_field<&R::friction_cone_deg>(ranged(
           param("friction_cone_deg", T::number, "antipodal: friction cone half-angle"), 1, 89)),
       request_field<&R::seed>(seed_spec("sampling, random planner and folds seed")),
-      request_field<&R::folds>(
-          ranged(param("folds", T::integer, "cross-validation folds"), 2, 100)),
-      request_field<&R::grid>(
-          choice(param("grid", T::string, "C and gamma grid"), {"authors", "extended"})),
+      request_field<&R::folds>(folds_spec()),
+      request_field<&R::grid>(grid_spec()),
       request_field<&R::physics>(physics_spec()),
   };
   return table;
 }
 
 SweepRequest benchmark_training_sweep(const BenchmarkRequest& b) {
-  SweepRequest s;
-  s.paper = true;
-  s.object_set = b.object_set;
-  s.scaled = b.scaled;
-  s.paper_objects = b.train;
-  s.rest_poses = b.rest_poses;
-  s.seed = b.seed;
-  s.physics = b.physics;
-  return s;
+  return paper_sweep(b.object_set, b.scaled, b.train, b.rest_poses, b.seed, b.physics);
 }
 
 SweepRequest experiment_sweep(const ExperimentRequest& e) {
-  SweepRequest s;
-  s.paper = true;
-  s.object_set = e.object_set;
-  s.scaled = e.scaled;
-  s.paper_objects = e.leave_one_out.empty() ? e.train : e.leave_one_out;
+  std::vector<std::string> objects = e.leave_one_out.empty() ? e.train : e.leave_one_out;
   for (const std::string& object : e.test)
-    if (std::find(s.paper_objects.begin(), s.paper_objects.end(), object) == s.paper_objects.end())
-      s.paper_objects.push_back(object);
-  s.rest_poses = e.rest_poses;
-  s.seed = e.seed;
+    if (std::find(objects.begin(), objects.end(), object) == objects.end())
+      objects.push_back(object);
+  SweepRequest s = paper_sweep(e.object_set, e.scaled, objects, e.rest_poses, e.seed, e.physics);
   s.noise = e.noise;
-  s.physics = e.physics;
   s.smoothing = e.smoothing;
   return s;
 }

@@ -269,17 +269,22 @@ class Client:
         """model.list: every classifier a finished experiment trained."""
         return self.call("model.list")["models"]
 
-    def plan(self, model, object_id, points=None, angles_deg=None, top_k=3, all_points=False):
+    def plan(self, model, object_id, points=None, angles_deg=None, top_k=3, all_points=False,
+             coordinates=None):
         """grasp.plan: a trained model's scores for candidate grasps (points × rolls) on a cloud
         object, and the best top_k as {point, angle_deg, score, position, approach}. `points` are
-        file indices, as in descriptors(); all_points=True makes every point a candidate."""
-        params = {"model": model, "object": object_id, "top_k": top_k}
+        file indices, as in descriptors() (a list or a NumPy array); `coordinates` x, y, z per
+        candidate ([[x, y, z], …] or an n × 3 array: the nearest cloud point is used);
+        all_points=True makes every point a candidate."""
+        params = {"model": model, "object": object_id, "top_k": int(top_k)}
         if all_points:
             params["all_points"] = True
-        else:
-            params["points"] = list(points)
+        if points is not None:
+            params["points"] = [int(p) for p in points]
+        if coordinates is not None:
+            params["coordinates"] = [float(v) for v in _flatten(coordinates)]
         if angles_deg is not None:
-            params["angles_deg"] = list(angles_deg)
+            params["angles_deg"] = [float(a) for a in angles_deg]
         return self.call("grasp.plan", **params)
 
     def job_status(self, job):

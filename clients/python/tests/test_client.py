@@ -235,6 +235,16 @@ class ClientTest(unittest.TestCase):
             again = c.plan(models[0], cloud, [best[0]["point"]], angles_deg=[best[0]["angle_deg"]])
             self.assertEqual(again["best"][0]["score"], best[0]["score"])
             self.assertEqual(again["best"][0]["position"], best[0]["position"])
+            # NumPy arrays are taken wherever lists are, and a position names its nearest point.
+            if graspd.client._np is not None:
+                np = graspd.client._np
+                by_array = c.plan(models[0], cloud, np.array([best[0]["point"]], dtype=np.int64),
+                                  angles_deg=np.array([best[0]["angle_deg"]]))
+                self.assertEqual(by_array["best"][0]["score"], best[0]["score"])
+                by_position = c.plan(models[0], cloud,
+                                     coordinates=np.array([best[0]["position"]], dtype=np.float64),
+                                     angles_deg=[best[0]["angle_deg"]])
+                self.assertEqual(by_position["best"][0]["position"], best[0]["position"])
 
 
 if __name__ == "__main__":

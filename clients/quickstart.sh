@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # quickstart.sh — the paper's experiment through the server, as the design intends: starts
 # `graspd serve` on a data directory (default: ./graspd-data), runs the experiment as a job with
-# graspctl (its progress on a terminal), prints the AUC table and where the report is, and stops
-# the server. Extra arguments go to `graspctl experiment` (for example --scaled or --rows dch,spin).
+# graspctl (its progress on a terminal), prints the question, the AUC table, the answer and where
+# the report is, and stops the server. It runs the scaled configuration (2475 attempts, the data
+# that can answer the question; 3-6 minutes on 2 cores); --paper runs the paper-size one (342
+# attempts, printed with its caution). Other arguments go to `graspctl experiment` (for example
+# --rows dch,spin or --seed 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DATA_DIR="${GRASPD_DATA_DIR:-$PWD/graspd-data}"
@@ -15,4 +18,13 @@ for _ in $(seq 600); do
   kill -0 $server 2>/dev/null || { cat "$DATA_DIR/quickstart-server.log" >&2; exit 1; }
   sleep 0.1
 done
-build/clients/graspctl --data-dir "$DATA_DIR" experiment "$@"
+args=()
+configuration=(--scaled)
+for a in "$@"; do
+  case "$a" in
+    --paper) configuration=() ;;
+    --scaled) ;;
+    *) args+=("$a") ;;
+  esac
+done
+build/clients/graspctl --data-dir "$DATA_DIR" experiment "${configuration[@]}" "${args[@]}"

@@ -1,5 +1,6 @@
-// methods_jobs.cpp — the method table's entries for sweep.start and experiment.start (their
-// parameters are the request tables of requests.h), experiment.results and the job.* methods.
+// methods_jobs.cpp — the method table's entries for sweep.start, experiment.start and
+// benchmark.start (their parameters are the request tables of requests.h), experiment.results,
+// benchmark.results and the job.* methods.
 #include <string>
 
 #include "proto/method_groups.h"
@@ -33,6 +34,19 @@ void job_methods(std::vector<MethodSpec>& m) {
                               {"models", "array"},
                               {"model_sha256", "object"},
                               {"notes", "array"}}),
+               {kNotFound, kConflict},
+               false});
+  m.push_back(
+      {"benchmark.start",
+       "start the closed-loop benchmark as a job: models trained, every planner's picks executed",
+       with_submit_params(request_params(benchmark_request_table())),
+       object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
+       {kLimit, kConflict, kStopping},
+       false});
+  m.push_back({"benchmark.results",
+               "a finished benchmark's results (success@1 and @k per planner) and notes",
+               {job_id()},
+               object_schema({{"job", "string"}, {"results", "object"}, {"notes", "array"}}),
                {kNotFound, kConflict},
                false});
   m.push_back({"job.status",

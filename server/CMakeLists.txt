@@ -84,6 +84,7 @@ add_library(graspd_daemon
   daemon/stored_object.cpp
   daemon/sweep_job.cpp
   daemon/experiment_job.cpp
+  daemon/benchmark_job.cpp
   daemon/task_pool.cpp
 )
 graspd_layer_includes(graspd_daemon server)

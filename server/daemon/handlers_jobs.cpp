@@ -1,4 +1,5 @@
-// handlers_jobs.cpp — sweep.start, experiment.start and .results, and the job.* methods: the
+// handlers_jobs.cpp — sweep.start, experiment.start and .results, benchmark.start and .results,
+// and the job.* methods: the
 // wire form of jobs (job_manager.h does the work and knows nothing of it), including the
 // job.progress notification its subscribers are sent.
 #include <spdlog/spdlog.h>
@@ -59,12 +60,14 @@ json results_json(JobRecords page) {
           {"next_offset", more ? json(last + 1) : json(nullptr)}};
 }
 
-// An experiment's outcome is its last record (experiment_job.h).
-json experiment_outcome(Services& s, const std::string& id) {
+// An experiment's or a benchmark's outcome is its last record (experiment_job.h,
+// benchmark_job.h).
+json job_outcome(Services& s, const std::string& id, JobKind kind) {
   const JobStatus status = s.jobs.status(id);
-  if (status.kind != JobKind::experiment)
+  if (status.kind != kind)
     throw RpcError(ErrorCode::invalid_params,
-                   id + " is a " + to_string(status.kind) + " job, not an experiment");
+                   id + " is a " + to_string(status.kind) + " job, not " +
+                       (kind == JobKind::experiment ? "an " : "a ") + to_string(kind));
   if (status.state != JobState::succeeded)
     throw RpcError(
         ErrorCode::conflict,
@@ -106,7 +109,11 @@ void add_job_handlers(HandlerTable& table, Services& s) {
   table["sweep.start"] = starter(JobKind::sweep);
   table["experiment.start"] = starter(JobKind::experiment);
   table["experiment.results"] = [&s](const json& p, ClientSession&) {
-    return experiment_outcome(s, p["job"]);
+    return job_outcome(s, p["job"], JobKind::experiment);
+  };
+  table["benchmark.start"] = starter(JobKind::benchmark);
+  table["benchmark.results"] = [&s](const json& p, ClientSession&) {
+    return job_outcome(s, p["job"], JobKind::benchmark);
   };
   table["job.status"] = [&s](const json& p, ClientSession&) {
     return status_json(s.jobs.status(p["job"]));

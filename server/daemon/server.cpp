@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "core/common/confined_dir.h"
+#include "server/daemon/benchmark_job.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/experiment_job.h"
 #include "server/daemon/network.h"
@@ -128,8 +129,15 @@ int run_server(ServerConfig config) {
       database, pool,
       [&objects, &pool, limits = config.limits](
           JobKind kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
-        if (kind == JobKind::sweep) return make_sweep_job(params, objects, pool, limits);
-        return make_experiment_job(params, objects, pool, limits);
+        switch (kind) {
+          case JobKind::sweep:
+            return make_sweep_job(params, objects, pool, limits);
+          case JobKind::experiment:
+            return make_experiment_job(params, objects, pool, limits);
+          case JobKind::benchmark:
+            return make_benchmark_job(params, objects, pool);
+        }
+        return nullptr;
       },
       config.limits.max_queued_jobs);
   Services services{config, objects, jobs, pool, log};

@@ -28,12 +28,12 @@ double seconds_since(Clock::time_point start) {
 PaperSweep four_roll_sweep(const proto::BenchmarkRequest& request,
                            const std::vector<std::string>& objects, bool scaled,
                            const std::string& objects_dir, const std::string& cache_dir,
-                           std::vector<std::string>* notes) {
+                           bool confined, std::vector<std::string>* notes) {
   proto::SweepRequest sweep = proto::benchmark_training_sweep(request);
   sweep.paper_objects = objects;
   sweep.scaled = scaled;
   std::vector<PaperSweep> sweeps =
-      paper_sweeps(paper_sweep_options(sweep, objects_dir, cache_dir), notes);
+      paper_sweeps(paper_sweep_options(sweep, objects_dir, cache_dir, confined), notes);
   configure_sweeps(sweeps, sweep);
   sweeps.resize(1);  // "4": the rolls 0, 45, 90, 135
   return std::move(sweeps.front());
@@ -43,7 +43,7 @@ PaperSweep four_roll_sweep(const proto::BenchmarkRequest& request,
 std::map<std::string, SvmModel> train_models(const proto::BenchmarkRequest& request,
                                              const std::vector<AngleSetData>& data,
                                              const std::vector<std::string>& train_objects,
-                                             int threads) {
+                                             int threads, StopFlag stop) {
   ExperimentOptions options;
   options.train_objects = train_objects;
   options.rows = request.rows;
@@ -53,7 +53,7 @@ std::map<std::string, SvmModel> train_models(const proto::BenchmarkRequest& requ
   const std::optional<SvmGrid> grid = svm_grid_named(request.grid);
   if (!grid) throw std::invalid_argument("'grid' must be \"authors\" or \"extended\"");
   options.search.grid = *grid;
-  ExperimentCache cache(threads);
+  ExperimentCache cache(threads, stop);
   std::map<std::string, SvmModel> models;
   for (const std::string& row : request.rows) {
     const ValidColumns train =
@@ -131,7 +131,8 @@ void add_fold(BenchmarkResult& whole, BenchmarkResult fold) {
 
 BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
                               const std::string& objects_dir, const std::string& cache_dir,
-                              int threads, std::vector<std::string>* notes) {
+                              int threads, std::vector<std::string>* notes, StopFlag stop,
+                              bool confined) {
   if (!request.leave_one_out.empty()) {
     if (!request.train.empty() || !request.test.empty())
       throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
@@ -143,12 +144,13 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
       throw std::invalid_argument("'leave_one_out' needs at least two objects");
     BenchmarkResult whole;
     for (const std::string& held_out : members) {
+      throw_if_stopped(stop);
       proto::BenchmarkRequest fold = request;
       fold.leave_one_out.clear();
       fold.test = {held_out};
       for (const std::string& other : members)
         if (other != held_out) fold.train.push_back(other);
-      add_fold(whole, run_benchmark(fold, objects_dir, cache_dir, threads, notes));
+      add_fold(whole, run_benchmark(fold, objects_dir, cache_dir, threads, notes, stop, confined));
     }
     whole.train_objects = whole.test_objects;  // each trained on all the others
     return whole;
@@ -167,20 +169,28 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
 
   const auto training_start = Clock::now();
   std::vector<PaperSweep> training{
-      four_roll_sweep(request, train, request.scaled, objects_dir, cache_dir, notes)};
+      four_roll_sweep(request, train, request.scaled, objects_dir, cache_dir, confined, notes)};
   for (const SweepObject& o : training.front().config.objects)
     result.train_objects.push_back(o.object->name);
-  std::vector<AngleSetData> data = collect_grasp_data(training, threads);
+  GraspDataCallbacks stoppable;
+  stoppable.cancel = stop;
+  std::vector<AngleSetData> data;
+  try {
+    data = collect_grasp_data(training, threads, stoppable);
+  } catch (const std::runtime_error&) {
+    throw_if_stopped(stop);  // a cancel says Cancelled; anything else is what it was
+    throw;
+  }
   result.training_attempts = data.front().records.size();
   for (const GraspRecord& r : data.front().records)
     result.training_executed += r.outcome != GraspOutcome::unfeasible;
   const std::map<std::string, SvmModel> models =
-      train_models(request, data, result.train_objects, threads);
+      train_models(request, data, result.train_objects, threads, stop);
   result.training_s = seconds_since(training_start);
 
   const auto test_start = Clock::now();
   PaperSweep candidates =
-      four_roll_sweep(request, test, request.scaled, objects_dir, cache_dir, notes);
+      four_roll_sweep(request, test, request.scaled, objects_dir, cache_dir, confined, notes);
   SweepConfig& config = candidates.config;
   config.sampler = GraspSampler::kmeans;
   for (SweepObject& o : config.objects) {
@@ -188,7 +198,10 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
     o.points_per_pose.assign(o.start_orientations.size(), request.candidate_points);
   }
   const SweepPlan plan = plan_sweep(config, threads);
-  const std::vector<std::optional<GraspRecord>> records = run_sweep(plan, threads);
+  SweepCallbacks sweep_callbacks;
+  sweep_callbacks.cancel = stop;
+  const std::vector<std::optional<GraspRecord>> records = run_sweep(plan, threads, sweep_callbacks);
+  throw_if_stopped(stop);
 
   AntipodalParams antipodal;
   antipodal.friction_cone_deg = request.friction_cone_deg;
@@ -196,6 +209,7 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
   antipodal.finger_length_m = plan.physics.finger_length_m;
   antipodal.grasp_depth_m = plan.physics.grasp_depth_m;
   for (std::size_t p = 0, first = 0; p < plan.poses.size(); ++p) {
+    throw_if_stopped(stop);
     std::size_t end = first;
     while (end < plan.attempts.size() && plan.attempt_pose[end] == p) ++end;
     const std::vector<GraspInput> inputs(plan.attempts.begin() + static_cast<long>(first),

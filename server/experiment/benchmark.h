@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/cancellation.h"
 #include "proto/requests.h"
 
 namespace graspd {
@@ -67,9 +68,13 @@ struct BenchmarkResult {
 // Throws std::invalid_argument for an unknown row, a test object also trained on, or an
 // object that cannot be loaded (naming it); passes on what learning throws (one class only).
 // `notes` (optional) receives the objects' warnings and resting-pose surveys.
+// `confined` (the server): objects must lie in objects_dir, meshes included
+// (paper_sweep_options). With `stop`, throws Cancelled (core/common/cancellation.h) between
+// attempts, trainings and poses once it is set.
 BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
                               const std::string& objects_dir, const std::string& cache_dir,
-                              int threads, std::vector<std::string>* notes = nullptr);
+                              int threads, std::vector<std::string>* notes = nullptr,
+                              StopFlag stop = nullptr, bool confined = false);
 
 // The result as JSON: settings, poses, and per planner the tallies with their intervals and
 // the planning times.

@@ -8,7 +8,7 @@ target_compile_options(graspd_client PRIVATE ${GRASPD_WARNINGS})
 
 add_executable(graspctl graspctl/main.cpp graspctl/client_session.cpp
   graspctl/server_commands.cpp graspctl/object_commands.cpp graspctl/job_commands.cpp
-  graspctl/experiment_command.cpp)
+  graspctl/experiment_command.cpp graspctl/benchmark_command.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client graspd_proto_flags CLI11::CLI11)
 target_compile_options(graspctl PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(graspctl <CLI/CLI.hpp> <nlohmann/json.hpp>)

@@ -29,6 +29,9 @@ void add_job_commands(CLI::App& app, const Options& options, Action& action);
 // experiment: start the paper's experiment, follow it, print its AUC table and the report.
 void add_experiment_command(CLI::App& app, const Options& options, Action& action);
 
+// benchmark: start the closed-loop benchmark, follow it, print success@k per planner.
+void add_benchmark_command(CLI::App& app, const Options& options, Action& action);
+
 // models (model.list) and plan (grasp.plan: a trained model as a planner).
 void add_model_commands(CLI::App& app, const Options& options, Action& action);
 

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   add_object_commands(app, o, action);
   add_job_commands(app, o, action);
   add_experiment_command(app, o, action);
+  add_benchmark_command(app, o, action);
   add_model_commands(app, o, action);
 
   if (argc == 2 && std::string(argv[1]) == "help") {

@@ -294,6 +294,12 @@ TEST(BenchmarkJob, GivesTheCommandsResultsAndACancelEndsIt) {
     for (auto& [name, planner] : (*result)["planners"].items()) planner.erase("planning_s");
   EXPECT_EQ(served["results"], in_process);
   EXPECT_TRUE(served["results"]["planners"].contains("antipodal+model:roll"));
+  // graspctl runs it too and prints its table.
+  const auto [ctl_code, ctl_out] = run_command(std::string(GRASPCTL_BINARY) + " --data-dir " + dir +
+                                               " benchmark --rows roll --k 2 --candidate-points 8");
+  ASSERT_EQ(ctl_code, 0) << ctl_out;
+  EXPECT_NE(ctl_out.find("success@2"), std::string::npos) << ctl_out;
+  EXPECT_NE(ctl_out.find("best candidate"), std::string::npos) << ctl_out;
 
   const std::string long_job =
       c.call("benchmark.start", {{"rows", {"dch"}}, {"candidate_points", 200}})["job"];

@@ -260,6 +260,17 @@ class Client:
         parameters("experiment.start") lists what it takes, with the server's defaults."""
         return self.call("experiment.start", **params)["job"]
 
+    def start_benchmark(self, **params):
+        """benchmark.start (the closed-loop benchmark as a job); returns the job id.
+        parameters("benchmark.start") lists what it takes: train, test or leave_one_out, rows,
+        k, candidate_points, ..."""
+        return self.call("benchmark.start", **params)["job"]
+
+    def benchmark_results(self, job):
+        """benchmark.results of a finished benchmark: {results, notes}; results["planners"]
+        has each planner's success_at_1 and success_at_k with their Wilson intervals."""
+        return self.call("benchmark.results", job=job)
+
     def experiment_results(self, job):
         """experiment.results of a finished experiment: {results, report_dir, models, notes};
         `results` is the report's results.json."""

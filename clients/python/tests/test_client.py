@@ -198,6 +198,20 @@ class ClientTest(unittest.TestCase):
         finally:
             shutil.rmtree(out_dir, ignore_errors=True)
 
+    def test_benchmark_job(self):
+        with self.client() as c:
+            job = c.start_benchmark(rows=["roll"], k=1, candidate_points=4)
+            self.assertEqual(c.wait(job, timeout=300 * SCALE)["state"], "succeeded")
+            results = c.benchmark_results(job)["results"]
+            self.assertEqual(results["test_objects"], ["hammer"])
+            planners = results["planners"]
+            for name in ("random", "antipodal", "model:roll", "antipodal+model:roll",
+                         "best candidate"):
+                self.assertIn(name, planners)
+                self.assertEqual(planners[name]["picks"], len(results["poses"]))
+            self.assertLessEqual(planners["model:roll"]["top_successes"],
+                                 planners["best candidate"]["top_successes"])
+
     def test_experiment_batch(self):
         examples = os.path.join(HERE, "..", "examples")
         run = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"), "--data-dir",

@@ -6,7 +6,7 @@
 # defined, linking the instrumented libraries they exercise. In the normal build, the sanitizer suite
 # is a sub-build of this same tree with clang, -fsanitize=address,undefined and GRASPD_FUZZ, in
 # build/sanitize, built after everything else; ctest then runs each fuzzer for a bounded time on
-# its seed corpus and regressions, and core_tests and proto_tests as built there.
+# its seed corpus and regressions, and proto_tests as built there.
 if(GRASPD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "GRASPD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
@@ -57,8 +57,10 @@ find_program(GRASPD_CLANG clang REQUIRED)
 
 include(ExternalProject)
 set(sanitize_dir ${CMAKE_BINARY_DIR}/sanitize)
+# core_tests under ASan (about 2.5 minutes of CI's build and test time) is left to
+# sanitize_all.sh, which runs every suite: CI keeps to well under 40 minutes on 2 cores.
 set(sanitized_targets fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_files
-  fuzz_shard_manifest core_tests proto_tests)
+  fuzz_shard_manifest proto_tests)
 set(build_targets)
 foreach(target ${sanitized_targets})
   list(APPEND build_targets --target ${target})
@@ -95,12 +97,8 @@ foreach(fuzzer fuzz_request_line fuzz_cloud_readers fuzz_mesh_reader fuzz_model_
       ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/artifacts ${fuzz_runs_${fuzzer}})
   set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 300 ENVIRONMENT "${sanitizer_env}")
 endforeach()
-# Four whole-cloud DCH tests take 40-180 s each under ASan on 2 cores; CI leaves them to
-# sanitize_all.sh, which runs everything.
-set(sanitized_filter_core_tests "-DchGeometry.EffectorFrameAlongMinusYEqualsTheGlobalPreset:\
-Presets/DchThreads.*:DchKernel.FusedNineBinPathAgreesWithTheGenericPath")
 set(sanitized_filter_proto_tests "*")
-foreach(suite core_tests proto_tests)
+foreach(suite proto_tests)
   add_test(NAME sanitized.${suite} COMMAND ${sanitize_dir}/tests/${suite} --gtest_brief=1
     --gtest_filter=${sanitized_filter_${suite}})
   set_tests_properties(sanitized.${suite} PROPERTIES TIMEOUT 900 ENVIRONMENT "${sanitizer_env}")

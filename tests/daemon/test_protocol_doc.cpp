@@ -183,8 +183,7 @@ TEST(ProtocolDoc, EveryExampleGetsTheDocumentedAnswer) {
   // finished experiment's or benchmark's results and models are not part of the documented
   // session; the jobs' own tests check those).
   for (const proto::MethodSpec& m : server::served_methods())
-    if (m.name != "experiment.results" && m.name != "benchmark.results" &&
-        m.name != "grasp.plan") {
+    if (m.name != "experiment.results" && m.name != "benchmark.results" && m.name != "grasp.plan") {
       EXPECT_GT(checked[m.name], 0) << m.name << ": no example result was checked";
     }
 }

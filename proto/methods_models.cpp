@@ -38,7 +38,8 @@ void model_methods(std::vector<MethodSpec>& m) {
                       {"count", "integer"},
                       {"points", "array"},
                       {"scores", "array"},
-                      {"best", "array"}}),
+                      {"best", "array"},
+                      {"warnings?", "array"}}),
        {kNotFound, kLimit, kConflict, kPath},
        true});
 }

@@ -206,6 +206,8 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
         p["points"] = args->points;
       if (!args->angles.empty()) p["angles_deg"] = args->angles;
       emit(o, open(o)->call("grasp.plan", p), [](const json& r) {
+        for (const json& warning : r.value("warnings", json::array()))
+          std::printf("warning: %s\n", warning.get<std::string>().c_str());
         std::printf("%zu candidates scored with %s (%s); best first:\n",
                     r["count"].get<std::size_t>(), r.value("model", "").c_str(),
                     r.value("row", "").c_str());

@@ -11,6 +11,7 @@
 
 #include "core/common/sha256.h"
 #include "core/learning/svm_classifier.h"
+#include "core/search/neighbour_counts.h"
 #include "server/daemon/cloud_points.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/report_folders.h"
@@ -175,9 +176,16 @@ json plan(Services& s, const json& p) {
                       {"position", triple(cloud.points.col(q.point))},
                       {"approach", triple(-q.normal)}});
   }
-  return {{"model", entry["model"]}, {"object", object->id}, {"row", entry["row"]},
-          {"count", queries.size()}, {"points", points},     {"scores", scores},
-          {"best", ranked}};
+  json out = {{"model", entry["model"]}, {"object", object->id}, {"row", entry["row"]},
+              {"count", queries.size()}, {"points", points},     {"scores", scores},
+              {"best", ranked}};
+  // The models' features use a 3 cm support: a cloud in millimetres gets scores that mean
+  // nothing, and positions a thousand times too far. Said as descriptor.compute says it.
+  if (const std::string warning = radius_scale_warning(
+          cloud, object->neighbour_counts(static_cast<float>(feature_support_radius_m())));
+      !warning.empty())
+    out["warnings"] = json::array({warning});
+  return out;
 }
 
 }  // namespace

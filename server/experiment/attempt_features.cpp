@@ -68,6 +68,10 @@ bool is_feature_row(const std::string& name) {
   return parse_feature_row(name).has_value();
 }
 
+double feature_support_radius_m() {
+  return dch_preset("schulz2017-grasp").radius_m;
+}
+
 Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double roll_deg) {
   return effector_axes(normal, roll_deg).col(2);
 }

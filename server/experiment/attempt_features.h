@@ -66,6 +66,9 @@ struct GraspQuery {
 DescriptorSet grasp_features(const PointCloud& cloud, const std::vector<GraspQuery>& queries,
                              const std::string& row, int threads = 0);
 
+// The support radius of every feature row's descriptor (the schulz2017-grasp preset's), metres.
+double feature_support_radius_m();
+
 // The gripper's Z axis for a grasp at `normal` with `roll_deg` (the effector frame's reference
 // axis: effector_axes' third column), in the normal's frame.
 Eigen::Vector3f effector_reference_axis(const Eigen::Vector3f& normal, double roll_deg);

@@ -139,6 +139,19 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
   ASSERT_EQ(nan_plan["scores"].size(), 4u * 225u);
   for (std::size_t k = 0; k < nan_plan["scores"].size(); ++k)
     EXPECT_EQ(nan_plan["scores"][k].is_null(), k / 4 == 7) << k;
+  EXPECT_FALSE(nan_plan.contains("warnings")) << nan_plan["warnings"].dump();
+  // The same plate in millimetres: planned, and said to be at the wrong scale.
+  std::vector<float> millimetres = grid_points;
+  for (float& v : millimetres) v *= 1000.0f;
+  const std::string mm_plate =
+      c.call("object.submit", {{"type", "cloud"},
+                               {"points_base64", proto::encode_float32(millimetres)},
+                               {"normals_base64", proto::encode_float32(grid_normals)}})["id"];
+  const json mm_plan =
+      c.call("grasp.plan", {{"model", "job-1/4_dch"}, {"object", mm_plate}, {"all_points", true}});
+  ASSERT_TRUE(mm_plan.contains("warnings")) << mm_plan.dump().substr(0, 300);
+  EXPECT_NE(mm_plan["warnings"][0].get<std::string>().find("millimetres"), std::string::npos)
+      << mm_plan["warnings"];
 
   // graspctl shows it as a user would see it.
   const auto [ctl_code, ctl_out] =

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "proto/jsonrpc.h"
 #include "proto/request_table.h"
+#include "proto/schema.h"
 
 namespace CLI {
 class App;
@@ -48,5 +50,22 @@ class RequestFlags {
 
 // "--object-set" for object_set.
 std::string flag_of(const std::string& param_name);
+
+// `params` checked as a server checks the request's (the method table's rules, under the name
+// `method`), then read into the struct: for commands that run a request in-process. Throws
+// std::invalid_argument with the server's words.
+template <class Request>
+Request checked_request(const RequestTable<Request>& table, const nlohmann::json& params,
+                        const std::string& method) {
+  MethodSpec spec;
+  spec.name = method;
+  spec.params = request_params(table);
+  try {
+    validate_params(spec, params);
+    return request_from_json(table, params);
+  } catch (const RpcError& e) {
+    throw std::invalid_argument(e.message());
+  }
+}
 
 }  // namespace graspd::proto

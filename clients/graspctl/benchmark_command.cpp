@@ -63,19 +63,10 @@ void add_benchmark_command(CLI::App& app, const Options& o, Action& action) {
       if (!args->physics.empty()) p["physics"] = physics_overrides(args->physics);
       if (!args->key.empty()) p["client_key"] = args->key;
       auto client = open(o);
-      const json started = client->call("benchmark.start", p);
-      const std::string job = started["job"];
-      if (args->no_wait) {
-        emit(o, started, [&](const json&) {
-          std::printf("%s %s\n", job.c_str(), started.value("state", "").c_str());
-        });
-        return 0;
-      }
-      const json status = follow(*client, job, o.json_output);
-      if (status["state"] != "succeeded") {
-        emit(o, status, print_job);
-        return 4;
-      }
+      int code = 0;
+      const std::string job =
+          start_and_follow(o, *client, "benchmark.start", p, args->no_wait, code);
+      if (job.empty()) return code;
       const json outcome = client->call("benchmark.results", {{"job", job}});
       emit(o, outcome, [&](const json& r) {
         print_benchmark_table(r["results"]);

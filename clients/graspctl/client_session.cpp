@@ -109,4 +109,25 @@ nlohmann::json physics_overrides(const std::vector<std::string>& assignments) {
   return out;
 }
 
+std::string start_and_follow(const Options& o, RpcClient& client, const std::string& start_method,
+                             const json& params, bool no_wait, int& exit_code, json* final_status) {
+  const json started = client.call(start_method, params);
+  const std::string job = started["job"];
+  exit_code = 0;
+  if (no_wait) {
+    emit(o, started, [&](const json&) {
+      std::printf("%s %s\n", job.c_str(), started.value("state", "").c_str());
+    });
+    return "";
+  }
+  const json status = follow(client, job, o.json_output);
+  if (final_status) *final_status = status;
+  if (status["state"] != "succeeded") {
+    emit(o, status, print_job);
+    exit_code = 4;
+    return "";
+  }
+  return job;
+}
+
 }  // namespace graspd::graspctl

@@ -32,6 +32,14 @@ nlohmann::json physics_overrides(const std::vector<std::string>& assignments);
 // status.
 nlohmann::json follow(client::RpcClient& client, const std::string& job, bool quiet);
 
+// Starts a job with `start_method` and, unless `no_wait`, follows it to its end. Returns the job
+// id once it has succeeded; otherwise prints what there is to print (the id and state with
+// no_wait, the final status of a job that did not succeed), sets `exit_code` (0 or 4) and
+// returns "".
+std::string start_and_follow(const Options& o, client::RpcClient& client,
+                             const std::string& start_method, const nlohmann::json& params,
+                             bool no_wait, int& exit_code, nlohmann::json* final_status = nullptr);
+
 // The JSON result with --json, else human(result).
 void emit(const Options& o, const nlohmann::json& result,
           const std::function<void(const nlohmann::json&)>& human);

@@ -129,19 +129,11 @@ void add_experiment_command(CLI::App& app, const Options& o, Action& action) {
       if (!args->key.empty()) p["client_key"] = args->key;
       auto client = open(o);
       const auto start = std::chrono::steady_clock::now();
-      const json started = client->call("experiment.start", p);
-      const std::string job = started["job"];
-      if (args->no_wait) {
-        emit(o, started, [&](const json&) {
-          std::printf("%s %s\n", job.c_str(), started.value("state", "").c_str());
-        });
-        return 0;
-      }
-      const json status = follow(*client, job, o.json_output);
-      if (status["state"] != "succeeded") {
-        emit(o, status, print_job);
-        return 4;
-      }
+      int code = 0;
+      json status;
+      const std::string job =
+          start_and_follow(o, *client, "experiment.start", p, args->no_wait, code, &status);
+      if (job.empty()) return code;
       const json outcome = client->call("experiment.results", {{"job", job}});
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

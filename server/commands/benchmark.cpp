@@ -31,15 +31,7 @@ struct BenchmarkCommandOptions {
 proto::BenchmarkRequest request_of_flags(const BenchmarkCommandOptions& o) {
   nlohmann::json params = o.request_flags.given();
   params["physics"] = o.physics.overrides(physics_fields());
-  proto::MethodSpec method;
-  method.name = "benchmark";
-  method.params = proto::request_params(proto::benchmark_request_table());
-  try {
-    proto::validate_params(method, params);
-    return proto::request_from_json(proto::benchmark_request_table(), params);
-  } catch (const proto::RpcError& e) {
-    throw std::invalid_argument(e.message());
-  }
+  return proto::checked_request(proto::benchmark_request_table(), params, "benchmark");
 }
 
 int run_benchmark_command(const BenchmarkCommandOptions& o) {

@@ -147,15 +147,7 @@ proto::ExperimentRequest request_of_flags(const ExperimentCommandOptions& o) {
     if (o.smooth_radius_m > 0.0) params["smoothing"]["radius_m"] = o.smooth_radius_m;
   }
   params["physics"] = o.physics.overrides(physics_fields());
-  proto::MethodSpec method;
-  method.name = "experiment";
-  method.params = proto::request_params(proto::experiment_request_table());
-  try {
-    proto::validate_params(method, params);
-    return proto::request_from_json(proto::experiment_request_table(), params);
-  } catch (const proto::RpcError& e) {
-    throw std::invalid_argument(e.message());
-  }
+  return proto::checked_request(proto::experiment_request_table(), params, "experiment");
 }
 
 // Every object held out in turn (leave_one_out.h): the pooled table on stdout with the

@@ -11,6 +11,7 @@
 #include "core/geometry/angles.h"
 #include "physics/simulation/bullet_world.h"
 #include "physics/simulation/gripper.h"
+#include "physics/simulation/object_on_support.h"
 
 namespace graspd {
 namespace {
@@ -182,23 +183,18 @@ Eigen::Matrix3f effector_axes(const Eigen::Vector3f& normal, double roll_deg) {
 
 RigidPose settle_object(const SimulatedObject& object, const RigidPose& pose,
                         double support_height_m, const PhysicsParams& params) {
-  bullet::World world(params.gravity_mps2, params.solver_iterations,
-                      params.solver_residual_threshold);
-  world.add_support(support_height_m, params.support_friction);
-  btTransform principal;
-  btRigidBody* body =
-      world.add_object(object.shape, object.mass_kg, object.friction, pose, principal,
-                       object.mass_properties ? &*object.mass_properties : nullptr);
+  bullet::ObjectOnSupport scene(object, pose, support_height_m, params);
+  const btRigidBody* body = scene.body;
   const int steps = steps_for(params.settle_time_s, params.time_step_s);
   const int still_steps = std::max(1, steps_for(0.1, params.time_step_s));
   int still = 0;
   for (int s = 0; s < steps && still < still_steps; ++s) {
-    world.step(params.time_step_s);
+    scene.world.step(params.time_step_s);
     const bool at_rest = body->getLinearVelocity().length() < params.settle_speed_mps &&
                          body->getAngularVelocity().length() < params.settle_spin_radps;
     still = at_rest ? still + 1 : 0;
   }
-  return bullet::from_bt(body->getWorldTransform() * principal.inverse());
+  return scene.pose();
 }
 
 namespace {

@@ -14,7 +14,7 @@
 #include "core/common/parallel.h"
 #include "core/geometry/angles.h"
 #include "physics/objects/object_library.h"
-#include "physics/simulation/bullet_world.h"
+#include "physics/simulation/object_on_support.h"
 
 namespace graspd {
 namespace {
@@ -51,13 +51,8 @@ Drop drop_once(const SimulatedObject& object, const TriangleMesh& mesh, double s
   const RigidPose start = resting_pose(mesh, drop_orientation(params.seed, index), 0.0f, 0.0f,
                                        static_cast<float>(support_height_m),
                                        static_cast<float>(params.drop_clearance_m));
-  bullet::World world(physics.gravity_mps2, physics.solver_iterations,
-                      physics.solver_residual_threshold);
-  world.add_support(support_height_m, physics.support_friction);
-  btTransform principal;
-  btRigidBody* body =
-      world.add_object(object.shape, object.mass_kg, object.friction, start, principal,
-                       object.mass_properties ? &*object.mass_properties : nullptr);
+  bullet::ObjectOnSupport scene(object, start, support_height_m, physics);
+  btRigidBody* body = scene.body;
   body->setRollingFriction(static_cast<btScalar>(params.rolling_friction));
   body->setSpinningFriction(static_cast<btScalar>(params.rolling_friction));
   body->setActivationState(DISABLE_DEACTIVATION);  // "still" is ours to judge, not Bullet's
@@ -66,8 +61,8 @@ Drop drop_once(const SimulatedObject& object, const TriangleMesh& mesh, double s
   const int still_steps = std::max(1, static_cast<int>(std::ceil(kStillFor_s / dt)));
   Drop out;
   for (int s = 0, still = 0; s < steps; ++s) {
-    world.step(dt);
-    const RigidPose now = bullet::from_bt(body->getWorldTransform() * principal.inverse());
+    scene.world.step(dt);
+    const RigidPose now = scene.pose();
     const Eigen::Vector3f centre = now.translation;
     // Off a 4 m table, or wandering: either way not a pose on the table where it was put.
     if (centre.head<2>().norm() > params.max_travel_m ||

@@ -56,6 +56,25 @@ std::optional<std::string> impossible_inertia(const std::optional<MassProperties
   return why.str();
 }
 
+// Where a name or a path points: a stock name's folder, the path itself, or the path inside
+// objects_dir when nothing is there.
+fs::path located(const std::string& name_or_path, const std::string& objects_dir) {
+  if (const auto it = kStockNames.find(name_or_path); it != kStockNames.end())
+    return fs::path(objects_dir) / it->second;
+  const fs::path path = name_or_path;
+  if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
+    return fs::path(objects_dir) / name_or_path;
+  return path;
+}
+
+// The file a model folder is read from when it is a PyBullet one (no model.sdf, one URDF);
+// otherwise `path` itself.
+fs::path model_file(const fs::path& path) {
+  if (fs::is_directory(path) && !fs::exists(path / "model.sdf"))
+    if (const std::optional<fs::path> urdf = only_urdf_in(path)) return *urdf;
+  return path;
+}
+
 bool is_model_folder(const fs::path& folder) {
   return fs::exists(folder / "model.sdf") || only_urdf_in(folder).has_value();
 }
@@ -64,10 +83,8 @@ bool is_model_folder(const fs::path& folder) {
 
 std::vector<std::string> expand_object_set(const std::string& name_or_path,
                                            const std::string& objects_dir) {
-  fs::path path = name_or_path;
   if (kStockNames.count(name_or_path)) return {name_or_path};
-  if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
-    path = fs::path(objects_dir) / name_or_path;
+  const fs::path path = located(name_or_path, objects_dir);
   std::error_code ec;
   if (!fs::is_directory(path, ec) || is_model_folder(path)) return {name_or_path};
   std::vector<std::string> members;
@@ -84,11 +101,7 @@ std::vector<std::string> expand_object_set(const std::string& name_or_path,
 
 std::string object_name_of(const std::string& name_or_path, const std::string& objects_dir) {
   if (kStockNames.count(name_or_path)) return name_or_path;
-  fs::path path = name_or_path;
-  if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
-    path = fs::path(objects_dir) / name_or_path;
-  if (fs::is_directory(path) && !fs::exists(path / "model.sdf"))
-    if (const std::optional<fs::path> urdf = only_urdf_in(path)) return urdf_object_name(*urdf);
+  const fs::path path = model_file(located(name_or_path, objects_dir));
   if (path.extension() == ".urdf") return urdf_object_name(path);
   if (fs::is_directory(path) || path.extension() == ".sdf")
     return read_gazebo_model(path.string()).name;
@@ -98,11 +111,7 @@ std::string object_name_of(const std::string& name_or_path, const std::string& o
 LoadedObject load_object(const std::string& name_or_path, const std::string& objects_dir,
                          const fs::path& confine_to) {
   LoadedObject out;
-  fs::path path = name_or_path;
-  if (const auto it = kStockNames.find(name_or_path); it != kStockNames.end())
-    path = fs::path(objects_dir) / it->second;
-  else if (!fs::exists(path) && fs::exists(fs::path(objects_dir) / name_or_path))
-    path = fs::path(objects_dir) / name_or_path;
+  fs::path path = located(name_or_path, objects_dir);
   if (!fs::exists(path)) {
     if (kStockNames.count(name_or_path))
       throw std::runtime_error(
@@ -114,8 +123,7 @@ LoadedObject load_object(const std::string& name_or_path, const std::string& obj
     throw std::runtime_error("unknown object '" + name_or_path +
                              "': not a file or folder, and not one of " + known);
   }
-  if (fs::is_directory(path) && !fs::exists(path / "model.sdf"))
-    if (const std::optional<fs::path> urdf = only_urdf_in(path)) path = *urdf;
+  path = model_file(path);
   const std::string ext = path.extension().string();
   if (fs::is_directory(path) || ext == ".sdf") {
     out.model = read_gazebo_model(path.string(), confine_to);

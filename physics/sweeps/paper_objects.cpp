@@ -56,6 +56,10 @@ ObjectSet parse_object_set(const std::string& name) {
   throw std::invalid_argument("object set '" + name + "' is not one of schulz2017, gazebo");
 }
 
+bool is_paper_object_name(const std::string& name) {
+  return name == "can" || name == "drill" || name == "hammer";
+}
+
 std::vector<PaperObject> paper_objects(ObjectSet set, const std::string& objects_dir,
                                        const std::string& cache_dir) {
   std::vector<PaperObject> out;

@@ -32,6 +32,9 @@ struct PaperObject {
   std::vector<NamedPose> poses;                 // every listed pose; in_paper marks the paper's
 };
 
+// True for "can", "drill" and "hammer": the names of the paper's objects.
+bool is_paper_object_name(const std::string& name);
+
 // The can, the drill and the hammer of `set`, in that order. The drill (both sets) and the
 // stock models are loaded from objects_dir and decomposed (cached in cache_dir, "" for none).
 std::vector<PaperObject> paper_objects(ObjectSet set, const std::string& objects_dir,

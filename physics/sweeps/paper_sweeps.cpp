@@ -33,10 +33,6 @@ LabelGraspPointParams scaled_label_sampling() {
 
 namespace {
 
-bool is_paper_name(const std::string& name) {
-  return name == "can" || name == "drill" || name == "hammer";
-}
-
 // A paper object with the poses of its configuration.
 SweepObject paper_entry(const PaperObject& object, bool scaled) {
   SweepObject entry{object.body, object.mesh, {}, {}, {}};
@@ -105,7 +101,7 @@ std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options,
     std::set<std::string> names;
     for (const std::string& set_spec : options.objects)
       for (const std::string& spec : expand_object_set(set_spec, options.objects_dir)) {
-        if (is_paper_name(spec)) {
+        if (is_paper_object_name(spec)) {
           if (!paper)
             paper = paper_objects(options.object_set, options.objects_dir, options.cache_dir);
           for (const PaperObject& object : *paper)

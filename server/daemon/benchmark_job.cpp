@@ -3,7 +3,6 @@
 
 #include "proto/requests.h"
 #include "server/daemon/service_error.h"
-#include "server/experiment/attempt_features.h"
 #include "server/experiment/benchmark.h"
 #include "server/experiment/experiment_setup.h"
 
@@ -40,14 +39,8 @@ std::unique_ptr<JobWork> make_benchmark_job(const json& params, const ObjectRegi
     for (const auto* list :
          {&work->request.train, &work->request.test, &work->request.leave_one_out})
       check_object_names(*list);
-    for (const std::string& row : work->request.rows)
-      if (!is_feature_row(row))
-        throw std::invalid_argument("'rows': unknown row '" + row + "', not a feature row");
-    if (!work->request.leave_one_out.empty() &&
-        (!work->request.train.empty() || !work->request.test.empty()))
-      throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
-    if (work->request.train.empty() != work->request.test.empty())
-      throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
+    check_object_choice(work->request.train, work->request.test, work->request.leave_one_out);
+    check_feature_rows(work->request.rows);
   } catch (const std::invalid_argument& e) {
     refuse_params(e.what());
   } catch (const json::exception& e) {

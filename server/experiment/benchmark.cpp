@@ -133,9 +133,9 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
                               const std::string& objects_dir, const std::string& cache_dir,
                               int threads, std::vector<std::string>* notes, StopFlag stop,
                               bool confined) {
+  check_object_choice(request.train, request.test, request.leave_one_out);
+  check_feature_rows(request.rows);
   if (!request.leave_one_out.empty()) {
-    if (!request.train.empty() || !request.test.empty())
-      throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
     std::vector<std::string> members;
     for (const std::string& set : request.leave_one_out)
       for (const std::string& member : expand_object_set(set, objects_dir))
@@ -155,10 +155,6 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
     whole.train_objects = whole.test_objects;  // each trained on all the others
     return whole;
   }
-  if (request.train.empty() != request.test.empty())
-    throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
-  for (const std::string& row : request.rows)
-    if (!is_feature_row(row)) throw std::invalid_argument("'rows': unknown row '" + row + "'");
   const std::vector<std::string> train =
       request.train.empty() ? std::vector<std::string>{"can", "drill"} : request.train;
   const std::vector<std::string> test =
@@ -222,20 +218,19 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
       pose.unfeasible += records[i]->outcome == GraspOutcome::unfeasible;
     }
     const PointCloud& cloud = *plan.poses[p].cloud;
+    // Ranks with `rank`, tallies its picks and returns the seconds the ranking took.
     auto timed = [&](PlannerResult& planner, auto rank) {
       const auto start = Clock::now();
       const std::vector<std::size_t> order = rank();
       planner.planning_s.push_back(seconds_since(start));
       tally(planner, pose.object, order, succeeded, request.k);
+      return planner.planning_s.back();
     };
     timed(planner_named(result.planners, "random"),
           [&] { return random_ranking(inputs.size(), request.seed * 1000003u + p); });
     std::vector<AntipodalScore> filter;
-    double antipodal_s = 0.0;
-    timed(planner_named(result.planners, "antipodal"), [&] {
-      const auto start = Clock::now();
+    const double antipodal_s = timed(planner_named(result.planners, "antipodal"), [&] {
       filter = antipodal_scores(cloud, inputs, antipodal);
-      antipodal_s = seconds_since(start);
       std::vector<double> alignment;
       for (const AntipodalScore& s : filter) alignment.push_back(s.alignment);
       return filtered_ranking(filter, alignment);
@@ -244,11 +239,8 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
     for (const GraspInput& in : inputs) queries.push_back({in.cloud_index, in.normal, in.roll_deg});
     for (const std::string& row : request.rows) {
       std::vector<double> scores;
-      double model_s = 0.0;
-      timed(planner_named(result.planners, "model:" + row), [&] {
-        const auto start = Clock::now();
+      const double model_s = timed(planner_named(result.planners, "model:" + row), [&] {
         scores = model_scores(models.at(row), grasp_features(cloud, queries, row, threads));
-        model_s = seconds_since(start);
         return score_ranking(scores);
       });
       PlannerResult& two_stage = planner_named(result.planners, "antipodal+model:" + row);

@@ -51,20 +51,35 @@ void check_object_names(const std::vector<std::string>& specs) {
   }
 }
 
+void check_object_choice(const std::vector<std::string>& train,
+                         const std::vector<std::string>& test,
+                         const std::vector<std::string>& leave_one_out) {
+  if (!leave_one_out.empty() && (!train.empty() || !test.empty()))
+    throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
+  if (train.empty() != test.empty())
+    throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
+}
+
+void check_feature_rows(const std::vector<std::string>& rows) {
+  for (const std::string& row : rows)
+    if (!is_feature_row(row))
+      throw std::invalid_argument("'rows': unknown row '" + row +
+                                  "', not a feature row (dch, shot, spin, fpfh, shot+roll, "
+                                  "spin+roll, fpfh+roll, roll)");
+}
+
 ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int threads,
                                   const std::string& objects_dir) {
   ExperimentRun run;
+  check_object_choice(request.train, request.test, request.leave_one_out);
+  check_feature_rows(request.rows);
   if (!request.leave_one_out.empty()) {
-    if (!request.train.empty() || !request.test.empty())
-      throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
     // Every object is trained on and tested on, in different folds (leave_one_out.h).
     run.options.train_objects = object_names(request.leave_one_out, objects_dir, "leave_one_out");
     run.options.test_objects = run.options.train_objects;
     if (run.options.train_objects.size() < 2)
       throw std::invalid_argument("'leave_one_out' needs at least two objects");
   }
-  if (request.train.empty() != request.test.empty())
-    throw std::invalid_argument("'train' and 'test' go together (neither: the paper's objects)");
   if (!request.train.empty()) {
     run.options.train_objects = object_names(request.train, objects_dir, "train");
     run.options.test_objects = object_names(request.test, objects_dir, "test");
@@ -76,11 +91,6 @@ ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int t
   run.seed = request.seed;
   run.noise = request.noise;
   run.smoothing = smoothing_params(request.smoothing);
-  for (const std::string& row : request.rows)
-    if (!is_feature_row(row))
-      throw std::invalid_argument("'rows': unknown row '" + row +
-                                  "', not a feature row (dch, shot, spin, fpfh, shot+roll, "
-                                  "spin+roll, fpfh+roll, roll)");
   run.options.rows = request.rows;
   run.options.seed = request.seed;
   run.options.threads = threads;
@@ -108,8 +118,7 @@ PaperSweepOptions paper_sweep_options(const proto::SweepRequest& request,
     options.confine_to = std::filesystem::canonical(objects_dir);
     // Resolved in the objects folder, never against the server's working directory.
     for (std::string& object : options.objects)
-      if (object != "can" && object != "drill" && object != "hammer")
-        object = (options.confine_to / object).string();
+      if (!is_paper_object_name(object)) object = (options.confine_to / object).string();
   }
   return options;
 }

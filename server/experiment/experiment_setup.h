@@ -35,6 +35,15 @@ std::vector<std::string> object_names(const std::vector<std::string>& specs,
 void check_unseen(const std::vector<std::string>& train_names,
                   const std::vector<std::string>& test_names);
 
+// The object choice of an experiment or benchmark request: leave_one_out without train and
+// test, train together with test. Throws std::invalid_argument naming the parameter.
+void check_object_choice(const std::vector<std::string>& train,
+                         const std::vector<std::string>& test,
+                         const std::vector<std::string>& leave_one_out);
+
+// Throws std::invalid_argument ("'rows': unknown row …") for a name that is not a feature row.
+void check_feature_rows(const std::vector<std::string>& rows);
+
 // Throws std::invalid_argument unless every entry is a stock name or a relative path that does
 // not climb out of the objects folder (what a server's client may name).
 void check_object_names(const std::vector<std::string>& specs);

@@ -1,6 +1,7 @@
 // leave_one_out.cpp — see leave_one_out.h.
 #include "server/experiment/leave_one_out.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -71,12 +72,9 @@ LeaveOneOutResult run_leave_one_out(const std::vector<AngleSetData>& data,
     }
     result.folds.push_back(std::move(fold));
   }
-  bool any = false;
-  for (const LeaveOneOutFold& fold : result.folds) any = any || fold.error.empty();
-  if (!any) return result;
-  const LeaveOneOutFold* first = nullptr;
-  for (const LeaveOneOutFold& fold : result.folds)
-    if (fold.error.empty() && !first) first = &fold;
+  const auto first = std::find_if(result.folds.begin(), result.folds.end(),
+                                  [](const LeaveOneOutFold& fold) { return fold.error.empty(); });
+  if (first == result.folds.end()) return result;  // no fold has a ROC: nothing to pool
   for (std::size_t e = 0; e < specs.size(); ++e) {
     ExperimentResult pooled{specs[e], {}};
     for (const RowResult& row : first->results[e].rows)

@@ -14,6 +14,14 @@ namespace {
 
 constexpr std::size_t kMaxPointsPerPose = 4000;
 
+// "can and drill", "a, b and c".
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  return out;
+}
+
 std::string escape_html(const std::string& text) {
   std::string out;
   for (const char c : text) {
@@ -252,8 +260,10 @@ std::string experiment_html(const ExperimentRun& run) {
        << "</style></head><body data-why=\"" << escape_html(why_not) << "\">\n"
        << "<h1>graspd experiment: " << escape_html(run.configuration) << " configuration</h1>"
        << "<p>Object set <code>" << escape_html(run.object_set) << "</code>, seed " << run.seed
-       << ", sensor noise " << (run.noise ? "on" : "off")
-       << ". Trained on the can and the drill, tested on the hammer. Every number is in "
+       << ", sensor noise " << (run.noise ? "on" : "off") << ". Trained on "
+       << escape_html(listed(run.options.train_objects)) << ", tested on "
+       << escape_html(listed(run.options.test_objects))
+       << ". Every number is in "
           "<code>results.json</code>; the data set is <code>attempts.csv</code> and "
           "<code>features/</code>.</p>\n<h2>Sensed clouds and attempted grasps</h2>"
        << "<p>Object <select id=\"pose\"></select> angle set <select id=\"set\">"

@@ -231,7 +231,8 @@ std::string experiment_markdown(const ExperimentRun& run) {
              : std::string("off"))
      << ". Train on ";
   for (const std::string& o : run.options.train_objects) md << o << ' ';
-  md << "(10-fold cross-validation over C and γ, folds that keep the rolls of a grasp point "
+  md << "(" << run.options.search.folds
+     << "-fold cross-validation over C and γ, folds that keep the rolls of a grasp point "
         "together); test on ";
   for (const std::string& o : run.options.test_objects) md << o << ' ';
   md << "(never seen in training).\n\n";

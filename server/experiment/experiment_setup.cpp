@@ -86,7 +86,10 @@ ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int t
     check_unseen(run.options.train_objects, run.options.test_objects);
   }
   run.configuration = request.scaled ? "scaled" : "paper";
-  run.object_set = request.object_set;
+  // Objects of one's choice are no named set (as their sweeps record it): no paper counts
+  // beside theirs in the report.
+  const bool chosen = !request.train.empty() || !request.leave_one_out.empty();
+  run.object_set = chosen ? "custom" : request.object_set;
   (void)parse_object_set(request.object_set);  // throws for an unknown one
   run.seed = request.seed;
   run.noise = request.noise;

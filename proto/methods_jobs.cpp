@@ -41,12 +41,15 @@ void job_methods(std::vector<MethodSpec>& m) {
        "start the closed-loop benchmark as a job: models trained, every planner's picks executed",
        with_submit_params(request_params(benchmark_request_table())),
        object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
-       {kLimit, kConflict, kStopping},
+       {kNotFound, kLimit, kConflict, kStopping},
        false});
   m.push_back({"benchmark.results",
                "a finished benchmark's results (success@1 and @k per planner) and notes",
                {job_id()},
-               object_schema({{"job", "string"}, {"results", "object"}, {"notes", "array"}}),
+               object_schema({{"job", "string"},
+                              {"results", "object"},
+                              {"report_dir", "string"},
+                              {"notes", "array"}}),
                {kNotFound, kConflict},
                false});
   m.push_back({"job.status",

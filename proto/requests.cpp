@@ -87,8 +87,8 @@ ParamSpec object_list_spec(const char* name, const char* help) {
                                 "of model folders) under the objects folder"),
       T::string, 1, 64);
 }
-ParamSpec rest_poses_spec() {
-  return ranged(param("rest_poses", T::integer,
+ParamSpec rest_poses_spec(const char* name = "rest_poses") {
+  return ranged(param(name, T::integer,
                       "resting poses swept per object other than can, drill, hammer (found by "
                       "dropping it 32 times)"),
                 1, 16);
@@ -210,14 +210,23 @@ const RequestTable<BenchmarkRequest>& benchmark_request_table() {
           object_list_spec("test", "unseen objects the planners pick on (default: hammer)")),
       request_field<&R::leave_one_out>(object_list_spec(
           "leave_one_out", "instead of train and test: each tested on, trained on the others")),
+      request_field<&R::model>(
+          param("model", T::string,
+                "instead of training: a model the experiment trained (graspd: its file, "
+                "REPORT/models/4_dch.model; the server: its id from model.list, job-3/4_dch)")),
       request_field<&R::object_set>(object_set_spec("whose can, drill and hammer")),
       request_field<&R::scaled>(
           param("scaled", T::boolean, "train on the scaled configuration's grasp points")),
-      request_field<&R::rest_poses>(rest_poses_spec()),
+      request_field<&R::poses>(rest_poses_spec("poses")),
+      request_field<&R::planners>(array_of(
+          param("planners", T::array,
+                "planner kinds: random, antipodal, model, antipodal+model (model kinds: one per "
+                "row)"),
+          T::string, 1, 4)),
       request_field<&R::rows>(
           array_of(param("rows", T::array, "feature rows of the model planners (default dch)"),
                    T::string, 1, 8)),
-      request_field<&R::k>(ranged(param("k", T::integer, "picks per pose"), 1, 100)),
+      request_field<&R::top_k>(ranged(param("top_k", T::integer, "picks per pose"), 1, 100)),
       request_field<&R::candidate_points>(ranged(
           param("candidate_points", T::integer, "grasp points per pose (k-means), x 4 rolls"), 1,
           1000)),
@@ -232,7 +241,12 @@ const RequestTable<BenchmarkRequest>& benchmark_request_table() {
 }
 
 SweepRequest benchmark_training_sweep(const BenchmarkRequest& b) {
-  return paper_sweep(b.object_set, b.scaled, b.train, b.rest_poses, b.seed, b.physics);
+  return paper_sweep(b.object_set, b.scaled, b.train, b.poses, b.seed, b.physics);
+}
+
+const std::vector<std::string>& benchmark_planner_kinds() {
+  static const std::vector<std::string> kinds{"random", "antipodal", "model", "antipodal+model"};
+  return kinds;
 }
 
 SweepRequest experiment_sweep(const ExperimentRequest& e) {

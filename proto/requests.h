@@ -72,18 +72,26 @@ struct ExperimentRequest {
   std::string name;
 };
 
-// The closed-loop benchmark: models trained on `train`, then on every resting pose of every
-// `test` object, each planner picks its k best candidates (candidate_points grasp points × the
-// 4 rolls) and every pick is executed (server/experiment/benchmark.h).
+// The closed-loop benchmark: models trained on `train` (or the one `model` names), then on every
+// resting pose of every `test` object, each planner picks its top_k best candidates
+// (candidate_points grasp points × the 4 rolls) and every pick is executed
+// (server/experiment/benchmark.h).
 struct BenchmarkRequest {
   std::vector<std::string> train, test;  // empty: the paper's can and drill → hammer
   // Instead of train and test: each of these objects tested on in turn, trained on the others.
   std::vector<std::string> leave_one_out;
+  // Instead of training: a model the experiment trained. For `graspd benchmark` its file
+  // (REPORT/models/4_dch.model: the row is the name's part after '_'), for the server a model
+  // id as model.list gives it (job-3/4_dch).
+  std::string model;
   std::string object_set = "schulz2017";
   bool scaled = false;  // the training data's configuration
-  int rest_poses = 3;
-  std::vector<std::string> rows{"dch"};  // a model planner (and antipodal+model) per row
-  int k = 3;
+  int poses = 3;        // resting poses per object other than the paper's three
+  // Planner kinds: "model" and "antipodal+model" give one planner per row. The best-candidate
+  // upper bound is always reported.
+  std::vector<std::string> planners{"random", "antipodal", "model", "antipodal+model"};
+  std::vector<std::string> rows{"dch"};
+  int top_k = 3;
   int candidate_points = 32;
   double friction_cone_deg = 20.0;
   std::uint64_t seed = 1;
@@ -91,6 +99,9 @@ struct BenchmarkRequest {
   std::string grid = "authors";
   nlohmann::json physics = nlohmann::json::object();
 };
+
+// The planner kinds a benchmark knows, in report order.
+const std::vector<std::string>& benchmark_planner_kinds();
 
 const RequestTable<SweepRequest>& sweep_request_table();
 const RequestTable<BenchmarkRequest>& benchmark_request_table();

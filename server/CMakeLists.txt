@@ -44,6 +44,7 @@ add_library(graspd_experiment
   experiment/experiment_json.cpp
   experiment/experiment_report.cpp
   experiment/experiment_html.cpp
+  experiment/report_html.cpp
   experiment/roc_svg.cpp
   experiment/headless_browser.cpp
   experiment/shard_records.cpp
@@ -53,6 +54,7 @@ add_library(graspd_experiment
   experiment/grid_shards.cpp
   experiment/grasp_planners.cpp
   experiment/benchmark.cpp
+  experiment/benchmark_report.cpp
   experiment/leave_one_out.cpp)
 graspd_layer_includes(graspd_experiment server/experiment)
 target_link_libraries(graspd_experiment PUBLIC graspd_physics graspd_learning graspd_proto

@@ -78,7 +78,7 @@ find_package(SQLite3 REQUIRED)
 add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp daemon/test_hostile.cpp
   daemon/test_output_files.cpp daemon/test_resume.cpp daemon/test_protocol_doc.cpp
   daemon/test_storage.cpp daemon/test_connections.cpp daemon/test_experiment_job.cpp
-  daemon/test_reports.cpp daemon/test_hostile_files.cpp)
+  daemon/test_reports.cpp daemon/test_hostile_files.cpp daemon/test_benchmark_job.cpp)
 target_link_libraries(daemon_tests PRIVATE graspd_client graspd_daemon GTest::gtest_main SQLite::SQLite3)
 target_compile_definitions(daemon_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPD_LOAD_BINARY="$<TARGET_FILE:graspd-load>"

@@ -1,12 +1,14 @@
 // benchmark.cpp — `graspd benchmark`: the closed-loop grasp benchmark in-process
 // (server/experiment/benchmark.h). Trains the models, executes every planner's picks on the
-// unseen objects' resting poses, prints the table and writes the JSON result.
+// unseen objects' resting poses, prints the table and writes the report folder (--out DIR:
+// benchmark_report.h).
 #include <CLI/CLI.hpp>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "physics/simulation/physics_params.h"
+#include "proto/benchmark_table.h"
 #include "proto/jsonrpc.h"
 #include "proto/request_flags.h"
 #include "proto/requests.h"
@@ -15,12 +17,13 @@
 #include "server/commands/param_flags.h"
 #include "server/commands/stock_objects.h"
 #include "server/experiment/benchmark.h"
+#include "server/experiment/benchmark_report.h"
 
 namespace graspd::commands {
 namespace {
 
 struct BenchmarkCommandOptions {
-  proto::RequestFlags request_flags;  // --train, --test, --rows, --k, … (the request table)
+  proto::RequestFlags request_flags;  // --train, --test, --model, --planners, … (the table)
   std::string out;
   std::string objects_dir = stock_objects_dir();
   std::string cache_dir;
@@ -37,19 +40,27 @@ proto::BenchmarkRequest request_of_flags(const BenchmarkCommandOptions& o) {
 int run_benchmark_command(const BenchmarkCommandOptions& o) {
   const proto::BenchmarkRequest request = request_of_flags(o);
   std::vector<std::string> notes;
-  const BenchmarkResult result =
-      run_benchmark(request, o.objects_dir, o.cache_dir, o.threads, &notes);
-  for (const std::string& note : notes) std::cerr << note << '\n';
-  std::cerr << "trained on " << result.training_executed << " executed attempts ("
-            << result.training_attempts << " planned) in " << result.training_s
-            << " s; test poses planned and every candidate executed in " << result.test_s << " s\n";
-  print_benchmark(std::cout, result);
+  BenchmarkEnvironment environment;
+  environment.objects_dir = o.objects_dir;
+  environment.cache_dir = o.cache_dir;
+  environment.threads = o.threads;
+  environment.notes = &notes;
+  check_benchmark_request(request);  // before the model file is read
+  if (!request.model.empty()) environment.model = model_from_file(request.model);
+  const BenchmarkResult result = run_benchmark(request, environment);
+  for (const std::string& note : notes) std::cerr << "note: " << note << '\n';
+  if (!request.model.empty())
+    std::cerr << "model planners use " << request.model << '\n';
+  else if (!result.models.empty())
+    std::cerr << "trained on " << result.training_executed << " executed attempts ("
+              << result.training_attempts << " planned) in " << result.training_s << " s\n";
+  std::cerr << "test poses planned and every candidate executed in " << result.test_s << " s\n";
+  std::cout << proto::benchmark_table(benchmark_json(result));
   if (!o.out.empty()) {
-    std::ofstream file(o.out, std::ios::binary | std::ios::trunc);
-    file << benchmark_json(result).dump(1) << '\n';
-    file.close();
-    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
-    std::cerr << "wrote " << o.out << '\n';
+    std::filesystem::create_directories(o.out);
+    write_benchmark_report(result, ConfinedDir::open_root(o.out, o.out));
+    std::cerr << "report in " << o.out << "/report.md (results.json, report.html, "
+              << "candidates.csv" << (result.models.empty() ? "" : ", models/") << ")\n";
   }
   return 0;
 }
@@ -63,7 +74,8 @@ void add_benchmark_command(CLI::App& app, int& exit_code) {
       "benchmark",
       "closed-loop grasping on unseen objects: each planner's picks executed, success@k");
   o.request_flags.add(*cmd, proto::benchmark_request_table(), /*server_fields=*/false);
-  cmd->add_option("--out", o.out, "the result as JSON (settings, poses, planners, intervals)");
+  cmd->add_option("--out", o.out,
+                  "report folder: results.json, report.md, report.html, candidates.csv, models/");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
   cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
   cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");

@@ -6,6 +6,7 @@
 
 #include "proto/jsonrpc.h"
 #include "server/daemon/dispatcher.h"
+#include "server/daemon/stored_models.h"
 
 namespace graspd::server {
 namespace {
@@ -111,7 +112,13 @@ void add_job_handlers(HandlerTable& table, Services& s) {
   table["experiment.results"] = [&s](const json& p, ClientSession&) {
     return job_outcome(s, p["job"], JobKind::experiment);
   };
-  table["benchmark.start"] = starter(JobKind::benchmark);
+  // A stored model is looked up before the job is queued, so that an unknown or replaced one
+  // is refused at once (the job reads it again when it runs).
+  table["benchmark.start"] = [&s, start = starter(JobKind::benchmark)](const json& params,
+                                                                       ClientSession& session) {
+    if (params.contains("model")) stored_model(s, params["model"]);
+    return start(params, session);
+  };
   table["benchmark.results"] = [&s](const json& p, ClientSession&) {
     return job_outcome(s, p["job"], JobKind::benchmark);
   };

@@ -16,6 +16,7 @@
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/report_folders.h"
 #include "server/daemon/service_error.h"
+#include "server/daemon/stored_models.h"
 #include "server/experiment/attempt_features.h"
 
 namespace graspd::server {
@@ -189,6 +190,21 @@ json plan(Services& s, const json& p) {
 }
 
 }  // namespace
+
+GivenModel stored_model(Services& s, const std::string& id) {
+  const json entry = find_model(s, id);
+  GivenModel model;
+  model.name = id;
+  model.row = entry["row"];
+  model.svm = load_model(s, entry);
+  for (const auto& [job, outcome] : experiment_outcomes(s))
+    if (job == entry["job"]) {
+      const json& configuration = outcome["results"]["configuration"];
+      if (configuration.contains("train_objects"))
+        model.train_objects = configuration["train_objects"].get<std::vector<std::string>>();
+    }
+  return model;
+}
 
 void add_model_handlers(HandlerTable& table, Services& s) {
   table["model.list"] = [&s](const json&, ClientSession&) {

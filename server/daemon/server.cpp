@@ -21,6 +21,7 @@
 #include "server/daemon/experiment_job.h"
 #include "server/daemon/network.h"
 #include "server/daemon/service_error.h"
+#include "server/daemon/stored_models.h"
 #include "server/daemon/sweep_job.h"
 
 namespace graspd::server {
@@ -125,9 +126,12 @@ int run_server(ServerConfig config) {
   ObjectBuildContext context{data_dir, config.objects_dir, (data_dir / "cache").string(),
                              config.limits.max_points_per_cloud};
   ObjectRegistry objects(database, context, config.limits.max_objects);
+  // A benchmark's task reads a stored model through the services, which need the job manager:
+  // set just below, before any job is created or restored.
+  Services* served = nullptr;
   JobManager jobs(
       database, pool,
-      [&objects, &pool, limits = config.limits](
+      [&objects, &pool, &served, limits = config.limits](
           JobKind kind, const nlohmann::json& params) -> std::unique_ptr<JobWork> {
         switch (kind) {
           case JobKind::sweep:
@@ -135,12 +139,15 @@ int run_server(ServerConfig config) {
           case JobKind::experiment:
             return make_experiment_job(params, objects, pool, limits);
           case JobKind::benchmark:
-            return make_benchmark_job(params, objects, pool);
+            return make_benchmark_job(params, objects, pool, [&served](const std::string& id) {
+              return stored_model(*served, id);
+            });
         }
         return nullptr;
       },
       config.limits.max_queued_jobs);
   Services services{config, objects, jobs, pool, log};
+  served = &services;
 
   jobs.set_event_log([log](const std::string& line) { log->info("{}", line); });
   for (const std::string& failure : objects.restore())

@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/learning/grid_search.h"
@@ -65,7 +68,12 @@ std::map<std::string, SvmModel> train_models(const proto::BenchmarkRequest& requ
 }
 
 // The model's decision value per candidate; NaN where its features are not finite.
-std::vector<double> model_scores(const SvmModel& model, const DescriptorSet& features) {
+std::vector<double> model_scores(const SvmModel& model, const DescriptorSet& features,
+                                 const std::string& row) {
+  if (features.values.cols() > 0 && features.values.rows() != model.dim())
+    throw std::invalid_argument("the model expects " + std::to_string(model.dim()) +
+                                " features, the row '" + row + "' gives " +
+                                std::to_string(features.values.rows()));
   std::vector<double> scores(static_cast<std::size_t>(features.values.cols()),
                              std::numeric_limits<double>::quiet_NaN());
   std::vector<Eigen::Index> finite;
@@ -102,242 +110,272 @@ PlannerResult& planner_named(std::vector<PlannerResult>& planners, const std::st
   return planners.back();
 }
 
-}  // namespace
+void add_tally(PlannerTally& into, const PlannerTally& part) {
+  into.poses += part.poses;
+  into.top_successes += part.top_successes;
+  into.picks += part.picks;
+  into.pick_successes += part.pick_successes;
+}
 
-namespace {
+void add_planner(PlannerResult& into, PlannerResult part) {
+  for (const auto& [object, t] : part.by_object) add_tally(into.by_object[object], t);
+  add_tally(into.pooled, part.pooled);
+  into.planning_s.insert(into.planning_s.end(), part.planning_s.begin(), part.planning_s.end());
+  for (auto& picks : part.picks) into.picks.push_back(std::move(picks));
+}
 
 // One fold's result added to the whole: its poses, tallies, times and picks.
 void add_fold(BenchmarkResult& whole, BenchmarkResult fold) {
-  whole.k = fold.k;
   for (const std::string& name : fold.test_objects) whole.test_objects.push_back(name);
   whole.training_attempts += fold.training_attempts;
   whole.training_executed += fold.training_executed;
   whole.training_s += fold.training_s;
   whole.test_s += fold.test_s;
   for (BenchmarkPose& pose : fold.poses) whole.poses.push_back(std::move(pose));
-  for (PlannerResult& part : fold.planners) {
-    PlannerResult& into = planner_named(whole.planners, part.planner);
-    for (const auto& [object, t] : part.by_object) into.by_object[object] = t;
-    into.pooled.poses += part.pooled.poses;
-    into.pooled.top_successes += part.pooled.top_successes;
-    into.pooled.picks += part.pooled.picks;
-    into.pooled.pick_successes += part.pooled.pick_successes;
-    into.planning_s.insert(into.planning_s.end(), part.planning_s.begin(), part.planning_s.end());
-    for (auto& picks : part.picks) into.picks.push_back(std::move(picks));
-  }
+  for (PlannerResult& part : fold.planners)
+    add_planner(planner_named(whole.planners, part.planner), std::move(part));
+  add_planner(whole.upper_bound, std::move(fold.upper_bound));
 }
 
-}  // namespace
+bool wants(const proto::BenchmarkRequest& request, const std::string& kind) {
+  return std::find(request.planners.begin(), request.planners.end(), kind) !=
+         request.planners.end();
+}
 
-BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
-                              const std::string& objects_dir, const std::string& cache_dir,
-                              int threads, std::vector<std::string>* notes, StopFlag stop,
-                              bool confined) {
-  check_object_choice(request.train, request.test, request.leave_one_out);
-  check_feature_rows(request.rows);
-  if (!request.leave_one_out.empty()) {
-    std::vector<std::string> members;
-    for (const std::string& set : request.leave_one_out)
-      for (const std::string& member : expand_object_set(set, objects_dir))
-        members.push_back(member);
-    if (members.size() < 2)
-      throw std::invalid_argument("'leave_one_out' needs at least two objects");
-    BenchmarkResult whole;
-    for (const std::string& held_out : members) {
-      throw_if_stopped(stop);
-      proto::BenchmarkRequest fold = request;
-      fold.leave_one_out.clear();
-      fold.test = {held_out};
-      for (const std::string& other : members)
-        if (other != held_out) fold.train.push_back(other);
-      add_fold(whole, run_benchmark(fold, objects_dir, cache_dir, threads, notes, stop, confined));
-    }
-    whole.train_objects = whole.test_objects;  // each trained on all the others
-    return whole;
-  }
-  const std::vector<std::string> train =
-      request.train.empty() ? std::vector<std::string>{"can", "drill"} : request.train;
-  const std::vector<std::string> test =
-      request.test.empty() ? std::vector<std::string>{"hammer"} : request.test;
-  check_unseen(object_names(train, objects_dir, "train"), object_names(test, objects_dir, "test"));
-  BenchmarkResult result;
-  result.k = request.k;
-
+// The training stage: the four-roll sweep of the training objects, one model per row.
+void train_stage(const proto::BenchmarkRequest& request, const std::vector<std::string>& objects,
+                 const BenchmarkEnvironment& env, BenchmarkResult& result) {
   const auto training_start = Clock::now();
-  std::vector<PaperSweep> training{
-      four_roll_sweep(request, train, request.scaled, objects_dir, cache_dir, confined, notes)};
+  std::vector<PaperSweep> training{four_roll_sweep(
+      request, objects, request.scaled, env.objects_dir, env.cache_dir, env.confined, env.notes)};
   for (const SweepObject& o : training.front().config.objects)
     result.train_objects.push_back(o.object->name);
   GraspDataCallbacks stoppable;
-  stoppable.cancel = stop;
+  stoppable.cancel = env.stop;
   std::vector<AngleSetData> data;
   try {
-    data = collect_grasp_data(training, threads, stoppable);
+    data = collect_grasp_data(training, env.threads, stoppable);
   } catch (const std::runtime_error&) {
-    throw_if_stopped(stop);  // a cancel says Cancelled; anything else is what it was
+    throw_if_stopped(env.stop);  // a cancel says Cancelled; anything else is what it was
     throw;
   }
   result.training_attempts = data.front().records.size();
   for (const GraspRecord& r : data.front().records)
     result.training_executed += r.outcome != GraspOutcome::unfeasible;
-  const std::map<std::string, SvmModel> models =
-      train_models(request, data, result.train_objects, threads, stop);
+  result.models = train_models(request, data, result.train_objects, env.threads, env.stop);
   result.training_s = seconds_since(training_start);
+}
+
+// The benchmark with leave_one_out: one fold per member of the set, pooled.
+BenchmarkResult leave_one_out(const proto::BenchmarkRequest& request,
+                              const BenchmarkEnvironment& env) {
+  std::vector<std::string> members;
+  for (const std::string& set : request.leave_one_out)
+    for (const std::string& member : expand_object_set(set, env.objects_dir))
+      members.push_back(member);
+  if (members.size() < 2) throw std::invalid_argument("'leave_one_out' needs at least two objects");
+  BenchmarkResult whole;
+  whole.request = request;
+  for (const std::string& held_out : members) {
+    throw_if_stopped(env.stop);
+    proto::BenchmarkRequest fold = request;
+    fold.leave_one_out.clear();
+    fold.test = {held_out};
+    for (const std::string& other : members)
+      if (other != held_out) fold.train.push_back(other);
+    add_fold(whole, run_benchmark(fold, env));
+  }
+  whole.train_objects = whole.test_objects;  // each trained on all the others
+  return whole;
+}
+
+// The models the planners use: the given one, or those trained here (none when no planner
+// needs one). Fills the result's training fields and its rows.
+std::map<std::string, SvmModel> planner_models(const proto::BenchmarkRequest& request,
+                                               const std::vector<std::string>& test,
+                                               const BenchmarkEnvironment& env,
+                                               BenchmarkResult& result) {
+  if (env.model) {
+    result.request.rows = {env.model->row};
+    if (env.model->train_objects) {
+      check_unseen(*env.model->train_objects, object_names(test, env.objects_dir, "test"));
+      result.train_objects = *env.model->train_objects;
+    } else if (env.notes) {
+      env.notes->push_back("the model " + env.model->name +
+                           " does not say what it was trained on: the test objects are taken "
+                           "as unseen");
+    }
+    return {{env.model->row, env.model->svm}};
+  }
+  if (!wants(request, "model") && !wants(request, "antipodal+model")) {
+    result.request.rows.clear();
+    return {};
+  }
+  const std::vector<std::string> train =
+      request.train.empty() ? std::vector<std::string>{"can", "drill"} : request.train;
+  check_unseen(object_names(train, env.objects_dir, "train"),
+               object_names(test, env.objects_dir, "test"));
+  train_stage(request, train, env, result);
+  return result.models;
+}
+
+}  // namespace
+
+void check_benchmark_request(const proto::BenchmarkRequest& request) {
+  check_object_choice(request.train, request.test, request.leave_one_out);
+  check_feature_rows(request.rows);
+  const std::vector<std::string>& kinds = proto::benchmark_planner_kinds();
+  for (const std::string& kind : request.planners)
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+      throw std::invalid_argument("'planners': unknown planner '" + kind +
+                                  "' (random, antipodal, model, antipodal+model)");
+  if (!request.model.empty() && !request.train.empty())
+    throw std::invalid_argument("'model' and 'train' exclude each other: the model is trained");
+  if (!request.model.empty() && !request.leave_one_out.empty())
+    throw std::invalid_argument(
+        "'model' and 'leave_one_out' exclude each other: leave one out trains a model per fold");
+}
+
+std::size_t BenchmarkPose::successes() const {
+  return static_cast<std::size_t>(std::count_if(
+      candidates.begin(), candidates.end(),
+      [](const BenchmarkCandidate& c) { return c.outcome == GraspOutcome::success; }));
+}
+
+std::size_t BenchmarkPose::unfeasible() const {
+  return static_cast<std::size_t>(std::count_if(
+      candidates.begin(), candidates.end(),
+      [](const BenchmarkCandidate& c) { return c.outcome == GraspOutcome::unfeasible; }));
+}
+
+BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
+                              const BenchmarkEnvironment& env) {
+  check_benchmark_request(request);
+  if (request.model.empty() != !env.model)
+    throw std::invalid_argument("'model' names a model the caller has not read (or none)");
+  if (!request.leave_one_out.empty()) return leave_one_out(request, env);
+  const std::vector<std::string> test =
+      request.test.empty() ? std::vector<std::string>{"hammer"} : request.test;
+  BenchmarkResult result;
+  result.request = request;
+  const std::map<std::string, SvmModel> models = planner_models(request, test, env, result);
 
   const auto test_start = Clock::now();
-  PaperSweep candidates =
-      four_roll_sweep(request, test, request.scaled, objects_dir, cache_dir, confined, notes);
+  PaperSweep candidates = four_roll_sweep(request, test, request.scaled, env.objects_dir,
+                                          env.cache_dir, env.confined, env.notes);
   SweepConfig& config = candidates.config;
   config.sampler = GraspSampler::kmeans;
   for (SweepObject& o : config.objects) {
     result.test_objects.push_back(o.object->name);
     o.points_per_pose.assign(o.start_orientations.size(), request.candidate_points);
   }
-  const SweepPlan plan = plan_sweep(config, threads);
+  const SweepPlan plan = plan_sweep(config, env.threads);
   SweepCallbacks sweep_callbacks;
-  sweep_callbacks.cancel = stop;
-  const std::vector<std::optional<GraspRecord>> records = run_sweep(plan, threads, sweep_callbacks);
-  throw_if_stopped(stop);
+  sweep_callbacks.cancel = env.stop;
+  const std::vector<std::optional<GraspRecord>> records =
+      run_sweep(plan, env.threads, sweep_callbacks);
+  throw_if_stopped(env.stop);
 
   AntipodalParams antipodal;
   antipodal.friction_cone_deg = request.friction_cone_deg;
   antipodal.max_opening_m = plan.physics.max_opening_m;
   antipodal.finger_length_m = plan.physics.finger_length_m;
   antipodal.grasp_depth_m = plan.physics.grasp_depth_m;
+  const bool filtering = wants(request, "antipodal") || wants(request, "antipodal+model");
   for (std::size_t p = 0, first = 0; p < plan.poses.size(); ++p) {
-    throw_if_stopped(stop);
+    throw_if_stopped(env.stop);
     std::size_t end = first;
     while (end < plan.attempts.size() && plan.attempt_pose[end] == p) ++end;
     const std::vector<GraspInput> inputs(plan.attempts.begin() + static_cast<long>(first),
                                          plan.attempts.begin() + static_cast<long>(end));
+    BenchmarkPose pose{plan.poses[p].object, plan.poses[p].pose_name, plan.poses[p].cloud, {}};
     std::vector<bool> succeeded;
-    BenchmarkPose pose{plan.poses[p].object, plan.poses[p].pose_name, inputs.size(), 0, 0};
     for (std::size_t i = first; i < end; ++i) {
+      const GraspInput& in = plan.attempts[i];
+      pose.candidates.push_back(
+          {in.cloud_index, in.point, in.normal, in.roll_deg, records[i]->outcome});
       succeeded.push_back(records[i]->outcome == GraspOutcome::success);
-      pose.candidate_successes += succeeded.back();
-      pose.unfeasible += records[i]->outcome == GraspOutcome::unfeasible;
     }
     const PointCloud& cloud = *plan.poses[p].cloud;
-    // Ranks with `rank`, tallies its picks and returns the seconds the ranking took.
-    auto timed = [&](PlannerResult& planner, auto rank) {
-      const auto start = Clock::now();
-      const std::vector<std::size_t> order = rank();
-      planner.planning_s.push_back(seconds_since(start));
-      tally(planner, pose.object, order, succeeded, request.k);
-      return planner.planning_s.back();
+    // Each planner's time is its ranking's: the sensing and the candidates are shared.
+    auto plan_with = [&](const std::string& name, double seconds,
+                         const std::vector<std::size_t>& order) {
+      PlannerResult& planner = planner_named(result.planners, name);
+      tally(planner, pose.object, order, succeeded, request.top_k);
+      planner.planning_s.push_back(seconds);
     };
-    timed(planner_named(result.planners, "random"),
-          [&] { return random_ranking(inputs.size(), request.seed * 1000003u + p); });
+    if (wants(request, "random")) {
+      const auto start = Clock::now();
+      const auto order = random_ranking(inputs.size(), request.seed * 1000003u + p);
+      plan_with("random", seconds_since(start), order);
+    }
     std::vector<AntipodalScore> filter;
-    const double antipodal_s = timed(planner_named(result.planners, "antipodal"), [&] {
+    double antipodal_s = 0.0;
+    if (filtering) {
+      const auto start = Clock::now();
       filter = antipodal_scores(cloud, inputs, antipodal);
       std::vector<double> alignment;
       for (const AntipodalScore& s : filter) alignment.push_back(s.alignment);
-      return filtered_ranking(filter, alignment);
-    });
+      const auto order = filtered_ranking(filter, alignment);
+      antipodal_s = seconds_since(start);
+      if (wants(request, "antipodal")) plan_with("antipodal", antipodal_s, order);
+    }
     std::vector<GraspQuery> queries;
     for (const GraspInput& in : inputs) queries.push_back({in.cloud_index, in.normal, in.roll_deg});
-    for (const std::string& row : request.rows) {
-      std::vector<double> scores;
-      const double model_s = timed(planner_named(result.planners, "model:" + row), [&] {
-        scores = model_scores(models.at(row), grasp_features(cloud, queries, row, threads));
-        return score_ranking(scores);
-      });
-      PlannerResult& two_stage = planner_named(result.planners, "antipodal+model:" + row);
-      tally(two_stage, pose.object, filtered_ranking(filter, scores), succeeded, request.k);
-      two_stage.planning_s.push_back(antipodal_s + model_s);
+    for (const auto& [row, model] : models) {
+      const auto start = Clock::now();
+      const std::vector<double> scores =
+          model_scores(model, grasp_features(cloud, queries, row, env.threads), row);
+      const double model_s = seconds_since(start);
+      if (wants(request, "model")) plan_with("model:" + row, model_s, score_ranking(scores));
+      if (wants(request, "antipodal+model"))
+        plan_with("antipodal+model:" + row, antipodal_s + model_s,
+                  filtered_ranking(filter, scores));
     }
     std::vector<double> oracle;
     for (const bool s : succeeded) oracle.push_back(s ? 1.0 : 0.0);
-    tally(planner_named(result.planners, "best candidate"), pose.object, score_ranking(oracle),
-          succeeded, request.k);
-    result.poses.push_back(pose);
+    tally(result.upper_bound, pose.object, score_ranking(oracle), succeeded, request.top_k);
+    result.poses.push_back(std::move(pose));
     first = end;
   }
   result.test_s = seconds_since(test_start);
   return result;
 }
 
-namespace {
-
-double fraction(std::size_t part, std::size_t whole) {
-  return whole ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
-}
-
-nlohmann::json tally_json(const PlannerTally& t) {
-  const auto [top_low, top_high] = wilson_interval(t.top_successes, t.poses);
-  const auto [k_low, k_high] = wilson_interval(t.pick_successes, t.picks);
-  return {{"poses", t.poses},
-          {"top_successes", t.top_successes},
-          {"success_at_1", fraction(t.top_successes, t.poses)},
-          {"success_at_1_ci", {top_low, top_high}},
-          {"picks", t.picks},
-          {"pick_successes", t.pick_successes},
-          {"success_at_k", fraction(t.pick_successes, t.picks)},
-          {"success_at_k_ci", {k_low, k_high}}};
-}
-
-// The q-quantile of `values` (nearest rank); 0 for none.
-double quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
-  return values[std::min(values.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
-
-}  // namespace
-
-nlohmann::json benchmark_json(const BenchmarkResult& result) {
-  nlohmann::json poses = nlohmann::json::array();
-  for (const BenchmarkPose& p : result.poses)
-    poses.push_back({{"object", p.object},
-                     {"pose", p.pose},
-                     {"candidates", p.candidates},
-                     {"candidate_successes", p.candidate_successes},
-                     {"unfeasible", p.unfeasible}});
-  nlohmann::json planners = nlohmann::json::object();
-  for (const PlannerResult& planner : result.planners) {
-    nlohmann::json entry = tally_json(planner.pooled);
-    for (const auto& [object, t] : planner.by_object) entry["objects"][object] = tally_json(t);
-    if (!planner.planning_s.empty())
-      entry["planning_s"] = {{"median", quantile(planner.planning_s, 0.5)},
-                             {"p95", quantile(planner.planning_s, 0.95)}};
-    entry["picks_per_pose"] = planner.picks;
-    planners[planner.planner] = std::move(entry);
+GivenModel model_from_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path file(path);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument("'model': cannot read the model file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  GivenModel model;
+  model.name = path;
+  const std::string stem = file.stem().string();
+  const std::size_t cut = stem.find('_');
+  model.row = cut == std::string::npos ? "" : stem.substr(cut + 1);
+  if (!is_feature_row(model.row))
+    throw std::invalid_argument("'model': " + path +
+                                " is not named as the experiment names its models "
+                                "(<train angles>_<row>.model, such as 4_dch.model)");
+  try {
+    model.svm = parse_svm_model(text.str());
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("'model': " + path + " is not a model file: " + e.what());
   }
-  return {{"k", result.k},
-          {"train_objects", result.train_objects},
-          {"test_objects", result.test_objects},
-          {"training_attempts", result.training_attempts},
-          {"training_executed", result.training_executed},
-          {"poses", poses},
-          {"planners", planners}};
-}
-
-void print_benchmark(std::ostream& out, const BenchmarkResult& result) {
-  std::size_t candidates = 0, successes = 0;
-  for (const BenchmarkPose& p : result.poses)
-    candidates += p.candidates, successes += p.candidate_successes;
-  char line[256];
-  std::snprintf(
-      line, sizeof line, "%zu test poses, %zu candidates executed, %zu successful (%.0f%%)\n",
-      result.poses.size(), candidates, successes, 100.0 * fraction(successes, candidates));
-  out << line;
-  std::snprintf(line, sizeof line, "%-22s %18s %20s %14s\n", "planner", "success@1",
-                ("success@" + std::to_string(result.k)).c_str(), "plan ms p50");
-  out << line;
-  for (const PlannerResult& p : result.planners) {
-    const PlannerTally& t = p.pooled;
-    const auto [a_low, a_high] = wilson_interval(t.top_successes, t.poses);
-    const auto [k_low, k_high] = wilson_interval(t.pick_successes, t.picks);
-    const std::string planning =
-        p.planning_s.empty() ? "-"
-                             : std::to_string(quantile(p.planning_s, 0.5) * 1000.0).substr(0, 6);
-    std::snprintf(line, sizeof line, "%-22s %3zu/%-3zu %.2f-%.2f %4zu/%-4zu %.2f-%.2f %14s\n",
-                  p.planner.c_str(), t.top_successes, t.poses, a_low, a_high, t.pick_successes,
-                  t.picks, k_low, k_high, planning.c_str());
-    out << line;
+  // REPORT/models/4_dch.model: REPORT/results.json says what it was trained on.
+  const fs::path results = file.parent_path().parent_path() / "results.json";
+  if (file.parent_path().filename() == "models" && fs::is_regular_file(results)) {
+    std::ifstream r(results);
+    const nlohmann::json json = nlohmann::json::parse(r, nullptr, /*allow_exceptions=*/false);
+    // An experiment's report says it in its configuration, a benchmark's at the top.
+    if (json.is_object() && json.contains("configuration") &&
+        json["configuration"].contains("train_objects"))
+      model.train_objects = json["configuration"]["train_objects"].get<std::vector<std::string>>();
+    else if (json.is_object() && json.contains("train_objects"))
+      model.train_objects = json["train_objects"].get<std::vector<std::string>>();
   }
+  return model;
 }
 
 }  // namespace graspd

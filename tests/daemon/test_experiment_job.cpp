@@ -286,49 +286,5 @@ TEST(ExperimentJob, AnObjectSetFromTheObjectsFolderTrainsAndAnUnseenObjectTests)
   EXPECT_NE(server.log().find("YcbPottedMeatCan: "), std::string::npos) << "resting poses logged";
 }
 
-// The benchmark as a job: the numbers `graspd benchmark` prints, and a cancel that ends it.
-TEST(BenchmarkJob, GivesTheCommandsResultsAndACancelEndsIt) {
-  const std::string dir = make_temp_dir("benchmark_job");
-  ServerProcess server(dir, {"--workers", "2"});
-  auto c = server.connect();
-  const std::string job =
-      c.call("benchmark.start", {{"rows", {"roll"}}, {"k", 2}, {"candidate_points", 8}})["job"];
-  const json status = wait_for_job(c, job);
-  ASSERT_EQ(status["state"], "succeeded") << status.dump();
-  json served = c.call("benchmark.results", {{"job", job}});
-  EXPECT_EQ(schema_mismatch(proto::find_method("benchmark.results")->result_schema, served), "");
-  const std::string local = dir + "/local.json";
-  const auto [code, out] =
-      run_command(std::string(GRASPD_BINARY) +
-                  " benchmark --rows roll --k 2 --candidate-points 8 --out " + local);
-  ASSERT_EQ(code, 0) << out;
-  json in_process = json::parse(std::ifstream(local));
-  for (json* result : {&served["results"], &in_process})
-    for (auto& [name, planner] : (*result)["planners"].items()) planner.erase("planning_s");
-  EXPECT_EQ(served["results"], in_process);
-  EXPECT_TRUE(served["results"]["planners"].contains("antipodal+model:roll"));
-  // graspctl runs it too and prints its table.
-  const auto [ctl_code, ctl_out] = run_command(std::string(GRASPCTL_BINARY) + " --data-dir " + dir +
-                                               " benchmark --rows roll --k 2 --candidate-points 8");
-  ASSERT_EQ(ctl_code, 0) << ctl_out;
-  EXPECT_NE(ctl_out.find("success@2"), std::string::npos) << ctl_out;
-  EXPECT_NE(ctl_out.find("best candidate"), std::string::npos) << ctl_out;
-
-  const std::string long_job =
-      c.call("benchmark.start", {{"rows", {"dch"}}, {"candidate_points", 200}})["job"];
-  for (int i = 0; i < 500 && c.call("job.status", {{"job", long_job}})["state"] != "running"; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  c.call("job.cancel", {{"job", long_job}});
-  const json cancelled = wait_for_job(c, long_job);
-  EXPECT_EQ(cancelled["state"], "cancelled") << cancelled.dump();
-  try {
-    c.call("benchmark.results", {{"job", long_job}});
-    ADD_FAILURE() << "a cancelled benchmark has no results";
-  } catch (const proto::RpcError& e) {
-    EXPECT_NE(std::string(e.what()).find("cancelled"), std::string::npos) << e.what();
-  }
-  EXPECT_EQ(c.call("server.health")["status"], "ok");
-}
-
 }  // namespace
 }  // namespace graspd::testing

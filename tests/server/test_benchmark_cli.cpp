@@ -1,6 +1,7 @@
 // `graspd benchmark` as a user runs it: the paper's objects (can and drill → the hammer), every
 // planner's picks executed and tallied, the same picks and counts for any thread count, the
-// oracle above every planner, and unseen test objects enforced.
+// upper bound above every planner, the report folder, a chosen subset of planners, a model
+// given instead of training, and unseen test objects enforced.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,25 +18,42 @@ using nlohmann::json;
 
 // The result without its timings, which are the only thing allowed to differ between runs.
 json without_timings(json result) {
-  for (auto& [name, planner] : result["planners"].items()) planner.erase("planning_s");
+  for (auto& [name, planner] : result["planners"].items()) planner.erase("plan_time_s");
   return result;
+}
+
+json results_in(const fs::path& dir) {
+  return json::parse(graspd::test::file_text(dir / "results.json"));
+}
+
+void expect_a_tally(const json& t, std::size_t poses, std::size_t k, const std::string& name) {
+  EXPECT_EQ(t["n_poses"], poses) << name;
+  EXPECT_EQ(t["n_picks"], poses * k) << name;
+  const double rate = t["success_at_k"];
+  EXPECT_LE(t["success_at_k_ci"][0].get<double>(), rate) << name;
+  EXPECT_GE(t["success_at_k_ci"][1].get<double>(), rate) << name;
+  EXPECT_EQ(t["per_object"]["hammer"]["n_poses"], poses) << name;
 }
 
 TEST(BenchmarkCli, EveryPlannersPicksAreExecutedTheSameForAnyThreadCount) {
   const fs::path dir = fs::path(testing::TempDir()) / ("benchmark_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  const std::string args = "benchmark --rows dch,roll --k 3 --candidate-points 16";
-  const CommandResult one = graspd(args + " --threads 1 --out " + (dir / "one.json").string());
+  fs::remove_all(dir);
+  const std::string args = "benchmark --rows dch,roll --top-k 3 --candidate-points 16";
+  const CommandResult one = graspd(args + " --threads 1 --out " + (dir / "one").string());
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  const CommandResult two = graspd(args + " --threads 2 --out " + (dir / "two.json").string());
+  const CommandResult two = graspd(args + " --threads 2 --out " + (dir / "two").string());
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_NE(one.out.find("success@3"), std::string::npos) << one.out;
-  const json a = json::parse(graspd::test::file_text(dir / "one.json"));
-  const json b = json::parse(graspd::test::file_text(dir / "two.json"));
-  EXPECT_EQ(without_timings(a), without_timings(b));
+  EXPECT_NE(one.out.find("best candidate (bound)"), std::string::npos) << one.out;
+  const json a = results_in(dir / "one");
+  EXPECT_EQ(without_timings(a), without_timings(results_in(dir / "two")));
+  for (const char* file :
+       {"report.md", "report.html", "candidates.csv", "models/4_dch.model", "models/4_roll.model"})
+    EXPECT_TRUE(fs::exists(dir / "one" / file)) << file;
 
   EXPECT_EQ(a["test_objects"], json::parse(R"(["hammer"])"));
   EXPECT_EQ(a["train_objects"], json::parse(R"(["can","drill"])"));
+  EXPECT_EQ(a["configuration"]["top_k"], 3);
   const std::size_t poses = a["poses"].size();
   ASSERT_GT(poses, 0u);
   for (const json& pose : a["poses"]) {
@@ -44,38 +62,76 @@ TEST(BenchmarkCli, EveryPlannersPicksAreExecutedTheSameForAnyThreadCount) {
   }
   const json& planners = a["planners"];
   for (const char* name : {"random", "antipodal", "model:dch", "antipodal+model:dch", "model:roll",
-                           "antipodal+model:roll", "best candidate"})
+                           "antipodal+model:roll"})
     ASSERT_TRUE(planners.contains(name)) << name;
-  const json& best = planners["best candidate"];
+  const json& best = a["upper_bound"];
+  expect_a_tally(best, poses, 3, "upper bound");
+  EXPECT_FALSE(best.contains("plan_time_s"));
   for (const auto& [name, planner] : planners.items()) {
-    EXPECT_EQ(planner["poses"], poses) << name;
-    EXPECT_EQ(planner["picks"], poses * 3) << name;
-    // No ranking of these candidates can beat the oracle.
+    expect_a_tally(planner, poses, 3, name);
+    // No ranking of these candidates can beat the best candidate.
     EXPECT_LE(planner["pick_successes"], best["pick_successes"]) << name;
     EXPECT_LE(planner["top_successes"], best["top_successes"]) << name;
-    const double rate = planner["success_at_k"];
-    EXPECT_LE(planner["success_at_k_ci"][0].get<double>(), rate) << name;
-    EXPECT_GE(planner["success_at_k_ci"][1].get<double>(), rate) << name;
     for (const json& picks : planner["picks_per_pose"]) {
       ASSERT_EQ(picks.size(), 3u) << name;
       EXPECT_EQ(std::set<int>(picks.begin(), picks.end()).size(), 3u) << name << ": distinct";
       for (const json& c : picks) EXPECT_LT(c.get<int>(), 16 * 4) << name;
     }
-    EXPECT_EQ(planner.contains("planning_s"), name != "best candidate") << name;
+    EXPECT_TRUE(planner["plan_time_s"].contains("p95")) << name;
   }
+  // candidates.csv: a header and one line per executed candidate, its outcome last.
+  const std::string csv = graspd::test::file_text(dir / "one" / "candidates.csv");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + poses * 16 * 4);
+  const std::string html = graspd::test::file_text(dir / "one" / "report.html");
+  EXPECT_NE(html.find("<option value=\"model:dch\">"), std::string::npos);
+  EXPECT_NE(html.find("scene-data"), std::string::npos);
+
+  // The model the first run trained, given back: the same picks, and nothing trained.
+  const CommandResult given =
+      graspd("benchmark --model " + (dir / "one" / "models" / "4_dch.model").string() +
+             " --planners model --top-k 3 --candidate-points 16 --out " + (dir / "given").string());
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  const json g = results_in(dir / "given");
+  EXPECT_EQ(g["training_attempts"], 0);
+  EXPECT_EQ(g["train_objects"], a["train_objects"]);  // read from the report beside the model
+  ASSERT_EQ(g["planners"].size(), 1u) << g["planners"].dump();
+  EXPECT_EQ(g["planners"]["model:dch"]["picks_per_pose"], planners["model:dch"]["picks_per_pose"]);
+  EXPECT_FALSE(fs::exists(dir / "given" / "models"));
+
+  // Planners that need no model need no training.
+  const CommandResult geometric =
+      graspd("benchmark --planners random,antipodal --candidate-points 8 --out " +
+             (dir / "geometric").string());
+  ASSERT_EQ(geometric.exit_code, 0) << geometric.err;
+  const json geo = results_in(dir / "geometric");
+  EXPECT_EQ(geo["training_attempts"], 0);
+  EXPECT_EQ(geo["planners"].size(), 2u);
+  EXPECT_TRUE(geo["train_objects"].empty());
   fs::remove_all(dir);
 }
 
-TEST(BenchmarkCli, TestObjectsMustBeUnseenAndRowsReal) {
+TEST(BenchmarkCli, WrongRequestsGetClearErrors) {
   CommandResult r = graspd("benchmark --train can,drill --test can");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("must be unseen"), std::string::npos) << r.err;
   r = graspd("benchmark --rows sift");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("unknown row 'sift'"), std::string::npos) << r.err;
-  r = graspd("benchmark --k 0");
+  r = graspd("benchmark --top-k 0");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("--k"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--top-k"), std::string::npos) << r.err;
+  r = graspd("benchmark --planners random,magic");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("unknown planner 'magic'"), std::string::npos) << r.err;
+  r = graspd("benchmark --model /nonexistent/4_dch.model");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("cannot read the model file"), std::string::npos) << r.err;
+  r = graspd("benchmark --model " GRASPD_DATA_DIR "/clouds/milk.pcd");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("not named as the experiment names its models"), std::string::npos) << r.err;
+  r = graspd("benchmark --model x/4_dch.model --train can --test hammer");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("'model' and 'train' exclude each other"), std::string::npos) << r.err;
 }
 
 }  // namespace

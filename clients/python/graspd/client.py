@@ -262,13 +262,15 @@ class Client:
 
     def start_benchmark(self, **params):
         """benchmark.start (the closed-loop benchmark as a job); returns the job id.
-        parameters("benchmark.start") lists what it takes: train, test or leave_one_out, rows,
-        k, candidate_points, ..."""
+        parameters("benchmark.start") lists what it takes: train, test or leave_one_out (or
+        model, an id from models()), planners, rows, top_k, poses, candidate_points, ..."""
         return self.call("benchmark.start", **params)["job"]
 
     def benchmark_results(self, job):
-        """benchmark.results of a finished benchmark: {results, notes}; results["planners"]
-        has each planner's success_at_1 and success_at_k with their Wilson intervals."""
+        """benchmark.results of a finished benchmark: {results, report_dir, notes};
+        results["planners"] maps each planner to its success_at_1 and success_at_k with their
+        Wilson intervals, n_poses, plan_time_s and per_object; results["upper_bound"] is the
+        best candidate's."""
         return self.call("benchmark.results", job=job)
 
     def experiment_results(self, job):

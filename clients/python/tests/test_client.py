@@ -200,17 +200,19 @@ class ClientTest(unittest.TestCase):
 
     def test_benchmark_job(self):
         with self.client() as c:
-            job = c.start_benchmark(rows=["roll"], k=1, candidate_points=4)
+            job = c.start_benchmark(rows=["roll"], top_k=1, candidate_points=4)
             self.assertEqual(c.wait(job, timeout=300 * SCALE)["state"], "succeeded")
-            results = c.benchmark_results(job)["results"]
+            outcome = c.benchmark_results(job)
+            results = outcome["results"]
             self.assertEqual(results["test_objects"], ["hammer"])
+            self.assertTrue(outcome["report_dir"].startswith("reports/" + job + "-benchmark"))
             planners = results["planners"]
-            for name in ("random", "antipodal", "model:roll", "antipodal+model:roll",
-                         "best candidate"):
+            for name in ("random", "antipodal", "model:roll", "antipodal+model:roll"):
                 self.assertIn(name, planners)
-                self.assertEqual(planners[name]["picks"], len(results["poses"]))
+                self.assertEqual(planners[name]["n_picks"], len(results["poses"]))
+                self.assertIn("median", planners[name]["plan_time_s"])
             self.assertLessEqual(planners["model:roll"]["top_successes"],
-                                 planners["best candidate"]["top_successes"])
+                                 results["upper_bound"]["top_successes"])
 
     def test_experiment_batch(self):
         examples = os.path.join(HERE, "..", "examples")

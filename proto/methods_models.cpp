@@ -1,7 +1,9 @@
-// methods_models.cpp — the method table's entries for model.list and grasp.plan.
+// methods_models.cpp — the method table's entries for model.list, grasp.plan and grasp.execute
+// (its parameters are the request table of requests.h).
 #include <string>
 
 #include "proto/method_groups.h"
+#include "proto/requests.h"
 
 namespace graspd::proto::method_groups {
 
@@ -42,6 +44,21 @@ void model_methods(std::vector<MethodSpec>& m) {
                       {"warnings?", "array"}}),
        {kNotFound, kLimit, kConflict, kPath},
        true});
+  // On a worker: it settles, senses and grasps in Bullet (seconds).
+  m.push_back({"grasp.execute",
+               "execute chosen grasps (sensed points × rolls) on an object's resting pose, as "
+               "the benchmark executes its candidates",
+               request_params(execute_request_table()),
+               object_schema({{"object", "string"},
+                              {"pose", "string"},
+                              {"poses", "array"},
+                              {"cloud_points", "integer"},
+                              {"records", "array"},
+                              {"notes?", "array"},
+                              {"points_base64?", "string"},
+                              {"normals_base64?", "string"}}),
+               {kPath},
+               true});
 }
 
 }  // namespace graspd::proto::method_groups

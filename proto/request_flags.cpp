@@ -91,18 +91,30 @@ void RequestFlags::add_flag(CLI::App& command, const ParamSpec& spec, const std:
             flag, [given, name](const std::vector<std::string>& v) { (*given)[name] = v; },
             spec.description);
       } else if (spec.items == ParamType::number || spec.items == ParamType::integer) {
+        const bool whole = spec.items == ParamType::integer;
         option = command.add_option_function<std::vector<double>>(
-            flag, [given, name](const std::vector<double>& v) { (*given)[name] = v; },
+            flag,
+            [given, name, whole](const std::vector<double>& v) {
+              if (!whole) {
+                (*given)[name] = v;
+                return;
+              }
+              json& list = (*given)[name] = json::array();
+              for (const double x : v) list.push_back(static_cast<std::int64_t>(x));
+            },
             spec.description);
         option->check(CLI::Validator(
-            [spec](std::string& text) {
+            [spec, whole](std::string& text) {
               try {
-                return out_of_range(std::stod(text), spec.item_minimum, spec.item_maximum);
+                const double v = std::stod(text);
+                if (whole && v != std::floor(v)) return std::string("must be a whole number");
+                return out_of_range(v, spec.item_minimum, spec.item_maximum);
               } catch (const std::exception&) {
                 return std::string("is not a number");
               }
             },
             "", "in range"));
+        if (whole) option->type_name("INT");
       } else {
         return;  // lists of objects have no flag form
       }
@@ -113,6 +125,7 @@ void RequestFlags::add_flag(CLI::App& command, const ParamSpec& spec, const std:
   }
   if (const std::string text = default_text(spec.default_value); !text.empty())
     option->default_str(text);
+  if (spec.required) option->required();
   if (!group.empty()) option->group(group);
 }
 

@@ -240,6 +240,44 @@ const RequestTable<BenchmarkRequest>& benchmark_request_table() {
   return table;
 }
 
+const RequestTable<ExecuteRequest>& execute_request_table() {
+  using R = ExecuteRequest;
+  static const RequestTable<R> table = {
+      request_field<&R::object>(param(
+          "object", T::string,
+          "the object: a stock name, or a model folder or URDF under the objects folder", true)),
+      request_field<&R::pose>(param(
+          "pose", T::string,
+          "its resting pose, as the benchmark names it (rest1, rest2, …; the paper's: upright, …; "
+          "default the first)")),
+      request_field<&R::points>(array_of(
+          param("points", T::array, "indices into the sensed cloud (candidates.csv's cloud_index)"),
+          T::integer, 1, 256)),
+      request_field<&R::coordinates>(array_of(
+          param("coordinates", T::array, "x,y,z per grasp, metres: the nearest sensed point"),
+          T::number, 3, 768)),
+      request_field<&R::angles_deg>(
+          items_in(array_of(param("angles_deg", T::array, "rolls, each tried at every point"),
+                            T::number, 1, 36),
+                   -360, 360)),
+      request_field<&R::object_set>(object_set_spec("whose can, drill and hammer")),
+      request_field<&R::scaled>(
+          param("scaled", T::boolean, "the scaled configuration's poses of can, drill, hammer")),
+      request_field<&R::poses>(rest_poses_spec("poses")),
+      request_field<&R::seed>(seed_spec("resting-pose survey seed")),
+      request_field<&R::physics>(physics_spec()),
+      request_field<&R::with_cloud>(
+          param("with_cloud", T::boolean,
+                "return the sensed cloud: points_base64 and normals_base64, float32"),
+          FieldUse::server_only),
+  };
+  return table;
+}
+
+SweepRequest execute_sweep(const ExecuteRequest& e) {
+  return paper_sweep(e.object_set, e.scaled, {e.object}, e.poses, e.seed, e.physics);
+}
+
 SweepRequest benchmark_training_sweep(const BenchmarkRequest& b) {
   return paper_sweep(b.object_set, b.scaled, b.train, b.poses, b.seed, b.physics);
 }

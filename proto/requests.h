@@ -100,18 +100,40 @@ struct BenchmarkRequest {
   nlohmann::json physics = nlohmann::json::object();
 };
 
+// Grasps a user chose, executed as the benchmark executes its candidates: the object in one
+// of its resting poses (the paper's poses for the can, the drill and the hammer), sensed from
+// the PR2's head exactly as the benchmark's test poses are (the same request fields give the
+// same cloud), each point × each roll attempted once with the experiment's protocol.
+struct ExecuteRequest {
+  std::string object;  // a stock name, a model folder, a URDF (in the objects folder)
+  std::string pose;    // a resting pose's name (rest1, …; upright, …); empty: the first
+  std::vector<std::int64_t> points;  // indices into the sensed cloud (candidates.csv's)
+  std::vector<double> coordinates;   // or x,y,z per grasp: the nearest sensed point, metres
+  std::vector<double> angles_deg{0.0};
+  std::string object_set = "schulz2017";
+  bool scaled = false;
+  int poses = 3;  // resting poses found (the names the benchmark gives them)
+  std::uint64_t seed = 1;
+  nlohmann::json physics = nlohmann::json::object();
+  bool with_cloud = false;  // the server: the sensed cloud in the answer (base64 float32)
+};
+
 // The planner kinds a benchmark knows, in report order.
 const std::vector<std::string>& benchmark_planner_kinds();
 
 const RequestTable<SweepRequest>& sweep_request_table();
 const RequestTable<BenchmarkRequest>& benchmark_request_table();
 const RequestTable<ExperimentRequest>& experiment_request_table();
+const RequestTable<ExecuteRequest>& execute_request_table();
 
 // The grasp sweep an experiment runs: the paper's configuration under its settings.
 SweepRequest experiment_sweep(const ExperimentRequest& request);
 
 // The grasp sweep a benchmark trains on: the paper's protocol on its training objects.
 SweepRequest benchmark_training_sweep(const BenchmarkRequest& request);
+
+// The sweep whose poses an execute request senses: the benchmark's test sweep of its object.
+SweepRequest execute_sweep(const ExecuteRequest& request);
 
 // The smoothing member as its parameter reads it ({sigma_m, radius_m}, radius default 2 sigma):
 // throws std::invalid_argument naming the member when it is not an object of those two in

@@ -55,6 +55,7 @@ add_library(graspd_experiment
   experiment/grasp_planners.cpp
   experiment/benchmark.cpp
   experiment/benchmark_report.cpp
+  experiment/given_grasps.cpp
   experiment/leave_one_out.cpp)
 graspd_layer_includes(graspd_experiment server/experiment)
 target_link_libraries(graspd_experiment PUBLIC graspd_physics graspd_learning graspd_proto
@@ -112,6 +113,7 @@ add_library(graspd_commands
   commands/merge.cpp
   commands/experiment.cpp
   commands/benchmark.cpp
+  commands/execute.cpp
   commands/graspd_cli.cpp
 )
 graspd_layer_includes(graspd_commands server)

@@ -44,7 +44,7 @@ endif()
 
 # The graspd binary driven as a user drives it.
 add_executable(server_tests server/test_describe_cli.cpp server/test_experiment_cli.cpp
-  server/test_shard_cli.cpp server/test_benchmark_cli.cpp)
+  server/test_shard_cli.cpp server/test_benchmark_cli.cpp server/test_execute_cli.cpp)
 target_link_libraries(server_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
   graspd_experiment)
 target_compile_definitions(server_tests PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"

@@ -30,6 +30,7 @@ int run_graspd(int argc, char** argv) {
   add_merge_command(app, exit_code);
   add_experiment_command(app, exit_code);
   add_benchmark_command(app, exit_code);
+  add_execute_command(app, exit_code);
   add_serve_command(app, exit_code);
   // `graspd help`, no command or an unknown one: the list of commands.
   const std::string first = argc > 1 ? argv[1] : "";

@@ -1,6 +1,7 @@
-// handlers_models.cpp — model.list and grasp.plan: the classifiers a finished experiment job
-// trained (experiment_job.h) and kept in its report directory, and the model as a grasp planner:
-// scoring candidate grasps (cloud points × rolls) on a cloud object and returning the best.
+// handlers_models.cpp — model.list, grasp.plan and grasp.execute: the classifiers a finished
+// experiment job trained (experiment_job.h) and kept in its report directory, the model as a
+// grasp planner (scoring candidate grasps, cloud points × rolls, on a cloud object and returning
+// the best), and executing chosen grasps as the benchmark does (given_grasps.h).
 //
 // A model is read from its job's report folder through report_folders.h (no link followed)
 // and checked against the SHA-256 the job's record kept: a file replaced since is an error
@@ -12,12 +13,15 @@
 #include "core/common/sha256.h"
 #include "core/learning/svm_classifier.h"
 #include "core/search/neighbour_counts.h"
+#include "proto/base64.h"
 #include "server/daemon/cloud_points.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/report_folders.h"
 #include "server/daemon/service_error.h"
 #include "server/daemon/stored_models.h"
 #include "server/experiment/attempt_features.h"
+#include "server/experiment/experiment_setup.h"
+#include "server/experiment/given_grasps.h"
 
 namespace graspd::server {
 namespace {
@@ -189,6 +193,31 @@ json plan(Services& s, const json& p) {
   return out;
 }
 
+// grasp.execute: on one worker thread (the others serve other requests and jobs).
+json execute(Services& s, const json& p) {
+  proto::ExecuteRequest request;
+  std::vector<std::string> notes;
+  std::optional<ExecutedGrasps> executed;
+  try {
+    request = proto::request_from_json(proto::execute_request_table(), p);
+    check_object_names({request.object});
+    executed = execute_grasps(request, s.objects.context().objects_dir,
+                              s.objects.context().cache_dir, 1, /*confined=*/true, &notes);
+  } catch (const std::invalid_argument& e) {
+    refuse_params(e.what());
+  }
+  json out = executed_json(*executed);
+  if (!notes.empty()) out["notes"] = notes;
+  if (request.with_cloud) {
+    const PointCloud& cloud = *executed->pose.cloud;
+    out["points_base64"] =
+        proto::encode_float32({cloud.points.data(), static_cast<std::size_t>(cloud.points.size())});
+    out["normals_base64"] = proto::encode_float32(
+        {cloud.normals.data(), static_cast<std::size_t>(cloud.normals.size())});
+  }
+  return out;
+}
+
 }  // namespace
 
 GivenModel stored_model(Services& s, const std::string& id) {
@@ -218,6 +247,7 @@ void add_model_handlers(HandlerTable& table, Services& s) {
     return json{{"models", models}};
   };
   table["grasp.plan"] = [&s](const json& p, ClientSession&) { return plan(s, p); };
+  table["grasp.execute"] = [&s](const json& p, ClientSession&) { return execute(s, p); };
 }
 
 }  // namespace graspd::server

@@ -27,19 +27,13 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// The paper's sweeps of `objects` (angle set 4 only), with the request's seed and physics.
+// The paper's four-roll sweep of `objects` with the request's seed, poses and physics.
 PaperSweep four_roll_sweep(const proto::BenchmarkRequest& request,
-                           const std::vector<std::string>& objects, bool scaled,
-                           const std::string& objects_dir, const std::string& cache_dir,
-                           bool confined, std::vector<std::string>* notes) {
+                           const std::vector<std::string>& objects,
+                           const BenchmarkEnvironment& env) {
   proto::SweepRequest sweep = proto::benchmark_training_sweep(request);
   sweep.paper_objects = objects;
-  sweep.scaled = scaled;
-  std::vector<PaperSweep> sweeps =
-      paper_sweeps(paper_sweep_options(sweep, objects_dir, cache_dir, confined), notes);
-  configure_sweeps(sweeps, sweep);
-  sweeps.resize(1);  // "4": the rolls 0, 45, 90, 135
-  return std::move(sweeps.front());
+  return four_roll_paper_sweep(sweep, env.objects_dir, env.cache_dir, env.confined, env.notes);
 }
 
 // One model per row, trained on the executed attempts of the training sweep.
@@ -146,8 +140,7 @@ bool wants(const proto::BenchmarkRequest& request, const std::string& kind) {
 void train_stage(const proto::BenchmarkRequest& request, const std::vector<std::string>& objects,
                  const BenchmarkEnvironment& env, BenchmarkResult& result) {
   const auto training_start = Clock::now();
-  std::vector<PaperSweep> training{four_roll_sweep(
-      request, objects, request.scaled, env.objects_dir, env.cache_dir, env.confined, env.notes)};
+  std::vector<PaperSweep> training{four_roll_sweep(request, objects, env)};
   for (const SweepObject& o : training.front().config.objects)
     result.train_objects.push_back(o.object->name);
   GraspDataCallbacks stoppable;
@@ -219,10 +212,46 @@ std::map<std::string, SvmModel> planner_models(const proto::BenchmarkRequest& re
   return result.models;
 }
 
+// FNV-1a of the bytes: a seed from a name, the same on every platform.
+std::uint64_t name_hash(const std::string& name) {
+  std::uint64_t hash = 14695981039346656037u;
+  for (const char c : name) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211u;
+  return hash;
+}
+
+// The test poses and their candidates: each object planned as a sweep of its own, so that an
+// object's candidates (their k-means seeds follow the pose's slot in its sweep) do not depend on
+// which other objects are tested beside it.
+SweepPlan candidate_plan(const proto::BenchmarkRequest& request,
+                         const std::vector<std::string>& test, const BenchmarkEnvironment& env,
+                         std::vector<std::string>& test_names) {
+  const PaperSweep sweep = four_roll_sweep(request, test, env);
+  SweepPlan plan;
+  plan.physics = sweep.config.physics;
+  for (const SweepObject& object : sweep.config.objects) {
+    test_names.push_back(object.object->name);
+    SweepConfig alone = sweep.config;
+    alone.sampler = GraspSampler::kmeans;
+    alone.objects = {object};
+    alone.objects.front().points_per_pose.assign(object.start_orientations.size(),
+                                                 request.candidate_points);
+    SweepPlan part = plan_sweep(alone, env.threads);
+    const std::size_t first_pose = plan.poses.size();
+    for (PlannedPose& pose : part.poses) plan.poses.push_back(std::move(pose));
+    for (std::size_t a = 0; a < part.attempts.size(); ++a) {
+      plan.attempts.push_back(std::move(part.attempts[a]));
+      plan.attempt_pose.push_back(first_pose + part.attempt_pose[a]);
+    }
+  }
+  return plan;
+}
+
 }  // namespace
 
 void check_benchmark_request(const proto::BenchmarkRequest& request) {
-  check_object_choice(request.train, request.test, request.leave_one_out);
+  // Either may be left out: training defaults to the can and the drill, testing to the hammer.
+  if (!request.leave_one_out.empty() && (!request.train.empty() || !request.test.empty()))
+    throw std::invalid_argument("'leave_one_out' replaces 'train' and 'test'");
   check_feature_rows(request.rows);
   const std::vector<std::string>& kinds = proto::benchmark_planner_kinds();
   for (const std::string& kind : request.planners)
@@ -261,15 +290,7 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
   const std::map<std::string, SvmModel> models = planner_models(request, test, env, result);
 
   const auto test_start = Clock::now();
-  PaperSweep candidates = four_roll_sweep(request, test, request.scaled, env.objects_dir,
-                                          env.cache_dir, env.confined, env.notes);
-  SweepConfig& config = candidates.config;
-  config.sampler = GraspSampler::kmeans;
-  for (SweepObject& o : config.objects) {
-    result.test_objects.push_back(o.object->name);
-    o.points_per_pose.assign(o.start_orientations.size(), request.candidate_points);
-  }
-  const SweepPlan plan = plan_sweep(config, env.threads);
+  const SweepPlan plan = candidate_plan(request, test, env, result.test_objects);
   SweepCallbacks sweep_callbacks;
   sweep_callbacks.cancel = env.stop;
   const std::vector<std::optional<GraspRecord>> records =
@@ -306,7 +327,8 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
     };
     if (wants(request, "random")) {
       const auto start = Clock::now();
-      const auto order = random_ranking(inputs.size(), request.seed * 1000003u + p);
+      const auto order = random_ranking(
+          inputs.size(), request.seed * 1000003u + name_hash(pose.object + "/" + pose.pose));
       plan_with("random", seconds_since(start), order);
     }
     std::vector<AntipodalScore> filter;

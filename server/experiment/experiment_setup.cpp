@@ -143,4 +143,14 @@ void configure_sweeps(std::vector<PaperSweep>& sweeps, const proto::SweepRequest
   }
 }
 
+PaperSweep four_roll_paper_sweep(const proto::SweepRequest& request, const std::string& objects_dir,
+                                 const std::string& cache_dir, bool confined,
+                                 std::vector<std::string>* notes) {
+  std::vector<PaperSweep> sweeps =
+      paper_sweeps(paper_sweep_options(request, objects_dir, cache_dir, confined), notes);
+  configure_sweeps(sweeps, request);
+  sweeps.resize(1);  // "4": the rolls 0, 45, 90, 135
+  return std::move(sweeps.front());
+}
+
 }  // namespace graspd

@@ -59,6 +59,12 @@ PaperSweepOptions paper_sweep_options(const proto::SweepRequest& request,
                                       const std::string& objects_dir, const std::string& cache_dir,
                                       bool confined = false);
 
+// The request's paper sweep with the rolls 0, 45, 90 and 135° only (paper_sweep_options and
+// configure_sweeps applied): what the benchmark trains on and senses its test poses with.
+PaperSweep four_roll_paper_sweep(const proto::SweepRequest& request, const std::string& objects_dir,
+                                 const std::string& cache_dir, bool confined,
+                                 std::vector<std::string>* notes);
+
 // Applies the request's seed (sampling and noise), noise, smoothing and physics overrides to
 // every sweep. Throws std::invalid_argument ("physics.NAME …") for an override that is not a
 // parameter or out of its range.

@@ -1,7 +1,7 @@
 // test_benchmark_job.cpp — the closed-loop benchmark as a server job: the numbers `graspd
 // benchmark` gives in-process, its report folder in the data directory, graspctl's table, a
 // cancel that ends it, and a model an experiment job trained, named by its id, used instead of
-// training (the same picks as the command given that model's file).
+// training (the same picks as the command given that model's file); grasp.execute.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "../common/file_text.h"
+#include "proto/base64.h"
 #include "proto/methods.h"
 #include "result_schema.h"
 #include "server_process.h"
@@ -118,6 +119,48 @@ TEST(BenchmarkJob, AStoredModelPlansInsteadOfTraining) {
   } catch (const proto::RpcError& e) {
     EXPECT_NE(std::string(e.what()).find("exclude each other"), std::string::npos) << e.what();
   }
+}
+
+// A user's own grasps executed by the server: the records `graspd execute` gives, the sensed
+// cloud on request, and an object outside the objects folder refused.
+TEST(GraspExecute, GivesTheCommandsRecordsAndTheCloud) {
+  const std::string dir = make_temp_dir("grasp_execute");
+  ServerProcess server(dir, {"--workers", "2"});
+  auto c = server.connect();
+  const json served = c.call("grasp.execute", {{"object", "hammer"},
+                                               {"pose", "lying"},
+                                               {"points", {486, 129}},
+                                               {"angles_deg", {0, 90}},
+                                               {"with_cloud", true}});
+  EXPECT_EQ(schema_mismatch(proto::find_method("grasp.execute")->result_schema, served), "");
+  const std::string local = dir + "/local.json";
+  const auto [code, out] =
+      run_command(std::string(GRASPD_BINARY) +
+                  " execute --object hammer --pose lying --points 486,129 --angles-deg 0,90 "
+                  "--out " +
+                  local);
+  ASSERT_EQ(code, 0) << out;
+  const json in_process = json::parse(test::file_text(local));
+  ASSERT_EQ(served["records"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    json a = served["records"][i], b = in_process["records"][i];
+    for (json* r : {&a, &b}) r->erase("graspd_version");
+    EXPECT_EQ(a, b) << i;
+  }
+  const std::size_t points = served["cloud_points"];
+  EXPECT_EQ(proto::decode_float32(served["points_base64"].get<std::string>()).size(), 3 * points);
+  EXPECT_EQ(proto::decode_float32(served["normals_base64"].get<std::string>()).size(), 3 * points);
+  for (const json& params :
+       {json{{"object", "/etc/hostname"}, {"points", {1}}}, json{{"object", "hammer"}},
+        json{{"object", "hammer"}, {"pose", "sideways"}, {"points", {1}}}}) {
+    try {
+      c.call("grasp.execute", params);
+      ADD_FAILURE() << params.dump();
+    } catch (const proto::RpcError& e) {
+      EXPECT_EQ(e.code(), proto::ErrorCode::invalid_params) << e.what();
+    }
+  }
+  EXPECT_EQ(c.call("server.health")["status"], "ok");
 }
 
 }  // namespace

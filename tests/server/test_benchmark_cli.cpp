@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "../common/file_text.h"
 #include "graspd_command.h"
@@ -107,6 +108,35 @@ TEST(BenchmarkCli, EveryPlannersPicksAreExecutedTheSameForAnyThreadCount) {
   EXPECT_EQ(geo["training_attempts"], 0);
   EXPECT_EQ(geo["planners"].size(), 2u);
   EXPECT_TRUE(geo["train_objects"].empty());
+  fs::remove_all(dir);
+}
+
+// An object's candidates and random picks are its own: testing another object beside it
+// changes nothing of its rows (leave one out and a joint test set see the same candidates).
+TEST(BenchmarkCli, AnObjectsCandidatesDoNotDependOnTheOtherTestObjects) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("benchmark_own_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::string args = " --planners random --candidate-points 4 --poses 1 --out ";
+  for (const char* test : {"ycb/YcbBanana", "hammer,ycb/YcbBanana"}) {
+    const CommandResult r =
+        graspd(std::string("benchmark --test ") + test + args + (dir / test).string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto banana_rows = [](const fs::path& csv) {
+    std::istringstream lines(graspd::test::file_text(csv));
+    std::string rows;
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("YcbBanana,", 0) == 0) rows += line + "\n";
+    return rows;
+  };
+  const std::string alone = banana_rows(dir / "ycb/YcbBanana" / "candidates.csv");
+  EXPECT_FALSE(alone.empty());
+  EXPECT_EQ(alone, banana_rows(dir / "hammer,ycb/YcbBanana" / "candidates.csv"));
+  const json a = results_in(dir / "ycb/YcbBanana"), b = results_in(dir / "hammer,ycb/YcbBanana");
+  const json& picks_alone = a["planners"]["random"]["picks_per_pose"];
+  const json& picks_joint = b["planners"]["random"]["picks_per_pose"];
+  ASSERT_EQ(b["poses"].back()["object"], "YcbBanana");
+  EXPECT_EQ(picks_alone.back(), picks_joint.back());
   fs::remove_all(dir);
 }
 

@@ -65,6 +65,8 @@ def _flatten(points):
     for p in points:
         if isinstance(p, (list, tuple)):
             flat.extend(p)
+        elif _np is not None and isinstance(p, _np.ndarray):  # a row of an n × 3 array
+            flat.extend(p.reshape(-1).tolist())
         else:
             flat.append(p)
     return flat
@@ -299,6 +301,34 @@ class Client:
         if angles_deg is not None:
             params["angles_deg"] = [float(a) for a in angles_deg]
         return self.call("grasp.plan", **params)
+
+    def execute(self, object_name, points=None, coordinates=None, angles_deg=None, pose=None,
+                with_cloud=False, **params):
+        """grasp.execute: a planner's own grasps executed as the benchmark executes its
+        candidates, on `object_name` (as benchmark.start names objects) in its resting `pose`
+        (default the first; the answer's `poses` lists them). `points` index the sensed cloud
+        (a list or a NumPy array: a benchmark's candidates.csv cloud_index); `coordinates` x, y, z
+        per grasp ([[x, y, z], …] or an n × 3 array: the nearest sensed point). Every point is
+        tried at every roll of `angles_deg` (default 0). Returns {object, pose, poses,
+        cloud_points, records}; with_cloud=True adds `points` and `normals` (n × 3, NumPy when
+        available), the cloud the indices refer to."""
+        params = {"object": object_name, **params}
+        if pose is not None:
+            params["pose"] = pose
+        if points is not None:
+            params["points"] = [int(p) for p in points]
+        if coordinates is not None:
+            params["coordinates"] = [float(v) for v in _flatten(coordinates)]
+        if angles_deg is not None:
+            params["angles_deg"] = [float(a) for a in angles_deg]
+        if with_cloud:
+            params["with_cloud"] = True
+        out = self.call("grasp.execute", **params)
+        for key in ("points", "normals"):
+            if key + "_base64" in out:
+                out[key] = decode_float32(out.pop(key + "_base64"), (out["cloud_points"], 3),
+                                          self.use_numpy)
+        return out
 
     def job_status(self, job):
         return self.call("job.status", job=job)

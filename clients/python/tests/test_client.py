@@ -214,6 +214,22 @@ class ClientTest(unittest.TestCase):
             self.assertLessEqual(planners["model:roll"]["top_successes"],
                                  results["upper_bound"]["top_successes"])
 
+    def test_execute_scores_a_planners_own_grasps(self):
+        with self.client() as c:
+            first = c.execute("hammer", pose="lying", points=[486], angles_deg=[0, 90],
+                              with_cloud=True)
+            self.assertEqual(first["poses"], ["upright", "lying"])
+            self.assertEqual(len(first["records"]), 2)
+            self.assertEqual(len(first["points"]), first["cloud_points"])
+            # The sensed point's own coordinates give the same point and outcome back.
+            again = c.execute("hammer", pose="lying", coordinates=[first["points"][486]],
+                              angles_deg=[90])
+            self.assertEqual(again["records"][0]["cloud_index"], 486)
+            self.assertEqual(again["records"][0]["outcome"], first["records"][1]["outcome"])
+            with self.assertRaises(RpcError) as refused:
+                c.execute("hammer", pose="sideways", points=[1])
+            self.assertIn("upright, lying", str(refused.exception))
+
     def test_experiment_batch(self):
         examples = os.path.join(HERE, "..", "examples")
         run = subprocess.run([sys.executable, os.path.join(examples, "seed_study.py"), "--data-dir",

@@ -15,6 +15,7 @@ add_library(graspd_core
   search/knn_index.cpp
   search/neighbour_counts.cpp
   filters/gaussian_smoothing.cpp
+  filters/support_plane.cpp
   features/descriptor.cpp
   features/normals.cpp
   features/reference_frame.cpp
@@ -25,6 +26,7 @@ add_library(graspd_core
   features/compute_descriptors.cpp
   features/baselines.cpp
   sampling/grasp_point_sampling.cpp
+  sampling/voxel_sampling.cpp
   sampling/kmeans.cpp
   sampling/dbscan.cpp
   sampling/label_grasp_points.cpp

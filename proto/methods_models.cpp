@@ -33,7 +33,26 @@ void model_methods(std::vector<MethodSpec>& m) {
                           1, 36),
                  -360, 360),
         with_default(
-            ranged(param("top_k", T::integer, "how many best candidates to return"), 1, 1000), 3)},
+            ranged(param("top_k", T::integer, "how many best candidates to return"), 1, 1000), 3),
+        with_default(param("object_only", T::boolean,
+                           "plan on the object alone: the support plane (the table) found by "
+                           "RANSAC and its points left out, of the candidates and the features"),
+                     false),
+        with_default(
+            ranged(param("spacing_m", T::number,
+                         "thin the candidate points to one per cube of this edge (0: all)"),
+                   0, 1),
+            0.0),
+        with_default(ranged(param("distinct_m", T::number,
+                                  "best picks: no two within this distance and distinct_deg "
+                                  "(0: no suppression)"),
+                            0, 1),
+                     0.02),
+        with_default(
+            ranged(param("distinct_deg", T::number,
+                         "best picks: no two within this roll (modulo 180) and distinct_m"),
+                   0, 90),
+            45.0)},
        object_schema({{"model", "string"},
                       {"object", "string"},
                       {"row", "string"},
@@ -41,6 +60,7 @@ void model_methods(std::vector<MethodSpec>& m) {
                       {"points", "array"},
                       {"scores", "array"},
                       {"best", "array"},
+                      {"support?", "object"},
                       {"warnings?", "array"}}),
        {kNotFound, kLimit, kConflict, kPath},
        true});

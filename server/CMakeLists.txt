@@ -56,6 +56,7 @@ add_library(graspd_experiment
   experiment/benchmark.cpp
   experiment/benchmark_report.cpp
   experiment/given_grasps.cpp
+  experiment/frame_planning.cpp
   experiment/leave_one_out.cpp)
 graspd_layer_includes(graspd_experiment server/experiment)
 target_link_libraries(graspd_experiment PUBLIC graspd_physics graspd_learning graspd_proto

@@ -27,6 +27,7 @@ add_executable(core_tests
   core/test_grasp_point_sampling.cpp core/test_label_grasp_points.cpp
   core/test_learning.cpp
   core/test_confined_dir.cpp
+  core/test_support_plane.cpp
   $<TARGET_OBJECTS:core_tests_pcl>
 )
 target_link_libraries(core_tests PRIVATE graspd_core graspd_learning GTest::gtest_main ${PCL_IO_LIBRARIES}
@@ -66,7 +67,8 @@ graspd_precompile_headers(physics_tests <gtest/gtest.h> <Eigen/Core> <Eigen/Geom
 gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
 
 # The experiment layer: features per attempt, the experiments, the sharded searches.
-add_executable(experiment_tests experiment/test_experiment.cpp experiment/test_grasp_planners.cpp)
+add_executable(experiment_tests experiment/test_experiment.cpp experiment/test_grasp_planners.cpp
+  experiment/test_frame_planning.cpp)
 target_link_libraries(experiment_tests PRIVATE graspd_experiment GTest::gtest_main)
 target_compile_options(experiment_tests PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(experiment_tests <gtest/gtest.h> <Eigen/Core>)

@@ -173,6 +173,8 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
     bool all_points = false;
     std::vector<double> angles;
     int top = 3;
+    bool object_only = false;
+    double spacing_m = 0.0, distinct_m = -1.0;
   };
   auto args = std::make_shared<PlanArgs>();
   auto* plan = app.add_subcommand(
@@ -187,6 +189,14 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
   plan->add_option("--angle-deg", args->angles, "rolls in degrees (default 0,45,90,135)")
       ->delimiter(',');
   plan->add_option("--top", args->top, "how many of the best to print")->check(CLI::Range(1, 1000));
+  plan->add_flag("--object-only", args->object_only,
+                 "leave the support plane (the table) out: plan on the object alone");
+  plan->add_option("--spacing", args->spacing_m,
+                   "metres: one candidate point per cube of this edge (0: every point)")
+      ->check(CLI::Range(0.0, 1.0));
+  plan->add_option("--distinct", args->distinct_m,
+                   "metres: no two best picks this close at a like roll (default 0.02; 0: off)")
+      ->check(CLI::Range(0.0, 1.0));
   plan->callback([&o, &action, args] {
     if (args->points.empty() && !args->all_points)
       throw CLI::ValidationError("give --points I,J,K or --all");
@@ -197,10 +207,17 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
       else
         p["points"] = args->points;
       if (!args->angles.empty()) p["angles_deg"] = args->angles;
+      if (args->object_only) p["object_only"] = true;
+      if (args->spacing_m > 0.0) p["spacing_m"] = args->spacing_m;
+      if (args->distinct_m >= 0.0) p["distinct_m"] = args->distinct_m;
       emit(o, open(o)->call("grasp.plan", p), [](const json& r) {
         for (const json& warning : r.value("warnings", json::array()))
           std::printf("warning: %s\n", warning.get<std::string>().c_str());
-        std::printf("%zu candidates scored with %s (%s); best first:\n",
+        if (r.contains("support"))
+          std::printf("support plane %s (%zu points on it)\n",
+                      r["support"]["found"].get<bool>() ? "found and left out" : "not found",
+                      r["support"]["inliers"].get<std::size_t>());
+        std::printf("%zu candidates scored with %s (%s); best first, no two alike:\n",
                     r["count"].get<std::size_t>(), r.value("model", "").c_str(),
                     r.value("row", "").c_str());
         for (const json& b : r["best"]) {

@@ -21,6 +21,7 @@
 #include "server/daemon/stored_models.h"
 #include "server/experiment/attempt_features.h"
 #include "server/experiment/experiment_setup.h"
+#include "server/experiment/frame_planning.h"
 #include "server/experiment/given_grasps.h"
 
 namespace graspd::server {
@@ -129,61 +130,51 @@ json plan(Services& s, const json& p) {
   const PointCloud& cloud = *object->cloud;
   // The same point rule as descriptor.compute: an index there is the same point here.
   const std::vector<std::uint32_t> columns = resolve_points(cloud, p);
-  const json angles = p.value("angles_deg", json::array({0.0, 45.0, 90.0, 135.0}));
-  const std::size_t count = columns.size() * angles.size();
-  if (count > s.config.limits.max_descriptor_queries)
+  FramePlanParams params;
+  if (p.contains("angles_deg")) params.angles_deg = p["angles_deg"].get<std::vector<double>>();
+  params.object_only = p.value("object_only", false);
+  params.spacing_m = p.value("spacing_m", 0.0f);
+  params.top_k = p.value("top_k", 3);
+  params.distinct_m = p.value("distinct_m", params.distinct_m);
+  params.distinct_deg = p.value("distinct_deg", params.distinct_deg);
+  params.threads = s.pool.workers();  // an interactive request: the planning uses every core
+  // The limit counts what is asked for: a frame thinned by spacing_m asks for few.
+  const std::size_t asked =
+      params.spacing_m > 0.0f || params.object_only ? 0 : columns.size() * params.angles_deg.size();
+  if (asked > s.config.limits.max_descriptor_queries)
     throw RpcError(ErrorCode::limit_exceeded,
-                   std::to_string(count) + " candidates (points × angles) exceed the limit of " +
-                       std::to_string(s.config.limits.max_descriptor_queries));
-  std::vector<GraspQuery> queries;
-  queries.reserve(count);
-  for (const std::uint32_t column : columns)
-    for (const json& a : angles)  // in ±360: the method table's rule
-      queries.push_back({column, cloud.normals.col(column), a.get<double>()});
+                   std::to_string(asked) + " candidates (points × angles) exceed the limit of " +
+                       std::to_string(s.config.limits.max_descriptor_queries) +
+                       " (object_only or spacing_m plan on fewer)");
   const SvmModel model = load_model(s, entry);
-  // A point without a normal (NaN: PCL's mark, and ours for a degenerate neighbourhood) has no
-  // direction to approach along: it is scored null, and its neighbours are not held up by it.
-  std::vector<GraspQuery> scorable;
-  std::vector<std::size_t> scorable_index;  // candidate of each scorable query
-  for (std::size_t q = 0; q < queries.size(); ++q)
-    if (!normal_is_missing(queries[q].normal.data())) {
-      scorable.push_back(queries[q]);
-      scorable_index.push_back(q);
-    }
-  const DescriptorSet features = grasp_features(cloud, scorable, entry["row"], 1);
-  if (!scorable.empty() && features.values.rows() != model.dim())
-    throw std::runtime_error("the model expects " + std::to_string(model.dim()) +
-                             " features, the row gives " + std::to_string(features.values.rows()));
-  std::vector<std::optional<double>> score_of(queries.size());
-  for (std::size_t k = 0; k < scorable.size(); ++k) {
-    const auto column = features.values.col(static_cast<Eigen::Index>(k));
-    // The descriptor failed here (its status in descriptor.compute): no score either.
-    if (column.allFinite()) score_of[scorable_index[k]] = model.decision_values(column)[0];
+  FramePlan planned;
+  try {
+    planned = plan_frame(cloud, columns, model, entry["row"], params);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());  // the model and its row disagree: not the client's fault
   }
   json scores = json::array(), ranked = json::array(), points = json::array();
-  for (const std::uint32_t column : columns) points.push_back(cloud.original_index(column));
-  std::vector<std::pair<double, std::size_t>> order;  // (−score, candidate): best first, stable
-  for (std::size_t q = 0; q < queries.size(); ++q) {
-    if (!score_of[q]) {
-      scores.push_back(nullptr);
-      continue;
-    }
-    scores.push_back(*score_of[q]);
-    order.emplace_back(-*score_of[q], q);
+  for (const std::uint32_t column : planned.points) points.push_back(cloud.original_index(column));
+  for (const std::optional<double>& score : planned.scores)
+    scores.push_back(score ? json(*score) : json(nullptr));
+  const std::size_t angles = params.angles_deg.size();
+  for (const std::size_t c : planned.best) {
+    const std::uint32_t column = planned.points[c / angles];
+    ranked.push_back({{"point", cloud.original_index(column)},
+                      {"angle_deg", params.angles_deg[c % angles]},
+                      {"score", *planned.scores[c]},
+                      {"position", triple(cloud.points.col(column))},
+                      {"approach", triple(-cloud.normals.col(column))}});
   }
-  std::sort(order.begin(), order.end());
-  const std::size_t k = std::min<std::size_t>(p.value("top_k", 3), order.size());
-  for (std::size_t i = 0; i < k; ++i) {
-    const GraspQuery& q = queries[order[i].second];
-    ranked.push_back({{"point", cloud.original_index(q.point)},
-                      {"angle_deg", q.roll_deg},
-                      {"score", -order[i].first},
-                      {"position", triple(cloud.points.col(q.point))},
-                      {"approach", triple(-q.normal)}});
-  }
-  json out = {{"model", entry["model"]}, {"object", object->id}, {"row", entry["row"]},
-              {"count", queries.size()}, {"points", points},     {"scores", scores},
+  json out = {{"model", entry["model"]}, {"object", object->id},
+              {"row", entry["row"]},     {"count", planned.scores.size()},
+              {"points", points},        {"scores", scores},
               {"best", ranked}};
+  if (planned.support)
+    out["support"] = {{"found", planned.support->found},
+                      {"normal", triple(planned.support->normal)},
+                      {"offset_m", planned.support->offset_m},
+                      {"inliers", planned.support->inliers}};
   // The models' features use a 3 cm support: a cloud in millimetres gets scores that mean
   // nothing, and positions a thousand times too far. Said as descriptor.compute says it.
   if (const std::string warning = radius_scale_warning(

@@ -11,10 +11,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/common/fnv1a.h"
 #include "core/learning/grid_search.h"
 #include "physics/objects/object_library.h"
 #include "server/experiment/attempt_features.h"
 #include "server/experiment/experiment_setup.h"
+#include "server/experiment/frame_planning.h"
 #include "server/experiment/grasp_dataset.h"
 #include "server/experiment/grasp_planners.h"
 
@@ -61,28 +63,6 @@ std::map<std::string, SvmModel> train_models(const proto::BenchmarkRequest& requ
   return models;
 }
 
-// The model's decision value per candidate; NaN where its features are not finite.
-std::vector<double> model_scores(const SvmModel& model, const DescriptorSet& features,
-                                 const std::string& row) {
-  if (features.values.cols() > 0 && features.values.rows() != model.dim())
-    throw std::invalid_argument("the model expects " + std::to_string(model.dim()) +
-                                " features, the row '" + row + "' gives " +
-                                std::to_string(features.values.rows()));
-  std::vector<double> scores(static_cast<std::size_t>(features.values.cols()),
-                             std::numeric_limits<double>::quiet_NaN());
-  std::vector<Eigen::Index> finite;
-  for (Eigen::Index c = 0; c < features.values.cols(); ++c)
-    if (features.values.col(c).allFinite()) finite.push_back(c);
-  Eigen::MatrixXf kept(features.values.rows(), static_cast<Eigen::Index>(finite.size()));
-  for (std::size_t i = 0; i < finite.size(); ++i)
-    kept.col(static_cast<Eigen::Index>(i)) = features.values.col(finite[i]);
-  if (finite.empty()) return scores;
-  const Eigen::VectorXd values = model.decision_values(kept);
-  for (std::size_t i = 0; i < finite.size(); ++i)
-    scores[static_cast<std::size_t>(finite[i])] = values(static_cast<Eigen::Index>(i));
-  return scores;
-}
-
 void tally(PlannerResult& planner, const std::string& object, const std::vector<std::size_t>& order,
            const std::vector<bool>& succeeded, int k) {
   const std::size_t picks = std::min(order.size(), static_cast<std::size_t>(k));
@@ -126,8 +106,11 @@ void add_fold(BenchmarkResult& whole, BenchmarkResult fold) {
   whole.training_s += fold.training_s;
   whole.test_s += fold.test_s;
   for (BenchmarkPose& pose : fold.poses) whole.poses.push_back(std::move(pose));
-  for (PlannerResult& part : fold.planners)
-    add_planner(planner_named(whole.planners, part.planner), std::move(part));
+  for (PlannerResult& part : fold.planners) {
+    // Found before `part` is moved from: the argument's order of evaluation is unspecified.
+    PlannerResult& into = planner_named(whole.planners, part.planner);
+    add_planner(into, std::move(part));
+  }
   add_planner(whole.upper_bound, std::move(fold.upper_bound));
 }
 
@@ -210,13 +193,6 @@ std::map<std::string, SvmModel> planner_models(const proto::BenchmarkRequest& re
                object_names(test, env.objects_dir, "test"));
   train_stage(request, train, env, result);
   return result.models;
-}
-
-// FNV-1a of the bytes: a seed from a name, the same on every platform.
-std::uint64_t name_hash(const std::string& name) {
-  std::uint64_t hash = 14695981039346656037u;
-  for (const char c : name) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211u;
-  return hash;
 }
 
 // The test poses and their candidates: each object planned as a sweep of its own, so that an
@@ -328,7 +304,7 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
     if (wants(request, "random")) {
       const auto start = Clock::now();
       const auto order = random_ranking(
-          inputs.size(), request.seed * 1000003u + name_hash(pose.object + "/" + pose.pose));
+          inputs.size(), request.seed * 1000003u + fnv1a(pose.object + "/" + pose.pose));
       plan_with("random", seconds_since(start), order);
     }
     std::vector<AntipodalScore> filter;

@@ -18,3 +18,8 @@ add_executable(bench_grasps bench_grasps.cpp)
 target_link_libraries(bench_grasps PRIVATE graspd_physics CLI11::CLI11)
 target_compile_definitions(bench_grasps PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(bench_grasps PRIVATE ${GRASPD_WARNINGS})
+
+add_executable(bench_plan bench_plan.cpp)
+target_link_libraries(bench_plan PRIVATE graspd_experiment CLI11::CLI11)
+target_compile_definitions(bench_plan PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(bench_plan PRIVATE ${GRASPD_WARNINGS})

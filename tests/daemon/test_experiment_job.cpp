@@ -90,6 +90,28 @@ TEST(ExperimentJob, KilledHalfwayItResumesToTheInProcessResults) {
                            b["approach"][2].get<double>()),
                 1.0, 1e-5);
   }
+  // The whole frame on the object alone, thinned to 1 cm: few candidates, none on the table,
+  // and five best picks of which no two are near-copies.
+  const json frame = c.call("grasp.plan", {{"model", "job-1/4_dch"},
+                                           {"object", cloud},
+                                           {"all_points", true},
+                                           {"object_only", true},
+                                           {"spacing_m", 0.01},
+                                           {"top_k", 5}});
+  EXPECT_EQ(schema_mismatch(proto::find_method("grasp.plan")->result_schema, frame), "");
+  EXPECT_TRUE(frame["support"]["found"].get<bool>());
+  EXPECT_GT(frame["points"].size(), 20u);
+  EXPECT_LT(frame["points"].size(), points.size() / 50) << "the table's points are left out";
+  ASSERT_EQ(frame["best"].size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      const json &a = frame["best"][i], &b = frame["best"][j];
+      const double apart =
+          std::hypot(a["position"][0].get<double>() - b["position"][0].get<double>(),
+                     a["position"][1].get<double>() - b["position"][1].get<double>(),
+                     a["position"][2].get<double>() - b["position"][2].get<double>());
+      EXPECT_TRUE(apart >= 0.02 || a["angle_deg"] != b["angle_deg"]) << i << " copies " << j;
+    }
   // An index means the point descriptor.compute means: the best ones, given back, score the same.
   const json best0 = dch["best"][0], best1 = dch["best"][1];
   const json again = c.call("grasp.plan", {{"model", "job-1/4_dch"},

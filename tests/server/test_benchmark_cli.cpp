@@ -140,6 +140,29 @@ TEST(BenchmarkCli, AnObjectsCandidatesDoNotDependOnTheOtherTestObjects) {
   fs::remove_all(dir);
 }
 
+// Leave one out pools its folds planner by planner: every planner keeps its name, and each
+// counts every fold's poses.
+TEST(BenchmarkCli, LeaveOneOutPoolsEachPlannersFolds) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("benchmark_loo_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const CommandResult r = graspd(
+      "benchmark --leave-one-out hammer,can --planners random,antipodal --candidate-points 4 "
+      "--out " +
+      dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json loo = results_in(dir);
+  EXPECT_EQ(loo["test_objects"].size(), 2u);
+  const std::size_t poses = loo["poses"].size();
+  ASSERT_EQ(loo["planners"].size(), 2u) << loo["planners"].dump().substr(0, 300);
+  for (const char* name : {"random", "antipodal"}) {
+    ASSERT_TRUE(loo["planners"].contains(name)) << name;
+    EXPECT_EQ(loo["planners"][name]["n_poses"], poses) << name;
+    EXPECT_EQ(loo["planners"][name]["per_object"].size(), 2u) << name;
+  }
+  EXPECT_EQ(loo["upper_bound"]["n_poses"], poses);
+  fs::remove_all(dir);
+}
+
 TEST(BenchmarkCli, WrongRequestsGetClearErrors) {
   CommandResult r = graspd("benchmark --train can,drill --test can");
   EXPECT_EQ(r.exit_code, 1);

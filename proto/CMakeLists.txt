@@ -10,6 +10,6 @@ graspd_precompile_headers(graspd_proto <nlohmann/json.hpp>)
 
 # The request tables as command-line flags (request_flags.h), for graspd's and graspctl's
 # commands: a library of its own, so that proto itself needs no CLI11.
-add_library(graspd_proto_flags request_flags.cpp)
+add_library(graspd_proto_flags request_flags.cpp cli_hints.cpp)
 target_link_libraries(graspd_proto_flags PUBLIC graspd_proto PRIVATE CLI11::CLI11)
 target_compile_options(graspd_proto_flags PRIVATE ${GRASPD_WARNINGS})

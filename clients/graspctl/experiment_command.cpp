@@ -157,6 +157,9 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
       ->callback([&o, &action] {
         action = [&o] {
           emit(o, open(o)->call("model.list"), [](const json& r) {
+            if (r["models"].empty())
+              std::printf(
+                  "no models yet: a finished experiment job trains them (graspctl experiment)\n");
             for (const json& m : r["models"])
               std::printf(
                   "%-16s row %-10s trained on %s angles, dim %d, C %g, gamma %g, CV AUC %.3f\n",

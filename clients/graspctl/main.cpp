@@ -11,6 +11,7 @@
 #include <string>
 
 #include "clients/graspctl/commands.h"
+#include "proto/cli_hints.h"
 
 using graspd::client::ConnectionError;
 using graspd::proto::RpcError;
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     return action && !check_only ? action() : 0;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // --help is not an error
+    if (code != 0) std::cerr << graspd::proto::command_line_hints(app);
     // No command, or an unknown one: the list of commands after CLI11's message.
     if (code != 0 && app.get_subcommands().empty()) std::cerr << '\n' << app.help();
     return code == 0 ? 0 : 2;

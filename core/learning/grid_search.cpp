@@ -2,6 +2,8 @@
 #include "core/learning/grid_search.h"
 
 #include <cmath>
+#include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +14,9 @@
 namespace graspd {
 
 namespace {
+
+// The largest training set whose kernel is precomputed: 16·n² bytes, 256 MB at 4000.
+constexpr std::size_t kMaxKernelAttempts = 4000;
 
 std::vector<double> progression(double first, double ratio, int count) {
   std::vector<double> values;
@@ -82,20 +87,38 @@ std::vector<std::optional<double>> score_grid_tasks(const LabelledSet& set,
     validate_of.push_back(select_columns(set, validate));
   }
 
+  // The tasks of one fold and one γ share their training set's kernel (svm_classifier.h's
+  // RbfKernel: the same models, each kernel value computed once for all the C of that γ).
+  const std::size_t n_gamma = params.grid.gamma_values.size();
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t>> groups;  // → k
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    groups[{tasks[k] % n_folds, (tasks[k] / n_folds) % n_gamma}].push_back(k);
+  std::vector<std::vector<std::size_t>> group_tasks;
+  for (auto& [key, members] : groups) group_tasks.push_back(std::move(members));
+
   std::vector<std::optional<double>> auc(tasks.size());
   std::vector<std::string> errors(tasks.size());  // thrown after the loop
 #pragma omp parallel for schedule(dynamic, 1) num_threads(resolve_thread_count(params.threads))
-  for (std::size_t k = 0; k < tasks.size(); ++k) {
-    const std::size_t fold = tasks[k] % n_folds;
-    if (stop_requested(params.stop)) continue;  // thrown after the loop
-    try {
-      const LabelledSet& validation = validate_of[fold];
-      const std::size_t successes = validation.positives();
-      if (successes == 0 || successes == validation.size()) continue;
-      const SvmModel model = train_svm(train_of[fold], cell_params(params, tasks[k] / n_folds));
-      auc[k] = roc_curve(model.decision_values(validation.features), validation.labels).auc;
-    } catch (const std::exception& e) {
-      errors[k] = e.what();
+  for (std::size_t g = 0; g < group_tasks.size(); ++g) {
+    const std::vector<std::size_t>& members = group_tasks[g];
+    const std::size_t fold = tasks[members.front()] % n_folds;
+    const LabelledSet& validation = validate_of[fold];
+    const std::size_t successes = validation.positives();
+    if (successes == 0 || successes == validation.size()) continue;  // not scored
+    std::unique_ptr<RbfKernel> kernel;
+    for (const std::size_t k : members) {
+      if (stop_requested(params.stop)) break;  // thrown after the loop
+      try {
+        const SvmParams svm = cell_params(params, tasks[k] / n_folds);
+        // One training alone is cheaper without the whole kernel; a kernel too large for
+        // memory is computed by libsvm as it goes.
+        if (!kernel && members.size() > 1 && train_of[fold].size() <= kMaxKernelAttempts)
+          kernel = std::make_unique<RbfKernel>(train_of[fold], svm.gamma);
+        const SvmModel model = kernel ? kernel->train(svm) : train_svm(train_of[fold], svm);
+        auc[k] = roc_curve(model.decision_values(validation.features), validation.labels).auc;
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
     }
   }
   throw_if_stopped(params.stop);

@@ -6,8 +6,10 @@
 // the highest mean AUC; ties go to the smaller C, then the smaller γ (the smoother model). The
 // final model is trained with it on the whole set.
 //
-// The (cell, fold) trainings run in parallel on `threads` OpenMP threads (≤ 0: all cores);
-// each is deterministic and their results are combined in a fixed order, so the result is
+// The (cell, fold) trainings run in parallel on `threads` OpenMP threads (≤ 0: all cores),
+// grouped by fold and γ: a group's trainings share one precomputed kernel (svm_classifier.h's
+// RbfKernel, the same models as training each alone), computed once for its C values. Each
+// training is deterministic and their results are combined in a fixed order, so the result is
 // bit-identical for any thread count.
 //
 // The search also runs in parts, for a cluster: grid_search_size numbers its trainings (task =

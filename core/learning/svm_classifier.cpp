@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -64,32 +65,41 @@ void check_params(const SvmParams& params) {
     throw std::invalid_argument("svm: tolerance and cache must be positive");
 }
 
-// Trains with libsvm and hands the model to `use` while the problem it points into is alive.
-template <typename Use>
-void with_libsvm_model(const LabelledSet& set, const SvmParams& params,
-                       const FeatureScaling& scaling, Use&& use) {
-  LibsvmProblem data;
-  make_problem(scaling.apply(set.features), set.labels, data);
-  const double n = static_cast<double>(set.size());
-  const auto n_success = static_cast<double>(set.positives());
+// libsvm's parameters for a C-SVC with class weights N / (2·n_class), kept with the arrays
+// they point into.
+struct LibsvmParameter {
   int weight_labels[2] = {1, -1};
-  double weights[2] = {n / (2.0 * n_success), n / (2.0 * (n - n_success))};
+  double weights[2] = {1.0, 1.0};
   svm_parameter p{};
-  p.svm_type = C_SVC;
-  p.kernel_type = RBF;
-  p.gamma = params.gamma;
-  p.C = params.c;
-  p.eps = params.tolerance;
-  p.cache_size = params.cache_mb;
-  p.shrinking = 1;
-  p.probability = 0;
-  p.nr_weight = params.balance_classes ? 2 : 0;
-  p.weight_label = weight_labels;
-  p.weight = weights;
-  if (const char* error = svm_check_parameter(&data.problem, &p))
+
+  LibsvmParameter(const SvmParams& params, std::size_t n_total, std::size_t n_success,
+                  int kernel_type) {
+    const auto n = static_cast<double>(n_total);
+    const auto successes = static_cast<double>(n_success);
+    weights[0] = n / (2.0 * successes);
+    weights[1] = n / (2.0 * (n - successes));
+    p.svm_type = C_SVC;
+    p.kernel_type = kernel_type;
+    p.gamma = params.gamma;
+    p.C = params.c;
+    p.eps = params.tolerance;
+    p.cache_size = params.cache_mb;
+    p.shrinking = 1;
+    p.probability = 0;
+    p.nr_weight = params.balance_classes ? 2 : 0;
+    p.weight_label = weight_labels;
+    p.weight = weights;
+  }
+  LibsvmParameter(const LibsvmParameter&) = delete;
+};
+
+// Trains with libsvm on `problem` and hands the model to `use` while the problem is alive.
+template <typename Use>
+void train_libsvm(const svm_problem& problem, const LibsvmParameter& parameter, Use&& use) {
+  if (const char* error = svm_check_parameter(&problem, &parameter.p))
     throw std::invalid_argument(std::string("svm: ") + error);
   silence_libsvm();
-  svm_model* model = svm_train(&data.problem, &p);
+  svm_model* model = svm_train(&problem, &parameter.p);
   try {
     use(*model);
   } catch (...) {
@@ -97,6 +107,44 @@ void with_libsvm_model(const LabelledSet& set, const SvmParams& params,
     throw;
   }
   svm_free_and_destroy_model(&model);
+}
+
+// Trains with libsvm and hands the model to `use` while the problem it points into is alive.
+template <typename Use>
+void with_libsvm_model(const LabelledSet& set, const SvmParams& params,
+                       const FeatureScaling& scaling, Use&& use) {
+  LibsvmProblem data;
+  make_problem(scaling.apply(set.features), set.labels, data);
+  const LibsvmParameter parameter(params, set.size(), set.positives(), RBF);
+  train_libsvm(data.problem, parameter, std::forward<Use>(use));
+}
+
+// Our model from libsvm's: `support_vector(i)` is the i-th support vector, scaled.
+template <typename SupportVector>
+SvmModel model_of(const svm_model& model, const SvmParams& params, const FeatureScaling& scaling,
+                  SupportVector&& support_vector) {
+  SvmModel out;
+  out.params = params;
+  out.scaling = scaling;
+  // libsvm's decision value is positive for model.label[0]: make it positive for success.
+  const double sign = model.label[0] == 1 ? 1.0 : -1.0;
+  out.support_vectors = Eigen::MatrixXd::Zero(scaling.dim(), model.l);
+  out.coefficients.resize(model.l);
+  for (int i = 0; i < model.l; ++i) {
+    out.support_vectors.col(i) = support_vector(i);
+    out.coefficients[i] = sign * model.sv_coef[0][i];
+  }
+  out.rho = sign * model.rho[0];
+  return out;
+}
+
+// Σ a_r·b_r in index order, as libsvm's Kernel::dot sums the non-zero entries of two sparse
+// rows: the zero terms it skips add nothing, so the sum is the same double.
+double libsvm_dot(const double* a, const double* b, Eigen::Index dim) {
+  double sum = 0;
+  for (Eigen::Index r = 0; r < dim; ++r)
+    if (a[r] != 0.0 && b[r] != 0.0) sum += a[r] * b[r];
+  return sum;
 }
 
 void check_training_set(const LabelledSet& set) {
@@ -120,21 +168,79 @@ std::string hex(double value) {
 SvmModel train_svm(const LabelledSet& set, const SvmParams& params) {
   check_params(params);
   check_training_set(set);
+  const FeatureScaling scaling = fit_feature_scaling(set.features);
   SvmModel out;
-  out.params = params;
-  out.scaling = fit_feature_scaling(set.features);
-  with_libsvm_model(set, params, out.scaling, [&](const svm_model& model) {
-    // libsvm's decision value is positive for model.label[0]: make it positive for success.
-    const double sign = model.label[0] == 1 ? 1.0 : -1.0;
-    const auto dim = out.scaling.dim();
-    out.support_vectors = Eigen::MatrixXd::Zero(dim, model.l);
-    out.coefficients.resize(model.l);
-    for (int i = 0; i < model.l; ++i) {
+  with_libsvm_model(set, params, scaling, [&](const svm_model& model) {
+    out = model_of(model, params, scaling, [&](int i) {
+      Eigen::VectorXd v = Eigen::VectorXd::Zero(scaling.dim());
       for (const svm_node* node = model.SV[i]; node->index != -1; ++node)
-        out.support_vectors(node->index - 1, i) = node->value;
-      out.coefficients[i] = sign * model.sv_coef[0][i];
+        v(node->index - 1) = node->value;
+      return v;
+    });
+  });
+  return out;
+}
+
+// Row i: {0, i + 1} (libsvm's serial number), then {j + 1, K(i, j)} for every j, then the end.
+struct RbfKernel::Rows {
+  std::vector<svm_node> nodes;
+  std::vector<svm_node*> rows;
+  std::vector<double> targets;
+};
+
+RbfKernel::RbfKernel(const LabelledSet& set, double gamma) : gamma_(gamma), rows_(nullptr) {
+  SvmParams check;
+  check.gamma = gamma;
+  check_params(check);
+  check_training_set(set);
+  scaling_ = fit_feature_scaling(set.features);
+  scaled_ = scaling_.apply(set.features);
+  labels_ = set.labels;
+  const auto n = static_cast<Eigen::Index>(set.size());
+  const Eigen::Index dim = scaled_.rows();
+  std::vector<double> square(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    square[static_cast<std::size_t>(i)] = libsvm_dot(&scaled_(0, i), &scaled_(0, i), dim);
+  auto rows = std::make_unique<Rows>();
+  const auto width = static_cast<std::size_t>(n) + 2;
+  rows->nodes.resize(static_cast<std::size_t>(n) * width);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    svm_node* row = rows->nodes.data() + static_cast<std::size_t>(i) * width;
+    row[0] = {0, static_cast<double>(i + 1)};
+    for (Eigen::Index j = 0; j < n; ++j) {
+      // libsvm's kernel_rbf, term for term.
+      const double value = std::exp(-gamma * (square[static_cast<std::size_t>(i)] +
+                                              square[static_cast<std::size_t>(j)] -
+                                              2 * libsvm_dot(&scaled_(0, i), &scaled_(0, j), dim)));
+      row[j + 1] = {static_cast<int>(j + 1), value};
     }
-    out.rho = sign * model.rho[0];
+    row[n + 1] = {-1, 0.0};
+    rows->rows.push_back(row);
+    rows->targets.push_back(labels_[static_cast<std::size_t>(i)] == 1 ? 1.0 : -1.0);
+  }
+  rows_ = rows.release();
+}
+
+RbfKernel::~RbfKernel() {
+  delete rows_;
+}
+
+SvmModel RbfKernel::train(const SvmParams& params) const {
+  check_params(params);
+  if (params.gamma != gamma_)
+    throw std::invalid_argument("svm: the kernel was computed for another gamma");
+  std::size_t successes = 0;
+  for (const std::uint8_t label : labels_) successes += label == 1;
+  svm_problem problem{};
+  problem.l = static_cast<int>(rows_->rows.size());
+  problem.y = rows_->targets.data();
+  problem.x = rows_->rows.data();
+  const LibsvmParameter parameter(params, labels_.size(), successes, PRECOMPUTED);
+  SvmModel out;
+  train_libsvm(problem, parameter, [&](const svm_model& model) {
+    out = model_of(model, params, scaling_, [&](int i) -> Eigen::VectorXd {
+      return scaled_.col(static_cast<Eigen::Index>(model.SV[i][0].value) - 1);
+    });
   });
   return out;
 }

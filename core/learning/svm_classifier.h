@@ -17,8 +17,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/learning/feature_scaling.h"
 #include "core/learning/labelled_set.h"
@@ -49,6 +51,32 @@ struct SvmModel {
 // Throws std::invalid_argument on an empty set, a set with one class only, non-finite
 // features or parameters libsvm refuses (its message is passed on).
 SvmModel train_svm(const LabelledSet& set, const SvmParams& params);
+
+// A training set's RBF kernel for one γ, computed once for trainings at several C (the grid
+// search's cells of one γ and fold): every value as libsvm computes it, in the same order of
+// operations, handed to libsvm as a precomputed kernel, so that train() gives bit for bit the
+// model train_svm(set, params) gives, without computing a kernel value again. Memory: about
+// 16·n² bytes for n attempts. Immutable after construction: trainings on it may run in parallel.
+class RbfKernel {
+ public:
+  // Throws what train_svm throws for the set, and std::invalid_argument for a γ ≤ 0.
+  RbfKernel(const LabelledSet& set, double gamma);
+  ~RbfKernel();
+  RbfKernel(const RbfKernel&) = delete;
+  RbfKernel& operator=(const RbfKernel&) = delete;
+
+  // params.gamma must be the kernel's (std::invalid_argument otherwise).
+  [[nodiscard]] SvmModel train(const SvmParams& params) const;
+  [[nodiscard]] double gamma() const { return gamma_; }
+
+ private:
+  struct Rows;  // libsvm's rows of the kernel
+  double gamma_;
+  FeatureScaling scaling_;
+  Eigen::MatrixXd scaled_;  // dim × n
+  std::vector<std::uint8_t> labels_;
+  Rows* rows_;
+};
 
 // The decision values libsvm itself computes for the same model (svm_predict_values), for
 // checking that decision_values() agrees with it.

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "proto/cli_hints.h"
 #include "server/commands/commands.h"
 
 namespace graspd::commands {
@@ -50,7 +51,9 @@ int run_graspd(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // CLI11's own codes differ by error; --help is not one
+    const int code = app.exit(e);  // CLI11's own codes differ by error; --help is not one
+    if (code != 0) std::cerr << proto::command_line_hints(app);
+    return code == 0 ? 0 : 2;
   }
   return exit_code;
 }

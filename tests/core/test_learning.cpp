@@ -61,6 +61,30 @@ TEST(Svm, SeparatesTwoCloudsAndAgreesWithLibsvmsOwnDecisionValues) {
   EXPECT_GT(metrics_at_threshold(ours, test.labels).accuracy, 0.8);
 }
 
+// A kernel computed once gives, at every C, the model libsvm's own RBF training gives: the same
+// support vectors, coefficients and ρ to the bit (the grid search shares one per fold and γ).
+TEST(Svm, APrecomputedKernelTrainsTheSameModelsBitForBit) {
+  LabelledSet train = two_clouds(180, 6, 1.0, 0.4, 21, 2);
+  // A constant feature (scaled to 0) and one mostly at its minimum: zeros libsvm's sparse rows
+  // leave out.
+  for (Eigen::Index i = 0; i < train.features.cols(); ++i) {
+    train.features(4, i) = 3.0f;
+    train.features(5, i) = i % 5 ? -1.0f : train.features(5, i);
+  }
+  for (const double gamma : {1e-5 * 15 * 15, 0.2}) {
+    const RbfKernel kernel(train, gamma);
+    for (const double c : SvmGrid::authors().c_values) {
+      const SvmParams params{.c = c, .gamma = gamma};
+      EXPECT_EQ(serialize_svm_model(kernel.train(params)),
+                serialize_svm_model(train_svm(train, params)))
+          << "C " << c << " gamma " << gamma;
+    }
+  }
+  const RbfKernel kernel(train, 0.2);
+  EXPECT_THROW(kernel.train({.c = 1.0, .gamma = 0.3}), std::invalid_argument);
+  EXPECT_THROW(RbfKernel(train, 0.0), std::invalid_argument);
+}
+
 TEST(Svm, SuccessIsPositiveWhicheverLabelComesFirst) {
   LabelledSet train = two_clouds(80, 3, 2.0, 0.5, 3);
   // Put a failure first, then a success first: libsvm flips its sign, ours does not.

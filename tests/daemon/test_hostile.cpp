@@ -358,6 +358,18 @@ TEST(Hostile, GraspctlSendsTheToken) {
   EXPECT_EQ(run_command("GRASPD_TOKEN=correct-horse-battery-staple " + ctl + "health").first, 0);
 }
 
+// graspctl's mistakes are answered before anything is sent: the valid commands, the nearest
+// flag.
+TEST(Hostile, GraspctlNamesTheValidCommandsAndTheNearestFlag) {
+  const std::string ctl = std::string(GRASPCTL_BINARY) + " --connect 127.0.0.1:1 ";
+  const auto [code, out] = run_command(ctl + "job frob 2>&1");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("'frob' is not a command of job ("), std::string::npos) << out;
+  const auto [flag_code, flag_out] = run_command(ctl + "benchmark --top-kk 2 2>&1");
+  EXPECT_EQ(flag_code, 2);
+  EXPECT_NE(flag_out.find("--top-kk: did you mean --top-k?"), std::string::npos) << flag_out;
+}
+
 TEST(Hostile, OneServerPerDataDirectory) {
   ServerProcess first(make_temp_dir("twice"));
   const auto [rc, out] = run_command(std::string(GRASPD_BINARY) + " serve --data-dir " +

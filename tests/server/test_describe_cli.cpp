@@ -28,6 +28,16 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
+// A mistyped flag is answered with the nearest one the command takes.
+TEST(DescribeCli, AMistypedFlagSuggestsTheNearest) {
+  const CommandResult r = graspd("describe " + kMilk + " --radus-m 0.03");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--radus-m: did you mean --radius-m?"), std::string::npos) << r.err;
+  const CommandResult far = graspd("describe " + kMilk + " --completely-unknown 1");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+}
+
 TEST(DescribeCli, CsvRowsPerPointAndAngle) {
   const CommandResult r =
       graspd("describe " + kMilk + " --index 0 --index 7 --angle-deg 0 --angle-deg 45");

@@ -87,6 +87,10 @@ SweepObject resting_entry(const std::string& spec, const PaperSweepOptions& opti
 
 }  // namespace
 
+const char* to_string(PaperConfiguration configuration) {
+  return configuration == PaperConfiguration::scaled ? "scaled" : "paper";
+}
+
 std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options,
                                      std::vector<std::string>* notes) {
   const double support_height_m =
@@ -116,7 +120,7 @@ std::vector<PaperSweep> paper_sweeps(const PaperSweepOptions& options,
   }
   std::vector<PaperSweep> out;
   for (const int set : {4, 5}) {
-    PaperSweep sweep{std::to_string(set), {}};
+    PaperSweep sweep{set == 4 ? AngleSet::four : AngleSet::five, {}};
     SweepConfig& config = sweep.config;
     config.angles_deg = angle_set(set);
     config.sampler = GraspSampler::labels;

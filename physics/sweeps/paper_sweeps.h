@@ -22,8 +22,16 @@
 
 namespace graspd {
 
+// The paper's data set as it ran (`paper`) or scaled for narrower intervals (`scaled`); the
+// names, from this one table, are what results, reports and report folders call them.
+enum class PaperConfiguration { paper, scaled };
+const char* to_string(PaperConfiguration configuration);
+inline PaperConfiguration paper_configuration(bool scaled) {
+  return scaled ? PaperConfiguration::scaled : PaperConfiguration::paper;
+}
+
 struct PaperSweep {
-  std::string angle_set_name;  // "4", "5" or "custom"
+  AngleSet angle_set = AngleSet::custom;
   SweepConfig config;
 };
 

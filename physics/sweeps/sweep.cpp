@@ -19,6 +19,23 @@ std::vector<double> angle_set(int count) {
                               std::to_string(count));
 }
 
+namespace {
+constexpr std::pair<AngleSet, const char*> kAngleSetNames[] = {
+    {AngleSet::four, "4"}, {AngleSet::five, "5"}, {AngleSet::custom, "custom"}};
+}  // namespace
+
+const char* to_string(AngleSet set) {
+  for (const auto& [value, name] : kAngleSetNames)
+    if (value == set) return name;
+  return "custom";
+}
+
+std::optional<AngleSet> parse_angle_set(std::string_view name) {
+  for (const auto& [value, text] : kAngleSetNames)
+    if (name == text) return value;
+  return std::nullopt;
+}
+
 SweepObject sweep_object(const std::string& name_or_path, const std::string& objects_dir,
                          const std::string& cache_dir, std::vector<Eigen::Matrix3f> orientations,
                          std::vector<int> points_per_pose) {

@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/features/normals.h"
@@ -115,6 +116,13 @@ std::vector<std::optional<GraspRecord>> run_sweep(const SweepPlan& plan, int thr
                                                   const SweepCallbacks& callbacks = {});
 
 std::vector<double> angle_set(int count);  // 4 → {0,45,90,135}, 5 → {0,36,72,108,144}
+
+// The roll sets a sweep runs: the paper's 4 and 5 angles (Section 6.1), or a list of one's own.
+// Their names ("4", "5", "custom"), from this one table, are what records, shard manifests,
+// results and model files call them.
+enum class AngleSet { four, five, custom };
+const char* to_string(AngleSet set);
+std::optional<AngleSet> parse_angle_set(std::string_view name);
 
 // The body a sweep simulates: `mesh` (cleaned, model frame) decomposed, cached in cache_dir
 // ("" for none), or the `convex_parts` its file supplies (then nothing is decomposed), with

@@ -88,9 +88,10 @@ std::uint64_t plan_digest(const SweepPlan& plan, std::uint64_t hash) {
   return hash;
 }
 
-std::uint64_t sweep_digest(const SweepConfig& config, const std::string& angle_set,
-                           const SweepPlan& plan, std::uint64_t hash) {
-  const std::string settings = angle_set + '/' + std::to_string(config.seed) + '/' +
+std::uint64_t sweep_digest(const SweepConfig& config, AngleSet angle_set, const SweepPlan& plan,
+                           std::uint64_t hash) {
+  const std::string settings = std::string(to_string(angle_set)) + '/' +
+                               std::to_string(config.seed) + '/' +
                                (config.camera.noise.enabled ? "noise/" : "/") + config.object_set +
                                '/' + to_string(config.sampler) + '\0';
   return plan_digest(plan, fnv1a(settings, hash));

@@ -39,7 +39,7 @@ std::uint64_t plan_digest(const SweepPlan& plan, std::uint64_t hash);
 
 // plan_digest of `plan` after the settings its records carry (the angle set's name, the seed,
 // the noise setting, the object set and the sampler of `config`).
-std::uint64_t sweep_digest(const SweepConfig& config, const std::string& angle_set,
-                           const SweepPlan& plan, std::uint64_t hash);
+std::uint64_t sweep_digest(const SweepConfig& config, AngleSet angle_set, const SweepPlan& plan,
+                           std::uint64_t hash);
 
 }  // namespace graspd

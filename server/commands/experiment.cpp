@@ -79,7 +79,7 @@ void run_data_stage(const ExperimentCommandOptions& o, const std::vector<PaperSw
     const PlannedPose& pose = plan.poses[plan.attempt_pose[index]];
     writer->add(
         attempt,
-        to_json(r, sweep_record_context(sweeps[s].config, data[s].name, pose, attempt)).dump());
+        to_json(r, sweep_record_context(sweeps[s].config, data[s].angles, pose, attempt)).dump());
   };
   run_grasp_data(data, o.threads, callbacks);
   if (writer) writer->finish();
@@ -88,13 +88,13 @@ void run_data_stage(const ExperimentCommandOptions& o, const std::vector<PaperSw
   std::size_t total = 0;
   nlohmann::json angle_sets = nlohmann::json::array();
   for (std::size_t s = 0; s < data.size(); ++s) {
-    plan_hash = sweep_digest(sweeps[s].config, data[s].name, data[s].plan, plan_hash);
+    plan_hash = sweep_digest(sweeps[s].config, data[s].angles, data[s].plan, plan_hash);
     total += data[s].plan.attempts.size();
-    angle_sets.push_back(data[s].name);
+    angle_sets.push_back(to_string(data[s].angles));
   }
   nlohmann::json configuration =
       proto::request_json(proto::experiment_request_table(), o.request, /*all=*/true);
-  configuration["data_set"] = o.request.scaled ? "scaled" : "paper";
+  configuration["data_set"] = to_string(paper_configuration(o.request.scaled));
   configuration["angle_sets"] = angle_sets;
   write_shard_manifest(
       shard_manifest("experiment", *shard, total, plan_hash, *writer, o.out_records, configuration),
@@ -132,7 +132,9 @@ void print_auc_table(const std::vector<ExperimentResult>& results) {
   for (const RowResult& row : results.front().rows) std::printf(" %10s", row.row.c_str());
   std::printf("\n");
   for (const ExperimentResult& result : results) {
-    std::printf("%-10s", (result.spec.train_angles + " -> " + result.spec.test_angles).c_str());
+    std::printf("%-10s", (std::string(to_string(result.spec.train_angles)) + " -> " +
+                          to_string(result.spec.test_angles))
+                             .c_str());
     for (const RowResult& row : result.rows)
       std::printf(" %10.3f%s", row.roc.auc, row.roc.constant_scores ? "!" : "");
     std::printf("\n");
@@ -213,7 +215,7 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   } else {
     std::vector<PlannedSet> sets;
     for (std::size_t s = 0; s < sweeps.size(); ++s)
-      sets.push_back({&sweeps[s].config, run.data[s].name, &run.data[s].plan});
+      sets.push_back({&sweeps[s].config, run.data[s].angles, &run.data[s].plan});
     std::vector<std::vector<GraspRecord>> records = read_planned_records(o.records, sets);
     for (std::size_t s = 0; s < sets.size(); ++s) run.data[s].records = std::move(records[s]);
     if (bar) bar->finish();

@@ -116,11 +116,11 @@ void print_pose_table(const std::map<std::array<std::string, 3>, Counts>& table)
 // summary: "4", "5", or "custom" for a list, as the server names them.
 PaperSweep angle_sweep(const SweepOptions& o) {
   if (o.angles_deg.empty()) {
-    PaperSweep job{o.angle_set, {}};
+    PaperSweep job{*parse_angle_set(o.angle_set), {}};  // "4" or "5": the flag's choices
     job.config.angles_deg = angle_set(std::stoi(o.angle_set));
     return job;
   }
-  PaperSweep job{"custom", {}};
+  PaperSweep job{AngleSet::custom, {}};
   job.config.angles_deg = o.angles_deg;
   return job;
 }
@@ -128,7 +128,7 @@ PaperSweep angle_sweep(const SweepOptions& o) {
 // What a shard's manifest records of the command line (for people, and merge's messages).
 nlohmann::json shard_configuration(const SweepOptions& o, const std::vector<PaperSweep>& jobs) {
   nlohmann::json angle_sets = nlohmann::json::array();
-  for (const PaperSweep& job : jobs) angle_sets.push_back(job.angle_set_name);
+  for (const PaperSweep& job : jobs) angle_sets.push_back(to_string(job.angle_set));
   return {{"data_set", o.paper    ? "paper"
                        : o.scaled ? "scaled"
                                   : "objects"},
@@ -223,8 +223,8 @@ int run_sweep_command(const SweepOptions& o) {
         replan ? plan_sweep(job.config, o.threads) : with_angles(first_plan, job.config.angles_deg);
     if (&job == &jobs.front()) first_plan = plan;
     planning_s += since(planning_start);
-    if (shard) plan_hash = sweep_digest(job.config, job.angle_set_name, plan, plan_hash);
-    print_plan(job.angle_set_name, plan);
+    if (shard) plan_hash = sweep_digest(job.config, job.angle_set, plan, plan_hash);
+    print_plan(to_string(job.angle_set), plan);
     std::unique_ptr<ProgressBar> bar;
     SweepCallbacks callbacks;
     if (isatty(STDERR_FILENO)) {
@@ -238,7 +238,7 @@ int run_sweep_command(const SweepOptions& o) {
       const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
       writer->add(
           first + i,
-          to_json(r, sweep_record_context(job.config, job.angle_set_name, pose, first + i)).dump());
+          to_json(r, sweep_record_context(job.config, job.angle_set, pose, first + i)).dump());
     };
     const auto attempts_start = std::chrono::steady_clock::now();
     const auto records = run_sweep(plan, o.threads, callbacks);
@@ -248,9 +248,10 @@ int run_sweep_command(const SweepOptions& o) {
       if (!records[i]) continue;
       ++attempts_run;
       const GraspRecord& r = *records[i];
-      ++table[{r.object, job.angle_set_name}][static_cast<int>(r.outcome)];
+      ++table[{r.object, to_string(job.angle_set)}][static_cast<int>(r.outcome)];
       const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
-      ++pose_table[{r.object, pose.pose_name, job.angle_set_name}][static_cast<int>(r.outcome)];
+      ++pose_table[{r.object, pose.pose_name, to_string(job.angle_set)}]
+                  [static_cast<int>(r.outcome)];
     }
     attempts += plan.attempts.size();
   }

@@ -86,7 +86,7 @@ class ExperimentWork : public JobWork {
       if (!bad_record_.empty()) throw std::runtime_error(bad_record_);
       std::size_t task = 0;
       for (std::size_t part = 0; part < sweep->plans.size(); ++part) {
-        AngleSetData set{sweep->parts[part].angle_set_name, sweep->plans[part], {}};
+        AngleSetData set{sweep->parts[part].angle_set, sweep->plans[part], {}};
         for (const GraspInput& in : set.plan.attempts) {
           if (!outcomes_.at(task))
             throw std::runtime_error("attempt " + std::to_string(task) + " has no record");
@@ -132,7 +132,8 @@ class ExperimentWork : public JobWork {
 }  // namespace
 
 std::string default_report_name(const std::string& job, const proto::ExperimentRequest& request) {
-  return job + "-" + (request.scaled ? "scaled" : "paper") + "-seed" + std::to_string(request.seed);
+  return job + "-" + to_string(paper_configuration(request.scaled)) + "-seed" +
+         std::to_string(request.seed);
 }
 
 std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectRegistry& registry,

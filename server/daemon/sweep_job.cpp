@@ -103,7 +103,7 @@ json SweepWork::run(std::size_t task) {
   const PlannedPose& pose = plan.poses[plan.attempt_pose[attempt]];
   const SweepConfig& config = parts[part].config;
   return to_json(record,
-                 {task, pose.pose_index, pose.pose_name, parts[part].angle_set_name, config.seed,
+                 {task, pose.pose_index, pose.pose_name, parts[part].angle_set, config.seed,
                   config.camera.noise.enabled, config.object_set, to_string(config.sampler)});
 }
 
@@ -139,7 +139,7 @@ std::unique_ptr<SweepWork> make_sweep_job(const proto::SweepRequest& request,
     return job;                 // its size is fixed by the paper's objects: at most 10 poses
   }
   PaperSweep part;
-  part.angle_set_name = request.angles_deg.empty() ? "4" : "custom";
+  part.angle_set = request.angles_deg.empty() ? AngleSet::four : AngleSet::custom;
   if (!request.angles_deg.empty()) part.config.angles_deg = request.angles_deg;
   for (std::size_t i = 0; i < request.objects.size(); ++i) {
     const proto::SweepObjectRequest& entry = request.objects[i];

@@ -56,9 +56,9 @@ std::map<std::string, SvmModel> train_models(const proto::BenchmarkRequest& requ
   std::map<std::string, SvmModel> models;
   for (const std::string& row : request.rows) {
     const ValidColumns train =
-        experiment_training_set(data, data.front().name, row, options, cache);
+        experiment_training_set(data, data.front().angles, row, options, cache);
     models[row] =
-        cache.search(data.front().name, row, train.set, experiment_search_params(options)).model;
+        cache.search(data.front().angles, row, train.set, experiment_search_params(options)).model;
   }
   return models;
 }

@@ -16,8 +16,9 @@ std::string tables_html(const ExperimentRun& run) {
           "value, with a bootstrap 95% interval. Accuracy, TPR, FPR and precision at decision "
           "value 0.</p>";
   for (const ExperimentResult& result : run.results) {
-    html << "<h3>" << escape_html(result.spec.name) << ": train on " << result.spec.train_angles
-         << " angles, test on " << result.spec.test_angles << " angles</h3><div class=\"pair\">"
+    html << "<h3>" << escape_html(result.spec.name) << ": train on "
+         << to_string(result.spec.train_angles) << " angles, test on "
+         << to_string(result.spec.test_angles) << " angles</h3><div class=\"pair\">"
          << roc_svg(result, plotted_rows())
          << "<table><tr><th>features</th><th>AUC</th><th>95% CI</th><th>train (succ.)</th>"
             "<th>test (succ.)</th><th>C</th><th>γ</th><th>CV AUC</th><th>acc.</th><th>TPR</th>"
@@ -54,11 +55,11 @@ std::string scene_html(const ExperimentRun& run) {
   std::vector<SceneGrasp> grasps;
   std::vector<std::string> groups;
   for (const AngleSetData& set : run.data) {
-    groups.push_back(set.name);
+    groups.push_back(to_string(set.angles));
     for (std::size_t a = 0; a < set.records.size(); ++a) {
       const GraspRecord& r = set.records[a];
-      grasps.push_back(
-          {set.name, set.plan.attempt_pose[a], r.point, r.normal, r.roll_deg, r.outcome});
+      grasps.push_back({to_string(set.angles), set.plan.attempt_pose[a], r.point, r.normal,
+                        r.roll_deg, r.outcome});
     }
   }
   return scene_view_html(clouds, grasps, "Sensed clouds and attempted grasps", "angle set", groups,
@@ -69,8 +70,8 @@ std::string scene_html(const ExperimentRun& run) {
 
 std::string experiment_html(const ExperimentRun& run) {
   std::ostringstream html;
-  html << report_page_start("graspd experiment: " + run.configuration)
-       << "<h1>graspd experiment: " << escape_html(run.configuration) << " configuration</h1>"
+  html << report_page_start(std::string("graspd experiment: ") + to_string(run.configuration))
+       << "<h1>graspd experiment: " << to_string(run.configuration) << " configuration</h1>"
        << "<p>Object set <code>" << escape_html(run.object_set) << "</code>, seed " << run.seed
        << ", sensor noise " << (run.noise ? "on" : "off") << ". Trained on "
        << escape_html(listed(run.options.train_objects)) << ", tested on "

@@ -10,7 +10,7 @@ std::map<std::string, std::map<std::string, std::array<int, 3>>> outcome_table(
   std::map<std::string, std::map<std::string, std::array<int, 3>>> table;
   for (const AngleSetData& set : data)
     for (const GraspRecord& record : set.records)
-      ++table[set.name][record.object][static_cast<std::size_t>(record.outcome)];
+      ++table[to_string(set.angles)][record.object][static_cast<std::size_t>(record.outcome)];
   return table;
 }
 
@@ -65,13 +65,13 @@ nlohmann::json experiment_results_json(const ExperimentRun& run) {
     nlohmann::json descriptors = nlohmann::json::object();
     for (const RowResult& row : result.rows) descriptors[row.row] = row_json(row);
     experiments.push_back({{"name", result.spec.name},
-                           {"train_angles", result.spec.train_angles},
-                           {"test_angles", result.spec.test_angles},
+                           {"train_angles", to_string(result.spec.train_angles)},
+                           {"test_angles", to_string(result.spec.test_angles)},
                            {"descriptors", descriptors}});
   }
   return {{"graspd_version", GRASPD_VERSION},
           {"configuration",
-           {{"name", run.configuration},
+           {{"name", to_string(run.configuration)},
             {"object_set", run.object_set},
             {"seed", run.seed},
             {"noise", run.noise},

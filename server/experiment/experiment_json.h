@@ -17,12 +17,13 @@
 #include <vector>
 
 #include "physics/simulation/physics_params.h"
+#include "physics/sweeps/paper_sweeps.h"
 #include "server/experiment/grasp_experiment.h"
 
 namespace graspd {
 
 struct ExperimentRun {
-  std::string configuration = "paper";  // paper or scaled
+  PaperConfiguration configuration = PaperConfiguration::paper;
   std::string object_set = "schulz2017";
   std::uint64_t seed = 1;
   bool noise = false;

@@ -29,7 +29,8 @@ std::string format(const char* pattern, auto... values) {
 }
 
 void data_tables(std::ostringstream& md, const ExperimentRun& run) {
-  const bool paper = run.configuration == "paper" && run.object_set == "schulz2017";
+  const bool paper =
+      run.configuration == PaperConfiguration::paper && run.object_set == "schulz2017";
   md << "## The grasp data\n\n"
      << "Attempts per object and angle set (Table 2"
      << (paper ? "; the paper's counts beside ours" : "") << "). Unfeasible attempts are left "
@@ -76,8 +77,8 @@ void data_tables(std::ostringstream& md, const ExperimentRun& run) {
 }
 
 void result_table(std::ostringstream& md, const ExperimentResult& result) {
-  md << "### " << result.spec.name << ": train on " << result.spec.train_angles
-     << " angles, test on " << result.spec.test_angles << " angles\n\n"
+  md << "### " << result.spec.name << ": train on " << to_string(result.spec.train_angles)
+     << " angles, test on " << to_string(result.spec.test_angles) << " angles\n\n"
      << "![ROC](" << roc_file_stem(result.spec) << ".svg)\n\n"
      << "| features | AUC | 95% CI | train (succ.) | test (succ.) | C | γ | folds | CV AUC | "
         "accuracy | TPR | FPR | precision | top-3 succ. |\n"
@@ -138,7 +139,7 @@ std::string attempts_csv(const ExperimentRun& run, ExperimentCache& features,
       for (const std::string& row : rows)
         if (!valid_column(features.features(set, row), a))
           invalid += (invalid.empty() ? "" : ";") + row;
-      csv << set.name << ',' << a << ',' << r.object << ','
+      csv << to_string(set.angles) << ',' << a << ',' << r.object << ','
           << set.plan.poses[set.plan.attempt_pose[a]].pose_name << ',' << r.grasp_point << ','
           << r.roll_deg << ',' << to_string(r.outcome) << ',' << to_string(r.reason) << ','
           << format("%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.point.x(), r.point.y(), r.point.z(),
@@ -211,19 +212,19 @@ std::vector<std::string> model_names(const ExperimentRun& run) {
   std::vector<std::string> names;
   for (const ExperimentResult& result : run.results)
     for (const RowResult& row : result.rows) {
-      const std::string name = result.spec.train_angles + "_" + row.row;
+      const std::string name = std::string(to_string(result.spec.train_angles)) + "_" + row.row;
       if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
     }
   return names;
 }
 
 std::string roc_file_stem(const ExperimentSpec& spec) {
-  return "roc_" + spec.train_angles + "to" + spec.test_angles;
+  return std::string("roc_") + to_string(spec.train_angles) + "to" + to_string(spec.test_angles);
 }
 
 std::string experiment_markdown(const ExperimentRun& run) {
   std::ostringstream md;
-  md << "# graspd experiment: " << run.configuration << " configuration\n\n"
+  md << "# graspd experiment: " << to_string(run.configuration) << " configuration\n\n"
      << "Object set `" << run.object_set << "`, seed " << run.seed << ", sensor noise "
      << (run.noise ? "on" : "off") << ", smoothing "
      << (run.smoothing
@@ -267,7 +268,7 @@ WrittenReport write_experiment_report(const ExperimentRun& run, ExperimentCache&
   const ConfinedDir models = dir.make_subdir("models");
   for (const ExperimentResult& result : run.results)
     for (const RowResult& row : result.rows) {
-      const std::string name = result.spec.train_angles + "_" + row.row;
+      const std::string name = std::string(to_string(result.spec.train_angles)) + "_" + row.row;
       if (written.model_sha256.count(name)) continue;  // 4→4 and 4→5 share their models
       const std::string text = serialize_svm_model(row.search.model);
       models.write_file(name + ".model", text);

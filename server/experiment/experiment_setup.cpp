@@ -85,7 +85,7 @@ ExperimentRun experiment_settings(const proto::ExperimentRequest& request, int t
     run.options.test_objects = object_names(request.test, objects_dir, "test");
     check_unseen(run.options.train_objects, run.options.test_objects);
   }
-  run.configuration = request.scaled ? "scaled" : "paper";
+  run.configuration = paper_configuration(request.scaled);
   // Objects of one's choice are no named set (as their sweeps record it): no paper counts
   // beside theirs in the report.
   const bool chosen = !request.train.empty() || !request.leave_one_out.empty();

@@ -95,9 +95,9 @@ ExecutedGrasps execute_grasps(const proto::ExecuteRequest& request, const std::s
     }
   for (std::optional<GraspRecord>& record : run_sweep(plan, threads)) {
     RecordContext context =
-        sweep_record_context(config, sweep.angle_set_name, planned.pose, out.records.size());
+        sweep_record_context(config, sweep.angle_set, planned.pose, out.records.size());
     context.sampler = "given";
-    context.angle_set = "custom";  // the user's rolls
+    context.angle_set = AngleSet::custom;  // the user's rolls
     out.contexts.push_back(context);
     out.records.push_back(std::move(*record));
   }

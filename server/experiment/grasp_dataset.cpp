@@ -11,10 +11,10 @@ std::vector<AngleSetData> plan_grasp_data(const std::vector<PaperSweep>& sweeps,
   std::vector<AngleSetData> data;
   for (const PaperSweep& sweep : sweeps) {
     AngleSetData set;
-    set.name = sweep.angle_set_name;
+    set.angles = sweep.angle_set;
     set.plan = data.empty() ? plan_sweep(sweep.config, threads)
                             : with_angles(data.front().plan, sweep.config.angles_deg);
-    if (callbacks.planned) callbacks.planned(set.name, set.plan);
+    if (callbacks.planned) callbacks.planned(to_string(set.angles), set.plan);
     data.push_back(std::move(set));
   }
   return data;
@@ -29,7 +29,7 @@ void run_grasp_data(std::vector<AngleSetData>& data, int threads,
     run.cancel = callbacks.cancel;
     if (callbacks.progress)
       run.progress = [&](std::size_t done, std::size_t total) {
-        callbacks.progress(set.name, done, total);
+        callbacks.progress(to_string(set.angles), done, total);
       };
     if (callbacks.selected)
       run.selected = [&](std::size_t i) { return callbacks.selected(first + i); };

@@ -10,11 +10,11 @@
 namespace graspd {
 namespace {
 
-const AngleSetData& angle_set_named(const std::vector<AngleSetData>& data,
-                                    const std::string& name) {
+const AngleSetData& angle_set_named(const std::vector<AngleSetData>& data, AngleSet angles) {
   for (const AngleSetData& set : data)
-    if (set.name == name) return set;
-  throw std::invalid_argument("experiment: no angle set '" + name + "' in the data");
+    if (set.angles == angles) return set;
+  throw std::invalid_argument(std::string("experiment: no angle set '") + to_string(angles) +
+                              "' in the data");
 }
 
 bool contains(const std::vector<std::string>& names, const std::string& name) {
@@ -25,8 +25,8 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
 std::vector<std::size_t> executed_attempts(const AngleSetData& set,
                                            const std::vector<std::string>& objects) {
   if (set.records.size() != set.plan.attempts.size())
-    throw std::invalid_argument("experiment: angle set '" + set.name + "' has " +
-                                std::to_string(set.records.size()) + " records for " +
+    throw std::invalid_argument(std::string("experiment: angle set '") + to_string(set.angles) +
+                                "' has " + std::to_string(set.records.size()) + " records for " +
                                 std::to_string(set.plan.attempts.size()) + " planned attempts");
   std::vector<std::size_t> out;
   for (std::size_t a = 0; a < set.records.size(); ++a)
@@ -86,7 +86,11 @@ const std::vector<std::string>& experiment_rows(const ExperimentOptions& options
 }  // namespace
 
 std::vector<ExperimentSpec> paper_experiments() {
-  return {{"4→4", "4", "4"}, {"5→5", "5", "5"}, {"4→5", "4", "5"}, {"5→4", "5", "4"}};
+  using A = AngleSet;
+  return {{"4→4", A::four, A::four},
+          {"5→5", A::five, A::five},
+          {"4→5", A::four, A::five},
+          {"5→4", A::five, A::four}};
 }
 
 std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt) {
@@ -94,20 +98,21 @@ std::int64_t grasp_point_group(const SweepPlan& plan, std::size_t attempt) {
          plan.attempts.at(attempt).grasp_point;
 }
 
-std::vector<std::pair<std::string, std::string>> experiment_searches(
+std::vector<std::pair<AngleSet, std::string>> experiment_searches(
     const std::vector<ExperimentSpec>& specs, const ExperimentOptions& options) {
-  std::vector<std::string> train_sets;
+  std::vector<AngleSet> train_sets;
   for (const ExperimentSpec& spec : specs)
-    if (!contains(train_sets, spec.train_angles)) train_sets.push_back(spec.train_angles);
-  std::vector<std::pair<std::string, std::string>> searches;
-  for (const std::string& set : train_sets)
+    if (std::find(train_sets.begin(), train_sets.end(), spec.train_angles) == train_sets.end())
+      train_sets.push_back(spec.train_angles);
+  std::vector<std::pair<AngleSet, std::string>> searches;
+  for (const AngleSet set : train_sets)
     for (const std::string& row : experiment_rows(options)) searches.emplace_back(set, row);
   return searches;
 }
 
-ValidColumns experiment_training_set(const std::vector<AngleSetData>& data,
-                                     const std::string& train_angles, const std::string& row,
-                                     const ExperimentOptions& options, ExperimentCache& cache) {
+ValidColumns experiment_training_set(const std::vector<AngleSetData>& data, AngleSet train_angles,
+                                     const std::string& row, const ExperimentOptions& options,
+                                     ExperimentCache& cache) {
   const AngleSetData& set = angle_set_named(data, train_angles);
   return keep_finite_columns(
       labelled(set, cache.features(set, row), executed_attempts(set, options.train_objects)));
@@ -156,16 +161,30 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
 }
 
 const DescriptorSet& ExperimentCache::features(const AngleSetData& set, const std::string& row) {
-  auto it = features_.find({set.name, row});
-  if (it == features_.end())
-    it = features_
-             .emplace(std::pair(set.name, row), attempt_features(set.plan, row, threads_, stop_))
-             .first;
-  return it->second;
+  if (const auto it = features_.find({set.angles, row}); it != features_.end()) return it->second;
+  const std::optional<FeatureRow> parsed = parse_feature_row(row);
+  if (!parsed) throw std::invalid_argument("unknown feature row '" + row + "'");
+  const FeatureRowInfo& info = feature_row_info(*parsed);
+  if (!info.descriptor || !info.roll)
+    return features_
+        .emplace(std::pair(set.angles, row), attempt_features(set.plan, row, threads_, stop_))
+        .first->second;
+  // A descriptor with the roll: that descriptor's own row and the roll's, joined (what
+  // grasp_features computes), so that SHOT, Spin Images and FPFH are computed once for both.
+  std::string alone;
+  for (const FeatureRowInfo& other : feature_rows())
+    if (other.descriptor == info.descriptor && !other.roll) alone = other.name;
+  const DescriptorSet& descriptor = features(set, alone);
+  const DescriptorSet& roll = features(set, "roll");
+  DescriptorSet joined;
+  joined.values.resize(descriptor.values.rows() + roll.values.rows(), descriptor.values.cols());
+  joined.values << descriptor.values, roll.values;
+  joined.status = descriptor.status;
+  return features_.emplace(std::pair(set.angles, row), std::move(joined)).first->second;
 }
 
-const GridSearchResult& ExperimentCache::search(const std::string& train_angles,
-                                                const std::string& row, const LabelledSet& train,
+const GridSearchResult& ExperimentCache::search(AngleSet train_angles, const std::string& row,
+                                                const LabelledSet& train,
                                                 const GridSearchParams& params) {
   const Key key(train_angles, row);
   auto it = searches_.find(key);
@@ -179,7 +198,7 @@ const GridSearchResult& ExperimentCache::search(const std::string& train_angles,
       .first->second;
 }
 
-void ExperimentCache::use_scores(const std::string& train_angles, const std::string& row,
+void ExperimentCache::use_scores(AngleSet train_angles, const std::string& row,
                                  std::vector<std::optional<double>> task_auc) {
   scores_[Key(train_angles, row)] = std::move(task_auc);
 }

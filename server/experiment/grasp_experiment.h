@@ -28,14 +28,14 @@
 namespace graspd {
 
 struct AngleSetData {
-  std::string name;  // "4", "5"
+  AngleSet angles = AngleSet::four;
   SweepPlan plan;
   std::vector<GraspRecord> records;  // one per planned attempt, in plan order
 };
 
 struct ExperimentSpec {
   std::string name;  // "4→4"
-  std::string train_angles, test_angles;
+  AngleSet train_angles = AngleSet::four, test_angles = AngleSet::four;
 };
 
 // The paper's four: 4→4, 5→5, 4→5, 5→4.
@@ -93,7 +93,7 @@ class ExperimentCache {
   const DescriptorSet& features(const AngleSetData& set, const std::string& row);
   // The grid search of (train_angles, row) on `train`: from the scores given to use_scores when
   // there are some (search_shard.h), else by train_with_grid_search.
-  const GridSearchResult& search(const std::string& train_angles, const std::string& row,
+  const GridSearchResult& search(AngleSet train_angles, const std::string& row,
                                  const LabelledSet& train, const GridSearchParams& params);
   // Forgets the grid searches (not the features): for another choice of training objects.
   void forget_searches() {
@@ -101,11 +101,11 @@ class ExperimentCache {
     scores_.clear();
   }
   // Every training's score of the search of (train_angles, row), computed elsewhere.
-  void use_scores(const std::string& train_angles, const std::string& row,
+  void use_scores(AngleSet train_angles, const std::string& row,
                   std::vector<std::optional<double>> task_auc);
 
  private:
-  using Key = std::pair<std::string, std::string>;
+  using Key = std::pair<AngleSet, std::string>;  // (angle set, row)
   int threads_;
   StopFlag stop_;
   std::map<Key, DescriptorSet> features_;
@@ -115,14 +115,14 @@ class ExperimentCache {
 
 // The grid searches the experiments of `specs` run, as (training angle set, row) pairs: the
 // training angle sets in the order the specs first name them, each with every row of `options`.
-std::vector<std::pair<std::string, std::string>> experiment_searches(
+std::vector<std::pair<AngleSet, std::string>> experiment_searches(
     const std::vector<ExperimentSpec>& specs, const ExperimentOptions& options);
 
 // The training set of a search: the executed attempts of the training objects in the angle set
 // `train_angles`, with finite features of `row` (invalid descriptors counted and left out).
-ValidColumns experiment_training_set(const std::vector<AngleSetData>& data,
-                                     const std::string& train_angles, const std::string& row,
-                                     const ExperimentOptions& options, ExperimentCache& cache);
+ValidColumns experiment_training_set(const std::vector<AngleSetData>& data, AngleSet train_angles,
+                                     const std::string& row, const ExperimentOptions& options,
+                                     ExperimentCache& cache);
 
 // options.search with the experiment's seed and thread count.
 GridSearchParams experiment_search_params(const ExperimentOptions& options);

@@ -27,7 +27,7 @@ Eigen::Vector3f vector3(const nlohmann::json& j) {
 
 }  // namespace
 
-RecordContext sweep_record_context(const SweepConfig& config, const std::string& angle_set,
+RecordContext sweep_record_context(const SweepConfig& config, AngleSet angle_set,
                                    const PlannedPose& pose, std::size_t attempt) {
   return {attempt,           pose.pose_index,
           pose.pose_name,    angle_set,
@@ -77,7 +77,7 @@ nlohmann::json to_json(const GraspRecord& r, const RecordContext& c) {
           {"object_set", c.object_set},
           {"pose_index", c.pose_index},
           {"pose_name", c.pose_name},
-          {"angle_set", c.angle_set},
+          {"angle_set", to_string(c.angle_set)},
           {"pose", {{"translation", vec(r.object_pose.translation)}, {"rotation", rotation}}},
           {"grasp_point", r.grasp_point},
           {"cloud_index", r.cloud_index},

@@ -19,7 +19,7 @@ struct RecordContext {
   std::size_t attempt = 0;  // index in plan order (the order of --out files and job results)
   int pose_index = 0;
   std::string pose_name;
-  std::string angle_set;
+  AngleSet angle_set = AngleSet::four;
   std::uint64_t seed = 1;
   bool noise = false;
   std::string object_set = "custom";
@@ -28,7 +28,7 @@ struct RecordContext {
 
 // The context of the attempt numbered `attempt` over its whole run, planned on `pose` by a sweep
 // of `config` with the roll set named `angle_set`.
-RecordContext sweep_record_context(const SweepConfig& config, const std::string& angle_set,
+RecordContext sweep_record_context(const SweepConfig& config, AngleSet angle_set,
                                    const PlannedPose& pose, std::size_t attempt);
 
 nlohmann::json to_json(const GraspRecord& record, const RecordContext& context);

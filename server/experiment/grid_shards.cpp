@@ -49,7 +49,7 @@ void write_grid_shard(const std::string& path, const GridShardFile& file) {
   for (const SearchScores& s : file.searches) {
     json auc = json::array();
     for (const std::optional<double>& value : s.auc) auc.push_back(value ? json(*value) : json());
-    searches.push_back({{"train_angles", s.train_angles},
+    searches.push_back({{"train_angles", to_string(s.train_angles)},
                         {"row", s.row},
                         {"cells", s.size.cells},
                         {"folds", s.size.folds},
@@ -89,7 +89,10 @@ GridShardFile read_grid_shard(const std::string& path) {
     file.graspd_version = doc.at("graspd_version").get<std::string>();
     for (const json& s : doc.at("searches")) {
       SearchScores scores;
-      scores.train_angles = s.at("train_angles").get<std::string>();
+      const std::optional<AngleSet> angles =
+          parse_angle_set(s.at("train_angles").get<std::string>());
+      if (!angles) throw not_a_grid_shard(path, "its searches name an unknown angle set");
+      scores.train_angles = *angles;
       scores.row = s.at("row").get<std::string>();
       scores.size.cells = whole_number(s, "cells", kMaxGridTasks, path);
       scores.size.folds = static_cast<int>(whole_number(s, "folds", 1000, path));

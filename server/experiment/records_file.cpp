@@ -85,8 +85,8 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
         throw differ("the attempt number", found_attempt, std::to_string(attempt));
       if (record.object != planned.object->name)
         throw differ("the object", record.object, planned.object->name);
-      if (j.value("angle_set", "") != context.angle_set)
-        throw differ("the angle set", j.value("angle_set", ""), context.angle_set);
+      if (j.value("angle_set", "") != to_string(context.angle_set))
+        throw differ("the angle set", j.value("angle_set", ""), to_string(context.angle_set));
       if (record.point != planned.point)
         throw differ("the point", vector_text(record.point), vector_text(planned.point));
       if (record.normal != planned.normal)

@@ -48,7 +48,7 @@ class RecordsWriter {
 // What a run was: its angle sets' plans with the configuration each was planned from.
 struct PlannedSet {
   const SweepConfig* config = nullptr;
-  std::string angle_set;
+  AngleSet angle_set = AngleSet::four;
   const SweepPlan* plan = nullptr;
 };
 

@@ -35,8 +35,8 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
       << "\" font-family=\"sans-serif\" font-size=\"13\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << kLeft + kSize / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">"
-      << "ROC, train " << result.spec.train_angles << " angles, test " << result.spec.test_angles
-      << " angles (held-out object)</text>\n";
+      << "ROC, train " << to_string(result.spec.train_angles) << " angles, test "
+      << to_string(result.spec.test_angles) << " angles (held-out object)</text>\n";
   for (int i = 0; i <= 10; ++i) {
     const double t = i / 10.0;
     svg << "<line x1=\"" << number(x_of(t)) << "\" y1=\"" << number(y_of(0)) << "\" x2=\""

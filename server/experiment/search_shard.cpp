@@ -9,8 +9,8 @@
 namespace graspd {
 namespace {
 
-std::string search_name(const std::string& train_angles, const std::string& row) {
-  return "the search of row '" + row + "' on angle set " + train_angles;
+std::string search_name(AngleSet train_angles, const std::string& row) {
+  return "the search of row '" + row + "' on angle set " + to_string(train_angles);
 }
 
 }  // namespace
@@ -38,7 +38,7 @@ std::vector<SearchScores> score_search_shard(const std::vector<AngleSetData>& da
 void use_search_scores(const std::vector<AngleSetData>& data,
                        const std::vector<ExperimentSpec>& specs, const ExperimentOptions& options,
                        ExperimentCache& cache, const std::vector<SearchScores>& scores) {
-  using Key = std::pair<std::string, std::string>;
+  using Key = std::pair<AngleSet, std::string>;
   std::map<Key, std::vector<const SearchScores*>> given;
   for (const SearchScores& s : scores) given[Key(s.train_angles, s.row)].push_back(&s);
   const std::vector<Key> searches = experiment_searches(specs, options);

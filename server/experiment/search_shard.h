@@ -22,7 +22,8 @@ namespace graspd {
 
 // Some of one search's training scores.
 struct SearchScores {
-  std::string train_angles, row;
+  AngleSet train_angles = AngleSet::four;
+  std::string row;
   GridSearchSize size;                     // the search's trainings (cells × folds)
   std::vector<std::size_t> tasks;          // the trainings scored, ascending
   std::vector<std::optional<double>> auc;  // their validation AUCs (nullopt: not scored)

@@ -126,8 +126,8 @@ std::vector<GraspRecord> records_by_rule(const SweepPlan& plan) {
 std::vector<AngleSetData> roll_rule_data() {
   std::vector<AngleSetData> data;
   for (const auto& [name, rolls] :
-       {std::pair<std::string, std::vector<double>>{"4", {0, 45, 90, 135}},
-        {"5", {0, 36, 72, 108, 144}}}) {
+       {std::pair<AngleSet, std::vector<double>>{AngleSet::four, {0, 45, 90, 135}},
+        {AngleSet::five, {0, 36, 72, 108, 144}}}) {
     AngleSetData set{name, cylinder_plan({"can", "drill", "hammer"}, rolls, 12), {}};
     set.records = records_by_rule(set.plan);
     data.push_back(std::move(set));
@@ -145,8 +145,8 @@ TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
       run_experiments(data, paper_experiments(), options, cache);
   ASSERT_EQ(results.size(), 4u);
   for (const ExperimentResult& result : results) {
-    const std::size_t rolls = result.spec.train_angles == "4" ? 4 : 5;
-    const std::size_t test_rolls = result.spec.test_angles == "4" ? 4 : 5;
+    const std::size_t rolls = result.spec.train_angles == AngleSet::four ? 4 : 5;
+    const std::size_t test_rolls = result.spec.test_angles == AngleSet::four ? 4 : 5;
     for (const RowResult& row : result.rows) {
       // 12 points on each of two training objects, point 0 unfeasible.
       EXPECT_EQ(row.n_train, 2 * 11 * rolls);
@@ -167,16 +167,18 @@ TEST(Experiment, LearnsARollRuleOnHeldOutObjectsAndLeavesUnfeasibleOut) {
 }
 
 TEST(Experiment, AMissingAngleSetOrOneClassIsAClearError) {
-  AngleSetData set{"4", cylinder_plan({"can", "hammer"}, {0, 90}, 6), {}};
+  AngleSetData set{AngleSet::four, cylinder_plan({"can", "hammer"}, {0, 90}, 6), {}};
   set.records = records_by_rule(set.plan);
   ExperimentOptions options;
   options.rows = {"roll"};
   options.train_objects = {"can"};
   ExperimentCache cache;
-  EXPECT_THROW(run_experiments({set}, {{"4→5", "4", "5"}}, options, cache), std::invalid_argument);
+  EXPECT_THROW(run_experiments({set}, {{"4→5", AngleSet::four, AngleSet::five}}, options, cache),
+               std::invalid_argument);
   for (GraspRecord& r : set.records)
     if (r.outcome == GraspOutcome::success) r.outcome = GraspOutcome::failed;
-  EXPECT_THROW(run_experiments({set}, {{"4→4", "4", "4"}}, options, cache), std::invalid_argument);
+  EXPECT_THROW(run_experiments({set}, {{"4→4", AngleSet::four, AngleSet::four}}, options, cache),
+               std::invalid_argument);
 }
 
 TEST(SearchShard, ThreeShardsCombineIntoTheUnshardedResultsAndGapsAreRefused) {

@@ -32,6 +32,47 @@ std::string out_of_range(double v, const std::optional<double>& min,
   return "";
 }
 
+// A list's flag: strings, or numbers checked item by item (whole ones for integers).
+CLI::Option* add_list_flag(CLI::App& command, const ParamSpec& spec, const std::string& flag,
+                           const std::shared_ptr<json>& given) {
+  const std::string name = spec.name;
+  CLI::Option* option = nullptr;
+  if (spec.items == ParamType::string) {
+    option = command.add_option_function<std::vector<std::string>>(
+        flag, [given, name](const std::vector<std::string>& v) { (*given)[name] = v; },
+        spec.description);
+  } else if (spec.items == ParamType::number || spec.items == ParamType::integer) {
+    const bool whole = spec.items == ParamType::integer;
+    option = command.add_option_function<std::vector<double>>(
+        flag,
+        [given, name, whole](const std::vector<double>& v) {
+          if (!whole) {
+            (*given)[name] = v;
+            return;
+          }
+          json& list = (*given)[name] = json::array();
+          for (const double x : v) list.push_back(static_cast<std::int64_t>(x));
+        },
+        spec.description);
+    option->check(CLI::Validator(
+        [spec, whole](std::string& text) {
+          try {
+            const double v = std::stod(text);
+            if (whole && v != std::floor(v)) return std::string("must be a whole number");
+            return out_of_range(v, spec.item_minimum, spec.item_maximum);
+          } catch (const std::exception&) {
+            return std::string("is not a number");
+          }
+        },
+        "", "in range"));
+    if (whole) option->type_name("INT");
+  } else {
+    return nullptr;
+  }
+  option->delimiter(',');
+  return option;
+}
+
 }  // namespace
 
 std::string flag_of(const std::string& param_name) {
@@ -86,39 +127,8 @@ void RequestFlags::add_flag(CLI::App& command, const ParamSpec& spec, const std:
       if (!spec.choices.empty()) option->check(CLI::IsMember(spec.choices));
       break;
     case ParamType::array:
-      if (spec.items == ParamType::string) {
-        option = command.add_option_function<std::vector<std::string>>(
-            flag, [given, name](const std::vector<std::string>& v) { (*given)[name] = v; },
-            spec.description);
-      } else if (spec.items == ParamType::number || spec.items == ParamType::integer) {
-        const bool whole = spec.items == ParamType::integer;
-        option = command.add_option_function<std::vector<double>>(
-            flag,
-            [given, name, whole](const std::vector<double>& v) {
-              if (!whole) {
-                (*given)[name] = v;
-                return;
-              }
-              json& list = (*given)[name] = json::array();
-              for (const double x : v) list.push_back(static_cast<std::int64_t>(x));
-            },
-            spec.description);
-        option->check(CLI::Validator(
-            [spec, whole](std::string& text) {
-              try {
-                const double v = std::stod(text);
-                if (whole && v != std::floor(v)) return std::string("must be a whole number");
-                return out_of_range(v, spec.item_minimum, spec.item_maximum);
-              } catch (const std::exception&) {
-                return std::string("is not a number");
-              }
-            },
-            "", "in range"));
-        if (whole) option->type_name("INT");
-      } else {
-        return;  // lists of objects have no flag form
-      }
-      option->delimiter(',');
+      option = add_list_flag(command, spec, flag, given);
+      if (!option) return;  // lists of objects have no flag form
       break;
     default:
       return;  // objects: the command's own flags

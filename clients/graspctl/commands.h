@@ -34,5 +34,6 @@ void add_benchmark_command(CLI::App& app, const Options& options, Action& action
 
 // models (model.list) and plan (grasp.plan: a trained model as a planner).
 void add_model_commands(CLI::App& app, const Options& options, Action& action);
+void add_plan_command(CLI::App& app, const Options& options, Action& action);
 
 }  // namespace graspd::graspctl

@@ -170,6 +170,36 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
           return 0;
         };
       });
+  add_plan_command(app, o, action);
+}
+
+namespace {
+
+void print_plan(const json& r) {
+  for (const json& warning : r.value("warnings", json::array()))
+    std::printf("warning: %s\n", warning.get<std::string>().c_str());
+  if (r.contains("support"))
+    std::printf("support plane %s (%zu points on it)\n",
+                r["support"]["found"].get<bool>() ? "found and left out" : "not found",
+                r["support"]["inliers"].get<std::size_t>());
+  std::printf("%zu candidates scored with %s (%s); best first, no two alike:\n",
+              r["count"].get<std::size_t>(), r.value("model", "").c_str(),
+              r.value("row", "").c_str());
+  for (const json& b : r["best"]) {
+    const json& at = b["position"];
+    const json& in = b["approach"];
+    std::printf(
+        "  point %-8ld roll %6.1f deg  score %+.4f  at (%.3f, %.3f, %.3f) m  approach "
+        "(%+.2f, %+.2f, %+.2f)\n",
+        b["point"].get<long>(), b["angle_deg"].get<double>(), b["score"].get<double>(),
+        at[0].get<double>(), at[1].get<double>(), at[2].get<double>(), in[0].get<double>(),
+        in[1].get<double>(), in[2].get<double>());
+  }
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app, const Options& o, Action& action) {
   struct PlanArgs {
     std::string model, object;
     std::vector<std::int64_t> points;
@@ -213,27 +243,7 @@ void add_model_commands(CLI::App& app, const Options& o, Action& action) {
       if (args->object_only) p["object_only"] = true;
       if (args->spacing_m > 0.0) p["spacing_m"] = args->spacing_m;
       if (args->distinct_m >= 0.0) p["distinct_m"] = args->distinct_m;
-      emit(o, open(o)->call("grasp.plan", p), [](const json& r) {
-        for (const json& warning : r.value("warnings", json::array()))
-          std::printf("warning: %s\n", warning.get<std::string>().c_str());
-        if (r.contains("support"))
-          std::printf("support plane %s (%zu points on it)\n",
-                      r["support"]["found"].get<bool>() ? "found and left out" : "not found",
-                      r["support"]["inliers"].get<std::size_t>());
-        std::printf("%zu candidates scored with %s (%s); best first, no two alike:\n",
-                    r["count"].get<std::size_t>(), r.value("model", "").c_str(),
-                    r.value("row", "").c_str());
-        for (const json& b : r["best"]) {
-          const json& at = b["position"];
-          const json& in = b["approach"];
-          std::printf(
-              "  point %-8ld roll %6.1f deg  score %+.4f  at (%.3f, %.3f, %.3f) m  approach "
-              "(%+.2f, %+.2f, %+.2f)\n",
-              b["point"].get<long>(), b["angle_deg"].get<double>(), b["score"].get<double>(),
-              at[0].get<double>(), at[1].get<double>(), at[2].get<double>(), in[0].get<double>(),
-              in[1].get<double>(), in[2].get<double>());
-        }
-      });
+      emit(o, open(o)->call("grasp.plan", p), print_plan);
       return 0;
     };
   });

@@ -183,6 +183,50 @@ class LoadLoop {
   int epoll_;
 };
 
+// The run's figures: per method and over all, requests, rate and latency percentiles.
+json summarize(const std::vector<MixEntry>& mix, std::vector<std::vector<double>>& latencies_ms,
+               int connections, double elapsed, std::size_t errors,
+               const std::string& first_error) {
+  json summary = {{"connections", connections},
+                  {"seconds", elapsed},
+                  {"errors", errors},
+                  {"methods", json::object()}};
+  std::vector<double> all;
+  for (std::size_t m = 0; m < mix.size(); ++m) {
+    std::vector<double>& v = latencies_ms[m];
+    std::sort(v.begin(), v.end());
+    all.insert(all.end(), v.begin(), v.end());
+    summary["methods"][mix[m].method] = {
+        {"requests", v.size()},          {"per_second", static_cast<double>(v.size()) / elapsed},
+        {"p50_ms", percentile(v, 0.50)}, {"p95_ms", percentile(v, 0.95)},
+        {"p99_ms", percentile(v, 0.99)}, {"max_ms", v.empty() ? 0.0 : v.back()}};
+  }
+  std::sort(all.begin(), all.end());
+  summary["requests"] = all.size();
+  summary["per_second"] = static_cast<double>(all.size()) / elapsed;
+  summary["p50_ms"] = percentile(all, 0.50);
+  summary["p95_ms"] = percentile(all, 0.95);
+  summary["p99_ms"] = percentile(all, 0.99);
+  if (!first_error.empty()) summary["first_error"] = first_error;
+  return summary;
+}
+
+void print_summary(const json& summary) {
+  std::printf("%zu requests in %.2f s over %d connections: %.0f requests/s, %zu errors\n",
+              summary["requests"].get<std::size_t>(), summary["seconds"].get<double>(),
+              summary["connections"].get<int>(), summary["per_second"].get<double>(),
+              summary["errors"].get<std::size_t>());
+  std::printf("%-20s %9s %10s %8s %8s %8s %8s\n", "method", "requests", "per_s", "p50_ms", "p95_ms",
+              "p99_ms", "max_ms");
+  for (const auto& [method, m] : summary["methods"].items())
+    std::printf("%-20s %9zu %10.0f %8.3f %8.3f %8.3f %8.3f\n", method.c_str(),
+                m["requests"].get<std::size_t>(), m["per_second"].get<double>(),
+                m["p50_ms"].get<double>(), m["p95_ms"].get<double>(), m["p99_ms"].get<double>(),
+                m["max_ms"].get<double>());
+  if (summary.contains("first_error"))
+    std::printf("first error: %s\n", summary["first_error"].get<std::string>().c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,7 +265,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  threads = std::min(threads, connections);
   threads = std::min(threads, connections);
   std::vector<MixEntry> mix;
   try {
@@ -298,40 +341,10 @@ int main(int argc, char** argv) {
   for (std::thread& w : workers) w.join();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
 
-  json summary = {{"connections", connections},
-                  {"seconds", elapsed},
-                  {"errors", errors},
-                  {"methods", json::object()}};
-  std::vector<double> all;
-  for (std::size_t m = 0; m < mix.size(); ++m) {
-    std::vector<double>& v = latencies_ms[m];
-    std::sort(v.begin(), v.end());
-    all.insert(all.end(), v.begin(), v.end());
-    summary["methods"][mix[m].method] = {
-        {"requests", v.size()},          {"per_second", static_cast<double>(v.size()) / elapsed},
-        {"p50_ms", percentile(v, 0.50)}, {"p95_ms", percentile(v, 0.95)},
-        {"p99_ms", percentile(v, 0.99)}, {"max_ms", v.empty() ? 0.0 : v.back()}};
-  }
-  std::sort(all.begin(), all.end());
-  summary["requests"] = all.size();
-  summary["per_second"] = static_cast<double>(all.size()) / elapsed;
-  summary["p50_ms"] = percentile(all, 0.50);
-  summary["p95_ms"] = percentile(all, 0.95);
-  summary["p99_ms"] = percentile(all, 0.99);
-  if (!first_error.empty()) summary["first_error"] = first_error;
-  if (json_output) {
+  const json summary = summarize(mix, latencies_ms, connections, elapsed, errors, first_error);
+  if (json_output)
     std::printf("%s\n", summary.dump(2).c_str());
-  } else {
-    std::printf("%zu requests in %.2f s over %d connections: %.0f requests/s, %zu errors\n",
-                all.size(), elapsed, connections, summary["per_second"].get<double>(), errors);
-    std::printf("%-20s %9s %10s %8s %8s %8s %8s\n", "method", "requests", "per_s", "p50_ms",
-                "p95_ms", "p99_ms", "max_ms");
-    for (const auto& [method, s] : summary["methods"].items())
-      std::printf("%-20s %9zu %10.0f %8.3f %8.3f %8.3f %8.3f\n", method.c_str(),
-                  s["requests"].get<std::size_t>(), s["per_second"].get<double>(),
-                  s["p50_ms"].get<double>(), s["p95_ms"].get<double>(), s["p99_ms"].get<double>(),
-                  s["max_ms"].get<double>());
-    if (!first_error.empty()) std::printf("first error: %s\n", first_error.c_str());
-  }
+  else
+    print_summary(summary);
   return errors == 0 ? 0 : 1;
 }

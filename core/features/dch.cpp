@@ -84,6 +84,25 @@ DchEngine::DchEngine(const PointCloud& cloud, const DchParams& params)
 
 DchEngine::~DchEngine() = default;
 
+namespace {
+
+// Queries grouped by the grid cell of their point (a stable counting sort, so a point's
+// queries stay in their given order): each group shares one gathered block of cells. Group c
+// is order[group_begin[c] .. group_begin[c + 1]).
+void group_by_cell(const RadiusGrid& grid, std::span<const DescriptorQuery> queries,
+                   std::vector<std::size_t>& group_begin, std::vector<std::uint32_t>& order) {
+  const std::size_t cell_count = grid.cells().size();
+  group_begin.assign(cell_count + 1, 0);
+  for (const auto& q : queries) ++group_begin[grid.cell_of_point(q.point) + 1];
+  for (std::size_t c = 0; c < cell_count; ++c) group_begin[c + 1] += group_begin[c];
+  order.resize(queries.size());
+  std::vector<std::size_t> next(group_begin.begin(), group_begin.end() - 1);
+  for (std::uint32_t q = 0; q < queries.size(); ++q)
+    order[next[grid.cell_of_point(queries[q].point)]++] = q;
+}
+
+}  // namespace
+
 void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet& result,
                         const ComputeOptions& options) const {
   validate_queries(cloud_, queries, params_);
@@ -105,19 +124,10 @@ void DchEngine::compute(std::span<const DescriptorQuery> queries, DescriptorSet&
   const auto radius = static_cast<float>(params.radius_m);
   const float radius_sq = radius * radius;
 
-  // Queries grouped by the grid cell of their point (a stable counting sort, so a point's
-  // queries stay in their given order): each group shares one gathered block of cells.
-  const std::size_t cell_count = grid.cells().size();
-  std::vector<std::size_t> group_begin(cell_count + 1, 0);
-  for (const auto& q : queries) ++group_begin[grid.cell_of_point(q.point) + 1];
-  for (std::size_t c = 0; c < cell_count; ++c) group_begin[c + 1] += group_begin[c];
-  std::vector<std::uint32_t> order(queries.size());
-  {
-    std::vector<std::size_t> next(group_begin.begin(), group_begin.end() - 1);
-    for (std::uint32_t q = 0; q < queries.size(); ++q)
-      order[next[grid.cell_of_point(queries[q].point)]++] = q;
-  }
-  const auto groups = static_cast<std::int64_t>(cell_count);
+  std::vector<std::size_t> group_begin;
+  std::vector<std::uint32_t> order;
+  group_by_cell(grid, queries, group_begin, order);
+  const auto groups = static_cast<std::int64_t>(grid.cells().size());
 
   std::atomic<std::size_t> done{0};
 #pragma omp parallel num_threads(resolve_thread_count(options.threads))

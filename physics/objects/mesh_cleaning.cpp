@@ -14,42 +14,45 @@
 #include <vector>
 
 namespace graspd {
-TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& params,
-                        MeshCleaningReport* report) {
-  if (!(params.weld_tolerance_m > 0.0f) || !(params.min_triangle_area_m2 >= 0.0) ||
-      !(params.min_component_extent_m >= 0.0f))
-    throw std::invalid_argument("mesh cleaning: tolerances must be positive");
-  MeshCleaningReport r;
-  const auto n = static_cast<std::uint32_t>(mesh.vertices.cols());
+namespace {
 
-  // 1. Weld: vertices whose positions round to the same tolerance cell become one.
+using Face = std::array<std::uint32_t, 3>;
+
+// 1. Weld: vertices whose positions round to the same tolerance cell become one.
+std::vector<std::uint32_t> weld_vertices(const TriangleMesh& mesh, float tolerance_m,
+                                         MeshCleaningReport& r) {
+  const auto n = static_cast<std::uint32_t>(mesh.vertices.cols());
   std::map<std::array<long long, 3>, std::uint32_t> cell_to_vertex;
   std::vector<std::uint32_t> welded(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     std::array<long long, 3> key{};
     for (int a = 0; a < 3; ++a)
       key[static_cast<std::size_t>(a)] =
-          std::llround(double(mesh.vertices(a, i)) / double(params.weld_tolerance_m));
+          std::llround(double(mesh.vertices(a, i)) / double(tolerance_m));
     const auto [it, inserted] = cell_to_vertex.emplace(key, i);
     welded[i] = it->second;
     if (!inserted) ++r.welded_vertices;
   }
+  return welded;
+}
 
-  // 2. Faces: drop degenerate ones and repeats of the same vertex set (either winding).
-  std::vector<std::array<std::uint32_t, 3>> faces;
-  std::set<std::array<std::uint32_t, 3>> seen;
+// 2. Faces: drop degenerate ones and repeats of the same vertex set (either winding).
+std::vector<Face> valid_faces(const TriangleMesh& mesh, const std::vector<std::uint32_t>& welded,
+                              double min_area_m2, MeshCleaningReport& r) {
+  std::vector<Face> faces;
+  std::set<Face> seen;
   for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t) {
-    std::array<std::uint32_t, 3> f{welded[mesh.triangles(0, t)], welded[mesh.triangles(1, t)],
-                                   welded[mesh.triangles(2, t)]};
+    Face f{welded[mesh.triangles(0, t)], welded[mesh.triangles(1, t)],
+           welded[mesh.triangles(2, t)]};
     const Eigen::Vector3d a = mesh.vertices.col(f[0]).cast<double>();
     const Eigen::Vector3d b = mesh.vertices.col(f[1]).cast<double>();
     const Eigen::Vector3d c = mesh.vertices.col(f[2]).cast<double>();
     if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] ||
-        0.5 * (b - a).cross(c - a).norm() <= params.min_triangle_area_m2) {
+        0.5 * (b - a).cross(c - a).norm() <= min_area_m2) {
       ++r.degenerate_faces;
       continue;
     }
-    std::array<std::uint32_t, 3> sorted = f;
+    Face sorted = f;
     std::sort(sorted.begin(), sorted.end());
     if (!seen.insert(sorted).second) {
       ++r.duplicate_faces;
@@ -57,9 +60,13 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& para
     }
     faces.push_back(f);
   }
+  return faces;
+}
 
-  // 3. Components: drop those whose bounding box is below the minimum extent.
-  UnionFind sets(n);
+// 3. Components (joined in `sets`): the roots of those whose bounding box is below the extent.
+std::set<std::uint32_t> small_components(const TriangleMesh& mesh, const std::vector<Face>& faces,
+                                         UnionFind& sets, float min_extent_m,
+                                         MeshCleaningReport& r) {
   for (const auto& f : faces) {
     sets.unite(f[0], f[1]);
     sets.unite(f[1], f[2]);
@@ -80,19 +87,23 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& para
   }
   std::set<std::uint32_t> dropped;
   for (const auto& [root, box] : component_box)
-    if (box.size().norm() < params.min_component_extent_m) {
+    if (box.size().norm() < min_extent_m) {
       dropped.insert(root);
       ++r.dropped_components;
       r.dropped_component_faces += component_faces[root];
     }
+  return dropped;
+}
 
-  // 4. Compact: keep the surviving faces and the vertices they use, in first-use order.
-  std::vector<std::int64_t> new_index(n, -1);
+// 4. Compact: keep the surviving faces and the vertices they use, in first-use order.
+TriangleMesh compacted(const TriangleMesh& mesh, const std::vector<Face>& faces, UnionFind& sets,
+                       const std::set<std::uint32_t>& dropped) {
+  std::vector<std::int64_t> new_index(static_cast<std::size_t>(mesh.vertices.cols()), -1);
   std::vector<std::uint32_t> kept_vertices;
-  std::vector<std::array<std::uint32_t, 3>> kept_faces;
+  std::vector<Face> kept_faces;
   for (const auto& f : faces) {
     if (dropped.count(sets.find(f[0]))) continue;
-    std::array<std::uint32_t, 3> g{};
+    Face g{};
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t v = f[static_cast<std::size_t>(k)];
       if (new_index[v] < 0) {
@@ -112,6 +123,23 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& para
   for (std::size_t t = 0; t < kept_faces.size(); ++t)
     out.triangles.col(static_cast<Eigen::Index>(t)) << kept_faces[t][0], kept_faces[t][1],
         kept_faces[t][2];
+  return out;
+}
+
+}  // namespace
+
+TriangleMesh clean_mesh(const TriangleMesh& mesh, const MeshCleaningParams& params,
+                        MeshCleaningReport* report) {
+  if (!(params.weld_tolerance_m > 0.0f) || !(params.min_triangle_area_m2 >= 0.0) ||
+      !(params.min_component_extent_m >= 0.0f))
+    throw std::invalid_argument("mesh cleaning: tolerances must be positive");
+  MeshCleaningReport r;
+  const std::vector<std::uint32_t> welded = weld_vertices(mesh, params.weld_tolerance_m, r);
+  const std::vector<Face> faces = valid_faces(mesh, welded, params.min_triangle_area_m2, r);
+  UnionFind sets(static_cast<std::uint32_t>(mesh.vertices.cols()));
+  const std::set<std::uint32_t> dropped =
+      small_components(mesh, faces, sets, params.min_component_extent_m, r);
+  TriangleMesh out = compacted(mesh, faces, sets, dropped);
   if (report) *report = r;
   return out;
 }

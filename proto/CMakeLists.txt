@@ -2,7 +2,7 @@
 # the method table (validation and OpenRPC), base64 float32. Depends on nlohmann::json only.
 add_library(graspd_proto jsonrpc.cpp schema.cpp methods.cpp methods_server.cpp methods_objects.cpp
   methods_descriptors.cpp methods_jobs.cpp methods_models.cpp requests.cpp base64.cpp
-  benchmark_table.cpp)
+  benchmark_table.cpp experiment_answer.cpp)
 graspd_layer_includes(graspd_proto proto)
 target_link_libraries(graspd_proto PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(graspd_proto PRIVATE ${GRASPD_WARNINGS})

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "clients/graspctl/commands.h"
+#include "proto/experiment_answer.h"
 #include "proto/request_flags.h"
 #include "proto/requests.h"
 
@@ -40,56 +41,6 @@ void print_auc_table(const json& results) {
                   e["descriptors"]["dch"]["auc_ci"][1].get<double>());
     std::printf("\n");
   }
-}
-
-std::string joined(const json& names) {
-  std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i].get<std::string>();
-  return out;
-}
-
-// The question the experiment asks and its answer in one sentence, from results.json: DCH's
-// AUC range, the best baseline's, and in how many experiments DCH's 95% interval lies above
-// every baseline's AUC. Said only when DCH and the three baselines were all learned.
-void print_answer(const json& results) {
-  const json& experiments = results["experiments"];
-  if (experiments.empty()) return;
-  for (const char* row : {"dch", "shot", "spin", "fpfh"})
-    if (!experiments[0]["descriptors"].contains(row)) return;
-  double dch_low = 1.0, dch_high = 0.0, baseline_high = 0.0, widest = 0.0;
-  std::size_t above = 0, fewest = SIZE_MAX, most = 0;
-  for (const json& e : experiments) {
-    const json& d = e["descriptors"];
-    const double dch = d["dch"]["auc"], lower = d["dch"]["auc_ci"][0],
-                 upper = d["dch"]["auc_ci"][1];
-    const double best = std::max({d["shot"]["auc"].get<double>(), d["spin"]["auc"].get<double>(),
-                                  d["fpfh"]["auc"].get<double>()});
-    dch_low = std::min(dch_low, dch), dch_high = std::max(dch_high, dch);
-    baseline_high = std::max(baseline_high, best);
-    widest = std::max(widest, upper - lower);
-    above += lower > best;
-    fewest = std::min(fewest, d["dch"]["n_test"].get<std::size_t>());
-    most = std::max(most, d["dch"]["n_test"].get<std::size_t>());
-  }
-  const json& configuration = results["configuration"];
-  std::printf(
-      "\nQuestion: trained on %s, does an SVM on DCH rank the grasps of %s better than "
-      "one on SHOT, Spin Images or FPFH?\n",
-      joined(configuration["train_objects"]).c_str(),
-      joined(configuration["test_objects"]).c_str());
-  const std::size_t n = experiments.size();
-  const char* verdict = above == n ? "Yes" : above > 0 ? "In part" : "Not shown by these data";
-  std::printf(
-      "Answer: %s. DCH scores AUC %.2f-%.2f, the best baseline %.2f at most; DCH's 95%% "
-      "interval lies above every baseline's AUC in %zu of %zu experiments.\n",
-      verdict, dch_low, dch_high, baseline_high, above, n);
-  if (configuration.value("name", "") == "paper")
-    std::printf(
-        "Caution: the paper-size configuration tests on %zu-%zu attempts, so DCH's "
-        "intervals are up to %.2f wide; --scaled (clients/quickstart.sh's default) has "
-        "about ten times the data.\n",
-        fewest, most, widest);
 }
 
 // The request's flags come from its table (proto/requests.h): exactly experiment.start's.
@@ -139,7 +90,8 @@ void add_experiment_command(CLI::App& app, const Options& o, Action& action) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       emit(o, outcome, [&](const json& r) {
         print_auc_table(r["results"]);
-        print_answer(r["results"]);
+        if (const std::string a = proto::experiment_answer_text(r["results"]); !a.empty())
+          std::printf("\n%s", a.c_str());
         std::string where = r.value("report_dir", "");
         if (!o.data_dir.empty()) where = o.data_dir + "/" + where;
         std::printf("%s: %zu attempts and the learning in %.0f s; report in %s/report.html\n",

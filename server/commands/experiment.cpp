@@ -20,6 +20,7 @@
 
 #include "core/common/fnv1a.h"
 #include "physics/simulation/physics_params.h"
+#include "proto/experiment_answer.h"
 #include "proto/jsonrpc.h"
 #include "proto/request_flags.h"
 #include "proto/requests.h"
@@ -235,6 +236,9 @@ int run_experiment_command(ExperimentCommandOptions& o) {
   run.results = run_experiments(run.data, paper_experiments(), run.options, features);
   const double learning_s = since(learning_start);
   print_auc_table(run.results);
+  if (const std::string answer = proto::experiment_answer_text(experiment_results_json(run));
+      !answer.empty())
+    std::printf("\n%s", answer.c_str());
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const ConfinedDir out = ConfinedDir::open_root(o.out, o.out);

@@ -3,6 +3,7 @@
 
 #include <sstream>
 
+#include "proto/experiment_answer.h"
 #include "server/experiment/experiment_report.h"
 #include "server/experiment/report_html.h"
 #include "server/experiment/roc_svg.h"
@@ -33,8 +34,8 @@ std::string tables_html(const ExperimentRun& run) {
            << decimal(row.at_threshold.accuracy, 2) << "</td><td>"
            << decimal(row.at_threshold.true_positive_rate, 2) << "</td><td>"
            << decimal(row.at_threshold.false_positive_rate, 2) << "</td><td>"
-           << decimal(row.at_threshold.precision, 2) << "</td><td>" << row.top.picked_successes
-           << "/" << row.top.picked << "</td></tr>";
+           << precision_text(row.at_threshold) << "</td><td>" << row.top.picked_successes << "/"
+           << row.top.picked << "</td></tr>";
     html << "</table></div>";
     if (!result.rows.empty()) {
       const TopPicks& t = result.rows.front().top;
@@ -45,6 +46,16 @@ std::string tables_html(const ExperimentRun& run) {
     }
   }
   return html.str();
+}
+
+// The question and its answer first, the evidence after (proto/experiment_answer.h).
+std::string answer_html(const ExperimentRun& run) {
+  const proto::ExperimentAnswer a = proto::experiment_answer(experiment_results_json(run));
+  if (a.answer.empty()) return "";
+  std::string html = "<p class=\"answer\"><b>Question:</b> " + escape_html(a.question) +
+                     "<br><b>Answer:</b> " + escape_html(a.answer);
+  if (!a.caution.empty()) html += "<br><b>Caution:</b> " + escape_html(a.caution);
+  return html + "</p>";
 }
 
 // The attempts drawn: every angle set's, grouped by set; clouds are shared by the sets.
@@ -72,9 +83,9 @@ std::string experiment_html(const ExperimentRun& run) {
   std::ostringstream html;
   html << report_page_start(std::string("graspd experiment: ") + to_string(run.configuration))
        << "<h1>graspd experiment: " << to_string(run.configuration) << " configuration</h1>"
-       << "<p>Object set <code>" << escape_html(run.object_set) << "</code>, seed " << run.seed
-       << ", sensor noise " << (run.noise ? "on" : "off") << ". Trained on "
-       << escape_html(listed(run.options.train_objects)) << ", tested on "
+       << answer_html(run) << "<p>Object set <code>" << escape_html(run.object_set)
+       << "</code>, seed " << run.seed << ", sensor noise " << (run.noise ? "on" : "off")
+       << ". Trained on " << escape_html(listed(run.options.train_objects)) << ", tested on "
        << escape_html(listed(run.options.test_objects))
        << ". Every number is in "
           "<code>results.json</code>; the data set is <code>attempts.csv</code> and "

@@ -12,6 +12,7 @@
 
 #include "core/common/sha256.h"
 #include "physics/sweeps/paper_sweeps.h"
+#include "proto/experiment_answer.h"
 #include "server/experiment/attempt_features.h"
 #include "server/experiment/experiment_html.h"
 #include "server/experiment/headless_browser.h"
@@ -76,6 +77,16 @@ void data_tables(std::ostringstream& md, const ExperimentRun& run) {
   md << "\n";
 }
 
+}  // namespace
+
+std::string precision_text(const ThresholdMetrics& m) {
+  // Nothing predicted a success: the precision is undefined, not 0.
+  if (m.true_positives + m.false_positives == 0) return "—";
+  return format("%.2f", m.precision);
+}
+
+namespace {
+
 void result_table(std::ostringstream& md, const ExperimentResult& result) {
   md << "### " << result.spec.name << ": train on " << to_string(result.spec.train_angles)
      << " angles, test on " << to_string(result.spec.test_angles) << " angles\n\n"
@@ -92,7 +103,7 @@ void result_table(std::ostringstream& md, const ExperimentResult& result) {
        << format("%g", row.search.best.c) << " | " << format("%g", row.search.best.gamma) << " | "
        << row.search.folds << " | " << format("%.3f", row.search.best.mean_auc) << " | "
        << format("%.2f", m.accuracy) << " | " << format("%.2f", m.true_positive_rate) << " | "
-       << format("%.2f", m.false_positive_rate) << " | " << format("%.2f", m.precision) << " | "
+       << format("%.2f", m.false_positive_rate) << " | " << precision_text(m) << " | "
        << row.top.picked_successes << "/" << row.top.picked << " |\n";
     if (row.roc.constant_scores)
       warnings.push_back(row.row +
@@ -204,8 +215,7 @@ std::string png_of_svg(const std::string& svg, std::string& error) {
 }
 
 const std::vector<std::string>& plotted_rows() {
-  static const std::vector<std::string> rows{"dch", "shot", "spin", "fpfh"};
-  return rows;
+  return feature_row_names();  // every row: a curve another hides is dashed (roc_svg.h)
 }
 
 std::vector<std::string> model_names(const ExperimentRun& run) {
@@ -224,8 +234,13 @@ std::string roc_file_stem(const ExperimentSpec& spec) {
 
 std::string experiment_markdown(const ExperimentRun& run) {
   std::ostringstream md;
-  md << "# graspd experiment: " << to_string(run.configuration) << " configuration\n\n"
-     << "Object set `" << run.object_set << "`, seed " << run.seed << ", sensor noise "
+  md << "# graspd experiment: " << to_string(run.configuration) << " configuration\n\n";
+  const proto::ExperimentAnswer answer = proto::experiment_answer(experiment_results_json(run));
+  if (!answer.answer.empty()) {
+    md << "**Question:** " << answer.question << "\n\n**Answer:** " << answer.answer << "\n\n";
+    if (!answer.caution.empty()) md << "**Caution:** " << answer.caution << "\n\n";
+  }
+  md << "Object set `" << run.object_set << "`, seed " << run.seed << ", sensor noise "
      << (run.noise ? "on" : "off") << ", smoothing "
      << (run.smoothing
              ? format("σ %.4g m within %.4g m", run.smoothing->sigma_m, run.smoothing->radius_m)

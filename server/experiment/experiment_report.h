@@ -24,7 +24,7 @@
 
 namespace graspd {
 
-// The four descriptors the paper compares, the rows the ROC plots show.
+// The rows the ROC plots show: every feature row (those the run learned appear).
 const std::vector<std::string>& plotted_rows();
 
 // One model per training angle set and feature row, named "<train angles>_<row>" (the
@@ -50,5 +50,9 @@ std::string png_of_svg(const std::string& svg, std::string& error);
 
 // report.md's text, for printing.
 std::string experiment_markdown(const ExperimentRun& run);
+
+// The precision at the threshold as the tables show it: "—" when nothing was predicted a
+// success (undefined), else two decimals.
+std::string precision_text(const ThresholdMetrics& m);
 
 }  // namespace graspd

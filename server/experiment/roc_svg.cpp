@@ -65,7 +65,13 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
     for (const RowResult& row : result.rows) {
       if (row.row != name) continue;
       const char* colour = kColours[k % 8];
-      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"";
+      // The rows with the roll are dashed, the roll alone dotted, so that a curve lying on
+      // another still shows.
+      const char* dash = row.row == "roll"                        ? "2 3"
+                         : row.row.find('+') != std::string::npos ? "7 4"
+                                                                  : "none";
+      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" "
+          << "stroke-dasharray=\"" << dash << "\" points=\"";
       for (const RocPoint& p : row.roc.points)
         svg << number(x_of(p.false_positive_rate)) << ',' << number(y_of(p.true_positive_rate))
             << ' ';
@@ -74,8 +80,8 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
       const double ly = kTop + 20 + 22 * k;
       svg << "\"/>\n<line x1=\"" << kLeft + kSize + 16 << "\" y1=\"" << ly << "\" x2=\""
           << kLeft + kSize + 40 << "\" y2=\"" << ly << "\" stroke=\"" << colour
-          << "\" stroke-width=\"3\"/>\n<text x=\"" << kLeft + kSize + 46 << "\" y=\"" << ly + 4
-          << "\">" << legend << "</text>\n";
+          << "\" stroke-width=\"3\" stroke-dasharray=\"" << dash << "\"/>\n<text x=\""
+          << kLeft + kSize + 46 << "\" y=\"" << ly + 4 << "\">" << legend << "</text>\n";
       ++k;
     }
   svg << "</svg>\n";

@@ -65,7 +65,8 @@ json job_status_schema(bool with_cancel_requested) {
                                {"finished_at", "number|null"},
                                {"error?", "string"},
                                {"client_key?", "string"},
-                               {"paused?", "string"}});
+                               {"paused?", "string"},
+                               {"task_progress?", "number"}});
   if (with_cancel_requested) {
     schema["properties"]["cancel_requested"] = {{"type", "boolean"}};
     schema["required"].push_back("cancel_requested");

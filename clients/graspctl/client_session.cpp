@@ -43,11 +43,13 @@ json follow(RpcClient& client, const std::string& job, bool quiet) {
   auto draw = [&](const json& s) {
     if (!tty) return;
     const double total = s["total"].is_null() ? 0.0 : s["total"].get<double>();
-    const double done = s["done"].get<double>();
+    // A long task's own progress (the benchmark's one task) fills the bar as it goes.
+    const double done = s["done"].get<double>() + s.value("task_progress", 0.0);
     const int width = 30, filled = total > 0 ? static_cast<int>(width * done / total) : 0;
     std::fprintf(stderr, "\r%s %-9s [%s%s] %.0f/%s", job.c_str(), s.value("state", "").c_str(),
                  std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done,
+                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(),
+                 std::floor(done),
                  total > 0 ? std::to_string(static_cast<long>(total)).c_str() : "?");
     std::fflush(stderr);
   };

@@ -41,6 +41,7 @@ class BenchmarkWork : public JobWork {
     environment.notes = &notes;
     environment.stop = &stop_requested;
     environment.confined = true;
+    environment.progress = [this](double f) { task_progress = f; };
     if (!request.model.empty()) environment.model = stored_model(request.model);
     const BenchmarkResult result = run_benchmark(request, environment);
     const std::string folder = publish_report(

@@ -7,10 +7,10 @@
 // (benchmark_report.h) to DATA_DIR/reports/<job>-benchmark-seed<N> (a taken name gets "-2", …;
 // written aside and renamed into place, as an experiment's: report_folders.h). Its record is
 // {"results": the report's results.json, "report_dir": "reports/<name>", "notes": the objects'
-// warnings and resting-pose surveys}. The objects are named in the server's objects folder
-// (stock names, model folders, URDFs, object sets; no absolute path or `..`). A cancel or a
-// shutdown stops it between attempts, trainings and poses; a job killed partway runs its task
-// again on restart (the same inputs give the same result).
+// warnings and resting-pose surveys}. Its progress while it runs is JobWork::task_progress. The
+// objects are named in the server's objects folder (stock names, model folders, URDFs, object sets;
+// no absolute path or `..`). A cancel or a shutdown stops it between attempts, trainings and poses;
+// a job killed partway runs its task again on restart (the same inputs give the same result).
 //
 // Parameters: benchmark.start's (proto/requests.h BenchmarkRequest).
 #pragma once

@@ -38,6 +38,7 @@ json status_json(const JobStatus& s) {
   if (!s.error.empty()) out["error"] = s.error;
   if (!s.client_key.empty()) out["client_key"] = s.client_key;
   if (!s.paused.empty()) out["paused"] = s.paused;
+  if (s.task_progress) out["task_progress"] = *s.task_progress;
   return out;
 }
 

@@ -449,6 +449,8 @@ JobStatus JobManager::status_of(const Job& job) const {
   if (!storage_problem_.empty() && !job.finished())
     out.paused = "the store refuses writes: " + storage_problem_ + " (retrying every second)";
   out.cancel_requested = job.cancel_requested;
+  if (job.work && job.row.state == JobState::running)
+    if (const double f = job.work->task_progress.load(); f > 0.0) out.task_progress = f;
   return out;
 }
 

@@ -57,6 +57,9 @@ class JobWork {
  public:
   virtual ~JobWork() = default;
   std::atomic<bool> stop_requested{false};
+  // How far the running task has come, 0…1, for a job whose one task is long (the benchmark's):
+  // set by the task as it goes, shown by job.status as task_progress.
+  std::atomic<double> task_progress{0.0};
   virtual std::size_t plan() = 0;                     // returns the number of tasks
   virtual nlohmann::json run(std::size_t index) = 0;  // one task's record
   [[nodiscard]] virtual std::vector<std::string> objects() const = 0;  // ids it uses
@@ -104,6 +107,7 @@ struct JobStatus {
   std::string error;       // why it failed or could not resume; ""
   std::string client_key;  // "" when the submit gave none
   std::string paused;      // why it waits for the store; "" while the store takes writes
+  std::optional<double> task_progress;  // a running job's running task, 0…1, when it says
   bool cancel_requested = false;
 };
 

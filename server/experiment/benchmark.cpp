@@ -128,6 +128,10 @@ void train_stage(const proto::BenchmarkRequest& request, const std::vector<std::
     result.train_objects.push_back(o.object->name);
   GraspDataCallbacks stoppable;
   stoppable.cancel = env.stop;
+  if (env.progress)  // the training data: the first half of a fold
+    stoppable.progress = [&](const std::string&, std::size_t done, std::size_t total) {
+      env.progress(total ? 0.5 * static_cast<double>(done) / static_cast<double>(total) : 0.0);
+    };
   std::vector<AngleSetData> data;
   try {
     data = collect_grasp_data(training, env.threads, stoppable);
@@ -152,14 +156,20 @@ BenchmarkResult leave_one_out(const proto::BenchmarkRequest& request,
   if (members.size() < 2) throw std::invalid_argument("'leave_one_out' needs at least two objects");
   BenchmarkResult whole;
   whole.request = request;
-  for (const std::string& held_out : members) {
+  for (std::size_t f = 0; f < members.size(); ++f) {
+    const std::string& held_out = members[f];
     throw_if_stopped(env.stop);
+    BenchmarkEnvironment fold_env = env;
+    if (env.progress)
+      fold_env.progress = [&env, f, n = members.size()](double within) {
+        env.progress((static_cast<double>(f) + within) / static_cast<double>(n));
+      };
     proto::BenchmarkRequest fold = request;
     fold.leave_one_out.clear();
     fold.test = {held_out};
     for (const std::string& other : members)
       if (other != held_out) fold.train.push_back(other);
-    add_fold(whole, run_benchmark(fold, env));
+    add_fold(whole, run_benchmark(fold, fold_env));
   }
   whole.train_objects = whole.test_objects;  // each trained on all the others
   return whole;
@@ -269,6 +279,13 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
   const SweepPlan plan = candidate_plan(request, test, env, result.test_objects);
   SweepCallbacks sweep_callbacks;
   sweep_callbacks.cancel = env.stop;
+  const double test_from = models.empty() || env.model ? 0.0 : 0.5;  // after training, if any
+  if (env.progress)
+    sweep_callbacks.progress = [&](std::size_t done, std::size_t total) {
+      env.progress(test_from +
+                   (1.0 - test_from) *
+                       (total ? static_cast<double>(done) / static_cast<double>(total) : 0.0));
+    };
   const std::vector<std::optional<GraspRecord>> records =
       run_sweep(plan, env.threads, sweep_callbacks);
   throw_if_stopped(env.stop);

@@ -29,6 +29,7 @@
 // (timings aside).
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -100,6 +101,9 @@ struct BenchmarkEnvironment {
   StopFlag stop = nullptr;  // throws Cancelled between attempts, trainings and poses once set
   bool confined = false;    // the server: objects inside objects_dir, meshes included
   std::optional<GivenModel> model;  // the request's `model`, read by the caller
+  // How far the benchmark has come, 0…1 (training, then the test poses; fold by fold with
+  // leave_one_out), called from the thread that runs it.
+  std::function<void(double)> progress;
 };
 
 // Throws std::invalid_argument naming the parameter for an unknown planner or row, a model

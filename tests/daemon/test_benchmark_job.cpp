@@ -62,8 +62,17 @@ TEST(BenchmarkJob, GivesTheCommandsResultsAndACancelEndsIt) {
 
   const std::string long_job =
       c.call("benchmark.start", {{"rows", {"dch"}}, {"candidate_points", 200}})["job"];
-  for (int i = 0; i < 500 && c.call("job.status", {{"job", long_job}})["state"] != "running"; ++i)
+  // Its one task says how far it has come: job.status's task_progress, between 0 and 1.
+  json running;
+  for (int i = 0; i < 6000; ++i) {
+    running = c.call("job.status", {{"job", long_job}});
+    if (running.contains("task_progress")) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(running.contains("task_progress")) << running.dump();
+  EXPECT_EQ(schema_mismatch(proto::find_method("job.status")->result_schema, running), "");
+  EXPECT_GT(running["task_progress"].get<double>(), 0.0);
+  EXPECT_LT(running["task_progress"].get<double>(), 1.0);
   c.call("job.cancel", {{"job", long_job}});
   const json cancelled = wait_for_job(c, long_job);
   EXPECT_EQ(cancelled["state"], "cancelled") << cancelled.dump();

@@ -196,6 +196,7 @@ RbfKernel::RbfKernel(const LabelledSet& set, double gamma) : gamma_(gamma), rows
   scaling_ = fit_feature_scaling(set.features);
   scaled_ = scaling_.apply(set.features);
   labels_ = set.labels;
+  successes_ = set.positives();
   const auto n = static_cast<Eigen::Index>(set.size());
   const Eigen::Index dim = scaled_.rows();
   std::vector<double> square(static_cast<std::size_t>(n));
@@ -229,13 +230,11 @@ SvmModel RbfKernel::train(const SvmParams& params) const {
   check_params(params);
   if (params.gamma != gamma_)
     throw std::invalid_argument("svm: the kernel was computed for another gamma");
-  std::size_t successes = 0;
-  for (const std::uint8_t label : labels_) successes += label == 1;
   svm_problem problem{};
   problem.l = static_cast<int>(rows_->rows.size());
   problem.y = rows_->targets.data();
   problem.x = rows_->rows.data();
-  const LibsvmParameter parameter(params, labels_.size(), successes, PRECOMPUTED);
+  const LibsvmParameter parameter(params, labels_.size(), successes_, PRECOMPUTED);
   SvmModel out;
   train_libsvm(problem, parameter, [&](const svm_model& model) {
     out = model_of(model, params, scaling_, [&](int i) -> Eigen::VectorXd {

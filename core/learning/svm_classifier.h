@@ -75,6 +75,7 @@ class RbfKernel {
   FeatureScaling scaling_;
   Eigen::MatrixXd scaled_;  // dim × n
   std::vector<std::uint8_t> labels_;
+  std::size_t successes_ = 0;
   Rows* rows_;
 };
 

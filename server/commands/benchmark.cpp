@@ -77,8 +77,7 @@ void add_benchmark_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o.out,
                   "report folder: results.json, report.md, report.html, candidates.csv, models/");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
-  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
-  cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  add_object_folder_options(*cmd, o.objects_dir, o.cache_dir);
   o.physics.add_all(*cmd, physics_fields(), PhysicsParams{}, "Physics");
   cmd->callback([options, &exit_code] {
     run_guarded("benchmark", exit_code, [&] { return run_benchmark_command(*options); });

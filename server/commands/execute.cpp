@@ -4,7 +4,6 @@
 // --cloud-out (PCD with normals).
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -17,6 +16,7 @@
 #include "server/commands/param_flags.h"
 #include "server/commands/stock_objects.h"
 #include "server/experiment/given_grasps.h"
+#include "server/experiment/shard_files.h"
 
 namespace graspd::commands {
 namespace {
@@ -50,12 +50,7 @@ int run_execute_command(const ExecuteCommandOptions& o) {
     successes += r.outcome == GraspOutcome::success;
   }
   std::printf("%zu of %zu attempts succeeded\n", successes, executed.records.size());
-  if (!o.out.empty()) {
-    std::ofstream file(o.out, std::ios::binary | std::ios::trunc);
-    file << executed_json(executed).dump(1) << '\n';
-    file.close();
-    if (!file) throw std::runtime_error("writing '" + o.out + "' failed");
-  }
+  if (!o.out.empty()) write_file_atomically(o.out, executed_json(executed).dump(1) + "\n");
   if (!o.cloud_out.empty()) write_point_cloud_pcd(o.cloud_out, *executed.pose.cloud);
   return 0;
 }
@@ -74,8 +69,7 @@ void add_execute_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--cloud-out", o.cloud_out,
                   "the sensed cloud (PCD, with normals) whose point indices --points takes");
   cmd->add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(thread_count());
-  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
-  cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  add_object_folder_options(*cmd, o.objects_dir, o.cache_dir);
   o.physics.add_all(*cmd, physics_fields(), PhysicsParams{}, "Physics");
   cmd->callback([options, &exit_code] {
     run_guarded("execute", exit_code, [&] { return run_execute_command(*options); });

@@ -269,8 +269,7 @@ void add_experiment_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--smooth-radius-m,--smooth-radius", o.smooth_radius_m,
                   "smoothing neighbourhood in metres (default 2 x sigma)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
-  cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  add_object_folder_options(*cmd, o.objects_dir, o.cache_dir);
   CLI::Option* out_records = cmd->add_option(
       "--out-records", o.out_records, "the data stage's records as JSON lines, in attempt order");
   cmd->add_option("--shard", o.shard,

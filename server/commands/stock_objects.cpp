@@ -1,6 +1,7 @@
 // stock_objects.cpp — the default of every --objects-dir flag.
 #include "server/commands/stock_objects.h"
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <system_error>
 
@@ -15,6 +16,12 @@ std::string stock_objects_dir() {
     if (fs::is_directory(installed, ec)) return installed.string();
   }
   return GRASPD_SOURCE_DATA_DIR "/objects";
+}
+
+void add_object_folder_options(CLI::App& command, std::string& objects_dir,
+                               std::string& cache_dir) {
+  command.add_option("--objects-dir", objects_dir, "where the stock models live");
+  command.add_option("--cache-dir", cache_dir, "cache for convex decompositions (default: none)");
 }
 
 }  // namespace graspd::commands

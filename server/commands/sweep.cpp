@@ -316,8 +316,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"kmeans", "labels"}));
   cmd->add_flag("--noise", o.noise, "sense with the Kinect-like noise model");
   cmd->add_flag("--per-pose", o.per_pose, "also print the counts per object, pose and angle set");
-  cmd->add_option("--objects-dir", o.objects_dir, "where the stock models live");
-  cmd->add_option("--cache-dir", o.cache_dir, "cache for convex decompositions (default: none)");
+  add_object_folder_options(*cmd, o.objects_dir, o.cache_dir);
   CLI::Option* out = cmd->add_option("--out", o.out, "records as JSON lines, in attempt order");
   cmd->add_option("--shard", o.shard,
                   "INDEX/COUNT: run only shard INDEX (from 0) of COUNT; --out gets a manifest "

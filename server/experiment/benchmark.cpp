@@ -6,9 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/common/fnv1a.h"
@@ -19,9 +16,13 @@
 #include "server/experiment/frame_planning.h"
 #include "server/experiment/grasp_dataset.h"
 #include "server/experiment/grasp_planners.h"
+#include "server/experiment/shard_files.h"
 
 namespace graspd {
 namespace {
+
+// The largest model file read (an SVM of every training attempt is a few megabytes).
+constexpr std::size_t kMaxModelFileBytes = std::size_t{256} << 20;
 
 using Clock = std::chrono::steady_clock;
 
@@ -360,10 +361,6 @@ BenchmarkResult run_benchmark(const proto::BenchmarkRequest& request,
 GivenModel model_from_file(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path file(path);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument("'model': cannot read the model file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
   GivenModel model;
   model.name = path;
   const std::string stem = file.stem().string();
@@ -373,16 +370,22 @@ GivenModel model_from_file(const std::string& path) {
     throw std::invalid_argument("'model': " + path +
                                 " is not named as the experiment names its models "
                                 "(<train angles>_<row>.model, such as 4_dch.model)");
+  std::string text;
   try {
-    model.svm = parse_svm_model(text.str());
+    text = read_file_bytes(file, kMaxModelFileBytes);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument("'model': cannot read the model file '" + path + "': " + e.what());
+  }
+  try {
+    model.svm = parse_svm_model(text);
   } catch (const std::exception& e) {
     throw std::invalid_argument("'model': " + path + " is not a model file: " + e.what());
   }
   // REPORT/models/4_dch.model: REPORT/results.json says what it was trained on.
   const fs::path results = file.parent_path().parent_path() / "results.json";
   if (file.parent_path().filename() == "models" && fs::is_regular_file(results)) {
-    std::ifstream r(results);
-    const nlohmann::json json = nlohmann::json::parse(r, nullptr, /*allow_exceptions=*/false);
+    const nlohmann::json json = nlohmann::json::parse(read_file_bytes(results), nullptr,
+                                                      /*allow_exceptions=*/false);
     // An experiment's report says it in its configuration, a benchmark's at the top.
     if (json.is_object() && json.contains("configuration") &&
         json["configuration"].contains("train_objects"))

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <thread>
 
+#include "../common/benchmark_results.h"
 #include "../common/file_text.h"
 #include "proto/base64.h"
 #include "proto/methods.h"
@@ -19,11 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-json without_timings(json result) {
-  for (auto& [name, planner] : result["planners"].items()) planner.erase("plan_time_s");
-  return result;
-}
+using test::without_timings;
 
 TEST(BenchmarkJob, GivesTheCommandsResultsAndACancelEndsIt) {
   const std::string dir = make_temp_dir("benchmark_job");

@@ -9,19 +9,15 @@
 #include <set>
 #include <sstream>
 
+#include "../common/benchmark_results.h"
 #include "../common/file_text.h"
 #include "graspd_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using graspd::test::without_timings;
 using nlohmann::json;
-
-// The result without its timings, which are the only thing allowed to differ between runs.
-json without_timings(json result) {
-  for (auto& [name, planner] : result["planners"].items()) planner.erase("plan_time_s");
-  return result;
-}
 
 json results_in(const fs::path& dir) {
   return json::parse(graspd::test::file_text(dir / "results.json"));

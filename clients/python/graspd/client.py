@@ -72,6 +72,19 @@ def _flatten(points):
     return flat
 
 
+def _candidate_params(points, coordinates, angles_deg):
+    """grasp.plan's and grasp.execute's candidates as JSON: point indices (a list or a NumPy
+    array), x, y, z per candidate, rolls; only those given."""
+    params = {}
+    if points is not None:
+        params["points"] = [int(p) for p in points]
+    if coordinates is not None:
+        params["coordinates"] = [float(v) for v in _flatten(coordinates)]
+    if angles_deg is not None:
+        params["angles_deg"] = [float(a) for a in angles_deg]
+    return params
+
+
 class Client:
     """One connection to graspd. Not thread-safe: use one Client per thread.
 
@@ -291,15 +304,10 @@ class Client:
         file indices, as in descriptors() (a list or a NumPy array); `coordinates` x, y, z per
         candidate ([[x, y, z], …] or an n × 3 array: the nearest cloud point is used);
         all_points=True makes every point a candidate."""
-        params = {"model": model, "object": object_id, "top_k": int(top_k)}
+        params = {"model": model, "object": object_id, "top_k": int(top_k),
+                  **_candidate_params(points, coordinates, angles_deg)}
         if all_points:
             params["all_points"] = True
-        if points is not None:
-            params["points"] = [int(p) for p in points]
-        if coordinates is not None:
-            params["coordinates"] = [float(v) for v in _flatten(coordinates)]
-        if angles_deg is not None:
-            params["angles_deg"] = [float(a) for a in angles_deg]
         return self.call("grasp.plan", **params)
 
     def execute(self, object_name, points=None, coordinates=None, angles_deg=None, pose=None,
@@ -312,15 +320,10 @@ class Client:
         tried at every roll of `angles_deg` (default 0). Returns {object, pose, poses,
         cloud_points, records}; with_cloud=True adds `points` and `normals` (n × 3, NumPy when
         available), the cloud the indices refer to."""
-        params = {"object": object_name, **params}
+        params = {"object": object_name, **params,
+                  **_candidate_params(points, coordinates, angles_deg)}
         if pose is not None:
             params["pose"] = pose
-        if points is not None:
-            params["points"] = [int(p) for p in points]
-        if coordinates is not None:
-            params["coordinates"] = [float(v) for v in _flatten(coordinates)]
-        if angles_deg is not None:
-            params["angles_deg"] = [float(a) for a in angles_deg]
         if with_cloud:
             params["with_cloud"] = True
         out = self.call("grasp.execute", **params)

@@ -1,6 +1,7 @@
 // roc_svg.cpp — axes, grid, chance diagonal, a polyline per curve, and the legend.
 #include "server/experiment/roc_svg.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -65,13 +66,15 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
     for (const RowResult& row : result.rows) {
       if (row.row != name) continue;
       const char* colour = kColours[k % 8];
-      // The rows with the roll are dashed, the roll alone dotted, so that a curve lying on
+      // The rows with the roll are dashed and the roll alone dotted, so that a curve lying on
       // another still shows.
       const char* dash = row.row == "roll"                        ? "2 3"
                          : row.row.find('+') != std::string::npos ? "7 4"
                                                                   : "none";
-      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" "
-          << "stroke-dasharray=\"" << dash << "\" points=\"";
+      // Earlier rows are drawn wider, so one a later curve lies on still shows at its edges.
+      const double line_width = 1.5 + 0.6 * static_cast<double>(7 - std::min(k, 7));
+      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\""
+          << number(line_width) << "\" stroke-dasharray=\"" << dash << "\" points=\"";
       for (const RocPoint& p : row.roc.points)
         svg << number(x_of(p.false_positive_rate)) << ',' << number(y_of(p.true_positive_rate))
             << ' ';

@@ -20,7 +20,7 @@ cd "$(dirname "$0")"
 # line); for physics/: assimp (Collada, STL, OBJ, PLY meshes), tinyxml2 (Gazebo model.sdf),
 # Bullet and its extras (HACD convex decomposition); nlohmann-json (JSON records and the
 # protocol); GoogleTest; for the server: standalone Asio (sockets), spdlog (logs), SQLite (the
-# store); Python 3 with NumPy (the Python client and its tests), venv and Debian's wheel (the
+# store); Python 3 with NumPy (the Python client and its tests) and venv (the
 # client pip-installed offline into a fresh environment); redis-server and redis-tools
 # (redis-benchmark, the baseline of the server benchmark); for the experiment's report: npm
 # (CMake fetches three.js with it), Chromium and a font (PNG plots, the report page's test);
@@ -36,7 +36,7 @@ BUILD_PACKAGES=(
   libsvm-dev libasio-dev libspdlog-dev libsqlite3-dev
 )
 TEST_PACKAGES=(
-  python3 python3-numpy python3-venv python3-wheel-whl redis-server redis-tools
+  python3 python3-numpy python3-venv redis-server redis-tools
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev libomp-dev
   slurmctld slurmd slurm-client munge python3-yaml

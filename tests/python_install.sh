@@ -2,8 +2,10 @@
 # python_install.sh BUILD_DIR SOURCE_DIR PYTHON — the Python client as a user installs it: pip
 # installs clients/python into a fresh virtual environment (no system packages, so no NumPy:
 # the standard-library path), and an example runs from outside the source tree against a live
-# graspd server. Offline, as CI is: the environment's own setuptools and Debian's wheel build
-# the package (pip's isolated build would download them).
+# graspd server. Offline, as CI is, and with pip's default isolated build: the package's own
+# build backend needs nothing installed, so the README's command is the command tested. The
+# build leaves the checkout as it was, and the editable install (`pip install -e`) imports the
+# checkout's files.
 set -euo pipefail
 build=$(realpath "$1") source=$(realpath "$2") python=$3
 work=$(mktemp -d)
@@ -20,11 +22,16 @@ unset PIP_FIND_LINKS PIP_INDEX_URL PIP_EXTRA_INDEX_URL
 
 "$python" -m venv "$work/venv"
 pip=("$work/venv/bin/python" -m pip install --quiet --no-index)
-"${pip[@]}" --find-links /usr/share/python-wheels wheel
-# From a copy: an in-place setuptools build would leave build/ and *.egg-info in the checkout.
-cp -r "$source/clients/python" "$work/client"
-"${pip[@]}" --no-build-isolation "$work/client"
-rm -rf "$work/client"
+listing() { find "$source/clients/python" -path '*/__pycache__' -prune -o -print | sort; }
+before=$(listing)
+"${pip[@]}" "$source/clients/python"
+[ "$(listing)" = "$before" ] || fail "pip install changed clients/python: $(diff <(echo "$before") <(listing))"
+
+"$python" -m venv "$work/editable"
+"$work/editable/bin/python" -m pip install --quiet --no-index -e "$source/clients/python"
+from=$(cd "$work" && "$work/editable/bin/python" -c 'import graspd; print(graspd.__file__)')
+[ "$from" = "$(realpath "$source/clients/python/graspd/__init__.py")" ] ||
+  fail "the editable install imports $from"
 
 installed=$("$work/venv/bin/python" -c 'import graspd; print(graspd.__version__)')
 project=$(sed -n 's/^project(graspd VERSION \([0-9.]*\) .*/\1/p' "$source/CMakeLists.txt")

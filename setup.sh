@@ -41,12 +41,15 @@ TEST_PACKAGES=(
   clang libclang-rt-14-dev libomp-dev
   slurmctld slurmd slurm-client munge python3-yaml
 )
+# graspd_engine, the descriptor engine as a Python module (core/python); not in the image,
+# which has no Python.
+MODULE_PACKAGES=(python3-dev pybind11-dev)
 CMAKE_ARGS=()
 case "${SETUP_PROFILE:-full}" in
-  full) PACKAGES=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
+  full) PACKAGES=("${BUILD_PACKAGES[@]}" "${MODULE_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
   image)
     PACKAGES=("${BUILD_PACKAGES[@]}")
-    CMAKE_ARGS=(-DGRASPD_BUILD_TESTS=OFF -DGRASPD_BUILD_BENCHMARKS=OFF)
+    CMAKE_ARGS=(-DGRASPD_BUILD_TESTS=OFF -DGRASPD_BUILD_BENCHMARKS=OFF -DGRASPD_PYTHON_MODULE=OFF)
     ;;
   *) echo "setup.sh: SETUP_PROFILE is full or image, not '${SETUP_PROFILE}'" >&2; exit 2 ;;
 esac

@@ -102,3 +102,15 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/graspdConfigVersion
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/graspdConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/graspdConfigVersion.cmake DESTINATION lib/cmake/graspd)
+
+# Not in a sanitized build: Python would have to preload the sanitizer's runtime to load it.
+if(GRASPD_SANITIZE)
+  set(graspd_python_module_default OFF)
+else()
+  set(graspd_python_module_default ON)
+endif()
+option(GRASPD_PYTHON_MODULE "Build graspd_engine, the descriptor engine as a Python module"
+  ${graspd_python_module_default})
+if(GRASPD_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()

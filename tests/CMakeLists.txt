@@ -176,6 +176,9 @@ set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 300)
 add_test(NAME install_layout
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install_layout.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_layout PROPERTIES TIMEOUT 300)
+if(TARGET graspd_engine)
+  set_tests_properties(install_layout PROPERTIES ENVIRONMENT "GRASPD_PYTHON=${GRASPD_PYTHON}")
+endif()
 
 # The build itself refuses an include that runs back up a layer (graspd_layer_includes in the
 # top-level CMakeLists.txt): the same file does not compile with the core layer's include root
@@ -200,3 +203,11 @@ set_tests_properties(build_refuses_daemon_include_in_experiment PROPERTIES
 add_test(NAME build_allows_downward_include
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_probe_server)
 set_tests_properties(build_allows_downward_include PROPERTIES RESOURCE_LOCK build_tree)
+
+# graspd_engine, the in-process Python module, against the server's descriptor.compute.
+if(TARGET graspd_engine)
+  add_test(NAME python_engine_module
+    COMMAND ${GRASPD_PYTHON} ${PROJECT_SOURCE_DIR}/tests/core/python/test_engine_module.py -v)
+  set_tests_properties(python_engine_module PROPERTIES TIMEOUT ${graspd_python_test_timeout_s}
+    ENVIRONMENT "GRASPD_ENGINE_DIR=$<TARGET_FILE_DIR:graspd_engine>;GRASPD_BINARY=$<TARGET_FILE:graspd>;GRASPD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -37,6 +37,18 @@ loaded=$(cd "$prefix" && LD_DEBUG=files "$prefix/bin/graspd" describe \
   || { echo "the installed graspd loaded '${loaded:-no PCL module}'" >&2; exit 1; }
 [ -s "$prefix/shot.csv" ] || { echo "no SHOT descriptor written" >&2; exit 1; }
 
+# The Python module, imported from the prefix, loads the prefix's PCL module for SHOT too.
+if [ -n "${GRASPD_PYTHON:-}" ]; then
+  module=$(ls "$prefix"/lib/graspd/python/graspd_engine*.so 2>/dev/null | head -1)
+  [ -n "$module" ] || { echo "not installed: lib/graspd/python/graspd_engine*.so" >&2; exit 1; }
+  loaded=$(cd "$prefix" && LD_DEBUG=files PYTHONPATH="$prefix/lib/graspd/python" "$GRASPD_PYTHON" \
+    -c "import graspd_engine as e; p, n = e.read_cloud('$source/data/clouds/milk.pcd'); \
+print(e.descriptors(p, indices=[0], method='shot')[1][0])" 2>&1 \
+    | grep -o 'file=[^ ]*libgraspd_pcl.so' | head -1 || true)
+  [ "$loaded" = "file=$prefix/lib/graspd/libgraspd_pcl.so" ] \
+    || { echo "the installed graspd_engine loaded '${loaded:-no PCL module}'" >&2; exit 1; }
+fi
+
 # The runtime package list: the libraries that matter are in it, and each is installed here.
 packages=$("$source/docker/runtime_packages.sh" "$prefix")
 for p in libpcl-features libbullet libassimp libsqlite3 libspdlog libsvm libgomp; do

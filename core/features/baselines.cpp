@@ -3,8 +3,9 @@
 // never compute a baseline do not pay PCL's start-up cost.
 //
 // The module is looked for at $GRASPD_PCL_MODULE, next to the running executable, in
-// ../lib/graspd beside it (the installed layout, `cmake --install`), and at the
-// build tree's path compiled in as GRASPD_PCL_MODULE_PATH.
+// ../lib/graspd beside it (the installed layout, `cmake --install`), one folder above the shared
+// object this code is in when it is one (the Python module, installed in lib/graspd/python),
+// and at the build tree's path compiled in as GRASPD_PCL_MODULE_PATH.
 #include <dlfcn.h>
 
 #include <filesystem>
@@ -33,6 +34,14 @@ const PclBaselineTable& table() {
       // The installed layout (PREFIX/bin/graspd, PREFIX/lib/graspd/libgraspd_pcl.so).
       candidates.push_back(
           (exe.parent_path().parent_path() / "lib/graspd/libgraspd_pcl.so").string());
+    }
+    // This code inside a shared object that is not the executable (graspd_engine, in Python).
+    static const char anchor = 0;
+    Dl_info self{};
+    if (dladdr(&anchor, &self) && self.dli_fname) {
+      const std::filesystem::path object = std::filesystem::absolute(self.dli_fname, ec);
+      if (!ec && object != exe)
+        candidates.push_back((object.parent_path().parent_path() / "libgraspd_pcl.so").string());
     }
 #ifdef GRASPD_PCL_MODULE_PATH
     candidates.emplace_back(GRASPD_PCL_MODULE_PATH);

@@ -7,47 +7,17 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 import graspd  # noqa: E402
 from graspd import Client, RpcError  # noqa: E402
+from live_server import SCALE, LiveServer  # noqa: E402
 
 # The examples import the installed package; here, the source tree stands in for it
 # (tests/python_install.sh runs one from a real installation).
 EXAMPLES_ENV = dict(os.environ, PYTHONPATH=os.path.join(HERE, ".."))
-BINARY = os.environ.get("GRASPD_BINARY", os.path.join(HERE, "../../../build/server/graspd"))
-# The factor on this file's waiting limits; tests/fuzz/sanitize_all.sh sets it for a sanitized
-# (several times slower) server.
-SCALE = max(1.0, float(os.environ.get("GRASPD_TEST_TIME_SCALE", "1")))
-
-
-class LiveServer:
-    def __init__(self, *args):
-        self.dir = tempfile.mkdtemp(prefix="graspd-py-")
-        self.log = open(os.path.join(self.dir, "server.log"), "w")
-        self.proc = subprocess.Popen([BINARY, "serve", "--data-dir", self.dir, "--port", "0", *args],
-                                     stdout=self.log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            try:
-                with open(os.path.join(self.dir, "server.json"), encoding="utf-8") as f:
-                    if json.load(f)["pid"] == self.proc.pid:
-                        return
-            except (OSError, ValueError):
-                pass
-            if self.proc.poll() is not None:
-                raise RuntimeError("graspd serve exited")
-            time.sleep(0.01)
-        raise RuntimeError("graspd serve did not start")
-
-    def stop(self):
-        self.proc.terminate()
-        self.proc.wait(30 * SCALE)
-        self.log.close()
-        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 class TokenTest(unittest.TestCase):

@@ -59,7 +59,7 @@ add_executable(physics_tests physics/test_objects.cpp physics/test_urdf.cpp phys
   physics/test_convex_decomposition.cpp physics/test_grasp_attempt.cpp
   physics/test_grasp_outcomes.cpp physics/test_physics_params.cpp physics/test_paper_objects.cpp
   physics/test_sweep.cpp physics/test_hull_shape.cpp
-  physics/test_gripper.cpp physics/test_resting_poses.cpp)
+  physics/test_gripper.cpp physics/test_resting_poses.cpp physics/test_resting_capture.cpp)
 target_link_libraries(physics_tests PRIVATE graspd_physics graspd_bullet GTest::gtest_main)
 target_compile_definitions(physics_tests PRIVATE GRASPD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(physics_tests PRIVATE ${GRASPD_WARNINGS})

@@ -108,21 +108,55 @@ void add_object_group(CLI::App& app, const Options& o, Action& action) {
 
 void add_capture(CLI::App& app, const Options& o, Action& action) {
   struct CaptureArgs {
-    std::string object;
-    bool noise = false;
+    std::string object, crop = "none", name;
+    std::vector<double> pose, camera, look_at;
+    bool noise = false, no_table = false;
+    std::uint64_t seed = 1;
   };
   auto args = std::make_shared<CaptureArgs>();
   auto* capture =
       app.add_subcommand("capture", "sense a mesh object; store the cloud as a new object");
   capture->add_option("object", args->object)->required();
+  capture
+      ->add_option("--crop", args->crop,
+                   "what of the view to keep: none (all of it), object (the points on the "
+                   "object) or drop_plane (all but the support's plane, by RANSAC)")
+      ->check(CLI::IsMember({"none", "object", "drop_plane"}))
+      ->capture_default_str();
+  capture
+      ->add_option("--pose", args->pose,
+                   "X,Y,CLEARANCE,ROLL,PITCH,YAW: position on the support (m), the lowest "
+                   "point's height above it (m), orientation (rad)")
+      ->expected(6)
+      ->delimiter(',');
+  capture->add_option("--camera", args->camera, "camera position X,Y,Z (m)")
+      ->expected(3)
+      ->delimiter(',');
+  capture->add_option("--look-at", args->look_at, "the point the camera aims at X,Y,Z (m)")
+      ->expected(3)
+      ->delimiter(',');
+  capture->add_flag("--no-table", args->no_table, "the object alone, resting on z = 0");
   capture->add_flag("--noise", args->noise, "Kinect-like noise");
+  capture->add_option("--seed", args->seed, "noise seed")->capture_default_str();
+  capture->add_option("--name", args->name, "label of the stored cloud");
   capture->callback([&o, &action, args] {
     action = [&o, args] {
-      emit(o, open(o)->call("cloud.capture", {{"object", args->object}, {"noise", args->noise}}),
-           [](const json& r) {
-             std::printf("%zu points stored as %s\n", r["points"].get<std::size_t>(),
-                         r.value("object", "-").c_str());
-           });
+      json params = {{"object", args->object},
+                     {"noise", args->noise},
+                     {"seed", args->seed},
+                     {"crop", args->crop},
+                     {"table", !args->no_table}};
+      if (!args->pose.empty()) params["pose"] = args->pose;
+      if (!args->camera.empty()) params["camera"] = args->camera;
+      if (!args->look_at.empty()) params["look_at"] = args->look_at;
+      if (!args->name.empty()) params["name"] = args->name;
+      emit(o, open(o)->call("cloud.capture", params), [](const json& r) {
+        std::printf("%zu points stored as %s", r["points"].get<std::size_t>(),
+                    r.value("object", "-").c_str());
+        if (const std::size_t cropped = r.value("cropped_points", std::size_t{0}); cropped > 0)
+          std::printf(" (%zu cropped away)", cropped);
+        std::printf("\n");
+      });
       return 0;
     };
   });

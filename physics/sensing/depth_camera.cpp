@@ -103,7 +103,7 @@ DepthCamera::DepthCamera(const std::vector<PlacedMesh>& scene) : impl_(std::make
 DepthCamera::~DepthCamera() = default;
 
 PointCloud DepthCamera::capture(const CameraPose& pose, const DepthCameraParams& params,
-                                int threads) const {
+                                int threads, std::vector<std::uint32_t>* mesh_of_point) const {
   validate(params);
   const Eigen::Vector3f forward_raw = pose.look_at - pose.position;
   if (!pose.position.allFinite() || !pose.look_at.allFinite() || !(forward_raw.norm() > 1e-6f))
@@ -121,6 +121,7 @@ PointCloud DepthCamera::capture(const CameraPose& pose, const DepthCameraParams&
   const std::int64_t pixels = std::int64_t{w} * h;
   Eigen::Matrix3Xf hits(3, pixels);
   std::vector<std::uint8_t> hit(static_cast<std::size_t>(pixels), 0);
+  std::vector<std::uint32_t> hit_mesh(mesh_of_point ? static_cast<std::size_t>(pixels) : 0);
   const DepthNoise& noise = params.noise;
   const double cos_dropout = std::cos(noise.grazing_dropout_deg * kRadiansPerDegree);
   const btTransform identity = btTransform::getIdentity();
@@ -134,10 +135,14 @@ PointCloud DepthCamera::capture(const CameraPose& pose, const DepthCameraParams&
     const btVector3 from = bt(pose.position + static_cast<float>(params.min_range_m) * ray);
     const btVector3 to = bt(pose.position + static_cast<float>(params.max_range_m) * ray);
     btCollisionWorld::ClosestRayResultCallback closest(from, to);
-    for (const auto& body : impl_->bodies) {
+    std::uint32_t nearest_mesh = 0;
+    for (std::size_t b = 0; b < impl_->bodies.size(); ++b) {
+      const auto& body = impl_->bodies[b];
+      const btScalar before = closest.m_closestHitFraction;
       btTransform from_t(btQuaternion::getIdentity(), from), to_t(btQuaternion::getIdentity(), to);
       btCollisionWorld::rayTestSingle(from_t, to_t, body.object.get(), body.shape.get(), identity,
                                       closest);
+      if (closest.m_closestHitFraction < before) nearest_mesh = static_cast<std::uint32_t>(b);
     }
     if (!closest.hasHit()) continue;
     double depth = params.min_range_m +
@@ -158,6 +163,7 @@ PointCloud DepthCamera::capture(const CameraPose& pose, const DepthCameraParams&
     }
     hits.col(pixel) = pose.position + static_cast<float>(depth) * ray;
     hit[static_cast<std::size_t>(pixel)] = 1;
+    if (mesh_of_point) hit_mesh[static_cast<std::size_t>(pixel)] = nearest_mesh;
   }
 
   PointCloud cloud;
@@ -165,11 +171,16 @@ PointCloud DepthCamera::capture(const CameraPose& pose, const DepthCameraParams&
   for (const auto h_ : hit) count += h_;
   cloud.points.resize(3, static_cast<Eigen::Index>(count));
   cloud.source_index.reserve(count);
+  if (mesh_of_point) {
+    mesh_of_point->clear();
+    mesh_of_point->reserve(count);
+  }
   Eigen::Index k = 0;
   for (std::int64_t pixel = 0; pixel < pixels; ++pixel)
     if (hit[static_cast<std::size_t>(pixel)]) {
       cloud.points.col(k++) = hits.col(pixel);
       cloud.source_index.push_back(static_cast<std::uint32_t>(pixel));
+      if (mesh_of_point) mesh_of_point->push_back(hit_mesh[static_cast<std::size_t>(pixel)]);
     }
   cloud.sensor_origin = pose.position;
   return cloud;

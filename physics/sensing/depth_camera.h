@@ -70,9 +70,11 @@ class DepthCamera {
   DepthCamera& operator=(const DepthCamera&) = delete;
 
   // Throws std::invalid_argument on bad parameters or a degenerate pose (look_at at the
-  // position, up parallel to the view direction).
+  // position, up parallel to the view direction). With `mesh_of_point`, it receives for each
+  // point of the cloud the index (into the constructor's scene) of the mesh its ray hit.
   [[nodiscard]] PointCloud capture(const CameraPose& pose, const DepthCameraParams& params = {},
-                                   int threads = 0) const;
+                                   int threads = 0,
+                                   std::vector<std::uint32_t>* mesh_of_point = nullptr) const;
 
  private:
   struct Impl;

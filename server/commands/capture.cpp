@@ -22,6 +22,7 @@ struct CaptureOptions {
   bool no_table = false;
   std::vector<float> pose;  // x, y, clearance, roll, pitch, yaw
   std::vector<float> camera, look_at;
+  std::string crop = "none";
   DepthCameraParams params;
   int threads = 0;
   std::string out;
@@ -40,7 +41,8 @@ int run_capture(const CaptureOptions& o) {
   const RestingCapture captured = capture_resting_object(
       object.mesh, table ? &table->mesh : nullptr, {p[0], p[1], p[2], p[3], p[4], p[5]},
       o.camera.empty() ? std::nullopt : std::optional(vec(o.camera)),
-      o.look_at.empty() ? std::nullopt : std::optional(vec(o.look_at)), o.params, o.threads);
+      o.look_at.empty() ? std::nullopt : std::optional(vec(o.look_at)), o.params, o.threads,
+      parse_capture_crop(o.crop));
   const PointCloud& cloud = captured.cloud;
   const RigidPose& placed = captured.object_pose;
   const CameraPose& camera = captured.camera;
@@ -56,8 +58,10 @@ int run_capture(const CaptureOptions& o) {
             << (o.no_table ? "" : " on the table") << "\ncamera: at ("
             << camera.position.transpose() << ") looking at (" << camera.look_at.transpose()
             << "), " << o.params.width << "×" << o.params.height
-            << (o.params.noise.enabled ? ", noise on" : ", no noise") << "\nwrote " << o.out << ": "
-            << cloud.size() << " points in " << seconds << " s\n";
+            << (o.params.noise.enabled ? ", noise on" : ", no noise");
+  if (o.crop != "none")
+    std::cerr << "\ncrop " << o.crop << ": " << captured.cropped_points << " points removed";
+  std::cerr << "\nwrote " << o.out << ": " << cloud.size() << " points in " << seconds << " s\n";
   return 0;
 }
 
@@ -86,6 +90,11 @@ void add_capture_command(CLI::App& app, int& exit_code) {
       ->expected(3)
       ->delimiter(',')
       ->default_str("the object's centre");
+  cmd->add_option("--crop", o.crop,
+                  "what of the view to keep: none (all of it), object (the points on the "
+                  "object) or drop_plane (all but the support's plane, found by RANSAC)")
+      ->check(CLI::IsMember(capture_crop_names()))
+      ->capture_default_str();
   cmd->add_option("--width", o.params.width, "image width (pixels)");
   cmd->add_option("--height", o.params.height, "image height (pixels)");
   cmd->add_flag("--noise", o.params.noise.enabled,

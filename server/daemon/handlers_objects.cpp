@@ -60,7 +60,8 @@ json capture(Services& s, const json& params) {
   try {
     captured = capture_resting_object(*object->mesh, table,
                                       {pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]},
-                                      camera_position, look_at, camera_params, /*threads=*/1);
+                                      camera_position, look_at, camera_params, /*threads=*/1,
+                                      parse_capture_crop(params.value("crop", "none")));
   } catch (const std::invalid_argument& e) {
     throw RpcError(ErrorCode::invalid_params, e.what());
   }
@@ -68,6 +69,7 @@ json capture(Services& s, const json& params) {
   const CameraPose& camera = captured.camera;
   const RigidPose& placed = captured.object_pose;
   json out = {{"points", cloud.size()},
+              {"cropped_points", captured.cropped_points},
               {"sensor_origin", {camera.position.x(), camera.position.y(), camera.position.z()}},
               {"object_pose",
                {{"translation",

@@ -176,6 +176,14 @@ TEST_F(Methods, ObjectsCaptureDescriptors) {
   EXPECT_EQ(captured["type"], "cloud");
   const json dch = c.call("descriptor.compute", {{"object", cap["object"]}, {"points", {0, 1, 2}}});
   EXPECT_EQ(dch["dim"], 72);
+  // Cropped to the can: the table's points are gone, and the stored cloud is the cropped one.
+  EXPECT_EQ(cap["cropped_points"], 0);
+  const json on_can =
+      c.call("cloud.capture",
+             {{"object", can["id"]}, {"width", 160}, {"height", 120}, {"crop", "object"}});
+  EXPECT_GT(on_can["cropped_points"].get<int>(), 0);
+  EXPECT_EQ(on_can["points"].get<int>() + on_can["cropped_points"].get<int>(), cap["points"]);
+  EXPECT_EQ(c.call("object.get", {{"object", on_can["object"]}})["points"], on_can["points"]);
 
   EXPECT_EQ(c.call("object.delete", {{"object", tetra["id"]}})["deleted"], tetra["id"]);
   EXPECT_THROW(c.call("object.get", {{"object", tetra["id"]}}), proto::RpcError);

@@ -11,18 +11,28 @@ namespace graspd::proto::method_groups {
 using nlohmann::json;
 using T = ParamType;
 
+namespace {
+
+// A job start's answer; `warnings` names physics overrides that change no outcome.
+json started_schema() {
+  return object_schema(
+      {{"job", "string"}, {"state", "string"}, {"created", "boolean"}, {"warnings?", "array"}});
+}
+
+}  // namespace
+
 void job_methods(std::vector<MethodSpec>& m) {
   m.push_back({"sweep.start",
                "start a grasp sweep job; returns its id at once",
                with_submit_params(request_params(sweep_request_table())),
-               object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
+               started_schema(),
                {kNotFound, kLimit, kConflict, kStopping},
                false});
   m.push_back(
       {"experiment.start",
        "start the paper's learning experiment as a job: its attempts, then the SVMs and ROC",
        with_submit_params(request_params(experiment_request_table())),
-       object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
+       started_schema(),
        {kLimit, kConflict, kPath, kStopping},
        false});
   m.push_back({"experiment.results",
@@ -40,7 +50,7 @@ void job_methods(std::vector<MethodSpec>& m) {
       {"benchmark.start",
        "start the closed-loop benchmark as a job: models trained, every planner's picks executed",
        with_submit_params(request_params(benchmark_request_table())),
-       object_schema({{"job", "string"}, {"state", "string"}, {"created", "boolean"}}),
+       started_schema(),
        {kNotFound, kLimit, kConflict, kStopping},
        false});
   m.push_back({"benchmark.results",

@@ -111,9 +111,15 @@ nlohmann::json physics_overrides(const std::vector<std::string>& assignments) {
   return out;
 }
 
+void print_start_warnings(const json& started) {
+  for (const json& warning : started.value("warnings", json::array()))
+    std::fprintf(stderr, "note: %s\n", warning.get<std::string>().c_str());
+}
+
 std::string start_and_follow(const Options& o, RpcClient& client, const std::string& start_method,
                              const json& params, bool no_wait, int& exit_code, json* final_status) {
   const json started = client.call(start_method, params);
+  print_start_warnings(started);
   const std::string job = started["job"];
   exit_code = 0;
   if (no_wait) {

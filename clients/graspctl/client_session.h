@@ -32,10 +32,13 @@ nlohmann::json physics_overrides(const std::vector<std::string>& assignments);
 // status.
 nlohmann::json follow(client::RpcClient& client, const std::string& job, bool quiet);
 
+// A job start's `warnings` (physics overrides that change no outcome) on stderr, as notes.
+void print_start_warnings(const nlohmann::json& started);
+
 // Starts a job with `start_method` and, unless `no_wait`, follows it to its end. Returns the job
 // id once it has succeeded; otherwise prints what there is to print (the id and state with
 // no_wait, the final status of a job that did not succeed), sets `exit_code` (0 or 4) and
-// returns "".
+// returns "". Prints the start's warnings (print_start_warnings).
 std::string start_and_follow(const Options& o, client::RpcClient& client,
                              const std::string& start_method, const nlohmann::json& params,
                              bool no_wait, int& exit_code, nlohmann::json* final_status = nullptr);

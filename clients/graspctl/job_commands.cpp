@@ -71,6 +71,7 @@ void add_sweep(CLI::App& app, const Options& o, Action& action) {
     action = [&o, args] {
       auto client = open(o);
       const json started = client->call("sweep.start", sweep_params(*args));
+      print_start_warnings(started);
       if (!args->follow) {
         emit(o, started, [](const json& r) {
           std::printf("%s %s\n", r.value("job", "").c_str(), r.value("state", "").c_str());

@@ -1,6 +1,7 @@
 // physics_params.cpp — the parameter table and its accessors.
 #include "physics/simulation/physics_params.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace graspd {
@@ -127,6 +128,41 @@ void validate(const PhysicsParams& params) {
   }
   if (!(params.grasp_depth_m < params.finger_length_m))
     throw std::invalid_argument("physics.grasp_depth_m must be less than finger_length_m");
+}
+
+std::vector<std::string> inert_physics_notes(const PhysicsParams& params,
+                                             const std::vector<std::string>& given) {
+  struct Rule {
+    std::vector<std::string> fields;
+    bool inert;
+    std::string why;
+  };
+  const bool fix = params.success_model == SuccessModel::grasp_fix;
+  const std::vector<Rule> rules = {
+      {{"shake_amplitude_deg", "shake_frequency_hz", "shake_time_s"},
+       !params.shake,
+       "changes no outcome: shake is off (set shake true)"},
+      {{"grasp_fix_time_s", "grasp_fix_min_angle_deg"},
+       !fix,
+       "changes no outcome: success_model is hold, which never fixes a grasp"},
+      {{"reorient_speed_dps"}, !params.reorient, "changes no outcome: reorient is off"},
+      {{"reach_m", "shoulder_x_m", "shoulder_y_m", "shoulder_height_m", "wrist_offset_m"},
+       !params.reach_check,
+       "changes no outcome: reach_check is off"},
+      {{"shake"},
+       params.shake && fix,
+       "tests only the grasps the fingers alone hold: under success_model grasp_fix a grasp "
+       "fixed to the palm is never shaken; use "
+       "success_model hold for the shake to test every grasp"},
+  };
+  std::vector<std::string> notes;
+  for (const Rule& rule : rules) {
+    if (!rule.inert) continue;
+    for (const std::string& field : rule.fields)
+      if (std::find(given.begin(), given.end(), field) != given.end())
+        notes.push_back(field + " " + rule.why);
+  }
+  return notes;
 }
 
 }  // namespace graspd

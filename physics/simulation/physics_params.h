@@ -128,6 +128,14 @@ const PhysicsField* find_physics_field(const std::string& name);  // nullptr whe
 // The success model by name ("hold", "grasp_fix"); throws std::invalid_argument otherwise.
 SuccessModel parse_success_model(const std::string& name);
 
+// For each name in `given` (parameters a user set) that changes no outcome under `params`, or
+// fewer than they may expect, a sentence saying why: shake_* without shake, grasp_fix_* under
+// hold, reorient_speed_dps without reorient, the reach fields without reach_check, and shake
+// under grasp_fix (a grasp fixed to the palm is never shaken, so only the grasps the fingers
+// alone hold are). Empty when every given value can matter.
+std::vector<std::string> inert_physics_notes(const PhysicsParams& params,
+                                             const std::vector<std::string>& given);
+
 // Every field in range, and the relations between them (grasp depth < finger length).
 // Throws std::invalid_argument naming the first problem.
 void validate(const PhysicsParams& params);

@@ -191,6 +191,23 @@ void print_plan(const std::string& angle_set, const SweepPlan& plan) {
   std::cerr << '\n';
 }
 
+// The physics flags given that change no outcome under the sweep's own parameters (the
+// paper's sweeps judge by grasp_fix), said before the sweep runs.
+void print_physics_notes(const ParamFlags& flags, const PhysicsParams& physics) {
+  std::vector<std::string> given;
+  for (const PhysicsField& f : physics_fields())
+    if (flags.given(f.name)) given.push_back(f.name);
+  for (const std::string& note : inert_physics_notes(physics, given))
+    std::fprintf(stderr, "note: %s\n", note.c_str());
+}
+
+// An attempt that got as far as the shake: a success or a drop during it, the object never
+// fixed to the palm.
+bool reached_shake(const GraspRecord& r) {
+  return !r.attached &&
+         (r.outcome == GraspOutcome::success || r.reason == GraspReason::dropped_on_shake);
+}
+
 int run_sweep_command(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::optional<SweepShard> shard;
@@ -203,7 +220,7 @@ int run_sweep_command(const SweepOptions& o) {
   if (!o.out.empty()) writer.emplace(o.out, shard.value_or(SweepShard{}));
   std::map<std::pair<std::string, std::string>, Counts> table;
   std::map<std::array<std::string, 3>, Counts> pose_table;
-  std::size_t attempts = 0, attempts_run = 0;
+  std::size_t attempts = 0, attempts_run = 0, shaken = 0;
   std::uint64_t plan_hash = kFnv1aOffset;  // a shard's: of everything that decides the records
   double planning_s = 0.0;
   SweepPlan first_plan;
@@ -216,6 +233,7 @@ int run_sweep_command(const SweepOptions& o) {
     job.config.camera.noise.enabled = o.noise;
     job.config.camera.noise.seed = o.seed;
     o.physics.apply(physics_fields(), job.config.physics);
+    if (&job == &jobs.front()) print_physics_notes(o.physics, job.config.physics);
     const auto planning_start = std::chrono::steady_clock::now();
     // The paper's angle sets share their poses and grasp points: plan them once.
     const bool replan = &job == &jobs.front() || !(o.paper || o.scaled);
@@ -248,6 +266,7 @@ int run_sweep_command(const SweepOptions& o) {
       if (!records[i]) continue;
       ++attempts_run;
       const GraspRecord& r = *records[i];
+      shaken += reached_shake(r);
       ++table[{r.object, to_string(job.angle_set)}][static_cast<int>(r.outcome)];
       const PlannedPose& pose = plan.poses[plan.attempt_pose[i]];
       ++pose_table[{r.object, pose.pose_name, to_string(job.angle_set)}]
@@ -266,6 +285,12 @@ int run_sweep_command(const SweepOptions& o) {
   const double seconds = since(start);
   print_tables(table, o.paper && !o.scaled);
   if (o.per_pose) print_pose_table(pose_table);
+  if (jobs.front().config.physics.shake)
+    std::fprintf(stderr, "shake: %zu of %zu attempts were shaken (the others failed before it%s)\n",
+                 shaken, attempts_run,
+                 jobs.front().config.physics.success_model == SuccessModel::grasp_fix
+                     ? " or were fixed to the palm"
+                     : "");
   std::fprintf(stderr, "%zu attempts in %.1f s (planning %.1f s, attempts %.1f s: %.0f/s)%s\n",
                attempts_run, seconds, planning_s, attempts_s,
                attempts_s > 0 ? double(attempts_run) / attempts_s : 0.0,

@@ -4,9 +4,11 @@
 // job.progress notification its subscribers are sent.
 #include <spdlog/spdlog.h>
 
+#include "physics/simulation/physics_params.h"
 #include "proto/jsonrpc.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/stored_models.h"
+#include "server/experiment/param_json.h"
 
 namespace graspd::server {
 namespace {
@@ -84,6 +86,25 @@ json job_outcome(Services& s, const std::string& id, JobKind kind) {
   return record;
 }
 
+// What a request's physics overrides cannot change (inert_physics_notes) under the success
+// model its job judges by: the paper's protocol (grasp_fix) for experiments, benchmarks and
+// paper sweeps, hold for other sweeps. Bad overrides get none here: the job refuses them.
+std::vector<std::string> physics_warnings(JobKind kind, const json& params) {
+  const auto it = params.find("physics");
+  if (it == params.end() || !it->is_object() || it->empty()) return {};
+  PhysicsParams physics;
+  if (kind != JobKind::sweep || params.value("paper", false))
+    physics.success_model = SuccessModel::grasp_fix;
+  try {
+    apply_overrides(physics_fields(), *it, physics);
+  } catch (const std::exception&) {
+    return {};
+  }
+  std::vector<std::string> given;
+  for (const auto& item : it->items()) given.push_back(item.key());
+  return inert_physics_notes(physics, given);
+}
+
 }  // namespace
 
 void add_job_handlers(HandlerTable& table, Services& s) {
@@ -103,9 +124,12 @@ void add_job_handlers(HandlerTable& table, Services& s) {
         s.log->info("{} ({}) queued by connection {}", submitted.job, to_string(kind), session.id);
       if (params.value("subscribe", false))
         s.jobs.subscribe(submitted.job, session.connection.lock());
-      return json{{"job", submitted.job},
-                  {"state", to_string(submitted.state)},
-                  {"created", submitted.created}};
+      json answer = {{"job", submitted.job},
+                     {"state", to_string(submitted.state)},
+                     {"created", submitted.created}};
+      if (auto warnings = physics_warnings(kind, params); !warnings.empty())
+        answer["warnings"] = std::move(warnings);
+      return answer;
     };
   };
   table["sweep.start"] = starter(JobKind::sweep);

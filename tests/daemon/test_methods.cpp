@@ -438,6 +438,30 @@ TEST_F(Methods, AJobOutlivesItsConnection) {
   EXPECT_EQ(status["done"], 16);
 }
 
+TEST_F(Methods, PhysicsOverridesThatChangeNothingAreNamedWhenAJobStarts) {
+  auto c = server->connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  const json objects = {{{"object", can}, {"points_per_pose", 1}}};
+  const json inert = c.call(
+      "sweep.start",
+      {{"objects", objects}, {"physics", {{"shake_time_s", 2.0}, {"grasp_fix_time_s", 0.2}}}});
+  ASSERT_EQ(inert["warnings"].size(), 2u) << inert.dump();
+  EXPECT_EQ(inert["warnings"][0], "shake_time_s changes no outcome: shake is off (set shake true)");
+  EXPECT_NE(inert["warnings"][1].get<std::string>().find("grasp_fix_time_s changes no outcome"),
+            std::string::npos);
+  const json useful =
+      c.call("sweep.start", {{"objects", objects}, {"physics", {{"solver_iterations", 60}}}});
+  EXPECT_FALSE(useful.contains("warnings"));
+  // The paper's protocol judges by grasp_fix: the shake tests only grasps never fixed.
+  const json shaken =
+      c.call("experiment.start", {{"physics", {{"shake", true}}}, {"rows", {"dch"}}});
+  ASSERT_EQ(shaken["warnings"].size(), 1u) << shaken.dump();
+  EXPECT_NE(shaken["warnings"][0].get<std::string>().find("under success_model grasp_fix"),
+            std::string::npos);
+  for (const json* started : {&inert, &useful, &shaken})
+    c.call("job.cancel", {{"job", (*started)["job"]}});
+}
+
 TEST_F(Methods, PaperDataSetCarriesItsSettingsAndOverridesInEveryRecord) {
   auto c = server->connect();
   const std::string job =

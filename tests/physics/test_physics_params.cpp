@@ -55,3 +55,30 @@ TEST(PhysicsParams, SetValueChecksRangeTypeAndModel) {
 
 }  // namespace
 }  // namespace graspd
+
+namespace graspd {
+namespace {
+
+TEST(PhysicsParams, OverridesThatChangeNoOutcomeAreNamed) {
+  PhysicsParams hold;  // the default: hold, no shake, reorient, no reach check
+  EXPECT_TRUE(inert_physics_notes(hold, {"time_step_s", "finger_force_n"}).empty());
+  const auto notes = inert_physics_notes(
+      hold, {"shake_time_s", "grasp_fix_time_s", "reach_m", "time_step_s", "shake"});
+  ASSERT_EQ(notes.size(), 3u);  // shake given as false: off, as by default, so no note
+  EXPECT_EQ(notes[0].rfind("shake_time_s changes no outcome", 0), 0u);
+  EXPECT_EQ(notes[1].rfind("grasp_fix_time_s changes no outcome", 0), 0u);
+  EXPECT_EQ(notes[2].rfind("reach_m changes no outcome", 0), 0u);
+
+  PhysicsParams fixed;
+  fixed.success_model = SuccessModel::grasp_fix;
+  fixed.shake = true;
+  fixed.reorient = false;
+  const auto under_fix = inert_physics_notes(
+      fixed, {"shake", "shake_time_s", "grasp_fix_time_s", "reorient_speed_dps"});
+  ASSERT_EQ(under_fix.size(), 2u);
+  EXPECT_EQ(under_fix[0].rfind("reorient_speed_dps changes no outcome", 0), 0u);
+  EXPECT_NE(under_fix[1].find("under success_model grasp_fix"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace graspd

@@ -7,6 +7,7 @@ import os
 import socket
 import sys
 import time
+import warnings
 
 try:  # optional: bulk arrays become numpy arrays when numpy is installed
     import numpy as _np
@@ -265,21 +266,29 @@ class Client:
         return matrix, result
 
     # --- jobs -----------------------------------------------------------------------------
+    @staticmethod
+    def _started(answer):
+        """A job start's id; its warnings (physics overrides that change no outcome) are
+        issued as Python warnings (UserWarning), so a script sees them."""
+        for text in answer.get("warnings", []):
+            warnings.warn("graspd: " + text, stacklevel=3)
+        return answer["job"]
+
     def start_sweep(self, **params):
         """sweep.start; returns the job id (a retry with the same client_key returns the same).
         parameters("sweep.start") lists what it takes, with the defaults the server applies."""
-        return self.call("sweep.start", **params)["job"]
+        return self._started(self.call("sweep.start", **params))
 
     def start_experiment(self, **params):
         """experiment.start (the paper's experiment as a job); returns the job id.
         parameters("experiment.start") lists what it takes, with the server's defaults."""
-        return self.call("experiment.start", **params)["job"]
+        return self._started(self.call("experiment.start", **params))
 
     def start_benchmark(self, **params):
         """benchmark.start (the closed-loop benchmark as a job); returns the job id.
         parameters("benchmark.start") lists what it takes: train, test or leave_one_out (or
         model, an id from models()), planners, rows, top_k, poses, candidate_points, ..."""
-        return self.call("benchmark.start", **params)["job"]
+        return self._started(self.call("benchmark.start", **params))
 
     def benchmark_results(self, job):
         """benchmark.results of a finished benchmark: {results, report_dir, notes};

@@ -148,6 +148,15 @@ class ClientTest(unittest.TestCase):
             self.assertEqual(sum(status["outcomes"].values()), 8)
             self.assertIn(job, [j["job"] for j in c.jobs("succeeded")])
             self.assertEqual(c.cancel(job)["state"], "succeeded")
+            # An override that changes nothing is a Python warning, not a silent no-op.
+            with self.assertWarnsRegex(UserWarning, "shake_time_s changes no outcome"):
+                idle = c.start_sweep(objects=[{"object": can["id"], "points_per_pose": 1}],
+                                     physics={"shake_time_s": 2.0})
+            c.cancel(idle)
+            # Cropped to the can: the table is gone from the stored cloud.
+            on_can = c.capture(can["id"], width=120, height=90, crop="object")
+            self.assertGreater(on_can["cropped_points"], 0)
+            self.assertEqual(on_can["points"] + on_can["cropped_points"], cap["points"])
 
     def test_examples_run(self):
         out_dir = tempfile.mkdtemp(prefix="graspd-py-examples-")

@@ -99,7 +99,7 @@ struct PhysicsParams {
   double shake_frequency_hz = 2.0;
   double shake_time_s = 1.0;
   // Success model.
-  SuccessModel success_model = SuccessModel::hold;
+  SuccessModel success_model = SuccessModel::grasp_fix;
   double grasp_fix_time_s = 0.1;           // opposing contact this long attaches the object
                                            // (a leaky count: time out of contact counts back)
   double grasp_fix_min_angle_deg = 120.0;  // angle between the two fingers' contact normals

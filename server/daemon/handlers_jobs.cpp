@@ -86,15 +86,13 @@ json job_outcome(Services& s, const std::string& id, JobKind kind) {
   return record;
 }
 
-// What a request's physics overrides cannot change (inert_physics_notes) under the success
-// model its job judges by: the paper's protocol (grasp_fix) for experiments, benchmarks and
-// paper sweeps, hold for other sweeps. Bad overrides get none here: the job refuses them.
-std::vector<std::string> physics_warnings(JobKind kind, const json& params) {
+// What a request's physics overrides cannot change (inert_physics_notes) under the defaults
+// every job starts from (the paper's protocol, grasp_fix included). Bad overrides get none
+// here: the job refuses them.
+std::vector<std::string> physics_warnings(const json& params) {
   const auto it = params.find("physics");
   if (it == params.end() || !it->is_object() || it->empty()) return {};
   PhysicsParams physics;
-  if (kind != JobKind::sweep || params.value("paper", false))
-    physics.success_model = SuccessModel::grasp_fix;
   try {
     apply_overrides(physics_fields(), *it, physics);
   } catch (const std::exception&) {
@@ -127,7 +125,7 @@ void add_job_handlers(HandlerTable& table, Services& s) {
       json answer = {{"job", submitted.job},
                      {"state", to_string(submitted.state)},
                      {"created", submitted.created}};
-      if (auto warnings = physics_warnings(kind, params); !warnings.empty())
+      if (auto warnings = physics_warnings(params); !warnings.empty())
         answer["warnings"] = std::move(warnings);
       return answer;
     };

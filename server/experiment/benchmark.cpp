@@ -192,6 +192,13 @@ std::map<std::string, SvmModel> planner_models(const proto::BenchmarkRequest& re
                            " does not say what it was trained on: the test objects are taken "
                            "as unseen");
     }
+    const std::string judged_by = request.physics.is_object()
+                                      ? request.physics.value("success_model", "grasp_fix")
+                                      : std::string("grasp_fix");
+    if (env.model->success_model && *env.model->success_model != judged_by && env.notes)
+      env.notes->push_back("the model " + env.model->name + " learned labels judged by " +
+                           *env.model->success_model + ", and this benchmark judges its picks by " +
+                           judged_by + ": it ranks grasps for another success model");
     return {{env.model->row, env.model->svm}};
   }
   if (!wants(request, "model") && !wants(request, "antipodal+model")) {
@@ -392,6 +399,11 @@ GivenModel model_from_file(const std::string& path) {
       model.train_objects = json["configuration"]["train_objects"].get<std::vector<std::string>>();
     else if (json.is_object() && json.contains("train_objects"))
       model.train_objects = json["train_objects"].get<std::vector<std::string>>();
+    if (json.is_object() && json.contains("configuration") && json["configuration"].is_object()) {
+      const nlohmann::json physics = json["configuration"].value("physics", nlohmann::json{});
+      model.success_model = physics.is_object() ? physics.value("success_model", "grasp_fix")
+                                                : std::string("grasp_fix");
+    }
   }
   return model;
 }

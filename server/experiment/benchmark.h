@@ -80,6 +80,10 @@ struct GivenModel {
   std::string row;
   SvmModel svm;
   std::optional<std::vector<std::string>> train_objects;
+  // The success model its training labels were judged by ("grasp_fix", "hold"), when its
+  // report says (REPORT/results.json's configuration.physics; grasp_fix, the default, when
+  // that names none).
+  std::optional<std::string> success_model;
 };
 
 struct BenchmarkResult {

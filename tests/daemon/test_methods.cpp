@@ -444,10 +444,10 @@ TEST_F(Methods, PhysicsOverridesThatChangeNothingAreNamedWhenAJobStarts) {
   const json objects = {{{"object", can}, {"points_per_pose", 1}}};
   const json inert = c.call(
       "sweep.start",
-      {{"objects", objects}, {"physics", {{"shake_time_s", 2.0}, {"grasp_fix_time_s", 0.2}}}});
+      {{"objects", objects}, {"physics", {{"shake_time_s", 2.0}, {"reach_m", 0.5}}}});
   ASSERT_EQ(inert["warnings"].size(), 2u) << inert.dump();
   EXPECT_EQ(inert["warnings"][0], "shake_time_s changes no outcome: shake is off (set shake true)");
-  EXPECT_NE(inert["warnings"][1].get<std::string>().find("grasp_fix_time_s changes no outcome"),
+  EXPECT_NE(inert["warnings"][1].get<std::string>().find("reach_m changes no outcome"),
             std::string::npos);
   const json useful =
       c.call("sweep.start", {{"objects", objects}, {"physics", {{"solver_iterations", 60}}}});

@@ -14,9 +14,17 @@ GraspInput standing(const Eigen::Vector3f& size, double mass) {
   return testing::on_floor(testing::box_object(size, mass), size);
 }
 
+// The fingers alone must hold (success_model hold): what these tests are about. The default
+// model, grasp_fix, attaches the object to the palm once the fingers oppose.
+PhysicsParams fingers_alone() {
+  PhysicsParams p;
+  p.success_model = SuccessModel::hold;
+  return p;
+}
+
 // A 1 kg bar, 3 × 3 × 20 cm, standing; grasped from the side (+x) `z_m` above its centre,
 // closing horizontally (roll 0).
-GraspRecord bar_grasp(float z_m, double force_n, PhysicsParams p = {}) {
+GraspRecord bar_grasp(float z_m, double force_n, PhysicsParams p = fingers_alone()) {
   const GraspInput base = standing({0.03f, 0.03f, 0.2f}, 1.0);
   GraspInput in = base;
   in.point = base.object_pose.translation + Eigen::Vector3f(0.015f, 0.0f, z_m);
@@ -77,7 +85,7 @@ TEST(GraspOutcomes, AGripThatHoldsTheLiftCanGiveWayWhenTheGripperTurnsUpwards) {
   const GraspRecord r = bar_grasp(0.09f, 6.5);
   EXPECT_EQ(r.reason, GraspReason::dropped_on_reorient) << what(r);
   EXPECT_GT(r.lifted_m, 0.08);
-  PhysicsParams no_turn;
+  PhysicsParams no_turn = fingers_alone();
   no_turn.reorient = false;  // carried up without turning, it stays
   EXPECT_EQ(bar_grasp(0.09f, 6.5, no_turn).outcome, GraspOutcome::success);
   EXPECT_EQ(bar_grasp(0.09f, 14.0).outcome, GraspOutcome::success);  // a firmer grip holds
@@ -87,7 +95,7 @@ TEST(GraspOutcomes, PadsResistTheObjectPivotingOutOfTheGrip) {
   // Held 9 cm above its centre, the bar's weight turns it about the contact normal; the pads'
   // torsional friction keeps it, point contacts do not.
   EXPECT_EQ(bar_grasp(0.09f, 10.0).outcome, GraspOutcome::success);
-  PhysicsParams point_contacts;
+  PhysicsParams point_contacts = fingers_alone();
   point_contacts.finger_spinning_friction_m = 0.0;
   point_contacts.finger_rolling_friction_m = 0.0;
   const GraspRecord r = bar_grasp(0.09f, 10.0, point_contacts);
@@ -97,7 +105,7 @@ TEST(GraspOutcomes, PadsResistTheObjectPivotingOutOfTheGrip) {
 
 TEST(GraspOutcomes, TheOptionalShakeThrowsWhatTheReorientationKept) {
   EXPECT_EQ(bar_grasp(0.07f, 10.0).outcome, GraspOutcome::success);
-  PhysicsParams shake;
+  PhysicsParams shake = fingers_alone();
   shake.shake = true;
   const GraspRecord r = bar_grasp(0.07f, 10.0, shake);
   EXPECT_EQ(r.reason, GraspReason::dropped_on_shake) << what(r);
@@ -105,14 +113,14 @@ TEST(GraspOutcomes, TheOptionalShakeThrowsWhatTheReorientationKept) {
 }
 
 TEST(GraspOutcomes, AWristBeyondTheArmsReachIsUnfeasibleOnlyWhenAsked) {
-  PhysicsParams far;
+  PhysicsParams far = fingers_alone();
   far.shoulder_x_m = -2.5;  // the robot stands 2.5 m away
   EXPECT_EQ(bar_grasp(0.07f, 40.0, far).outcome, GraspOutcome::success);
   far.reach_check = true;
   const GraspRecord r = bar_grasp(0.07f, 40.0, far);
   EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
   EXPECT_EQ(r.reason, GraspReason::out_of_reach);
-  PhysicsParams near;
+  PhysicsParams near = fingers_alone();
   near.reach_check = true;
   near.shoulder_x_m = 0.6;  // the robot on the side the gripper comes from
   EXPECT_EQ(bar_grasp(0.07f, 40.0, near).outcome, GraspOutcome::success);

@@ -25,10 +25,10 @@ TEST(PhysicsParams, EveryDefaultLiesInItsRangeAndNamesAreUnique) {
   }
   EXPECT_EQ(find_physics_field("warp_drive"), nullptr);
   EXPECT_NO_THROW(validate(defaults));
-  // The paper's check: reorientation on, no shake, fingers alone.
+  // The paper's check: reorientation on, no shake, the grasp fix.
   EXPECT_TRUE(defaults.reorient);
   EXPECT_FALSE(defaults.shake);
-  EXPECT_EQ(defaults.success_model, SuccessModel::hold);
+  EXPECT_EQ(defaults.success_model, SuccessModel::grasp_fix);  // the paper's, everywhere
 }
 
 TEST(PhysicsParams, SetValueChecksRangeTypeAndModel) {
@@ -60,7 +60,8 @@ namespace graspd {
 namespace {
 
 TEST(PhysicsParams, OverridesThatChangeNoOutcomeAreNamed) {
-  PhysicsParams hold;  // the default: hold, no shake, reorient, no reach check
+  PhysicsParams hold;  // no shake, reorient, no reach check
+  hold.success_model = SuccessModel::hold;
   EXPECT_TRUE(inert_physics_notes(hold, {"time_step_s", "finger_force_n"}).empty());
   const auto notes = inert_physics_notes(
       hold, {"shake_time_s", "grasp_fix_time_s", "reach_m", "time_step_s", "shake"});

@@ -94,6 +94,18 @@ TEST(BenchmarkCli, EveryPlannersPicksAreExecutedTheSameForAnyThreadCount) {
   ASSERT_EQ(g["planners"].size(), 1u) << g["planners"].dump();
   EXPECT_EQ(g["planners"]["model:dch"]["picks_per_pose"], planners["model:dch"]["picks_per_pose"]);
   EXPECT_FALSE(fs::exists(dir / "given" / "models"));
+  EXPECT_EQ(given.err.find("another success model"), std::string::npos) << given.err;
+  // Judged by another success model than its labels were: said.
+  const CommandResult other =
+      graspd("benchmark --model " + (dir / "one" / "models" / "4_dch.model").string() +
+             " --planners model --top-k 1 --candidate-points 4 --poses 1 --success-model hold"
+             " --out " +
+             (dir / "other").string());
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(other.err.find("learned labels judged by grasp_fix, and this benchmark judges its "
+                           "picks by hold"),
+            std::string::npos)
+      << other.err;
 
   // Planners that need no model need no training.
   const CommandResult geometric =

@@ -36,11 +36,28 @@ struct AucInterval {
   int resamples = 0;
 };
 
+// The curve's pointwise interval: at each false positive rate of `fpr` (an even grid from 0 to
+// 1), the percentile interval of the resampled curves' true positive rates there (vertical
+// averaging; a curve crosses a tie diagonally, so its rate between two points is interpolated).
+struct RocBand {
+  std::vector<double> fpr, tpr_lower, tpr_upper;
+};
+
+struct RocBootstrap {
+  AucInterval auc;
+  RocBand band;
+};
+
 // Stratified bootstrap: each resample draws the successes and the failures with replacement
 // from their own class, so every resample has both. `level` is the coverage (0.95).
 AucInterval bootstrap_auc_interval(const Eigen::VectorXd& scores,
                                    const std::vector<std::uint8_t>& labels, int resamples = 2000,
                                    std::uint64_t seed = 1, double level = 0.95);
+// The same resamples (the same seed gives the same AUC interval) with the curve's band on
+// `band_points` rates (>= 2).
+RocBootstrap bootstrap_roc(const Eigen::VectorXd& scores, const std::vector<std::uint8_t>& labels,
+                           int resamples = 2000, std::uint64_t seed = 1, double level = 0.95,
+                           int band_points = 51);
 
 struct ThresholdMetrics {
   double threshold = 0.0;  // predicted success when score > threshold

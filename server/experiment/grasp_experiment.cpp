@@ -148,8 +148,10 @@ ExperimentResult run_experiment(const std::vector<AngleSetData>& data, const Exp
         cache.search(spec.train_angles, name, train.set, experiment_search_params(options));
     const Eigen::VectorXd scores = row.search.model.decision_values(test.set.features);
     row.roc = roc_curve(scores, test.set.labels);
-    row.auc_ci =
-        bootstrap_auc_interval(scores, test.set.labels, options.bootstrap_resamples, options.seed);
+    RocBootstrap bootstrap =
+        bootstrap_roc(scores, test.set.labels, options.bootstrap_resamples, options.seed);
+    row.auc_ci = bootstrap.auc;
+    row.roc_band = std::move(bootstrap.band);
     row.at_threshold = metrics_at_threshold(scores, test.set.labels, 0.0);
     row.test_scores.assign(scores.data(), scores.data() + scores.size());
     row.test_labels = test.set.labels;

@@ -70,6 +70,7 @@ struct RowResult {
   GridSearchResult search;  // cells, best cell, folds used, the trained model
   RocCurve roc;             // on the test set
   AucInterval auc_ci;
+  RocBand roc_band;                 // the curve's pointwise interval, same resamples as auc_ci
   ThresholdMetrics at_threshold;    // decision value 0
   std::vector<double> test_scores;  // decision values of the test attempts used, in plan order
   std::vector<std::uint8_t> test_labels;  // their outcomes (1 success), in the same order

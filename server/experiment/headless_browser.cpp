@@ -109,11 +109,11 @@ BrowserResult run_chromium(const std::vector<std::string>& extra, const std::str
 }  // namespace
 
 BrowserResult screenshot(const std::string& file, const std::string& png, int width, int height,
-                         double timeout_s) {
+                         double timeout_s, int budget_ms) {
   BrowserResult result =
       run_chromium({"--screenshot=" + fs::absolute(png).string(),
                     "--window-size=" + std::to_string(width) + "," + std::to_string(height),
-                    "--virtual-time-budget=5000"},
+                    "--virtual-time-budget=" + std::to_string(budget_ms)},
                    file, "/dev/null", timeout_s);
   if (result.ok && !fs::exists(png)) {
     result.ok = false;

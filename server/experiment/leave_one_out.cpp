@@ -41,8 +41,10 @@ RowResult pooled_row(const std::vector<LeaveOneOutFold>& folds, std::size_t expe
   const Eigen::VectorXd values =
       Eigen::Map<const Eigen::VectorXd>(scores.data(), static_cast<Eigen::Index>(scores.size()));
   pooled.roc = roc_curve(values, pooled.test_labels);
-  pooled.auc_ci =
-      bootstrap_auc_interval(values, pooled.test_labels, options.bootstrap_resamples, options.seed);
+  RocBootstrap bootstrap =
+      bootstrap_roc(values, pooled.test_labels, options.bootstrap_resamples, options.seed);
+  pooled.auc_ci = bootstrap.auc;
+  pooled.roc_band = std::move(bootstrap.band);
   pooled.test_scores = std::move(scores);
   return pooled;
 }

@@ -64,7 +64,7 @@ window.addEventListener('error', e => { status.textContent = 'error: ' + e.messa
   const camera = new THREE.PerspectiveCamera(40, view.clientWidth / view.clientHeight, 0.01, 20);
   const world = new THREE.Scene();
   world.background = new THREE.Color(0xffffff);
-  const colours = {s: 0x1a9641, f: 0xd7191c, u: 0x999999};
+  const colours = {s: 0x1a9641, f: 0xd7191c, u: 0x999999, k: 0x222222};
   const posePick = document.getElementById('pose'), setPick = document.getElementById('set');
   scene.clouds.forEach((c, i) => posePick.add(new Option(c.object + ' ' + c.pose, i)));
   // report.html#object=hammer&pose=upright&set=model:dch selects what is shown (a headless
@@ -95,26 +95,46 @@ window.addEventListener('error', e => { status.textContent = 'error: ' + e.messa
     centre = geometry.boundingSphere.center.clone();
     radius = Math.max(geometry.boundingSphere.radius, 0.05);
     world.add(new THREE.Points(geometry, new THREE.PointsMaterial({color: 0x3366aa, size: 0.002})));
-    const lines = {s: [], f: [], u: []};
-    let shown = 0;
-    for (const a of scene.attempts) {
-      if (a.cloud !== Number(posePick.value) || (setPick.value !== 'all' && a.set !== setPick.value))
-        continue;
+    const shown = scene.attempts.filter(a => a.cloud === Number(posePick.value) &&
+                                             (setPick.value === 'all' || a.set === setPick.value));
+    // A few grasps (a planner's picks) are drawn as grippers; many as one approach line per
+    // grasp point with a fan of its rolls (each a bar across the closing direction, coloured by
+    // its outcome), so that the rolls at one point do not tangle.
+    const lines = {s: [], f: [], u: [], k: []};
+    const points = new Map();
+    const grippers = shown.length <= 12;
+    for (const a of shown) {
       const p = new THREE.Vector3(...a.p), x = new THREE.Vector3(...a.x), y = new THREE.Vector3(...a.y);
-      const half = 0.015, finger = 0.025, wrist = 0.02;
-      const tipA = p.clone().addScaledVector(y, half), tipB = p.clone().addScaledVector(y, -half);
-      const baseA = tipA.clone().addScaledVector(x, -finger), baseB = tipB.clone().addScaledVector(x, -finger);
-      const palm = p.clone().addScaledVector(x, -finger), end = palm.clone().addScaledVector(x, -wrist);
-      lines[a.o].push(tipA, baseA, tipB, baseB, baseA, baseB, palm, end);
-      ++shown;
+      if (grippers) {
+        const half = 0.015, finger = 0.025, wrist = 0.02;
+        const tipA = p.clone().addScaledVector(y, half), tipB = p.clone().addScaledVector(y, -half);
+        const baseA = tipA.clone().addScaledVector(x, -finger), baseB = tipB.clone().addScaledVector(x, -finger);
+        const palm = p.clone().addScaledVector(x, -finger), end = palm.clone().addScaledVector(x, -wrist);
+        lines[a.o].push(tipA, baseA, tipB, baseB, baseA, baseB, palm, end);
+        continue;
+      }
+      const key = a.p.join(',');
+      if (!points.has(key)) {
+        points.set(key, true);
+        lines.k.push(p.clone().addScaledVector(x, -0.035), p);
+      }
+      const front = p.clone().addScaledVector(x, -0.003);
+      lines[a.o].push(front.clone().addScaledVector(y, 0.012), front.clone().addScaledVector(y, -0.012));
     }
-    for (const o of Object.keys(lines)) {
-      if (!lines[o].length) continue;
-      const g = new THREE.BufferGeometry().setFromPoints(lines[o]);
-      world.add(new THREE.LineSegments(g, new THREE.LineBasicMaterial({color: colours[o]})));
+    // A 5 cm scale bar with end ticks, along x at the cloud's lowest corner.
+    const box = new THREE.Box3().setFromBufferAttribute(geometry.getAttribute('position'));
+    const o = box.min.clone(), bar = o.clone().add(new THREE.Vector3(0.05, 0, 0));
+    const tick = new THREE.Vector3(0, 0, 0.005);
+    lines.k.push(o, bar, o.clone().sub(tick), o.clone().add(tick), bar.clone().sub(tick),
+                 bar.clone().add(tick));
+    for (const c of Object.keys(lines)) {
+      if (!lines[c].length) continue;
+      const g = new THREE.BufferGeometry().setFromPoints(lines[c]);
+      world.add(new THREE.LineSegments(g, new THREE.LineBasicMaterial({color: colours[c]})));
     }
     place();
-    status.textContent = 'ok: ' + cloud.points.length / 3 + ' points, ' + shown + ' grasps';
+    status.textContent = 'ok: ' + cloud.points.length / 3 + ' points, ' + shown.length + ' grasps' +
+        (grippers ? ' as grippers' : ' at ' + points.size + ' points, rolls as fans');
   }
   posePick.onchange = show;
   setPick.onchange = show;
@@ -239,7 +259,8 @@ std::string scene_view_html(const std::vector<SceneCloud>& clouds,
     html << "<option value=\"" << escape_html(group) << "\">" << escape_html(group) << "</option>";
   html << "</select> <span class=\"key\"><span style=\"background:#1a9641\"></span>success"
           "<span style=\"background:#d7191c\"></span>failed<span style=\"background:#999\">"
-          "</span>unfeasible</span> — drag to turn, wheel to zoom. <b id=\"status\">loading"
+          "</span>unfeasible</span>; the black bar is 5 cm — drag to turn, wheel to zoom. "
+          "<b id=\"status\">loading"
           "</b></p><div id=\"view\" data-why=\""
        << escape_html(why_not) << "\"></div>\n<script type=\"application/json\" id=\"scene-data\">"
        << script_safe(scene_json(clouds, grasps)) << "</script>\n";

@@ -61,7 +61,35 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
       << "\" text-anchor=\"middle\">false positive rate</text>\n"
       << "<text transform=\"translate(18 " << kTop + kSize / 2
       << ") rotate(-90)\" text-anchor=\"middle\">true positive rate</text>\n";
+  // The bands first, under every curve: the bootstrap 95% interval of the first row (DCH, the
+  // question's) and of the best other row, the comparison the question asks for. Eight
+  // overlapping bands would hide each other.
+  const RowResult* first = nullptr;
+  const RowResult* best_other = nullptr;
+  for (const std::string& name : rows)
+    for (const RowResult& row : result.rows) {
+      if (row.row != name) continue;
+      if (!first)
+        first = &row;
+      else if (!best_other || row.roc.auc > best_other->roc.auc)
+        best_other = &row;
+    }
   int k = 0;
+  for (const std::string& name : rows)
+    for (const RowResult& row : result.rows) {
+      if (row.row != name) continue;
+      const RocBand& band = row.roc_band;
+      if (!band.fpr.empty() && (&row == first || &row == best_other)) {
+        svg << "<polygon fill=\"" << kColours[k % 8] << "\" fill-opacity=\"0.15\" points=\"";
+        for (std::size_t g = 0; g < band.fpr.size(); ++g)
+          svg << number(x_of(band.fpr[g])) << ',' << number(y_of(band.tpr_upper[g])) << ' ';
+        for (std::size_t g = band.fpr.size(); g-- > 0;)
+          svg << number(x_of(band.fpr[g])) << ',' << number(y_of(band.tpr_lower[g])) << ' ';
+        svg << "\"/>\n";
+      }
+      ++k;
+    }
+  k = 0;
   for (const std::string& name : rows)
     for (const RowResult& row : result.rows) {
       if (row.row != name) continue;
@@ -87,6 +115,12 @@ std::string roc_svg(const ExperimentResult& result, const std::vector<std::strin
           << kLeft + kSize + 46 << "\" y=\"" << ly + 4 << "\">" << legend << "</text>\n";
       ++k;
     }
+  if (first && best_other)
+    svg << "<text x=\"" << kLeft + kSize + 16 << "\" y=\"" << kTop + 20 + 22 * k + 8
+        << "\" font-size=\"11\" fill=\"#555\">shaded: the 95% bands</text>\n<text x=\""
+        << kLeft + kSize + 16 << "\" y=\"" << kTop + 20 + 22 * k + 23
+        << "\" font-size=\"11\" fill=\"#555\">of " << first->row << " and " << best_other->row
+        << "</text>\n";
   svg << "</svg>\n";
   return svg.str();
 }

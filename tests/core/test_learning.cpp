@@ -219,6 +219,49 @@ TEST(Roc, BootstrapIntervalIsSeededAndNarrowsWithMoreData) {
   EXPECT_LT(large.upper - large.lower, (small.upper - small.lower) / 2.0);
 }
 
+// The curve's band comes from the AUC interval's own resamples: the same interval, bounds in
+// order, holding the curve itself at (nearly) every rate, and a single point for a perfect ranking.
+TEST(Roc, BootstrapBandSharesTheIntervalsResamplesAndHoldsTheCurve) {
+  const LabelledSet set = two_clouds(80, 1, 1.0, 0.5, 12);
+  const Eigen::VectorXd scores = set.features.row(0).cast<double>().transpose();
+  const RocBootstrap boot = bootstrap_roc(scores, set.labels, 500, 3);
+  const AucInterval alone = bootstrap_auc_interval(scores, set.labels, 500, 3);
+  EXPECT_EQ(boot.auc.lower, alone.lower);
+  EXPECT_EQ(boot.auc.upper, alone.upper);
+  ASSERT_EQ(boot.band.fpr.size(), 51u);
+  EXPECT_EQ(boot.band.fpr.front(), 0.0);
+  EXPECT_EQ(boot.band.fpr.back(), 1.0);
+  // The curve's own rate at each grid point, by the same interpolation (ties cross diagonally).
+  const RocCurve curve = roc_curve(scores, set.labels);
+  std::size_t held = 0;
+  for (std::size_t g = 0; g < boot.band.fpr.size(); ++g) {
+    const double f = boot.band.fpr[g];
+    EXPECT_LE(boot.band.tpr_lower[g], boot.band.tpr_upper[g]);
+    double tpr = 1.0;
+    for (std::size_t i = 1; i < curve.points.size(); ++i) {
+      const RocPoint &a = curve.points[i - 1], &b = curve.points[i];
+      if (f <= b.false_positive_rate) {
+        tpr = b.false_positive_rate > a.false_positive_rate
+                  ? a.true_positive_rate + (b.true_positive_rate - a.true_positive_rate) *
+                                               (f - a.false_positive_rate) /
+                                               (b.false_positive_rate - a.false_positive_rate)
+                  : b.true_positive_rate;
+        break;
+      }
+    }
+    held += boot.band.tpr_lower[g] <= tpr && tpr <= boot.band.tpr_upper[g];
+  }
+  EXPECT_GE(held, 48u);
+  EXPECT_EQ(boot.band.tpr_upper.back(), 1.0);
+  const RocBootstrap again = bootstrap_roc(scores, set.labels, 500, 3);
+  EXPECT_EQ(again.band.tpr_lower, boot.band.tpr_lower);
+  // A perfect ranking: every resample is perfect, the band is the line TPR = 1.
+  const Eigen::VectorXd perfect = (Eigen::VectorXd(4) << 4, 3, 2, 1).finished();
+  const RocBootstrap sure = bootstrap_roc(perfect, {1, 1, 0, 0}, 100, 1, 0.95, 5);
+  EXPECT_EQ(sure.band.tpr_lower, std::vector<double>(5, 1.0));
+  EXPECT_THROW(bootstrap_roc(perfect, {1, 1, 0, 0}, 100, 1, 0.95, 1), std::invalid_argument);
+}
+
 TEST(Roc, MetricsAtTheThreshold) {
   const ThresholdMetrics m =
       metrics_at_threshold(Eigen::Vector4d(2.0, -1.0, 0.5, -0.5), {1, 1, 0, 0}, 0.0);

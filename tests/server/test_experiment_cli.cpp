@@ -81,15 +81,21 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   if (graspd::find_chromium().empty()) GTEST_SKIP() << "no chromium: report.html not opened";
   for (const char* plot : {"roc_4to4.png", "roc_5to5.png", "roc_4to5.png", "roc_5to4.png"})
     EXPECT_GT(fs::file_size(dir / plot), 1000u) << plot;
-  const graspd::BrowserResult page = graspd::dump_dom((dir / "report.html").string());
+  // A short virtual-time budget: the 3D view is drawn at once, not after a long wait.
+  const graspd::BrowserResult page = graspd::dump_dom((dir / "report.html").string(), 1000);
   ASSERT_TRUE(page.ok) << page.error;
   EXPECT_EQ(page.dom.find("data-console-errors"), std::string::npos)
       << page.dom.substr(0, page.dom.find("<style>"));
   const std::size_t status = page.dom.find("<b id=\"status\">");
   ASSERT_NE(status, std::string::npos);
   EXPECT_EQ(page.dom.substr(status + 15, 3), "ok:") << page.dom.substr(status, 120);
+  // Every attempt of the first pose: one fan of rolls per grasp point.
+  EXPECT_NE(page.dom.substr(status, 120).find("rolls as fans"), std::string::npos)
+      << page.dom.substr(status, 120);
+  // The ROC plots shade DCH's band and the best other row's.
+  EXPECT_NE(graspd::test::file_text(dir / "roc_4to4.svg").find("fill-opacity"), std::string::npos);
   const std::string shot = std::string(GRASPD_TEST_OUTPUT_DIR) + "/report_screenshot.png";
-  EXPECT_TRUE(graspd::screenshot((dir / "report.html").string(), shot, 1300, 1000).ok);
+  EXPECT_TRUE(graspd::screenshot((dir / "report.html").string(), shot, 1300, 1000, 60.0, 1000).ok);
   fs::remove_all(dir);
   fs::remove_all(again);
 }

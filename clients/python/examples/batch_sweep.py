@@ -15,13 +15,15 @@ from graspd import Client
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--connect", help="HOST:PORT or unix:PATH")
     parser.add_argument("--data-dir", help="the server's data directory (reads server.json)")
     parser.add_argument("--object", default="can", help="stock object or data-directory model")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2],
+                        help="the sweep's seeds, one job each (default 1 2)")
     parser.add_argument("--points", type=int, default=4, help="grasp points per pose")
-    parser.add_argument("--out", default="attempts.csv")
+    parser.add_argument("--out", default="attempts.csv",
+                        help="the CSV of every attempt (default attempts.csv)")
     args = parser.parse_args()
 
     with Client(args.connect, data_dir=args.data_dir) as c:

@@ -20,12 +20,14 @@ except ImportError:
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--connect")
-    parser.add_argument("--data-dir")
-    parser.add_argument("--object", default="can")
-    parser.add_argument("--points", type=int, default=3)
-    parser.add_argument("--out", default="grasp_dch")
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
+    parser.add_argument("--connect", help="HOST:PORT or unix:PATH")
+    parser.add_argument("--data-dir", help="the server's data directory (reads server.json)")
+    parser.add_argument("--object", default="can", help="stock object or data-directory model")
+    parser.add_argument("--points", type=int, default=3, help="grasp points per pose (default 3)")
+    parser.add_argument("--out", default="grasp_dch",
+                        help="output prefix: PREFIX_X.npy and PREFIX_y.npy with NumPy, else "
+                             "PREFIX.csv (default grasp_dch)")
     args = parser.parse_args()
 
     with Client(args.connect, data_dir=args.data_dir) as c:

@@ -10,19 +10,31 @@ the same jobs (and a finished job's stored results) instead of starting them aga
 """
 
 import argparse
+import os
 import statistics
 
 from graspd import Client
 
 
+def report_page(data_dir, report_dir):
+    """The report's page as a path to open: in the data directory when the script was given it,
+    else where it lies inside the server's data directory."""
+    if data_dir:
+        return os.path.join(os.path.abspath(data_dir), report_dir, "report.html")
+    return f"{report_dir}/report.html in the server's data directory"
+
+
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--connect", help="HOST:PORT or unix:PATH")
     parser.add_argument("--data-dir", help="the server's data directory (reads server.json)")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
-    parser.add_argument("--rows", nargs="+", default=["dch", "shot", "spin", "fpfh"])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2],
+                        help="the experiment's seeds, one job each (default 1 2)")
+    parser.add_argument("--rows", nargs="+", default=["dch", "shot", "spin", "fpfh"],
+                        help="feature rows (default dch shot spin fpfh)")
     parser.add_argument("--scaled", action="store_true", help="the scaled configuration")
-    parser.add_argument("--bootstrap", type=int, default=2000)
+    parser.add_argument("--bootstrap", type=int, default=2000,
+                        help="resamples of each AUC's interval (default 2000)")
     args = parser.parse_args()
 
     with Client(args.connect, data_dir=args.data_dir, timeout=600) as c:
@@ -44,7 +56,7 @@ def main():
                 for r, auc in zip(args.rows, row_aucs):
                     aucs.setdefault((e["name"], r), []).append(auc)
                 print(f"{seed:>5} {e['name']:>10} " + " ".join(f"{a:9.3f}" for a in row_aucs))
-            print(f"      report: DATA_DIR/{outcome['report_dir']}/report.html")
+            print(f"      report: {report_page(args.data_dir, outcome['report_dir'])}")
         if len(args.seeds) > 1:
             print("\nmean ± sd over seeds")
             for name in sorted({k[0] for k in aucs}):

@@ -11,6 +11,23 @@
 namespace graspd {
 namespace {
 
+std::string grasp_data_html(const ExperimentRun& run) {
+  std::ostringstream html;
+  html << "<h2>The grasp data</h2><div class=\"pair\">";
+  for (const ReportTable& table : grasp_data_tables(run)) {
+    html << "<div><p>" << escape_html(table.caption) << "</p><table><tr>";
+    for (const std::string& h : table.header) html << "<th>" << escape_html(h) << "</th>";
+    html << "</tr>";
+    for (const auto& row : table.rows) {
+      html << "<tr>";
+      for (const std::string& cell : row) html << "<td>" << escape_html(cell) << "</td>";
+      html << "</tr>";
+    }
+    html << "</table></div>";
+  }
+  return html.str() + "</div>\n";
+}
+
 std::string tables_html(const ExperimentRun& run) {
   std::ostringstream html;
   html << "<h2>Results</h2><p>AUC of the held-out object's attempts ranked by the SVM's decision "
@@ -90,7 +107,7 @@ std::string experiment_html(const ExperimentRun& run) {
        << ". Every number is in "
           "<code>results.json</code>; the data set is <code>attempts.csv</code> and "
           "<code>features/</code>.</p>\n"
-       << scene_html(run) << tables_html(run) << "\n</body></html>\n";
+       << grasp_data_html(run) << scene_html(run) << tables_html(run) << "\n</body></html>\n";
   return html.str();
 }
 

@@ -29,52 +29,77 @@ std::string format(const char* pattern, auto... values) {
   return text;
 }
 
-void data_tables(std::ostringstream& md, const ExperimentRun& run) {
+std::string counts_text(const OutcomeCounts& c) {
+  return std::to_string(c[0]) + " / " + std::to_string(c[1]) + " / " + std::to_string(c[2]);
+}
+
+std::vector<std::string> count_cells(const OutcomeCounts& c) {
+  return {std::to_string(c[0]), std::to_string(c[1]), std::to_string(c[2]),
+          std::to_string(c[0] + c[1] + c[2])};
+}
+
+void markdown_table(std::ostringstream& md, const ReportTable& table) {
+  md << table.caption << "\n\n|";
+  for (const std::string& h : table.header) md << ' ' << h << " |";
+  md << "\n|";
+  for (std::size_t i = 0; i < table.header.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& row : table.rows) {
+    md << '|';
+    for (const std::string& cell : row) md << ' ' << cell << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+}  // namespace
+
+std::vector<ReportTable> grasp_data_tables(const ExperimentRun& run) {
   const bool paper =
       run.configuration == PaperConfiguration::paper && run.object_set == "schulz2017";
-  md << "## The grasp data\n\n"
-     << "Attempts per object and angle set (Table 2"
-     << (paper ? "; the paper's counts beside ours" : "") << "). Unfeasible attempts are left "
-     << "out of learning.\n\n| object | angles | success | failed | unfeasible | total |"
-     << (paper ? " paper S / F / U |" : "") << "\n|---|---|---|---|---|---|"
-     << (paper ? "---|" : "") << "\n";
-  std::array<int, 3> all{};
-  for (const auto& [set, objects] : outcome_table(run.data))
-    for (const auto& [object, c] : objects) {
-      md << "| " << object << " | " << set << " | " << c[0] << " | " << c[1] << " | " << c[2]
-         << " | " << c[0] + c[1] + c[2] << " |";
-      if (paper) {
-        const auto known = paper_table2().find({object, set});
-        if (known != paper_table2().end())
-          md << ' ' << known->second[0] << " / " << known->second[1] << " / " << known->second[2]
-             << " |";
-        else
-          md << " |";
-      }
-      md << "\n";
-      for (std::size_t k = 0; k < 3; ++k) all[k] += c[k];
-    }
-  md << "| total | - | " << all[0] << " | " << all[1] << " | " << all[2] << " | "
-     << all[0] + all[1] + all[2] << " |" << (paper ? " 64 / 74 / 93 |" : "") << "\n\n";
-  // Table 1: per angle set, the paper's sums of its Table 2 beside ours.
-  md << "Per angle set (Table 1):\n\n| angles | success | failed | unfeasible | total |"
-     << (paper ? " paper S / F / U |" : "") << "\n|---|---|---|---|---|" << (paper ? "---|" : "")
-     << "\n";
+  ReportTable per_object{std::string("Attempts per object and angle set (Table 2") +
+                             (paper ? "; the paper's counts beside ours" : "") +
+                             "). Unfeasible attempts are left out of learning.",
+                         {"object", "angles", "success", "failed", "unfeasible", "total"},
+                         {}};
+  ReportTable per_set{
+      "Per angle set (Table 1):", {"angles", "success", "failed", "unfeasible", "total"}, {}};
+  if (paper) {
+    per_object.header.push_back("paper S / F / U");
+    per_set.header.push_back("paper S / F / U");
+  }
+  OutcomeCounts all{};
   for (const auto& [set, objects] : outcome_table(run.data)) {
-    std::array<int, 3> ours{}, theirs{};
+    OutcomeCounts ours{}, theirs{};
     for (const auto& [object, c] : objects) {
+      std::vector<std::string> row = {object, set};
+      for (std::string& cell : count_cells(c)) row.push_back(std::move(cell));
       const auto known = paper_table2().find({object, set});
+      if (paper) row.push_back(known != paper_table2().end() ? counts_text(known->second) : "");
+      per_object.rows.push_back(std::move(row));
       for (std::size_t k = 0; k < 3; ++k) {
+        all[k] += c[k];
         ours[k] += c[k];
         if (known != paper_table2().end()) theirs[k] += known->second[k];
       }
     }
-    md << "| " << set << " | " << ours[0] << " | " << ours[1] << " | " << ours[2] << " | "
-       << ours[0] + ours[1] + ours[2] << " |";
-    if (paper) md << ' ' << theirs[0] << " / " << theirs[1] << " / " << theirs[2] << " |";
-    md << "\n";
+    std::vector<std::string> row = {set};
+    for (std::string& cell : count_cells(ours)) row.push_back(std::move(cell));
+    if (paper) row.push_back(counts_text(theirs));
+    per_set.rows.push_back(std::move(row));
   }
-  md << "\n";
+  std::vector<std::string> total = {"total", "-"};
+  for (std::string& cell : count_cells(all)) total.push_back(std::move(cell));
+  if (paper) total.push_back("64 / 74 / 93");
+  per_object.rows.push_back(std::move(total));
+  return {per_object, per_set};
+}
+
+namespace {
+
+void data_tables(std::ostringstream& md, const ExperimentRun& run) {
+  md << "## The grasp data\n\n";
+  for (const ReportTable& table : grasp_data_tables(run)) markdown_table(md, table);
 }
 
 }  // namespace

@@ -48,6 +48,17 @@ WrittenReport write_experiment_report(const ExperimentRun& run, ExperimentCache&
 // private temporary folder; "" with `error` set when there is no browser or it failed.
 std::string png_of_svg(const std::string& svg, std::string& error);
 
+// A table as text cells, which report.md and report.html each render.
+struct ReportTable {
+  std::string caption;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+// The grasp data: attempts per object and angle set (the paper's Table 2) and per angle set
+// (Table 1), with the paper's counts beside ours in the paper configuration of its objects.
+std::vector<ReportTable> grasp_data_tables(const ExperimentRun& run);
+
 // report.md's text, for printing.
 std::string experiment_markdown(const ExperimentRun& run);
 

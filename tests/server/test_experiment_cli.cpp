@@ -92,6 +92,10 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   // Every attempt of the first pose: one fan of rolls per grasp point.
   EXPECT_NE(page.dom.substr(status, 120).find("rolls as fans"), std::string::npos)
       << page.dom.substr(status, 120);
+  // The grasp data beside the paper's Tables 1 and 2, in the page as in report.md.
+  const std::string page_text = graspd::test::file_text(dir / "report.html");
+  EXPECT_NE(page_text.find("<td>64 / 74 / 93</td>"), std::string::npos);
+  EXPECT_NE(page_text.find("Per angle set (Table 1)"), std::string::npos);
   // The ROC plots shade DCH's band and the best other row's.
   EXPECT_NE(graspd::test::file_text(dir / "roc_4to4.svg").find("fill-opacity"), std::string::npos);
   const std::string shot = std::string(GRASPD_TEST_OUTPUT_DIR) + "/report_screenshot.png";

@@ -8,14 +8,21 @@ through an `alias graspctl=...` the block defines). Each runs with GRASPD_CHECK_
 parses and checks the command line and runs nothing, and must exit 0; `--help` of every
 subcommand named must succeed too. Lines that hand the command to the shell (pipes,
 redirections, `&&`) are checked only up to the first such operator; a `for VAR in A …` loop's
-variable stands for its first value."""
+variable stands for its first value.
+
+The quick ones (graspd's describe, normals and capture: a second or two each) also run for
+real, in a scratch folder where `data` is the checkout's data/, so that a command that parses
+but fails (a missing file, a refused combination) fails here too."""
 import os
 import re
 import shlex
 import subprocess
 import sys
+import tempfile
 
 OPERATORS = {"|", "||", "&&", ";", ">", ">>", "<", "2>", "2>&1", "&"}
+# graspd's subcommands whose README lines are run for real, not only parsed.
+QUICK = {"describe", "normals", "capture"}
 
 
 def fenced_lines(path):
@@ -78,7 +85,9 @@ def main():
                    and d != "node_modules"]
         if "README.md" in files:
             readmes.append(os.path.join(root, "README.md"))
-    failures, checked, subcommands = [], 0, set()
+    failures, checked, ran, subcommands = [], 0, 0, set()
+    scratch = tempfile.TemporaryDirectory(prefix="readme-commands-")
+    os.symlink(os.path.join(os.path.abspath(source), "data"), os.path.join(scratch.name, "data"))
     for readme in sorted(readmes):
         aliases, variables = {}, {}
         for number, text in fenced_lines(readme):
@@ -112,6 +121,13 @@ def main():
             sub = subcommand_of(words[1:])
             if sub:
                 subcommands.add((name, sub))
+            if name == "graspd" and sub in QUICK and result.returncode == 0:
+                real = subprocess.run(command, cwd=scratch.name, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.PIPE, text=True, timeout=120)
+                ran += 1
+                if real.returncode != 0:
+                    failures.append(f"{where}: {text}\n    ran, exit {real.returncode}: "
+                                    f"{real.stderr.strip()[:400]}")
     for name, sub in sorted(subcommands):
         result = subprocess.run([programs[name], sub, "--help"], cwd=source, capture_output=True,
                                 text=True, timeout=60)
@@ -120,8 +136,9 @@ def main():
                             f"{result.stderr.strip()[:400]}")
     for failure in failures:
         print("readme_commands:", failure, file=sys.stderr)
-    print(f"readme_commands: {checked} command lines in {len(readmes)} READMEs, "
-          f"{len(subcommands)} subcommands' --help; {len(failures)} failed")
+    scratch.cleanup()
+    print(f"readme_commands: {checked} command lines in {len(readmes)} READMEs ({ran} of them "
+          f"run), {len(subcommands)} subcommands' --help; {len(failures)} failed")
     return 1 if failures or checked == 0 else 0
 
 

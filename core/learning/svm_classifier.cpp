@@ -208,16 +208,33 @@ RbfKernel::RbfKernel(const LabelledSet& set, double gamma) : gamma_(gamma), rows
   for (Eigen::Index i = 0; i < n; ++i) {
     svm_node* row = rows->nodes.data() + static_cast<std::size_t>(i) * width;
     row[0] = {0, static_cast<double>(i + 1)};
-    for (Eigen::Index j = 0; j < n; ++j) {
-      // libsvm's kernel_rbf, term for term.
-      const double value = std::exp(-gamma * (square[static_cast<std::size_t>(i)] +
-                                              square[static_cast<std::size_t>(j)] -
-                                              2 * libsvm_dot(&scaled_(0, i), &scaled_(0, j), dim)));
-      row[j + 1] = {static_cast<int>(j + 1), value};
-    }
     row[n + 1] = {-1, 0.0};
     rows->rows.push_back(row);
     rows->targets.push_back(labels_[static_cast<std::size_t>(i)] == 1 ? 1.0 : -1.0);
+  }
+  // libsvm's kernel_rbf, term for term, on the upper triangle, mirrored: K(i, j) and K(j, i)
+  // are the same bits (the products, the sums in feature order and sq_i + sq_j all commute).
+  // The dot products run over the features in order for several j at once (by_feature holds
+  // feature r of every attempt contiguously), each j its own sum: the same operations as
+  // libsvm_dot, whose skipped zero terms add nothing (a product with a zero is ±0, and a sum
+  // that starts at +0 never becomes −0).
+  const Eigen::MatrixXd by_feature = scaled_.transpose();  // n × dim
+  std::vector<double> dots(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::fill(dots.begin() + i, dots.end(), 0.0);
+    for (Eigen::Index r = 0; r < dim; ++r) {
+      const double a = scaled_(r, i);
+      const double* column = by_feature.col(r).data();
+      for (Eigen::Index j = i; j < n; ++j) dots[static_cast<std::size_t>(j)] += a * column[j];
+    }
+    svm_node* row = rows->rows[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = i; j < n; ++j) {
+      const double value = std::exp(-gamma * (square[static_cast<std::size_t>(i)] +
+                                              square[static_cast<std::size_t>(j)] -
+                                              2 * dots[static_cast<std::size_t>(j)]));
+      row[j + 1] = {static_cast<int>(j + 1), value};
+      rows->rows[static_cast<std::size_t>(j)][i + 1] = {static_cast<int>(i + 1), value};
+    }
   }
   rows_ = rows.release();
 }

@@ -3,7 +3,7 @@
 # `graspd serve` on a data directory (default: ./graspd-data), runs the experiment as a job with
 # graspctl (its progress on a terminal), prints the question, the AUC table, the answer and where
 # the report is, and stops the server. It runs the scaled configuration (2475 attempts, the data
-# that can answer the question; 3-6 minutes on 2 cores); --paper runs the paper-size one (342
+# that can answer the question; about a minute on 2 cores); --paper runs the paper-size one (342
 # attempts, printed with its caution). Other arguments go to `graspctl experiment` (for example
 # --rows dch,spin or --seed 2).
 set -euo pipefail

@@ -108,6 +108,66 @@ bool have_avx512() {
   static const bool supported = __builtin_cpu_supports("avx512f");
   return supported;
 }
+
+// For each 8-lane keep mask, the lanes to gather so that the kept ones come first, in order.
+struct PackTable {
+  alignas(32) std::uint32_t lanes[256][8];
+  PackTable() {
+    for (unsigned mask = 0; mask < 256; ++mask) {
+      unsigned next = 0;
+      for (unsigned lane = 0; lane < 8; ++lane)
+        if (mask & (1u << lane)) lanes[mask][next++] = lane;
+      while (next < 8) lanes[mask][next++] = 0;
+    }
+  }
+};
+
+// AVX2 version for processors without AVX-512: 8 candidates per step, the kept lanes packed by
+// a permutation from PackTable. The same arithmetic in the same order (no FMA: the target
+// enables AVX2 only), so the same neighbours and values as the portable loop.
+__attribute__((target("avx2"))) std::size_t collect_avx2(const Block& block,
+                                                         const Eigen::Vector3f& p, float radius_sq,
+                                                         Neighbourhood& nb) {
+  static const PackTable table;
+  const std::size_t m = block.size;
+  const __m256 px = _mm256_set1_ps(p.x()), py = _mm256_set1_ps(p.y()), pz = _mm256_set1_ps(p.z());
+  const __m256 r2 = _mm256_set1_ps(radius_sq);
+  const __m256i lane_index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t count = 0;
+  // (Written out: a lambda would not inherit the function's target.)
+  for (std::size_t k = 0; k < m; k += 8) {
+    const auto lanes = static_cast<int>(std::min<std::size_t>(8, m - k));
+    // Lanes past the block's end load 0 and are never kept.
+    const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(lanes), lane_index);
+    const __m256 ex = _mm256_sub_ps(_mm256_maskload_ps(block.x.data() + k, valid), px);
+    const __m256 ey = _mm256_sub_ps(_mm256_maskload_ps(block.y.data() + k, valid), py);
+    const __m256 ez = _mm256_sub_ps(_mm256_maskload_ps(block.z.data() + k, valid), pz);
+    const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)),
+                                    _mm256_mul_ps(ez, ez));
+    const int keep = _mm256_movemask_ps(
+        _mm256_and_ps(_mm256_cmp_ps(d2, r2, _CMP_LT_OQ), _mm256_castsi256_ps(valid)));
+    const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(table.lanes[keep]));
+    _mm256_storeu_ps(nb.dx.data() + count, _mm256_permutevar8x32_ps(ex, order));
+    _mm256_storeu_ps(nb.dy.data() + count, _mm256_permutevar8x32_ps(ey, order));
+    _mm256_storeu_ps(nb.dz.data() + count, _mm256_permutevar8x32_ps(ez, order));
+    _mm256_storeu_ps(
+        nb.qnx.data() + count,
+        _mm256_permutevar8x32_ps(_mm256_maskload_ps(block.nx.data() + k, valid), order));
+    _mm256_storeu_ps(
+        nb.qny.data() + count,
+        _mm256_permutevar8x32_ps(_mm256_maskload_ps(block.ny.data() + k, valid), order));
+    _mm256_storeu_ps(
+        nb.qnz.data() + count,
+        _mm256_permutevar8x32_ps(_mm256_maskload_ps(block.nz.data() + k, valid), order));
+    count += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(keep)));
+  }
+  return count;
+}
+
+bool have_avx2() {
+  static const bool supported = __builtin_cpu_supports("avx2");
+  return supported;
+}
 #endif
 
 }  // namespace
@@ -122,13 +182,17 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
     nb.size = collect_avx512(block, p, radius_sq, nb);
     return;
   }
+  if (have_avx2()) {
+    nb.size = collect_avx2(block, p, radius_sq, nb);
+    return;
+  }
 #endif
   collect_neighbours_portable(block, p, radius_sq, nb);
 }
 
 bool collect_neighbours_is_vectorised() {
 #if defined(GRASPD_X86_VECTOR_PATHS)
-  return have_avx512();
+  return have_avx512() || have_avx2();
 #else
   return false;
 #endif

@@ -49,14 +49,14 @@ void gather_block(const RadiusGrid& grid, const PointCloud& cloud, std::uint32_t
                   Block& block);
 
 // Keeps the block points with |q − p|² < radius_sq (float arithmetic), in block order. Uses
-// AVX-512 when the processor has it; collect_neighbours_portable is the baseline path, with
-// identical results (tests compare the two).
+// AVX-512 when the processor has it, else AVX2; collect_neighbours_portable is the baseline
+// path, with identical results (tests compare them).
 void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radius_sq,
                         Neighbourhood& nb);
 void collect_neighbours_portable(const Block& block, const Eigen::Vector3f& p, float radius_sq,
                                  Neighbourhood& nb);
-// Whether collect_neighbours takes the AVX-512 path on this processor (else it is the portable
-// one, and comparing the two proves nothing).
+// Whether collect_neighbours takes a vector path (AVX-512 or AVX2) on this processor (else it
+// is the portable one, and comparing the two proves nothing).
 bool collect_neighbours_is_vectorised();
 
 // Fills u, v, a, b, cos_angle and angle for the base frame.

@@ -69,11 +69,12 @@ TEST(DchDeterminism, RepeatedRunsAreBitIdentical) {
 
 TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
   if (!dch_kernel::collect_neighbours_is_vectorised())
-    GTEST_SKIP() << "this processor has no AVX-512: collect_neighbours is the portable path";
+    GTEST_SKIP() << "this processor has neither AVX-512 nor AVX2: collect_neighbours is the "
+                    "portable path";
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> coord(-0.05f, 0.05f);
   dch_kernel::Block block;
-  const std::size_t m = 1003;  // not a multiple of 16: exercises the tail
+  const std::size_t m = 1003;  // not a multiple of 16 or 8: exercises the tail
   for (auto* v : {&block.x, &block.y, &block.z, &block.nx, &block.ny, &block.nz}) v->resize(m);
   for (std::size_t k = 0; k < m; ++k) {
     block.x[k] = coord(rng), block.y[k] = coord(rng), block.z[k] = coord(rng);

@@ -32,15 +32,21 @@ namespace {
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
+// "(4, 2)", as NumPy prints a shape.
+std::string shape_text(const FloatArray& array) {
+  std::string text = "(";
+  for (py::ssize_t d = 0; d < array.ndim(); ++d)
+    text += (d ? ", " : "") + std::to_string(array.shape(d));
+  return text + (array.ndim() == 1 ? ",)" : ")");
+}
+
 // An n × 3 array (or a flat one of 3n values) as a 3 × n matrix.
 Eigen::Matrix3Xf matrix3x(const FloatArray& array, const char* what) {
   const bool rows_of_three = array.ndim() == 2 && array.shape(1) == 3;
   const bool flat = array.ndim() == 1 && array.shape(0) % 3 == 0;
   if (!rows_of_three && !flat)
     throw std::invalid_argument(std::string(what) + " must be an n × 3 array, got shape " +
-                                py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
-                                            array.shape(), array.shape() + array.ndim()))))
-                                    .cast<std::string>());
+                                shape_text(array));
   const Eigen::Index n = static_cast<Eigen::Index>(array.size() / 3);
   Eigen::Matrix3Xf m(3, n);
   std::memcpy(m.data(), array.data(), sizeof(float) * static_cast<std::size_t>(array.size()));

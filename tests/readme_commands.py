@@ -11,8 +11,9 @@ redirections, `&&`) are checked only up to the first such operator; a `for VAR i
 variable stands for its first value.
 
 The quick ones (graspd's describe, normals and capture: a second or two each) also run for
-real, in a scratch folder where `data` is the checkout's data/, so that a command that parses
-but fails (a missing file, a refused combination) fails here too."""
+real, in a scratch folder where `data` is the checkout's data/ and `build` the build folder, so
+that a command that parses but fails (a missing file, a refused combination) fails here too; so
+do the lines `PYTHONPATH=build/... python3 …` (the in-process module), with this interpreter."""
 import os
 import re
 import shlex
@@ -76,6 +77,11 @@ def subcommand_of(words):
     return None
 
 
+def has_engine_module(build):
+    folder = os.path.join(build, "core", "python")
+    return os.path.isdir(folder) and any(n.startswith("graspd_engine") for n in os.listdir(folder))
+
+
 def main():
     graspd, graspctl, source = sys.argv[1:4]
     programs = {"graspd": graspd, "graspctl": graspctl}
@@ -88,6 +94,8 @@ def main():
     failures, checked, ran, subcommands = [], 0, 0, set()
     scratch = tempfile.TemporaryDirectory(prefix="readme-commands-")
     os.symlink(os.path.join(os.path.abspath(source), "data"), os.path.join(scratch.name, "data"))
+    build = os.path.dirname(os.path.dirname(os.path.abspath(graspd)))  # BUILD/server/graspd
+    os.symlink(build, os.path.join(scratch.name, "build"))
     for readme in sorted(readmes):
         aliases, variables = {}, {}
         for number, text in fenced_lines(readme):
@@ -101,6 +109,21 @@ def main():
                 continue
             for name, value in variables.items():
                 text = re.sub(r"\$\{?" + name + r"\}?\b", value, text)
+            python = re.match(r"PYTHONPATH=(build/\S+) python3 (.*)", text)
+            # A build without the module (GRASPD_PYTHON_MODULE=OFF, the sanitized one) skips them.
+            if python and not has_engine_module(build):
+                continue
+            if python:
+                env = dict(os.environ, PYTHONPATH=os.path.join(scratch.name, python.group(1)))
+                real = subprocess.run([sys.executable] + shlex.split(python.group(2)),
+                                      cwd=scratch.name, env=env, capture_output=True, text=True,
+                                      timeout=120)
+                checked += 1
+                ran += 1
+                if real.returncode != 0:
+                    failures.append(f"{os.path.relpath(readme, source)}:{number}: {text}\n    ran, "
+                                    f"exit {real.returncode}: {real.stderr.strip()[:400]}")
+                continue
             words = words_of(text)
             if not words:
                 continue

@@ -32,6 +32,9 @@ before=$(listing)
 from=$(cd "$work" && "$work/editable/bin/python" -c 'import graspd; print(graspd.__file__)')
 [ "$from" = "$(realpath "$source/clients/python/graspd/__init__.py")" ] ||
   fail "the editable install imports $from"
+# Only graspd: the folder's tests/ and build_backend/ are not made importable beside it.
+(cd "$work" && "$work/editable/bin/python" -c 'import build_backend' 2>/dev/null) &&
+  fail "the editable install makes clients/python/build_backend importable"
 
 installed=$("$work/venv/bin/python" -c 'import graspd; print(graspd.__version__)')
 project=$(sed -n 's/^project(graspd VERSION \([0-9.]*\) .*/\1/p' "$source/CMakeLists.txt")

@@ -77,6 +77,16 @@ def subcommand_of(words):
     return None
 
 
+def run_for_real(command, cwd, env=None):
+    """None when the command succeeds, else why not (its exit code and stderr, or a timeout)."""
+    try:
+        real = subprocess.run(command, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.PIPE, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        return "ran, did not finish within 120 s"
+    return None if real.returncode == 0 else f"ran, exit {real.returncode}: {real.stderr.strip()[:400]}"
+
+
 def has_engine_module(build):
     folder = os.path.join(build, "core", "python")
     return os.path.isdir(folder) and any(n.startswith("graspd_engine") for n in os.listdir(folder))
@@ -113,16 +123,15 @@ def main():
             # A build without the module (GRASPD_PYTHON_MODULE=OFF, the sanitized one) skips them.
             if python and not has_engine_module(build):
                 continue
+            where = f"{os.path.relpath(readme, source)}:{number}"
             if python:
                 env = dict(os.environ, PYTHONPATH=os.path.join(scratch.name, python.group(1)))
-                real = subprocess.run([sys.executable] + shlex.split(python.group(2)),
-                                      cwd=scratch.name, env=env, capture_output=True, text=True,
-                                      timeout=120)
+                why = run_for_real([sys.executable] + shlex.split(python.group(2)), scratch.name,
+                                   env)
                 checked += 1
                 ran += 1
-                if real.returncode != 0:
-                    failures.append(f"{os.path.relpath(readme, source)}:{number}: {text}\n    ran, "
-                                    f"exit {real.returncode}: {real.stderr.strip()[:400]}")
+                if why:
+                    failures.append(f"{where}: {text}\n    {why}")
                 continue
             words = words_of(text)
             if not words:
@@ -137,7 +146,6 @@ def main():
             result = subprocess.run(command, cwd=source, env=env, capture_output=True, text=True,
                                     timeout=60)
             checked += 1
-            where = f"{os.path.relpath(readme, source)}:{number}"
             if result.returncode != 0:
                 failures.append(f"{where}: {text}\n    exit {result.returncode}: "
                                 f"{(result.stderr or result.stdout).strip()[:400]}")
@@ -145,12 +153,10 @@ def main():
             if sub:
                 subcommands.add((name, sub))
             if name == "graspd" and sub in QUICK and result.returncode == 0:
-                real = subprocess.run(command, cwd=scratch.name, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.PIPE, text=True, timeout=120)
                 ran += 1
-                if real.returncode != 0:
-                    failures.append(f"{where}: {text}\n    ran, exit {real.returncode}: "
-                                    f"{real.stderr.strip()[:400]}")
+                why = run_for_real(command, scratch.name)
+                if why:
+                    failures.append(f"{where}: {text}\n    {why}")
     for name, sub in sorted(subcommands):
         result = subprocess.run([programs[name], sub, "--help"], cwd=source, capture_output=True,
                                 text=True, timeout=60)

@@ -8,7 +8,8 @@
 
 #include <cmath>
 
-// The x86-64 vector paths (AVX2 clones here, AVX-512 neighbour compaction in dch_kernel.cpp).
+// The x86-64 vector paths (AVX2 clones here, the AVX-512 and AVX2 neighbour compactions in
+// dch_kernel.cpp).
 // GRASPD_BASELINE_ONLY leaves them out: the reference build that tests/core/dch_digest.cpp
 // compares the vector paths with, bit for bit.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(GRASPD_BASELINE_ONLY)

@@ -175,7 +175,8 @@ bool have_avx2() {
 void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radius_sq,
                         Neighbourhood& nb) {
   const std::size_t m = block.size;
-  // +16: the vector path stores whole 16-lane registers past the last kept element.
+  // +16: the vector paths store whole registers (16 lanes AVX-512, 8 AVX2) past the last kept
+  // element.
   for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) grow_to(*v, m + 16);
 #if defined(GRASPD_X86_VECTOR_PATHS)
   if (have_avx512()) {
@@ -188,6 +189,19 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
   }
 #endif
   collect_neighbours_portable(block, p, radius_sq, nb);
+}
+
+bool collect_neighbours_avx2(const Block& block, const Eigen::Vector3f& p, float radius_sq,
+                             Neighbourhood& nb) {
+#if defined(GRASPD_X86_VECTOR_PATHS)
+  if (!have_avx2()) return false;
+  for (auto* v : {&nb.dx, &nb.dy, &nb.dz, &nb.qnx, &nb.qny, &nb.qnz}) grow_to(*v, block.size + 16);
+  nb.size = collect_avx2(block, p, radius_sq, nb);
+  return true;
+#else
+  (void)block, (void)p, (void)radius_sq, (void)nb;
+  return false;
+#endif
 }
 
 bool collect_neighbours_is_vectorised() {

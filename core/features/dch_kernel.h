@@ -55,6 +55,10 @@ void collect_neighbours(const Block& block, const Eigen::Vector3f& p, float radi
                         Neighbourhood& nb);
 void collect_neighbours_portable(const Block& block, const Eigen::Vector3f& p, float radius_sq,
                                  Neighbourhood& nb);
+// The AVX2 path alone (collect_neighbours prefers AVX-512), for comparing it with the portable
+// one on any processor with AVX2; false, and `nb` untouched, without it.
+bool collect_neighbours_avx2(const Block& block, const Eigen::Vector3f& p, float radius_sq,
+                             Neighbourhood& nb);
 // Whether collect_neighbours takes a vector path (AVX-512 or AVX2) on this processor (else it
 // is the portable one, and comparing the two proves nothing).
 bool collect_neighbours_is_vectorised();

@@ -32,6 +32,19 @@ namespace {
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
+// `value` as a T, or std::invalid_argument (a ValueError) saying what `what` takes: pybind11's
+// own cast_error would reach Python as a RuntimeError without the argument's name.
+template <class T>
+T cast_as(const py::handle& value, const std::string& what) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    std::string given = py::repr(value).cast<std::string>();
+    if (given.size() > 60) given = given.substr(0, 57) + "...";
+    throw std::invalid_argument(what + " (got " + given + ")");
+  }
+}
+
 // "(4, 2)", as NumPy prints a shape.
 std::string shape_text(const FloatArray& array) {
   std::string text = "(";
@@ -64,17 +77,24 @@ FloatArray rows_of(const Eigen::Matrix3Xf& columns) {
   return rows_of(Eigen::MatrixXf(columns));
 }
 
-PointCloud cloud_of(const FloatArray& points, const py::object& normals) {
+// The points of a cloud: n × 3, at least one, every coordinate finite.
+PointCloud points_of(const FloatArray& points) {
   PointCloud cloud;
   cloud.points = matrix3x(points, "points");
   if (cloud.empty()) throw std::invalid_argument("points: the cloud is empty");
   if (!cloud.points.allFinite())
     throw std::invalid_argument("points: every coordinate must be finite (drop NaN points first)");
+  return cloud;
+}
+
+PointCloud cloud_of(const FloatArray& points, const py::object& normals) {
+  PointCloud cloud = points_of(points);
   if (normals.is_none()) {
     estimate_normals(cloud);  // as the server does for a cloud submitted without normals
     return cloud;
   }
-  cloud.normals = matrix3x(normals.cast<FloatArray>(), "normals");
+  cloud.normals =
+      matrix3x(cast_as<FloatArray>(normals, "normals must be an n × 3 array"), "normals");
   if (cloud.normals.cols() != cloud.points.cols())
     throw std::invalid_argument("normals: " + std::to_string(cloud.normals.cols()) + " rows for " +
                                 std::to_string(cloud.size()) + " points");
@@ -87,7 +107,7 @@ PointCloud cloud_of(const FloatArray& points, const py::object& normals) {
 double stated_value(const ParamInfo& field, const py::handle& value, const std::string& name) {
   if (py::isinstance<py::str>(value)) return parse_stated(field, value.cast<std::string>(), name);
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? 1.0 : 0.0;
-  return value.cast<double>();
+  return cast_as<double>(value, name + " takes a number");
 }
 
 // The preset, then every DCH field named in `params` (the server's rule: a baseline takes only
@@ -114,7 +134,7 @@ DescriptorParams descriptor_params(const std::string& method_name, const std::st
       set_value(out.dch, *field, stated_value(*field, value, name));
       continue;
     }
-    const auto parts = value.cast<std::vector<double>>();
+    const auto parts = cast_as<std::vector<double>>(value, name + " takes a list of numbers");
     if (parts.size() != static_cast<std::size_t>(field->components))
       throw std::invalid_argument(name + " takes " + std::to_string(field->components) +
                                   " numbers");
@@ -134,7 +154,8 @@ std::vector<DescriptorQuery> queries_of(const PointCloud& cloud, const py::objec
     points.resize(cloud.size());
     for (std::size_t i = 0; i < points.size(); ++i) points[i] = static_cast<std::uint32_t>(i);
   } else {
-    for (const long long i : indices.cast<std::vector<long long>>()) {
+    for (const long long i :
+         cast_as<std::vector<long long>>(indices, "indices must be a list of whole numbers")) {
       if (i < 0 || static_cast<std::size_t>(i) >= cloud.size())
         throw std::invalid_argument("index " + std::to_string(i) + " is outside the cloud's " +
                                     std::to_string(cloud.size()) + " points");
@@ -142,12 +163,16 @@ std::vector<DescriptorQuery> queries_of(const PointCloud& cloud, const py::objec
     }
   }
   if (angles_deg.empty()) throw std::invalid_argument("angles_deg: give at least one angle");
+  for (const double angle : angles_deg)
+    if (!std::isfinite(angle) || std::abs(angle) > 360.0)
+      throw std::invalid_argument("angles_deg must be finite and in -360…360");
   Eigen::Matrix3Xf axes;
   if (effector) {
     if (effector_axes.is_none())
       throw std::invalid_argument(
           "frame effector needs effector_axes: the gripper's Z axis for each point (n × 3)");
-    axes = matrix3x(effector_axes.cast<FloatArray>(), "effector_axes");
+    axes = matrix3x(cast_as<FloatArray>(effector_axes, "effector_axes must be an n × 3 array"),
+                    "effector_axes");
     if (axes.cols() != static_cast<Eigen::Index>(points.size()))
       throw std::invalid_argument("effector_axes: one axis per point, got " +
                                   std::to_string(axes.cols()) + " for " +
@@ -157,8 +182,6 @@ std::vector<DescriptorQuery> queries_of(const PointCloud& cloud, const py::objec
   queries.reserve(points.size() * angles_deg.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     for (const double angle : angles_deg) {
-      if (!std::isfinite(angle) || std::abs(angle) > 360.0)
-        throw std::invalid_argument("angles_deg must be finite and in -360…360");
       DescriptorQuery q{points[i], static_cast<float>(angle * kRadiansPerDegree), {}};
       if (effector) q.effector_axis = axes.col(static_cast<Eigen::Index>(i));
       queries.push_back(q);
@@ -187,10 +210,9 @@ py::tuple descriptors(const FloatArray& points, const py::object& normals,
 
 FloatArray normals_of(const FloatArray& points, int k_neighbours, float radius_m,
                       const py::object& viewpoint, int threads) {
-  PointCloud cloud;
-  cloud.points = matrix3x(points, "points");
+  PointCloud cloud = points_of(points);
   if (!viewpoint.is_none()) {
-    const auto v = viewpoint.cast<std::vector<float>>();
+    const auto v = cast_as<std::vector<float>>(viewpoint, "viewpoint takes x, y, z");
     if (v.size() != 3) throw std::invalid_argument("viewpoint takes x, y, z");
     cloud.sensor_origin = Eigen::Vector3f(v[0], v[1], v[2]);
   }

@@ -34,6 +34,7 @@ struct BenchmarkCommandOptions {
 proto::BenchmarkRequest request_of_flags(const BenchmarkCommandOptions& o) {
   nlohmann::json params = o.request_flags.given();
   params["physics"] = o.physics.overrides(physics_fields());
+  print_physics_notes(o.physics);
   return proto::checked_request(proto::benchmark_request_table(), params, "benchmark");
 }
 

@@ -150,6 +150,7 @@ proto::ExperimentRequest request_of_flags(const ExperimentCommandOptions& o) {
     if (o.smooth_radius_m > 0.0) params["smoothing"]["radius_m"] = o.smooth_radius_m;
   }
   params["physics"] = o.physics.overrides(physics_fields());
+  print_physics_notes(o.physics);
   return proto::checked_request(proto::experiment_request_table(), params, "experiment");
 }
 

@@ -2,6 +2,10 @@
 #include "server/commands/param_flags.h"
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "physics/simulation/physics_params.h"
+#include "server/experiment/experiment_setup.h"
 
 namespace graspd::commands {
 
@@ -71,6 +75,11 @@ std::vector<double> ParamFlags::parse(const ParamInfo& info, const std::string& 
   std::vector<double> stated;
   for (const std::string& part : parts) stated.push_back(parse_stated(info, part, flag_name(info)));
   return stated;
+}
+
+void print_physics_notes(const ParamFlags& physics_flags) {
+  for (const std::string& note : physics_override_notes(physics_flags.overrides(physics_fields())))
+    std::fprintf(stderr, "note: %s\n", note.c_str());
 }
 
 }  // namespace graspd::commands

@@ -20,6 +20,12 @@ class Option;
 
 namespace graspd::commands {
 
+class ParamFlags;
+
+// The physics flags given that change no outcome (physics_override_notes), as "note: …" lines
+// on stderr, before a run.
+void print_physics_notes(const ParamFlags& physics_flags);
+
 class ParamFlags {
  public:
   // One option for `info`, named flag_name(info) and any `aliases` ("--radius"), in `group`

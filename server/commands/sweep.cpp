@@ -191,16 +191,6 @@ void print_plan(const std::string& angle_set, const SweepPlan& plan) {
   std::cerr << '\n';
 }
 
-// The physics flags given that change no outcome under the sweep's own parameters (the
-// paper's sweeps judge by grasp_fix), said before the sweep runs.
-void print_physics_notes(const ParamFlags& flags, const PhysicsParams& physics) {
-  std::vector<std::string> given;
-  for (const PhysicsField& f : physics_fields())
-    if (flags.given(f.name)) given.push_back(f.name);
-  for (const std::string& note : inert_physics_notes(physics, given))
-    std::fprintf(stderr, "note: %s\n", note.c_str());
-}
-
 // An attempt that got as far as the shake: a success or a drop during it, the object never
 // fixed to the palm.
 bool reached_shake(const GraspRecord& r) {
@@ -233,7 +223,7 @@ int run_sweep_command(const SweepOptions& o) {
     job.config.camera.noise.enabled = o.noise;
     job.config.camera.noise.seed = o.seed;
     o.physics.apply(physics_fields(), job.config.physics);
-    if (&job == &jobs.front()) print_physics_notes(o.physics, job.config.physics);
+    if (&job == &jobs.front()) print_physics_notes(o.physics);
     const auto planning_start = std::chrono::steady_clock::now();
     // The paper's angle sets share their poses and grasp points: plan them once.
     const bool replan = &job == &jobs.front() || !(o.paper || o.scaled);

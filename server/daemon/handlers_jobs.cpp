@@ -4,11 +4,10 @@
 // job.progress notification its subscribers are sent.
 #include <spdlog/spdlog.h>
 
-#include "physics/simulation/physics_params.h"
 #include "proto/jsonrpc.h"
 #include "server/daemon/dispatcher.h"
 #include "server/daemon/stored_models.h"
-#include "server/experiment/param_json.h"
+#include "server/experiment/experiment_setup.h"
 
 namespace graspd::server {
 namespace {
@@ -86,23 +85,6 @@ json job_outcome(Services& s, const std::string& id, JobKind kind) {
   return record;
 }
 
-// What a request's physics overrides cannot change (inert_physics_notes) under the defaults
-// every job starts from (the paper's protocol, grasp_fix included). Bad overrides get none
-// here: the job refuses them.
-std::vector<std::string> physics_warnings(const json& params) {
-  const auto it = params.find("physics");
-  if (it == params.end() || !it->is_object() || it->empty()) return {};
-  PhysicsParams physics;
-  try {
-    apply_overrides(physics_fields(), *it, physics);
-  } catch (const std::exception&) {
-    return {};
-  }
-  std::vector<std::string> given;
-  for (const auto& item : it->items()) given.push_back(item.key());
-  return inert_physics_notes(physics, given);
-}
-
 }  // namespace
 
 void add_job_handlers(HandlerTable& table, Services& s) {
@@ -125,7 +107,9 @@ void add_job_handlers(HandlerTable& table, Services& s) {
       json answer = {{"job", submitted.job},
                      {"state", to_string(submitted.state)},
                      {"created", submitted.created}};
-      if (auto warnings = physics_warnings(params); !warnings.empty())
+      // Physics overrides that change no outcome (experiment_setup.h).
+      if (auto warnings = physics_override_notes(params.value("physics", json::object()));
+          !warnings.empty())
         answer["warnings"] = std::move(warnings);
       return answer;
     };

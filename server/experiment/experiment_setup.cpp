@@ -126,6 +126,19 @@ PaperSweepOptions paper_sweep_options(const proto::SweepRequest& request,
   return options;
 }
 
+std::vector<std::string> physics_override_notes(const nlohmann::json& overrides) {
+  if (!overrides.is_object() || overrides.empty()) return {};
+  PhysicsParams physics;
+  try {
+    apply_overrides(physics_fields(), overrides, physics);
+  } catch (const std::exception&) {
+    return {};
+  }
+  std::vector<std::string> given;
+  for (const auto& item : overrides.items()) given.push_back(item.key());
+  return inert_physics_notes(physics, given);
+}
+
 void configure_sweeps(std::vector<PaperSweep>& sweeps, const proto::SweepRequest& request) {
   if (!request.physics.is_object())
     throw std::invalid_argument("'physics' must be an object of parameter overrides");

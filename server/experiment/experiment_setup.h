@@ -70,4 +70,9 @@ PaperSweep four_roll_paper_sweep(const proto::SweepRequest& request, const std::
 // parameter or out of its range.
 void configure_sweeps(std::vector<PaperSweep>& sweeps, const proto::SweepRequest& request);
 
+// inert_physics_notes (physics_params.h) for a request's `physics` overrides, by the physics
+// table's names, on the defaults every sweep, experiment and benchmark starts from. None for
+// overrides that do not apply (the run itself refuses those, with the reason).
+std::vector<std::string> physics_override_notes(const nlohmann::json& overrides);
+
 }  // namespace graspd

@@ -109,7 +109,7 @@ BrowserResult run_chromium(const std::vector<std::string>& extra, const std::str
 }  // namespace
 
 BrowserResult screenshot(const std::string& file, const std::string& png, int width, int height,
-                         double timeout_s, int budget_ms) {
+                         int budget_ms, double timeout_s) {
   BrowserResult result =
       run_chromium({"--screenshot=" + fs::absolute(png).string(),
                     "--window-size=" + std::to_string(width) + "," + std::to_string(height),

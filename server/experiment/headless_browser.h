@@ -23,7 +23,7 @@ struct BrowserResult {
 // Screenshots `file` (a local path) at width × height pixels into `png`, after up to
 // `budget_ms` of virtual time for its scripts.
 BrowserResult screenshot(const std::string& file, const std::string& png, int width, int height,
-                         double timeout_s = 60.0, int budget_ms = 5000);
+                         int budget_ms = 5000, double timeout_s = 60.0);
 
 // Loads `file`, lets its scripts run for up to `budget_ms` of virtual time, returns the DOM.
 BrowserResult dump_dom(const std::string& file, int budget_ms = 8000, double timeout_s = 60.0);

@@ -64,7 +64,7 @@ window.addEventListener('error', e => { status.textContent = 'error: ' + e.messa
   const camera = new THREE.PerspectiveCamera(40, view.clientWidth / view.clientHeight, 0.01, 20);
   const world = new THREE.Scene();
   world.background = new THREE.Color(0xffffff);
-  const colours = {s: 0x1a9641, f: 0xd7191c, u: 0x999999, k: 0x222222};
+  const colours = {s: 0x1a9641, f: 0xd7191c, u: 0x999999, k: 0x222222, bar: 0xe07000};
   const posePick = document.getElementById('pose'), setPick = document.getElementById('set');
   scene.clouds.forEach((c, i) => posePick.add(new Option(c.object + ' ' + c.pose, i)));
   // report.html#object=hammer&pose=upright&set=model:dch selects what is shown (a headless
@@ -98,9 +98,9 @@ window.addEventListener('error', e => { status.textContent = 'error: ' + e.messa
     const shown = scene.attempts.filter(a => a.cloud === Number(posePick.value) &&
                                              (setPick.value === 'all' || a.set === setPick.value));
     // A few grasps (a planner's picks) are drawn as grippers; many as one approach line per
-    // grasp point with a fan of its rolls (each a bar across the closing direction, coloured by
+    // grasp point with a fan of its rolls (each a bar along the direction the fingers close, coloured by
     // its outcome), so that the rolls at one point do not tangle.
-    const lines = {s: [], f: [], u: [], k: []};
+    const lines = {s: [], f: [], u: [], k: [], bar: []};
     const points = new Map();
     const grippers = shown.length <= 12;
     for (const a of shown) {
@@ -125,7 +125,7 @@ window.addEventListener('error', e => { status.textContent = 'error: ' + e.messa
     const box = new THREE.Box3().setFromBufferAttribute(geometry.getAttribute('position'));
     const o = box.min.clone(), bar = o.clone().add(new THREE.Vector3(0.05, 0, 0));
     const tick = new THREE.Vector3(0, 0, 0.005);
-    lines.k.push(o, bar, o.clone().sub(tick), o.clone().add(tick), bar.clone().sub(tick),
+    lines.bar.push(o, bar, o.clone().sub(tick), o.clone().add(tick), bar.clone().sub(tick),
                  bar.clone().add(tick));
     for (const c of Object.keys(lines)) {
       if (!lines[c].length) continue;
@@ -259,7 +259,7 @@ std::string scene_view_html(const std::vector<SceneCloud>& clouds,
     html << "<option value=\"" << escape_html(group) << "\">" << escape_html(group) << "</option>";
   html << "</select> <span class=\"key\"><span style=\"background:#1a9641\"></span>success"
           "<span style=\"background:#d7191c\"></span>failed<span style=\"background:#999\">"
-          "</span>unfeasible</span>; the black bar is 5 cm — drag to turn, wheel to zoom. "
+          "</span>unfeasible</span>; the orange bar is 5 cm — drag to turn, wheel to zoom. "
           "<b id=\"status\">loading"
           "</b></p><div id=\"view\" data-why=\""
        << escape_html(why_not) << "\"></div>\n<script type=\"application/json\" id=\"scene-data\">"

@@ -81,19 +81,25 @@ TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
     block.nx[k] = coord(rng), block.ny[k] = coord(rng), block.nz[k] = coord(rng);
   }
   block.size = m;
-  dch_kernel::Neighbourhood fast, portable;
+  dch_kernel::Neighbourhood fast, avx2, portable;
   const Eigen::Vector3f p(0.01f, -0.02f, 0.0f);
   dch_kernel::collect_neighbours(block, p, 0.03f * 0.03f, fast);
   dch_kernel::collect_neighbours_portable(block, p, 0.03f * 0.03f, portable);
-  ASSERT_EQ(fast.size, portable.size);
-  ASSERT_GT(fast.size, 10u);
-  for (std::size_t i = 0; i < fast.size; ++i) {
-    ASSERT_EQ(fast.dx[i], portable.dx[i]);
-    ASSERT_EQ(fast.dy[i], portable.dy[i]);
-    ASSERT_EQ(fast.dz[i], portable.dz[i]);
-    ASSERT_EQ(fast.qnx[i], portable.qnx[i]);
-    ASSERT_EQ(fast.qny[i], portable.qny[i]);
-    ASSERT_EQ(fast.qnz[i], portable.qnz[i]);
+  ASSERT_GT(portable.size, 10u);
+  // The path collect_neighbours takes (AVX-512 where there is one), and the AVX2 path itself.
+  std::vector<const dch_kernel::Neighbourhood*> vector_paths = {&fast};
+  if (dch_kernel::collect_neighbours_avx2(block, p, 0.03f * 0.03f, avx2))
+    vector_paths.push_back(&avx2);
+  for (const dch_kernel::Neighbourhood* path : vector_paths) {
+    ASSERT_EQ(path->size, portable.size);
+    for (std::size_t i = 0; i < portable.size; ++i) {
+      ASSERT_EQ(path->dx[i], portable.dx[i]);
+      ASSERT_EQ(path->dy[i], portable.dy[i]);
+      ASSERT_EQ(path->dz[i], portable.dz[i]);
+      ASSERT_EQ(path->qnx[i], portable.qnx[i]);
+      ASSERT_EQ(path->qny[i], portable.qny[i]);
+      ASSERT_EQ(path->qnz[i], portable.qnz[i]);
+    }
   }
 }
 

@@ -99,7 +99,7 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
   // The ROC plots shade DCH's band and the best other row's.
   EXPECT_NE(graspd::test::file_text(dir / "roc_4to4.svg").find("fill-opacity"), std::string::npos);
   const std::string shot = std::string(GRASPD_TEST_OUTPUT_DIR) + "/report_screenshot.png";
-  EXPECT_TRUE(graspd::screenshot((dir / "report.html").string(), shot, 1300, 1000, 60.0, 1000).ok);
+  EXPECT_TRUE(graspd::screenshot((dir / "report.html").string(), shot, 1300, 1000, 1000).ok);
   fs::remove_all(dir);
   fs::remove_all(again);
 }

@@ -14,6 +14,7 @@ the project's. Archive entries carry a fixed date, so a build is byte-identical 
 """
 
 import base64
+import gzip
 import hashlib
 import io
 import os
@@ -131,18 +132,45 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     return _write_wheel(wheel_directory, {path: _read(path) for path in _package_files()})
 
 
+# The editable install's finder: `graspd` from this folder's graspd/, and nothing else of it
+# (a .pth naming the folder itself would make tests/, examples/ and build_backend/ importable).
+_EDITABLE_FINDER = '''"""graspd-client installed editable: imports graspd from %(package)r."""
+import importlib.machinery
+import sys
+
+
+class _GraspdFinder:
+    @classmethod
+    def find_spec(cls, name, path=None, target=None):
+        if name != "graspd":
+            return None
+        return importlib.machinery.PathFinder.find_spec(name, [%(root)r])
+
+
+sys.meta_path.append(_GraspdFinder)
+'''
+
+
 def build_editable(wheel_directory, config_settings=None, metadata_directory=None):
     # The package is imported from this folder: edits to graspd/*.py apply without reinstalling.
-    pth = {DIST + ".pth": (ROOT + "\n").encode("utf-8")}
-    return _write_wheel(wheel_directory, pth)
+    finder = _EDITABLE_FINDER % {"package": os.path.join(ROOT, PACKAGE), "root": ROOT}
+    files = {
+        "_graspd_client_editable.py": finder.encode("utf-8"),
+        DIST + "_editable.pth": b"import _graspd_client_editable\n",
+    }
+    return _write_wheel(wheel_directory, files)
 
 
 def build_sdist(sdist_directory, config_settings=None):
     base = "%s-%s" % (DIST, _version())
     members = ["pyproject.toml", "README.md", "build_backend/graspd_build.py"] + _package_files()
-    members += sorted("examples/" + n for n in os.listdir(os.path.join(ROOT, "examples")))
+    members += sorted("examples/" + n for n in os.listdir(os.path.join(ROOT, "examples"))
+                      if n.endswith(".py"))
     name = base + ".tar.gz"
-    with tarfile.open(os.path.join(sdist_directory, name), "w:gz", format=tarfile.PAX_FORMAT) as tar:
+    # gzip's header carries a time too: fixed, so that the archive is the same bytes every time.
+    with open(os.path.join(sdist_directory, name), "wb") as raw, \
+            gzip.GzipFile(fileobj=raw, mode="wb", mtime=1577836800) as packed, \
+            tarfile.open(fileobj=packed, mode="w", format=tarfile.PAX_FORMAT) as tar:
         files = [("PKG-INFO", _metadata().encode("utf-8"))]
         files += [(m, _read(m)) for m in members]
         for member, data in files:

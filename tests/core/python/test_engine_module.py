@@ -123,6 +123,9 @@ class EngineOnItsOwn(unittest.TestCase):
             (dict(points=self.points, normals=self.normals * 3), "non-unit"),
             (dict(points=self.points, angles_deg=[400]), "-360"),
             (dict(points=self.points, frame="effector", indices=[1]), "effector_axes"),
+            (dict(points=self.points, indices=[1.5]), "whole numbers (got [1.5])"),
+            (dict(points=self.points, band_count=[1, 2]), "band_count takes a number"),
+            (dict(points=self.points, indices=[], angles_deg=[720]), "-360"),
         ]
         before = self.points.copy()
         for kwargs, message in cases:
@@ -132,6 +135,9 @@ class EngineOnItsOwn(unittest.TestCase):
                     engine.descriptors(points, **kwargs)
                 self.assertIn(message, str(e.exception))
         self.assertEqual(before.tobytes(), self.points.tobytes())
+        with self.assertRaises(ValueError) as e:
+            engine.estimate_normals(np.array([[np.nan, 0, 0], [1, 1, 1], [0, 0, 1]]))
+        self.assertIn("finite", str(e.exception))
 
 
 if __name__ == "__main__":

@@ -5,8 +5,13 @@ if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
-find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+find_package(Python COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT Python_Development.Module_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "graspd_engine (the Python module) needs Python's headers and pybind11: "
+    "install python3-dev and pybind11-dev (setup.sh does), or configure with "
+    "-DGRASPD_PYTHON_MODULE=OFF")
+endif()
 # NO_EXTRAS: no link-time optimisation (the engine is graspd_core, already optimised; LTO only
 # slowed the link and printed lto-wrapper notes).
 pybind11_add_module(graspd_engine NO_EXTRAS engine_module.cpp)

@@ -5,11 +5,36 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace graspd {
 namespace {
 constexpr int kAxisBits = 21;
 constexpr std::int64_t kAxisLimit = std::int64_t{1} << kAxisBits;
+
+struct Entry {
+  std::uint64_t key;
+  std::uint32_t index;
+};
+
+// Sorts by key with equal keys in their input order (increasing index): a stable LSD radix
+// sort, 11 bits per pass, a pass skipped when every key has the same digit there. The order is
+// the one a comparison sort by (key, index) gives, several times faster on a frame.
+void sort_by_key(std::vector<Entry>& entries) {
+  constexpr int kDigitBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
+  std::vector<Entry> buffer(entries.size());
+  std::vector<std::size_t> start(kBuckets);
+  for (int shift = 0; shift < 64; shift += kDigitBits) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const Entry& e : entries) ++start[(e.key >> shift) & (kBuckets - 1)];
+    if (std::find(start.begin(), start.end(), entries.size()) != start.end()) continue;
+    std::size_t sum = 0;
+    for (std::size_t& s : start) sum += std::exchange(s, sum);
+    for (const Entry& e : entries) buffer[start[(e.key >> shift) & (kBuckets - 1)]++] = e;
+    entries.swap(buffer);
+  }
+}
 }  // namespace
 
 std::uint64_t RadiusGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -45,20 +70,13 @@ RadiusGrid::RadiusGrid(const Eigen::Matrix3Xf& points, float cell_size_m)
                                     " m is too small for a cloud " + std::to_string(extent[a]) +
                                     " m across");
   }
-  // Sorting (key, index) pairs directly is several times faster than an indirect sort by key;
-  // the index tiebreak keeps points in increasing order within a cell.
-  struct Entry {
-    std::uint64_t key;
-    std::uint32_t index;
-  };
+  // Points in increasing order within a cell.
   std::vector<Entry> entries(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const auto c = coords_of(points.col(i));
     entries[i] = {pack(c[0], c[1], c[2]), i};
   }
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    return a.key != b.key ? a.key < b.key : a.index < b.index;
-  });
+  sort_by_key(entries);
   order_.resize(n);
   point_cell_.resize(n);
   for (std::uint32_t k = 0; k < n;) {

@@ -177,7 +177,7 @@ const RequestTable<ExperimentRequest>& experiment_request_table() {
       request_field<&R::leave_one_out>(
           object_list_spec("leave_one_out",
                            "instead of train and test: each held out in turn, trained on the "
-                           "others (graspd experiment only, not yet a server job)")),
+                           "others, per object and pooled")),
       request_field<&R::rest_poses>(rest_poses_spec()),
       request_field<&R::seed>(seed_spec("sampling, noise, folds and bootstrap seed")),
       request_field<&R::noise>(param("noise", T::boolean, "sense with depth noise")),

@@ -1,4 +1,5 @@
-// experiment_job.cpp — a sweep job's attempts, then a learning task over their records.
+// experiment_job.cpp — a sweep job's attempts, then a learning task over their records: the
+// four experiments, or with `leave_one_out` every object held out in turn (leave_one_out.h).
 #include "server/daemon/experiment_job.h"
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "server/experiment/experiment_report.h"
 #include "server/experiment/experiment_setup.h"
 #include "server/experiment/grasp_record_json.h"
+#include "server/experiment/leave_one_out.h"
 
 namespace graspd::server {
 namespace {
@@ -76,10 +78,11 @@ class ExperimentWork : public JobWork {
   struct Learned {
     ExperimentRun run;
     std::unique_ptr<ExperimentCache> features;
+    std::optional<LeaveOneOutResult> leave_one_out;  // with request.leave_one_out
   };
 
   Learned learn() {
-    Learned out{settings, std::make_unique<ExperimentCache>(threads, &stop_requested)};
+    Learned out{settings, std::make_unique<ExperimentCache>(threads, &stop_requested), {}};
     ExperimentRun& run = out.run;
     {
       std::lock_guard lock(mutex_);
@@ -98,6 +101,12 @@ class ExperimentWork : public JobWork {
       }
     }
     run.physics = run.data.front().plan.physics;
+    if (!request.leave_one_out.empty()) {
+      out.leave_one_out = run_leave_one_out(run.data, paper_experiments(), run.options,
+                                            run.options.train_objects, *out.features);
+      run.results = out.leave_one_out->pooled;  // results.json's experiments are the pooled ones
+      return out;
+    }
     run.results = run_experiments(run.data, paper_experiments(), run.options, *out.features);
     return out;
   }
@@ -107,15 +116,27 @@ class ExperimentWork : public JobWork {
     const std::string folder = publish_report(
         data_dir, job_, report_name, !named_by_client,
         [&](const ConfinedDir& dir) {
-          written = write_experiment_report(learned.run, *learned.features, dir);
+          if (learned.leave_one_out)  // no models: each fold trained its own
+            written.notes = write_leave_one_out_report(learned.run, *learned.leave_one_out, dir);
+          else
+            written = write_experiment_report(learned.run, *learned.features, dir);
         },
         [&] { throw_if_stopped(&stop_requested); });
     json models = json::array(), digests = json::object();
+    json results = experiment_results_json(learned.run);
+    if (learned.leave_one_out) {
+      results["leave_one_out"] = leave_one_out_json(*learned.leave_one_out);
+      return {{"results", results},
+              {"report_dir", "reports/" + folder},
+              {"models", models},
+              {"model_sha256", digests},
+              {"notes", written.notes}};
+    }
     for (const std::string& model : model_names(learned.run)) {
       models.push_back(model);
       digests[model] = written.model_sha256.at(model);
     }
-    return {{"results", experiment_results_json(learned.run)},
+    return {{"results", results},
             {"report_dir", "reports/" + folder},
             {"models", models},
             {"model_sha256", digests},
@@ -132,7 +153,8 @@ class ExperimentWork : public JobWork {
 }  // namespace
 
 std::string default_report_name(const std::string& job, const proto::ExperimentRequest& request) {
-  return job + "-" + to_string(paper_configuration(request.scaled)) + "-seed" +
+  return job + "-" + to_string(paper_configuration(request.scaled)) +
+         (request.leave_one_out.empty() ? "" : "-leave-one-out") + "-seed" +
          std::to_string(request.seed);
 }
 
@@ -142,11 +164,9 @@ std::unique_ptr<JobWork> make_experiment_job(const json& params, const ObjectReg
   try {
     work->request = proto::request_from_json(proto::experiment_request_table(), params);
     work->threads = pool.workers();
-    if (!work->request.leave_one_out.empty())
-      throw std::invalid_argument(
-          "'leave_one_out' is not served yet: run `graspd experiment --leave-one-out` instead");
     check_object_names(work->request.train);
     check_object_names(work->request.test);
+    check_object_names(work->request.leave_one_out);
     work->settings =
         experiment_settings(work->request, work->threads, registry.context().objects_dir);
   } catch (const std::invalid_argument& e) {

@@ -266,8 +266,16 @@ TEST(ExperimentJob, WrongRequestsGetClearErrors) {
         << outside;
   EXPECT_NE(error_of("experiment.start", {{"train", {"can"}}}).find("go together"),
             std::string::npos);
-  EXPECT_NE(error_of("experiment.start", {{"leave_one_out", {"ycb"}}}).find("not served yet"),
+  EXPECT_NE(error_of("experiment.start", {{"leave_one_out", {"ycb/YcbPear"}}})
+                .find("at least two objects"),
             std::string::npos);
+  EXPECT_NE(error_of("experiment.start", {{"leave_one_out", {"../x", "can"}}})
+                .find("a path inside the objects folder"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("experiment.start", {{"leave_one_out", {"can", "drill"}}, {"test", {"hammer"}}})
+          .find("replaces"),
+      std::string::npos);
   EXPECT_NE(error_of("experiment.start", {{"train", {"ycb"}}, {"test", {"ycb/YcbPear"}}})
                 .find("must be unseen"),
             std::string::npos);
@@ -306,6 +314,38 @@ TEST(ExperimentJob, AnObjectSetFromTheObjectsFolderTrainsAndAnUnseenObjectTests)
   }
   EXPECT_GT(results["experiments"][0]["descriptors"]["dch"]["n_test"].get<int>(), 0);
   EXPECT_NE(server.log().find("YcbPottedMeatCan: "), std::string::npos) << "resting poses logged";
+}
+
+// Leave one out as a job: the report folder and results are the command line's, byte for byte.
+TEST(ExperimentJob, LeaveOneOutAsAJobGivesTheInProcessResults) {
+  const std::string dir = make_temp_dir("experiment_job_loo");
+  ServerProcess server(dir, {"--workers", "2"});
+  auto c = server.connect();
+  const json objects = {"ycb/YcbFoamBrick", "ycb/YcbGelatinBox", "ycb/YcbPottedMeatCan"};
+  const std::string job = c.call("experiment.start", {{"leave_one_out", objects},
+                                                      {"rest_poses", 2},
+                                                      {"rows", {"dch", "roll"}},
+                                                      {"folds", 3},
+                                                      {"bootstrap", 50}})["job"];
+  const json status = wait_for_job(c, job);
+  ASSERT_EQ(status["state"], "succeeded") << status.dump();
+  const json outcome = c.call("experiment.results", {{"job", job}});
+  EXPECT_EQ(outcome["report_dir"], "reports/" + job + "-paper-leave-one-out-seed1");
+  EXPECT_TRUE(outcome["models"].empty());  // every fold trained its own
+  ASSERT_EQ(outcome["results"]["leave_one_out"]["objects"].size(), 3u);
+  const std::string local = dir + "_local";
+  const auto [code, out] = run_command(
+      std::string(GRASPD_BINARY) +
+      " experiment --leave-one-out ycb/YcbFoamBrick,ycb/YcbGelatinBox,ycb/YcbPottedMeatCan"
+      " --rest-poses 2 --rows dch,roll --folds 3 --bootstrap 50 --out " +
+      local + " 2>/dev/null");
+  ASSERT_EQ(code, 0) << out;
+  const fs::path report = fs::path(dir) / outcome["report_dir"].get<std::string>();
+  const std::string served = test::file_text(report / "results.json");
+  EXPECT_EQ(served, test::file_text(fs::path(local) / "results.json"));
+  EXPECT_EQ(json::parse(served), outcome["results"]);
+  EXPECT_EQ(test::file_text(report / "report.md"), test::file_text(fs::path(local) / "report.md"));
+  fs::remove_all(local);
 }
 
 }  // namespace

@@ -61,4 +61,61 @@ std::string benchmark_table(const nlohmann::json& results) {
   return out;
 }
 
+namespace {
+
+std::string tally_text(const nlohmann::json& t) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%zu/%zu, %.2f-%.2f", t["top_successes"].get<std::size_t>(),
+                t["n_poses"].get<std::size_t>(), t["success_at_1_ci"][0].get<double>(),
+                t["success_at_1_ci"][1].get<double>());
+  return text;
+}
+
+// Which model planners' success@1 intervals lie wholly above `baseline`'s, in words.
+std::string above(const nlohmann::json& planners, const std::string& baseline) {
+  const double top = planners[baseline]["success_at_1_ci"][1].get<double>();
+  std::vector<std::string> names;
+  for (const auto& [name, t] : planners.items())
+    if (name != "random" && name != "antipodal" && t["success_at_1_ci"][0].get<double>() > top)
+      names.push_back(name);
+  const std::string theirs = baseline + "'s (" + tally_text(planners[baseline]) + ")";
+  if (names.empty()) return "no model's interval lies above " + theirs;
+  std::string listed;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    listed += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  return listed + (names.size() == 1 ? "'s interval lies" : "'s intervals lie") + " above " +
+         theirs;
+}
+
+}  // namespace
+
+BenchmarkAnswer benchmark_answer(const nlohmann::json& results) {
+  const nlohmann::json& planners = results["planners"];
+  if (!planners.contains("random") && !planners.contains("antipodal")) return {};
+  std::string objects;
+  for (const nlohmann::json& o : results["test_objects"])
+    objects += (objects.empty() ? "" : ", ") + o.get<std::string>();
+  BenchmarkAnswer a;
+  a.question = "on " + std::to_string(results["poses"].size()) + " resting poses of " + objects +
+               ", objects the models never saw, does a model planner's top pick succeed more "
+               "often than random or antipodal picking?";
+  // The most successful top pick; of equal ones the first by name.
+  std::string best;
+  for (const auto& [name, t] : planners.items())
+    if (best.empty() ||
+        t["top_successes"].get<std::size_t>() > planners[best]["top_successes"].get<std::size_t>())
+      best = name;
+  a.answer = best + "'s top pick succeeds most often (" + tally_text(planners[best]) + ")";
+  for (const char* baseline : {"random", "antipodal"})
+    if (planners.contains(baseline)) a.answer += "; " + above(planners, baseline);
+  a.answer += ". Best candidate (the bound): " + tally_text(results["upper_bound"]) + ".";
+  return a;
+}
+
+std::string benchmark_answer_text(const nlohmann::json& results) {
+  const BenchmarkAnswer a = benchmark_answer(results);
+  if (a.answer.empty()) return "";
+  return "Question: " + a.question + "\nAnswer: " + a.answer + "\n";
+}
+
 }  // namespace graspd::proto

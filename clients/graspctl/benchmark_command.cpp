@@ -46,6 +46,8 @@ void add_benchmark_command(CLI::App& app, const Options& o, Action& action) {
       const json outcome = client->call("benchmark.results", {{"job", job}});
       emit(o, outcome, [&](const json& r) {
         std::printf("%s", proto::benchmark_table(r["results"]).c_str());
+        if (const std::string a = proto::benchmark_answer_text(r["results"]); !a.empty())
+          std::printf("\n%s", a.c_str());
         std::printf("report in DATA_DIR/%s\n", r.value("report_dir", "").c_str());
         for (const json& note : r.value("notes", json::array()))
           std::printf("note: %s\n", note.get<std::string>().c_str());

@@ -56,7 +56,10 @@ int run_benchmark_command(const BenchmarkCommandOptions& o) {
     std::cerr << "trained on " << result.training_executed << " executed attempts ("
               << result.training_attempts << " planned) in " << result.training_s << " s\n";
   std::cerr << "test poses planned and every candidate executed in " << result.test_s << " s\n";
-  std::cout << proto::benchmark_table(benchmark_json(result));
+  const nlohmann::json results = benchmark_json(result);
+  std::cout << proto::benchmark_table(results);
+  if (const std::string answer = proto::benchmark_answer_text(results); !answer.empty())
+    std::cout << '\n' << answer;
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     write_benchmark_report(result, ConfinedDir::open_root(o.out, o.out));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "proto/benchmark_table.h"
 #include "server/experiment/grasp_planners.h"
 #include "server/experiment/report_html.h"
 
@@ -120,7 +121,11 @@ nlohmann::json benchmark_json(const BenchmarkResult& result) {
 std::string benchmark_markdown(const BenchmarkResult& result) {
   std::ostringstream md;
   const int k = result.request.top_k;
-  md << "# graspd closed-loop benchmark\n\n" << summary_text(result) << "\n\n";
+  md << "# graspd closed-loop benchmark\n\n";
+  if (const proto::BenchmarkAnswer a = proto::benchmark_answer(benchmark_json(result));
+      !a.answer.empty())
+    md << "**Question:** " << a.question << "\n\n**Answer:** " << a.answer << "\n\n";
+  md << summary_text(result) << "\n\n";
   md << "success@1: the top pick of each pose succeeded; success@" << k << ": each of the " << k
      << " picks (n = poses × " << k
      << "), unfeasible picks counted as failures. Wilson 95% intervals in parentheses. "
@@ -179,8 +184,12 @@ std::string benchmark_html(const BenchmarkResult& result) {
   }
   const int k = result.request.top_k;
   std::ostringstream html;
-  html << report_page_start("graspd benchmark") << "<h1>graspd closed-loop benchmark</h1><p>"
-       << escape_html(summary_text(result))
+  html << report_page_start("graspd benchmark") << "<h1>graspd closed-loop benchmark</h1>";
+  if (const proto::BenchmarkAnswer a = proto::benchmark_answer(benchmark_json(result));
+      !a.answer.empty())
+    html << "<p class=\"answer\"><b>Question:</b> " << escape_html(a.question)
+         << "<br><b>Answer:</b> " << escape_html(a.answer) << "</p>";
+  html << "<p>" << escape_html(summary_text(result))
        << " Every number is in <code>results.json</code>, every candidate in "
           "<code>candidates.csv</code>.</p>\n<h2>Results</h2><table><tr><th>planner</th>"
           "<th>success@1</th><th>95% CI</th><th>success@"

@@ -1,11 +1,13 @@
 // test_proto.cpp — the wire protocol on its own: base64 float32, request parsing, parameter
-// validation against the method table, and the OpenRPC document generated from it.
+// validation against the method table, the OpenRPC document generated from it, and the
+// benchmark's answer read from its results.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
 #include "proto/base64.h"
+#include "proto/benchmark_table.h"
 #include "proto/jsonrpc.h"
 #include "proto/methods.h"
 
@@ -167,6 +169,39 @@ TEST(JsonRpc, LargeBase64MembersAreSplicedVerbatim) {
   const json back = json::parse(line);
   EXPECT_EQ(back, make_result(5, result));  // the same message as a plain dump would give
   EXPECT_EQ(line, make_result(5, result).dump() + "\n");
+}
+
+// The answer names what the intervals separate, not a ranking they do not support.
+TEST(BenchmarkAnswer, NamesTheModelsWhoseIntervalsLieAboveTheBaselines) {
+  const auto tally = [](int successes, int poses, double low, double high) {
+    return json{
+        {"top_successes", successes},  {"n_poses", poses}, {"success_at_1_ci", {low, high}},
+        {"pick_successes", successes}, {"n_picks", poses}, {"success_at_k_ci", {low, high}}};
+  };
+  json results = {{"test_objects", {"hammer", "ycb/YcbPear"}},
+                  {"poses", json::array()},
+                  {"k", 1},
+                  {"planners",
+                   {{"random", tally(2, 10, 0.05, 0.50)},
+                    {"antipodal", tally(5, 10, 0.24, 0.76)},
+                    {"model:dch", tally(9, 10, 0.60, 0.98)},
+                    {"model:roll", tally(4, 10, 0.17, 0.69)}}},
+                  {"upper_bound", tally(10, 10, 0.72, 1.0)}};
+  for (int i = 0; i < 10; ++i)
+    results["poses"].push_back({{"candidates", 4}, {"candidate_successes", 1}});
+  const BenchmarkAnswer a = benchmark_answer(results);
+  EXPECT_NE(a.question.find("on 10 resting poses of hammer, ycb/YcbPear"), std::string::npos)
+      << a.question;
+  EXPECT_EQ(a.answer,
+            "model:dch's top pick succeeds most often (9/10, 0.60-0.98); model:dch's interval "
+            "lies above random's (2/10, 0.05-0.50); no model's interval lies above antipodal's "
+            "(5/10, 0.24-0.76). Best candidate (the bound): 10/10, 0.72-1.00.");
+  EXPECT_EQ(benchmark_answer_text(results).rfind("Question: on 10", 0), 0u);
+  // Nothing to compare with: no answer.
+  results["planners"].erase("random");
+  results["planners"].erase("antipodal");
+  EXPECT_TRUE(benchmark_answer(results).answer.empty());
+  EXPECT_EQ(benchmark_answer_text(results), "");
 }
 
 }  // namespace

@@ -66,15 +66,14 @@ Eigen::Matrix3Xf matrix3x(const FloatArray& array, const char* what) {
   return m;
 }
 
-FloatArray rows_of(const Eigen::MatrixXf& columns) {  // dim × count → count × dim
+// A column-major dim × count matrix (descriptors, or 3 × n points) as count × dim rows: the
+// same memory.
+template <class Matrix>
+FloatArray rows_of(const Matrix& columns) {
   FloatArray out({columns.cols(), columns.rows()});
   std::memcpy(out.mutable_data(), columns.data(),
               sizeof(float) * static_cast<std::size_t>(columns.size()));
   return out;
-}
-
-FloatArray rows_of(const Eigen::Matrix3Xf& columns) {
-  return rows_of(Eigen::MatrixXf(columns));
 }
 
 // The points of a cloud: n × 3, at least one, every coordinate finite.

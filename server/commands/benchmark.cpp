@@ -34,12 +34,12 @@ struct BenchmarkCommandOptions {
 proto::BenchmarkRequest request_of_flags(const BenchmarkCommandOptions& o) {
   nlohmann::json params = o.request_flags.given();
   params["physics"] = o.physics.overrides(physics_fields());
-  print_physics_notes(o.physics);
   return proto::checked_request(proto::benchmark_request_table(), params, "benchmark");
 }
 
 int run_benchmark_command(const BenchmarkCommandOptions& o) {
   const proto::BenchmarkRequest request = request_of_flags(o);
+  print_physics_notes(o.physics);
   std::vector<std::string> notes;
   BenchmarkEnvironment environment;
   environment.objects_dir = o.objects_dir;

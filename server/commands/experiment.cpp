@@ -150,7 +150,6 @@ proto::ExperimentRequest request_of_flags(const ExperimentCommandOptions& o) {
     if (o.smooth_radius_m > 0.0) params["smoothing"]["radius_m"] = o.smooth_radius_m;
   }
   params["physics"] = o.physics.overrides(physics_fields());
-  print_physics_notes(o.physics);
   return proto::checked_request(proto::experiment_request_table(), params, "experiment");
 }
 
@@ -183,6 +182,7 @@ int run_experiment_command(ExperimentCommandOptions& o) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   o.request = request_of_flags(o);
+  print_physics_notes(o.physics);
   ExperimentRun run = experiment_settings(o.request, o.threads, o.objects_dir);
 
   // The grid shards are checked before the data are planned again.

@@ -124,18 +124,13 @@ class ExperimentWork : public JobWork {
         [&] { throw_if_stopped(&stop_requested); });
     json models = json::array(), digests = json::object();
     json results = experiment_results_json(learned.run);
-    if (learned.leave_one_out) {
+    if (learned.leave_one_out)
       results["leave_one_out"] = leave_one_out_json(*learned.leave_one_out);
-      return {{"results", results},
-              {"report_dir", "reports/" + folder},
-              {"models", models},
-              {"model_sha256", digests},
-              {"notes", written.notes}};
-    }
-    for (const std::string& model : model_names(learned.run)) {
-      models.push_back(model);
-      digests[model] = written.model_sha256.at(model);
-    }
+    else
+      for (const std::string& model : model_names(learned.run)) {
+        models.push_back(model);
+        digests[model] = written.model_sha256.at(model);
+      }
     return {{"results", results},
             {"report_dir", "reports/" + folder},
             {"models", models},

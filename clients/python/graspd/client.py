@@ -74,8 +74,8 @@ def _flatten(points):
 
 
 def _candidate_params(points, coordinates, angles_deg):
-    """grasp.plan's and grasp.execute's candidates as JSON: point indices (a list or a NumPy
-    array), x, y, z per candidate, rolls; only those given."""
+    """The points of descriptor.compute, grasp.plan and grasp.execute as JSON: point indices
+    (a list or a NumPy array), x, y, z per point, rolls; only those given."""
     params = {}
     if points is not None:
         params["points"] = [int(p) for p in points]
@@ -252,10 +252,8 @@ class Client:
         params = dict(options, object=object_id)
         if isinstance(points, str) and points == "all":
             params["all_points"] = True
-        elif points is not None:
-            params["points"] = [int(p) for p in points]
-        if coordinates is not None:
-            params["coordinates"] = [float(v) for v in _flatten(coordinates)]
+            points = None
+        params.update(_candidate_params(points, coordinates, None))
         params.setdefault("format", "base64")
         result = self.call("descriptor.compute", **params)
         if "values_base64" in result:

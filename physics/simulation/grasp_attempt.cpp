@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -275,12 +276,33 @@ class GraspTrial {
     gripper_.emplace(*world_, p_, pre_origin_, axes_);
   }
 
+  // What the skipped free motion must stay clear of: the object by free_motion_margin_m, so
+  // that it has some steps to settle in this new world before the gripper reaches it; the
+  // support, static and flat, by a little (a contact acts only within about a step's travel).
+  std::array<bullet::Clearance, 2> free_clearances() const {
+    constexpr double kSupportMargin_m = 0.002;
+    return {{{object_, p_.free_motion_margin_m},
+             {support_, std::min(kSupportMargin_m, p_.free_motion_margin_m)}}};
+  }
+
   // Along X_eff at constant speed until the fingertips are grasp_depth_m past the point, or
   // contact stops it: the palm meeting the object, a fingertip meeting it head-on, or anything
   // meeting the support. The fingers close wherever it stopped.
   void approach() {
     const int approach_steps = std::max(1, steps_for(travel_ / p_.approach_speed_mps, dt_));
-    for (int s = 1; s <= approach_steps; ++s) {
+    int first = 1;
+    if (p_.skip_free_motion) {
+      const double free =
+          gripper_->first_contact_fraction(pre_origin_, grasp_origin_, axes_, free_clearances());
+      first = std::max(1, static_cast<int>(std::floor(free * approach_steps)));
+      if (first > 1) {
+        const float done =
+            travel_ * static_cast<float>(first - 1) / static_cast<float>(approach_steps);
+        gripper_->place_open(pre_origin_ + approach_ * done, axes_,
+                             approach_ * static_cast<float>(travel_ / (approach_steps * dt_)));
+      }
+    }
+    for (int s = first; s <= approach_steps; ++s) {
       const float done = travel_ * static_cast<float>(s) / static_cast<float>(approach_steps);
       gripper_->move_to(pre_origin_ + approach_ * done, axes_);
       world_->step(dt_);
@@ -358,7 +380,15 @@ class GraspTrial {
 
   std::optional<GraspRecord> close() {
     gripper_->close();
-    for (int s = 0; s < steps_for(p_.close_time_s, dt_) && !gripper_->attached(); ++s) {
+    int first = 0;  // the close's first simulated step
+    if (p_.skip_free_motion) {
+      const double step_m = p_.finger_speed_mps * dt_;
+      first = std::min(
+          steps_for(p_.close_time_s, dt_),
+          static_cast<int>(std::floor(gripper_->free_closing_m(free_clearances()) / step_m)));
+      if (first > 0) gripper_->advance_closing(first * step_m);
+    }
+    for (int s = first; s < steps_for(p_.close_time_s, dt_) && !gripper_->attached(); ++s) {
       step_and_watch();
       if (fingers_shut()) break;
     }

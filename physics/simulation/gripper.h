@@ -9,11 +9,18 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <span>
 
 #include "physics/simulation/bullet_world.h"
 #include "physics/simulation/physics_params.h"
 
 namespace graspd::bullet {
+
+// A body that a free move of the gripper must not come nearer than margin_m to.
+struct Clearance {
+  const btCollisionObject* body;
+  double margin_m;
+};
 
 class Gripper {
  public:
@@ -22,7 +29,24 @@ class Gripper {
           const Eigen::Matrix3f& axes);
 
   void move_to(const Eigen::Vector3f& origin, const Eigen::Matrix3f& axes);
+  // Puts the open gripper at `origin` at once, as if it had been moving at `velocity_mps`
+  // (world frame) with the palm: the fingers open, moving with it. Before the fingers close.
+  void place_open(const Eigen::Vector3f& origin, const Eigen::Matrix3f& axes,
+                  const Eigen::Vector3f& velocity_mps);
+  // The fraction (0…1) of a straight move of the open gripper from `from` to `to` at which one
+  // of its boxes, grown by a clearance's margin, first meets that clearance's body; 1 when none
+  // does (a sweep test: no step is simulated).
+  [[nodiscard]] double first_contact_fraction(const Eigen::Vector3f& from,
+                                              const Eigen::Vector3f& to,
+                                              const Eigen::Matrix3f& axes,
+                                              std::span<const Clearance> clearances) const;
   void close();
+  // After close(), before the fingers have moved: how far each finger can travel toward the
+  // other before one of them, grown by a clearance's margin, meets its body (at most until the
+  // fingers nearly meet); and the move of both fingers by `distance_m` at once, moving at the
+  // closing speed.
+  [[nodiscard]] double free_closing_m(std::span<const Clearance> clearances) const;
+  void advance_closing(double distance_m);
   [[nodiscard]] double gap_m() const;  // inner gap between the fingers
 
   [[nodiscard]] btRigidBody* palm() const { return palm_; }
@@ -47,6 +71,9 @@ class Gripper {
  private:
   [[nodiscard]] btTransform palm_pose(const Eigen::Vector3f& origin,
                                       const Eigen::Matrix3f& axes) const;
+  [[nodiscard]] Eigen::Vector3d finger_half_extents() const;
+  [[nodiscard]] btTransform open_finger_pose(int side, const Eigen::Vector3f& origin,
+                                             const Eigen::Matrix3f& axes) const;
 
   World& world_;
   const PhysicsParams& params_;

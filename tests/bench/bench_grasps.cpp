@@ -187,18 +187,26 @@ void print_stability(const std::vector<SweepPlan>& plans, const std::vector<Labe
   auto changed = [&](const PhysicsParams& other) {
     return changed_share(reference, outcomes(plans, other), breakdown);
   };
+  // The residual threshold is a sum of squared impulses, which shrink with the step: a quarter
+  // of it ends a halved step's iterations at the same relative convergence. The doubled
+  // iterations all run (no threshold): the check is against a solve taken further.
   PhysicsParams half_step = base;
   half_step.time_step_s /= 2;
+  half_step.solver_residual_threshold /= 4;
   PhysicsParams double_iterations = base;
   double_iterations.solver_iterations *= 2;
+  double_iterations.solver_residual_threshold = 0;
   PhysicsParams other_model = base;
   other_model.success_model =
       base.success_model == SuccessModel::hold ? SuccessModel::grasp_fix : SuccessModel::hold;
   std::printf("\nlabel stability on %zu attempts (outcome changes)\n", reference.size());
-  std::printf("  time step %.5f -> %.5f s:\n", base.time_step_s, half_step.time_step_s);
+  std::printf("  time step %.5f -> %.5f s (residual threshold %g -> %g):\n", base.time_step_s,
+              half_step.time_step_s, base.solver_residual_threshold,
+              half_step.solver_residual_threshold);
   std::printf("    %.1f%%\n", changed(half_step));
-  std::printf("  solver iterations %d -> %d:\n", base.solver_iterations,
-              double_iterations.solver_iterations);
+  std::printf("  solver iterations %d -> %d (residual threshold %g -> 0):\n",
+              base.solver_iterations, double_iterations.solver_iterations,
+              base.solver_residual_threshold);
   std::printf("    %.1f%%\n", changed(double_iterations));
   std::printf("  success model %s -> %s:\n", to_string(base.success_model),
               to_string(other_model.success_model));

@@ -95,6 +95,34 @@ TEST(GraspAttempt, AnApproachTheObjectStopsClosesBackedOffFromIt) {
   EXPECT_EQ(backed_off.physics.object_backoff_m, 0.004);
 }
 
+// The skipped free motion (skip_free_motion) changes where the simulation starts, not what
+// happens: each case above, simulated from pre-grasp and fully open, ends the same way, the
+// approach stopped by the same contact at the same depth.
+TEST(GraspAttempt, SkippingTheFreeMotionKeepsTheOutcomeAndTheStop) {
+  const Eigen::Vector3f cube(0.05f, 0.05f, 0.05f), wide(0.05f, 0.12f, 0.05f);
+  std::vector<GraspInput> cases;
+  cases.push_back(on_floor(box_object(cube, 0.2), cube));  // held and lifted
+  cases.back().point = Eigen::Vector3f(0, 0, 0.05f);
+  cases.push_back(cases.back());  // closing on empty air
+  cases.back().point = Eigen::Vector3f(0.3f, 0.3f, 0.2f);
+  cases.push_back(on_floor(box_object(wide, 0.3), wide));  // a fingertip lands on the top
+  cases.back().point = Eigen::Vector3f(0, 0, 0.05f);
+  cases.push_back(cases.back());  // the same, across the 5 cm side
+  cases.back().roll_deg = 90.0;
+  PhysicsParams full;
+  full.skip_free_motion = false;
+  for (GraspInput& in : cases) {
+    in.normal = Eigen::Vector3f::UnitZ();
+    const GraspRecord skipped = run_grasp_attempt(in);
+    const GraspRecord simulated = run_grasp_attempt(in, full);
+    EXPECT_EQ(skipped.outcome, simulated.outcome) << to_string(simulated.reason);
+    EXPECT_EQ(skipped.reason, simulated.reason);
+    EXPECT_EQ(skipped.approach_stop, simulated.approach_stop);
+    EXPECT_NEAR(skipped.grasp_depth_m, simulated.grasp_depth_m, 1e-4);
+    EXPECT_NEAR(skipped.lifted_m, simulated.lifted_m, 1e-3);
+  }
+}
+
 TEST(GraspAttempt, SameInputsGiveIdenticalRecords) {
   const Eigen::Vector3f size(0.05f, 0.05f, 0.05f);
   GraspInput in = on_floor(box_object(size, 0.2), size);

@@ -54,5 +54,69 @@ TEST(Gripper, CompliantPadsGiveUnderTheSqueezeLessTheStifferTheyAre) {
   EXPECT_LT(stiffer_give_m, give_m / 2);
 }
 
+// A 3 cm cube on the floor and the open gripper above it, pointing down.
+struct CubeUnderGripper {
+  static constexpr float kSide_m = 0.03f;
+  PhysicsParams p;
+  bullet::World world{p.gravity_mps2, p.solver_iterations};
+  btRigidBody* floor = world.add_support(0.0, p.support_friction);
+  btRigidBody* cube = nullptr;
+  const Eigen::Matrix3f axes = effector_axes(Eigen::Vector3f::UnitZ(), 0.0);
+  CubeUnderGripper() {
+    btTransform principal;
+    RigidPose pose;
+    pose.translation = Eigen::Vector3f(0, 0, kSide_m / 2);
+    cube = world.add_object(decompose(box_mesh(Eigen::Vector3f::Constant(kSide_m))), 0.2, 1.0, pose,
+                            principal);
+  }
+};
+
+TEST(Gripper, ASweepFindsWhereTheOpenGripperFirstComesNearABody) {
+  CubeUnderGripper scene;
+  const Eigen::Vector3f from(0, 0, 0.15f), to(0, 0, 0.0f);  // the palm's front face, 15 cm down
+  bullet::Gripper gripper(scene.world, scene.p, from, scene.axes);
+  // The fingers straddle the cube, so the palm meets its top (3 cm, and the hull's 1 mm
+  // margin), grown by 8 mm: at a palm height of 3.9 cm.
+  const std::array<bullet::Clearance, 1> cube_only{{{scene.cube, 0.008}}};
+  EXPECT_NEAR(gripper.first_contact_fraction(from, to, scene.axes, cube_only),
+              (0.15 - 0.039) / 0.15, 2e-3);
+  // The 5 cm fingertips, grown by 2 mm, reach the floor first: at a palm height of 5.2 cm.
+  const std::array<bullet::Clearance, 2> both{{{scene.cube, 0.008}, {scene.floor, 0.002}}};
+  EXPECT_NEAR(gripper.first_contact_fraction(from, to, scene.axes, both), (0.15 - 0.052) / 0.15,
+              2e-3);
+  // Sideways, 20 cm off, nothing is met.
+  const Eigen::Vector3f aside(0.2f, 0.2f, 0.0f);
+  EXPECT_EQ(gripper.first_contact_fraction(from + aside, to + aside + Eigen::Vector3f(0, 0, 0.06f),
+                                           scene.axes, cube_only),
+            1.0);
+}
+
+TEST(Gripper, TheFreeCloseEndsAMarginShortOfTheObject) {
+  CubeUnderGripper scene;
+  // Fingertips at the cube's mid-height, the cube between the fingers.
+  const Eigen::Vector3f origin(0, 0, CubeUnderGripper::kSide_m / 2 + 0.05f);
+  bullet::Gripper gripper(scene.world, scene.p, origin, scene.axes);
+  gripper.close();
+  // Each finger travels (9 − 3) / 2 cm less the cube's 1 mm margin and the 8 mm one; the floor,
+  // beneath the fingertips and parallel to the close, is not in the way.
+  const std::array<bullet::Clearance, 2> clear{{{scene.cube, 0.008}, {scene.floor, 0.002}}};
+  const double free_m = gripper.free_closing_m(clear);
+  EXPECT_NEAR(free_m, 0.03 - 0.001 - 0.008, 5e-4);
+  // Put there at once (the sliders read the poses at the next step), the fingers go on closing
+  // and stop at the cube.
+  gripper.advance_closing(free_m);
+  scene.world.step(scene.p.time_step_s);
+  EXPECT_NEAR(gripper.gap_m(), 0.09 - 2 * free_m, 1e-4);
+  for (int s = 0; s < 120; ++s) scene.world.step(scene.p.time_step_s);
+  EXPECT_GT(gripper.gap_m(), 0.028);
+  EXPECT_LT(gripper.gap_m(), 0.0325);
+  // Nothing between the fingers: they may close until they nearly meet.
+  CubeUnderGripper empty;
+  bullet::Gripper aside(empty.world, empty.p, origin + Eigen::Vector3f(0.2f, 0, 0), empty.axes);
+  aside.close();
+  const std::array<bullet::Clearance, 1> cube_only{{{empty.cube, 0.008}}};
+  EXPECT_NEAR(aside.free_closing_m(cube_only), 0.045 - empty.p.min_closed_gap_m / 4, 1e-4);
+}
+
 }  // namespace
 }  // namespace graspd

@@ -77,7 +77,8 @@ gtest_discover_tests(experiment_tests DISCOVERY_TIMEOUT 60)
 # The daemon driven over its sockets: every method, hostile input, crash and restart, load, a
 # full disk (the store is opened directly for its integrity check).
 find_package(SQLite3 REQUIRED)
-add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp daemon/test_hostile.cpp
+add_executable(daemon_tests daemon/server_process.cpp daemon/test_methods.cpp
+  daemon/test_methods_jobs.cpp daemon/test_graspctl.cpp daemon/test_hostile.cpp
   daemon/test_output_files.cpp daemon/test_resume.cpp daemon/test_protocol_doc.cpp
   daemon/test_storage.cpp daemon/test_connections.cpp daemon/test_experiment_job.cpp
   daemon/test_reports.cpp daemon/test_hostile_files.cpp daemon/test_benchmark_job.cpp)

@@ -94,10 +94,8 @@ void add_experiment_command(CLI::App& app, const Options& o, Action& action) {
           std::printf("\n%s", a.c_str());
         std::string where = r.value("report_dir", "");
         if (!o.data_dir.empty()) where = o.data_dir + "/" + where;
-        // A leave-one-out report has its tables in report.md only.
-        const char* page = r["results"].contains("leave_one_out") ? "report.md" : "report.html";
-        std::printf("%s: %zu attempts and the learning in %.0f s; report in %s/%s\n", job.c_str(),
-                    status["total"].get<std::size_t>() - 1, seconds, where.c_str(), page);
+        std::printf("%s: %zu attempts and the learning in %.0f s; report in %s/report.html\n",
+                    job.c_str(), status["total"].get<std::size_t>() - 1, seconds, where.c_str());
         for (const json& note : r.value("notes", json::array()))
           std::printf("note: %s\n", note.get<std::string>().c_str());
       });

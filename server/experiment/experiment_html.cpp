@@ -12,33 +12,39 @@ namespace graspd {
 namespace {
 
 std::string grasp_data_html(const ExperimentRun& run) {
-  std::ostringstream html;
-  html << "<h2>The grasp data</h2><div class=\"pair\">";
-  for (const ReportTable& table : grasp_data_tables(run)) {
-    html << "<div><p>" << escape_html(table.caption) << "</p><table><tr>";
-    for (const std::string& h : table.header) html << "<th>" << escape_html(h) << "</th>";
-    html << "</tr>";
-    for (const auto& row : table.rows) {
-      html << "<tr>";
-      for (const std::string& cell : row) html << "<td>" << escape_html(cell) << "</td>";
-      html << "</tr>";
-    }
-    html << "</table></div>";
-  }
-  return html.str() + "</div>\n";
+  std::string html = "<h2>The grasp data</h2><div class=\"pair\">";
+  for (const ReportTable& table : grasp_data_tables(run))
+    html += "<div>" + report_table_html(table) + "</div>";
+  return html + "</div>\n";
 }
 
-std::string tables_html(const ExperimentRun& run) {
+// The pooled results of leave one out: the ranking alone (ExperimentPage::pooled).
+std::string pooled_table_html(const ExperimentResult& result) {
+  std::ostringstream html;
+  html << "<table><tr><th>features</th><th>AUC</th><th>95% CI</th><th>test (succ.)</th></tr>";
+  for (const RowResult& row : result.rows)
+    html << "<tr><td>" << escape_html(row.row) << (row.roc.constant_scores ? " ⚠ constant" : "")
+         << "</td><td>" << decimal(row.roc.auc, 3) << "</td><td>" << decimal(row.auc_ci.lower, 3)
+         << "–" << decimal(row.auc_ci.upper, 3) << "</td><td>" << row.n_test << " ("
+         << row.test_successes << ")</td></tr>";
+  return html.str() + "</table>";
+}
+
+std::string tables_html(const ExperimentRun& run, bool pooled) {
   std::ostringstream html;
   html << "<h2>Results</h2><p>AUC of the held-out object's attempts ranked by the SVM's decision "
-          "value, with a bootstrap 95% interval. Accuracy, TPR, FPR and precision at decision "
-          "value 0.</p>";
+          "value, with a bootstrap 95% interval."
+       << (pooled ? "" : " Accuracy, TPR, FPR and precision at decision value 0.") << "</p>";
   for (const ExperimentResult& result : run.results) {
     html << "<h3>" << escape_html(result.spec.name) << ": train on "
          << to_string(result.spec.train_angles) << " angles, test on "
          << to_string(result.spec.test_angles) << " angles</h3><div class=\"pair\">"
-         << roc_svg(result, plotted_rows())
-         << "<table><tr><th>features</th><th>AUC</th><th>95% CI</th><th>train (succ.)</th>"
+         << roc_svg(result, plotted_rows());
+    if (pooled) {
+      html << pooled_table_html(result) << "</div>";
+      continue;
+    }
+    html << "<table><tr><th>features</th><th>AUC</th><th>95% CI</th><th>train (succ.)</th>"
             "<th>test (succ.)</th><th>C</th><th>γ</th><th>CV AUC</th><th>acc.</th><th>TPR</th>"
             "<th>FPR</th><th>prec.</th><th>top-3 succ.</th></tr>";
     for (const RowResult& row : result.rows)
@@ -96,18 +102,39 @@ std::string scene_html(const ExperimentRun& run) {
 
 }  // namespace
 
-std::string experiment_html(const ExperimentRun& run) {
+std::string report_table_html(const ReportTable& table) {
   std::ostringstream html;
-  html << report_page_start(std::string("graspd experiment: ") + to_string(run.configuration))
-       << "<h1>graspd experiment: " << to_string(run.configuration) << " configuration</h1>"
-       << answer_html(run) << "<p>Object set <code>" << escape_html(run.object_set)
-       << "</code>, seed " << run.seed << ", sensor noise " << (run.noise ? "on" : "off")
-       << ". Trained on " << escape_html(listed(run.options.train_objects)) << ", tested on "
-       << escape_html(listed(run.options.test_objects))
-       << ". Every number is in "
-          "<code>results.json</code>; the data set is <code>attempts.csv</code> and "
-          "<code>features/</code>.</p>\n"
-       << grasp_data_html(run) << scene_html(run) << tables_html(run) << "\n</body></html>\n";
+  if (!table.caption.empty()) html << "<p>" << escape_html(table.caption) << "</p>";
+  html << "<table><tr>";
+  for (const std::string& h : table.header) html << "<th>" << escape_html(h) << "</th>";
+  html << "</tr>";
+  for (const auto& row : table.rows) {
+    html << "<tr>";
+    for (const std::string& cell : row) html << "<td>" << escape_html(cell) << "</td>";
+    html << "</tr>";
+  }
+  html << "</table>";
+  return html.str();
+}
+
+std::string experiment_html(const ExperimentRun& run, const ExperimentPage& page) {
+  const std::string configuration = to_string(run.configuration);
+  std::ostringstream html;
+  if (page.heading.empty())
+    html << report_page_start("graspd experiment: " + configuration)
+         << "<h1>graspd experiment: " << configuration << " configuration</h1>" << answer_html(run)
+         << "<p>Object set <code>" << escape_html(run.object_set) << "</code>, seed " << run.seed
+         << ", sensor noise " << (run.noise ? "on" : "off") << ". Trained on "
+         << escape_html(listed(run.options.train_objects)) << ", tested on "
+         << escape_html(listed(run.options.test_objects))
+         << ". Every number is in "
+            "<code>results.json</code>; the data set is <code>attempts.csv</code> and "
+            "<code>features/</code>.</p>\n";
+  else
+    html << report_page_start(page.heading) << "<h1>" << escape_html(page.heading) << "</h1>"
+         << page.intro_html;
+  html << grasp_data_html(run) << scene_html(run) << tables_html(run, page.pooled)
+       << page.after_html << "\n</body></html>\n";
   return html.str();
 }
 

@@ -38,8 +38,12 @@ std::vector<std::string> count_cells(const OutcomeCounts& c) {
           std::to_string(c[0] + c[1] + c[2])};
 }
 
-void markdown_table(std::ostringstream& md, const ReportTable& table) {
-  md << table.caption << "\n\n|";
+}  // namespace
+
+std::string markdown_table(const ReportTable& table) {
+  std::ostringstream md;
+  if (!table.caption.empty()) md << table.caption << "\n\n";
+  md << '|';
   for (const std::string& h : table.header) md << ' ' << h << " |";
   md << "\n|";
   for (std::size_t i = 0; i < table.header.size(); ++i) md << "---|";
@@ -50,9 +54,8 @@ void markdown_table(std::ostringstream& md, const ReportTable& table) {
     md << "\n";
   }
   md << "\n";
+  return md.str();
 }
-
-}  // namespace
 
 std::vector<ReportTable> grasp_data_tables(const ExperimentRun& run) {
   const bool paper =
@@ -99,7 +102,7 @@ namespace {
 
 void data_tables(std::ostringstream& md, const ExperimentRun& run) {
   md << "## The grasp data\n\n";
-  for (const ReportTable& table : grasp_data_tables(run)) markdown_table(md, table);
+  for (const ReportTable& table : grasp_data_tables(run)) md << markdown_table(table);
 }
 
 }  // namespace

@@ -55,6 +55,10 @@ struct ReportTable {
   std::vector<std::vector<std::string>> rows;
 };
 
+// The table in Markdown: the caption (when there is one) as a paragraph, then the table and a
+// blank line.
+std::string markdown_table(const ReportTable& table);
+
 // The grasp data: attempts per object and angle set (the paper's Table 2) and per angle set
 // (Table 1), with the paper's counts beside ours in the paper configuration of its objects.
 std::vector<ReportTable> grasp_data_tables(const ExperimentRun& run);

@@ -6,8 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "server/experiment/experiment_html.h"
 #include "server/experiment/experiment_report.h"
 #include "server/experiment/headless_browser.h"
+#include "server/experiment/report_html.h"
 #include "server/experiment/roc_svg.h"
 
 namespace graspd {
@@ -103,39 +105,70 @@ nlohmann::json leave_one_out_json(const LeaveOneOutResult& result) {
   return {{"objects", objects}, {"pooled", pooled}};
 }
 
-std::string leave_one_out_markdown(const LeaveOneOutResult& result) {
-  std::ostringstream md;
+std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result) {
+  std::vector<ReportTable> tables;
   char cell[64];
   for (const ExperimentResult& pooled : result.pooled) {
-    md << "\n### " << pooled.spec.name << ": each object held out\n\n| held out |";
-    for (const RowResult& row : pooled.rows) md << ' ' << row.row << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < pooled.rows.size(); ++i) md << "---|";
-    md << '\n';
+    ReportTable table{pooled.spec.name + ": each object held out", {"held out"}, {}};
+    for (const RowResult& row : pooled.rows) table.header.push_back(row.row);
     for (const LeaveOneOutFold& fold : result.folds) {
-      md << "| " << fold.held_out << " |";
-      if (!fold.error.empty()) {
-        md << " no ROC: " << fold.error << " |\n";
-        continue;
-      }
+      std::vector<std::string> cells{fold.held_out};
+      if (!fold.error.empty()) cells.push_back("no ROC: " + fold.error);
       for (const ExperimentResult& e : fold.results)
         if (e.spec.name == pooled.spec.name)
           for (const RowResult& row : e.rows) {
-            std::snprintf(cell, sizeof cell, " %.3f (%zu) |", row.roc.auc, row.n_test);
-            md << cell;
+            std::snprintf(cell, sizeof cell, "%.3f (%zu)", row.roc.auc, row.n_test);
+            cells.emplace_back(cell);
           }
-      md << '\n';
+      table.rows.push_back(std::move(cells));
     }
-    md << "| **pooled** |";
+    std::vector<std::string> cells{"pooled"};
     for (const RowResult& row : pooled.rows) {
-      std::snprintf(cell, sizeof cell, " **%.3f** %.3f–%.3f (%zu) |", row.roc.auc, row.auc_ci.lower,
+      std::snprintf(cell, sizeof cell, "%.3f %.3f–%.3f (%zu)", row.roc.auc, row.auc_ci.lower,
                     row.auc_ci.upper, row.n_test);
-      md << cell;
+      cells.emplace_back(cell);
     }
-    md << '\n';
+    table.rows.push_back(std::move(cells));
+    tables.push_back(std::move(table));
   }
-  return md.str();
+  return tables;
 }
+
+std::string leave_one_out_markdown(const LeaveOneOutResult& result) {
+  std::string md;
+  for (ReportTable table : leave_one_out_tables(result)) {
+    md += "\n### " + table.caption + "\n\n";
+    table.caption.clear();
+    table.rows.back().front() = "**pooled**";
+    md += markdown_table(table);
+  }
+  return md;
+}
+
+namespace {
+
+// The page's introduction: what leave one out is, and the run it comes from.
+std::string leave_one_out_intro(const ExperimentRun& run, const LeaveOneOutResult& result) {
+  std::vector<std::string> objects;
+  for (const LeaveOneOutFold& fold : result.folds) objects.push_back(fold.held_out);
+  return "<p>Each object is held out in turn: trained on all the others, tested on it. The "
+         "results below are pooled: every fold's test attempts ranked together, each by its own "
+         "fold's model, with the stratified-bootstrap 95% interval; the tables at the end give "
+         "each held-out object's own AUC. Objects " +
+         escape_html(listed(objects)) + "; object set <code>" + escape_html(run.object_set) +
+         "</code>, seed " + std::to_string(run.seed) + ", sensor noise " +
+         (run.noise ? "on" : "off") + ". Every number is in <code>results.json</code>.</p>\n";
+}
+
+std::string leave_one_out_folds_html(const LeaveOneOutResult& result) {
+  std::string html = "<h2>Each object held out</h2>";
+  for (const ReportTable& table : leave_one_out_tables(result))
+    html += "<h3>" + escape_html(table.caption) + "</h3>" +
+            report_table_html({"", table.header, table.rows});
+  return html + "\n";
+}
+
+}  // namespace
 
 std::vector<std::string> write_leave_one_out_report(const ExperimentRun& run,
                                                     const LeaveOneOutResult& result,
@@ -152,6 +185,10 @@ std::vector<std::string> write_leave_one_out_report(const ExperimentRun& run,
       "by its own fold's model, with the stratified-bootstrap 95% interval.\n";
   md += leave_one_out_markdown(result);
   dir.write_file("report.md", md);
+  dir.write_file("report.html",
+                 experiment_html(pooled_run, {"graspd experiment: leave one out",
+                                              leave_one_out_intro(run, result),
+                                              leave_one_out_folds_html(result), true}));
   std::vector<std::string> notes;
   for (const ExperimentResult& pooled : result.pooled) {
     const std::string svg = roc_svg(pooled, plotted_rows());

@@ -18,6 +18,7 @@
 
 #include "core/common/confined_dir.h"
 #include "server/experiment/experiment_json.h"
+#include "server/experiment/experiment_report.h"
 #include "server/experiment/grasp_experiment.h"
 
 namespace graspd {
@@ -45,12 +46,18 @@ LeaveOneOutResult run_leave_one_out(const std::vector<AngleSetData>& data,
 //  "pooled": {experiment: {row: {auc, auc_ci, n_test, test_successes}}}}
 nlohmann::json leave_one_out_json(const LeaveOneOutResult& result);
 
-// The AUC per held-out object and the pooled AUC with its interval, as Markdown tables.
+// Per experiment, the AUC per held-out object (its test attempts' count in brackets; a fold
+// without a ROC says why) and, last, the pooled AUC with its interval: the tables report.md and
+// report.html show.
+std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result);
+
+// Those tables as Markdown.
 std::string leave_one_out_markdown(const LeaveOneOutResult& result);
 
 // The report folder: results.json (the run's, its experiments the pooled ones, with a
-// "leave_one_out" member), report.md, and the pooled ROC plots (SVG, and PNG where Chromium
-// draws them). Returns notes on what could not be made.
+// "leave_one_out" member), report.md, report.html (the pooled results' page, experiment_html.h,
+// with the per-object tables), and the pooled ROC plots (SVG, and PNG where Chromium draws
+// them). Returns notes on what could not be made.
 std::vector<std::string> write_leave_one_out_report(const ExperimentRun& run,
                                                     const LeaveOneOutResult& result,
                                                     const ConfinedDir& dir);

@@ -344,7 +344,8 @@ TEST(ExperimentJob, LeaveOneOutAsAJobGivesTheInProcessResults) {
   const std::string served = test::file_text(report / "results.json");
   EXPECT_EQ(served, test::file_text(fs::path(local) / "results.json"));
   EXPECT_EQ(json::parse(served), outcome["results"]);
-  EXPECT_EQ(test::file_text(report / "report.md"), test::file_text(fs::path(local) / "report.md"));
+  for (const char* file : {"report.md", "report.html"})
+    EXPECT_EQ(test::file_text(report / file), test::file_text(fs::path(local) / file)) << file;
   fs::remove_all(local);
 }
 

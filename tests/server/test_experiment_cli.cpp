@@ -235,6 +235,20 @@ TEST(ExperimentCli, LeaveOneOutHoldsOutEachObjectAndPoolsTheFolds) {
             loo["pooled"]["4→4"]["dch"]["n_test"]);
   EXPECT_TRUE(fs::exists(dir / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "roc_4to5.svg"));
+  // The page: the pooled results as an experiment's page shows them, then each fold's AUC, the
+  // same cells as report.md's.
+  const std::string page = graspd::test::file_text(dir / "report.html");
+  EXPECT_NE(page.find("<h1>graspd experiment: leave one out</h1>"), std::string::npos);
+  EXPECT_NE(page.find("<h2>Each object held out</h2>"), std::string::npos);
+  EXPECT_EQ(page.find("Trained on"), std::string::npos);  // no fold's training set is the run's
+  char pooled_cell[64];
+  const json& dch = loo["pooled"]["4→4"]["dch"];
+  std::snprintf(pooled_cell, sizeof pooled_cell, "%.3f %.3f–%.3f (%zu)", dch["auc"].get<double>(),
+                dch["auc_ci"][0].get<double>(), dch["auc_ci"][1].get<double>(),
+                dch["n_test"].get<std::size_t>());
+  EXPECT_NE(page.find(std::string("<td>pooled</td><td>") + pooled_cell), std::string::npos)
+      << pooled_cell;
+  EXPECT_NE(graspd::test::file_text(dir / "report.md").find(pooled_cell), std::string::npos);
   fs::remove_all(dir);
 }
 

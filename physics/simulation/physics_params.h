@@ -138,7 +138,8 @@ SuccessModel parse_success_model(const std::string& name);
 
 // For each name in `given` (parameters a user set) that changes no outcome under `params`, or
 // fewer than they may expect, a sentence saying why: shake_* without shake, grasp_fix_* under
-// hold, reorient_speed_dps without reorient, the reach fields without reach_check, and shake
+// hold, reorient_speed_dps without reorient, free_motion_margin_m without skip_free_motion,
+// the reach fields without reach_check, and shake
 // under grasp_fix (a grasp fixed to the palm is never shaken, so only the grasps the fingers
 // alone hold are). Empty when every given value can matter.
 std::vector<std::string> inert_physics_notes(const PhysicsParams& params,

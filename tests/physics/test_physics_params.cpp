@@ -79,6 +79,13 @@ TEST(PhysicsParams, OverridesThatChangeNoOutcomeAreNamed) {
   ASSERT_EQ(under_fix.size(), 2u);
   EXPECT_EQ(under_fix[0].rfind("reorient_speed_dps changes no outcome", 0), 0u);
   EXPECT_NE(under_fix[1].find("under success_model grasp_fix"), std::string::npos);
+
+  PhysicsParams every_step;
+  every_step.skip_free_motion = false;
+  const auto margin = inert_physics_notes(every_step, {"free_motion_margin_m"});
+  ASSERT_EQ(margin.size(), 1u);
+  EXPECT_EQ(margin[0].rfind("free_motion_margin_m changes no outcome", 0), 0u);
+  EXPECT_TRUE(inert_physics_notes(PhysicsParams{}, {"free_motion_margin_m"}).empty());
 }
 
 }  // namespace

@@ -381,7 +381,11 @@ class GraspTrial {
   std::optional<GraspRecord> close() {
     gripper_->close();
     int first = 0;  // the close's first simulated step
-    if (p_.skip_free_motion) {
+    // Only an object at rest stays where it is while the fingers travel: one the approach has
+    // pushed (a palm contact, a finger brushing it) is simulated through the whole close.
+    const bool object_at_rest = object_->getLinearVelocity().length() < p_.settle_speed_mps &&
+                                object_->getAngularVelocity().length() < p_.settle_spin_radps;
+    if (p_.skip_free_motion && object_at_rest) {
       const double step_m = p_.finger_speed_mps * dt_;
       first = std::min(
           steps_for(p_.close_time_s, dt_),

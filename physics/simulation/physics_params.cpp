@@ -62,12 +62,12 @@ const std::vector<PhysicsField>& physics_fields() {
                                    "retreat after touching the support"),
       field<&P::object_backoff_m>("object_backoff_m", "m", 0, 0.05,
                                   "retreat after the object stops the approach"),
-      field<&P::skip_free_motion>(
-          "skip_free_motion", "1", 0, 1,
-          "simulate the approach only from free_motion_margin_m before its first contact"),
-      field<&P::free_motion_margin_m>(
-          "free_motion_margin_m", "m", 0.001, 0.3,
-          "skip_free_motion: the approach starts this far before the first possible contact"),
+      field<&P::skip_free_motion>("skip_free_motion", "1", 0, 1,
+                                  "simulate the approach and (object at rest) the close from just "
+                                  "before their first contact"),
+      field<&P::free_motion_margin_m>("free_motion_margin_m", "m", 0.001, 0.3,
+                                      "skip_free_motion: start this far short of the object (at "
+                                      "most 2 mm short of the support)"),
       field<&P::stop_settle_s>("stop_settle_s", "s", 0, 1, "wait after the approach stops"),
       field<&P::close_time_s>("close_time_s", "s", 0.05, 5, "time given to the fingers to close"),
       field<&P::min_closed_gap_m>("min_closed_gap_m", "m", 0, 0.05,

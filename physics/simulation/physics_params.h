@@ -29,9 +29,9 @@ struct PhysicsParams {
   double time_step_s = 1.0 / 240.0;
   int solver_iterations = 50;
   // The solver ends a step's iterations early once an iteration changes the impulses by less
-  // than this (sum of squares, N²s²); 0 always runs solver_iterations. 1e-5 makes attempts
-  // about 1.4× faster and changes outcomes no more than moving the scene by 1 µm does
-  // (physics/README.md, Performance).
+  // than this (sum of squares, N²s²); 0 always runs solver_iterations. 1e-6 makes attempts
+  // about 1.3× faster and changes about as many outcomes as moving the scene by 1 µm does
+  // (physics/README.md, Performance); 1e-5 left resting objects jittering.
   double solver_residual_threshold = 1e-6;
   double gravity_mps2 = 9.81;
   // Gripper (PR2-like). Fingers are boxes: length along the approach, thickness along the
@@ -78,9 +78,11 @@ struct PhysicsParams {
   double object_backoff_m = 0.002;
   double stop_settle_s = 0.05;  // wait after the approach stops, before closing
   // Skip the free motion: start simulating the approach, and the fingers' close, shortly before
-  // the gripper can first touch anything (a sweep of its boxes, grown by free_motion_margin_m,
-  // finds where) instead of at pre-grasp and fully open. Until then nothing but the gripper
-  // moves, at a constant speed, so the skipped steps are put in place at once.
+  // the gripper can first touch anything (a sweep of its boxes, grown by free_motion_margin_m
+  // toward the object and by at most 2 mm toward the support, finds where) instead of at
+  // pre-grasp and fully open. Until then nothing but the gripper moves, at a constant speed, so
+  // the skipped steps are put in place at once. The close is skipped only when the object is
+  // at rest (below settle_speed_mps and settle_spin_radps) as it starts.
   bool skip_free_motion = true;
   double free_motion_margin_m = 0.008;
   // Close, lift, reorient, hold.

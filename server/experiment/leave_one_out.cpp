@@ -139,7 +139,11 @@ std::string leave_one_out_markdown(const LeaveOneOutResult& result) {
   for (ReportTable table : leave_one_out_tables(result)) {
     md += "\n### " + table.caption + "\n\n";
     table.caption.clear();
-    table.rows.back().front() = "**pooled**";
+    std::vector<std::string>& pooled = table.rows.back();
+    pooled.front() = "**pooled**";
+    for (std::size_t i = 1; i < pooled.size(); ++i)  // the AUC in bold, its interval after it
+      pooled[i] = "**" + pooled[i].substr(0, pooled[i].find(' ')) + "**" +
+                  pooled[i].substr(pooled[i].find(' '));
     md += markdown_table(table);
   }
   return md;

@@ -248,7 +248,11 @@ TEST(ExperimentCli, LeaveOneOutHoldsOutEachObjectAndPoolsTheFolds) {
                 dch["n_test"].get<std::size_t>());
   EXPECT_NE(page.find(std::string("<td>pooled</td><td>") + pooled_cell), std::string::npos)
       << pooled_cell;
-  EXPECT_NE(graspd::test::file_text(dir / "report.md").find(pooled_cell), std::string::npos);
+  const std::string cell(pooled_cell);
+  const std::string bold_auc = "**" + cell.substr(0, cell.find(' ')) + "**" +
+                               cell.substr(cell.find(' '));  // report.md bolds the AUC
+  EXPECT_NE(graspd::test::file_text(dir / "report.md").find(bold_auc), std::string::npos)
+      << bold_auc;
   fs::remove_all(dir);
 }
 

@@ -33,6 +33,12 @@ double sweep_fraction(World& world, const Eigen::Vector3d& half_extents_m, const
   return nearest;
 }
 
+// Finger `side`'s closing direction (world frame): toward the other finger.
+btVector3 closing_direction(const btRigidBody& palm, int side) {
+  const btVector3 y = palm.getWorldTransform().getBasis().getColumn(1);
+  return side == 0 ? -y : y;
+}
+
 }  // namespace
 
 btTransform frame(const Eigen::Matrix3f& axes, const Eigen::Vector3f& origin) {
@@ -45,13 +51,12 @@ btTransform frame(const Eigen::Matrix3f& axes, const Eigen::Vector3f& origin) {
 Gripper::Gripper(World& world, const PhysicsParams& p, const Eigen::Vector3f& origin,
                  const Eigen::Matrix3f& axes)
     : world_(world), params_(p) {
-  const Eigen::Vector3d palm_half(p.palm_depth_m / 2, p.palm_width_m / 2, p.palm_height_m / 2);
-  palm_ = world.add_box(palm_half, 0.0, p.finger_friction, palm_pose(origin, axes), &palm_state_);
+  palm_ = world.add_box(palm_half_extents(), 0.0, p.finger_friction, palm_pose(origin, axes),
+                        &palm_state_);
   const double half_gap = p.max_opening_m / 2, t = p.finger_thickness_m;
   for (int side = 0; side < 2; ++side) {
-    fingers_[side] =
-        world.add_box({p.finger_length_m / 2, t / 2, p.finger_width_m / 2}, p.finger_mass_kg,
-                      p.finger_friction, open_finger_pose(side, origin, axes));
+    fingers_[side] = world.add_box(finger_half_extents(), p.finger_mass_kg, p.finger_friction,
+                                   open_finger_pose(side, origin, axes));
     // Bullet applies spinning friction only on contacts that also have rolling friction.
     fingers_[side]->setSpinningFriction(static_cast<btScalar>(p.finger_spinning_friction_m));
     fingers_[side]->setRollingFriction(static_cast<btScalar>(p.finger_rolling_friction_m));
@@ -110,12 +115,6 @@ void Gripper::place_open(const Eigen::Vector3f& origin, const Eigen::Matrix3f& a
   }
 }
 
-// Finger `side`'s closing direction (world frame): toward the other finger.
-static btVector3 closing_direction(const btRigidBody& palm, int side) {
-  const btVector3 y = palm.getWorldTransform().getBasis().getColumn(1);
-  return side == 0 ? -y : y;
-}
-
 double Gripper::free_closing_m(std::span<const Clearance> clearances) const {
   // From the fingers' poses: the sliders' positions are only updated by a step.
   const btVector3 across =
@@ -152,15 +151,17 @@ void Gripper::advance_closing(double distance_m) {
 double Gripper::first_contact_fraction(const Eigen::Vector3f& from, const Eigen::Vector3f& to,
                                        const Eigen::Matrix3f& axes,
                                        std::span<const Clearance> clearances) const {
-  const PhysicsParams& p = params_;
-  const Eigen::Vector3d palm_half(p.palm_depth_m / 2, p.palm_width_m / 2, p.palm_height_m / 2);
-  double nearest =
-      sweep_fraction(world_, palm_half, palm_pose(from, axes), palm_pose(to, axes), clearances);
+  double nearest = sweep_fraction(world_, palm_half_extents(), palm_pose(from, axes),
+                                  palm_pose(to, axes), clearances);
   for (int side = 0; side < 2; ++side)
     nearest = std::min(
         nearest, sweep_fraction(world_, finger_half_extents(), open_finger_pose(side, from, axes),
                                 open_finger_pose(side, to, axes), clearances));
   return nearest;
+}
+
+Eigen::Vector3d Gripper::palm_half_extents() const {
+  return {params_.palm_depth_m / 2, params_.palm_width_m / 2, params_.palm_height_m / 2};
 }
 
 Eigen::Vector3d Gripper::finger_half_extents() const {

@@ -71,6 +71,7 @@ class Gripper {
  private:
   [[nodiscard]] btTransform palm_pose(const Eigen::Vector3f& origin,
                                       const Eigen::Matrix3f& axes) const;
+  [[nodiscard]] Eigen::Vector3d palm_half_extents() const;
   [[nodiscard]] Eigen::Vector3d finger_half_extents() const;
   [[nodiscard]] btTransform open_finger_pose(int side, const Eigen::Vector3f& origin,
                                              const Eigen::Matrix3f& axes) const;

@@ -105,7 +105,8 @@ nlohmann::json leave_one_out_json(const LeaveOneOutResult& result) {
   return {{"objects", objects}, {"pooled", pooled}};
 }
 
-std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result) {
+std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result,
+                                              std::string_view strong) {
   std::vector<ReportTable> tables;
   char cell[64];
   for (const ExperimentResult& pooled : result.pooled) {
@@ -122,11 +123,14 @@ std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result) {
           }
       table.rows.push_back(std::move(cells));
     }
-    std::vector<std::string> cells{"pooled"};
+    const std::string mark(strong);
+    std::vector<std::string> cells{mark + "pooled" + mark};
     for (const RowResult& row : pooled.rows) {
-      std::snprintf(cell, sizeof cell, "%.3f %.3f–%.3f (%zu)", row.roc.auc, row.auc_ci.lower,
-                    row.auc_ci.upper, row.n_test);
-      cells.emplace_back(cell);
+      std::snprintf(cell, sizeof cell, "%.3f", row.roc.auc);
+      std::string text = mark + cell + mark;
+      std::snprintf(cell, sizeof cell, " %.3f–%.3f (%zu)", row.auc_ci.lower, row.auc_ci.upper,
+                    row.n_test);
+      cells.push_back(text + cell);
     }
     table.rows.push_back(std::move(cells));
     tables.push_back(std::move(table));
@@ -136,14 +140,9 @@ std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result) {
 
 std::string leave_one_out_markdown(const LeaveOneOutResult& result) {
   std::string md;
-  for (ReportTable table : leave_one_out_tables(result)) {
+  for (ReportTable table : leave_one_out_tables(result, "**")) {
     md += "\n### " + table.caption + "\n\n";
     table.caption.clear();
-    std::vector<std::string>& pooled = table.rows.back();
-    pooled.front() = "**pooled**";
-    for (std::size_t i = 1; i < pooled.size(); ++i)  // the AUC in bold, its interval after it
-      pooled[i] = "**" + pooled[i].substr(0, pooled[i].find(' ')) + "**" +
-                  pooled[i].substr(pooled[i].find(' '));
     md += markdown_table(table);
   }
   return md;
@@ -166,9 +165,11 @@ std::string leave_one_out_intro(const ExperimentRun& run, const LeaveOneOutResul
 
 std::string leave_one_out_folds_html(const LeaveOneOutResult& result) {
   std::string html = "<h2>Each object held out</h2>";
-  for (const ReportTable& table : leave_one_out_tables(result))
-    html += "<h3>" + escape_html(table.caption) + "</h3>" +
-            report_table_html({"", table.header, table.rows});
+  for (ReportTable table : leave_one_out_tables(result)) {
+    html += "<h3>" + escape_html(table.caption) + "</h3>";
+    table.caption.clear();
+    html += report_table_html(table);
+  }
   return html + "\n";
 }
 

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/common/confined_dir.h"
@@ -48,8 +49,9 @@ nlohmann::json leave_one_out_json(const LeaveOneOutResult& result);
 
 // Per experiment, the AUC per held-out object (its test attempts' count in brackets; a fold
 // without a ROC says why) and, last, the pooled AUC with its interval: the tables report.md and
-// report.html show.
-std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result);
+// report.html show. The pooled row's label and AUCs are wrapped in `strong` (Markdown's "**").
+std::vector<ReportTable> leave_one_out_tables(const LeaveOneOutResult& result,
+                                              std::string_view strong = "");
 
 // Those tables as Markdown.
 std::string leave_one_out_markdown(const LeaveOneOutResult& result);

@@ -48,7 +48,7 @@ set_target_properties(graspd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -fno-trapping-math let sqrt and guarded divisions vectorise (no -ffast-math: NaN handling and
 # operation order must stay exact and reproducible).
 set_source_files_properties(features/dch_kernel.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math" SKIP_PRECOMPILE_HEADERS ON)
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off" SKIP_PRECOMPILE_HEADERS ON)
 graspd_precompile_headers(graspd_core <Eigen/Core> <vector> <string>)
 
 add_library(graspd_pcl MODULE features/pcl_baselines.cpp)

@@ -142,7 +142,7 @@ target_compile_definitions(graspd_dch_baseline PRIVATE GRASPD_BASELINE_ONLY)
 graspd_layer_includes(graspd_dch_baseline core)
 target_link_libraries(graspd_dch_baseline PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/core/features/dch_kernel.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # as in core/CMakeLists.txt
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")  # as in core/CMakeLists.txt
 add_executable(dch_digest core/dch_digest.cpp)
 target_link_libraries(dch_digest PRIVATE graspd_core)
 add_executable(dch_digest_baseline core/dch_digest.cpp)

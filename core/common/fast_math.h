@@ -8,19 +8,20 @@
 
 #include <cmath>
 
-// The x86-64 vector paths (AVX2 clones here, the AVX-512 and AVX2 neighbour compactions in
-// dch_kernel.cpp).
+// The x86-64 vector paths (AVX-512 and AVX2 clones here, the AVX-512 and AVX2 neighbour
+// compactions in dch_kernel.cpp).
 // GRASPD_BASELINE_ONLY leaves them out: the reference build that tests/core/dch_digest.cpp
 // compares the vector paths with, bit for bit.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(GRASPD_BASELINE_ONLY)
 #define GRASPD_X86_VECTOR_PATHS 1
 #endif
 
-// Marks a hot loop to be compiled twice, for AVX2 and for baseline x86-64, with the choice made
-// once at load time. No FMA is enabled, so both versions perform the same IEEE operations and
-// give bit-identical results. GCC only: clang 14 (the sanitizer build) cannot clone templates.
+// Marks a hot loop to be compiled three times, for AVX-512, AVX2 and baseline x86-64, with the
+// choice made once at load time. GCC's avx512f target enables FMA, so dch_kernel.cpp is built
+// with -ffp-contract=off: every version performs the same IEEE operations and gives
+// bit-identical results. GCC only: clang 14 (the sanitizer build) cannot clone templates.
 #if defined(GRASPD_X86_VECTOR_PATHS) && !defined(__clang__)
-#define GRASPD_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define GRASPD_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define GRASPD_VECTOR_CLONES
 #endif

@@ -5,7 +5,8 @@
 // full-line bands), where (e1, e2) is the reference frame (reference_frame.h) and α the query's
 // roll angle. A neighbour q (|q − p| < radius, in float arithmetic, p itself included) belongs
 // to band j when its tangent-plane distance to the band's line is ≤ band_half_width_m and, for
-// half-line bands, d_j·(q − p) ≥ 0. Its angle is θ = ±atan2(|n × n_q|, n·n_q), positive when
+// half-line bands, d_j·(q − p) ≥ 0 (with B even, d_{j+B/2} is exactly −d_j, so a neighbour
+// with d_j·(q − p) = 0 is in both). Its angle is θ = ±atan2(|n × n_q|, n·n_q), positive when
 // n_q tilts toward the band's outward direction (convex), negative when away (concave), 0 when
 // |d_j·n_q| ≤ 1e-7 (π if n·n_q < 0). For full-line bands the outward direction is the half of
 // the line q lies on, so a convex surface is positive on both halves.
@@ -96,6 +97,9 @@ class DchEngine {
   // missing effector axis for FrameKind::effector.
   void compute(std::span<const DescriptorQuery> queries, DescriptorSet& result,
                const ComputeOptions& options = {}) const;
+
+  // The neighbour grid over the cloud's points, cells one radius wide (for count_neighbours).
+  [[nodiscard]] const RadiusGrid& grid() const { return *grid_; }
 
  private:
   const PointCloud& cloud_;

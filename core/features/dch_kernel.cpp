@@ -3,6 +3,7 @@
 #include "core/features/dch_kernel.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/common/fast_math.h"
@@ -373,6 +374,68 @@ GRASPD_VECTOR_CLONES void histogram_band_counts9(
   counts[5] = c5, counts[6] = c6, counts[7] = c7, counts[8] = c8;
 }
 
+// Bands j and j + B/2 of the published 9-bin histogram in one pass, for half-line bands and an
+// even band count. The second band's direction is exactly the first's negated (fill_descriptor
+// builds the table so), and IEEE negation is exact, so its perpendicular distance, forward
+// distance and normal projection are exactly the first's negated: one computation serves both
+// bands, with membership forward ≤ 0 and the signs of θ swapped. The counts are packed 8 bits
+// per bin into three words per band, bins 0–3, 4–7 and 8 (slot s adds 1 << 8s in its word, one
+// variable shift in the vector units; slot 9, not a member, lands in word three's second byte).
+// The caller passes at most 255 neighbours, so no bin's byte overflows; integer sums are exact
+// in any order, so the counts are those of the one-band loops. Written with integer products
+// and comparisons rather than bool selects: GCC 12 does not vectorise conditional increments.
+GRASPD_VECTOR_CLONES void histogram_band_pair_packed9(
+    std::size_t m, float cj, float sj, float half_width, const float* __restrict u,
+    const float* __restrict v, const float* __restrict a, const float* __restrict b,
+    const std::int32_t* __restrict bin_positive, const std::int32_t* __restrict bin_negative,
+    const std::int32_t* __restrict bin_flat, std::uint32_t* __restrict packed) {
+  std::uint32_t f0 = 0, f1 = 0, f2 = 0, g0 = 0, g1 = 0, g2 = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const float perpendicular = cj * v[k] - sj * u[k];
+    const float forward = cj * u[k] + sj * v[k];
+    const float along = cj * a[k] + sj * b[k];
+    const std::int32_t positive = bin_positive[k], negative = bin_negative[k], flat = bin_flat[k];
+    const std::int32_t first =
+        std::fabs(along) <= kSignEpsilon ? flat : (along > 0.0f ? positive : negative);
+    const std::int32_t second =
+        std::fabs(along) <= kSignEpsilon ? flat : (along < 0.0f ? positive : negative);
+    const std::int32_t s1 =
+        (((std::fabs(perpendicular) <= half_width) & (forward >= 0.0f)) ? first : kPresetBins) * 8;
+    const std::int32_t s2 =
+        (((std::fabs(perpendicular) <= half_width) & (forward <= 0.0f)) ? second : kPresetBins) * 8;
+    f0 += (1u << (s1 & 31)) * static_cast<std::uint32_t>(s1 < 32);
+    f1 += (1u << (s1 & 31)) * static_cast<std::uint32_t>((s1 >= 32) & (s1 < 64));
+    f2 += (1u << (s1 & 31)) * static_cast<std::uint32_t>(s1 >= 64);
+    g0 += (1u << (s2 & 31)) * static_cast<std::uint32_t>(s2 < 32);
+    g1 += (1u << (s2 & 31)) * static_cast<std::uint32_t>((s2 >= 32) & (s2 < 64));
+    g2 += (1u << (s2 & 31)) * static_cast<std::uint32_t>(s2 >= 64);
+  }
+  packed[0] = f0, packed[1] = f1, packed[2] = f2;
+  packed[3] = g0, packed[4] = g1, packed[5] = g2;
+}
+
+// The two bands' counts, in blocks of 255 neighbours (see histogram_band_pair_packed9).
+void histogram_band_pair_counts9(std::size_t m, float cj, float sj, float half_width,
+                                 const float* u, const float* v, const float* a, const float* b,
+                                 const std::int32_t* bin_positive, const std::int32_t* bin_negative,
+                                 const std::int32_t* bin_flat, std::uint32_t* first_counts,
+                                 std::uint32_t* second_counts) {
+  constexpr std::size_t kBlock = 255;
+  for (int i = 0; i < kPresetBins; ++i) first_counts[i] = second_counts[i] = 0;
+  for (std::size_t start = 0; start < m; start += kBlock) {
+    std::uint32_t packed[6];
+    histogram_band_pair_packed9(std::min(kBlock, m - start), cj, sj, half_width, u + start,
+                                v + start, a + start, b + start, bin_positive + start,
+                                bin_negative + start, bin_flat + start, packed);
+    for (int i = 0; i < kPresetBins; ++i) {
+      const auto word = static_cast<std::size_t>(i / 4);
+      const int shift = 8 * (i % 4);
+      first_counts[i] += (packed[word] >> shift) & 0xffu;
+      second_counts[i] += (packed[3 + word] >> shift) & 0xffu;
+    }
+  }
+}
+
 // Mean-angle statistic, one band: each neighbour's signed θ and distance bin (or `discard`).
 template <bool kHalfLine>
 GRASPD_VECTOR_CLONES void mean_band(std::size_t m, float cj, float sj, float half_width,
@@ -444,19 +507,56 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
   if (nb.band_table_count != params.band_count || nb.band_table_delta != delta) {
     nb.band_cos.resize(static_cast<std::size_t>(params.band_count));
     nb.band_sin.resize(static_cast<std::size_t>(params.band_count));
+    // Half-line bands of an even count come in opposite pairs j, j + B/2: the second's table
+    // entry is the first's negated exactly (not cos((j + B/2)·Δ), which differs in the last
+    // bit), so that each pair can be counted in one pass (histogram_band_pair_counts9).
+    const int pairs = half_line && params.band_count % 2 == 0 ? params.band_count / 2 : 0;
     for (int j = 0; j < params.band_count; ++j) {
-      nb.band_cos[static_cast<std::size_t>(j)] = std::cos(j * delta);
-      nb.band_sin[static_cast<std::size_t>(j)] = std::sin(j * delta);
+      const auto slot = static_cast<std::size_t>(j);
+      const bool opposite = pairs > 0 && j >= pairs;
+      nb.band_cos[slot] =
+          opposite ? -nb.band_cos[slot - static_cast<std::size_t>(pairs)] : std::cos(j * delta);
+      nb.band_sin[slot] =
+          opposite ? -nb.band_sin[slot - static_cast<std::size_t>(pairs)] : std::sin(j * delta);
     }
     nb.band_table_count = params.band_count;
     nb.band_table_delta = delta;
   }
+  // The counts of band j as its values: shares of the band's members, or the counts. Counts
+  // below 2^24 are exact floats, and a float quotient equals the double quotient rounded to
+  // float (double rounding is innocuous for division when 53 ≥ 2·24 + 2 bits, Figueroa 1995),
+  // so the float division the vector units do 16 at a time gives the published values.
+  const auto write_histogram = [&](int j, const std::uint32_t* band_counts) {
+    float* band = out + static_cast<std::ptrdiff_t>(j) * per_band;
+    std::uint32_t members = 0;
+    for (int i = 0; i < per_band; ++i) members += band_counts[i];
+    const bool divide = params.normalize_bands && members > 0;
+    if (members >= (1u << 24)) {  // beyond exact floats: the division in double
+      for (int i = 0; i < per_band; ++i)
+        band[i] = static_cast<float>(divide ? double(band_counts[i]) / members : band_counts[i]);
+      return;
+    }
+    const float divisor = divide ? static_cast<float>(members) : 1.0f;
+    for (int i = 0; i < per_band; ++i) band[i] = static_cast<float>(band_counts[i]) / divisor;
+  };
+  const bool paired =
+      histogram && per_band == kPresetBins && half_line && params.band_count % 2 == 0;
+  const int pairs = params.band_count / 2;
+  std::array<std::uint32_t, kPresetBins> opposite_counts{};
   const double offset_cos = std::cos(offset_rad), offset_sin = std::sin(offset_rad);
-  for (int j = 0; j < params.band_count; ++j) {
+  for (int j = 0; j < (paired ? pairs : params.band_count); ++j) {
     const double table_cos = nb.band_cos[static_cast<std::size_t>(j)];
     const double table_sin = nb.band_sin[static_cast<std::size_t>(j)];
     const auto cj = static_cast<float>(offset_cos * table_cos - offset_sin * table_sin);
     const auto sj = static_cast<float>(offset_sin * table_cos + offset_cos * table_sin);
+    if (paired) {
+      histogram_band_pair_counts9(m, cj, sj, half_width, nb.u.data(), nb.v.data(), nb.a.data(),
+                                  nb.b.data(), nb.bin_positive.data(), nb.bin_negative.data(),
+                                  nb.bin_flat.data(), counts.data(), opposite_counts.data());
+      write_histogram(j, counts.data());
+      write_histogram(j + pairs, opposite_counts.data());
+      continue;
+    }
     float* band = out + static_cast<std::ptrdiff_t>(j) * per_band;
     if (histogram && per_band == kPresetBins) {
       const auto run = half_line ? histogram_band_counts9<true> : histogram_band_counts9<false>;
@@ -469,13 +569,7 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
       count_bins(m, bin, slots - 1, counts.data());  // the discard slot is not needed
     }
     if (histogram) {
-      std::uint32_t members = 0;
-      for (int i = 0; i < per_band; ++i) members += counts[static_cast<std::size_t>(i)];
-      for (int i = 0; i < per_band; ++i) {
-        const double count = counts[static_cast<std::size_t>(i)];
-        band[i] =
-            static_cast<float>(params.normalize_bands && members > 0 ? count / members : count);
-      }
+      write_histogram(j, counts.data());
     } else {
       const auto run = half_line ? mean_band<true> : mean_band<false>;
       run(m, cj, sj, half_width, static_cast<float>(params.radius_m / params.distance_bins),

@@ -1,7 +1,8 @@
 // cloud_formats.h — decoders for the point-cloud file formats (private to core/io).
 //
-// Each decoder turns a file's bytes into float columns for the fields graspd uses; cloud_io.cpp
-// then drops invalid points and builds the PointCloud. Decoders throw std::runtime_error with a
+// Each decoder turns a file's bytes into the 3 × n position and normal matrices a PointCloud
+// holds (decoded in place, so a frame is not copied once more); cloud_io.cpp then drops
+// invalid points and builds the PointCloud. Decoders throw std::runtime_error with a
 // message that says what is wrong with the file (the caller prefixes the path).
 #pragma once
 
@@ -20,8 +21,8 @@ namespace graspd::cloud_formats {
 struct DecodedColumns {
   std::size_t points = 0;
   std::size_t width = 0, height = 1;  // PCD WIDTH and HEIGHT (PLY: 0 and 1)
-  std::vector<float> x, y, z;         // always present
-  std::vector<float> nx, ny, nz;      // empty when the file has no normal_x/normal_y/normal_z
+  Eigen::Matrix3Xf positions;         // 3 × points, always present
+  Eigen::Matrix3Xf normals;           // 3 × points, or empty when the file has no normal_x/y/z
   std::optional<Eigen::Vector3f> sensor_origin;  // PCD VIEWPOINT translation
   // PCD fields other than those above, in file order, and their values: point-major records
   // of other_record_bytes(other_fields) bytes, little-endian, for every point of the file.
@@ -43,11 +44,11 @@ void write_integer_bits(std::uint64_t bits, int size, char* out);
 // Both decoders check the header's point count against `max_points` (PointLimitExceeded) and
 // against the least number of bytes that many points need before allocating any column.
 // PCD v0.5–0.7: DATA ascii, binary or binary_compressed (LZF).
-DecodedColumns decode_pcd(const std::string& bytes,
+DecodedColumns decode_pcd(std::string_view bytes,
                           std::size_t max_points = std::numeric_limits<std::size_t>::max());
 // PLY 1.0: ascii, binary_little_endian, binary_big_endian; the "vertex" element's x, y, z and
 // nx, ny, nz (or normal_x, …) properties.
-DecodedColumns decode_ply(const std::string& bytes,
+DecodedColumns decode_ply(std::string_view bytes,
                           std::size_t max_points = std::numeric_limits<std::size_t>::max());
 
 // Throws PointLimitExceeded when `points` > `max_points`, and std::runtime_error when

@@ -24,6 +24,7 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+// Read, not mapped: a file truncated while mapped would raise SIGBUS in the server.
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read point cloud '" + path + "': cannot open it");
@@ -62,17 +63,20 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report,
   }
 
   const std::size_t n = columns.points;
-  const bool with_normals = !columns.nx.empty();
+  const bool with_normals = columns.normals.size() > 0;
   PointCloud cloud;
-  cloud.points.resize(3, static_cast<Eigen::Index>(n));
-  if (with_normals) cloud.normals.resize(3, static_cast<Eigen::Index>(n));
+  cloud.points = std::move(columns.positions);
+  cloud.normals = std::move(columns.normals);
   cloud.source_index.reserve(n);
+  // Non-finite points are dropped by moving the kept ones down in place.
   Eigen::Index kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const float x = columns.x[i], y = columns.y[i], z = columns.z[i];
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
-    cloud.points.col(kept) << x, y, z;
-    if (with_normals) cloud.normals.col(kept) << columns.nx[i], columns.ny[i], columns.nz[i];
+    const auto column = static_cast<Eigen::Index>(i);
+    if (!cloud.points.col(column).allFinite()) continue;
+    if (kept != column) {
+      cloud.points.col(kept) = cloud.points.col(column);
+      if (with_normals) cloud.normals.col(kept) = cloud.normals.col(column);
+    }
     cloud.source_index.push_back(static_cast<std::uint32_t>(i));
     ++kept;
   }

@@ -293,11 +293,17 @@ void DescriptorStreamWriter::finish() {
 }
 
 std::string DescriptorStreamWriter::sidecar_json(std::string_view file_name) const {
+  std::ostringstream text;
+  write_sidecar_json(text, file_name);
+  return text.str();
+}
+
+void DescriptorStreamWriter::write_sidecar_json(std::ostream& out,
+                                                std::string_view file_name) const {
   const State& s = *state_;
   if (!s.finished) throw std::logic_error("descriptor writer: sidecar before finish()");
-  std::ostringstream text;
   {
-    BufferedWriter w(text);
+    BufferedWriter w(out);
     w.put("{\"file\":");
     put_json_string(w, file_name);
     w.put(",\"format\":\"");
@@ -330,7 +336,6 @@ std::string DescriptorStreamWriter::sidecar_json(std::string_view file_name) con
     w.put("]}\n");
     w.flush();
   }
-  return text.str();
 }
 
 void write_descriptors(std::ostream& out, DescriptorFormat format, const DescriptorSet& set,

@@ -55,6 +55,9 @@ class DescriptorStreamWriter {
   // {"file", "format", "method", "shape", "parameters", "index", "angle_deg", "status"}, with
   // one entry per row in the three arrays.
   std::string sidecar_json(std::string_view file_name) const;
+  // The same document written to `out` as it is made (a frame's is megabytes); throws
+  // std::runtime_error when the stream fails.
+  void write_sidecar_json(std::ostream& out, std::string_view file_name) const;
 
  private:
   struct State;

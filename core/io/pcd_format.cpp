@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <tuple>
 
 #include "core/io/cloud_formats.h"
 
@@ -101,15 +102,15 @@ struct PcdHeader {
   std::optional<Eigen::Vector3f> sensor_origin;
 };
 
-PcdHeader parse_header(const std::string& bytes) {
+PcdHeader parse_header(std::string_view bytes) {
   PcdHeader h;
   bool have_points = false;
   std::size_t pos = 0;
   while (h.data_kind.empty()) {
     if (pos >= bytes.size()) fail("the header ends before its DATA line");
     std::size_t end = bytes.find('\n', pos);
-    if (end == std::string::npos) end = bytes.size();
-    std::string line = bytes.substr(pos, end - pos);
+    if (end == std::string_view::npos) end = bytes.size();
+    std::string line(bytes.substr(pos, end - pos));
     pos = end + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto w = words(line);
@@ -272,7 +273,7 @@ std::string compressed_records(const char* body, std::size_t body_size, const Pc
 
 // The body as point-major records, decoded; a binary body already is, and is left where it is
 // in the file (the result is then empty).
-std::string decoded_records(const std::string& bytes, const PcdHeader& h) {
+std::string decoded_records(std::string_view bytes, const PcdHeader& h) {
   const std::size_t body_size = bytes.size() - h.body;
   const char* body = bytes.data() + h.body;
   if (h.data_kind == "binary") {
@@ -291,7 +292,7 @@ int field_index(const std::vector<Field>& fields, const char* name) {
 
 }  // namespace
 
-DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
+DecodedColumns decode_pcd(std::string_view bytes, std::size_t max_points) {
   const PcdHeader h = parse_header(bytes);
   const int x = field_index(h.fields, "x"), y = field_index(h.fields, "y"),
             z = field_index(h.fields, "z");
@@ -311,16 +312,24 @@ DecodedColumns decode_pcd(const std::string& bytes, std::size_t max_points) {
   out.width = h.width;
   out.height = h.height;
   out.sensor_origin = h.sensor_origin;
-  for (auto* c : {&out.x, &out.y, &out.z}) c->resize(h.points);
-  if (normals)
-    for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(h.points);
-  const std::pair<int, std::vector<float>*> columns[] = {
-      {x, &out.x}, {y, &out.y}, {z, &out.z}, {nx, &out.nx}, {ny, &out.ny}, {nz, &out.nz}};
-  for (const auto& [field, column] : columns) {
-    if (field < 0) continue;
+  const auto n = static_cast<Eigen::Index>(h.points);
+  out.positions.resize(3, n);
+  if (normals) out.normals.resize(3, n);
+  // (field, matrix, row): normals' rows are looked at only when the file has all three.
+  const std::tuple<int, Eigen::Matrix3Xf*, int> columns[] = {
+      {x, &out.positions, 0}, {y, &out.positions, 1}, {z, &out.positions, 2},
+      {nx, &out.normals, 0},  {ny, &out.normals, 1},  {nz, &out.normals, 2}};
+  for (const auto& [field, matrix, row] : columns) {
+    if (field < 0 || h.points == 0) continue;
     const Field& f = h.fields[static_cast<std::size_t>(field)];
-    for (std::size_t i = 0; i < h.points; ++i)
-      (*column)[i] = read_scalar(records + i * h.record + f.offset, f.type, f.size);
+    float* coordinates = matrix->data();
+    const auto record = [&](std::size_t i) { return records + i * h.record + f.offset; };
+    if (f.type == 'F' && f.size == 4)  // the common case, read without the general conversion
+      for (std::size_t i = 0; i < h.points; ++i)
+        std::memcpy(coordinates + 3 * i + row, record(i), sizeof(float));
+    else
+      for (std::size_t i = 0; i < h.points; ++i)
+        coordinates[3 * i + row] = read_scalar(record(i), f.type, f.size);
   }
 
   // Every other field (rgb, intensity, labels…) is kept as it is, to be written back; PCL's

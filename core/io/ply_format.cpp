@@ -79,14 +79,14 @@ Property parse_property(std::istringstream& in, const std::string& line) {
   return p;
 }
 
-PlyHeader parse_header(const std::string& bytes) {
+PlyHeader parse_header(std::string_view bytes) {
   if (bytes.compare(0, 3, "ply") != 0) fail("not a PLY file (no 'ply' magic)");
   PlyHeader header;
   std::string format;
   for (bool done = false; !done;) {
     const std::size_t end = bytes.find('\n', header.body);
     if (end == std::string::npos) fail("the header has no end_header line");
-    std::string line = bytes.substr(header.body, end - header.body);
+    std::string line(bytes.substr(header.body, end - header.body));
     header.body = end + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream in(line);
@@ -119,7 +119,7 @@ PlyHeader parse_header(const std::string& bytes) {
 // The body's numbers one after another: whitespace-separated text (nan allowed) or binary.
 class BodyReader {
  public:
-  BodyReader(const std::string& bytes, const PlyHeader& header)
+  BodyReader(std::string_view bytes, const PlyHeader& header)
       : p_(bytes.data() + header.body),
         end_(bytes.data() + bytes.size()),
         ascii_(header.ascii),
@@ -155,14 +155,14 @@ class BodyReader {
   bool ascii_, swap_;
 };
 
-// Where each of an element's properties goes: a column of the output, one of its other fields
-// (with the byte offset in a record), or nowhere.
+// Where each of an element's properties goes: a coordinate of the output (0–2 positions' x, y,
+// z, 3–5 normals'), one of its other fields (with the byte offset in a record), or nowhere.
 struct PropertyTargets {
-  std::vector<std::vector<float>*> column;
-  std::vector<int> other;  // index into DecodedColumns::other_fields, or -1
+  std::vector<int> coordinate;  // -1: none
+  std::vector<int> other;       // index into DecodedColumns::other_fields, or -1
   std::vector<std::size_t> other_offset;
   std::size_t other_record = 0;
-  explicit PropertyTargets(std::size_t n) : column(n, nullptr), other(n, -1), other_offset(n, 0) {}
+  explicit PropertyTargets(std::size_t n) : coordinate(n, -1), other(n, -1), other_offset(n, 0) {}
 };
 
 // The vertex element's targets: x, y, z, the normals when all three are there, and every other
@@ -175,23 +175,24 @@ PropertyTargets vertex_targets(const Element& e, const PlyHeader& header, std::s
   bool has_n[3] = {false, false, false};
   for (std::size_t i = 0; i < e.properties.size(); ++i) {
     const std::string& n = e.properties[i].name;
-    if (n == "x") t.column[i] = &out.x;
-    if (n == "y") t.column[i] = &out.y;
-    if (n == "z") t.column[i] = &out.z;
-    if (n == "nx" || n == "normal_x") t.column[i] = &out.nx, has_n[0] = true;
-    if (n == "ny" || n == "normal_y") t.column[i] = &out.ny, has_n[1] = true;
-    if (n == "nz" || n == "normal_z") t.column[i] = &out.nz, has_n[2] = true;
-    if (t.column[i] && e.properties[i].is_list) fail("vertex property '" + n + "' is a list");
+    if (n == "x") t.coordinate[i] = 0;
+    if (n == "y") t.coordinate[i] = 1;
+    if (n == "z") t.coordinate[i] = 2;
+    if (n == "nx" || n == "normal_x") t.coordinate[i] = 3, has_n[0] = true;
+    if (n == "ny" || n == "normal_y") t.coordinate[i] = 4, has_n[1] = true;
+    if (n == "nz" || n == "normal_z") t.coordinate[i] = 5, has_n[2] = true;
+    if (t.coordinate[i] >= 0 && e.properties[i].is_list)
+      fail("vertex property '" + n + "' is a list");
   }
-  for (const auto* axis : {&out.x, &out.y, &out.z})
-    if (std::count(t.column.begin(), t.column.end(), axis) == 0)
+  for (int axis = 0; axis < 3; ++axis)
+    if (std::count(t.coordinate.begin(), t.coordinate.end(), axis) == 0)
       fail("the vertex element has no x/y/z properties");
   const bool normals = has_n[0] && has_n[1] && has_n[2];
   if (!normals)
-    for (auto& c : t.column)
-      if (c == &out.nx || c == &out.ny || c == &out.nz) c = nullptr;
+    for (int& c : t.coordinate)
+      if (c >= 3) c = -1;
   for (std::size_t i = 0; i < e.properties.size(); ++i)
-    if (!t.column[i] && !e.properties[i].is_list) {
+    if (t.coordinate[i] < 0 && !e.properties[i].is_list) {
       t.other[i] = static_cast<int>(out.other_fields.size());
       out.other_fields.push_back(
           {e.properties[i].name, e.properties[i].kind, e.properties[i].size, 1});
@@ -203,9 +204,8 @@ PropertyTargets vertex_targets(const Element& e, const PlyHeader& header, std::s
     min_record +=
         header.ascii ? 2 : static_cast<std::size_t>(prop.is_list ? prop.count_size : prop.size);
   check_declared_points(e.count, max_points, min_record, body_bytes + (header.ascii ? 1 : 0));
-  for (auto* c : {&out.x, &out.y, &out.z}) c->resize(e.count);
-  if (normals)
-    for (auto* c : {&out.nx, &out.ny, &out.nz}) c->resize(e.count);
+  out.positions.resize(3, static_cast<Eigen::Index>(e.count));
+  if (normals) out.normals.resize(3, static_cast<Eigen::Index>(e.count));
   t.other_record = other_record_bytes(out.other_fields);
   out.other_values.resize(e.count * t.other_record);
   std::size_t offset = 0;
@@ -229,7 +229,9 @@ void read_rows(const Element& e, BodyReader& body, const PropertyTargets& t, Dec
         continue;
       }
       const double v = body.next(prop.size, prop.kind);
-      if (t.column[i]) (*t.column[i])[row] = static_cast<float>(v);
+      if (const int c = t.coordinate[i]; c >= 0)
+        (c < 3 ? out.positions : out.normals)(c % 3, static_cast<Eigen::Index>(row)) =
+            static_cast<float>(v);
       if (t.other[i] >= 0)
         write_binary_number(v, prop.kind, prop.size,
                             out.other_values.data() + row * t.other_record + t.other_offset[i]);
@@ -238,7 +240,7 @@ void read_rows(const Element& e, BodyReader& body, const PropertyTargets& t, Dec
 
 }  // namespace
 
-DecodedColumns decode_ply(const std::string& bytes, std::size_t max_points) {
+DecodedColumns decode_ply(std::string_view bytes, std::size_t max_points) {
   const PlyHeader header = parse_header(bytes);
   BodyReader body(bytes, header);
   DecodedColumns out;

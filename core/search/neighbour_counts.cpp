@@ -13,12 +13,26 @@
 
 namespace graspd {
 
-NeighbourCounts count_neighbours(const PointCloud& cloud, float radius_m, std::size_t max_samples,
-                                 int threads) {
+namespace {
+void check_arguments(const PointCloud& cloud, float radius_m) {
   if (cloud.empty()) throw std::invalid_argument("neighbour counts: the cloud is empty");
   if (!(radius_m > 0.0f) || !std::isfinite(radius_m))
     throw std::invalid_argument("neighbour counts: the radius must be a positive number");
-  const RadiusGrid grid(cloud.points, radius_m);
+}
+}  // namespace
+
+NeighbourCounts count_neighbours(const PointCloud& cloud, float radius_m, std::size_t max_samples,
+                                 int threads) {
+  check_arguments(cloud, radius_m);
+  return count_neighbours(cloud, RadiusGrid(cloud.points, radius_m), radius_m, max_samples,
+                          threads);
+}
+
+NeighbourCounts count_neighbours(const PointCloud& cloud, const RadiusGrid& grid, float radius_m,
+                                 std::size_t max_samples, int threads) {
+  check_arguments(cloud, radius_m);
+  if (radius_m > grid.cell_size_m())
+    throw std::invalid_argument("neighbour counts: the radius exceeds the grid's cell size");
   const std::size_t n = cloud.size();
   const std::size_t samples = std::max<std::size_t>(1, std::min(n, max_samples));
   std::vector<std::size_t> counts(samples);

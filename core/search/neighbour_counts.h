@@ -11,6 +11,8 @@
 
 namespace graspd {
 
+class RadiusGrid;
+
 struct NeighbourCounts {
   float radius_m = 0.0f;
   std::size_t sampled = 0;  // points measured
@@ -22,6 +24,11 @@ struct NeighbourCounts {
 // the cloud is smaller). Deterministic for any thread count. Throws std::invalid_argument on an
 // empty cloud or a radius that is not a positive number.
 NeighbourCounts count_neighbours(const PointCloud& cloud, float radius_m,
+                                 std::size_t max_samples = 2000, int threads = 0);
+// The same counts on a grid already built over cloud.points (as a DchEngine holds one), so a
+// caller that computes descriptors next does not build the grid twice. Throws
+// std::invalid_argument as above, and when radius_m exceeds grid.cell_size_m().
+NeighbourCounts count_neighbours(const PointCloud& cloud, const RadiusGrid& grid, float radius_m,
                                  std::size_t max_samples = 2000, int threads = 0);
 
 // "neighbours within 0.05 m: median 41 (5%–95%: 12–77) of 2000 sampled points".

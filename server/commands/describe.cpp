@@ -3,6 +3,7 @@
 // Reads the cloud, gets normals, builds one query per (point, angle), computes in parallel and
 // writes CSV/JSON/NPY to --out or stdout, with a summary on stderr. --summary prints only the
 // summary (the quick-start job). Errors go to stderr with exit code 1.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -149,6 +150,15 @@ std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
   return queries;
 }
 
+// A one-shot command frees large buffers (the file's bytes, the grid's sort buffers) before it
+// allocates others (the queries, the output chunk). glibc would hand them back to the system
+// and the next allocation would fault fresh pages in again, about 8 µs each on a virtual
+// machine (a frame's describe touched 10,500 of them); kept, they are reused.
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: allocations up to this from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);   // the heap's free top is kept, up to 1 GiB
+}
+
 // DCH is computed and written in chunks of this many queries, through one reused buffer: a
 // full Kinect frame's 70 MB of descriptors never exists in memory at once.
 constexpr std::size_t kChunk = 32768;
@@ -170,12 +180,14 @@ DescriptorFormat output_format(const DescribeOptions& o) {
 
 // A radius that does not fit the cloud's scale (a file in millimetres) still gives `ok`
 // descriptors, so the neighbour counts are always shown and a misfit is said plainly.
-void report_neighbours(const PointCloud& cloud, const DescriptorParams& params, int threads) {
-  const NeighbourCounts neighbours = count_neighbours(
-      cloud,
-      static_cast<float>(params.method == DescriptorMethod::dch ? params.dch.radius_m
-                                                                : params.baseline.radius_m),
-      2000, threads);
+// DCH's counts use its engine's grid, which is then not built twice.
+void report_neighbours(const PointCloud& cloud, const DescriptorParams& params,
+                       const DchEngine* engine, int threads) {
+  const auto radius_m = static_cast<float>(
+      params.method == DescriptorMethod::dch ? params.dch.radius_m : params.baseline.radius_m);
+  const NeighbourCounts neighbours =
+      engine ? count_neighbours(cloud, engine->grid(), radius_m, 2000, threads)
+             : count_neighbours(cloud, radius_m, 2000, threads);
   std::cerr << to_string(neighbours) << '\n';
   if (const std::string warning = radius_scale_warning(cloud, neighbours); !warning.empty())
     std::cerr << "warning: " << warning << '\n';
@@ -198,10 +210,10 @@ nlohmann::json source_json(const DescribeOptions& o, const PreparedCloud& prepar
 }
 
 // Computes the descriptors of `queries` and hands each computed part to `emit`: DCH in chunks
-// through one engine, the PCL baselines in one call (their estimators rebuild their state per
-// call). Returns the seconds spent computing.
+// through `engine` (given for DCH), the PCL baselines in one call (their estimators rebuild
+// their state per call). Returns the seconds spent computing.
 double compute_in_parts(
-    const PointCloud& cloud, const std::vector<DescriptorQuery>& queries,
+    const PointCloud& cloud, const DchEngine* engine, const std::vector<DescriptorQuery>& queries,
     const DescriptorParams& params, int threads,
     const std::function<void(std::span<const DescriptorQuery>, const DescriptorSet&)>& emit) {
   ComputeOptions compute;
@@ -216,13 +228,12 @@ double compute_in_parts(
   }
   double compute_seconds = 0.0;
   DescriptorSet set;
-  if (params.method == DescriptorMethod::dch) {
-    const DchEngine engine(cloud, params.dch);
+  if (engine) {
     for (std::size_t first = 0; first < queries.size(); first += kChunk) {
       const std::span<const DescriptorQuery> part(queries.data() + first,
                                                   std::min(kChunk, queries.size() - first));
       const auto chunk_start = std::chrono::steady_clock::now();
-      engine.compute(part, set, compute);
+      engine->compute(part, set, compute);
       compute_seconds +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count();
       emit(part, set);
@@ -262,6 +273,7 @@ void report_computation(const DescribeOptions& o, const DescriptorParams& params
 }
 
 int run_describe(const DescribeOptions& o) {
+  keep_freed_memory();
   const DescriptorFormat format = output_format(o);
   const DescriptorParams params = build_params(o);
   PreparedCloud prepared = load_cloud(o.cloud);
@@ -271,7 +283,10 @@ int run_describe(const DescribeOptions& o) {
   complete_normals(o.cloud, prepared);
   const PointCloud& cloud = prepared.cloud;
   std::cerr << describe_preparation(prepared);
-  report_neighbours(cloud, params, o.cloud.threads);
+  std::unique_ptr<const DchEngine> engine;
+  if (params.method == DescriptorMethod::dch)
+    engine = std::make_unique<const DchEngine>(cloud, params.dch);
+  report_neighbours(cloud, params, engine.get(), o.cloud.threads);
   if (params.method == DescriptorMethod::dch && params.dch.frame.kind == FrameKind::effector)
     for (auto& q : queries)
       q.effector_axis = Eigen::Vector3f(o.effector_z[0], o.effector_z[1], o.effector_z[2]);
@@ -295,7 +310,7 @@ int run_describe(const DescribeOptions& o) {
   std::vector<float> row_angle;
   const auto start = std::chrono::steady_clock::now();
   const double compute_seconds =
-      compute_in_parts(cloud, queries, params, o.cloud.threads,
+      compute_in_parts(cloud, engine.get(), queries, params, o.cloud.threads,
                        [&](std::span<const DescriptorQuery> part, const DescriptorSet& set) {
                          summary.add(set);
                          if (!writer) return;
@@ -317,7 +332,7 @@ int run_describe(const DescribeOptions& o) {
   if (file_output && (format == DescriptorFormat::csv || format == DescriptorFormat::npy)) {
     sidecar = sidecar_path(o.out);
     std::ofstream side(sidecar, std::ios::binary | std::ios::trunc);
-    side << writer->sidecar_json(std::filesystem::path(o.out).filename().string());
+    writer->write_sidecar_json(side, std::filesystem::path(o.out).filename().string());
     side.close();
     if (!side) throw std::runtime_error("writing '" + sidecar + "' failed");
   }

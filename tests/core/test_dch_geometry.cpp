@@ -117,6 +117,30 @@ TEST(DchGeometry, RotatingTheReferenceByOneBandStepPermutesBandsCyclically) {
   EXPECT_GT((base.values - turned.values).cwiseAbs().sum(), 0.5f);
 }
 
+TEST(DchGeometry, ANeighbourOnTheLineBetweenOppositeBandsBelongsToBoth) {
+  // Half-line band j holds the neighbours with d_j·(q − p) ≥ 0, so one with d_j·(q − p) = 0
+  // exactly lies in band j and in its opposite band j + B/2. On this plane the global frame's
+  // e1 is −y and e2 is +x: the two neighbours on the x axis have u = 0 exactly, and bands 0
+  // (along e1) and 4 (along −e1) each hold them and the point itself. Band 2 (along +x) holds
+  // the point and the neighbour at +x, band 6 the point and the one at −x.
+  PointCloud line;
+  line.points.resize(3, 3);
+  line.points << 0.0f, 0.002f, -0.002f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f;
+  line.normals = Eigen::Matrix3Xf::Zero(3, 3);
+  line.normals.row(2).setOnes();
+  DchParams params = dch_preset("schulz2017-grasp");
+  params.normalize_bands = false;
+  const DescriptorSet counts = one(line, 0, params);
+  const int per_band = dch_bin_count(params);
+  const auto members = [&](int band) {
+    return counts.values.block(band * per_band, 0, per_band, 1).sum();
+  };
+  EXPECT_EQ(members(0), 3.0f);
+  EXPECT_EQ(members(4), 3.0f);
+  EXPECT_EQ(members(2), 2.0f);
+  EXPECT_EQ(members(6), 2.0f);
+}
+
 TEST(DchGeometry, RigidMotionOfCloudAndFrameLeavesTheDescriptorUnchanged) {
   const PointCloud tube = test::cylinder_y(0.03f, 0.1f, 300, 150);
   const std::uint32_t p = test::closest_point(tube, Eigen::Vector3f(0.01f, 0.02f, 0.028f));

@@ -109,26 +109,51 @@ TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
 namespace graspd {
 namespace {
 
-TEST(DchKernel, FusedNineBinPathAgreesWithTheGenericPath) {
-  // The 9-bin preset histogram has its own fused loop. Extending the range by one bin sends
-  // the same data through the generic loop; with raw counts the first nine bins must agree.
+TEST(DchKernel, AFloatShareEqualsTheDoubleShareRoundedToFloat) {
+  // The histogram's shares are divided in float (16 at a time) where the published code
+  // divides in double: the same values for every count and member total up to 2^24, as double
+  // rounding of a quotient is innocuous with 53 ≥ 2·24 + 2 bits. Checked here for every pair up
+  // to 3000 members and at the top of the exact range.
+  for (std::uint32_t members = 1; members <= 3000; ++members)
+    for (std::uint32_t count = 0; count <= members; ++count)
+      ASSERT_EQ(static_cast<float>(count) / static_cast<float>(members),
+                static_cast<float>(double(count) / members))
+          << count << " / " << members;
+  for (std::uint32_t members = (1u << 24) - 2000; members < (1u << 24); ++members)
+    for (const std::uint32_t count : {1u, 3u, members / 3, members - 1})
+      ASSERT_EQ(static_cast<float>(count) / static_cast<float>(members),
+                static_cast<float>(double(count) / members))
+          << count << " / " << members;
+}
+
+TEST(DchKernel, FusedNineBinPathsAgreeWithTheGenericPath) {
+  // The 9-bin preset histogram has its own fused loops: opposite half-line bands counted in
+  // pairs (an even band count), one band at a time otherwise. Extending the range by one bin
+  // sends the same data through the generic loop; with raw counts the first nine bins must
+  // agree. With the preset's 3 cm radius and bands 1.6 cm wide, single bins count more than 255
+  // neighbours: the paired loop's blocks of 255 (its 8-bit counters) are crossed.
   const PointCloud cloud = milk_with_normals();
   DchParams nine = dch_preset("schulz2017-grasp");
   nine.normalize_bands = false;
+  nine.band_half_width_m = 0.008;
   DchParams ten = nine;
   ten.angle_max_rad += ten.bin_width_rad;
   ASSERT_EQ(dch_bin_count(ten), 10);
-  for (const BandShape shape : {BandShape::half_line, BandShape::full_line}) {
-    nine.band_shape = ten.band_shape = shape;
-    const auto queries = queries_for_all_points(cloud.size(), {0.0f, 0.4f});
-    const DescriptorSet a = compute_dch(cloud, queries, nine);
-    const DescriptorSet b = compute_dch(cloud, queries, ten);
-    for (Eigen::Index q = 0; q < a.values.cols(); ++q)
-      for (int band = 0; band < nine.band_count; ++band)
-        for (int bin = 0; bin < 9; ++bin)
-          ASSERT_EQ(a.values(band * 9 + bin, q), b.values(band * 10 + bin, q))
-              << "query " << q << " band " << band << " bin " << bin;
-  }
+  const auto queries = queries_for_all_points(cloud.size(), {0.0f, 0.4f});
+  for (const BandShape shape : {BandShape::half_line, BandShape::full_line})
+    for (const int bands : {8, 7}) {
+      nine.band_shape = ten.band_shape = shape;
+      nine.band_count = ten.band_count = bands;
+      const DescriptorSet a = compute_dch(cloud, queries, nine);
+      const DescriptorSet b = compute_dch(cloud, queries, ten);
+      for (Eigen::Index q = 0; q < a.values.cols(); ++q)
+        for (int band = 0; band < bands; ++band) {
+          for (int bin = 0; bin < 9; ++bin)
+            ASSERT_EQ(a.values(band * 9 + bin, q), b.values(band * 10 + bin, q))
+                << "query " << q << " band " << band << " bin " << bin << " of " << bands;
+        }
+      EXPECT_GT(a.values.maxCoeff(), 255.0f);
+    }
 }
 
 }  // namespace

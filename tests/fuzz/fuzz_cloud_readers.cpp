@@ -17,10 +17,8 @@ namespace {
 constexpr std::size_t kMaxPoints = 1 << 20;
 
 void check(const graspd::cloud_formats::DecodedColumns& c) {
-  const bool normals = !c.nx.empty();
-  if (c.x.size() != c.points || c.y.size() != c.points || c.z.size() != c.points ||
-      (normals &&
-       (c.nx.size() != c.points || c.ny.size() != c.points || c.nz.size() != c.points))) {
+  const auto points = static_cast<Eigen::Index>(c.points);
+  if (c.positions.cols() != points || (c.normals.size() > 0 && c.normals.cols() != points)) {
     std::fprintf(stderr, "columns disagree with the point count %zu\n", c.points);
     std::abort();
   }

@@ -18,22 +18,31 @@ struct Entry {
 };
 
 // Sorts by key with equal keys in their input order (increasing index): a stable LSD radix
-// sort, 11 bits per pass, a pass skipped when every key has the same digit there. The order is
-// the one a comparison sort by (key, index) gives, several times faster on a frame.
-void sort_by_key(std::vector<Entry>& entries) {
+// sort, 11 bits per pass over bits [low_bit, 64) of key(e), a pass skipped when every key has
+// the same digit there. The order is the one a comparison sort by (key, index) gives, several
+// times faster on a frame.
+template <class T, class Key>
+void sort_by_key(std::vector<T>& entries, int low_bit, Key key) {
   constexpr int kDigitBits = 11;
   constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
-  std::vector<Entry> buffer(entries.size());
+  std::vector<T> buffer(entries.size());
   std::vector<std::size_t> start(kBuckets);
-  for (int shift = 0; shift < 64; shift += kDigitBits) {
+  for (int shift = low_bit; shift < 64; shift += kDigitBits) {
     std::fill(start.begin(), start.end(), 0);
-    for (const Entry& e : entries) ++start[(e.key >> shift) & (kBuckets - 1)];
+    for (const T& e : entries) ++start[(key(e) >> shift) & (kBuckets - 1)];
     if (std::find(start.begin(), start.end(), entries.size()) != start.end()) continue;
     std::size_t sum = 0;
     for (std::size_t& s : start) sum += std::exchange(s, sum);
-    for (const Entry& e : entries) buffer[start[(e.key >> shift) & (kBuckets - 1)]++] = e;
+    for (const T& e : entries) buffer[start[(key(e) >> shift) & (kBuckets - 1)]++] = e;
     entries.swap(buffer);
   }
+}
+
+// Bits that hold the numbers 0 … count − 1.
+int bits_for(std::int64_t count) {
+  int bits = 0;
+  while ((std::int64_t{1} << bits) < count) ++bits;
+  return bits;
 }
 }  // namespace
 
@@ -70,25 +79,61 @@ RadiusGrid::RadiusGrid(const Eigen::Matrix3Xf& points, float cell_size_m)
                                     " m is too small for a cloud " + std::to_string(extent[a]) +
                                     " m across");
   }
-  // Points in increasing order within a cell.
-  std::vector<Entry> entries(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto c = coords_of(points.col(i));
-    entries[i] = {pack(c[0], c[1], c[2]), i};
+  // Points in increasing order within a cell. When the grid's coordinates fit 32 bits, they
+  // are packed (x, y, z, in key order) above the point index into one 64-bit word and only the
+  // upper half is sorted: half the bytes of the general (key, index) entries, which a frame's
+  // page faults and sort passes pay for.
+  std::array<int, 3> bits{};
+  if (n > 0) {
+    const auto top = coords_of(points.rowwise().maxCoeff());
+    for (int a = 0; a < 3; ++a) bits[static_cast<std::size_t>(a)] = bits_for(top[a] + 1);
   }
-  sort_by_key(entries);
-  order_.resize(n);
-  point_cell_.resize(n);
-  for (std::uint32_t k = 0; k < n;) {
-    const std::uint64_t key = entries[k].key;
-    const auto cell = static_cast<std::uint32_t>(cells_.size());
-    std::uint32_t end = k;
-    for (; end < n && entries[end].key == key; ++end) {
-      order_[end] = entries[end].index;
-      point_cell_[entries[end].index] = cell;
+  const int z_bits = bits[2], yz_bits = bits[1] + bits[2];
+  // Cells and order_ from the sorted points: the cell key and point index of the k-th.
+  const auto group = [&](auto key_at, auto index_at) {
+    order_.resize(n);
+    point_cell_.resize(n);
+    for (std::uint32_t k = 0; k < n;) {
+      const std::uint64_t key = key_at(k);
+      const auto cell = static_cast<std::uint32_t>(cells_.size());
+      std::uint32_t end = k;
+      for (; end < n && key_at(end) == key; ++end) {
+        order_[end] = index_at(end);
+        point_cell_[order_[end]] = cell;
+      }
+      cells_.push_back({key, k, end});
+      k = end;
     }
-    cells_.push_back({key, k, end});
-    k = end;
+  };
+  if (yz_bits + bits[0] <= 32) {
+    std::vector<std::uint64_t> packed(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto c = coords_of(points.col(i));
+      const auto compact = (static_cast<std::uint64_t>(c[0]) << yz_bits) |
+                           (static_cast<std::uint64_t>(c[1]) << z_bits) |
+                           static_cast<std::uint64_t>(c[2]);
+      packed[i] = compact << 32 | i;
+    }
+    sort_by_key(packed, 32, [](std::uint64_t e) { return e; });
+    const std::uint64_t z_mask = (std::uint64_t{1} << z_bits) - 1;
+    const std::uint64_t y_mask = (std::uint64_t{1} << bits[1]) - 1;
+    group(
+        [&](std::uint32_t k) {
+          const std::uint64_t compact = packed[k] >> 32;
+          return pack(static_cast<std::int64_t>(compact >> yz_bits),
+                      static_cast<std::int64_t>((compact >> z_bits) & y_mask),
+                      static_cast<std::int64_t>(compact & z_mask));
+        },
+        [&](std::uint32_t k) { return static_cast<std::uint32_t>(packed[k]); });
+  } else {
+    std::vector<Entry> entries(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto c = coords_of(points.col(i));
+      entries[i] = {pack(c[0], c[1], c[2]), i};
+    }
+    sort_by_key(entries, 0, [](const Entry& e) { return e.key; });
+    group([&](std::uint32_t k) { return entries[k].key; },
+          [&](std::uint32_t k) { return entries[k].index; });
   }
 }
 

@@ -57,6 +57,31 @@ TEST(RadiusGrid, CellsPartitionThePointsInIncreasingOrder) {
   EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int s) { return s == 1; }));
 }
 
+TEST(RadiusGrid, WideAndCompactKeysGiveTheSameGrid) {
+  // A grid whose cell coordinates fit 32 bits sorts packed 64-bit words; a wider one (here
+  // made so by a point 50 m away, 5,000 cells at 1 cm) sorts (key, index) entries. The points
+  // they share must be ordered and found alike.
+  const Eigen::Matrix3Xf near = random_points(3000, 3);
+  Eigen::Matrix3Xf far(3, near.cols() + 1);
+  far << near, Eigen::Vector3f(50.0f, 40.0f, 30.0f);
+  const float r = 0.01f;
+  const RadiusGrid compact(near, r), wide(far, r);
+  ASSERT_EQ(wide.cells().size(), compact.cells().size() + 1);
+  std::vector<std::uint32_t> a, b;
+  for (int q = 0; q < near.cols(); q += 3) {
+    a.clear();
+    b.clear();
+    compact.radius_search(near, near.col(q), r, a);
+    wide.radius_search(far, near.col(q), r, b);
+    ASSERT_EQ(a, b) << "query " << q;
+  }
+  for (std::size_t c = 0; c < compact.cells().size(); ++c) {
+    const auto& cell = compact.cells()[c];
+    for (std::uint32_t k = cell.begin; k < cell.end; ++k)
+      ASSERT_EQ(compact.cell_of_point(compact.point_order()[k]), c);
+  }
+}
+
 TEST(RadiusGrid, RejectsBadCellSizes) {
   const Eigen::Matrix3Xf points = random_points(10, 3);
   EXPECT_THROW(RadiusGrid(points, 0.0f), std::invalid_argument);

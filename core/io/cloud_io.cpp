@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/io/cloud_formats.h"
 
@@ -24,15 +26,25 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// Read, not mapped: a file truncated while mapped would raise SIGBUS in the server.
-std::string read_file(const std::string& path) {
+// The file's bytes. Read, not mapped: a file truncated while mapped would raise SIGBUS in the
+// server. Into a buffer left uninitialised (a std::string would first zero a frame's megabytes).
+struct FileBytes {
+  std::unique_ptr<char[]> data;
+  std::size_t size = 0;
+  [[nodiscard]] std::string_view view() const { return {data.get(), size}; }
+};
+
+FileBytes read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read point cloud '" + path + "': cannot open it");
-  std::string bytes;
   in.seekg(0, std::ios::end);
-  bytes.resize(static_cast<std::size_t>(in.tellg()));
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw std::runtime_error("cannot read point cloud '" + path + "': read error");
+  FileBytes bytes;
+  bytes.size = static_cast<std::size_t>(size);
+  bytes.data.reset(new char[bytes.size]);
   in.seekg(0);
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  in.read(bytes.data.get(), static_cast<std::streamsize>(bytes.size));
   if (!in) throw std::runtime_error("cannot read point cloud '" + path + "': read error");
   return bytes;
 }
@@ -48,7 +60,8 @@ PointCloud read_point_cloud(const std::string& path, CloudLoadReport* report,
   if (ext != ".pcd" && ext != ".ply")
     throw std::runtime_error("cannot read point cloud '" + path +
                              "': unknown extension (expected .pcd or .ply)");
-  const std::string bytes = read_file(path);
+  const FileBytes file = read_file(path);
+  const std::string_view bytes = file.view();
   if (bytes.empty())
     throw std::runtime_error("cannot read point cloud '" + path + "': the file is empty");
 

@@ -2,14 +2,16 @@
 // on the same cloud, same normals, same radius and thread count, in one run.
 //
 //   bench_descriptors [--cloud FILE] [--radius R] [--threads-list 1,2] [--repeats N]
-//                     [--baseline-points N] [--graspd PATH]
+//                     [--baseline-points N] [--graspd PATH [--graspd-before PATH]]
 //
 // Prints descriptors per second (median of --repeats runs; the slow baselines run once) per
 // method and thread count, for DCH both one-shot (compute_descriptors into one full matrix, as
 // the baselines do) and chunked (DchEngine, as `graspd describe` runs it); the DCH/baseline
 // ratios; the speed-up from the first to the last thread count; and (with --graspd) the
 // whole-process rate of `graspd describe --normals file` on the same cloud, with --format npy
-// output to a file and with --summary (no output). Not a test: it asserts nothing.
+// output to a file and with --summary (no output). With --graspd-before (another build, say
+// the one before a change) the two binaries' processes alternate, run for run, and the ratio of
+// their medians is printed. Not a test: it asserts nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -90,6 +92,10 @@ int main(int argc, char** argv) {
                  "time the baselines on every k-th point so that about N points are used "
                  "(0: all points; rates are per descriptor either way)");
   app.add_option("--graspd", graspd_binary, "graspd binary for the whole-process measurement");
+  std::string before_binary;
+  app.add_option("--graspd-before", before_binary,
+                 "a second graspd binary (an earlier build) timed alternately with --graspd")
+      ->needs("--graspd");
   CLI11_PARSE(app, argc, argv);
 
   graspd::CloudLoadReport report;
@@ -164,24 +170,37 @@ int main(int argc, char** argv) {
   if (!graspd_binary.empty()) {
     const std::string stored = "/tmp/graspd_bench_normals.pcd";
     graspd::write_point_cloud_pcd(stored, cloud);
+    // Seconds of one `graspd describe` process; false when it fails.
+    const auto run = [&](const std::string& binary, const std::string& output, int threads,
+                         double& seconds) {
+      const std::string command = binary + " describe " + stored + " --normals file --radius " +
+                                  std::to_string(radius) + " " + output + " --threads " +
+                                  std::to_string(threads) + " >/dev/null 2>&1";
+      const auto start = Clock::now();
+      if (std::system(command.c_str()) != 0) {
+        std::fprintf(stderr, "graspd describe failed: %s\n", command.c_str());
+        return false;
+      }
+      seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      return true;
+    };
     for (const std::string output : {"--format npy --out /tmp/graspd_bench_out.npy", "--summary"})
       for (const int threads : thread_counts) {
         if (threads == thread_counts.front())
           std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f %s\n",
                       stored.c_str(), radius, output.c_str());
-        std::vector<double> rates;
+        std::vector<double> rates, before_rates;
         for (int r = 0; r < repeats; ++r) {
-          const std::string command = graspd_binary + " describe " + stored +
-                                      " --normals file --radius " + std::to_string(radius) + " " +
-                                      output + " --threads " + std::to_string(threads) +
-                                      " >/dev/null 2>&1";
-          const auto start = Clock::now();
-          if (std::system(command.c_str()) != 0) {
-            std::fprintf(stderr, "graspd describe failed: %s\n", command.c_str());
-            return 1;
+          double seconds = 0.0;
+          if (!before_binary.empty()) {
+            if (!run(before_binary,
+                     output == "--summary" ? output : "--format npy --out /tmp/graspd_before.npy",
+                     threads, seconds))
+              return 1;
+            before_rates.push_back(static_cast<double>(cloud.size()) / seconds);
           }
-          rates.push_back(static_cast<double>(cloud.size()) /
-                          std::chrono::duration<double>(Clock::now() - start).count());
+          if (!run(graspd_binary, output, threads, seconds)) return 1;
+          rates.push_back(static_cast<double>(cloud.size()) / seconds);
         }
         const double r = median(rates);
         std::printf(
@@ -189,6 +208,9 @@ int main(int argc, char** argv) {
             "vs in-process spin %.1fx, shot %.1fx\n",
             threads, r, repeats, r / rate[{methods[1].name, threads}],
             r / rate[{methods[2].name, threads}]);
+        if (!before_rates.empty())
+          std::printf("  %d thread(s): --graspd-before %.0f descriptors/s; --graspd %.2fx it\n",
+                      threads, median(before_rates), r / median(before_rates));
       }
   }
   return 0;

@@ -23,6 +23,7 @@ add_library(graspd_core
   features/dch_fields.cpp
   features/dch.cpp
   features/dch_kernel.cpp
+  features/dch_neighbours.cpp
   features/compute_descriptors.cpp
   features/baselines.cpp
   sampling/grasp_point_sampling.cpp
@@ -47,7 +48,7 @@ set_target_properties(graspd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The descriptor loops are written for auto-vectorisation; -fno-math-errno and
 # -fno-trapping-math let sqrt and guarded divisions vectorise (no -ffast-math: NaN handling and
 # operation order must stay exact and reproducible).
-set_source_files_properties(features/dch_kernel.cpp PROPERTIES
+set_source_files_properties(features/dch_kernel.cpp features/dch_neighbours.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off" SKIP_PRECOMPILE_HEADERS ON)
 graspd_precompile_headers(graspd_core <Eigen/Core> <vector> <string>)
 

@@ -135,13 +135,15 @@ add_subdirectory(fuzz)
 # where the processor has them) equal those of the same sources built for baseline x86-64 only.
 set(graspd_dch_sources common/huge_pages.cpp common/parallel.cpp geometry/point_cloud.cpp
   search/radius_grid.cpp features/descriptor.cpp features/reference_frame.cpp
-  features/dch_params.cpp features/dch.cpp features/dch_kernel.cpp)
+  features/dch_params.cpp features/dch.cpp features/dch_kernel.cpp
+  features/dch_neighbours.cpp)
 list(TRANSFORM graspd_dch_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
 add_library(graspd_dch_baseline STATIC ${graspd_dch_sources})
 target_compile_definitions(graspd_dch_baseline PRIVATE GRASPD_BASELINE_ONLY)
 graspd_layer_includes(graspd_dch_baseline core)
 target_link_libraries(graspd_dch_baseline PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-set_source_files_properties(${PROJECT_SOURCE_DIR}/core/features/dch_kernel.cpp PROPERTIES
+set_source_files_properties(${PROJECT_SOURCE_DIR}/core/features/dch_kernel.cpp
+  ${PROJECT_SOURCE_DIR}/core/features/dch_neighbours.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")  # as in core/CMakeLists.txt
 add_executable(dch_digest core/dch_digest.cpp)
 target_link_libraries(dch_digest PRIVATE graspd_core)

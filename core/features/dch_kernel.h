@@ -1,4 +1,5 @@
-// dch_kernel.h — the DCH inner loops (private to core/features; used by dch.cpp).
+// dch_kernel.h — the DCH inner loops (private to core/features; used by dch.cpp): collecting
+// neighbours (dch_neighbours.cpp), projecting them and the per-band statistics (dch_kernel.cpp).
 //
 // A Block is a structure-of-arrays copy of the points of the 3 × 3 × 3 grid cells around one
 // cell; a Neighbourhood holds one target point's neighbours, with every band-independent
@@ -15,6 +16,13 @@
 #include "core/search/radius_grid.h"
 
 namespace graspd::dch_kernel {
+
+// Grows (never shrinks) a scratch buffer to at least n elements: the kernels write it by
+// index, and a buffer reused across points keeps its largest size, so steady state allocates
+// nothing.
+inline void grow_to(std::vector<float>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
 
 struct Block {
   std::vector<float> x, y, z, nx, ny, nz;

@@ -1,6 +1,7 @@
 // jsonrpc.cpp — JSON-RPC 2.0 request parsing and message construction.
 #include "proto/jsonrpc.h"
 
+#include <algorithm>
 #include <atomic>
 #include <set>
 #include <vector>
@@ -119,11 +120,22 @@ std::string to_line(const nlohmann::json& message) {
     line.push_back('\n');
     return line;
   }
-  nlohmann::json copy = message;
+  // The message without the spliced strings (a plain copy would copy them too: megabytes of
+  // fresh memory), each replaced by its placeholder.
   static std::atomic<std::uint64_t> counter{0};
   const std::string tag = "splice" + std::to_string(++counter) + "-";  // unique per call
-  for (std::size_t i = 0; i < spliced.size(); ++i)
-    copy["result"][spliced[i].first] = "\x01" + tag + std::to_string(i);
+  nlohmann::json copy = nlohmann::json::object();
+  for (const auto& [key, value] : message.items())
+    if (key != "result") copy[key] = value;
+  nlohmann::json& copied_result = copy["result"] = nlohmann::json::object();
+  for (const auto& [key, value] : result->items()) {
+    const auto is_spliced =
+        std::find_if(spliced.begin(), spliced.end(), [&](const auto& s) { return s.first == key; });
+    copied_result[key] =
+        is_spliced == spliced.end()
+            ? value
+            : nlohmann::json("\x01" + tag + std::to_string(is_spliced - spliced.begin()));
+  }
   std::string text = copy.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string line;
   std::size_t total = text.size() + 1;

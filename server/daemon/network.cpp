@@ -249,8 +249,13 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
   }
 
   void write() {
-    // Coalesce everything queued into one write.
+    // Coalesce everything queued into one write; a single answer is moved, not copied (a
+    // descriptor matrix's answer is tens of megabytes).
     batch_.clear();
+    if (out_.size() == 1) {
+      batch_ = std::move(out_.front());
+      out_.pop_front();
+    }
     while (!out_.empty()) {
       batch_ += out_.front();
       out_.pop_front();

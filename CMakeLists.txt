@@ -45,6 +45,13 @@ if(GRASPD_WERROR)
   list(APPEND GRASPD_WARNINGS -Werror)
 endif()
 
+# The DCH loops' compile options (core/CMakeLists.txt, and the digest builds of
+# tests/CMakeLists.txt). They are written for auto-vectorisation: -fno-math-errno and
+# -fno-trapping-math let sqrt and guarded divisions vectorise (no -ffast-math: NaN handling and
+# operation order must stay exact and reproducible); -ffp-contract=off because GCC's AVX-512
+# clones may use FMA, which rounds differently from the AVX2 and baseline versions.
+set(GRASPD_KERNEL_OPTIONS -O3 -fno-math-errno -fno-trapping-math -ffp-contract=off)
+
 # Precompiled headers: the large header-only libraries most of a target's files include
 # (nlohmann/json, CLI11, spdlog, GoogleTest, Eigen) are parsed once per target instead of once
 # per file. They are included into every file of the target, so a file that forgets its own

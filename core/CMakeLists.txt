@@ -45,11 +45,10 @@ target_link_libraries(graspd_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVAT
 target_compile_options(graspd_core PRIVATE ${GRASPD_WARNINGS})
 # Linked into the plug-in module too, so it must be position independent.
 set_target_properties(graspd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The descriptor loops are written for auto-vectorisation; -fno-math-errno and
-# -fno-trapping-math let sqrt and guarded divisions vectorise (no -ffast-math: NaN handling and
-# operation order must stay exact and reproducible).
+# The descriptor loops (GRASPD_KERNEL_OPTIONS: see the top-level CMakeLists.txt). Every file
+# that uses GRASPD_VECTOR_CLONES (core/common/fast_math.h) belongs in this list.
 set_source_files_properties(features/dch_kernel.cpp features/dch_neighbours.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off" SKIP_PRECOMPILE_HEADERS ON)
+  COMPILE_OPTIONS "${GRASPD_KERNEL_OPTIONS}" SKIP_PRECOMPILE_HEADERS ON)
 graspd_precompile_headers(graspd_core <Eigen/Core> <vector> <string>)
 
 add_library(graspd_pcl MODULE features/pcl_baselines.cpp)

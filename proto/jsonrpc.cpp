@@ -128,12 +128,13 @@ std::string to_line(const nlohmann::json& message) {
   for (const auto& [key, value] : message.items())
     if (key != "result") copy[key] = value;
   nlohmann::json& copied_result = copy["result"] = nlohmann::json::object();
-  for (const auto& [key, value] : result->items()) {
+  for (const auto& item : result->items()) {
+    const std::string& key = item.key();
     const auto is_spliced =
         std::find_if(spliced.begin(), spliced.end(), [&](const auto& s) { return s.first == key; });
     copied_result[key] =
         is_spliced == spliced.end()
-            ? value
+            ? item.value()
             : nlohmann::json("\x01" + tag + std::to_string(is_spliced - spliced.begin()));
   }
   std::string text = copy.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -19,6 +19,7 @@ add_executable(core_tests
   core/test_dch_presets.cpp
   core/test_param_table.cpp
   core/test_dch_parallel.cpp
+  core/test_dch_shares.cpp
   core/test_baselines.cpp
   core/test_missing_normals.cpp
   core/test_bad_input.cpp
@@ -131,29 +132,39 @@ set_tests_properties(k8s_manifests PROPERTIES TIMEOUT 300 PROCESSORS 2)
 # The fuzzers, and the ASan+UBSan suite (a clang sub-build of this tree) that runs them.
 add_subdirectory(fuzz)
 
-# The vector paths change no bit: DCH digests from graspd_core (AVX2 clones, AVX-512 compaction
-# where the processor has them) equal those of the same sources built for baseline x86-64 only.
+# The vector paths change no bit: DCH digests from graspd_core (the AVX-512 or AVX2 clones and
+# compaction, whichever the processor has), and from the same sources built for AVX2 only
+# (GRASPD_FORCE_AVX2: on an AVX-512 processor the AVX2 clones are otherwise never run), equal
+# those of the same sources built for baseline x86-64 only.
 set(graspd_dch_sources common/huge_pages.cpp common/parallel.cpp geometry/point_cloud.cpp
   search/radius_grid.cpp features/descriptor.cpp features/reference_frame.cpp
   features/dch_params.cpp features/dch.cpp features/dch_kernel.cpp
   features/dch_neighbours.cpp)
 list(TRANSFORM graspd_dch_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
-add_library(graspd_dch_baseline STATIC ${graspd_dch_sources})
-target_compile_definitions(graspd_dch_baseline PRIVATE GRASPD_BASELINE_ONLY)
-graspd_layer_includes(graspd_dch_baseline core)
-target_link_libraries(graspd_dch_baseline PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/core/features/dch_kernel.cpp
   ${PROJECT_SOURCE_DIR}/core/features/dch_neighbours.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")  # as in core/CMakeLists.txt
+  COMPILE_OPTIONS "${GRASPD_KERNEL_OPTIONS}")
 add_executable(dch_digest core/dch_digest.cpp)
 target_link_libraries(dch_digest PRIVATE graspd_core)
-add_executable(dch_digest_baseline core/dch_digest.cpp)
-target_link_libraries(dch_digest_baseline PRIVATE graspd_dch_baseline)
-foreach(target dch_digest dch_digest_baseline)
+foreach(variant baseline avx2)
+  add_library(graspd_dch_${variant} STATIC ${graspd_dch_sources})
+  graspd_layer_includes(graspd_dch_${variant} core)
+  target_link_libraries(graspd_dch_${variant} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+  add_executable(dch_digest_${variant} core/dch_digest.cpp)
+  target_link_libraries(dch_digest_${variant} PRIVATE graspd_dch_${variant})
+endforeach()
+target_compile_definitions(graspd_dch_baseline PRIVATE GRASPD_BASELINE_ONLY)
+target_compile_definitions(graspd_dch_avx2 PRIVATE GRASPD_FORCE_AVX2)
+target_compile_definitions(dch_digest_avx2 PRIVATE GRASPD_FORCE_AVX2)
+foreach(target dch_digest dch_digest_baseline dch_digest_avx2)
   target_compile_options(${target} PRIVATE ${GRASPD_WARNINGS})
 endforeach()
 add_test(NAME dch_vector_paths_bit_identical
   COMMAND sh -c "test \"$($<TARGET_FILE:dch_digest>)\" = \"$($<TARGET_FILE:dch_digest_baseline>)\"")
+# Skipped (77) on a processor without AVX2.
+add_test(NAME dch_avx2_paths_bit_identical
+  COMMAND sh -c "a=$($<TARGET_FILE:dch_digest_avx2>) || exit $?; test \"$a\" = \"$($<TARGET_FILE:dch_digest_baseline>)\"")
+set_tests_properties(dch_avx2_paths_bit_identical PROPERTIES SKIP_RETURN_CODE 77)
 
 # `pip install clients/python` into a fresh virtual environment, and an example run from it.
 add_test(NAME python_install

@@ -9,18 +9,22 @@
 #include <cmath>
 
 // The x86-64 vector paths (AVX-512 and AVX2 clones here, the AVX-512 and AVX2 neighbour
-// compactions in dch_kernel.cpp).
+// compactions in dch_neighbours.cpp).
 // GRASPD_BASELINE_ONLY leaves them out: the reference build that tests/core/dch_digest.cpp
-// compares the vector paths with, bit for bit.
+// compares the vector paths with, bit for bit. GRASPD_FORCE_AVX2 builds the AVX2 versions
+// alone, without dispatch (the digest build that runs them on an AVX-512 processor).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(GRASPD_BASELINE_ONLY)
 #define GRASPD_X86_VECTOR_PATHS 1
 #endif
 
 // Marks a hot loop to be compiled three times, for AVX-512, AVX2 and baseline x86-64, with the
-// choice made once at load time. GCC's avx512f target enables FMA, so dch_kernel.cpp is built
-// with -ffp-contract=off: every version performs the same IEEE operations and gives
-// bit-identical results. GCC only: clang 14 (the sanitizer build) cannot clone templates.
-#if defined(GRASPD_X86_VECTOR_PATHS) && !defined(__clang__)
+// choice made once at load time. GCC's avx512f target enables FMA, so the files that use this
+// are built with -ffp-contract=off (GRASPD_KERNEL_OPTIONS, core/CMakeLists.txt): every version
+// performs the same IEEE operations and gives bit-identical results. GCC only: clang 14 (the
+// sanitizer build) cannot clone templates.
+#if defined(GRASPD_X86_VECTOR_PATHS) && defined(GRASPD_FORCE_AVX2) && !defined(__clang__)
+#define GRASPD_VECTOR_CLONES __attribute__((target("avx2")))
+#elif defined(GRASPD_X86_VECTOR_PATHS) && !defined(__clang__)
 #define GRASPD_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define GRASPD_VECTOR_CLONES

@@ -150,6 +150,11 @@ GRASPD_VECTOR_CLONES void histogram_band_counts9(
   counts[5] = c5, counts[6] = c6, counts[7] = c7, counts[8] = c8;
 }
 
+// Half-line bands of an even count come in opposite pairs, j and j + B/2.
+bool has_opposite_bands(const DchParams& params) {
+  return params.band_shape == BandShape::half_line && params.band_count % 2 == 0;
+}
+
 // Bands j and j + B/2 of the published 9-bin histogram in one pass, for half-line bands and an
 // even band count. The second band's direction is exactly the first's negated (fill_descriptor
 // builds the table so), and IEEE negation is exact, so its perpendicular distance, forward
@@ -158,8 +163,9 @@ GRASPD_VECTOR_CLONES void histogram_band_counts9(
 // per bin into three words per band, bins 0–3, 4–7 and 8 (slot s adds 1 << 8s in its word, one
 // variable shift in the vector units; slot 9, not a member, lands in word three's second byte).
 // The caller passes at most 255 neighbours, so no bin's byte overflows; integer sums are exact
-// in any order, so the counts are those of the one-band loops. Written with integer products
-// and comparisons rather than bool selects: GCC 12 does not vectorise conditional increments.
+// in any order, so the counts are those of the one-band loops. θ's sign is chosen as in
+// band_slot, written out for the two bands; integer products and comparisons rather than bool
+// selects, as GCC 12 does not vectorise conditional increments.
 GRASPD_VECTOR_CLONES void histogram_band_pair_packed9(
     std::size_t m, float cj, float sj, float half_width, const float* __restrict u,
     const float* __restrict v, const float* __restrict a, const float* __restrict b,
@@ -283,10 +289,10 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
   if (nb.band_table_count != params.band_count || nb.band_table_delta != delta) {
     nb.band_cos.resize(static_cast<std::size_t>(params.band_count));
     nb.band_sin.resize(static_cast<std::size_t>(params.band_count));
-    // Half-line bands of an even count come in opposite pairs j, j + B/2: the second's table
-    // entry is the first's negated exactly (not cos((j + B/2)·Δ), which differs in the last
-    // bit), so that each pair can be counted in one pass (histogram_band_pair_counts9).
-    const int pairs = half_line && params.band_count % 2 == 0 ? params.band_count / 2 : 0;
+    // Opposite pairs j, j + B/2: the second's table entry is the first's negated exactly (not
+    // cos((j + B/2)·Δ), which differs in the last bit), so that each pair can be counted in one
+    // pass (histogram_band_pair_counts9).
+    const int pairs = has_opposite_bands(params) ? params.band_count / 2 : 0;
     for (int j = 0; j < params.band_count; ++j) {
       const auto slot = static_cast<std::size_t>(j);
       const bool opposite = pairs > 0 && j >= pairs;
@@ -301,7 +307,7 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
   // The counts of band j as its values: shares of the band's members, or the counts. Counts
   // below 2^24 are exact floats, and a float quotient equals the double quotient rounded to
   // float (double rounding is innocuous for division when 53 ≥ 2·24 + 2 bits, Figueroa 1995),
-  // so the float division the vector units do 16 at a time gives the published values.
+  // so dividing in float gives the published values.
   const auto write_histogram = [&](int j, const std::uint32_t* band_counts) {
     float* band = out + static_cast<std::ptrdiff_t>(j) * per_band;
     std::uint32_t members = 0;
@@ -315,8 +321,7 @@ void fill_descriptor(Neighbourhood& nb, const DchParams& params, double offset_r
     const float divisor = divide ? static_cast<float>(members) : 1.0f;
     for (int i = 0; i < per_band; ++i) band[i] = static_cast<float>(band_counts[i]) / divisor;
   };
-  const bool paired =
-      histogram && per_band == kPresetBins && half_line && params.band_count % 2 == 0;
+  const bool paired = histogram && per_band == kPresetBins && has_opposite_bands(params);
   const int pairs = params.band_count / 2;
   std::array<std::uint32_t, kPresetBins> opposite_counts{};
   const double offset_cos = std::cos(offset_rad), offset_sin = std::sin(offset_rad);

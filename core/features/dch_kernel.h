@@ -46,7 +46,7 @@ struct Neighbourhood {
   std::vector<float> theta;
   std::vector<double> bin_sums;
   std::vector<std::uint32_t> bin_counts;
-  std::vector<double> band_cos, band_sin;  // cos/sin(j·Δ) for the current band layout
+  std::vector<double> band_cos, band_sin;  // cos/sin(j·Δ); opposite bands: exact negations
   int band_table_count = 0;
   double band_table_delta = 0.0;
 };

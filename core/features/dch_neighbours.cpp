@@ -91,8 +91,12 @@ __attribute__((target("avx512f"))) std::size_t collect_avx512(const Block& block
 }
 
 bool have_avx512() {
+#if defined(GRASPD_FORCE_AVX2)
+  return false;
+#else
   static const bool supported = __builtin_cpu_supports("avx512f");
   return supported;
+#endif
 }
 
 // For each 8-lane keep mask, the lanes to gather so that the kept ones come first, in order.

@@ -33,6 +33,8 @@ NeighbourCounts count_neighbours(const PointCloud& cloud, const RadiusGrid& grid
   check_arguments(cloud, radius_m);
   if (radius_m > grid.cell_size_m())
     throw std::invalid_argument("neighbour counts: the radius exceeds the grid's cell size");
+  if (grid.point_order().size() != cloud.size())
+    throw std::invalid_argument("neighbour counts: the grid was built over another cloud");
   const std::size_t n = cloud.size();
   const std::size_t samples = std::max<std::size_t>(1, std::min(n, max_samples));
   std::vector<std::size_t> counts(samples);

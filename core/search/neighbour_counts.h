@@ -27,7 +27,8 @@ NeighbourCounts count_neighbours(const PointCloud& cloud, float radius_m,
                                  std::size_t max_samples = 2000, int threads = 0);
 // The same counts on a grid already built over cloud.points (as a DchEngine holds one), so a
 // caller that computes descriptors next does not build the grid twice. Throws
-// std::invalid_argument as above, and when radius_m exceeds grid.cell_size_m().
+// std::invalid_argument as above, when radius_m exceeds grid.cell_size_m() and when the grid
+// holds another number of points than the cloud.
 NeighbourCounts count_neighbours(const PointCloud& cloud, const RadiusGrid& grid, float radius_m,
                                  std::size_t max_samples = 2000, int threads = 0);
 

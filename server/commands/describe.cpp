@@ -3,8 +3,10 @@
 // Reads the cloud, gets normals, builds one query per (point, angle), computes in parallel and
 // writes CSV/JSON/NPY to --out or stdout, with a summary on stderr. --summary prints only the
 // summary (the quick-start job). Errors go to stderr with exit code 1.
-#include <malloc.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -155,8 +157,10 @@ std::vector<DescriptorQuery> build_queries(const DescribeOptions& o,
 // and the next allocation would fault fresh pages in again, about 8 µs each on a virtual
 // machine (a frame's describe touched 10,500 of them); kept, they are reused.
 void keep_freed_memory() {
+#if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: allocations up to this from the heap
   mallopt(M_TRIM_THRESHOLD, 1 << 30);   // the heap's free top is kept, up to 1 GiB
+#endif
 }
 
 // DCH is computed and written in chunks of this many queries, through one reused buffer: a
@@ -332,7 +336,12 @@ int run_describe(const DescribeOptions& o) {
   if (file_output && (format == DescriptorFormat::csv || format == DescriptorFormat::npy)) {
     sidecar = sidecar_path(o.out);
     std::ofstream side(sidecar, std::ios::binary | std::ios::trunc);
-    writer->write_sidecar_json(side, std::filesystem::path(o.out).filename().string());
+    if (!side) throw std::runtime_error("cannot open '" + sidecar + "' for writing");
+    try {
+      writer->write_sidecar_json(side, std::filesystem::path(o.out).filename().string());
+    } catch (const std::runtime_error&) {
+      throw std::runtime_error("writing '" + sidecar + "' failed");
+    }
     side.close();
     if (!side) throw std::runtime_error("writing '" + sidecar + "' failed");
   }

@@ -190,17 +190,18 @@ int main(int argc, char** argv) {
           std::printf("\nwhole process: graspd describe %s --normals file --radius %.3f %s\n",
                       stored.c_str(), radius, output.c_str());
         std::vector<double> rates, before_rates;
+        const std::string before_output =
+            output == "--summary" ? output : "--format npy --out /tmp/graspd_before.npy";
         for (int r = 0; r < repeats; ++r) {
-          double seconds = 0.0;
-          if (!before_binary.empty()) {
-            if (!run(before_binary,
-                     output == "--summary" ? output : "--format npy --out /tmp/graspd_before.npy",
+          // The two binaries take turns going first, so neither always runs on a warm cache.
+          for (const bool before : {r % 2 == 0, r % 2 != 0}) {
+            if (before && before_binary.empty()) continue;
+            double seconds = 0.0;
+            if (!run(before ? before_binary : graspd_binary, before ? before_output : output,
                      threads, seconds))
               return 1;
-            before_rates.push_back(static_cast<double>(cloud.size()) / seconds);
+            (before ? before_rates : rates).push_back(static_cast<double>(cloud.size()) / seconds);
           }
-          if (!run(graspd_binary, output, threads, seconds)) return 1;
-          rates.push_back(static_cast<double>(cloud.size()) / seconds);
         }
         const double r = median(rates);
         std::printf(

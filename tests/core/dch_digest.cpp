@@ -1,8 +1,9 @@
 // dch_digest.cpp — prints the bits of DCH descriptors on a fixed cloud, for both presets, the
 // global and the LRF frame and several rolls, as one FNV-1a digest per configuration. Built
-// twice (tests/CMakeLists.txt): against graspd_core, which takes the AVX2 clones and the
-// AVX-512 compaction where the processor has them, and against a baseline-only build of the
-// same sources. The two outputs must be equal: the vector paths change no bit.
+// three times (tests/CMakeLists.txt): against graspd_core, which takes the AVX-512 or AVX2
+// clones and compaction, whichever the processor has; against the same sources built for AVX2
+// only; and against a baseline-only build of them. The outputs must be equal: the vector paths
+// change no bit.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +14,9 @@
 #include "core/features/dch.h"
 
 int main() {
+#if defined(GRASPD_FORCE_AVX2)
+  if (!__builtin_cpu_supports("avx2")) return 77;  // the AVX2-only build cannot run here
+#endif
   // A wavy, noisy-looking but deterministic patch: z = f(x, y) with its exact normals.
   graspd::PointCloud cloud;
   const int side = 90;

@@ -109,23 +109,6 @@ TEST(DchKernel, VectorAndPortableNeighbourCollectionAgree) {
 namespace graspd {
 namespace {
 
-TEST(DchKernel, AFloatShareEqualsTheDoubleShareRoundedToFloat) {
-  // The histogram's shares are divided in float (16 at a time) where the published code
-  // divides in double: the same values for every count and member total up to 2^24, as double
-  // rounding of a quotient is innocuous with 53 ≥ 2·24 + 2 bits. Checked here for every pair up
-  // to 3000 members and at the top of the exact range.
-  for (std::uint32_t members = 1; members <= 3000; ++members)
-    for (std::uint32_t count = 0; count <= members; ++count)
-      ASSERT_EQ(static_cast<float>(count) / static_cast<float>(members),
-                static_cast<float>(double(count) / members))
-          << count << " / " << members;
-  for (std::uint32_t members = (1u << 24) - 2000; members < (1u << 24); ++members)
-    for (const std::uint32_t count : {1u, 3u, members / 3, members - 1})
-      ASSERT_EQ(static_cast<float>(count) / static_cast<float>(members),
-                static_cast<float>(double(count) / members))
-          << count << " / " << members;
-}
-
 TEST(DchKernel, FusedNineBinPathsAgreeWithTheGenericPath) {
   // The 9-bin preset histogram has its own fused loops: opposite half-line bands counted in
   // pairs (an even band count), one band at a time otherwise. Extending the range by one bin

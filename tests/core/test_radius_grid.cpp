@@ -82,6 +82,26 @@ TEST(RadiusGrid, WideAndCompactKeysGiveTheSameGrid) {
   }
 }
 
+TEST(RadiusGrid, CoordinatesOfExactly32BitsAreStillPacked) {
+  // 0.01 m cells over 20.46 × 20.46 × 10.22 m: 11 + 11 + 10 bits, the packed word's top bit in
+  // use. The grid must still find what brute force finds.
+  Eigen::Matrix3Xf points = random_points(2000, 5);
+  points.col(0) << 20.25f, 20.25f, 10.2f;
+  const float r = 0.01f;
+  const RadiusGrid grid(points, r);
+  std::vector<std::uint32_t> found;
+  for (int q = 0; q < points.cols(); q += 5) {
+    found.clear();
+    grid.radius_search(points, points.col(q), r, found);
+    std::sort(found.begin(), found.end());
+    std::vector<std::uint32_t> expected;
+    for (int i = 0; i < points.cols(); ++i)
+      if ((points.col(i) - points.col(q)).squaredNorm() < r * r)
+        expected.push_back(static_cast<std::uint32_t>(i));
+    ASSERT_EQ(found, expected) << "query " << q;
+  }
+}
+
 TEST(RadiusGrid, RejectsBadCellSizes) {
   const Eigen::Matrix3Xf points = random_points(10, 3);
   EXPECT_THROW(RadiusGrid(points, 0.0f), std::invalid_argument);
@@ -135,6 +155,20 @@ TEST(NeighbourCounts, SayWhenTheRadiusDoesNotFitTheCloudsScale) {
             std::string::npos);
   EXPECT_THROW(count_neighbours(plane, 0.0f), std::invalid_argument);
   EXPECT_THROW(count_neighbours(PointCloud{}, 0.01f), std::invalid_argument);
+}
+
+TEST(NeighbourCounts, OnAGridBuiltBeforeAreTheSame) {
+  // `graspd describe` counts on the DCH engine's grid: the same counts as on a grid of its own.
+  const PointCloud plane = test::plane_grid(30, 0.002f);
+  const RadiusGrid grid(plane.points, 0.006f);
+  const NeighbourCounts own = count_neighbours(plane, 0.005f, 500, 1);
+  const NeighbourCounts shared = count_neighbours(plane, grid, 0.005f, 500, 2);
+  EXPECT_EQ(shared.p5, own.p5);
+  EXPECT_EQ(shared.median, own.median);
+  EXPECT_EQ(shared.p95, own.p95);
+  EXPECT_THROW(count_neighbours(plane, grid, 0.007f), std::invalid_argument);  // wider than a cell
+  const PointCloud other = test::plane_grid(10, 0.002f);
+  EXPECT_THROW(count_neighbours(other, grid, 0.005f), std::invalid_argument);
 }
 
 }  // namespace

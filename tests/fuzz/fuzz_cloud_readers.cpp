@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 
 #include "core/io/cloud_formats.h"
 
@@ -25,7 +26,7 @@ void check(const graspd::cloud_formats::DecodedColumns& c) {
 }
 
 template <typename Decode>
-void run(Decode decode, const std::string& bytes) {
+void run(Decode decode, std::string_view bytes) {
   try {
     check(decode(bytes, kMaxPoints));
   } catch (const std::runtime_error&) {  // a malformed file: the documented answer
@@ -38,7 +39,9 @@ void run(Decode decode, const std::string& bytes) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  // libFuzzer's own buffer, exactly `size` bytes: a read one past the end is caught by ASan (a
+  // std::string copy would hide it behind its terminating NUL).
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   run(graspd::cloud_formats::decode_pcd, bytes);
   run(graspd::cloud_formats::decode_ply, bytes);
   return 0;

@@ -14,8 +14,12 @@
 #include "core/features/dch.h"
 
 int main() {
-#if defined(GRASPD_FORCE_AVX2)
-  if (!__builtin_cpu_supports("avx2")) return 77;  // the AVX2-only build cannot run here
+#if defined(GRASPD_FORCE_AVX2)  // the AVX2-only build: skipped (77) where it cannot run
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (!__builtin_cpu_supports("avx2")) return 77;
+#else
+  return 77;
+#endif
 #endif
   // A wavy, noisy-looking but deterministic patch: z = f(x, y) with its exact normals.
   graspd::PointCloud cloud;

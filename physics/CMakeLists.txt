@@ -35,6 +35,9 @@ add_library(graspd_physics
 graspd_layer_includes(graspd_physics physics)
 target_link_libraries(graspd_physics PUBLIC graspd_core Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 graspd_bullet)
 target_compile_options(graspd_physics PRIVATE ${GRASPD_WARNINGS})
-# HullShape must round its dot products as Bullet's loop does (hull_shape.cpp).
-set_source_files_properties(simulation/hull_shape.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# HullShape must round its dot products as Bullet's loop does (hull_shape.cpp): no fused
+# multiply-adds. Outside the precompiled header, which is built without the flag and whose
+# options GCC 12 lets override it: an AVX-512 trial of the scan compiled to vfmadd through it.
+set_source_files_properties(simulation/hull_shape.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+  SKIP_PRECOMPILE_HEADERS ON)
 graspd_precompile_headers(graspd_physics <Eigen/Core> <Eigen/Geometry> <vector> <string>)

@@ -5,6 +5,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -46,8 +47,12 @@ bool same_bits(const btVector3& a, const btVector3& b) {
 
 TEST(HullShape, PicksTheVertexBulletsLoopPicks) {
   std::mt19937 rng(7);
-  std::vector<Eigen::Matrix3Xf> clouds = {cube_corners()};
-  for (const int count : {1, 4, 7, 8, 9, 46, 64, 128}) clouds.push_back(random_points(count, rng));
+  // Ties across lanes: the cube's corners repeated 5 times (40 points, 20 of each sign per axis).
+  Eigen::Matrix3Xf repeated(3, 40);
+  for (int copy = 0; copy < 5; ++copy) repeated.middleCols(8 * copy, 8) = cube_corners();
+  std::vector<Eigen::Matrix3Xf> clouds = {cube_corners(), repeated};
+  for (const int count : {1, 4, 7, 8, 9, 15, 16, 17, 46, 64, 128})
+    clouds.push_back(random_points(count, rng));
   std::normal_distribution<float> n(0.0f, 1.0f);
   for (const Eigen::Matrix3Xf& points : clouds) {
     const HullShape ours(points);
@@ -56,6 +61,14 @@ TEST(HullShape, PicksTheVertexBulletsLoopPicks) {
                                          {1, 1, 0}, {0, 0, 0},  {1e-30f, 0, 0}};
     for (int i = 0; i < 2000; ++i) directions.emplace_back(n(rng), n(rng), n(rng));
     for (const btVector3& d : directions) {
+      // Every scan this processor runs (SSE2, AVX2) picks Bullet's vertex.
+      const btVector3 bullets = theirs->localGetSupportingVertexWithoutMargin(d);
+      for (const HullShape::Scan scan : HullShape::available_scans()) {
+        const int k = ours.farthest_vertex(d, scan);
+        ASSERT_GE(k, 0);
+        ASSERT_TRUE(same_bits(ours.getUnscaledPoints()[k], bullets))
+            << "scan " << static_cast<int>(scan) << ", " << points.cols() << " points";
+      }
       ASSERT_TRUE(same_bits(ours.localGetSupportingVertexWithoutMargin(d),
                             theirs->localGetSupportingVertexWithoutMargin(d)))
           << points.cols() << " points, direction " << d.x() << " " << d.y() << " " << d.z();
@@ -65,6 +78,65 @@ TEST(HullShape, PicksTheVertexBulletsLoopPicks) {
           << points.cols() << " points, direction " << d.x() << " " << d.y() << " " << d.z();
     }
   }
+}
+
+// Near-ties: points on a plane across the direction, so that their dot products differ by a
+// few ulps and rounding decides the vertex (a fused multiply-add picks others: an AVX-512 trial
+// of the scan did, built through a precompiled header that let GCC contract it).
+TEST(HullShape, NearTiesAreDecidedAsBulletsLoopRoundsThem) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  std::uniform_real_distribution<float> u(-0.05f, 0.05f);
+  int disagreements_without_rounding_care = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3f d = Eigen::Vector3f(n(rng), n(rng), n(rng)).normalized();
+    const Eigen::Vector3f e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+    Eigen::Matrix3Xf points(3, 64);
+    for (int k = 0; k < 64; ++k) points.col(k) = 0.03f * d + u(rng) * e1 + u(rng) * e2;
+    const HullShape ours(points);
+    const auto theirs = bullet_hull(points);
+    const btVector3 direction(d.x(), d.y(), d.z());
+    const btVector3 bullets = theirs->localGetSupportingVertexWithoutMargin(direction);
+    for (const HullShape::Scan scan : HullShape::available_scans()) {
+      const int k = ours.farthest_vertex(direction, scan);
+      ASSERT_GE(k, 0);
+      ASSERT_TRUE(same_bits(ours.getUnscaledPoints()[k], bullets))
+          << "scan " << static_cast<int>(scan) << ", trial " << trial;
+    }
+    // The same choice by fused multiply-adds would differ in some trials: the case is one
+    // where rounding matters.
+    int fused = 0;
+    for (int k = 1; k < 64; ++k) {
+      const auto dot = [&](int i) {
+        return std::fma(points(2, i), d.z(), std::fma(points(1, i), d.y(), points(0, i) * d.x()));
+      };
+      if (dot(k) > dot(fused)) fused = k;
+    }
+    if (!same_bits(ours.getUnscaledPoints()[fused], bullets)) ++disagreements_without_rounding_care;
+  }
+  EXPECT_GT(disagreements_without_rounding_care, 0);
+}
+
+// A scaled hull (unit scaling skips the multiplications; any other keeps them).
+TEST(HullShape, AScaledHullPicksTheVertexBulletsScaledHullPicks) {
+  std::mt19937 rng(3);
+  const Eigen::Matrix3Xf points = random_points(46, rng);
+  HullShape ours(points);
+  const auto theirs = bullet_hull(points);
+  const btVector3 scaling(2.0f, 1.0f, 0.5f);
+  ours.setLocalScaling(scaling);
+  theirs->setLocalScaling(scaling);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    const btVector3 d(n(rng), n(rng), n(rng));
+    ASSERT_TRUE(same_bits(ours.localGetSupportingVertexWithoutMargin(d),
+                          theirs->localGetSupportingVertexWithoutMargin(d)));
+  }
+  ours.setLocalScaling(btVector3(1, 1, 1));
+  theirs->setLocalScaling(btVector3(1, 1, 1));
+  const btVector3 d(0.3f, -0.8f, 0.5f);
+  EXPECT_TRUE(same_bits(ours.localGetSupportingVertexWithoutMargin(d),
+                        theirs->localGetSupportingVertexWithoutMargin(d)));
 }
 
 // A compound of three pieces dropped tilted onto a box, once with each kind of hull.

@@ -20,6 +20,19 @@ from live_server import SCALE, LiveServer  # noqa: E402
 EXAMPLES_ENV = dict(os.environ, PYTHONPATH=os.path.join(HERE, ".."))
 
 
+class Float32CodingTest(unittest.TestCase):
+    """The base64 float32 coding of clouds and descriptor matrices (no server needed)."""
+
+    def test_round_trip_and_strictness(self):
+        values = [0.0, -1.5, 0.125, float("inf")]
+        text = graspd.client.encode_float32(values)
+        self.assertEqual(list(graspd.client.decode_float32(text, use_numpy=False)), values)
+        self.assertEqual(graspd.client.decode_float32("", use_numpy=False), [])
+        for bad in (text[:-1], text + "A", "$" + text[1:], text[:4] + "\n" + text[4:]):
+            with self.assertRaises(ValueError, msg=bad):  # binascii.Error is a ValueError
+                graspd.client.decode_float32(bad, use_numpy=False)
+
+
 class TokenTest(unittest.TestCase):
     def test_token_is_sent(self):
         server = LiveServer("--token", "correct-horse-battery-staple")

@@ -7,5 +7,6 @@
 #include "server/commands/commands.h"
 
 int main(int argc, char** argv) {
+  graspd::commands::use_malloc_huge_pages_when_serving(argc, argv);  // may restart the process
   return graspd::commands::run_graspd(argc, argv);
 }

@@ -21,7 +21,10 @@ namespace {
 
 using proto::ErrorCode;
 // A client that stops reading: past kPauseReadingBytes of unsent answers its requests are no
-// longer read (TCP holds it back), past kMaxQueuedOutputBytes it is dropped.
+// longer read (TCP holds it back), past kMaxQueuedOutputBytes of answers waiting behind the
+// one being written it is dropped. One answer alone is always sent, whatever its size: a whole
+// frame's descriptor matrix is 93 MB of base64 (until 2026-12-23 any answer over 64 MiB closed
+// the connection instead).
 constexpr std::size_t kPauseReadingBytes = 4u << 20;
 constexpr std::size_t kMaxQueuedOutputBytes = 64u << 20;
 // Before session.auth a line is at most this long: a token request is tiny, and a stranger's
@@ -110,12 +113,14 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
     asio::dispatch(socket_.get_executor(), [self = this->shared_from_this(),
                                             line = std::move(line)]() mutable {
       if (self->closed_) return;
-      self->queued_bytes_ += line.size();
-      if (self->queued_bytes_ > kMaxQueuedOutputBytes) {
+      const std::size_t waiting =
+          self->queued_bytes_ - (self->writing_ ? self->batch_.size() : std::size_t{0});
+      if (waiting > 0 && waiting + line.size() > kMaxQueuedOutputBytes) {
         self->services_.log->warn("connection {}: client is not reading; closing", self->id_);
         self->close();
         return;
       }
+      self->queued_bytes_ += line.size();
       self->peak_queued_bytes_ = std::max(self->peak_queued_bytes_, self->queued_bytes_);
       self->last_activity_ = std::chrono::steady_clock::now();
       self->out_.push_back(std::move(line));

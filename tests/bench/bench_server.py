@@ -114,10 +114,13 @@ def main():
         ratio = g / max(ri, rm)
         print(f"  graspd / best redis PING = {ratio:.2f} (bar: ≥ 0.50)")
 
-        # A sweep big enough to outlast the measurements: 2 poses × 400 points × 4 rolls.
+        # A sweep big enough to outlast the measurements: 12 poses (upright and lying, six yaws
+        # each) × 400 points × 4 rolls, 19,200 attempts (at ~860 attempts/s on 2 cores, 3,200
+        # were done before the last measurement began).
         with Client(endpoint) as client:
             can = client.submit_object(type="model", source="can")
-            job = client.start_sweep(objects=[{"object": can["id"], "poses": [[0, 0, 0], [1.5707963, 0, 0]],
+            poses = [[roll, 0, yaw * 0.5] for roll in (0, 1.5707963) for yaw in range(6)]
+            job = client.start_sweep(objects=[{"object": can["id"], "poses": poses,
                                                "points_per_pose": 400}])
             while client.job_status(job)["total"] is None:  # planning
                 time.sleep(0.05)

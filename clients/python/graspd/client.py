@@ -42,6 +42,70 @@ def encode_float32(values):
     return base64.b64encode(packed.tobytes()).decode("ascii")
 
 
+# A member named *_base64 whose value is at least this long is cut out of the line before
+# json.loads and decoded straight from the line's bytes (see _loads).
+_SPLICE_BYTES = 1 << 16
+_SPLICE_KEY = b'_base64":"'
+
+
+def _loads(line):
+    """One message (bytes or bytearray) as json.loads reads it, faster when it carries large
+    base64 members (descriptor matrices, clouds): json.loads would decode the whole line to a
+    str and copy each member out of it again, hundreds of MB of fresh memory for a full frame's
+    matrix. An unescaped `_base64":"` can only be a key followed by a string (a quote inside a
+    JSON string is escaped); the value ends at the next quote (base64 has none). Anything
+    unexpected (a backslash or a non-ASCII byte in the value, a placeholder found twice) falls
+    back to json.loads of the whole line."""
+    if len(line) < _SPLICE_BYTES:
+        return json.loads(line)
+    view = memoryview(line)
+    pieces, values, start = [], [], 0
+    at = line.find(_SPLICE_KEY)
+    while at >= 0:
+        begin = at + len(_SPLICE_KEY)
+        end = line.find(b'"', begin)
+        if end < 0:
+            break
+        if end - begin >= _SPLICE_BYTES:
+            try:
+                value = str(view[begin:end], "ascii")
+            except UnicodeDecodeError:
+                return json.loads(line)
+            if "\\" in value:
+                return json.loads(line)
+            pieces += [view[start:begin], b"@%d" % len(values)]
+            values.append(value)
+            start = end
+        at = line.find(_SPLICE_KEY, end)
+    if not values:
+        return json.loads(line)
+    pieces.append(view[start:])
+    message = json.loads(b"".join(pieces))
+    used = []
+    _restore_spliced(message, values, used)
+    if sorted(used) != list(range(len(values))):
+        return json.loads(line)
+    return message
+
+
+def _restore_spliced(node, values, used):
+    """Puts each spliced value back where its "@N" placeholder stands (keys *_base64)."""
+    if isinstance(node, dict):
+        items = list(node.items())
+    elif isinstance(node, list):
+        items = list(enumerate(node))
+    else:
+        return
+    for key, value in items:
+        if isinstance(value, str):
+            if isinstance(key, str) and key.endswith("_base64") and value[:1] == "@" and \
+                    value[1:].isascii() and value[1:].isdigit() and int(value[1:]) < len(values):
+                used.append(int(value[1:]))
+                node[key] = values[int(value[1:])]
+        else:
+            _restore_spliced(value, values, used)
+
+
 def _strict_b64decode(text):
     """base64 that rejects anything outside the alphabet and its padding."""
     try:
@@ -160,9 +224,12 @@ class Client:
             if at >= 0:
                 end = len(self._buffer) + at
             self._buffer += chunk
-        line = bytes(self._buffer[:end])
-        del self._buffer[:end + 1]
-        return json.loads(line)
+        if end == len(self._buffer) - 1:  # the usual case: the buffer holds this line alone
+            line, self._buffer = self._buffer, bytearray()
+        else:
+            line = self._buffer[:end]
+            del self._buffer[:end + 1]
+        return _loads(line)
 
     def call(self, method, /, **params):
         """Sends one request and returns its result; raises RpcError or ConnectionLost.

@@ -17,11 +17,13 @@ SCALE = max(1.0, float(os.environ.get("GRASPD_TEST_TIME_SCALE", "1")))
 
 
 class LiveServer:
-    def __init__(self, *args):
+    def __init__(self, *args, env=None):
+        """`args`: more flags for graspd serve; `env`: variables added to the environment."""
         self.dir = tempfile.mkdtemp(prefix="graspd-py-")
         self.log = open(os.path.join(self.dir, "server.log"), "w")
         self.proc = subprocess.Popen([BINARY, "serve", "--data-dir", self.dir, "--port", "0", *args],
-                                     stdout=self.log, stderr=subprocess.STDOUT)
+                                     stdout=self.log, stderr=subprocess.STDOUT,
+                                     env=dict(os.environ, **env) if env else None)
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
             try:

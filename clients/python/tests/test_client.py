@@ -33,6 +33,53 @@ class Float32CodingTest(unittest.TestCase):
                 graspd.client.decode_float32(bad, use_numpy=False)
 
 
+class LargeAnswerParsingTest(unittest.TestCase):
+    """Large base64 members are cut out before json.loads and put back: the same message."""
+
+    def same(self, message):
+        line = json.dumps(message, separators=(",", ":")).encode()
+        for form in (line, bytearray(line), bytearray(line + b"\n")):
+            self.assertEqual(graspd.client._loads(form), json.loads(form))
+
+    def test_spliced_members_and_fallbacks(self):
+        big = graspd.client.encode_float32([float(i) for i in range(20000)])
+        self.same({"jsonrpc": "2.0", "id": 1, "result": {"shape": [1, 2], "values_base64": big,
+                                                          "note": "ü", "n": [1, {"a": None}]}})
+        # Two members, one nested in a list, a small one left alone.
+        self.same({"result": {"points_base64": big, "normals_base64": big[:-4],
+                              "runs": [{"values_base64": big}], "tiny_base64": "AAAA"}})
+        # A key that only ends in _base64 inside a string, an escaped quote in a value.
+        self.same({"result": {"text": 'x_base64":"' + "A" * 70000, "values_base64": big}})
+        self.same({"result": {"values_base64": big[:100] + '"' + big[100:]}})
+        # Not ASCII, and a placeholder-like value that is not ours: json.loads decides.
+        self.same({"result": {"values_base64": "é" * 70000}})
+        self.same({"result": {"values_base64": big, "other_base64": "@0"}})
+
+
+class HugePagesTest(unittest.TestCase):
+    """graspd serve restarts itself once with glibc's huge-page tunable, unless told not to;
+    its log says what malloc was given. (The process's /proc environ cannot tell: glibc
+    writes into it while reading the tunables.)"""
+
+    def check(self, tunables, expected):
+        server = LiveServer(env={"GLIBC_TUNABLES": tunables})
+        try:
+            with Client(data_dir=server.dir) as c:
+                self.assertIn("version", c.info())  # the restarted process serves
+            with open(os.path.join(server.dir, "server.log"), encoding="utf-8") as f:
+                log = f.read()
+            self.assertIn("malloc huge pages: " + expected, log)
+            self.assertNotIn("could not restart", log)
+        finally:
+            server.stop()
+
+    def test_added_kept_and_refused(self):
+        self.check("", "glibc.malloc.hugetlb=1")
+        # Other tunables are kept beside it; an explicit setting (here: off) is left alone.
+        self.check("glibc.malloc.check=0", "glibc.malloc.hugetlb=1")
+        self.check("glibc.malloc.hugetlb=0:glibc.malloc.check=0", "glibc.malloc.hugetlb=0")
+
+
 class TokenTest(unittest.TestCase):
     def test_token_is_sent(self):
         server = LiveServer("--token", "correct-horse-battery-staple")
@@ -60,6 +107,26 @@ class ClientTest(unittest.TestCase):
     def client(self, **kw):
         kw.setdefault("timeout", 120.0 * SCALE)
         return Client(data_dir=self.server.dir, **kw)
+
+    def test_a_whole_frames_matrix_arrives_whole(self):
+        # 241,407 DCH descriptors of 72 values: 93 MB of base64 in one answer line, more than
+        # the server's 64 MiB bound on answers a client leaves unread (which closed the
+        # connection until 2026-12-23). The line holds what the same request writes to a file.
+        source = os.path.join(HERE, "../../../data/clouds/milk_cartoon_all_small_clorox.pcd")
+        shutil.copy(source, self.server.dir)
+        with self.client() as c:
+            cloud = c.submit_object(type="cloud", path=os.path.basename(source))
+            result = c.call("descriptor.compute", object=cloud["id"], all_points=True,
+                            radius_m=0.01, format="base64")
+            self.assertEqual(result["shape"], [cloud["points"], 72])
+            self.assertGreater(len(result["values_base64"]), 64 << 20)
+            c.call("descriptor.compute", object=cloud["id"], all_points=True, radius_m=0.01,
+                   output="whole_frame.npy")
+            c.call("object.delete", object=cloud["id"])
+        with open(os.path.join(self.server.dir, "whole_frame.npy"), "rb") as f:
+            npy = f.read()
+        header = 10 + int.from_bytes(npy[8:10], "little")  # .npy version 1
+        self.assertEqual(graspd.client._strict_b64decode(result["values_base64"]), npy[header:])
 
     def test_server_methods(self):
         with self.client() as c:

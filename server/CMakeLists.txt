@@ -109,6 +109,7 @@ add_library(graspd_commands
   commands/progress_bar.cpp
   commands/run_guarded.cpp
   commands/serve.cpp
+  commands/malloc_huge_pages.cpp
   commands/stock_objects.cpp
   commands/sweep.cpp
   commands/merge.cpp

@@ -150,8 +150,8 @@ HullShape::HullShape(const Eigen::Matrix3Xf& points) : scan_(widest_scan()) {
 }
 
 void HullShape::setLocalScaling(const btVector3& scaling) {
+  unit_scaling_ = scaling == btVector3(1, 1, 1);  // first: the base recomputes the AABB
   btConvexHullShape::setLocalScaling(scaling);
-  unit_scaling_ = scaling == btVector3(1, 1, 1);
 }
 
 int HullShape::farthest_vertex(const btVector3& direction, Scan scan) const {

@@ -20,16 +20,6 @@ void run_guarded(const char* name, int& exit_code, const std::function<int()>& b
 // the process's exit code (0, 1, or 2 for a usage error).
 int run_graspd(int argc, char** argv);
 
-// `graspd serve` asks glibc's malloc for transparent huge pages: when argv is a serve command
-// and GLIBC_TUNABLES does not already set glibc.malloc.hugetlb, the process replaces itself
-// (the same pid, argv and descriptors) with the tunable added, before any thread exists. A
-// server's large buffers (descriptor matrices, their base64, the answer line, uploaded clouds)
-// are then touched in 2 MiB pages, not 4 KiB ones: on a VM whose page faults cost ~8 µs, a
-// full-frame descriptor.compute waits half as long. GLIBC_TUNABLES=glibc.malloc.hugetlb=0
-// keeps the server from it. Returns (doing nothing) for every other command, on a C library
-// without the tunable (glibc before 2.35), or when the restart fails (with a line on stderr).
-void use_malloc_huge_pages_when_serving(int argc, char** argv);
-
 void add_describe_command(CLI::App& app, int& exit_code);
 void add_normals_command(CLI::App& app, int& exit_code);
 void add_capture_command(CLI::App& app, int& exit_code);

@@ -1,19 +1,12 @@
 // serve.cpp — `graspd serve`: the daemon's flags (each also settable by a GRASPD_* environment
 // variable or a --config file; flags win, then the environment, then the file).
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <fstream>
-#include <string>
-#include <string_view>
 
 #include "server/commands/commands.h"
+#include "server/commands/malloc_huge_pages.h"
 #include "server/commands/number_validators.h"
 #include "server/commands/stock_objects.h"
 #include "server/daemon/server.h"
@@ -63,28 +56,6 @@ void apply_config_file(CLI::App& cmd, const std::string& path) {
 }
 
 }  // namespace
-
-void use_malloc_huge_pages_when_serving(int argc, char** argv) {
-#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
-  if (argc < 2 || std::string_view(argv[1]) != "serve") return;
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  const std::string before = tunables ? tunables : "";
-  if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;  // set (or refused)
-  const std::string after = (before.empty() ? "" : before + ":") + "glibc.malloc.hugetlb=1";
-  if (setenv("GLIBC_TUNABLES", after.c_str(), 1) != 0) return;
-  execv("/proc/self/exe", argv);
-  // Still here: the restart failed. Serve as started, without the tunable.
-  std::fprintf(stderr, "graspd serve: could not restart with transparent huge pages (%s)\n",
-               std::strerror(errno));
-  if (tunables)
-    setenv("GLIBC_TUNABLES", before.c_str(), 1);
-  else
-    unsetenv("GLIBC_TUNABLES");
-#else
-  (void)argc;
-  (void)argv;
-#endif
-}
 
 void add_serve_command(CLI::App& app, int& exit_code) {
   auto config = std::make_shared<server::ServerConfig>();
@@ -167,6 +138,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
     run_guarded("serve", exit_code, [&] {
       if (!config_file->empty()) apply_config_file(*cmd, *config_file);
       config->tcp = !*no_tcp;
+      config->malloc_note = malloc_huge_pages_state();
       return server::run_server(*config);
     });
   });

@@ -38,6 +38,9 @@ struct ServerConfig {
   int worker_nice = 19;     // added to the workers' nice value: the network thread goes first
   std::string log_level = "info";
   std::string log_file;  // "" → stderr only
+  // What the process's start did about malloc's huge pages (commands/malloc_huge_pages.h),
+  // logged at start-up; empty: nothing to say.
+  std::string malloc_note;
   Limits limits;
 };
 

@@ -21,10 +21,11 @@ namespace {
 
 using proto::ErrorCode;
 // A client that stops reading: past kPauseReadingBytes of unsent answers its requests are no
-// longer read (TCP holds it back), past kMaxQueuedOutputBytes of answers waiting behind the
-// one being written it is dropped. One answer alone is always sent, whatever its size: a whole
-// frame's descriptor matrix is 93 MB of base64 (until 2026-12-23 any answer over 64 MiB closed
-// the connection instead).
+// longer read (TCP holds it back); past kMaxQueuedOutputBytes waiting behind the write in
+// progress, not counting the largest waiting answer, it is dropped; and a write that moves no
+// byte for idle_timeout_s closes it. So one answer of any size is always sent, even queued
+// behind a small one and followed by notifications: a whole frame's descriptor matrix is 93 MB
+// of base64 (until 2026-12-23 any answer over 64 MiB closed the connection instead).
 constexpr std::size_t kPauseReadingBytes = 4u << 20;
 constexpr std::size_t kMaxQueuedOutputBytes = 64u << 20;
 // Before session.auth a line is at most this long: a token request is tiny, and a stranger's
@@ -115,11 +116,13 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
       if (self->closed_) return;
       const std::size_t waiting =
           self->queued_bytes_ - (self->writing_ ? self->batch_.size() : std::size_t{0});
-      if (waiting > 0 && waiting + line.size() > kMaxQueuedOutputBytes) {
+      const std::size_t largest = std::max(self->largest_waiting_, line.size());
+      if (waiting + line.size() - largest > kMaxQueuedOutputBytes) {
         self->services_.log->warn("connection {}: client is not reading; closing", self->id_);
         self->close();
         return;
       }
+      self->largest_waiting_ = largest;
       self->queued_bytes_ += line.size();
       self->peak_queued_bytes_ = std::max(self->peak_queued_bytes_, self->queued_bytes_);
       self->last_activity_ = std::chrono::steady_clock::now();
@@ -178,6 +181,18 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
                !self->parsing_ && !self->writing_)
         why = "idle for " + std::to_string(static_cast<int>(l.idle_timeout_s)) +
               " s (idle_timeout_s)";
+      const double stalled_s = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                             self->last_write_progress_)
+                                   .count();
+      if (why.empty() && self->writing_ && l.idle_timeout_s > 0 && stalled_s > l.idle_timeout_s) {
+        // The client takes no byte of its answer: nothing can be sent to say why.
+        self->services_.log->warn(
+            "connection {}: answer not read for {} s (idle_timeout_s); "
+            "closing",
+            self->id_, static_cast<int>(l.idle_timeout_s));
+        self->close();
+        return;
+      }
       if (why.empty()) {
         self->watch();
         return;
@@ -265,8 +280,16 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
       batch_ += out_.front();
       out_.pop_front();
     }
+    largest_waiting_ = 0;
     writing_ = true;
-    asio::async_write(socket_, asio::buffer(batch_),
+    last_write_progress_ = std::chrono::steady_clock::now();
+    // Writes of at most 64 KiB each (asio's transfer_all), each one progress for watch().
+    auto progress = [self = this->shared_from_this(), all = asio::transfer_all()](
+                        const asio::error_code& ec, std::size_t n) mutable {
+      self->last_write_progress_ = std::chrono::steady_clock::now();
+      return all(ec, n);
+    };
+    asio::async_write(socket_, asio::buffer(batch_), progress,
                       [self = this->shared_from_this()](asio::error_code ec, std::size_t n) {
                         self->writing_ = false;
                         self->queued_bytes_ -= n;
@@ -294,12 +317,14 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
   asio::steady_timer timer_;
   std::chrono::steady_clock::time_point opened_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_activity_;
+  std::chrono::steady_clock::time_point last_write_progress_;
   std::uint64_t id_;
   std::function<void(std::uint64_t)> on_close_;
   std::shared_ptr<ClientSession> client_;
   std::deque<std::string> out_;
   std::string batch_;
   std::size_t queued_bytes_ = 0, peak_queued_bytes_ = 0;
+  std::size_t largest_waiting_ = 0;  // the longest line in out_ (not yet being written)
   bool writing_ = false, closed_ = false, close_after_write_ = false, reading_paused_ = false;
   bool parsing_ = false;  // a long line of this connection is with the LineParser
 };

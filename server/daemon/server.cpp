@@ -10,9 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <cstring>
-#include <string_view>
 
 #include <filesystem>
 #include <thread>
@@ -174,15 +172,7 @@ int run_server(ServerConfig config) {
                   : std::string()) +
           (services.unix_socket.empty() ? "" : " unix " + services.unix_socket),
       workers, config.data_dir);
-  // `graspd serve` restarts itself with this tunable (commands.h): say what malloc was given.
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  const std::string_view given = tunables ? tunables : "";
-  const auto at = given.find("glibc.malloc.hugetlb=");
-  log->info("malloc huge pages: {}",
-            at == std::string_view::npos
-                ? std::string("not requested")
-                : "glibc.malloc.hugetlb=" +
-                      std::string(given.substr(at + 21, given.find(':', at) - (at + 21))));
+  if (!config.malloc_note.empty()) log->info("malloc huge pages: {}", config.malloc_note);
   network.run_until_signal([&] {
     jobs.stop();
     log->info("waiting for running tasks to finish");

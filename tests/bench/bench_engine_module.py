@@ -67,19 +67,24 @@ def main():
 
     try:
         clients = [Client(data_dir=s.dir, timeout=600.0) for s in servers]
-        for _ in range(args.repeats):
+        for repeat in range(args.repeats):
             start = time.perf_counter()
             ours, _ = engine.descriptors(points, normals, indices=indices, angles_deg=angles)
             module_s.append(time.perf_counter() - start)
-            theirs, took, submit = server_path(clients[0])
-            server_s.append(took)
-            submit_s.append(submit)
-            if len(clients) > 1:
-                plain, took, _ = server_path(clients[1])
-                plain_s.append(took)
-                if plain.tobytes() != theirs.tobytes():
-                    print("the two servers' matrices differ")
-                    return 1
+            # With two servers, which goes first alternates from one repeat to the next.
+            order = [0, 1] if repeat % 2 == 0 else [1, 0]
+            for which in order[:len(clients)]:
+                matrix, took, submit = server_path(clients[which])
+                if which == 0:
+                    theirs = matrix
+                    server_s.append(took)
+                    submit_s.append(submit)
+                else:
+                    plain = matrix
+                    plain_s.append(took)
+            if len(clients) > 1 and plain.tobytes() != theirs.tobytes():
+                print("the two servers' matrices differ")
+                return 1
         for client in clients:
             client.close()
     finally:

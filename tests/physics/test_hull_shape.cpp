@@ -7,8 +7,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <iostream>
+#include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "physics/simulation/hull_shape.h"
@@ -115,6 +118,24 @@ TEST(HullShape, NearTiesAreDecidedAsBulletsLoopRoundsThem) {
     if (!same_bits(ours.getUnscaledPoints()[fused], bullets)) ++disagreements_without_rounding_care;
   }
   EXPECT_GT(disagreements_without_rounding_care, 0);
+}
+
+// A NaN direction (Bullet's own loop would index vertex −1 there): no vertex, from every scan.
+TEST(HullShape, ANanDirectionHasNoSupportVertex) {
+  std::mt19937 rng(9);
+  const HullShape ours(random_points(46, rng));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const btVector3& d : {btVector3(nan, 0, 0), btVector3(nan, nan, nan)}) {
+    for (const HullShape::Scan scan : HullShape::available_scans())
+      EXPECT_EQ(ours.farthest_vertex(d, scan), -1) << "scan " << static_cast<int>(scan);
+    EXPECT_TRUE(same_bits(ours.localGetSupportingVertexWithoutMargin(d), btVector3(0, 0, 0)));
+  }
+  // Which scans ran here (an x86-64 processor without AVX2 tests SSE2 alone).
+  std::string scans;
+  for (const HullShape::Scan scan : HullShape::available_scans())
+    scans += scan == HullShape::Scan::avx2 ? " avx2" : " sse2";
+  RecordProperty("scans", scans);
+  std::cout << "HullShape scans tested:" << scans << "\n";
 }
 
 // A scaled hull (unit scaling skips the multiplications; any other keeps them).

@@ -53,12 +53,15 @@ def _loads(line):
     base64 members (descriptor matrices, clouds): json.loads would decode the whole line to a
     str and copy each member out of it again, hundreds of MB of fresh memory for a full frame's
     matrix. An unescaped `_base64":"` can only be a key followed by a string (a quote inside a
-    JSON string is escaped); the value ends at the next quote (base64 has none). Anything
-    unexpected (a backslash or a non-ASCII byte in the value, a placeholder found twice) falls
-    back to json.loads of the whole line."""
+    JSON string is escaped); the value ends at the next quote (base64 has none). A value of
+    printable ASCII without a backslash is exactly what json.loads would make of it; anything
+    else (an escape, a control character, a non-ASCII byte), or placeholders (named with a
+    per-call nonce) that do not come back exactly once each, falls back to json.loads of the
+    whole line."""
     if len(line) < _SPLICE_BYTES:
         return json.loads(line)
     view = memoryview(line)
+    nonce = os.urandom(6).hex()
     pieces, values, start = [], [], 0
     at = line.find(_SPLICE_KEY)
     while at >= 0:
@@ -71,9 +74,9 @@ def _loads(line):
                 value = str(view[begin:end], "ascii")
             except UnicodeDecodeError:
                 return json.loads(line)
-            if "\\" in value:
+            if "\\" in value or not value.isprintable():
                 return json.loads(line)
-            pieces += [view[start:begin], b"@%d" % len(values)]
+            pieces += [view[start:begin], ("@%s-%d" % (nonce, len(values))).encode()]
             values.append(value)
             start = end
         at = line.find(_SPLICE_KEY, end)
@@ -82,14 +85,14 @@ def _loads(line):
     pieces.append(view[start:])
     message = json.loads(b"".join(pieces))
     used = []
-    _restore_spliced(message, values, used)
+    _restore_spliced(message, "@%s-" % nonce, values, used)
     if sorted(used) != list(range(len(values))):
         return json.loads(line)
     return message
 
 
-def _restore_spliced(node, values, used):
-    """Puts each spliced value back where its "@N" placeholder stands (keys *_base64)."""
+def _restore_spliced(node, prefix, values, used):
+    """Puts each spliced value back where its placeholder (prefix + N) stands."""
     if isinstance(node, dict):
         items = list(node.items())
     elif isinstance(node, list):
@@ -98,16 +101,19 @@ def _restore_spliced(node, values, used):
         return
     for key, value in items:
         if isinstance(value, str):
-            if isinstance(key, str) and key.endswith("_base64") and value[:1] == "@" and \
-                    value[1:].isascii() and value[1:].isdigit() and int(value[1:]) < len(values):
-                used.append(int(value[1:]))
-                node[key] = values[int(value[1:])]
+            number = value[len(prefix):]
+            if value.startswith(prefix) and number.isascii() and number.isdigit() and \
+                    int(number) < len(values):
+                used.append(int(number))
+                node[key] = values[int(number)]
         else:
-            _restore_spliced(value, values, used)
+            _restore_spliced(value, prefix, values, used)
 
 
 def _strict_b64decode(text):
-    """base64 that rejects anything outside the alphabet and its padding."""
+    """base64 that rejects anything outside the alphabet and its padding. Python 3.11 on
+    (binascii's strict mode) also refuses padding where none belongs ("AAAA="), which
+    b64decode(validate=True) on older Pythons lets through; graspd never sends it."""
     try:
         # Checked in C (Python 3.11 on): a 37 MB descriptor answer in 0.09 s instead of 0.17 s.
         return binascii.a2b_base64(text, strict_mode=True)

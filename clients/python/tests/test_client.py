@@ -7,6 +7,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -36,8 +37,9 @@ class Float32CodingTest(unittest.TestCase):
 class LargeAnswerParsingTest(unittest.TestCase):
     """Large base64 members are cut out before json.loads and put back: the same message."""
 
-    def same(self, message):
-        line = json.dumps(message, separators=(",", ":")).encode()
+    def same(self, message=None, raw=None):
+        line = raw if raw is not None else \
+            json.dumps(message, separators=(",", ":"), ensure_ascii=False).encode()
         for form in (line, bytearray(line), bytearray(line + b"\n")):
             self.assertEqual(graspd.client._loads(form), json.loads(form))
 
@@ -48,18 +50,75 @@ class LargeAnswerParsingTest(unittest.TestCase):
         # Two members, one nested in a list, a small one left alone.
         self.same({"result": {"points_base64": big, "normals_base64": big[:-4],
                               "runs": [{"values_base64": big}], "tiny_base64": "AAAA"}})
-        # A key that only ends in _base64 inside a string, an escaped quote in a value.
+        # A key that only ends in _base64 inside a string; an escaped quote and a raw
+        # non-ASCII character far into a value.
         self.same({"result": {"text": 'x_base64":"' + "A" * 70000, "values_base64": big}})
-        self.same({"result": {"values_base64": big[:100] + '"' + big[100:]}})
-        # Not ASCII, and a placeholder-like value that is not ours: json.loads decides.
-        self.same({"result": {"values_base64": "é" * 70000}})
+        self.same({"result": {"values_base64": big[:70000] + '"' + big[70000:]}})
+        self.same({"result": {"values_base64": big[:70000] + "é" + big[70000:]}})
+        # A value that looks like a placeholder, duplicate keys, a space after the colon, an
+        # escaped underscore in the key.
         self.same({"result": {"values_base64": big, "other_base64": "@0"}})
+        self.same(raw=b'{"r":{"v_base64":"' + big.encode() + b'","v_base64":"@0"}}')
+        self.same(raw=b'{"r":{"v_base64": "' + big.encode() + b'"}}')
+        self.same(raw=b'{"r":{"v\\u005fbase64":"' + big.encode() + b'"}}')
+
+    def test_what_json_refuses_is_refused(self):
+        big = graspd.client.encode_float32([float(i) for i in range(20000)]).encode()
+        for raw in (b'{"r":{"v_base64":"' + big[:70000] + b"\t" + big[70000:] + b'"}}',
+                    b'{"r":{"v_base64":"' + big + b'"}'):
+            with self.assertRaises(ValueError):
+                json.loads(raw)
+            with self.assertRaises(ValueError):
+                graspd.client._loads(raw)
 
 
+class UnreadAnswerTest(unittest.TestCase):
+    """A client that asks for a large answer and never reads it is closed after
+    idle_timeout_s without progress; the server keeps serving the others."""
+
+    def test_a_stalled_answer_closes_its_connection(self):
+        import socket
+        server = LiveServer("--idle-timeout-s", "1")
+        try:
+            source = os.path.join(HERE, "../../../data/clouds/milk_cartoon_all_small_clorox.pcd")
+            shutil.copy(source, server.dir)
+            with Client(data_dir=server.dir, timeout=120.0 * SCALE) as c:
+                cloud = c.submit_object(type="cloud", path=os.path.basename(source))
+                sleeper = socket.socket(socket.AF_UNIX)
+                sleeper.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+                sleeper.connect(os.path.join(server.dir, "graspd.sock"))
+                request = {"jsonrpc": "2.0", "id": 1, "method": "descriptor.compute",
+                           "params": {"object": cloud["id"], "all_points": True,
+                                      "radius_m": 0.01, "format": "base64"}}
+                sleeper.sendall(json.dumps(request).encode() + b"\n")
+                log_path = os.path.join(server.dir, "server.log")
+                deadline = time.monotonic() + 60 * SCALE
+                while time.monotonic() < deadline:
+                    with open(log_path, encoding="utf-8") as f:
+                        if "answer not read for 1 s" in f.read():
+                            break
+                    time.sleep(0.2)
+                else:
+                    self.fail("the stalled connection was not closed")
+                sleeper.close()
+            with Client(data_dir=server.dir) as fresh:  # (c itself idled past the 1 s)
+                self.assertEqual(fresh.call("server.health")["status"], "ok")
+        finally:
+            server.stop()
+
+
+def _glibc_has_hugetlb():
+    import platform
+    library, version = platform.libc_ver()
+    return library == "glibc" and tuple(int(v) for v in version.split(".")[:2]) >= (2, 35)
+
+
+@unittest.skipUnless(sys.platform.startswith("linux") and _glibc_has_hugetlb(),
+                     "glibc.malloc.hugetlb needs glibc 2.35 on Linux")
 class HugePagesTest(unittest.TestCase):
-    """graspd serve restarts itself once with glibc's huge-page tunable, unless told not to;
-    its log says what malloc was given. (The process's /proc environ cannot tell: glibc
-    writes into it while reading the tunables.)"""
+    """graspd serve restarts itself once with glibc's huge-page tunable, unless told not to,
+    and logs what it did. (The process's /proc environ cannot tell: glibc writes into it while
+    reading the tunables.)"""
 
     def check(self, tunables, expected):
         server = LiveServer(env={"GLIBC_TUNABLES": tunables})
@@ -74,10 +133,11 @@ class HugePagesTest(unittest.TestCase):
             server.stop()
 
     def test_added_kept_and_refused(self):
-        self.check("", "glibc.malloc.hugetlb=1")
+        self.check("", "glibc.malloc.hugetlb=1 (restarted for it; kernel THP mode ")
         # Other tunables are kept beside it; an explicit setting (here: off) is left alone.
-        self.check("glibc.malloc.check=0", "glibc.malloc.hugetlb=1")
-        self.check("glibc.malloc.hugetlb=0:glibc.malloc.check=0", "glibc.malloc.hugetlb=0")
+        self.check("glibc.malloc.check=0", "glibc.malloc.hugetlb=1 (restarted for it; ")
+        self.check("glibc.malloc.hugetlb=0:glibc.malloc.check=0",
+                   "glibc.malloc.hugetlb=0 (from GLIBC_TUNABLES)")
 
 
 class TokenTest(unittest.TestCase):

@@ -73,7 +73,7 @@ def main():
             module_s.append(time.perf_counter() - start)
             # With two servers, which goes first alternates from one repeat to the next.
             order = [0, 1] if repeat % 2 == 0 else [1, 0]
-            for which in order[:len(clients)]:
+            for which in [w for w in order if w < len(clients)]:
                 matrix, took, submit = server_path(clients[which])
                 if which == 0:
                     theirs = matrix

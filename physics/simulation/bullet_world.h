@@ -4,6 +4,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -35,7 +36,15 @@ class World {
   World& operator=(const World&) = delete;
 
   btDiscreteDynamicsWorld& dynamics() { return *world_; }
-  void step(double dt) { world_->stepSimulation(static_cast<btScalar>(dt), 0); }
+  void step(double dt) {
+    for (const auto& hook : before_step_) hook(dt);
+    world_->stepSimulation(static_cast<btScalar>(dt), 0);
+  }
+  // `hook(dt)` runs before every step, in the order added (the gripper's locked fingers take
+  // the palm's rotation there). The caller keeps what it captures alive as long as the world.
+  void before_each_step(std::function<void(double dt)> hook) {
+    before_step_.push_back(std::move(hook));
+  }
 
   // A static box whose top face is at z = height (large enough to be "the table").
   btRigidBody* add_support(double height_m, double friction);
@@ -74,6 +83,7 @@ class World {
   std::unique_ptr<btDbvtBroadphase> broadphase_;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
   std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::function<void(double)>> before_step_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMotionState>> states_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;

@@ -57,6 +57,12 @@ Gripper::Gripper(World& world, const PhysicsParams& p, const Eigen::Vector3f& or
   for (int side = 0; side < 2; ++side) {
     fingers_[side] = world.add_box(finger_half_extents(), p.finger_mass_kg, p.finger_friction,
                                    open_finger_pose(side, origin, axes));
+    if (p.finger_rotation_locked) {
+      fingers_[side]->setMassProps(static_cast<btScalar>(p.finger_mass_kg), btVector3(0, 0, 0));
+      fingers_[side]->updateInertiaTensor();
+      fingers_[side]->setFlags(fingers_[side]->getFlags() &
+                               ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    }
     // Bullet applies spinning friction only on contacts that also have rolling friction.
     fingers_[side]->setSpinningFriction(static_cast<btScalar>(p.finger_spinning_friction_m));
     fingers_[side]->setRollingFriction(static_cast<btScalar>(p.finger_rolling_friction_m));
@@ -81,6 +87,20 @@ Gripper::Gripper(World& world, const PhysicsParams& p, const Eigen::Vector3f& or
     slider->setMaxLinMotorForce(static_cast<btScalar>(p.finger_force_n));
     slider->setTargetLinMotorVelocity(static_cast<btScalar>(p.finger_speed_mps));  // held open
     sliders_[side] = slider;
+  }
+  if (p.finger_rotation_locked)
+    world.before_each_step([this](double dt) { turn_fingers_with_palm(dt); });
+}
+
+void Gripper::turn_fingers_with_palm(double dt) {
+  btVector3 linear, angular;
+  btTransformUtil::calculateVelocity(palm_->getWorldTransform(), palm_state_.pose,
+                                     static_cast<btScalar>(dt), linear, angular);
+  for (btRigidBody* finger : fingers_) {
+    btTransform pose = finger->getWorldTransform();
+    pose.setBasis(palm_->getWorldTransform().getBasis());
+    finger->setWorldTransform(pose);
+    finger->setAngularVelocity(angular);
   }
 }
 

@@ -27,6 +27,8 @@ class Gripper {
   // Builds the palm and the open fingers at `origin` with effector axes `axes` (columns X, Y, Z).
   Gripper(World& world, const PhysicsParams& params, const Eigen::Vector3f& origin,
           const Eigen::Matrix3f& axes);
+  Gripper(const Gripper&) = delete;  // the world's step hook holds `this`
+  Gripper& operator=(const Gripper&) = delete;
 
   void move_to(const Eigen::Vector3f& origin, const Eigen::Matrix3f& axes);
   // Puts the open gripper at `origin` at once, as if it had been moving at `velocity_mps`
@@ -75,6 +77,10 @@ class Gripper {
   [[nodiscard]] Eigen::Vector3d finger_half_extents() const;
   [[nodiscard]] btTransform open_finger_pose(int side, const Eigen::Vector3f& origin,
                                              const Eigen::Matrix3f& axes) const;
+
+  // finger_rotation_locked: before a step, each finger takes the palm's rotation and the
+  // angular velocity that carries the palm to its next pose (Bullet's own formula for it).
+  void turn_fingers_with_palm(double dt);
 
   World& world_;
   const PhysicsParams& params_;

@@ -43,6 +43,9 @@ const std::vector<PhysicsField>& physics_fields() {
       field<&P::finger_rolling_friction_m>(
           "finger_rolling_friction_m", "m", 0, 0.1,
           "pads' rolling friction: lever arm about the contact tangents"),
+      field<&P::finger_rotation_locked>("finger_rotation_locked", "1", 0, 1,
+                                        "the fingers turn only with the palm (no rotation of "
+                                        "their own)"),
       field<&P::finger_pad_stiffness_npm>("finger_pad_stiffness_npm", "N/m", 0, 1e8,
                                           "pads' contact stiffness (0: rigid contacts)"),
       field<&P::finger_pad_damping_nspm>("finger_pad_damping_nspm", "N s/m", 0, 1e5,

@@ -55,6 +55,14 @@ struct PhysicsParams {
   // (tests/physics/test_gripper.cpp). Rigid pads let rounding decide more marginal grasps:
   // the labels changed about 1.4 times as often when the time step was halved (README,
   // Performance).
+  // The fingers turn only with the palm: no rotation of their own (zero inverse inertia), each
+  // step given the palm's rotation and its angular velocity. The slider's angular rows then
+  // drop out of the solve; with them, a finger of 9e-6 kg m² held by the kinematic palm left
+  // the solver unconverged (a residual of 1-10 after 50 iterations) in most of a close's
+  // steps. Off by default until the data sets are measured again with it; with 20 solver
+  // iterations the drill runs at 300 attempts/s with the label stability of the default
+  // (physics/README.md, "The drill").
+  bool finger_rotation_locked = false;
   double finger_pad_stiffness_npm = 1.0e4;
   double finger_pad_damping_nspm = 100.0;
   double palm_depth_m = 0.04;   // along X_eff

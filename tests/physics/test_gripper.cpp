@@ -2,6 +2,10 @@
 // ones give, less the stiffer they are.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
 #include "physics/objects/convex_decomposition.h"
 #include "physics/objects/primitives.h"
 #include "physics/simulation/bullet_world.h"
@@ -116,6 +120,40 @@ TEST(Gripper, TheFreeCloseEndsAMarginShortOfTheObject) {
   aside.close();
   const std::array<bullet::Clearance, 1> cube_only{{{empty.cube, 0.008}}};
   EXPECT_NEAR(aside.free_closing_m(cube_only), 0.045 - empty.p.min_closed_gap_m / 4, 1e-4);
+}
+
+// finger_rotation_locked: the fingers have no rotation of their own and take the palm's, also
+// while it turns (as in the carry to the evaluation pose), and they squeeze as the free ones do.
+TEST(Gripper, LockedFingersTurnWithThePalmAndSqueezeAsFreeOnes) {
+  PhysicsParams locked;
+  locked.finger_rotation_locked = true;
+  EXPECT_NEAR(squeezed_gap_m(locked), squeezed_gap_m(PhysicsParams{}), 0.001);
+
+  bullet::World world(locked.gravity_mps2, locked.solver_iterations);
+  const Eigen::Matrix3f axes = effector_axes(Eigen::Vector3f::UnitX(), 0.0);
+  const Eigen::Vector3f origin(0, 0, 0.5f);
+  bullet::Gripper gripper(world, locked, origin, axes);
+  for (int side = 0; side < 2; ++side)
+    EXPECT_EQ(gripper.finger(side)->getInvInertiaDiagLocal(), btVector3(0, 0, 0));
+  // A quarter turn about world y in 0.75 s, then 0.25 s still.
+  const int turn_steps = static_cast<int>(0.75 / locked.time_step_s);
+  for (int s = 1; s <= turn_steps + 60; ++s) {
+    const float done = static_cast<float>(std::min(s, turn_steps)) / static_cast<float>(turn_steps);
+    const Eigen::Matrix3f now =
+        Eigen::AngleAxisf(done * static_cast<float>(M_PI / 2), Eigen::Vector3f::UnitY()) * axes;
+    gripper.move_to(origin, now);
+    world.step(locked.time_step_s);
+    const btMatrix3x3& palm = gripper.palm()->getWorldTransform().getBasis();
+    for (int side = 0; side < 2; ++side) {
+      const btMatrix3x3& finger = gripper.finger(side)->getWorldTransform().getBasis();
+      for (int row = 0; row < 3; ++row)
+        ASSERT_LT((finger[row] - palm[row]).length(), 1e-4f) << "step " << s << " side " << side;
+    }
+  }
+  // The turn is done and the fingers hold still with the palm, open as they were.
+  for (int side = 0; side < 2; ++side)
+    EXPECT_LT(gripper.finger(side)->getAngularVelocity().length(), 1e-6f);
+  EXPECT_NEAR(gripper.gap_m(), locked.max_opening_m, 0.002);
 }
 
 }  // namespace

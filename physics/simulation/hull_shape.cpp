@@ -73,11 +73,8 @@ int scan_sse2(const float* xs, const float* ys, const float* zs, std::size_t cou
 }
 
 #if defined(__GNUC__)
-#define GRASPD_TARGET(name) __attribute__((target(name)))
-
-GRASPD_TARGET("avx2")
-int scan_avx2(const float* xs, const float* ys, const float* zs, std::size_t count,
-              const btVector3& d) {
+__attribute__((target("avx2"))) int scan_avx2(const float* xs, const float* ys, const float* zs,
+                                              std::size_t count, const btVector3& d) {
   const __m256 dx = _mm256_set1_ps(d.x()), dy = _mm256_set1_ps(d.y()), dz = _mm256_set1_ps(d.z());
   __m256 best = _mm256_set1_ps(-SIMD_INFINITY);
   __m256i at = _mm256_set1_epi32(-1);
@@ -101,21 +98,15 @@ int scan_avx2(const float* xs, const float* ys, const float* zs, std::size_t cou
 
 #endif
 
-using ScanFunction = int (*)(const float*, const float*, const float*, std::size_t,
-                             const btVector3&);
-
-ScanFunction scan_function(HullShape::Scan scan) {
-  switch (scan) {
-#if defined(__GNUC__)
-    case HullShape::Scan::avx2:
-      return scan_avx2;
-#endif
-    default:
-      return scan_sse2;
-  }
-}
-
 }  // namespace
+
+HullShape::ScanFunction HullShape::scan_function(Scan scan) {
+#if defined(__GNUC__)
+  if (scan == Scan::avx2) return scan_avx2;
+#endif
+  (void)scan;
+  return scan_sse2;
+}
 
 std::vector<HullShape::Scan> HullShape::available_scans() {
   std::vector<Scan> scans = {Scan::sse2};
@@ -125,12 +116,9 @@ std::vector<HullShape::Scan> HullShape::available_scans() {
   return scans;
 }
 
-HullShape::Scan HullShape::widest_scan() {
-  static const Scan widest = available_scans().back();
-  return widest;
-}
-
-HullShape::HullShape(const Eigen::Matrix3Xf& points) : scan_(widest_scan()) {
+HullShape::HullShape(const Eigen::Matrix3Xf& points) {
+  static const ScanFunction widest = scan_function(available_scans().back());
+  scan_ = widest;
   if (points.cols() < 1) throw std::invalid_argument("HullShape: no points");
   m_shapeType = CUSTOM_POLYHEDRAL_SHAPE_TYPE;  // so Bullet calls the overrides below
   for (Eigen::Index k = 0; k < points.cols(); ++k)
@@ -161,10 +149,10 @@ int HullShape::farthest_vertex(const btVector3& direction, Scan scan) const {
 // With unit scaling the multiplications by it change no bit (x · 1 = x), so they are skipped.
 btVector3 HullShape::localGetSupportingVertexWithoutMargin(const btVector3& direction) const {
   if (unit_scaling_) {
-    const int k = farthest_vertex(direction, scan_);
+    const int k = scan_(xs_.data(), ys_.data(), zs_.data(), xs_.size(), direction);
     return k < 0 ? btVector3(0, 0, 0) : getUnscaledPoints()[k];
   }
-  const int k = farthest_vertex(direction * m_localScaling, scan_);
+  const int k = scan_(xs_.data(), ys_.data(), zs_.data(), xs_.size(), direction * m_localScaling);
   return k < 0 ? btVector3(0, 0, 0) : getUnscaledPoints()[k] * m_localScaling;
 }
 

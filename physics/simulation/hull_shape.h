@@ -47,9 +47,11 @@ ATTRIBUTE_ALIGNED16(class) HullShape final : public btConvexHullShape {
   }
 
  private:
-  static Scan widest_scan();
+  using ScanFunction = int (*)(const float* xs, const float* ys, const float* zs, std::size_t count,
+                               const btVector3& direction);
+  static ScanFunction scan_function(Scan scan);
 
-  Scan scan_;
+  ScanFunction scan_;         // the widest available, chosen once per process
   bool unit_scaling_ = true;  // the local scaling is (1, 1, 1)
   // x, y, z of every vertex, padded to a multiple of 8 with copies of vertex 0 (which can
   // never win: vertex 0 comes first).

@@ -49,12 +49,6 @@ struct PhysicsParams {
   // (times the object's friction). Without them a point contact lets the object pivot out.
   double finger_spinning_friction_m = 0.01;
   double finger_rolling_friction_m = 0.01;
-  // Rubber pads: the fingers' contacts are soft (Bullet's contact stiffness and damping)
-  // instead of rigid; 0 keeps them rigid. With Bullet's split-impulse penetration recovery
-  // the give is less than the nominal spring's: about 1.7 mm per pad at the 40 N force limit
-  // (tests/physics/test_gripper.cpp). Rigid pads let rounding decide more marginal grasps:
-  // the labels changed about 1.4 times as often when the time step was halved (README,
-  // Performance).
   // The fingers turn only with the palm: no rotation of their own (zero inverse inertia), each
   // step given the palm's rotation and its angular velocity. The slider's angular rows then
   // drop out of the solve; with them, a finger of 9e-6 kg m² held by the kinematic palm left
@@ -63,6 +57,12 @@ struct PhysicsParams {
   // iterations the drill runs at 300 attempts/s with the label stability of the default
   // (physics/README.md, "The drill").
   bool finger_rotation_locked = false;
+  // Rubber pads: the fingers' contacts are soft (Bullet's contact stiffness and damping)
+  // instead of rigid; 0 keeps them rigid. With Bullet's split-impulse penetration recovery
+  // the give is less than the nominal spring's: about 1.7 mm per pad at the 40 N force limit
+  // (tests/physics/test_gripper.cpp). Rigid pads let rounding decide more marginal grasps:
+  // the labels changed about 1.4 times as often when the time step was halved (README,
+  // Performance).
   double finger_pad_stiffness_npm = 1.0e4;
   double finger_pad_damping_nspm = 100.0;
   double palm_depth_m = 0.04;   // along X_eff

@@ -34,6 +34,15 @@ std::string hugetlb_value(std::string_view tunables) {
   return std::string(tunables.substr(begin, tunables.find(':', begin) - begin));
 }
 
+// GLIBC_TUNABLES back as the marker says it was.
+void put_back_tunables(std::string_view marker) {
+  if (!marker.empty() && marker[0] == '=')
+    setenv("GLIBC_TUNABLES", std::string(marker.substr(1)).c_str(), 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
+  unsetenv(kRestartMarker);
+}
+
 // The kernel's transparent-huge-page mode, the bracketed word of its sysfs file.
 std::string kernel_thp_mode() {
   std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
@@ -55,21 +64,15 @@ void use_malloc_huge_pages_when_serving(int argc, char** argv) {
   if (argc < 2 || std::string_view(argv[1]) != "serve") return;
 #if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35)) && \
     defined(__linux__)
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  const std::string before = tunables ? tunables : "";
   if (const char* marker = std::getenv(kRestartMarker)) {  // the restarted process
-    const std::string before = marker;
-    const std::string given =
-        hugetlb_value(std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : "");
-    if (!before.empty() && before[0] == '=')
-      setenv("GLIBC_TUNABLES", before.c_str() + 1, 1);
-    else
-      unsetenv("GLIBC_TUNABLES");
-    unsetenv(kRestartMarker);
+    const std::string given = hugetlb_value(before);
+    put_back_tunables(marker);
     state() = "glibc.malloc.hugetlb=" + (given.empty() ? std::string("?") : given) +
               " (restarted for it; kernel THP mode " + kernel_thp_mode() + ")";
     return;
   }
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  const std::string before = tunables ? tunables : "";
   if (const std::string given = hugetlb_value(before); !given.empty()) {
     state() = "glibc.malloc.hugetlb=" + given + " (from GLIBC_TUNABLES)";
     return;
@@ -98,11 +101,7 @@ void use_malloc_huge_pages_when_serving(int argc, char** argv) {
   const int error = errno;
   std::fprintf(stderr, "graspd serve: could not restart with transparent huge pages (%s)\n",
                std::strerror(error));
-  if (tunables)
-    setenv("GLIBC_TUNABLES", before.c_str(), 1);
-  else
-    unsetenv("GLIBC_TUNABLES");
-  unsetenv(kRestartMarker);
+  put_back_tunables(marker);
   state() = std::string("not requested (the restart failed: ") + std::strerror(error) + ")";
 #else
   (void)argv;

@@ -2,8 +2,8 @@
 //
 // A server's large buffers (descriptor matrices, their base64, the answer line, uploaded
 // clouds) are fresh memory on every request; on a VM whose first touch of a 4 KiB page costs
-// ~8 µs, touching them in 2 MiB pages instead makes the server's side of a large
-// descriptor.compute 1.02–1.19× faster (server/README.md). glibc reads its tunables once, at process start, so the only way
+// ~8 µs, touching them in 2 MiB pages instead makes a large descriptor.compute 1.02–1.19×
+// faster (server/README.md). glibc reads its tunables once, at process start, so the only way
 // to set glibc.malloc.hugetlb from inside is to start again: when argv is a serve command and
 // GLIBC_TUNABLES does not already set glibc.malloc.hugetlb, the process replaces itself (the
 // same pid, argv and descriptors; before any thread exists) with the tunable added. The

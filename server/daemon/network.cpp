@@ -187,9 +187,8 @@ class Session : public SessionBase, public std::enable_shared_from_this<Session<
       if (why.empty() && self->writing_ && l.idle_timeout_s > 0 && stalled_s > l.idle_timeout_s) {
         // The client takes no byte of its answer: nothing can be sent to say why.
         self->services_.log->warn(
-            "connection {}: answer not read for {} s (idle_timeout_s); "
-            "closing",
-            self->id_, static_cast<int>(l.idle_timeout_s));
+            "connection {}: answer not read for {} s (idle_timeout_s); closing", self->id_,
+            static_cast<int>(l.idle_timeout_s));
         self->close();
         return;
       }

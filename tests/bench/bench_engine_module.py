@@ -62,8 +62,9 @@ def main():
         object_id = client.submit_cloud(points, normals)["id"]
         submitted = time.perf_counter()
         matrix, _ = client.descriptors(object_id, points=indices, angles_deg=angles)
+        took = time.perf_counter() - start
         client.call("object.delete", object=object_id)
-        return matrix, time.perf_counter() - start, submitted - start
+        return matrix, took, submitted - start
 
     try:
         clients = [Client(data_dir=s.dir, timeout=600.0) for s in servers]
@@ -72,8 +73,8 @@ def main():
             ours, _ = engine.descriptors(points, normals, indices=indices, angles_deg=angles)
             module_s.append(time.perf_counter() - start)
             # With two servers, which goes first alternates from one repeat to the next.
-            order = [0, 1] if repeat % 2 == 0 else [1, 0]
-            for which in [w for w in order if w < len(clients)]:
+            order = range(len(clients))
+            for which in (order if repeat % 2 == 0 else reversed(order)):
                 matrix, took, submit = server_path(clients[which])
                 if which == 0:
                     theirs = matrix

@@ -2,8 +2,8 @@
 # quickstart.sh — the paper's experiment through the server, as the design intends: starts
 # `graspd serve` on a data directory (default: ./graspd-data), runs the experiment as a job with
 # graspctl (its progress on a terminal), prints the question, the AUC table, the answer and where
-# the report is, and stops the server. It runs the scaled configuration (2412 attempts, the data
-# that can answer the question; about a minute on 2 cores); --paper runs the paper-size one (342
+# the report is, and stops the server. It runs the scaled configuration (2421 attempts, the data
+# that can answer the question; about a minute on 2 cores); --paper runs the paper-size one (333
 # attempts, printed with its caution). Other arguments go to `graspctl experiment` (for example
 # --rows dch,spin or --seed 2).
 set -euo pipefail

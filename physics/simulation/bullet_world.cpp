@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include <mutex>
+
 namespace graspd::bullet {
 
 btVector3 to_bt(const Eigen::Vector3f& v) {
@@ -40,7 +42,36 @@ btDefaultCollisionConstructionInfo small_world_pools() {
   return info;
 }
 
+bool turns_under_impulses(const btCollisionObject* object) {
+  const btRigidBody* body = btRigidBody::upcast(object);
+  return body != nullptr && !body->isStaticOrKinematicObject() &&
+         !body->getInvInertiaDiagLocal().isZero();
+}
+
+// Bullet calls it for every contact point added to a pair with a body that lock_rotation
+// flagged (CF_CUSTOM_MATERIAL_CALLBACK); the return value is unused.
+bool drop_rolling_friction_between_unturnable(btManifoldPoint& point,
+                                              const btCollisionObjectWrapper* a, int, int,
+                                              const btCollisionObjectWrapper* b, int, int) {
+  if (!turns_under_impulses(a->getCollisionObject()) &&
+      !turns_under_impulses(b->getCollisionObject())) {
+    point.m_combinedRollingFriction = 0;  // the solver adds the spinning row only with this
+    point.m_combinedSpinningFriction = 0;
+  }
+  return false;
+}
+
 }  // namespace
+
+void World::lock_rotation(btRigidBody& body) {
+  body.setMassProps(body.getMass(), btVector3(0, 0, 0));
+  body.updateInertiaTensor();
+  body.setFlags(body.getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+  body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+  static std::once_flag installed;
+  std::call_once(installed,
+                 [] { gContactAddedCallback = &drop_rolling_friction_between_unturnable; });
+}
 
 World::World(double gravity_mps2, int solver_iterations, double residual_threshold)
     : config_(std::make_unique<btDefaultCollisionConfiguration>(small_world_pools())),

@@ -46,6 +46,14 @@ class World {
     before_step_.push_back(std::move(hook));
   }
 
+  // The body gets no rotation of its own (zero inverse inertia, no gyroscopic term): impulses
+  // only push it, and whoever owns it sets its rotation (the gripper's locked fingers). Its
+  // contacts with bodies that cannot turn either (static, kinematic, locked) get no rolling or
+  // spinning friction: such a row could turn nothing, and Bullet's solver, which divides by
+  // the two bodies' summed inverse inertia unguarded, fills it with 1/0 and the bodies'
+  // velocities with NaN. Installs a process-wide Bullet contact callback on first use.
+  void lock_rotation(btRigidBody& body);
+
   // A static box whose top face is at z = height (large enough to be "the table").
   btRigidBody* add_support(double height_m, double friction);
   // The object as a compound of its convex pieces; the body's frame is the principal-axis frame

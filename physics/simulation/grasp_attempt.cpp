@@ -150,6 +150,8 @@ const char* to_string(GraspReason reason) {
       return "approach_from_below";
     case GraspReason::out_of_reach:
       return "out_of_reach";
+    case GraspReason::simulation_diverged:
+      return "simulation_diverged";
   }
   return "unknown";
 }
@@ -239,9 +241,26 @@ class GraspTrial {
 
  private:
   GraspRecord finish(GraspOutcome outcome, GraspReason reason) {
+    // Bullet says nothing when its solve goes non-finite (a row divided by zero: the locked
+    // fingers' rolling friction on the table did, before World::lock_rotation dropped it).
+    // What such an attempt did is no label, so it is kept out of the executed ones.
+    if (gripper_ && !simulation_finite()) {
+      outcome = GraspOutcome::unfeasible;
+      reason = GraspReason::simulation_diverged;
+    }
     record_.outcome = outcome;
     record_.reason = reason;
     return record_;
+  }
+
+  bool simulation_finite() const {
+    const auto finite = [](const btRigidBody* body) {
+      const btVector3& at = body->getWorldTransform().getOrigin();
+      const btVector3& velocity = body->getLinearVelocity();
+      // A NaN or an infinity in any term leaves the sum non-finite.
+      return std::isfinite(at.x() + at.y() + at.z() + velocity.x() + velocity.y() + velocity.z());
+    };
+    return finite(object_) && finite(gripper_->finger(0)) && finite(gripper_->finger(1));
   }
 
   // Placement: below the support, out of reach.

@@ -49,6 +49,7 @@ enum class GraspReason {
   pre_grasp_in_collision,  // unfeasible: the gripper's pre-grasp pose overlaps object or support
   approach_from_below,     // unfeasible: the gripper would start under the support surface
   out_of_reach,            // unfeasible: the wrist is out of the arm's reach (reach_check)
+  simulation_diverged,     // unfeasible: the object or a finger ended with a non-finite state
 };
 // Why the approach ended.
 enum class ApproachStop { full_depth, palm_contact, finger_blocked, support_contact };

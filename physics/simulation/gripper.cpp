@@ -57,12 +57,7 @@ Gripper::Gripper(World& world, const PhysicsParams& p, const Eigen::Vector3f& or
   for (int side = 0; side < 2; ++side) {
     fingers_[side] = world.add_box(finger_half_extents(), p.finger_mass_kg, p.finger_friction,
                                    open_finger_pose(side, origin, axes));
-    if (p.finger_rotation_locked) {
-      fingers_[side]->setMassProps(static_cast<btScalar>(p.finger_mass_kg), btVector3(0, 0, 0));
-      fingers_[side]->updateInertiaTensor();
-      fingers_[side]->setFlags(fingers_[side]->getFlags() &
-                               ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-    }
+    if (p.finger_rotation_locked) world.lock_rotation(*fingers_[side]);
     // Bullet applies spinning friction only on contacts that also have rolling friction.
     fingers_[side]->setSpinningFriction(static_cast<btScalar>(p.finger_spinning_friction_m));
     fingers_[side]->setRollingFriction(static_cast<btScalar>(p.finger_rolling_friction_m));

@@ -27,7 +27,9 @@ const char* to_string(SuccessModel model);
 struct PhysicsParams {
   // Bullet.
   double time_step_s = 1.0 / 240.0;
-  int solver_iterations = 50;
+  // 20 with finger_rotation_locked (below): the labels change as little when the iterations
+  // are doubled as they did at 50 with free fingers (physics/README.md, "The drill").
+  int solver_iterations = 20;
   // The solver ends a step's iterations early once an iteration changes the impulses by less
   // than this (sum of squares, N²s²); 0 always runs solver_iterations. 1e-6 makes attempts
   // about 1.3× faster and changes about as many outcomes as moving the scene by 1 µm does
@@ -53,10 +55,10 @@ struct PhysicsParams {
   // step given the palm's rotation and its angular velocity. The slider's angular rows then
   // drop out of the solve; with them, a finger of 9e-6 kg m² held by the kinematic palm left
   // the solver unconverged (a residual of 1-10 after 50 iterations) in most of a close's
-  // steps. Off by default until the data sets are measured again with it; with 20 solver
-  // iterations the drill runs at 300 attempts/s with the label stability of the default
-  // (physics/README.md, "The drill").
-  bool finger_rotation_locked = false;
+  // steps. With it and 20 solver iterations the drill runs at 300 attempts/s with labels
+  // as stable as free fingers at 50 iterations (physics/README.md, "The drill"); false
+  // gives the free fingers of earlier releases.
+  bool finger_rotation_locked = true;
   // Rubber pads: the fingers' contacts are soft (Bullet's contact stiffness and damping)
   // instead of rigid; 0 keeps them rigid. With Bullet's split-impulse penetration recovery
   // the give is less than the nominal spring's: about 1.7 mm per pad at the 40 N force limit

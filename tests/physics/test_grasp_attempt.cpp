@@ -2,8 +2,10 @@
 // inside the table, a grasp from below the support, an object wider than the opening, which
 // the same gripper takes when rolled by 90°), the back-off from an object that stops the
 // approach, orientation on the upright can, the hammer made
-// dynamic, determinism and bad input.
+// dynamic, a simulation that goes non-finite, determinism and bad input.
 #include <gtest/gtest.h>
+
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 
 #include <Eigen/Dense>
 
@@ -189,14 +191,15 @@ TEST(GraspAttempt, OnTheUprightCanOnlyRollsClosingAcrossItSucceed) {
   }
 }
 
-TEST(GraspAttempt, TheHammerMadeDynamicCanBeLifted) {
-  // The stock hammer is static and massless; the override gives it the 0.7 kg of the haptix
-  // branch's SDF. Grasp its handle from above, closing across it, near the centre of mass of
-  // its uniform-density pieces (y ≈ −0.09 m: the handle outweighs the hollow head).
+// The stock hammer is static and massless; the override gives it the 0.7 kg of the haptix
+// branch's SDF. Its handle grasped from above, closing across it, near the centre of mass of
+// its uniform-density pieces (y ≈ −0.09 m: the handle outweighs the hollow head); the
+// fingertips reach down to the table beside the handle.
+GraspInput dynamic_hammer_by_the_handle() {
   const LoadedObject loaded = load_object("hammer", kObjects);
   GazeboModel model = loaded.model;
   apply_overrides(model, {.is_static = false, .mass_kg = 0.7, .friction = {}});
-  ASSERT_FALSE(model.is_static);
+  EXPECT_FALSE(model.is_static);  // (a helper returning a value cannot ASSERT)
   GraspInput in;
   in.object = stock("hammer", *model.mass_kg);
   in.object_pose = resting_pose(loaded.mesh, Eigen::Matrix3f::Identity(), 0, 0, 0.0f, 0.0005f);
@@ -211,15 +214,39 @@ TEST(GraspAttempt, TheHammerMadeDynamicCanBeLifted) {
       x_high = std::max(x_high, world(0, i));
       z_top = std::max(z_top, world(2, i));
     }
-  ASSERT_LT(x_high - x_low, 0.05f) << "the handle, not the head";
+  EXPECT_LT(x_high - x_low, 0.05f) << "the handle, not the head";
   in.point = Eigen::Vector3f((x_low + x_high) / 2, y, z_top);
   in.normal = Eigen::Vector3f::UnitZ();
   in.roll_deg = 90.0;  // Y_eff along world x: across the handle
-  PhysicsParams lift_only;
-  lift_only.reorient = false;  // held by the handle and turned upwards, it swings out
-  const GraspRecord r = run_grasp_attempt(in, lift_only);
+  return in;
+}
+
+PhysicsParams lift_only() {
+  PhysicsParams p;
+  p.reorient = false;  // held by the handle and turned upwards, the hammer swings out
+  return p;
+}
+
+TEST(GraspAttempt, TheHammerMadeDynamicCanBeLifted) {
+  const GraspRecord r = run_grasp_attempt(dynamic_hammer_by_the_handle(), lift_only());
   EXPECT_EQ(r.outcome, GraspOutcome::success) << to_string(r.reason);
   EXPECT_GT(r.lifted_m, 0.08);
+}
+
+// The guard behind World::lock_rotation's fix: without Bullet's contact callback that drops
+// the locked fingers' rolling friction on the table, those rows divide by zero again and the
+// attempt goes non-finite. It is then recorded as no label, not as a failure.
+TEST(GraspAttempt, ASimulationThatGoesNonFiniteIsNoLabel) {
+  const GraspInput in = dynamic_hammer_by_the_handle();
+  ASSERT_TRUE(PhysicsParams{}.finger_rotation_locked);
+  ASSERT_EQ(run_grasp_attempt(in, lift_only()).outcome, GraspOutcome::success);
+  const ContactAddedCallback installed = gContactAddedCallback;  // by that attempt
+  ASSERT_NE(installed, nullptr);
+  gContactAddedCallback = nullptr;
+  const GraspRecord r = run_grasp_attempt(in, lift_only());
+  gContactAddedCallback = installed;
+  EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
+  EXPECT_EQ(r.reason, GraspReason::simulation_diverged);
 }
 
 }  // namespace

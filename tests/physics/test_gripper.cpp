@@ -156,5 +156,55 @@ TEST(Gripper, LockedFingersTurnWithThePalmAndSqueezeAsFreeOnes) {
   EXPECT_NEAR(gripper.gap_m(), locked.max_opening_m, 0.002);
 }
 
+// Locked fingers pressing into the table around the cube. Bullet divides a rolling-friction
+// row by the two bodies' summed inverse inertia, which is zero for a locked finger on the
+// static table, and the NaN that follows left every finger that touched the table lost (3% of
+// the paper set's attempts). lock_rotation drops those rows and keeps the ones on the cube.
+TEST(Gripper, LockedFingersOnTheTableStayFiniteAndGripTheObjectWithThePadsFriction) {
+  CubeUnderGripper scene;
+  scene.p.finger_rotation_locked = true;
+  const Eigen::Vector3f origin(0, 0, static_cast<float>(scene.p.finger_length_m) - 0.001f);
+  bullet::Gripper gripper(scene.world, scene.p, origin, scene.axes);
+  gripper.close();
+  for (int s = 0; s < static_cast<int>(1.0 / scene.p.time_step_s); ++s) {
+    scene.world.step(scene.p.time_step_s);
+    for (int side = 0; side < 2; ++side) {
+      const btRigidBody* finger = gripper.finger(side);
+      ASSERT_TRUE(std::isfinite(finger->getWorldTransform().getOrigin().length2()) &&
+                  std::isfinite(finger->getLinearVelocity().length2()) &&
+                  std::isfinite(finger->getAngularVelocity().length2()))
+          << "step " << s << " side " << side;
+    }
+  }
+  EXPECT_NEAR(gripper.gap_m(), CubeUnderGripper::kSide_m, 0.004);  // squeezing the cube
+
+  int on_table = 0, on_cube = 0;
+  btDispatcher& dispatcher = *scene.world.dynamics().getDispatcher();
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    const bool finger = a == gripper.finger(0) || a == gripper.finger(1) ||
+                        b == gripper.finger(0) || b == gripper.finger(1);
+    if (!finger) continue;
+    const bool table = a == scene.floor || b == scene.floor;
+    const bool cube = a == scene.cube || b == scene.cube;
+    for (int i = 0; i < manifold->getNumContacts(); ++i) {
+      const btManifoldPoint& point = manifold->getContactPoint(i);
+      if (table) {
+        ++on_table;
+        EXPECT_EQ(point.m_combinedRollingFriction, 0);
+        EXPECT_EQ(point.m_combinedSpinningFriction, 0);
+      } else if (cube) {
+        ++on_cube;
+        EXPECT_GT(point.m_combinedRollingFriction, 0);
+        EXPECT_GT(point.m_combinedSpinningFriction, 0);
+      }
+    }
+  }
+  EXPECT_GT(on_table, 0);
+  EXPECT_GT(on_cube, 0);
+}
+
 }  // namespace
 }  // namespace graspd

@@ -389,7 +389,8 @@ TEST(SweepCli, RecordsEveryAttemptAndPrintsTheTable) {
                 record.contains("roll_deg"));
     EXPECT_TRUE(record["outcome"] == "success" || record["outcome"] == "failed" ||
                 record["outcome"] == "unfeasible");
-    EXPECT_EQ(record["physics"]["solver_iterations"], 50);
+    EXPECT_EQ(record["physics"]["solver_iterations"], 20);  // the defaults
+    EXPECT_EQ(record["physics"]["finger_rotation_locked"], true);
   }
   // Objects, like every list, are comma-separated, repeated, or both.
   const std::string two = out + ".two";

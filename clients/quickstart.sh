@@ -3,7 +3,7 @@
 # `graspd serve` on a data directory (default: ./graspd-data), runs the experiment as a job with
 # graspctl (its progress on a terminal), prints the question, the AUC table, the answer and where
 # the report is, and stops the server. It runs the scaled configuration (2421 attempts, the data
-# that can answer the question; about a minute on 2 cores); --paper runs the paper-size one (333
+# that can answer the question; about 40 s on 2 cores); --paper runs the paper-size one (333
 # attempts, printed with its caution). Other arguments go to `graspctl experiment` (for example
 # --rows dch,spin or --seed 2).
 set -euo pipefail

@@ -69,7 +69,7 @@ gtest_discover_tests(physics_tests DISCOVERY_TIMEOUT 60)
 
 # The experiment layer: features per attempt, the experiments, the sharded searches.
 add_executable(experiment_tests experiment/test_experiment.cpp experiment/test_grasp_planners.cpp
-  experiment/test_frame_planning.cpp)
+  experiment/test_frame_planning.cpp experiment/test_grasp_record_json.cpp)
 target_link_libraries(experiment_tests PRIVATE graspd_experiment GTest::gtest_main)
 target_compile_options(experiment_tests PRIVATE ${GRASPD_WARNINGS})
 graspd_precompile_headers(experiment_tests <gtest/gtest.h> <Eigen/Core>)

@@ -68,9 +68,6 @@ void World::lock_rotation(btRigidBody& body) {
   body.updateInertiaTensor();
   body.setFlags(body.getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-  static std::once_flag installed;
-  std::call_once(installed,
-                 [] { gContactAddedCallback = &drop_rolling_friction_between_unturnable; });
 }
 
 World::World(double gravity_mps2, int solver_iterations, double residual_threshold)
@@ -80,6 +77,11 @@ World::World(double gravity_mps2, int solver_iterations, double residual_thresho
       solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
       world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                        solver_.get(), config_.get())) {
+  // Every world's contacts read Bullet's global callback, so it is set before the first world
+  // steps, once: a later write would race with worlds stepping on other threads.
+  static std::once_flag installed;
+  std::call_once(installed,
+                 [] { gContactAddedCallback = &drop_rolling_friction_between_unturnable; });
   world_->setGravity(btVector3(0, 0, static_cast<btScalar>(-gravity_mps2)));
   world_->getSolverInfo().m_numIterations = solver_iterations;
   world_->getSolverInfo().m_leastSquaresResidualThreshold =

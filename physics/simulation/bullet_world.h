@@ -51,7 +51,8 @@ class World {
   // contacts with bodies that cannot turn either (static, kinematic, locked) get no rolling or
   // spinning friction: such a row could turn nothing, and Bullet's solver, which divides by
   // the two bodies' summed inverse inertia unguarded, fills it with 1/0 and the bodies'
-  // velocities with NaN. Installs a process-wide Bullet contact callback on first use.
+  // velocities with NaN. (Through Bullet's process-wide gContactAddedCallback, which the first
+  // World sets, replacing any other; it acts only on the bodies flagged here.)
   void lock_rotation(btRigidBody& body);
 
   // A static box whose top face is at z = height (large enough to be "the table").

@@ -244,9 +244,13 @@ class GraspTrial {
     // Bullet says nothing when its solve goes non-finite (a row divided by zero: the locked
     // fingers' rolling friction on the table did, before World::lock_rotation dropped it).
     // What such an attempt did is no label, so it is kept out of the executed ones.
+    // (gripper_ is built after object_: with it, both are there.)
     if (gripper_ && !simulation_finite()) {
       outcome = GraspOutcome::unfeasible;
       reason = GraspReason::simulation_diverged;
+      // What was measured from the bodies, NaN included, would not survive a record's JSON.
+      for (double* measured : {&record_.grasp_depth_m, &record_.object_width_m, &record_.lifted_m})
+        if (!std::isfinite(*measured)) *measured = 0.0;
     }
     record_.outcome = outcome;
     record_.reason = reason;
@@ -255,10 +259,14 @@ class GraspTrial {
 
   bool simulation_finite() const {
     const auto finite = [](const btRigidBody* body) {
-      const btVector3& at = body->getWorldTransform().getOrigin();
-      const btVector3& velocity = body->getLinearVelocity();
+      const btTransform& pose = body->getWorldTransform();
       // A NaN or an infinity in any term leaves the sum non-finite.
-      return std::isfinite(at.x() + at.y() + at.z() + velocity.x() + velocity.y() + velocity.z());
+      btScalar sum = 0;
+      for (const btVector3& v :
+           {pose.getOrigin(), pose.getBasis()[0], pose.getBasis()[1], pose.getBasis()[2],
+            body->getLinearVelocity(), body->getAngularVelocity()})
+        sum += v.x() + v.y() + v.z();
+      return std::isfinite(sum);
     };
     return finite(object_) && finite(gripper_->finger(0)) && finite(gripper_->finger(1));
   }

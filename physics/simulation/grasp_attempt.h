@@ -51,6 +51,9 @@ enum class GraspReason {
   out_of_reach,            // unfeasible: the wrist is out of the arm's reach (reach_check)
   simulation_diverged,     // unfeasible: the object or a finger ended with a non-finite state
 };
+// The last GraspReason: whoever reads reasons back by name goes through none … this. A new
+// reason goes before it, or takes its place here.
+constexpr GraspReason kLastGraspReason = GraspReason::simulation_diverged;
 // Why the approach ended.
 enum class ApproachStop { full_depth, palm_contact, finger_blocked, support_contact };
 const char* to_string(GraspOutcome outcome);

@@ -57,7 +57,8 @@ struct PhysicsParams {
   // the solver unconverged (a residual of 1-10 after 50 iterations) in most of a close's
   // steps. With it and 20 solver iterations the drill runs at 300 attempts/s with labels
   // as stable as free fingers at 50 iterations (physics/README.md, "The drill"); false
-  // gives the free fingers of earlier releases.
+  // with solver_iterations 50 gives the physics of earlier releases (false with 20 changed
+  // 9.9% of the outcomes).
   bool finger_rotation_locked = true;
   // Rubber pads: the fingers' contacts are soft (Bullet's contact stiffness and damping)
   // instead of rigid; 0 keeps them rigid. With Bullet's split-impulse penetration recovery

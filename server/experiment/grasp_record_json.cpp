@@ -39,10 +39,10 @@ std::pair<GraspOutcome, GraspReason> outcome_of(const nlohmann::json& j) {
   if (!j.contains("outcome") || !j["outcome"].is_string() || !j.contains("reason") ||
       !j["reason"].is_string())
     throw std::invalid_argument("a grasp record needs the strings 'outcome' and 'reason'");
-  return {enum_named(j["outcome"].get<std::string>(), GraspOutcome::success,
-                     GraspOutcome::unfeasible, "outcome"),
-          enum_named(j["reason"].get<std::string>(), GraspReason::none, GraspReason::out_of_reach,
-                     "reason")};
+  return {
+      enum_named(j["outcome"].get<std::string>(), GraspOutcome::success, GraspOutcome::unfeasible,
+                 "outcome"),
+      enum_named(j["reason"].get<std::string>(), GraspReason::none, kLastGraspReason, "reason")};
 }
 
 GraspRecord record_from_json(const nlohmann::json& j) {

@@ -240,13 +240,18 @@ TEST(GraspAttempt, ASimulationThatGoesNonFiniteIsNoLabel) {
   const GraspInput in = dynamic_hammer_by_the_handle();
   ASSERT_TRUE(PhysicsParams{}.finger_rotation_locked);
   ASSERT_EQ(run_grasp_attempt(in, lift_only()).outcome, GraspOutcome::success);
-  const ContactAddedCallback installed = gContactAddedCallback;  // by that attempt
-  ASSERT_NE(installed, nullptr);
+  struct Restore {  // Bullet's global, put back however the test ends
+    ContactAddedCallback installed = gContactAddedCallback;  // by the first World
+    ~Restore() { gContactAddedCallback = installed; }
+  } restore;
+  ASSERT_NE(restore.installed, nullptr);
   gContactAddedCallback = nullptr;
   const GraspRecord r = run_grasp_attempt(in, lift_only());
-  gContactAddedCallback = installed;
   EXPECT_EQ(r.outcome, GraspOutcome::unfeasible);
   EXPECT_EQ(r.reason, GraspReason::simulation_diverged);
+  // What a record carries of the bodies is finite: a NaN would not survive its JSON.
+  EXPECT_TRUE(std::isfinite(r.lifted_m) && std::isfinite(r.grasp_depth_m) &&
+              std::isfinite(r.object_width_m));
 }
 
 }  // namespace

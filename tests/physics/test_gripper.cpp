@@ -127,7 +127,10 @@ TEST(Gripper, TheFreeCloseEndsAMarginShortOfTheObject) {
 TEST(Gripper, LockedFingersTurnWithThePalmAndSqueezeAsFreeOnes) {
   PhysicsParams locked;
   locked.finger_rotation_locked = true;
-  EXPECT_NEAR(squeezed_gap_m(locked), squeezed_gap_m(PhysicsParams{}), 0.001);
+  PhysicsParams free_fingers;  // the physics of earlier releases
+  free_fingers.finger_rotation_locked = false;
+  free_fingers.solver_iterations = 50;
+  EXPECT_NEAR(squeezed_gap_m(locked), squeezed_gap_m(free_fingers), 0.001);
 
   bullet::World world(locked.gravity_mps2, locked.solver_iterations);
   const Eigen::Matrix3f axes = effector_axes(Eigen::Vector3f::UnitX(), 0.0);

@@ -4,6 +4,8 @@
 #include <stdexcept>
 
 #include "core/common/fnv1a.h"
+#include "core/common/param_table.h"
+#include "physics/simulation/physics_params.h"
 
 namespace graspd {
 namespace {
@@ -16,6 +18,49 @@ std::string number_text(double v) {
 
 std::string vector_text(const Eigen::Vector3f& v) {
   return json::array({v.x(), v.y(), v.z()}).dump();
+}
+
+// A stated physics value as its flag takes it: a choice's name, true/false, a number, or
+// components joined by commas.
+std::string flag_value_text(const json& value) {
+  if (value.is_string()) return value.get<std::string>();
+  if (!value.is_array()) return value.dump();
+  std::string text;
+  for (const json& component : value) {
+    if (!text.empty()) text += ',';
+    text += component.dump();
+  }
+  return text;
+}
+
+// Every physics parameter whose value in a record differs from the plan's, and the flags that
+// plan as the records were run, or "" when they agree. All of them at once: records of other
+// defaults differ in several (finger_rotation_locked and solver_iterations changed together),
+// and a user fixing them one error at a time would run the planning again for each. A parameter
+// a record lacks is from a graspd before it, whose physics no flag restates.
+std::string physics_difference_text(const json& found, const json& expected) {
+  std::string differences, flags;
+  for (const auto& [name, value] : expected.items()) {
+    const bool stated = found.contains(name);
+    if (stated && found[name] == value) continue;
+    if (!differences.empty()) differences += ", ";
+    differences += name;
+    differences += " is ";
+    differences += stated ? found[name].dump() : std::string("missing (a graspd before it)");
+    differences += " (the plan's ";
+    differences += value.dump();
+    differences += ')';
+    const PhysicsField* field = find_physics_field(name);
+    if (!stated || field == nullptr) continue;
+    flags += ' ';
+    flags += flag_name(*field);
+    flags += ' ';
+    flags += flag_value_text(found[name]);
+  }
+  if (differences.empty()) return "";
+  std::string text = "physics " + differences + ": records run with other physics";
+  if (!flags.empty()) text += "; to learn from them, plan as they were run:" + flags;
+  return text;
 }
 
 }  // namespace
@@ -83,6 +128,11 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
       const std::string found_attempt = j.value("attempt", json()).dump();
       if (found_attempt != json(attempt).dump())
         throw differ("the attempt number", found_attempt, std::to_string(attempt));
+      // Before the plan's fields: the physics settles the poses the points are planned on, so
+      // records of other physics differ in their points too, and the physics says why.
+      const std::string physics_difference =
+          physics_difference_text(j.value("physics", json::object()), physics);
+      if (!physics_difference.empty()) throw fail(physics_difference);
       if (record.object != planned.object->name)
         throw differ("the object", record.object, planned.object->name);
       if (j.value("angle_set", "") != to_string(context.angle_set))
@@ -99,12 +149,6 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
         throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
       if (j.value("graspd_version", "") != GRASPD_VERSION)
         throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
-      const json& found_physics = j.value("physics", json::object());
-      for (const auto& [name, value] : physics.items())
-        if (!found_physics.contains(name) || found_physics[name] != value)
-          throw differ("physics parameter " + name,
-                       found_physics.contains(name) ? found_physics[name].dump() : "missing",
-                       value.dump());
       record.physics = set.plan->physics;
       out.back().push_back(std::move(record));
     }

@@ -9,7 +9,8 @@
 // read_planned_records reads a records file (a whole run's, such as `graspd merge` writes) for
 // the plans of a run, checking record by record that it is the planned attempt under the same
 // settings: records of another configuration, graspd build or object files are refused, naming
-// the first difference.
+// the first difference; of the physics, every parameter that differs, with the flags that plan
+// as the records were run.
 #pragma once
 
 #include <cstdint>

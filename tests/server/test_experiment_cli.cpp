@@ -106,7 +106,7 @@ TEST(ExperimentCli, PaperReportIsCompleteConsistentAndThreadCountFree) {
 
 // The data stage as cluster shards, merged, then learned from, whole and as grid shards: the
 // records and the results are the unsharded run's, byte for byte; records of another
-// configuration and incomplete grid shards are refused.
+// configuration or other physics and incomplete grid shards are refused.
 TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
   const fs::path dir = fs::path(testing::TempDir()) / ("sharded_" + std::to_string(getpid()));
   fs::remove_all(dir);
@@ -165,6 +165,20 @@ TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_NE(other.err.find("line 1: the point is"), std::string::npos) << other.err;
   EXPECT_NE(other.err.find("another configuration"), std::string::npos) << other.err;
+  // Records of other physics (such as an earlier release's defaults): every parameter that
+  // differs is named at once, with the flags that plan as the records were run.
+  const CommandResult other_physics =
+      graspd(args + " --finger-rotation-locked false --solver-iterations 50 --records " +
+             at("merged.jsonl"));
+  EXPECT_EQ(other_physics.exit_code, 1);
+  EXPECT_NE(other_physics.err.find("line 1: physics finger_rotation_locked is true (the plan's "
+                                   "false), solver_iterations is 20 (the plan's 50)"),
+            std::string::npos)
+      << other_physics.err;
+  EXPECT_NE(other_physics.err.find("plan as they were run: --finger-rotation-locked true "
+                                   "--solver-iterations 20"),
+            std::string::npos)
+      << other_physics.err;
   const CommandResult both = graspd(args + " --shard 0/2 --records " + at("merged.jsonl"));
   EXPECT_EQ(both.exit_code, 2);
   fs::remove_all(dir);

@@ -19,15 +19,28 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The revision of what decompose computes from a mesh and its parameters: raise it whenever a
+// change to this file (the fill test, HACD's set-up, the vertex reduction) changes its pieces,
+// so that no cache, a long-running server's above all, hands out the pieces of the code before.
+constexpr std::uint32_t kDecompositionRevision = 2;
+
+// Every input of the pieces: the mesh, every parameter, this code's revision and the Bullet
+// release (HACD and the hull computer are Bullet's, and a Debian upgrade can change them).
 std::string cache_key(const TriangleMesh& mesh, const DecompositionParams& p) {
   std::uint64_t h = kFnv1aOffset;
+  const std::int32_t code[] = {static_cast<std::int32_t>(kDecompositionRevision), btGetVersion()};
+  h = fnv1a(code, sizeof code, h);
   h = fnv1a(mesh.vertices.data(), sizeof(float) * static_cast<std::size_t>(mesh.vertices.size()),
             h);
   h = fnv1a(mesh.triangles.data(),
             sizeof(std::uint32_t) * static_cast<std::size_t>(mesh.triangles.size()), h);
-  const double numbers[] = {p.convex_fill_ratio,    p.concavity,
-                            double(p.min_clusters), double(p.max_vertices_per_hull),
-                            p.compacity_weight,     p.volume_weight};
+  const double numbers[] = {p.convex_fill_ratio,
+                            p.concavity,
+                            double(p.min_clusters),
+                            double(p.max_vertices_per_hull),
+                            double(p.max_single_hull_vertices),
+                            p.compacity_weight,
+                            p.volume_weight};
   h = fnv1a(numbers, sizeof numbers, h);
   return hex_digest(h);
 }

@@ -6,7 +6,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
+#include <LinearMath/btScalar.h>
+
+#include "core/common/fnv1a.h"
 #include "physics/objects/convex_decomposition.h"
 #include "physics/objects/object_library.h"
 #include "physics/objects/primitives.h"
@@ -104,6 +109,58 @@ TEST(ConvexDecomposition, TheDrillAndTheHammerDecomposeAndAreCached) {
   const LoadedObject drill = load_object("drill", kObjects);
   EXPECT_FALSE(decompose(drill.mesh, {}, cache).from_cache);
   EXPECT_TRUE(decompose(drill.mesh, {}, cache).from_cache);
+}
+
+// The cache key covers every parameter: changing any one decomposes again, and the pieces are
+// the new parameters' (a single hull reduced to 16 vertices is not the cached 128-vertex one).
+TEST(ConvexDecomposition, TheCacheKeyCoversEveryParameter) {
+  const std::string cache = testing::TempDir() + "/hull_key_" + std::to_string(getpid());
+  std::filesystem::remove_all(cache);
+  const TriangleMesh can = load_object("can", kObjects).mesh;
+  const DecompositionParams defaults;
+  ASSERT_FALSE(decompose(can, defaults, cache).from_cache);
+  ASSERT_TRUE(decompose(can, defaults, cache).from_cache);
+  const std::vector<std::pair<const char*, void (*)(DecompositionParams&)>> changes = {
+      {"convex_fill_ratio", [](DecompositionParams& p) { p.convex_fill_ratio = 0.9; }},
+      {"concavity", [](DecompositionParams& p) { p.concavity = 50.0; }},
+      {"min_clusters", [](DecompositionParams& p) { p.min_clusters = 3; }},
+      {"max_vertices_per_hull", [](DecompositionParams& p) { p.max_vertices_per_hull = 32; }},
+      {"max_single_hull_vertices", [](DecompositionParams& p) { p.max_single_hull_vertices = 16; }},
+      {"compacity_weight", [](DecompositionParams& p) { p.compacity_weight = 0.2; }},
+      {"volume_weight", [](DecompositionParams& p) { p.volume_weight = 0.1; }},
+  };
+  for (const auto& [name, change] : changes) {
+    SCOPED_TRACE(name);
+    DecompositionParams changed = defaults;
+    change(changed);
+    const ConvexDecomposition d = decompose(can, changed, cache);
+    EXPECT_FALSE(d.from_cache);
+    EXPECT_TRUE(d.single_hull);
+    EXPECT_TRUE(decompose(can, changed, cache).from_cache);
+  }
+  DecompositionParams few_vertices;
+  few_vertices.max_single_hull_vertices = 16;
+  EXPECT_EQ(decompose(can, few_vertices, cache).hulls.at(0).cols(), 16);
+  EXPECT_EQ(decompose(can, defaults, cache).hulls.at(0).cols(), 128);
+  std::filesystem::remove_all(cache);
+}
+
+// The cache trusts kDecompositionRevision (convex_decomposition.cpp) to change with the pieces:
+// this records the pieces of the current revision for the drill (HACD) and the can (one reduced
+// hull), on the Bullet release Debian bookworm ships. A change to the decomposition that moves
+// them fails here, as a reminder to raise the revision (and then to record the new digests).
+TEST(ConvexDecomposition, ThePiecesAreTheCurrentRevisions) {
+  if (btGetVersion() != 324) GTEST_SKIP() << "digests recorded with Bullet 3.24";
+  const auto digest = [](const ConvexDecomposition& d) {
+    std::uint64_t h = kFnv1aOffset;
+    for (const Eigen::Matrix3Xf& hull : d.hulls)
+      h = fnv1a(hull.data(), sizeof(float) * static_cast<std::size_t>(hull.size()), h);
+    return hex_digest(h);
+  };
+  EXPECT_EQ(digest(decompose(load_object("drill", kObjects).mesh)), "3611db7fccc9a66d")
+      << "the drill's pieces changed: raise kDecompositionRevision";
+  EXPECT_EQ(digest(decompose(load_object("can", kObjects).mesh)), "df623f25cb432d46")
+      << "the can's hull changed: raise kDecompositionRevision";
 }
 
 TEST(ConvexDecomposition, BadInput) {

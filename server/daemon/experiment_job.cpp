@@ -62,6 +62,9 @@ class ExperimentWork : public JobWork {
     return task == sweep->index.size();
   }
   [[nodiscard]] bool wants_records() const override { return true; }
+  void check_stored(std::size_t task, const json& record) const override {
+    if (task < sweep->index.size()) sweep->check_stored(task, record);  // not the learning's
+  }
   void recorded(std::size_t task, const json& record) override {
     std::lock_guard lock(mutex_);
     if (task >= outcomes_.size()) return;  // the learning task's own record

@@ -246,11 +246,14 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
           job.done_mask[static_cast<std::size_t>(index)] = true;
           ++job.done;
         }
-      if (job.work->wants_records() && job.done > 0)
+      const std::string stale = check_stored_records(job);
+      if (stale.empty() && job.work->wants_records() && job.done > 0)
         for (const auto& [index, text] : database_.attempts(id, 0, job.row.total))
           job.work->recorded(static_cast<std::size_t>(index), json::parse(text));
       persist(job);
-      if (job.cancel_requested)
+      if (!stale.empty())
+        finish(job, JobState::failed, stale);
+      else if (job.cancel_requested)
         finish(job, JobState::cancelled, "");
       else if (job.done == job.total)
         finish(job, JobState::succeeded, "");
@@ -260,6 +263,20 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
     pump();
   }
   flush_notifications();
+}
+
+std::string JobManager::check_stored_records(Job& job) {
+  if (job.done == 0) return "";
+  for (const auto& [index, text] : database_.attempts(job.row.id, 0, job.row.total)) {
+    try {
+      job.work->check_stored(static_cast<std::size_t>(index), json::parse(text));
+    } catch (const std::exception& e) {
+      return "cannot resume after restart: stored record " + std::to_string(index) +
+             " is not this graspd's plan: " + e.what() + ". The job's " + std::to_string(job.done) +
+             " records are kept (job.results); submit it again to run it with this build";
+    }
+  }
+  return "";
 }
 
 void JobManager::on_task_done(const std::string& id, std::size_t index, const json& record,

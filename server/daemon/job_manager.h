@@ -5,7 +5,10 @@
 // each) fed to the worker pool's batch queue, never more at a time than there are workers, in
 // round-robin over the unfinished jobs. A task's record is committed as soon as it finishes;
 // a job found unfinished at start-up is planned again (planning is deterministic) and runs
-// only the tasks without a record, so its results equal an uninterrupted run's. A cancel is
+// only the tasks without a record, so its results equal an uninterrupted run's. Its stored
+// records are first checked against the new plan (JobWork::check_stored): a graspd restarted
+// as another build, whose plan or physics differ, fails the job, keeping its records, rather
+// than finishing it with records of two builds. A cancel is
 // persisted at once (a restart does not resume the job); planning stops at its next pose, and
 // attempts already running finish and are recorded. Subscribed connections are sent a progress
 // line (at most every 100 ms per job, and on every state change), made by the ProgressEncoder
@@ -68,6 +71,11 @@ class JobWork {
   // With wants_records(), recorded() sees every stored record: those a resumed job already had
   // (once planned) and each new one as it is committed, always before a runs_last task starts.
   [[nodiscard]] virtual bool wants_records() const { return false; }
+  // A resumed job's stored record of task `index`, once planned again: throws
+  // std::runtime_error naming the difference when the record is not this plan's (it was made
+  // by a graspd of other defaults, or another Bullet), and the job then fails instead of
+  // mixing two builds' records. Called for every stored record before recorded().
+  virtual void check_stored(std::size_t /*index*/, const nlohmann::json& /*record*/) const {}
   virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
   // The job's id, given once it has one (at submit, and when a stored job is resumed).
   virtual void bind(const std::string& /*job*/) {}
@@ -164,6 +172,8 @@ class JobManager {
   void start_plan(Job& job);
   void start_task(Job& job, std::size_t index);
   void on_planned(const std::string& id, std::size_t total, const std::string& error);
+  // mutex_ held: why a planned job's stored records are not its plan's (the job's error), or "".
+  std::string check_stored_records(Job& job);
   // How a task ended besides its record: failed (`error`), stopped (it threw Cancelled), or
   // refused by a full disk (retried once the disk takes writes again).
   enum class TaskEnd { finished, failed, stopped, storage };

@@ -12,6 +12,7 @@
 #include "server/daemon/service_error.h"
 #include "server/experiment/experiment_setup.h"
 #include "server/experiment/grasp_record_json.h"
+#include "server/experiment/records_file.h"
 
 namespace graspd::server {
 namespace {
@@ -100,11 +101,22 @@ json SweepWork::run(std::size_t task) {
   const auto [part, attempt] = index.at(task);
   const SweepPlan& plan = plans[part];
   const GraspRecord record = run_grasp_attempt(plan.attempts[attempt], plan.physics);
-  const PlannedPose& pose = plan.poses[plan.attempt_pose[attempt]];
-  const SweepConfig& config = parts[part].config;
-  return to_json(record,
-                 {task, pose.pose_index, pose.pose_name, parts[part].angle_set, config.seed,
-                  config.camera.noise.enabled, config.object_set, to_string(config.sampler)});
+  return to_json(record, sweep_record_context(parts[part].config, parts[part].angle_set,
+                                              plan.poses[plan.attempt_pose[attempt]], task));
+}
+
+void SweepWork::check_stored(std::size_t task, const json& record) const {
+  if (task >= index.size())
+    throw std::runtime_error("the plan has no task " + std::to_string(task));
+  const auto [part, attempt] = index[task];
+  try {
+    planned_record_from_json(record, {&parts[part].config, parts[part].angle_set, &plans[part]},
+                             attempt, task);
+  } catch (const RecordMismatch& e) {
+    if (e.stated_physics.empty()) throw;
+    throw std::runtime_error(std::string(e.what()) + "; \"physics\": " + e.stated_physics.dump() +
+                             " in the request plans as they were run");
+  }
 }
 
 std::vector<std::string> SweepWork::objects() const {

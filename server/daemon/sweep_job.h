@@ -30,6 +30,8 @@ class SweepWork : public JobWork {
   std::size_t plan() override;
   nlohmann::json run(std::size_t task) override;
   [[nodiscard]] std::vector<std::string> objects() const override;
+  // The record is the planned attempt's (records_file.h, planned_record_from_json).
+  void check_stored(std::size_t task, const nlohmann::json& record) const override;
 
   proto::SweepRequest request;
   TaskPool* pool = nullptr;

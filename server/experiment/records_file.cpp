@@ -1,6 +1,7 @@
 // records_file.cpp — see records_file.h.
 #include "server/experiment/records_file.h"
 
+#include <optional>
 #include <stdexcept>
 
 #include "core/common/fnv1a.h"
@@ -33,34 +34,44 @@ std::string flag_value_text(const json& value) {
   return text;
 }
 
-// Every physics parameter whose value in a record differs from the plan's, and the flags that
-// plan as the records were run, or "" when they agree. All of them at once: records of other
-// defaults differ in several (finger_rotation_locked and solver_iterations changed together),
-// and a user fixing them one error at a time would run the planning again for each. A parameter
-// a record lacks is from a graspd before it, whose physics no flag restates.
-std::string physics_difference_text(const json& found, const json& expected) {
-  std::string differences, flags;
-  for (const auto& [name, value] : expected.items()) {
-    const bool stated = found.contains(name);
-    if (stated && found[name] == value) continue;
-    if (!differences.empty()) differences += ", ";
-    differences += name;
-    differences += " is ";
-    differences += stated ? found[name].dump() : std::string("missing (a graspd before it)");
-    differences += " (the plan's ";
-    differences += value.dump();
-    differences += ')';
+// The flags that plan as `stated` (parameter → value) says: " --solver-iterations 50 …".
+std::string physics_flags(const json& stated) {
+  std::string flags;
+  for (const auto& [name, value] : stated.items()) {
     const PhysicsField* field = find_physics_field(name);
-    if (!stated || field == nullptr) continue;
+    if (field == nullptr) continue;
     flags += ' ';
     flags += flag_name(*field);
     flags += ' ';
-    flags += flag_value_text(found[name]);
+    flags += flag_value_text(value);
   }
-  if (differences.empty()) return "";
-  std::string text = "physics " + differences + ": records run with other physics";
-  if (!flags.empty()) text += "; to learn from them, plan as they were run:" + flags;
-  return text;
+  return flags;
+}
+
+// Every physics parameter whose value in a record differs from the plan's, or nullopt when they
+// agree. All of them at once: records of other defaults differ in several (finger_rotation_locked
+// and solver_iterations changed together), and a user fixing them one error at a time would run
+// the planning again for each. A parameter a record lacks is from a graspd before it, whose
+// physics no override restates.
+std::optional<RecordMismatch> physics_mismatch(const json& found, const json& expected) {
+  std::string differences;
+  json stated = json::object();
+  for (const auto& [name, value] : expected.items()) {
+    const bool has = found.contains(name);
+    if (has && found[name] == value) continue;
+    if (!differences.empty()) differences += ", ";
+    differences += name;
+    differences += " is ";
+    differences += has ? found[name].dump() : std::string("missing (a graspd before it)");
+    differences += " (the plan's ";
+    differences += value.dump();
+    differences += ')';
+    if (has) stated[name] = found[name];
+  }
+  if (differences.empty()) return std::nullopt;
+  RecordMismatch mismatch("physics " + differences + ": records run with other physics");
+  mismatch.stated_physics = std::move(stated);
+  return mismatch;
 }
 
 }  // namespace
@@ -91,6 +102,50 @@ void RecordsWriter::finish() {
                              " later records were not written");
 }
 
+GraspRecord planned_record_from_json(const json& j, const PlannedSet& set, std::size_t i,
+                                     std::size_t attempt) {
+  GraspRecord record;
+  try {
+    record = record_from_json(j);
+  } catch (const std::exception& e) {
+    throw RecordMismatch(std::string("not a grasp record: ") + e.what());
+  }
+  const GraspInput& planned = set.plan->attempts.at(i);
+  const RecordContext context = sweep_record_context(
+      *set.config, set.angle_set, set.plan->poses[set.plan->attempt_pose[i]], attempt);
+  const auto differ = [&](const std::string& field, const std::string& found,
+                          const std::string& expected) {
+    return RecordMismatch(field + " is " + found + ", the plan's " + expected +
+                          ": records of another configuration, object file or graspd build");
+  };
+  const std::string found_attempt = j.value("attempt", json()).dump();
+  if (found_attempt != json(attempt).dump())
+    throw differ("the attempt number", found_attempt, std::to_string(attempt));
+  // Before the plan's fields: the physics settles the poses the points are planned on, so
+  // records of other physics differ in their points too, and the physics says why.
+  if (std::optional<RecordMismatch> mismatch =
+          physics_mismatch(j.value("physics", json::object()), physics_json(set.plan->physics)))
+    throw std::move(*mismatch);
+  if (record.object != planned.object->name)
+    throw differ("the object", record.object, planned.object->name);
+  if (j.value("angle_set", "") != to_string(context.angle_set))
+    throw differ("the angle set", j.value("angle_set", ""), to_string(context.angle_set));
+  if (record.point != planned.point)
+    throw differ("the point", vector_text(record.point), vector_text(planned.point));
+  if (record.normal != planned.normal)
+    throw differ("the normal", vector_text(record.normal), vector_text(planned.normal));
+  if (record.roll_deg != planned.roll_deg)
+    throw differ("the roll", number_text(record.roll_deg), number_text(planned.roll_deg));
+  if (j.value("seed", json()).dump() != json(context.seed).dump())
+    throw differ("the seed", j.value("seed", json()).dump(), json(context.seed).dump());
+  if (j.value("noise", json()) != json(context.noise))
+    throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
+  if (j.value("graspd_version", "") != GRASPD_VERSION)
+    throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
+  record.physics = set.plan->physics;
+  return record;
+}
+
 std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& path,
                                                            const std::vector<PlannedSet>& sets) {
   std::ifstream in(path, std::ios::binary);
@@ -103,54 +158,20 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
                               why);
   };
   for (const PlannedSet& set : sets) {
-    const json physics = physics_json(set.plan->physics);
     out.emplace_back();
     for (std::size_t i = 0; i < set.plan->attempts.size(); ++i, ++attempt) {
       if (!std::getline(in, line))
         throw fail("the file ends after " + std::to_string(attempt) +
                    " records, but the run has more attempts (a shard's or a cut-off file?)");
-      json j;
-      GraspRecord record;
       try {
-        j = json::parse(line);
-        record = record_from_json(j);
-      } catch (const std::exception& e) {
+        out.back().push_back(planned_record_from_json(json::parse(line), set, i, attempt));
+      } catch (const json::exception& e) {
         throw fail(std::string("not a grasp record: ") + e.what());
+      } catch (const RecordMismatch& e) {
+        const std::string flags = physics_flags(e.stated_physics);
+        throw fail(e.what() +
+                   (flags.empty() ? "" : "; to learn from them, plan as they were run:" + flags));
       }
-      const GraspInput& planned = set.plan->attempts[i];
-      const RecordContext context = sweep_record_context(
-          *set.config, set.angle_set, set.plan->poses[set.plan->attempt_pose[i]], attempt);
-      const auto differ = [&](const std::string& field, const std::string& found,
-                              const std::string& expected) {
-        return fail(field + " is " + found + ", the plan's " + expected +
-                    ": records of another configuration, object file or graspd build");
-      };
-      const std::string found_attempt = j.value("attempt", json()).dump();
-      if (found_attempt != json(attempt).dump())
-        throw differ("the attempt number", found_attempt, std::to_string(attempt));
-      // Before the plan's fields: the physics settles the poses the points are planned on, so
-      // records of other physics differ in their points too, and the physics says why.
-      const std::string physics_difference =
-          physics_difference_text(j.value("physics", json::object()), physics);
-      if (!physics_difference.empty()) throw fail(physics_difference);
-      if (record.object != planned.object->name)
-        throw differ("the object", record.object, planned.object->name);
-      if (j.value("angle_set", "") != to_string(context.angle_set))
-        throw differ("the angle set", j.value("angle_set", ""), to_string(context.angle_set));
-      if (record.point != planned.point)
-        throw differ("the point", vector_text(record.point), vector_text(planned.point));
-      if (record.normal != planned.normal)
-        throw differ("the normal", vector_text(record.normal), vector_text(planned.normal));
-      if (record.roll_deg != planned.roll_deg)
-        throw differ("the roll", number_text(record.roll_deg), number_text(planned.roll_deg));
-      if (j.value("seed", json()).dump() != json(context.seed).dump())
-        throw differ("the seed", j.value("seed", json()).dump(), json(context.seed).dump());
-      if (j.value("noise", json()) != json(context.noise))
-        throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
-      if (j.value("graspd_version", "") != GRASPD_VERSION)
-        throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
-      record.physics = set.plan->physics;
-      out.back().push_back(std::move(record));
     }
   }
   if (std::getline(in, line))

@@ -70,4 +70,9 @@ std::pair<int, std::string> run_command(const std::string& command);
 // PRAGMA integrity_check of the store at `db_path`, opened read-only: "ok" or what is wrong.
 std::string integrity_check(const std::string& db_path);
 
+// Runs `sql` on the store at `db_path` (no server may hold it); returns the rows it changed.
+// Throws std::runtime_error with SQLite's message. For tests that stand in for another build's
+// store.
+int execute_sql(const std::string& db_path, const std::string& sql);
+
 }  // namespace graspd::testing

@@ -25,6 +25,22 @@ json sweep_params(const std::string& object) {
       {"seed", 3}};
 }
 
+// The sweep of sweep_params as job-1 on a one-worker server in `dir`, killed with SIGKILL once
+// at least `records` attempts are stored (or after about 40 s): the attempts done at the kill.
+std::size_t sweep_killed_after(const std::string& dir, std::size_t records) {
+  ServerProcess server(dir, {"--workers", "1"});
+  auto c = server.connect();
+  const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
+  EXPECT_EQ(c.call("sweep.start", sweep_params(can))["job"], "job-1");
+  std::size_t done = 0;
+  for (int i = 0; i < 20000 && done < records; ++i) {
+    done = c.call("job.status", {{"job", "job-1"}})["done"];
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  server.kill_hard();
+  return done;
+}
+
 TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
   // The reference: uninterrupted, two workers.
   const json reference = uninterrupted_sweep(make_temp_dir("reference"), sweep_params);
@@ -32,18 +48,7 @@ TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
 
   // The same sweep on one worker, killed part-way.
   const std::string dir = make_temp_dir("crash");
-  std::size_t done_at_kill = 0;
-  {
-    ServerProcess server(dir, {"--workers", "1"});
-    auto c = server.connect();
-    const std::string can = c.call("object.submit", {{"type", "model"}, {"source", "can"}})["id"];
-    ASSERT_EQ(c.call("sweep.start", sweep_params(can))["job"], "job-1");
-    for (int i = 0; i < 20000 && done_at_kill < 8; ++i) {
-      done_at_kill = c.call("job.status", {{"job", "job-1"}})["done"];
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    server.kill_hard();
-  }
+  const std::size_t done_at_kill = sweep_killed_after(dir, 8);
   ASSERT_GE(done_at_kill, 8u);
   ASSERT_LT(done_at_kill, 80u) << "the sweep finished before the kill: the test proves nothing";
 
@@ -61,6 +66,40 @@ TEST(Resume, KillNineMidSweepThenRestartGivesIdenticalRecords) {
       log, m, std::regex("resuming job-1 \\(running, ([0-9]+) tasks already recorded")))
       << log;
   EXPECT_GE(std::stoul(m[1]), done_at_kill);  // finished attempts were kept, not redone
+}
+
+// A server restarted as another build (here: its stored records say 50 solver iterations,
+// this build plans 20, as records of the defaults before 2026-12-24 would) does not finish
+// the job with records of two physics: the job fails, naming the difference, and keeps them.
+TEST(Resume, StoredRecordsOfAnotherBuildFailTheJobAndAreKept) {
+  const std::string dir = make_temp_dir("other_build");
+  ASSERT_GE(sweep_killed_after(dir, 4), 4u);
+  const int changed = execute_sql(dir + "/graspd.db",
+                                  "UPDATE attempts SET record = json_set(record, "
+                                  "'$.physics.solver_iterations', 50) WHERE job_id = 'job-1'");
+  ASSERT_GE(changed, 4);
+  ASSERT_LT(changed, 80) << "the sweep finished before the kill: the test proves nothing";
+
+  ServerProcess restarted(dir, {"--workers", "2"});
+  auto c = restarted.connect();
+  const json status = wait_for_job(c, "job-1");
+  EXPECT_EQ(status["state"], "failed");
+  const std::string error = status["error"];
+  EXPECT_NE(error.find("cannot resume after restart: stored record 0 is not this graspd's plan: "
+                       "physics solver_iterations is 50 (the plan's 20)"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("\"physics\": {\"solver_iterations\":50} in the request plans as they "
+                       "were run"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("submit it again"), std::string::npos) << error;
+  // Nothing was run with this build's physics, and nothing stored was dropped.
+  EXPECT_EQ(status["done"], changed);
+  const json records = job_records(c, "job-1");
+  ASSERT_EQ(records.size(), static_cast<std::size_t>(changed));
+  for (const json& record : records) EXPECT_EQ(record["physics"]["solver_iterations"], 50);
+  EXPECT_NE(restarted.log().find("job-1 failed after"), std::string::npos) << restarted.log();
 }
 
 TEST(Resume, FiveKillsInARowLoseNoFinishedAttempt) {

@@ -78,6 +78,7 @@ add_library(graspd_daemon
   daemon/handlers_objects.cpp
   daemon/handlers_server.cpp
   daemon/job_manager.cpp
+  daemon/job_storage_pause.cpp
   daemon/network.cpp
   daemon/object_registry.cpp
   daemon/output_file.cpp

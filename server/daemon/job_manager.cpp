@@ -1,11 +1,12 @@
 // job_manager.cpp — job states, scheduling over the worker pool, persistence and resumption
-// (see job_manager.h).
+// (see job_manager.h); the pause while the store refuses writes is job_storage_pause.cpp.
 #include "server/daemon/job_manager.h"
 
 #include <algorithm>
 
 #include "core/common/cancellation.h"
 #include "server/daemon/ids.h"
+#include "server/daemon/job_manager_job.h"
 #include "server/daemon/service_error.h"
 
 namespace graspd::server {
@@ -17,31 +18,6 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kProgressInterval = std::chrono::milliseconds(100);
 
 }  // namespace
-
-struct JobManager::Job {
-  StoredJobRow row;  // its kind by name, as stored
-  JobKind kind = JobKind::sweep;
-  std::unique_ptr<JobWork> work;  // null for finished jobs loaded from the database
-  std::vector<std::string> objects;
-  bool planning = false, planned = false;
-  std::size_t total = 0;
-  std::vector<bool> done_mask;
-  std::size_t done = 0, next = 0, in_flight = 0;
-  JobStatus::Outcomes outcomes;
-  bool cancel_requested = false;
-  std::map<std::size_t, std::string> held;  // finished records the store refused, by index
-  std::map<std::size_t, bool> blocked;      // tasks a full disk refused → running again now
-  std::vector<std::weak_ptr<Connection>> subscribers;
-  Clock::time_point last_notified{};
-
-  [[nodiscard]] bool finished() const { return is_finished(row.state); }
-  void count_outcome(const json& record) {
-    const std::string outcome = record.value("outcome", "");
-    outcomes.success += outcome == "success";
-    outcomes.failed += outcome == "failed";
-    outcomes.unfeasible += outcome == "unfeasible";
-  }
-};
 
 JobManager::JobManager(Database& database, TaskPool& pool, JobFactory factory,
                        std::size_t max_queued_jobs)
@@ -326,33 +302,6 @@ void JobManager::on_task_done(const std::string& id, std::size_t index, const js
   flush_notifications();
 }
 
-bool JobManager::any_blocked_locked() {
-  bool any = false;
-  for (auto& [_, job] : jobs_) {
-    if (job->finished()) job->blocked.clear();  // a cancel ended it: nothing to retry
-    any = any || !job->blocked.empty();
-  }
-  return any;
-}
-
-void JobManager::storage_recovered_locked() {
-  if (storage_problem_.empty() || any_blocked_locked()) return;
-  for (const auto& [_, job] : jobs_)
-    if (!job->held.empty() || !unsaved_rows_.empty()) return;  // the retry thread ends it
-  if (event_log_) event_log_("the store takes writes again; jobs go on");
-  storage_problem_.clear();
-  for (auto& [_, job] : jobs_) settle(*job);
-}
-
-void JobManager::retry_blocked_tasks_locked() {
-  for (auto& [_, job] : jobs_)
-    for (auto& [index, running] : job->blocked)
-      if (!running && job->work && !job->cancel_requested) {
-        running = true;
-        start_task(*job, index);
-      }
-}
-
 void JobManager::settle(Job& job) {
   if (job.finished()) return;
   if (job.cancel_requested && job.in_flight == 0)
@@ -361,71 +310,6 @@ void JobManager::settle(Job& job) {
     finish(job, JobState::succeeded, "");
   else
     notify(job, false);
-}
-
-void JobManager::storage_failed(const std::string& why) {
-  if (storage_problem_.empty() && event_log_)
-    event_log_("the store refuses writes (" + why + "); jobs paused, retrying every second");
-  storage_problem_ = why;
-  storage_wake_.notify_all();
-}
-
-std::string JobManager::storage_problem() const {
-  std::lock_guard lock(mutex_);
-  return storage_problem_;
-}
-
-void JobManager::store_held_locked() {
-  for (auto& [_, job] : jobs_) {
-    while (!job->held.empty()) {
-      const auto it = job->held.begin();
-      database_.insert_attempt(job->row.id, static_cast<std::int64_t>(it->first), it->second);
-      if (!job->done_mask[it->first]) {
-        job->done_mask[it->first] = true;
-        ++job->done;
-        const json record = json::parse(it->second);
-        job->count_outcome(record);
-        if (job->work && job->work->wants_records()) job->work->recorded(it->first, record);
-      }
-      job->held.erase(it);
-    }
-  }
-  while (!unsaved_rows_.empty()) {
-    database_.update_job(find(*unsaved_rows_.begin()).row);
-    unsaved_rows_.erase(unsaved_rows_.begin());
-  }
-}
-
-void JobManager::retry_storage() {
-  std::unique_lock lock(mutex_);
-  while (!retry_exit_) {
-    if (storage_problem_.empty()) {
-      storage_wake_.wait(lock);
-      continue;
-    }
-    storage_wake_.wait_for(lock, std::chrono::seconds(1));
-    if (retry_exit_ || storage_problem_.empty()) continue;
-    database_.checkpoint();  // frees the log's pages when it can
-    try {
-      store_held_locked();
-    } catch (const std::exception& e) {
-      storage_problem_ = e.what();
-      continue;
-    }
-    // The store takes writes; tasks whose own files the disk refused must succeed too before
-    // the pause ends (on_task_done ends it then).
-    if (any_blocked_locked()) {
-      retry_blocked_tasks_locked();
-      continue;
-    }
-    if (event_log_) event_log_("the store takes writes again; jobs go on");
-    storage_problem_.clear();
-    for (auto& [_, job] : jobs_) settle(*job);
-    pump();
-    lock.unlock();
-    flush_notifications();
-    lock.lock();
-  }
 }
 
 void JobManager::finish(Job& job, JobState state, const std::string& error) {

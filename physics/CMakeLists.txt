@@ -24,6 +24,7 @@ add_library(graspd_physics
   simulation/bullet_world.cpp
   simulation/hull_shape.cpp
   simulation/grasp_attempt.cpp
+  simulation/grasp_outcome_names.cpp
   simulation/gripper.cpp
   simulation/physics_params.cpp
   simulation/resting_poses.cpp

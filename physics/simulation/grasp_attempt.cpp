@@ -1,5 +1,5 @@
 // grasp_attempt.cpp — the scripted grasp: placement checks, then the approach / close / lift /
-// reorient / hold (/ shake) phases with their outcome.
+// reorient / hold (/ shake) phases with their outcome (their names: grasp_outcome_names.cpp).
 #include "physics/simulation/grasp_attempt.h"
 
 #include <Eigen/Geometry>
@@ -119,56 +119,6 @@ CarryMotion carry_motion(const Eigen::Vector3f& lifted_origin, const Eigen::Matr
 }
 
 }  // namespace
-
-const char* to_string(GraspOutcome outcome) {
-  switch (outcome) {
-    case GraspOutcome::success:
-      return "success";
-    case GraspOutcome::failed:
-      return "failed";
-    case GraspOutcome::unfeasible:
-      return "unfeasible";
-  }
-  return "unknown";
-}
-
-const char* to_string(GraspReason reason) {
-  switch (reason) {
-    case GraspReason::none:
-      return "none";
-    case GraspReason::nothing_grasped:
-      return "nothing_grasped";
-    case GraspReason::slipped_on_lift:
-      return "slipped_on_lift";
-    case GraspReason::dropped_on_reorient:
-      return "dropped_on_reorient";
-    case GraspReason::dropped_on_shake:
-      return "dropped_on_shake";
-    case GraspReason::pre_grasp_in_collision:
-      return "pre_grasp_in_collision";
-    case GraspReason::approach_from_below:
-      return "approach_from_below";
-    case GraspReason::out_of_reach:
-      return "out_of_reach";
-    case GraspReason::simulation_diverged:
-      return "simulation_diverged";
-  }
-  return "unknown";
-}
-
-const char* to_string(ApproachStop stop) {
-  switch (stop) {
-    case ApproachStop::full_depth:
-      return "full_depth";
-    case ApproachStop::palm_contact:
-      return "palm_contact";
-    case ApproachStop::finger_blocked:
-      return "finger_blocked";
-    case ApproachStop::support_contact:
-      return "support_contact";
-  }
-  return "unknown";
-}
 
 Eigen::Matrix3f effector_axes(const Eigen::Vector3f& normal, double roll_deg) {
   const Eigen::Vector3f x = -normal.normalized();

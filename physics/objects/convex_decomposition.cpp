@@ -12,7 +12,6 @@
 
 #include "core/common/confined_dir.h"
 #include "core/common/fnv1a.h"
-#include "physics/objects/mesh_cleaning.h"
 
 namespace graspd {
 namespace {
@@ -20,16 +19,19 @@ namespace {
 namespace fs = std::filesystem;
 
 // The revision of what decompose computes from a mesh and its parameters: raise it whenever a
-// change to this file (the fill test, HACD's set-up, the vertex reduction) changes its pieces,
-// so that no cache, a long-running server's above all, hands out the pieces of the code before.
+// change to the code it runs (this file's HACD set-up and vertex reduction, measure() in
+// triangle_mesh.cpp for the fill test) changes its pieces, so that a cache folder kept across
+// rebuilds (a server's DATA_DIR/cache) does not hand out the pieces of the code before.
 constexpr std::uint32_t kDecompositionRevision = 2;
 
 // Every input of the pieces: the mesh, every parameter, this code's revision and the Bullet
-// release (HACD and the hull computer are Bullet's, and a Debian upgrade can change them).
+// release graspd is built against (HACD and the hull computer are Bullet's; btGetVersion is
+// that release, fixed at compile time, so a patch update of the same release is not seen).
 std::string cache_key(const TriangleMesh& mesh, const DecompositionParams& p) {
   std::uint64_t h = kFnv1aOffset;
-  const std::int32_t code[] = {static_cast<std::int32_t>(kDecompositionRevision), btGetVersion()};
-  h = fnv1a(code, sizeof code, h);
+  const std::int32_t versions[] = {static_cast<std::int32_t>(kDecompositionRevision),
+                                   btGetVersion()};
+  h = fnv1a(versions, sizeof versions, h);
   h = fnv1a(mesh.vertices.data(), sizeof(float) * static_cast<std::size_t>(mesh.vertices.size()),
             h);
   h = fnv1a(mesh.triangles.data(),

@@ -4,8 +4,9 @@
 // A mesh whose volume fills its convex hull (ratio ≥ convex_fill_ratio, closed meshes only) is
 // one hull; anything else goes through HACD (Bullet extras), whose hulls are kept. HACD is slow,
 // so results are cached on disk under a key that hashes the mesh, every parameter, the Bullet
-// release and the decomposition code's revision: an object is decomposed once per cache
-// directory, and a cache never outlives the code or library that filled it. Pieces are in the
+// release graspd is built against and the decomposition code's revision: an object is
+// decomposed once per cache directory, and a cache kept across rebuilds does not serve the
+// pieces of other decomposition code or another Bullet release. Pieces are in the
 // mesh's frame, metres. Thread-safe; concurrent writers of one key each write a complete file
 // atomically (a fresh temporary file, then a rename), and no link inside the cache directory is
 // followed (core/common/ confined_dir.h).

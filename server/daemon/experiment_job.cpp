@@ -63,7 +63,11 @@ class ExperimentWork : public JobWork {
   }
   [[nodiscard]] bool wants_records() const override { return true; }
   void check_stored(std::size_t task, const json& record) const override {
-    if (task < sweep->index.size()) sweep->check_stored(task, record);  // not the learning's
+    if (task < sweep->index.size()) return sweep->check_stored(task, record);
+    // The learning task's own record (an attempt's there: a plan of another size stored it).
+    if (!record.contains("results") || !record.contains("report_dir"))
+      throw std::runtime_error("record " + std::to_string(task) +
+                               " is an attempt's, where this plan has its learning task");
   }
   void recorded(std::size_t task, const json& record) override {
     std::lock_guard lock(mutex_);

@@ -166,13 +166,16 @@ void JobManager::start_plan(Job& job) {
   JobWork* work = job.work.get();
   pool_.submit_batch([this, id = job.row.id, work] {
     std::size_t total = 0;
-    std::string error;
+    std::string error, mismatch;
     try {
       total = work->plan();
+      // Here, off the manager's lock: no task of the job runs before it is planned, so its
+      // stored records cannot change meanwhile, and a large job's check blocks nothing else.
+      if (!work->stop_requested) mismatch = stored_records_mismatch(id, *work, total);
     } catch (const std::exception& e) {
       error = e.what();
     }
-    on_planned(id, total, error);
+    on_planned(id, total, error, mismatch);
   });
 }
 
@@ -199,7 +202,8 @@ void JobManager::start_task(Job& job, std::size_t index) {
   });
 }
 
-void JobManager::on_planned(const std::string& id, std::size_t total, const std::string& error) {
+void JobManager::on_planned(const std::string& id, std::size_t total, const std::string& error,
+                            const std::string& mismatch) {
   {
     std::lock_guard lock(mutex_);
     Job& job = find(id);
@@ -222,13 +226,12 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
           job.done_mask[static_cast<std::size_t>(index)] = true;
           ++job.done;
         }
-      const std::string stale = check_stored_records(job);
-      if (stale.empty() && job.work->wants_records() && job.done > 0)
+      if (mismatch.empty() && job.work->wants_records() && job.done > 0)
         for (const auto& [index, text] : database_.attempts(id, 0, job.row.total))
           job.work->recorded(static_cast<std::size_t>(index), json::parse(text));
       persist(job);
-      if (!stale.empty())
-        finish(job, JobState::failed, stale);
+      if (!mismatch.empty())
+        finish(job, JobState::failed, mismatch);
       else if (job.cancel_requested)
         finish(job, JobState::cancelled, "");
       else if (job.done == job.total)
@@ -241,18 +244,32 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
   flush_notifications();
 }
 
-std::string JobManager::check_stored_records(Job& job) {
-  if (job.done == 0) return "";
-  for (const auto& [index, text] : database_.attempts(job.row.id, 0, job.row.total)) {
-    try {
-      job.work->check_stored(static_cast<std::size_t>(index), json::parse(text));
-    } catch (const std::exception& e) {
-      return "cannot resume after restart: stored record " + std::to_string(index) +
-             " is not this graspd's plan: " + e.what() + ". The job's " + std::to_string(job.done) +
-             " records are kept (job.results); submit it again to run it with this build";
+std::string JobManager::stored_records_mismatch(const std::string& id, const JobWork& work,
+                                                std::size_t total) {
+  constexpr std::int64_t kPage = 4096;  // records parsed at a time
+  std::string why;
+  for (std::int64_t offset = 0; why.empty();) {
+    const auto page = database_.attempts(id, offset, kPage);
+    for (const auto& [index, text] : page) {
+      if (index < 0 || static_cast<std::size_t>(index) >= total) {
+        why = "stored record " + std::to_string(index) + " is beyond this graspd's plan of " +
+              std::to_string(total) + " tasks";
+        break;
+      }
+      try {
+        work.check_stored(static_cast<std::size_t>(index), json::parse(text));
+      } catch (const std::exception& e) {
+        why = "stored record " + std::to_string(index) + " is not this graspd's plan: " + e.what();
+        break;
+      }
     }
+    if (page.size() < static_cast<std::size_t>(kPage)) break;
+    offset = page.back().first + 1;
   }
-  return "";
+  if (why.empty()) return "";
+  return "cannot resume after restart: " + why +
+         ". The job's records are kept (job.results); submit it again, without its client_key "
+         "or with a new one, to run it with this build";
 }
 
 void JobManager::on_task_done(const std::string& id, std::size_t index, const json& record,

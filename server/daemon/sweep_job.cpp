@@ -83,6 +83,7 @@ std::size_t SweepWork::plan() {
       /*interactive=*/false);
   if (stop_requested) throw std::runtime_error("planning stopped");
   plans.clear();
+  plan_physics.clear();
   index.clear();
   std::size_t next = 0;
   for (std::size_t part = 0; part < parts.size(); ++part) {
@@ -92,6 +93,7 @@ std::size_t SweepWork::plan() {
                                 static_cast<std::ptrdiff_t>(next + slots[part].size())));
     next += slots[part].size();
     plans.push_back(assemble_plan(parts[part].config, std::move(poses)));
+    plan_physics.push_back(physics_json(plans.back().physics));
     for (std::size_t a = 0; a < plans.back().attempts.size(); ++a) index.emplace_back(part, a);
   }
   return index.size();
@@ -108,10 +110,10 @@ json SweepWork::run(std::size_t task) {
 void SweepWork::check_stored(std::size_t task, const json& record) const {
   if (task >= index.size())
     throw std::runtime_error("the plan has no task " + std::to_string(task));
-  const auto [part, attempt] = index[task];
+  const auto [part, in_part] = index[task];
   try {
     planned_record_from_json(record, {&parts[part].config, parts[part].angle_set, &plans[part]},
-                             attempt, task);
+                             in_part, task, &plan_physics[part]);
   } catch (const RecordMismatch& e) {
     if (e.stated_physics.empty()) throw;
     throw std::runtime_error(std::string(e.what()) + "; \"physics\": " + e.stated_physics.dump() +

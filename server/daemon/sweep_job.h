@@ -41,6 +41,7 @@ class SweepWork : public JobWork {
   std::optional<PaperSweepOptions> paper;
   std::vector<std::shared_ptr<const StoredObject>> held;  // keeps meshes and bodies alive
   std::vector<SweepPlan> plans;
+  std::vector<nlohmann::json> plan_physics;  // each plan's physics as records state it
   std::vector<std::pair<std::size_t, std::size_t>> index;  // task → (part, attempt)
 };
 

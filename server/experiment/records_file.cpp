@@ -52,26 +52,71 @@ std::string physics_flags(const json& stated) {
 // agree. All of them at once: records of other defaults differ in several (finger_rotation_locked
 // and solver_iterations changed together), and a user fixing them one error at a time would run
 // the planning again for each. A parameter a record lacks is from a graspd before it, whose
-// physics no override restates.
+// physics no override restates: then no overrides are offered.
 std::optional<RecordMismatch> physics_mismatch(const json& found, const json& expected) {
   std::string differences;
   json stated = json::object();
+  bool missing = false;
   for (const auto& [name, value] : expected.items()) {
     const bool has = found.contains(name);
     if (has && found[name] == value) continue;
     if (!differences.empty()) differences += ", ";
     differences += name;
     differences += " is ";
-    differences += has ? found[name].dump() : std::string("missing (a graspd before it)");
+    differences += has ? found[name].dump() : std::string("missing");
     differences += " (the plan's ";
     differences += value.dump();
     differences += ')';
-    if (has) stated[name] = found[name];
+    if (has)
+      stated[name] = found[name];
+    else
+      missing = true;
   }
   if (differences.empty()) return std::nullopt;
-  RecordMismatch mismatch("physics " + differences + ": records run with other physics");
-  mismatch.stated_physics = std::move(stated);
+  RecordMismatch mismatch("physics " + differences +
+                          (missing ? ": records of a graspd from before a parameter, whose "
+                                     "physics no override restates"
+                                   : ": records run with other physics"));
+  if (!missing) mismatch.stated_physics = std::move(stated);
   return mismatch;
+}
+
+// Throws RecordMismatch at the first field of `j` (read as `record`) that is not attempt
+// `in_set` of `set`, number `in_run` of the run: the physics first, every parameter at once.
+void check_against_plan(const json& j, const GraspRecord& record, const PlannedSet& set,
+                        std::size_t in_set, std::size_t in_run, const json& plan_physics) {
+  const GraspInput& planned = set.plan->attempts[in_set];
+  const RecordContext context = sweep_record_context(
+      *set.config, set.angle_set, set.plan->poses[set.plan->attempt_pose[in_set]], in_run);
+  const auto differ = [&](const std::string& field, const std::string& found,
+                          const std::string& expected) {
+    return RecordMismatch(field + " is " + found + ", the plan's " + expected +
+                          ": records of another configuration, object file or graspd build");
+  };
+  const std::string found_attempt = j.value("attempt", json()).dump();
+  if (found_attempt != json(in_run).dump())
+    throw differ("the attempt number", found_attempt, std::to_string(in_run));
+  // Before the plan's fields: the physics settles the poses the points are planned on, so
+  // records of other physics differ in their points too, and the physics says why.
+  if (std::optional<RecordMismatch> mismatch =
+          physics_mismatch(j.value("physics", json::object()), plan_physics))
+    throw std::move(*mismatch);
+  if (record.object != planned.object->name)
+    throw differ("the object", record.object, planned.object->name);
+  if (j.value("angle_set", "") != to_string(context.angle_set))
+    throw differ("the angle set", j.value("angle_set", ""), to_string(context.angle_set));
+  if (record.point != planned.point)
+    throw differ("the point", vector_text(record.point), vector_text(planned.point));
+  if (record.normal != planned.normal)
+    throw differ("the normal", vector_text(record.normal), vector_text(planned.normal));
+  if (record.roll_deg != planned.roll_deg)
+    throw differ("the roll", number_text(record.roll_deg), number_text(planned.roll_deg));
+  if (j.value("seed", json()).dump() != json(context.seed).dump())
+    throw differ("the seed", j.value("seed", json()).dump(), json(context.seed).dump());
+  if (j.value("noise", json()) != json(context.noise))
+    throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
+  if (j.value("graspd_version", "") != GRASPD_VERSION)
+    throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
 }
 
 }  // namespace
@@ -102,48 +147,21 @@ void RecordsWriter::finish() {
                              " later records were not written");
 }
 
-GraspRecord planned_record_from_json(const json& j, const PlannedSet& set, std::size_t i,
-                                     std::size_t attempt) {
-  GraspRecord record;
+GraspRecord planned_record_from_json(const json& j, const PlannedSet& set, std::size_t in_set,
+                                     std::size_t in_run, const json* plan_physics) {
+  if (in_set >= set.plan->attempts.size())
+    throw RecordMismatch("the plan has no attempt " + std::to_string(in_run));
   try {
-    record = record_from_json(j);
-  } catch (const std::exception& e) {
+    GraspRecord record = record_from_json(j);
+    check_against_plan(j, record, set, in_set, in_run,
+                       plan_physics ? *plan_physics : physics_json(set.plan->physics));
+    record.physics = set.plan->physics;
+    return record;
+  } catch (const RecordMismatch&) {
+    throw;
+  } catch (const std::exception& e) {  // a field missing or of the wrong type
     throw RecordMismatch(std::string("not a grasp record: ") + e.what());
   }
-  const GraspInput& planned = set.plan->attempts.at(i);
-  const RecordContext context = sweep_record_context(
-      *set.config, set.angle_set, set.plan->poses[set.plan->attempt_pose[i]], attempt);
-  const auto differ = [&](const std::string& field, const std::string& found,
-                          const std::string& expected) {
-    return RecordMismatch(field + " is " + found + ", the plan's " + expected +
-                          ": records of another configuration, object file or graspd build");
-  };
-  const std::string found_attempt = j.value("attempt", json()).dump();
-  if (found_attempt != json(attempt).dump())
-    throw differ("the attempt number", found_attempt, std::to_string(attempt));
-  // Before the plan's fields: the physics settles the poses the points are planned on, so
-  // records of other physics differ in their points too, and the physics says why.
-  if (std::optional<RecordMismatch> mismatch =
-          physics_mismatch(j.value("physics", json::object()), physics_json(set.plan->physics)))
-    throw std::move(*mismatch);
-  if (record.object != planned.object->name)
-    throw differ("the object", record.object, planned.object->name);
-  if (j.value("angle_set", "") != to_string(context.angle_set))
-    throw differ("the angle set", j.value("angle_set", ""), to_string(context.angle_set));
-  if (record.point != planned.point)
-    throw differ("the point", vector_text(record.point), vector_text(planned.point));
-  if (record.normal != planned.normal)
-    throw differ("the normal", vector_text(record.normal), vector_text(planned.normal));
-  if (record.roll_deg != planned.roll_deg)
-    throw differ("the roll", number_text(record.roll_deg), number_text(planned.roll_deg));
-  if (j.value("seed", json()).dump() != json(context.seed).dump())
-    throw differ("the seed", j.value("seed", json()).dump(), json(context.seed).dump());
-  if (j.value("noise", json()) != json(context.noise))
-    throw differ("noise", j.value("noise", json()).dump(), json(context.noise).dump());
-  if (j.value("graspd_version", "") != GRASPD_VERSION)
-    throw differ("the graspd version", j.value("graspd_version", ""), GRASPD_VERSION);
-  record.physics = set.plan->physics;
-  return record;
 }
 
 std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& path,
@@ -158,13 +176,15 @@ std::vector<std::vector<GraspRecord>> read_planned_records(const std::string& pa
                               why);
   };
   for (const PlannedSet& set : sets) {
+    const json plan_physics = physics_json(set.plan->physics);
     out.emplace_back();
     for (std::size_t i = 0; i < set.plan->attempts.size(); ++i, ++attempt) {
       if (!std::getline(in, line))
         throw fail("the file ends after " + std::to_string(attempt) +
                    " records, but the run has more attempts (a shard's or a cut-off file?)");
       try {
-        out.back().push_back(planned_record_from_json(json::parse(line), set, i, attempt));
+        out.back().push_back(
+            planned_record_from_json(json::parse(line), set, i, attempt, &plan_physics));
       } catch (const json::exception& e) {
         throw fail(std::string("not a grasp record: ") + e.what());
       } catch (const RecordMismatch& e) {

@@ -57,17 +57,21 @@ struct PlannedSet {
 
 // A record that is not the planned attempt's: what() names the first difference, or every
 // physics parameter that differs; `stated_physics` holds those parameters as the record states
-// them (empty for other differences), the overrides that would plan as the record was run.
+// them (empty for other differences, and when a parameter is missing from the record), the
+// overrides that would plan as the record was run.
 struct RecordMismatch : std::runtime_error {
   using std::runtime_error::runtime_error;
   nlohmann::json stated_physics = nlohmann::json::object();
 };
 
-// The record `j` read as attempt `i` of `set`, number `attempt` of its whole run, checked as
-// read_planned_records checks each line; its physics is the plan's. Throws RecordMismatch
-// (a resumed server job checks its stored records with it).
-GraspRecord planned_record_from_json(const nlohmann::json& j, const PlannedSet& set, std::size_t i,
-                                     std::size_t attempt);
+// The record `j` read as attempt `in_set` of `set`, number `in_run` of its whole run, checked
+// as read_planned_records checks each line; its physics is the plan's. `plan_physics`:
+// physics_json of the plan's physics when the caller keeps it (computed otherwise). Throws
+// RecordMismatch, also for a record that is not one ("not a grasp record: …"). A resumed server
+// job checks its stored records with it.
+GraspRecord planned_record_from_json(const nlohmann::json& j, const PlannedSet& set,
+                                     std::size_t in_set, std::size_t in_run,
+                                     const nlohmann::json* plan_physics = nullptr);
 
 // One record per planned attempt, in the plans' order; their physics is the plan's. Throws
 // std::runtime_error naming the file, the line and the difference.

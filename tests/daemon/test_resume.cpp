@@ -93,7 +93,9 @@ TEST(Resume, StoredRecordsOfAnotherBuildFailTheJobAndAreKept) {
                        "were run"),
             std::string::npos)
       << error;
-  EXPECT_NE(error.find("submit it again"), std::string::npos) << error;
+  EXPECT_NE(error.find("submit it again, without its client_key or with a new one"),
+            std::string::npos)
+      << error;
   // Nothing was run with this build's physics, and nothing stored was dropped.
   EXPECT_EQ(status["done"], changed);
   const json records = job_records(c, "job-1");

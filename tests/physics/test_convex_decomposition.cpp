@@ -147,9 +147,12 @@ TEST(ConvexDecomposition, TheCacheKeyCoversEveryParameter) {
 
 // The cache trusts kDecompositionRevision (convex_decomposition.cpp) to change with the pieces:
 // this records the pieces of the current revision for the drill (HACD) and the can (one reduced
-// hull), on the Bullet release Debian bookworm ships. A change to the decomposition that moves
-// them fails here, as a reminder to raise the revision (and then to record the new digests).
+// hull), on the Bullet release Debian bookworm ships, on x86-64. A change to the decomposition that
+// moves them fails here, as a reminder to raise the revision (and then to record the new digests).
 TEST(ConvexDecomposition, ThePiecesAreTheCurrentRevisions) {
+#if !defined(__x86_64__)
+  GTEST_SKIP() << "digests recorded on x86-64 (HACD's floating point elsewhere may differ)";
+#endif
   if (btGetVersion() != 324) GTEST_SKIP() << "digests recorded with Bullet 3.24";
   const auto digest = [](const ConvexDecomposition& d) {
     std::uint64_t h = kFnv1aOffset;

@@ -179,6 +179,25 @@ TEST(ExperimentCli, ShardedDataStageMergesAndLearnsAsOneRun) {
                                    "--solver-iterations 20"),
             std::string::npos)
       << other_physics.err;
+  // A record from before a parameter existed: named as missing, and no overrides offered
+  // (none restates the physics of a graspd without it).
+  {
+    std::ifstream in(at("merged.jsonl"));
+    std::ofstream out(at("older.jsonl"));
+    std::string line;
+    for (bool first = true; std::getline(in, line); first = false) {
+      json record = json::parse(line);
+      if (first) record["physics"].erase("finger_rotation_locked");
+      out << record.dump() << '\n';
+    }
+  }
+  const CommandResult older = graspd(args + " --records " + at("older.jsonl"));
+  EXPECT_EQ(older.exit_code, 1);
+  EXPECT_NE(older.err.find("line 1: physics finger_rotation_locked is missing (the plan's true): "
+                           "records of a graspd from before a parameter"),
+            std::string::npos)
+      << older.err;
+  EXPECT_EQ(older.err.find("plan as they were run"), std::string::npos) << older.err;
   const CommandResult both = graspd(args + " --shard 0/2 --records " + at("merged.jsonl"));
   EXPECT_EQ(both.exit_code, 2);
   fs::remove_all(dir);

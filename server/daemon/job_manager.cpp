@@ -170,8 +170,8 @@ void JobManager::start_plan(Job& job) {
     try {
       total = work->plan();
       // Here, off the manager's lock: no task of the job runs before it is planned, so its
-      // stored records cannot change meanwhile, and a large job's check blocks nothing else.
-      if (!work->stop_requested) mismatch = stored_records_mismatch(id, *work, total);
+      // stored records cannot change meanwhile, and a large job's reading blocks nothing else.
+      if (!work->stop_requested) mismatch = take_stored_records(id, *work, total);
     } catch (const std::exception& e) {
       error = e.what();
     }
@@ -226,9 +226,6 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
           job.done_mask[static_cast<std::size_t>(index)] = true;
           ++job.done;
         }
-      if (mismatch.empty() && job.work->wants_records() && job.done > 0)
-        for (const auto& [index, text] : database_.attempts(id, 0, job.row.total))
-          job.work->recorded(static_cast<std::size_t>(index), json::parse(text));
       persist(job);
       if (!mismatch.empty())
         finish(job, JobState::failed, mismatch);
@@ -244,8 +241,8 @@ void JobManager::on_planned(const std::string& id, std::size_t total, const std:
   flush_notifications();
 }
 
-std::string JobManager::stored_records_mismatch(const std::string& id, const JobWork& work,
-                                                std::size_t total) {
+std::string JobManager::take_stored_records(const std::string& id, JobWork& work,
+                                            std::size_t total) {
   constexpr std::int64_t kPage = 4096;  // records parsed at a time
   std::string why;
   for (std::int64_t offset = 0; why.empty();) {
@@ -257,7 +254,9 @@ std::string JobManager::stored_records_mismatch(const std::string& id, const Job
         break;
       }
       try {
-        work.check_stored(static_cast<std::size_t>(index), json::parse(text));
+        const json record = json::parse(text);
+        work.check_stored(static_cast<std::size_t>(index), record);
+        if (work.wants_records()) work.recorded(static_cast<std::size_t>(index), record);
       } catch (const std::exception& e) {
         why = "stored record " + std::to_string(index) + " is not this graspd's plan: " + e.what();
         break;

@@ -69,13 +69,14 @@ class JobWork {
   // A task that starts only once every other task has its record (an experiment's learning).
   [[nodiscard]] virtual bool runs_last(std::size_t /*index*/) const { return false; }
   // With wants_records(), recorded() sees every stored record: those a resumed job already had
-  // (once planned) and each new one as it is committed, always before a runs_last task starts.
+  // (once planned, on the planning worker) and each new one as it is committed, always before a
+  // runs_last task starts; so recorded() must be safe to call from any thread.
   [[nodiscard]] virtual bool wants_records() const { return false; }
   // A resumed job's stored record of task `index`, once planned again: throws (a
   // std::exception) naming the difference when the record is not this plan's (it was made by a
   // graspd of other defaults, or whose plan differs), and the job then fails instead of mixing
   // two builds' records. Called for every stored record, on the planning worker after plan(),
-  // before recorded().
+  // before recorded() is given it.
   virtual void check_stored(std::size_t /*index*/, const nlohmann::json& /*record*/) const {}
   virtual void recorded(std::size_t /*index*/, const nlohmann::json& /*record*/) {}
   // The job's id, given once it has one (at submit, and when a stored job is resumed).
@@ -172,13 +173,13 @@ class JobManager {
   void pump();  // called with mutex_ held
   void start_plan(Job& job);
   void start_task(Job& job, std::size_t index);
-  // `mismatch`: stored_records_mismatch's answer, the job's error when not "".
+  // `mismatch`: take_stored_records's answer, the job's error when not "".
   void on_planned(const std::string& id, std::size_t total, const std::string& error,
                   const std::string& mismatch);
-  // Without mutex_, on the planning worker: why the stored records of job `id`, planned as
-  // `work` with `total` tasks, are not that plan's, or "" (none stored, or all the plan's).
-  std::string stored_records_mismatch(const std::string& id, const JobWork& work,
-                                      std::size_t total);
+  // Without mutex_, on the planning worker, in one reading of the store: checks each stored
+  // record of job `id` against `work`'s plan of `total` tasks (check_stored) and hands it to
+  // recorded() when the work wants records. Returns why they are not that plan's, or "".
+  std::string take_stored_records(const std::string& id, JobWork& work, std::size_t total);
   // How a task ended besides its record: failed (`error`), stopped (it threw Cancelled), or
   // refused by a full disk (retried once the disk takes writes again).
   enum class TaskEnd { finished, failed, stopped, storage };

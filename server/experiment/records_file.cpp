@@ -22,7 +22,8 @@ std::string vector_text(const Eigen::Vector3f& v) {
 }
 
 // A stated physics value as its flag takes it: a choice's name, true/false, a number, or
-// components joined by commas.
+// components joined by commas. From the JSON, not value_text: its 10 significant digits would
+// not restate 1/240 s exactly, and the flag must plan as the record was run, bit for bit.
 std::string flag_value_text(const json& value) {
   if (value.is_string()) return value.get<std::string>();
   if (!value.is_array()) return value.dump();
